@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+deal_ii_initialize_cached_variables()
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Release or Debug" FORCE)
+endif()
+
+project(micropolar LANGUAGES CXX)
+
+foreach(_feature MPI TRILINOS P4EST)
+  if(NOT DEAL_II_WITH_${_feature})
+    message(FATAL_ERROR "micropolar needs deal.II configured with ${_feature}")
+  endif()
+endforeach()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# One library per layer: core knows nothing of the others, continuum knows core.
+add_library(micropolar_core
+  source/core/input_error.cc
+  source/core/summary.cc
+  source/core/output_directory.cc)
+target_include_directories(micropolar_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+deal_ii_setup_target(micropolar_core)
+
+add_library(micropolar_continuum
+  source/continuum/kinematics.cc
+  source/continuum/constitutive_law.cc
+  source/continuum/parameters.cc
+  source/continuum/exact_solution.cc
+  source/continuum/problem_setup.cc
+  source/continuum/problem_assembly.cc
+  source/continuum/problem_solve.cc
+  source/continuum/problem_output.cc
+  source/continuum/jobs.cc)
+target_include_directories(micropolar_continuum PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(micropolar_continuum micropolar_core)
+deal_ii_setup_target(micropolar_continuum)
+
+add_executable(micropolar source/app/main.cc)
+target_link_libraries(micropolar micropolar_continuum micropolar_core)
+deal_ii_setup_target(micropolar)
+
+option(MICROPOLAR_BUILD_TESTS "Build the test suite" ON)
+if(MICROPOLAR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,78 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace micropolar
+{
+  using namespace dealii;
+
+  /// The local state a constitutive law may depend on.
+  struct LawState
+  {
+    double omega_hat_squared = 0.;
+    double pressure          = 0.;
+  };
+
+  /**
+   * What a law returns at one point: the dissipation coefficient chi and its
+   * derivatives with respect to omega_hat^2 and to p, from which the
+   * assembly builds the consistent Newton tangent.
+   */
+  struct LawResponse
+  {
+    double chi                       = 0.;
+    double d_chi_d_omega_hat_squared = 0.;
+    double d_chi_d_pressure          = 0.;
+  };
+
+  /**
+   * A constitutive law of the Kanatani family: Phi = F(omega_hat), the
+   * stresses follow from chi = F'(omega_hat)/(k omega_hat). The assembly
+   * only ever sees chi and its derivatives, so frictional and collisional
+   * laws plug in without change to it. Laws are chosen by name from the
+   * parameter file through create_law().
+   */
+  class ConstitutiveLaw
+  {
+  public:
+    virtual ~ConstitutiveLaw() = default;
+
+    virtual LawResponse evaluate(const LawState &state) const = 0;
+
+    /// True when chi depends on neither omega_hat nor p (one Newton step).
+    virtual bool is_linear() const = 0;
+
+    virtual std::string name() const = 0;
+  };
+
+  /// The micropolar Newtonian law: constant chi (verification law).
+  class NewtonianLaw : public ConstitutiveLaw
+  {
+  public:
+    explicit NewtonianLaw(double chi);
+    LawResponse evaluate(const LawState &state) const override;
+    bool        is_linear() const override { return true; }
+    std::string name() const override { return "newtonian"; }
+
+  private:
+    double chi;
+  };
+
+  /// The names create_law() accepts, for messages and documentation.
+  std::vector<std::string> law_names();
+
+  /// Declares the subsection of each law inside the current subsection.
+  void declare_law_parameters(ParameterHandler &prm);
+
+  /**
+   * Creates the law @p name with its parameters from the current
+   * subsection of @p prm; throws InputError for an unknown name or a value
+   * out of range.
+   */
+  std::unique_ptr<ConstitutiveLaw> create_law(const std::string &name,
+                                              ParameterHandler  &prm);
+} // namespace micropolar

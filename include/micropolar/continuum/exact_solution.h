@@ -1,0 +1,92 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <micropolar/continuum/parameters.h>
+
+#include <memory>
+
+namespace micropolar
+{
+  using namespace dealii;
+
+  /**
+   * An exact solution (v, w, p) of the continuum equations, with the body
+   * force and body couple (per unit mass) that make it one. As a Function
+   * it has the components of the finite element: dim velocity components,
+   * then the spin components (1 in 2D, 3 in 3D, none without spin), then the
+   * pressure. Time is read with get_time().
+   */
+  template <int dim>
+  class ExactSolution : public Function<dim>
+  {
+  public:
+    ExactSolution(unsigned int n_spin_components);
+
+    virtual Tensor<1, dim> body_force(const Point<dim> &p) const = 0;
+
+    /// Body couple per unit mass in 3D form (plane flow: z component only).
+    virtual Tensor<1, 3> body_couple(const Point<dim> &p) const = 0;
+
+    const unsigned int n_spin;
+  };
+
+  /**
+   * Micropolar Poiseuille flow (model.md 4.1): channel -h < y < h, body
+   * force G along x, u = omega = 0 on the walls, constant chi; with the
+   * rotational coupling factor c, Eringen's moduli are mu_E = chi(3/20 -
+   * c/4), kappa_E = c chi/2, gamma_E = 2 a^2 chi/5 (c = 1: model.md). The
+   * classical scene (no spin) has the Stokes parabola 10 G/(3 chi)(h^2-y^2).
+   */
+  template <int dim>
+  class PoiseuilleSolution : public ExactSolution<dim>
+  {
+  public:
+    PoiseuilleSolution(const Parameters &parameters);
+
+    double         value(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> gradient(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> body_force(const Point<dim> &p) const override;
+    Tensor<1, 3>   body_couple(const Point<dim> &p) const override;
+
+  private:
+    double velocity(double y) const;
+    double velocity_derivative(double y) const;
+    double spin(double y) const;
+    double spin_derivative(double y) const;
+
+    double force_per_mass, half_width, prefactor, lambda, layer_factor;
+    bool   micropolar;
+  };
+
+  /**
+   * A smooth manufactured solution on the unit square or cube with every
+   * term active: divergence-free velocity, spin with non-zero divergence and
+   * curl, pressure of zero mean, all growing linearly in time (1 + t) so
+   * that BDF1 and BDF2 are exact in time and the errors measured are those
+   * of the space discretization. The body force and couple come from the
+   * strong form of the equations (constant chi), written out independently
+   * of the weak form the solver assembles.
+   */
+  template <int dim>
+  class ManufacturedSolution : public ExactSolution<dim>
+  {
+  public:
+    ManufacturedSolution(const Parameters &parameters);
+
+    double         value(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> gradient(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> body_force(const Point<dim> &p) const override;
+    Tensor<1, 3>   body_couple(const Point<dim> &p) const override;
+
+  private:
+    double density, grain_radius, chi;
+    bool   convective, micropolar;
+  };
+
+  template <int dim>
+  std::unique_ptr<ExactSolution<dim>>
+  create_exact_solution(const Parameters &parameters);
+} // namespace micropolar

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/continuum/parameters.h>
+
+namespace micropolar
+{
+  /// Exit codes of the micropolar executable.
+  enum ExitCode
+  {
+    exit_success           = 0,
+    exit_internal_error    = 1,
+    exit_input_error       = 2,
+    exit_numerical_failure = 3
+  };
+
+  /**
+   * Runs the job of a parsed and checked continuum scene: creates the output
+   * folder, writes the parameters used, runs (one run or a convergence
+   * study) and writes summary.json. Returns an ExitCode.
+   */
+  int run_continuum_job(const Parameters       &parameters,
+                        const ParameterHandler &handler,
+                        MPI_Comm                communicator);
+
+  /// Reads, parses and checks a parameter file (all of it, mesh included).
+  Parameters read_and_check(ParameterHandler &handler, const std::string &file_name);
+} // namespace micropolar

@@ -1,0 +1,179 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/types.h>
+
+#include <micropolar/continuum/constitutive_law.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace micropolar
+{
+  using namespace dealii;
+
+  /// What a run does with its scene.
+  enum class Job
+  {
+    run,              ///< one run of the scene (steady or in time)
+    convergence_study ///< the scene on successively refined meshes, errors against an exact solution
+  };
+
+  enum class TimeScheme
+  {
+    steady,
+    bdf1,
+    bdf2
+  };
+
+  enum class NonlinearMethod
+  {
+    newton,
+    picard
+  };
+
+  enum class LinearSolverType
+  {
+    direct,        ///< sparse direct (Amesos KLU)
+    fgmres_block_amg ///< FGMRES, block triangular preconditioner, AMG on the velocity-spin block
+  };
+
+  enum class VelocityCondition
+  {
+    no_slip,
+    prescribed,
+    exact,
+    traction_free
+  };
+
+  enum class SpinCondition
+  {
+    no_spin,
+    prescribed,
+    exact,
+    couple_traction_free
+  };
+
+  enum class ExactSolutionKind
+  {
+    none,
+    poiseuille,
+    manufactured
+  };
+
+  /// One pair of periodic boundaries: ids and the direction (0 = x, 1 = y, 2 = z).
+  struct PeriodicPair
+  {
+    types::boundary_id first;
+    types::boundary_id second;
+    unsigned int       direction;
+  };
+
+  /**
+   * Every parameter of a continuum scene, declared, read and checked in one
+   * place. The parameter file uses deal.II's ParameterHandler syntax; every
+   * value is checked when it is read, and a bad value raises InputError
+   * naming the parameter and the allowed values. Nothing is computed and no
+   * file is written before check() has passed.
+   */
+  struct Parameters
+  {
+    // scene
+    unsigned int dimension = 2;
+    std::string  scene_name;
+    Job          job  = Job::run;
+    bool         spin = true;
+
+    // material
+    double                           density      = 1.;
+    double                           grain_radius = 0.1;
+    std::string                      law_name;
+    std::shared_ptr<ConstitutiveLaw> law;
+    bool                             convective_inertia = true;
+    double                           rotational_coupling = 1.;
+
+    // discretization
+    unsigned int pressure_degree = 1;
+
+    // geometry and mesh
+    std::string  mesh_source; // "generator" or "gmsh"
+    std::string  generator_name;
+    std::string  generator_arguments;
+    std::string  mesh_file;
+    unsigned int global_refinements = 0;
+
+    // boundary conditions
+    std::vector<PeriodicPair>                        periodic_pairs;
+    std::map<types::boundary_id, VelocityCondition> velocity_conditions;
+    std::map<types::boundary_id, SpinCondition>     spin_conditions;
+    std::string prescribed_velocity;
+    std::string prescribed_spin;
+    bool        pin_pressure = false; // derived: no boundary lets the pressure level float
+
+    // loads and initial state
+    std::string body_force;
+    std::string body_couple;
+    std::string initial_velocity;
+    std::string initial_spin;
+    std::string function_constants;
+
+    // time stepping
+    TimeScheme   time_scheme     = TimeScheme::steady;
+    double       time_step       = 0.1;
+    double       end_time        = 1.;
+    unsigned int max_step_cuts   = 5;
+    double       step_cut_factor = 0.5;
+
+    // nonlinear solver
+    NonlinearMethod nonlinear_method        = NonlinearMethod::newton;
+    double          nonlinear_tolerance     = 1e-10;
+    unsigned int    max_nonlinear_iterations = 30;
+    bool            line_search              = true;
+
+    // linear solver
+    LinearSolverType linear_solver            = LinearSolverType::direct;
+    double           linear_tolerance         = 1e-10;
+    unsigned int     max_linear_iterations    = 1000;
+
+    // output
+    std::string  output_directory;
+    bool         replace_existing_output = true;
+    unsigned int vtu_interval            = 1; // 0: final state only
+    bool         write_vtu               = true;
+    bool         progress                = true;
+    bool         print_timings           = true;
+
+    // verification
+    ExactSolutionKind exact_solution       = ExactSolutionKind::none;
+    unsigned int      convergence_cycles   = 5;
+    double            poiseuille_force     = 1.;
+    double            poiseuille_half_width = 1.;
+
+    std::string parameter_file;
+
+    /// Declares every entry with its default, pattern and documentation.
+    static void declare(ParameterHandler &prm);
+
+    /// Reads and checks every entry; throws InputError on bad values.
+    void parse(ParameterHandler &prm);
+
+    /// Checks the mesh (generator arguments or file) by building it once.
+    void check_mesh();
+
+    unsigned int n_spin_components() const
+    {
+      return spin ? (dimension == 2 ? 1 : 3) : 0;
+    }
+  };
+
+  /**
+   * Reads @p file_name into @p prm (with deal.II's "include"), turning
+   * deal.II's parse errors into InputError naming the file, line and entry.
+   */
+  void read_parameter_file(ParameterHandler &prm, const std::string &file_name);
+
+  /// Splits "a; b; c" into its trimmed parts.
+  std::vector<std::string> split_list(const std::string &text, char separator);
+} // namespace micropolar

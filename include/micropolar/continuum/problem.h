@@ -1,0 +1,149 @@
+#pragma once
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_parallel_block_vector.h>
+#include <deal.II/lac/trilinos_block_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+
+#include <micropolar/continuum/exact_solution.h>
+#include <micropolar/continuum/parameters.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace micropolar
+{
+  using namespace dealii;
+
+  /// Errors of a discrete solution against the exact one (absolute and relative).
+  struct SolutionErrors
+  {
+    double velocity_l2 = 0., velocity_h1 = 0., spin_l2 = 0., pressure_l2 = 0.;
+    double velocity_l2_norm = 0., velocity_h1_norm = 0., spin_l2_norm = 0.,
+           pressure_l2_norm = 0.;
+  };
+
+  /// What a run of the time loop (or the steady solve) did.
+  struct RunStatistics
+  {
+    bool         success = true;
+    std::string  message;
+    unsigned int steps                   = 0;
+    unsigned int step_cuts               = 0;
+    unsigned int nonlinear_iterations    = 0;
+    unsigned int linear_iterations       = 0;
+    unsigned int max_linear_iterations   = 0;
+    double       final_time              = 0.;
+    double       kinetic_energy          = 0.;
+    double       spin_l2_norm            = 0.;
+    double       setup_time              = 0.;
+    double       assembly_time           = 0.;
+    double       solve_time              = 0.;
+    double       output_time             = 0.;
+  };
+
+  /**
+   * The finite-element problem of a continuum scene: mesh, fields (velocity,
+   * spin if the scene has it, pressure), the Newton or Picard iteration on
+   * the weak form of model.md section 2 with the chosen constitutive law,
+   * BDF1/BDF2 time stepping with step cuts on failure, linear solvers and
+   * output. Distributed with p4est and Trilinos; the same code serves
+   * dim = 2 (plane flow, scalar spin) and dim = 3.
+   */
+  template <int dim>
+  class MicropolarProblem
+  {
+  public:
+    MicropolarProblem(const Parameters &parameters, MPI_Comm communicator);
+    ~MicropolarProblem();
+
+    /// Builds the mesh with the file's refinements plus @p extra_refinements.
+    void make_mesh(unsigned int extra_refinements);
+
+    /// Distributes degrees of freedom, builds constraints and matrices.
+    void setup_system();
+
+    /**
+     * Runs the scene: a steady solve or the time loop to the end time.
+     * Writes VTU/PVTU, PVD and the per-step CSV into @p output_directory
+     * when it is not empty.
+     */
+    RunStatistics run(const std::string &output_directory);
+
+    /// Errors against the exact solution at the current time.
+    SolutionErrors compute_errors() const;
+
+    types::global_dof_index n_dofs() const;
+    double                  mesh_size() const;
+    unsigned int            n_cells() const;
+
+  private:
+    struct StepResult
+    {
+      bool         converged = false;
+      std::string  reason;
+      unsigned int nonlinear_iterations = 0;
+      unsigned int linear_iterations    = 0;
+    };
+
+    void setup_constraints(double time);
+    void apply_boundary_values(double time, TrilinosWrappers::MPI::BlockVector &owned);
+    void set_initial_state();
+
+    /// Assembles the residual (as its negative, the right-hand side) and,
+    /// if @p with_matrix, the Jacobian (Newton) or Picard matrix.
+    void assemble(const TrilinosWrappers::MPI::BlockVector &iterate,
+                  bool                                      with_matrix,
+                  double                                    time,
+                  double                                    dt,
+                  const std::array<double, 3>              &bdf);
+
+    /// Solves the assembled system for newton_update; returns iterations.
+    unsigned int solve_linear_system();
+
+    StepResult solve_step(double time, double dt, const std::array<double, 3> &bdf);
+
+    double kinetic_energy() const;
+    double spin_norm() const;
+    void   output_results(const std::string &directory, unsigned int index, double time);
+
+    const Parameters &prm;
+    MPI_Comm          mpi_communicator;
+    ConditionalOStream pcout;
+
+    parallel::distributed::Triangulation<dim> triangulation;
+    std::unique_ptr<FESystem<dim>>            fe;
+    DoFHandler<dim>                           dof_handler;
+    const unsigned int                        n_spin;
+    const unsigned int                        pressure_component;
+
+    std::vector<IndexSet> owned_partitioning, relevant_partitioning;
+    IndexSet              locally_owned_dofs, locally_relevant_dofs;
+    types::global_dof_index pinned_pressure_dof;
+
+    AffineConstraints<double> zero_constraints, boundary_value_constraints;
+
+    TrilinosWrappers::BlockSparseMatrix block_matrix;        // fgmres
+    TrilinosWrappers::SparseMatrix      monolithic_matrix;   // direct
+    TrilinosWrappers::BlockSparseMatrix pressure_mass_matrix; // Schur approximation
+
+    TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
+    TrilinosWrappers::MPI::BlockVector system_rhs, newton_update;
+
+    std::unique_ptr<ExactSolution<dim>> exact_solution;
+    std::unique_ptr<Function<dim>>      body_force, body_couple, initial_values,
+      prescribed_values;
+
+    TimerOutput timer;
+    double      residual_norm = 0.;
+    double      current_time  = 0.;
+    std::vector<std::pair<double, std::string>> vtu_records;
+  };
+} // namespace micropolar

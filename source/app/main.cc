@@ -1,0 +1,102 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/continuum/jobs.h>
+#include <micropolar/core/input_error.h>
+
+#include <iostream>
+#include <string>
+
+namespace
+{
+  void print_usage(std::ostream &out)
+  {
+    out << "micropolar: granular flow as a micropolar (Cosserat) continuum\n"
+           "\n"
+           "usage:\n"
+           "  micropolar FILE.prm                  run the scene of a parameter file\n"
+           "  mpirun -np N micropolar FILE.prm     the same, distributed over N ranks\n"
+           "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
+           "  micropolar --print-parameters        every parameter with default and documentation\n"
+           "  micropolar --help                    this text\n"
+           "\n"
+           "Output goes to the folder of 'subsection output / set directory':\n"
+           "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
+           "summary.json. Exit codes: 0 success, 1 internal error, 2 bad input,\n"
+           "3 numerical failure. See doc/user_guide.md.\n";
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  using namespace micropolar;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const MPI_Comm                           comm  = MPI_COMM_WORLD;
+  const bool                               rank0 = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+
+  if (argc < 2)
+    {
+      if (rank0)
+        print_usage(std::cerr);
+      return exit_input_error;
+    }
+  const std::string first = argv[1];
+  if (first == "--help" || first == "-h")
+    {
+      if (rank0)
+        print_usage(std::cout);
+      return exit_success;
+    }
+  if (first == "--print-parameters")
+    {
+      dealii::ParameterHandler handler;
+      Parameters::declare(handler);
+      if (rank0)
+        handler.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      return exit_success;
+    }
+
+  const bool               check_only = first == "--check";
+  std::vector<std::string> files;
+  for (int i = check_only ? 2 : 1; i < argc; ++i)
+    files.emplace_back(argv[i]);
+  if (files.empty() || (!check_only && files.size() > 1) || (!check_only && files[0].rfind("--", 0) == 0))
+    {
+      if (rank0)
+        {
+          std::cerr << "micropolar: unknown arguments\n\n";
+          print_usage(std::cerr);
+        }
+      return exit_input_error;
+    }
+
+  int code = exit_success;
+  for (const auto &file : files)
+    {
+      try
+        {
+          dealii::ParameterHandler handler;
+          const Parameters         prm = read_and_check(handler, file);
+          if (check_only)
+            {
+              if (rank0)
+                std::cout << file << ": ok" << std::endl;
+              continue;
+            }
+          code = run_continuum_job(prm, handler, comm);
+        }
+      catch (const InputError &e)
+        {
+          if (rank0)
+            std::cerr << "micropolar: " << file << ": " << e.what() << std::endl;
+          code = exit_input_error;
+        }
+      catch (const std::exception &e)
+        {
+          if (rank0)
+            std::cerr << "micropolar: " << file << ": " << e.what() << std::endl;
+          code = exit_internal_error;
+        }
+    }
+  return code;
+}

@@ -1,0 +1,807 @@
+#include <deal.II/base/function_parser.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/vector.h>
+
+#include <micropolar/continuum/parameters.h>
+#include <micropolar/core/input_error.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace micropolar
+{
+  namespace
+  {
+    std::string trim(const std::string &text)
+    {
+      const auto begin = text.find_first_not_of(" \t");
+      if (begin == std::string::npos)
+        return "";
+      const auto end = text.find_last_not_of(" \t");
+      return text.substr(begin, end - begin + 1);
+    }
+
+    template <typename Enum>
+    Enum select(const std::string                                &parameter,
+                const std::string                                &value,
+                const std::vector<std::pair<std::string, Enum>> &choices)
+    {
+      std::string allowed;
+      for (const auto &[name, choice] : choices)
+        {
+          if (name == value)
+            return choice;
+          allowed += (allowed.empty() ? "" : ", ") + name;
+        }
+      throw InputError(parameter, value, allowed);
+    }
+
+    types::boundary_id parse_boundary_id(const std::string &parameter,
+                                         const std::string &text)
+    {
+      try
+        {
+          std::size_t used = 0;
+          const int   id   = std::stoi(text, &used);
+          if (used == text.size() && id >= 0 && id < 255)
+            return static_cast<types::boundary_id>(id);
+        }
+      catch (const std::exception &)
+        {}
+      throw InputError(parameter, text, "a boundary id, an integer 0..254");
+    }
+
+    // Parses "2: no-slip, 3: prescribed" into a map id -> condition.
+    template <typename Condition>
+    std::map<types::boundary_id, Condition>
+    parse_conditions(const std::string &parameter,
+                     const std::string &text,
+                     const std::vector<std::pair<std::string, Condition>> &choices)
+    {
+      std::map<types::boundary_id, Condition> conditions;
+      for (const auto &item : split_list(text, ','))
+        {
+          const auto colon = item.find(':');
+          require(colon != std::string::npos,
+                  parameter,
+                  item,
+                  "a list of 'boundary id: type' pairs separated by commas");
+          const auto id =
+            parse_boundary_id(parameter, trim(item.substr(0, colon)));
+          require(conditions.count(id) == 0,
+                  parameter,
+                  item,
+                  "each boundary id at most once");
+          conditions[id] = select(parameter, trim(item.substr(colon + 1)), choices);
+        }
+      return conditions;
+    }
+
+    template <int dim>
+    void check_expression(const std::string &parameter,
+                          const std::string &expression,
+                          const unsigned int n_components,
+                          const std::string &constants_text)
+    {
+      const auto parts = split_list(expression, ';');
+      require(parts.size() == n_components,
+              parameter,
+              expression,
+              std::to_string(n_components) +
+                " expressions separated by ';' (one per component)");
+      std::map<std::string, double> constants;
+      for (const auto &c : split_list(constants_text, ','))
+        {
+          const auto eq = c.find('=');
+          require(eq != std::string::npos,
+                  "function constants",
+                  c,
+                  "a list of name=value separated by commas");
+          try
+            {
+              constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
+            }
+          catch (const std::exception &)
+            {
+              throw InputError("function constants", c, "name=number");
+            }
+        }
+      try
+        {
+          FunctionParser<dim> f(n_components);
+          f.initialize(FunctionParser<dim>::default_variable_names() + ",t",
+                       parts,
+                       constants,
+                       true);
+          Point<dim> p;
+          for (unsigned int d = 0; d < dim; ++d)
+            p[d] = 0.1234 + 0.1 * d;
+          Vector<double> values(n_components);
+          f.vector_value(p, values);
+        }
+      catch (...)
+        {
+          throw InputError(parameter,
+                           expression,
+                           "expressions in x, y" +
+                             std::string(dim == 3 ? ", z" : "") +
+                             " and t that muparser can evaluate");
+        }
+    }
+
+    template <int dim>
+    std::set<types::boundary_id> mesh_boundary_ids(const Parameters &p)
+    {
+      Triangulation<dim> tria;
+      if (p.mesh_source == "generator")
+        {
+          try
+            {
+              GridGenerator::generate_from_name_and_arguments(
+                tria, p.generator_name, p.generator_arguments);
+            }
+          catch (...)
+            {
+              throw InputError(
+                "geometry/generator arguments",
+                p.generator_name + "(" + p.generator_arguments + ")",
+                "a deal.II GridGenerator function name and its arguments "
+                "separated by ':' (see the deal.II GridGenerator "
+                "documentation), valid in dimension " +
+                  std::to_string(dim));
+            }
+        }
+      else
+        {
+          std::ifstream in(p.mesh_file);
+          require(static_cast<bool>(in),
+                  "geometry/mesh file",
+                  p.mesh_file,
+                  "an existing, readable Gmsh .msh file");
+          GridIn<dim> grid_in;
+          grid_in.attach_triangulation(tria);
+          try
+            {
+              grid_in.read_msh(in);
+            }
+          catch (const std::exception &e)
+            {
+              std::string reason = e.what();
+              const auto  pos    = reason.find("Additional information:");
+              if (pos != std::string::npos)
+                reason = trim(reason.substr(pos + 23));
+              const auto end = reason.find("\n\nStacktrace");
+              if (end != std::string::npos)
+                reason = reason.substr(0, end);
+              throw InputError("geometry/mesh file",
+                               p.mesh_file,
+                               "a Gmsh .msh file of a " + std::to_string(dim) +
+                                 "D mesh that deal.II can read (reading "
+                                 "failed: " +
+                                 trim(reason) + ")");
+            }
+          catch (...)
+            {
+              throw InputError("geometry/mesh file",
+                               p.mesh_file,
+                               "a Gmsh .msh file that deal.II can read");
+            }
+        }
+      require(tria.n_active_cells() > 0,
+              "geometry",
+              p.mesh_source,
+              "a mesh with at least one cell");
+      const auto ids = tria.get_boundary_ids();
+      return {ids.begin(), ids.end()};
+    }
+  } // namespace
+
+  std::vector<std::string> split_list(const std::string &text,
+                                      const char         separator)
+  {
+    std::vector<std::string> parts;
+    std::stringstream        stream(text);
+    std::string              item;
+    while (std::getline(stream, item, separator))
+      if (!trim(item).empty())
+        parts.push_back(trim(item));
+    return parts;
+  }
+
+  void Parameters::declare(ParameterHandler &prm)
+  {
+    prm.declare_entry("dimension",
+                      "2",
+                      Patterns::Anything(),
+                      "Space dimension: 2 (plane flow, scalar spin) or 3.");
+
+    prm.enter_subsection("scene");
+    {
+      prm.declare_entry("name", "unnamed", Patterns::Anything(), "Name of the scene, reported in summary.json.");
+      prm.declare_entry("job",
+                        "run",
+                        Patterns::Anything(),
+                        "What to do: 'run' (one run of the scene) or "
+                        "'convergence study' (refinement cycles measured "
+                        "against the exact solution of subsection "
+                        "verification).");
+      prm.declare_entry("spin",
+                        "true",
+                        Patterns::Bool(),
+                        "true: micropolar (independent spin field); false: "
+                        "classical continuum, no spin unknowns.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("material");
+    {
+      prm.declare_entry("density", "1", Patterns::Anything(), "Bulk density rho (> 0).");
+      prm.declare_entry("grain radius",
+                        "0.1",
+                        Patterns::Anything(),
+                        "Grain radius a (> 0): the couple-stress length; the "
+                        "spin inertia per unit mass is 2/5 a^2.");
+      prm.declare_entry("law",
+                        "newtonian",
+                        Patterns::Anything(),
+                        "Constitutive law by name. Allowed: newtonian.");
+      prm.declare_entry("convective inertia",
+                        "true",
+                        Patterns::Bool(),
+                        "Include (v.grad) v and (v.grad) w in the material "
+                        "derivatives.");
+      prm.declare_entry("rotational coupling factor",
+                        "1",
+                        Patterns::Anything(),
+                        "Factor c >= 0 on the r.r term of the internal power "
+                        "(Eringen kappa_E = c chi/2). Kanatani's theory has "
+                        "c = 1; other values are for verification only.");
+      declare_law_parameters(prm);
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("discretization");
+    prm.declare_entry("pressure degree",
+                      "1",
+                      Patterns::Anything(),
+                      "Polynomial degree k >= 1 of the pressure; velocity and "
+                      "spin use k+1 (Taylor-Hood).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("geometry");
+    {
+      prm.declare_entry("mesh source",
+                        "generator",
+                        Patterns::Anything(),
+                        "'generator' (a deal.II GridGenerator function) or "
+                        "'gmsh' (a .msh file).");
+      prm.declare_entry("generator",
+                        "hyper_cube",
+                        Patterns::Anything(),
+                        "Name of the GridGenerator function, e.g. "
+                        "subdivided_hyper_rectangle.");
+      prm.declare_entry("generator arguments",
+                        "0: 1: true",
+                        Patterns::Anything(),
+                        "Arguments of the GridGenerator function separated "
+                        "by ':', e.g. '1,8 : 0,-1 : 0.25,1 : true'.");
+      prm.declare_entry("mesh file", "", Patterns::Anything(), "Gmsh .msh file when mesh source = gmsh.");
+      prm.declare_entry("global refinements",
+                        "0",
+                        Patterns::Anything(),
+                        "Global refinements of the coarse mesh (0..12); in "
+                        "a convergence study, those of the first cycle.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("boundary conditions");
+    {
+      prm.declare_entry("periodic",
+                        "",
+                        Patterns::Anything(),
+                        "Periodic pairs 'id1:id2:direction' separated by "
+                        "commas, direction x, y or z.");
+      prm.declare_entry("velocity",
+                        "",
+                        Patterns::Anything(),
+                        "Velocity conditions 'id: type' separated by commas; "
+                        "type no-slip, prescribed, exact or traction-free. "
+                        "Boundaries not named are traction-free.");
+      prm.declare_entry("spin",
+                        "",
+                        Patterns::Anything(),
+                        "Spin conditions 'id: type' separated by commas; type "
+                        "no-spin, prescribed, exact or couple-traction-free. "
+                        "Boundaries not named are couple-traction-free.");
+      prm.declare_entry("prescribed velocity",
+                        "0; 0",
+                        Patterns::Anything(),
+                        "Velocity on 'prescribed' boundaries: dim "
+                        "expressions in x, y, z, t separated by ';'.");
+      prm.declare_entry("prescribed spin",
+                        "0",
+                        Patterns::Anything(),
+                        "Spin on 'prescribed' boundaries: 1 expression in "
+                        "2D, 3 in 3D.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("loads");
+    {
+      prm.declare_entry("body force",
+                        "0; 0",
+                        Patterns::Anything(),
+                        "Body force per unit mass b: dim expressions.");
+      prm.declare_entry("body couple",
+                        "0",
+                        Patterns::Anything(),
+                        "Body couple per unit mass: 1 expression in 2D, 3 in "
+                        "3D (spin scenes only).");
+      prm.declare_entry("function constants",
+                        "",
+                        Patterns::Anything(),
+                        "Constants for all expressions: 'name=value' "
+                        "separated by commas.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("initial state");
+    {
+      prm.declare_entry("velocity", "0; 0", Patterns::Anything(), "Initial velocity: dim expressions.");
+      prm.declare_entry("spin", "0", Patterns::Anything(), "Initial spin: 1 expression in 2D, 3 in 3D.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    {
+      prm.declare_entry("scheme", "steady", Patterns::Anything(), "steady, bdf1 or bdf2.");
+      prm.declare_entry("time step", "0.1", Patterns::Anything(), "Time step (> 0).");
+      prm.declare_entry("end time", "1", Patterns::Anything(), "End time (> 0).");
+      prm.declare_entry("max step cuts",
+                        "5",
+                        Patterns::Anything(),
+                        "How often a failed step is retried with a cut time "
+                        "step before the run stops (0..20).");
+      prm.declare_entry("step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("nonlinear solver");
+    {
+      prm.declare_entry("method", "newton", Patterns::Anything(), "newton or picard.");
+      prm.declare_entry("tolerance",
+                        "1e-10",
+                        Patterns::Anything(),
+                        "Relative residual tolerance (> 0, < 1), relative "
+                        "to the residual at the start of the step and the "
+                        "load.");
+      prm.declare_entry("max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
+      prm.declare_entry("line search", "true", Patterns::Bool(), "Backtracking line search on the residual norm.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("linear solver");
+    {
+      prm.declare_entry("type",
+                        "direct",
+                        Patterns::Anything(),
+                        "direct (sparse LU, small problems) or fgmres "
+                        "(block preconditioner with AMG, large problems).");
+      prm.declare_entry("tolerance", "1e-10", Patterns::Anything(), "Relative tolerance of fgmres (> 0, < 1).");
+      prm.declare_entry("max iterations", "1000", Patterns::Anything(), "fgmres iterations (1..100000).");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("output");
+    {
+      prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
+      prm.declare_entry("replace existing output",
+                        "true",
+                        Patterns::Bool(),
+                        "false: refuse to write into a non-empty folder.");
+      prm.declare_entry("vtu", "true", Patterns::Bool(), "Write VTU/PVTU fields and a PVD series.");
+      prm.declare_entry("vtu interval",
+                        "1",
+                        Patterns::Anything(),
+                        "Write fields every n steps (0: final state only).");
+      prm.declare_entry("progress", "true", Patterns::Bool(), "Print a progress line per step.");
+      prm.declare_entry("print timings",
+                        "true",
+                        Patterns::Bool(),
+                        "Print wall-clock timings (false for output that "
+                        "compares exactly).");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("verification");
+    {
+      prm.declare_entry("exact solution",
+                        "none",
+                        Patterns::Anything(),
+                        "none, poiseuille (model.md 4.1) or manufactured. "
+                        "When set, the body force, body couple and 'exact' "
+                        "boundary values come from it and errors are "
+                        "measured.");
+      prm.declare_entry("convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
+      prm.declare_entry("poiseuille force", "1", Patterns::Anything(), "Body force G = rho b_x of the Poiseuille solution (> 0).");
+      prm.declare_entry("poiseuille half width",
+                        "1",
+                        Patterns::Anything(),
+                        "Half width h of the channel -h < y < h (> 0).");
+    }
+    prm.leave_subsection();
+  }
+
+  namespace
+  {
+    double get_number(ParameterHandler  &prm,
+                      const std::string &path,
+                      const std::string &entry)
+    {
+      const std::string text = trim(prm.get(entry));
+      try
+        {
+          std::size_t  used  = 0;
+          const double value = std::stod(text, &used);
+          if (used == text.size())
+            return value;
+        }
+      catch (const std::exception &)
+        {}
+      throw InputError(path + entry, text, "a number");
+    }
+
+    unsigned int get_count(ParameterHandler  &prm,
+                           const std::string &path,
+                           const std::string &entry,
+                           const unsigned int min,
+                           const unsigned int max)
+    {
+      const std::string text = trim(prm.get(entry));
+      try
+        {
+          std::size_t used  = 0;
+          const long  value = std::stol(text, &used);
+          if (used == text.size() && value >= min && value <= max)
+            return static_cast<unsigned int>(value);
+        }
+      catch (const std::exception &)
+        {}
+      throw InputError(path + entry,
+                       text,
+                       "an integer from " + std::to_string(min) + " to " +
+                         std::to_string(max));
+    }
+  } // namespace
+
+  void Parameters::parse(ParameterHandler &prm)
+  {
+    dimension = get_count(prm, "", "dimension", 2, 3);
+
+    prm.enter_subsection("scene");
+    scene_name = prm.get("name");
+    job        = select<Job>("scene/job",
+                      prm.get("job"),
+                      {{"run", Job::run},
+                       {"convergence study", Job::convergence_study}});
+    spin       = prm.get_bool("spin");
+    prm.leave_subsection();
+
+    prm.enter_subsection("material");
+    density = get_number(prm, "material/", "density");
+    require(density > 0, "material/density", to_text(density), "> 0");
+    grain_radius = get_number(prm, "material/", "grain radius");
+    require(grain_radius > 0,
+            "material/grain radius",
+            to_text(grain_radius),
+            "> 0");
+    law_name           = prm.get("law");
+    law                = create_law(law_name, prm);
+    convective_inertia = prm.get_bool("convective inertia");
+    rotational_coupling =
+      get_number(prm, "material/", "rotational coupling factor");
+    require(rotational_coupling >= 0,
+            "material/rotational coupling factor",
+            to_text(rotational_coupling),
+            ">= 0");
+    prm.leave_subsection();
+
+    prm.enter_subsection("discretization");
+    pressure_degree = get_count(prm, "discretization/", "pressure degree", 1, 4);
+    prm.leave_subsection();
+
+    prm.enter_subsection("geometry");
+    mesh_source = prm.get("mesh source");
+    require(mesh_source == "generator" || mesh_source == "gmsh",
+            "geometry/mesh source",
+            mesh_source,
+            "generator, gmsh");
+    generator_name      = trim(prm.get("generator"));
+    generator_arguments = prm.get("generator arguments");
+    mesh_file           = trim(prm.get("mesh file"));
+    if (mesh_source == "gmsh" && !mesh_file.empty() &&
+        std::filesystem::path(mesh_file).is_relative() &&
+        !parameter_file.empty())
+      mesh_file = (std::filesystem::path(parameter_file).parent_path() /
+                   mesh_file)
+                    .string();
+    require(mesh_source != "gmsh" || !mesh_file.empty(),
+            "geometry/mesh file",
+            "",
+            "a .msh file name when mesh source = gmsh");
+    global_refinements =
+      get_count(prm, "geometry/", "global refinements", 0, 12);
+    prm.leave_subsection();
+
+    prm.enter_subsection("boundary conditions");
+    periodic_pairs.clear();
+    for (const auto &item : split_list(prm.get("periodic"), ','))
+      {
+        const auto parts = split_list(item, ':');
+        const std::string allowed =
+          "'id1:id2:direction' with direction x, y" +
+          std::string(dimension == 3 ? " or z" : "");
+        require(parts.size() == 3, "boundary conditions/periodic", item, allowed);
+        PeriodicPair pair;
+        pair.first  = parse_boundary_id("boundary conditions/periodic", parts[0]);
+        pair.second = parse_boundary_id("boundary conditions/periodic", parts[1]);
+        const std::string directions = dimension == 3 ? "xyz" : "xy";
+        require(parts[2].size() == 1 &&
+                  directions.find(parts[2][0]) != std::string::npos,
+                "boundary conditions/periodic",
+                item,
+                allowed);
+        pair.direction = directions.find(parts[2][0]);
+        periodic_pairs.push_back(pair);
+      }
+    velocity_conditions = parse_conditions<VelocityCondition>(
+      "boundary conditions/velocity",
+      prm.get("velocity"),
+      {{"no-slip", VelocityCondition::no_slip},
+       {"prescribed", VelocityCondition::prescribed},
+       {"exact", VelocityCondition::exact},
+       {"traction-free", VelocityCondition::traction_free}});
+    spin_conditions = parse_conditions<SpinCondition>(
+      "boundary conditions/spin",
+      prm.get("spin"),
+      {{"no-spin", SpinCondition::no_spin},
+       {"prescribed", SpinCondition::prescribed},
+       {"exact", SpinCondition::exact},
+       {"couple-traction-free", SpinCondition::couple_traction_free}});
+    require(spin || spin_conditions.empty(),
+            "boundary conditions/spin",
+            prm.get("spin"),
+            "empty when scene/spin = false");
+    prescribed_velocity = prm.get("prescribed velocity");
+    prescribed_spin     = prm.get("prescribed spin");
+    prm.leave_subsection();
+    for (const auto &pair : periodic_pairs)
+      for (const auto id : {pair.first, pair.second})
+        require(velocity_conditions.count(id) == 0 &&
+                  spin_conditions.count(id) == 0,
+                "boundary conditions/periodic",
+                std::to_string(id),
+                "boundaries that have no velocity or spin condition");
+
+    prm.enter_subsection("loads");
+    body_force         = prm.get("body force");
+    body_couple        = prm.get("body couple");
+    function_constants = prm.get("function constants");
+    prm.leave_subsection();
+
+    prm.enter_subsection("initial state");
+    initial_velocity = prm.get("velocity");
+    initial_spin     = prm.get("spin");
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    time_scheme = select<TimeScheme>("time stepping/scheme",
+                                     prm.get("scheme"),
+                                     {{"steady", TimeScheme::steady},
+                                      {"bdf1", TimeScheme::bdf1},
+                                      {"bdf2", TimeScheme::bdf2}});
+    time_step = get_number(prm, "time stepping/", "time step");
+    require(time_step > 0, "time stepping/time step", to_text(time_step), "> 0");
+    end_time = get_number(prm, "time stepping/", "end time");
+    require(end_time > 0, "time stepping/end time", to_text(end_time), "> 0");
+    max_step_cuts = get_count(prm, "time stepping/", "max step cuts", 0, 20);
+    step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
+    require(step_cut_factor > 0 && step_cut_factor < 1,
+            "time stepping/step cut factor",
+            to_text(step_cut_factor),
+            "a number in (0, 1)");
+    prm.leave_subsection();
+
+    prm.enter_subsection("nonlinear solver");
+    nonlinear_method = select<NonlinearMethod>("nonlinear solver/method",
+                                               prm.get("method"),
+                                               {{"newton", NonlinearMethod::newton},
+                                                {"picard", NonlinearMethod::picard}});
+    nonlinear_tolerance = get_number(prm, "nonlinear solver/", "tolerance");
+    require(nonlinear_tolerance > 0 && nonlinear_tolerance < 1,
+            "nonlinear solver/tolerance",
+            to_text(nonlinear_tolerance),
+            "a number in (0, 1)");
+    max_nonlinear_iterations =
+      get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
+    line_search = prm.get_bool("line search");
+    prm.leave_subsection();
+
+    prm.enter_subsection("linear solver");
+    linear_solver = select<LinearSolverType>(
+      "linear solver/type",
+      prm.get("type"),
+      {{"direct", LinearSolverType::direct},
+       {"fgmres", LinearSolverType::fgmres_block_amg}});
+    linear_tolerance = get_number(prm, "linear solver/", "tolerance");
+    require(linear_tolerance > 0 && linear_tolerance < 1,
+            "linear solver/tolerance",
+            to_text(linear_tolerance),
+            "a number in (0, 1)");
+    max_linear_iterations =
+      get_count(prm, "linear solver/", "max iterations", 1, 100000);
+    prm.leave_subsection();
+
+    prm.enter_subsection("output");
+    output_directory        = trim(prm.get("directory"));
+    replace_existing_output = prm.get_bool("replace existing output");
+    write_vtu               = prm.get_bool("vtu");
+    vtu_interval  = get_count(prm, "output/", "vtu interval", 0, 1000000);
+    progress      = prm.get_bool("progress");
+    print_timings = prm.get_bool("print timings");
+    prm.leave_subsection();
+
+    prm.enter_subsection("verification");
+    exact_solution = select<ExactSolutionKind>(
+      "verification/exact solution",
+      prm.get("exact solution"),
+      {{"none", ExactSolutionKind::none},
+       {"poiseuille", ExactSolutionKind::poiseuille},
+       {"manufactured", ExactSolutionKind::manufactured}});
+    convergence_cycles =
+      get_count(prm, "verification/", "convergence cycles", 2, 12);
+    poiseuille_force = get_number(prm, "verification/", "poiseuille force");
+    require(poiseuille_force > 0,
+            "verification/poiseuille force",
+            to_text(poiseuille_force),
+            "> 0");
+    poiseuille_half_width =
+      get_number(prm, "verification/", "poiseuille half width");
+    require(poiseuille_half_width > 0,
+            "verification/poiseuille half width",
+            to_text(poiseuille_half_width),
+            "> 0");
+    prm.leave_subsection();
+
+    // combinations
+    require(job != Job::convergence_study ||
+              exact_solution != ExactSolutionKind::none,
+            "verification/exact solution",
+            "none",
+            "poiseuille or manufactured when scene/job = convergence study");
+    require(exact_solution != ExactSolutionKind::manufactured ||
+              law->is_linear(),
+            "material/law",
+            law_name,
+            "newtonian with verification/exact solution = manufactured");
+    require(exact_solution != ExactSolutionKind::poiseuille ||
+              law->is_linear(),
+            "verification/exact solution",
+            "poiseuille",
+            "a scene with the newtonian law");
+    require(exact_solution != ExactSolutionKind::manufactured ||
+              rotational_coupling == 1.,
+            "material/rotational coupling factor",
+            to_text(rotational_coupling),
+            "1 with verification/exact solution = manufactured");
+    for (const auto &[id, c] : velocity_conditions)
+      require(c != VelocityCondition::exact ||
+                exact_solution != ExactSolutionKind::none,
+              "boundary conditions/velocity",
+              std::to_string(id) + ": exact",
+              "'exact' only with an exact solution");
+    for (const auto &[id, c] : spin_conditions)
+      require(c != SpinCondition::exact ||
+                exact_solution != ExactSolutionKind::none,
+              "boundary conditions/spin",
+              std::to_string(id) + ": exact",
+              "'exact' only with an exact solution");
+
+    const unsigned int n_spin = n_spin_components();
+    auto check = [&](const std::string &name,
+                     const std::string &expression,
+                     const unsigned int n) {
+      if (dimension == 2)
+        check_expression<2>(name, expression, n, function_constants);
+      else
+        check_expression<3>(name, expression, n, function_constants);
+    };
+    check("boundary conditions/prescribed velocity", prescribed_velocity, dimension);
+    check("loads/body force", body_force, dimension);
+    check("initial state/velocity", initial_velocity, dimension);
+    if (spin)
+      {
+        check("boundary conditions/prescribed spin", prescribed_spin, n_spin);
+        check("loads/body couple", body_couple, n_spin);
+        check("initial state/spin", initial_spin, n_spin);
+      }
+  }
+
+  void Parameters::check_mesh()
+  {
+    const std::set<types::boundary_id> ids = dimension == 2 ?
+                                               mesh_boundary_ids<2>(*this) :
+                                               mesh_boundary_ids<3>(*this);
+    auto exists = [&](const types::boundary_id id, const std::string &where) {
+      std::string present;
+      for (const auto i : ids)
+        present += (present.empty() ? "" : ", ") + std::to_string(i);
+      require(ids.count(id) > 0,
+              where,
+              std::to_string(id),
+              "boundary ids of the mesh: " + present);
+    };
+    for (const auto &[id, c] : velocity_conditions)
+      exists(id, "boundary conditions/velocity");
+    for (const auto &[id, c] : spin_conditions)
+      exists(id, "boundary conditions/spin");
+    std::set<types::boundary_id> periodic;
+    for (const auto &pair : periodic_pairs)
+      {
+        exists(pair.first, "boundary conditions/periodic");
+        exists(pair.second, "boundary conditions/periodic");
+        periodic.insert(pair.first);
+        periodic.insert(pair.second);
+      }
+    // The pressure level is fixed by the equations only if some boundary is
+    // traction-free; otherwise one pressure unknown is pinned.
+    pin_pressure = true;
+    for (const auto id : ids)
+      if (periodic.count(id) == 0)
+        {
+          const auto it = velocity_conditions.find(id);
+          if (it == velocity_conditions.end() ||
+              it->second == VelocityCondition::traction_free)
+            pin_pressure = false;
+        }
+  }
+
+  void read_parameter_file(ParameterHandler &prm, const std::string &file_name)
+  {
+    {
+      std::ifstream in(file_name);
+      require(static_cast<bool>(in),
+              "parameter file",
+              file_name,
+              "an existing, readable parameter file");
+    }
+    try
+      {
+        prm.parse_input(file_name, "", true, true);
+      }
+    catch (const std::exception &e)
+      {
+        // deal.II's message names the file, the line and the entry; keep
+        // its "Additional information" part, without the stack trace.
+        std::string text = e.what();
+        const auto  pos  = text.find("Additional information:");
+        if (pos != std::string::npos)
+          text = text.substr(pos + 23);
+        const auto end = text.find("Stacktrace");
+        if (end != std::string::npos)
+          text = text.substr(0, end);
+        std::string flat;
+        for (const char c : text)
+          flat += (c == '\n' ? ' ' : c);
+        throw InputError("parameter file",
+                         file_name,
+                         "declared entries only (micropolar "
+                         "--print-parameters lists them): " +
+                           trim(flat));
+      }
+  }
+} // namespace micropolar

@@ -1,0 +1,343 @@
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <micropolar/continuum/kinematics.h>
+#include <micropolar/continuum/problem.h>
+
+namespace micropolar
+{
+  namespace
+  {
+    /// The spin of a dim-dimensional scene at the quadrature points, in 3D form.
+    template <int dim>
+    void spin_in_3d(const FEValues<dim>                      &fe_values,
+                    const TrilinosWrappers::MPI::BlockVector &vector,
+                    const unsigned int                        first_spin_component,
+                    std::vector<Tensor<1, 3>>                &values,
+                    std::vector<Tensor<2, 3>>                *gradients)
+    {
+      const unsigned int n_q = fe_values.n_quadrature_points;
+      values.assign(n_q, Tensor<1, 3>());
+      if (gradients)
+        gradients->assign(n_q, Tensor<2, 3>());
+      if constexpr (dim == 2)
+        {
+          const FEValuesExtractors::Scalar spin(first_spin_component);
+          std::vector<double>              w(n_q);
+          fe_values[spin].get_function_values(vector, w);
+          for (unsigned int q = 0; q < n_q; ++q)
+            values[q][2] = w[q];
+          if (gradients)
+            {
+              std::vector<Tensor<1, 2>> g(n_q);
+              fe_values[spin].get_function_gradients(vector, g);
+              for (unsigned int q = 0; q < n_q; ++q)
+                for (unsigned int d = 0; d < 2; ++d)
+                  (*gradients)[q][2][d] = g[q][d];
+            }
+        }
+      else
+        {
+          const FEValuesExtractors::Vector spin(first_spin_component);
+          std::vector<Tensor<1, 3>>        w(n_q);
+          fe_values[spin].get_function_values(vector, w);
+          for (unsigned int q = 0; q < n_q; ++q)
+            values[q] = w[q];
+          if (gradients)
+            {
+              std::vector<Tensor<2, 3>> g(n_q);
+              fe_values[spin].get_function_gradients(vector, g);
+              for (unsigned int q = 0; q < n_q; ++q)
+                (*gradients)[q] = g[q];
+            }
+        }
+    }
+
+    template <int dim>
+    Tensor<1, 3> embed(const Tensor<1, dim> &v)
+    {
+      Tensor<1, 3> e;
+      for (unsigned int d = 0; d < dim; ++d)
+        e[d] = v[d];
+      return e;
+    }
+  } // namespace
+
+  template <int dim>
+  void MicropolarProblem<dim>::assemble(const TrilinosWrappers::MPI::BlockVector &iterate,
+                                        const bool                                with_matrix,
+                                        const double                              time,
+                                        const double                              dt,
+                                        const std::array<double, 3>              &bdf)
+  {
+    TimerOutput::Scope scope(timer, "assembly");
+    const bool         direct = prm.linear_solver == LinearSolverType::direct;
+    if (with_matrix)
+      {
+        if (direct)
+          monolithic_matrix = 0.;
+        else
+          {
+            block_matrix         = 0.;
+            pressure_mass_matrix = 0.;
+          }
+      }
+    system_rhs = 0.;
+
+    const QGauss<dim> quadrature(fe->degree + 1);
+    FEValues<dim>     fe_values(*fe,
+                            quadrature,
+                            update_values | update_gradients |
+                              update_quadrature_points | update_JxW_values);
+    const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
+    const unsigned int n_q           = quadrature.size();
+
+    FullMatrix<double>                   cell_matrix(dofs_per_cell, dofs_per_cell);
+    FullMatrix<double>                   cell_mass(dofs_per_cell, dofs_per_cell);
+    Vector<double>                       cell_rhs(dofs_per_cell);
+    std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
+
+    const FEValuesExtractors::Vector velocity(0);
+    const FEValuesExtractors::Scalar pressure(pressure_component);
+
+    const bool   transient  = prm.time_scheme != TimeScheme::steady;
+    const bool   newton     = prm.nonlinear_method == NonlinearMethod::newton;
+    const bool   convective = prm.convective_inertia;
+    const bool   micropolar = n_spin > 0;
+    const double a          = prm.grain_radius;
+    const double coupling   = prm.rotational_coupling;
+    const double rho        = prm.density;
+    const double spin_inertia = 0.4 * a * a * rho;
+    const double inv_dt       = transient ? 1. / dt : 0.;
+    const double viscosity_factor = 3. / 20. + (micropolar ? coupling / 4. : 0.);
+
+    if (exact_solution)
+      exact_solution->set_time(time);
+    body_force->set_time(time);
+
+    // current iterate and history at the quadrature points
+    std::vector<Tensor<1, dim>> v(n_q), v_old(n_q), v_older(n_q);
+    std::vector<Tensor<2, dim>> grad_v(n_q);
+    std::vector<double>         p(n_q), div_v(n_q);
+    std::vector<Tensor<1, 3>>   w(n_q), w_old(n_q), w_older(n_q);
+    std::vector<Tensor<2, 3>>   grad_w(n_q);
+    std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
+
+    // shape function data at one quadrature point
+    std::vector<RateMeasures>   shape_rates(dofs_per_cell);
+    std::vector<Tensor<1, dim>> phi(dofs_per_cell);
+    std::vector<Tensor<2, dim>> grad_phi(dofs_per_cell);
+    std::vector<Tensor<1, 3>>   psi(dofs_per_cell);
+    std::vector<Tensor<2, 3>>   grad_psi(dofs_per_cell);
+    std::vector<double>         q_shape(dofs_per_cell), div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
+    std::vector<unsigned int>   component(dofs_per_cell);
+    for (unsigned int i = 0; i < dofs_per_cell; ++i)
+      component[i] = fe->system_to_component_index(i).first;
+
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        fe_values.reinit(cell);
+        cell_matrix = 0.;
+        cell_mass   = 0.;
+        cell_rhs    = 0.;
+
+        fe_values[velocity].get_function_values(iterate, v);
+        fe_values[velocity].get_function_gradients(iterate, grad_v);
+        fe_values[velocity].get_function_divergences(iterate, div_v);
+        fe_values[pressure].get_function_values(iterate, p);
+        if (transient)
+          {
+            fe_values[velocity].get_function_values(old_solution, v_old);
+            fe_values[velocity].get_function_values(older_solution, v_older);
+          }
+        if (micropolar)
+          {
+            spin_in_3d(fe_values, iterate, dim, w, &grad_w);
+            if (transient)
+              {
+                spin_in_3d<dim>(fe_values, old_solution, dim, w_old, nullptr);
+                spin_in_3d<dim>(fe_values, older_solution, dim, w_older, nullptr);
+              }
+          }
+        if (!exact_solution)
+          body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
+
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const double JxW = fe_values.JxW(q);
+            const Point<dim> &x = fe_values.quadrature_point(q);
+
+            RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
+            if (!micropolar)
+              state.relative_spin = Tensor<1, 3>();
+            const double omega_hat_sq = omega_hat_squared(a, state, coupling);
+            LawState law_state;
+            law_state.omega_hat_squared = omega_hat_sq;
+            law_state.pressure          = p[q];
+            const LawResponse law = prm.law->evaluate(law_state);
+
+            Tensor<1, dim> b;
+            Tensor<1, 3>   l;
+            if (exact_solution)
+              {
+                b = exact_solution->body_force(x);
+                l = exact_solution->body_couple(x);
+              }
+            else
+              {
+                for (unsigned int d = 0; d < dim; ++d)
+                  b[d] = load_values[q][d];
+                if (micropolar)
+                  {
+                    if (dim == 2)
+                      l[2] = load_values[q][dim];
+                    else
+                      for (unsigned int d = 0; d < n_spin; ++d)
+                        l[d] = load_values[q][dim + d];
+                  }
+              }
+
+            // inertia: rho (dv/dt + (grad v) v - b), spin inertia likewise
+            Tensor<1, dim> momentum = -rho * b;
+            Tensor<1, 3>   angular  = -rho * l;
+            if (transient)
+              {
+                momentum += rho * inv_dt * (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]);
+                angular += spin_inertia * inv_dt * (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]);
+              }
+            if (convective)
+              {
+                momentum += rho * (grad_v[q] * v[q]);
+                angular += spin_inertia * (grad_w[q] * embed(v[q]));
+              }
+
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                const unsigned int c  = component[i];
+                const double       N  = fe_values.shape_value(i, q);
+                const Tensor<1, dim> dN = fe_values.shape_grad(i, q);
+                phi[i]      = Tensor<1, dim>();
+                grad_phi[i] = Tensor<2, dim>();
+                psi[i]      = Tensor<1, 3>();
+                grad_psi[i] = Tensor<2, 3>();
+                q_shape[i]  = 0.;
+                div_phi[i]  = 0.;
+                if (c < dim)
+                  {
+                    phi[i][c]      = N;
+                    grad_phi[i][c] = dN;
+                    div_phi[i]     = dN[c];
+                  }
+                else if (c < dim + n_spin)
+                  {
+                    const unsigned int s = dim == 2 ? 2 : c - dim;
+                    psi[i][s] = N;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      grad_psi[i][s][d] = dN[d];
+                  }
+                else
+                  q_shape[i] = N;
+                shape_rates[i] = rate_measures(embed_velocity_gradient(grad_phi[i]), psi[i], grad_psi[i]);
+                if (!micropolar)
+                  shape_rates[i].relative_spin = Tensor<1, 3>();
+                form_with_state[i] = c == pressure_component ? 0. : dissipation_form(a, state, shape_rates[i], coupling);
+              }
+
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                const double residual = momentum * phi[i] + angular * psi[i] +
+                                        law.chi * form_with_state[i] - p[q] * div_phi[i] -
+                                        q_shape[i] * div_v[q];
+                cell_rhs(i) -= residual * JxW;
+              }
+            if (!with_matrix)
+              continue;
+
+            for (unsigned int i = 0; i < dofs_per_cell; ++i)
+              {
+                const unsigned int ci = component[i];
+                if (ci == pressure_component)
+                  {
+                    for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                      {
+                        cell_matrix(i, j) -= q_shape[i] * div_phi[j] * JxW;
+                        if (!direct)
+                          cell_mass(i, j) += q_shape[i] * q_shape[j] / (viscosity_factor * law.chi) * JxW;
+                      }
+                    continue;
+                  }
+                for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                  {
+                    const unsigned int cj = component[j];
+                    if (cj == pressure_component)
+                      {
+                        double value = -q_shape[j] * div_phi[i];
+                        if (newton)
+                          value += law.d_chi_d_pressure * q_shape[j] * form_with_state[i];
+                        cell_matrix(i, j) += value * JxW;
+                        continue;
+                      }
+                    double value = law.chi * dissipation_form(a, shape_rates[j], shape_rates[i], coupling);
+                    if (newton)
+                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] * form_with_state[i];
+                    if (ci == cj)
+                      {
+                        if (ci < dim)
+                          value += rho * inv_dt * bdf[0] * phi[j] * phi[i];
+                        else
+                          value += spin_inertia * inv_dt * bdf[0] * psi[j] * psi[i];
+                      }
+                    if (convective)
+                      {
+                        if (ci < dim)
+                          {
+                            value += rho * ((grad_phi[j] * v[q]) * phi[i]);
+                            if (newton && cj < dim)
+                              value += rho * ((grad_v[q] * phi[j]) * phi[i]);
+                          }
+                        else
+                          {
+                            value += spin_inertia * ((grad_psi[j] * embed(v[q])) * psi[i]);
+                            if (newton && cj < dim)
+                              value += spin_inertia * ((grad_w[q] * embed(phi[j])) * psi[i]);
+                          }
+                      }
+                    cell_matrix(i, j) += value * JxW;
+                  }
+              }
+          }
+
+        cell->get_dof_indices(dof_indices);
+        zero_constraints.distribute_local_to_global(cell_rhs, dof_indices, system_rhs);
+        if (with_matrix)
+          {
+            if (direct)
+              zero_constraints.distribute_local_to_global(cell_matrix, dof_indices, monolithic_matrix);
+            else
+              {
+                zero_constraints.distribute_local_to_global(cell_matrix, dof_indices, block_matrix);
+                zero_constraints.distribute_local_to_global(cell_mass, dof_indices, pressure_mass_matrix);
+              }
+          }
+      }
+
+    system_rhs.compress(VectorOperation::add);
+    if (with_matrix)
+      {
+        if (direct)
+          monolithic_matrix.compress(VectorOperation::add);
+        else
+          {
+            block_matrix.compress(VectorOperation::add);
+            pressure_mass_matrix.compress(VectorOperation::add);
+          }
+      }
+  }
+
+  template void MicropolarProblem<2>::assemble(const TrilinosWrappers::MPI::BlockVector &, bool, double, double, const std::array<double, 3> &);
+  template void MicropolarProblem<3>::assemble(const TrilinosWrappers::MPI::BlockVector &, bool, double, double, const std::array<double, 3> &);
+} // namespace micropolar

@@ -1,0 +1,229 @@
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <micropolar/continuum/kinematics.h>
+#include <micropolar/continuum/problem.h>
+#include <micropolar/core/summary.h>
+
+#include <sstream>
+
+namespace micropolar
+{
+  namespace
+  {
+    /**
+     * Derived fields for ParaView: omega_hat, chi of the law and the spin
+     * relative to the flow r = 1/2 curl v - w (scalar in plane flow).
+     */
+    template <int dim>
+    class DerivedFields : public DataPostprocessor<dim>
+    {
+    public:
+      DerivedFields(const Parameters &prm)
+        : prm(prm)
+        , n_spin(prm.n_spin_components())
+      {}
+
+      std::vector<std::string> get_names() const override
+      {
+        std::vector<std::string> names = {"omega_hat", "chi"};
+        if (n_spin > 0)
+          for (unsigned int d = 0; d < n_spin; ++d)
+            names.emplace_back("relative_spin");
+        return names;
+      }
+
+      std::vector<DataComponentInterpretation::DataComponentInterpretation>
+      get_data_component_interpretation() const override
+      {
+        std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
+          2, DataComponentInterpretation::component_is_scalar);
+        for (unsigned int d = 0; d < n_spin; ++d)
+          kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar :
+                                        DataComponentInterpretation::component_is_part_of_vector);
+        return kinds;
+      }
+
+      UpdateFlags get_needed_update_flags() const override
+      {
+        return update_values | update_gradients;
+      }
+
+      void evaluate_vector_field(const DataPostprocessorInputs::Vector<dim> &inputs,
+                                 std::vector<Vector<double>> &computed) const override
+      {
+        for (unsigned int q = 0; q < inputs.solution_values.size(); ++q)
+          {
+            Tensor<2, 3> L, G;
+            Tensor<1, 3> w;
+            for (unsigned int i = 0; i < dim; ++i)
+              for (unsigned int j = 0; j < dim; ++j)
+                L[i][j] = inputs.solution_gradients[q][i][j];
+            for (unsigned int s = 0; s < n_spin; ++s)
+              {
+                const unsigned int row = n_spin == 1 ? 2 : s;
+                w[row]                 = inputs.solution_values[q][dim + s];
+                for (unsigned int j = 0; j < dim; ++j)
+                  G[row][j] = inputs.solution_gradients[q][dim + s][j];
+              }
+            RateMeasures m = rate_measures(L, w, G);
+            if (n_spin == 0)
+              m.relative_spin = Tensor<1, 3>();
+            LawState state;
+            state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, prm.rotational_coupling);
+            state.pressure          = inputs.solution_values[q][dim + n_spin];
+            computed[q](0)          = std::sqrt(state.omega_hat_squared);
+            computed[q](1)          = prm.law->evaluate(state).chi;
+            for (unsigned int s = 0; s < n_spin; ++s)
+              computed[q](2 + s) = m.relative_spin[n_spin == 1 ? 2 : s];
+          }
+      }
+
+    private:
+      const Parameters  &prm;
+      const unsigned int n_spin;
+    };
+  } // namespace
+
+  template <int dim>
+  void MicropolarProblem<dim>::output_results(const std::string &directory,
+                                              const unsigned int index,
+                                              const double       time)
+  {
+    TimerOutput::Scope scope(timer, "output");
+    std::vector<std::string> names(dim, "velocity");
+    std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+    for (unsigned int s = 0; s < n_spin; ++s)
+      {
+        names.emplace_back("spin");
+        kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar :
+                                      DataComponentInterpretation::component_is_part_of_vector);
+      }
+    names.emplace_back("pressure");
+    kinds.push_back(DataComponentInterpretation::component_is_scalar);
+
+    const DerivedFields<dim> derived(prm);
+    DataOut<dim>             data_out;
+    data_out.attach_dof_handler(dof_handler);
+    data_out.add_data_vector(solution, names, DataOut<dim>::type_dof_data, kinds);
+    data_out.add_data_vector(solution, derived);
+    Vector<float> subdomain(triangulation.n_active_cells());
+    subdomain = static_cast<float>(triangulation.locally_owned_subdomain());
+    data_out.add_data_vector(subdomain, "subdomain");
+    data_out.build_patches(fe->degree);
+
+    DataOutBase::VtkFlags flags;
+    flags.time  = time;
+    flags.cycle = index;
+    data_out.set_flags(flags);
+    const std::string pvtu = data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
+    vtu_records.emplace_back(time, pvtu);
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::ostringstream pvd;
+        DataOutBase::write_pvd_record(pvd, vtu_records);
+        write_file_atomically(directory + "/solution.pvd", pvd.str());
+      }
+  }
+
+  template <int dim>
+  SolutionErrors MicropolarProblem<dim>::compute_errors() const
+  {
+    SolutionErrors errors;
+    if (!exact_solution)
+      return errors;
+    exact_solution->set_time(current_time);
+    const QGauss<dim> quadrature(fe->degree + 2);
+
+    // the pressure is compared with zero mean (the exact ones have zero mean)
+    TrilinosWrappers::MPI::BlockVector shifted(owned_partitioning, mpi_communicator);
+    shifted = solution;
+    const double mean_pressure =
+      VectorTools::compute_mean_value(dof_handler, quadrature, solution, pressure_component);
+    shifted.block(1).add(-mean_pressure);
+    TrilinosWrappers::MPI::BlockVector ghosted(owned_partitioning, relevant_partitioning, mpi_communicator);
+    ghosted = shifted;
+    TrilinosWrappers::MPI::BlockVector zero(owned_partitioning, relevant_partitioning, mpi_communicator);
+
+    Vector<float> cellwise(triangulation.n_active_cells());
+    auto norm = [&](const TrilinosWrappers::MPI::BlockVector &u,
+                    const unsigned int                        first,
+                    const unsigned int                        last,
+                    const VectorTools::NormType               type) {
+      const ComponentSelectFunction<dim> mask(std::make_pair(first, last), fe->n_components());
+      VectorTools::integrate_difference(dof_handler, u, *exact_solution, cellwise, quadrature, type, &mask);
+      return VectorTools::compute_global_error(triangulation, cellwise, type);
+    };
+    errors.velocity_l2      = norm(ghosted, 0, dim, VectorTools::L2_norm);
+    errors.velocity_h1      = norm(ghosted, 0, dim, VectorTools::H1_seminorm);
+    errors.pressure_l2      = norm(ghosted, pressure_component, pressure_component + 1, VectorTools::L2_norm);
+    errors.velocity_l2_norm = norm(zero, 0, dim, VectorTools::L2_norm);
+    errors.velocity_h1_norm = norm(zero, 0, dim, VectorTools::H1_seminorm);
+    errors.pressure_l2_norm = norm(zero, pressure_component, pressure_component + 1, VectorTools::L2_norm);
+    if (n_spin > 0)
+      {
+        errors.spin_l2      = norm(ghosted, dim, dim + n_spin, VectorTools::L2_norm);
+        errors.spin_l2_norm = norm(zero, dim, dim + n_spin, VectorTools::L2_norm);
+      }
+    return errors;
+  }
+
+  template <int dim>
+  double MicropolarProblem<dim>::kinetic_energy() const
+  {
+    const QGauss<dim> quadrature(fe->degree + 1);
+    FEValues<dim>     fe_values(*fe, quadrature, update_values | update_JxW_values);
+    const FEValuesExtractors::Vector velocity(0);
+    std::vector<Tensor<1, dim>>      v(quadrature.size());
+    std::vector<Vector<double>>      values(quadrature.size(), Vector<double>(fe->n_components()));
+    const double spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
+    double       energy       = 0.;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_values(solution, values);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              double e = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                e += values[q][d] * values[q][d];
+              for (unsigned int s = 0; s < n_spin; ++s)
+                e += spin_inertia * values[q][dim + s] * values[q][dim + s];
+              energy += 0.5 * prm.density * e * fe_values.JxW(q);
+            }
+        }
+    return Utilities::MPI::sum(energy, mpi_communicator);
+  }
+
+  template <int dim>
+  double MicropolarProblem<dim>::spin_norm() const
+  {
+    if (n_spin == 0)
+      return 0.;
+    const QGauss<dim>                 quadrature(fe->degree + 2);
+    Vector<float>                     cellwise(triangulation.n_active_cells());
+    const ComponentSelectFunction<dim> mask(std::make_pair(dim, dim + n_spin), fe->n_components());
+    VectorTools::integrate_difference(dof_handler,
+                                      solution,
+                                      Functions::ZeroFunction<dim>(fe->n_components()),
+                                      cellwise,
+                                      quadrature,
+                                      VectorTools::L2_norm,
+                                      &mask);
+    return VectorTools::compute_global_error(triangulation, cellwise, VectorTools::L2_norm);
+  }
+
+  template void MicropolarProblem<2>::output_results(const std::string &, unsigned int, double);
+  template void MicropolarProblem<3>::output_results(const std::string &, unsigned int, double);
+  template SolutionErrors MicropolarProblem<2>::compute_errors() const;
+  template SolutionErrors MicropolarProblem<3>::compute_errors() const;
+  template double MicropolarProblem<2>::kinetic_energy() const;
+  template double MicropolarProblem<3>::kinetic_energy() const;
+  template double MicropolarProblem<2>::spin_norm() const;
+  template double MicropolarProblem<3>::spin_norm() const;
+} // namespace micropolar

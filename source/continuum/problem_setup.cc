@@ -1,0 +1,328 @@
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/block_sparsity_pattern.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <micropolar/continuum/problem.h>
+
+#include <fstream>
+
+namespace micropolar
+{
+  namespace
+  {
+    /**
+     * A function with all components of the finite element, built from
+     * parsed expressions for the velocity and the spin (pressure zero).
+     */
+    template <int dim>
+    class FieldExpressions : public Function<dim>
+    {
+    public:
+      FieldExpressions(const std::string &velocity,
+                       const std::string &spin,
+                       const unsigned int n_spin,
+                       const std::string &constants_text)
+        : Function<dim>(dim + n_spin + 1)
+        , velocity_function(dim)
+        , spin_function(std::max(n_spin, 1u))
+        , n_spin(n_spin)
+      {
+        std::map<std::string, double> constants;
+        for (const auto &c : split_list(constants_text, ','))
+          {
+            const auto eq = c.find('=');
+            std::string name = c.substr(0, eq);
+            name.erase(name.find_last_not_of(" \t") + 1);
+            constants[name] = std::stod(c.substr(eq + 1));
+          }
+        const std::string variables =
+          FunctionParser<dim>::default_variable_names() + ",t";
+        velocity_function.initialize(variables,
+                                     split_list(velocity, ';'),
+                                     constants,
+                                     true);
+        if (n_spin > 0)
+          spin_function.initialize(variables, split_list(spin, ';'), constants, true);
+      }
+
+      void set_time(const double t) override
+      {
+        Function<dim>::set_time(t);
+        velocity_function.set_time(t);
+        spin_function.set_time(t);
+      }
+
+      double value(const Point<dim> &p, const unsigned int c) const override
+      {
+        if (c < dim)
+          return velocity_function.value(p, c);
+        if (c < dim + n_spin)
+          return spin_function.value(p, c - dim);
+        return 0.;
+      }
+
+    private:
+      FunctionParser<dim> velocity_function, spin_function;
+      const unsigned int  n_spin;
+    };
+  } // namespace
+
+  template <int dim>
+  MicropolarProblem<dim>::MicropolarProblem(const Parameters &parameters,
+                                            MPI_Comm          communicator)
+    : prm(parameters)
+    , mpi_communicator(communicator)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
+    , triangulation(communicator)
+    , dof_handler(triangulation)
+    , n_spin(parameters.n_spin_components())
+    , pressure_component(dim + parameters.n_spin_components())
+    , pinned_pressure_dof(numbers::invalid_dof_index)
+    , timer(communicator, pcout, TimerOutput::never, TimerOutput::wall_times)
+  {
+    const unsigned int k = prm.pressure_degree;
+    if (n_spin > 0)
+      fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(k + 1), dim, FE_Q<dim>(k + 1), n_spin, FE_Q<dim>(k), 1);
+    else
+      fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(k + 1), dim, FE_Q<dim>(k), 1);
+
+    exact_solution = create_exact_solution<dim>(prm);
+    body_force     = std::make_unique<FieldExpressions<dim>>(
+      prm.body_force, prm.body_couple, n_spin, prm.function_constants);
+    initial_values = std::make_unique<FieldExpressions<dim>>(
+      prm.initial_velocity, prm.initial_spin, n_spin, prm.function_constants);
+    prescribed_values = std::make_unique<FieldExpressions<dim>>(
+      prm.prescribed_velocity, prm.prescribed_spin, n_spin, prm.function_constants);
+  }
+
+  template <int dim>
+  MicropolarProblem<dim>::~MicropolarProblem()
+  {
+    dof_handler.clear();
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::make_mesh(const unsigned int extra_refinements)
+  {
+    TimerOutput::Scope scope(timer, "setup");
+    triangulation.clear();
+    if (prm.mesh_source == "generator")
+      GridGenerator::generate_from_name_and_arguments(triangulation,
+                                                      prm.generator_name,
+                                                      prm.generator_arguments);
+    else
+      {
+        GridIn<dim> grid_in;
+        grid_in.attach_triangulation(triangulation);
+        std::ifstream in(prm.mesh_file);
+        grid_in.read_msh(in);
+      }
+    if (!prm.periodic_pairs.empty())
+      {
+        std::vector<GridTools::PeriodicFacePair<
+          typename parallel::distributed::Triangulation<dim>::cell_iterator>>
+          pairs;
+        for (const auto &pair : prm.periodic_pairs)
+          GridTools::collect_periodic_faces(triangulation, pair.first, pair.second, pair.direction, pairs);
+        triangulation.add_periodicity(pairs);
+      }
+    triangulation.refine_global(prm.global_refinements + extra_refinements);
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::setup_constraints(const double time)
+  {
+    const FEValuesExtractors::Vector velocity(0);
+    const ComponentMask velocity_mask = fe->component_mask(velocity);
+    ComponentMask       spin_mask(fe->n_components(), false);
+    for (unsigned int c = dim; c < dim + n_spin; ++c)
+      spin_mask.set(c, true);
+
+    if (exact_solution)
+      exact_solution->set_time(time);
+    prescribed_values->set_time(time);
+    const Functions::ZeroFunction<dim> zero(fe->n_components());
+
+    for (const bool homogeneous : {true, false})
+      {
+        AffineConstraints<double> &c =
+          homogeneous ? zero_constraints : boundary_value_constraints;
+        c.clear();
+        c.reinit(locally_relevant_dofs);
+        DoFTools::make_hanging_node_constraints(dof_handler, c);
+        for (const auto &pair : prm.periodic_pairs)
+          DoFTools::make_periodicity_constraints(dof_handler, pair.first, pair.second, pair.direction, c);
+
+        auto function_for = [&](const bool no_motion, const bool exact) -> const Function<dim> & {
+          if (homogeneous || no_motion)
+            return zero;
+          if (exact)
+            return *exact_solution;
+          return *prescribed_values;
+        };
+        for (const auto &[id, condition] : prm.velocity_conditions)
+          if (condition != VelocityCondition::traction_free)
+            VectorTools::interpolate_boundary_values(
+              dof_handler,
+              id,
+              function_for(condition == VelocityCondition::no_slip,
+                           condition == VelocityCondition::exact),
+              c,
+              velocity_mask);
+        for (const auto &[id, condition] : prm.spin_conditions)
+          if (condition != SpinCondition::couple_traction_free)
+            VectorTools::interpolate_boundary_values(
+              dof_handler,
+              id,
+              function_for(condition == SpinCondition::no_spin,
+                           condition == SpinCondition::exact),
+              c,
+              spin_mask);
+        if (pinned_pressure_dof != numbers::invalid_dof_index &&
+            locally_relevant_dofs.is_element(pinned_pressure_dof))
+          c.add_line(pinned_pressure_dof);
+        c.close();
+      }
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::setup_system()
+  {
+    TimerOutput::Scope scope(timer, "setup");
+    dof_handler.distribute_dofs(*fe);
+    DoFRenumbering::Cuthill_McKee(dof_handler);
+    std::vector<unsigned int> block_component(fe->n_components(), 0);
+    block_component[pressure_component] = 1;
+    DoFRenumbering::component_wise(dof_handler, block_component);
+
+    const std::vector<types::global_dof_index> dofs_per_block =
+      DoFTools::count_dofs_per_fe_block(dof_handler, block_component);
+    const types::global_dof_index n_u = dofs_per_block[0], n_p = dofs_per_block[1];
+
+    locally_owned_dofs = dof_handler.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
+    owned_partitioning = {locally_owned_dofs.get_view(0, n_u),
+                          locally_owned_dofs.get_view(n_u, n_u + n_p)};
+    relevant_partitioning = {locally_relevant_dofs.get_view(0, n_u),
+                             locally_relevant_dofs.get_view(n_u, n_u + n_p)};
+
+    // Pin one pressure unknown when no boundary fixes the pressure level:
+    // the first owned pressure dof that no other constraint touches.
+    pinned_pressure_dof = numbers::invalid_dof_index;
+    setup_constraints(0.);
+    if (prm.pin_pressure)
+      {
+        types::global_dof_index candidate = std::numeric_limits<types::global_dof_index>::max();
+        for (auto it = locally_owned_dofs.at(n_u); it != locally_owned_dofs.end(); ++it)
+          if (*it >= n_u && !zero_constraints.is_constrained(*it))
+            {
+              candidate = *it;
+              break;
+            }
+        pinned_pressure_dof = Utilities::MPI::min(candidate, mpi_communicator);
+        setup_constraints(0.);
+      }
+
+    Table<2, DoFTools::Coupling> coupling(fe->n_components(), fe->n_components());
+    for (unsigned int c = 0; c < fe->n_components(); ++c)
+      for (unsigned int d = 0; d < fe->n_components(); ++d)
+        coupling[c][d] = (c == pressure_component && d == pressure_component) ?
+                           DoFTools::none :
+                           DoFTools::always;
+
+    block_matrix.clear();
+    monolithic_matrix.clear();
+    pressure_mass_matrix.clear();
+    if (prm.linear_solver == LinearSolverType::direct)
+      {
+        DynamicSparsityPattern dsp(locally_relevant_dofs);
+        DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, zero_constraints, false);
+        SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+        monolithic_matrix.reinit(locally_owned_dofs, locally_owned_dofs, dsp, mpi_communicator);
+      }
+    else
+      {
+        {
+          BlockDynamicSparsityPattern dsp(relevant_partitioning);
+          DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, zero_constraints, false);
+          SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+          block_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+        }
+        {
+          Table<2, DoFTools::Coupling> mass_coupling(fe->n_components(), fe->n_components());
+          for (unsigned int c = 0; c < fe->n_components(); ++c)
+            for (unsigned int d = 0; d < fe->n_components(); ++d)
+              mass_coupling[c][d] = (c == pressure_component && d == pressure_component) ?
+                                      DoFTools::always :
+                                      DoFTools::none;
+          BlockDynamicSparsityPattern dsp(relevant_partitioning);
+          DoFTools::make_sparsity_pattern(dof_handler, mass_coupling, dsp, zero_constraints, false);
+          SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+          pressure_mass_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+        }
+      }
+
+    for (auto *v : {&solution, &old_solution, &older_solution})
+      v->reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+    system_rhs.reinit(owned_partitioning, mpi_communicator);
+    newton_update.reinit(owned_partitioning, mpi_communicator);
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::apply_boundary_values(const double time,
+                                                     TrilinosWrappers::MPI::BlockVector &owned)
+  {
+    setup_constraints(time);
+    boundary_value_constraints.distribute(owned);
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::set_initial_state()
+  {
+    TrilinosWrappers::MPI::BlockVector owned(owned_partitioning, mpi_communicator);
+    if (exact_solution)
+      {
+        exact_solution->set_time(0.);
+        VectorTools::interpolate(dof_handler, *exact_solution, owned);
+      }
+    else
+      {
+        initial_values->set_time(0.);
+        VectorTools::interpolate(dof_handler, *initial_values, owned);
+      }
+    apply_boundary_values(0., owned);
+    solution       = owned;
+    old_solution   = owned;
+    older_solution = owned;
+  }
+
+  template <int dim>
+  types::global_dof_index MicropolarProblem<dim>::n_dofs() const
+  {
+    return dof_handler.n_dofs();
+  }
+
+  template <int dim>
+  double MicropolarProblem<dim>::mesh_size() const
+  {
+    return GridTools::maximal_cell_diameter(triangulation);
+  }
+
+  template <int dim>
+  unsigned int MicropolarProblem<dim>::n_cells() const
+  {
+    return triangulation.n_global_active_cells();
+  }
+
+  template class MicropolarProblem<2>;
+  template class MicropolarProblem<3>;
+} // namespace micropolar

@@ -1,0 +1,361 @@
+#include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
+#include <micropolar/continuum/problem.h>
+#include <micropolar/core/summary.h>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace micropolar
+{
+  namespace
+  {
+    /**
+     * Block upper-triangular preconditioner of the saddle-point system
+     * [A B^T; B 0]: one AMG V-cycle for the velocity-spin block A and a
+     * viscosity-scaled pressure mass matrix (inverted roughly by CG) for
+     * the Schur complement. Used inside FGMRES, so its inner solves may be
+     * inexact and vary from one application to the next.
+     */
+    class BlockSchurPreconditioner : public Subscriptor
+    {
+    public:
+      BlockSchurPreconditioner(const TrilinosWrappers::BlockSparseMatrix &system,
+                               const TrilinosWrappers::SparseMatrix      &pressure_mass,
+                               const TrilinosWrappers::PreconditionAMG   &velocity_amg,
+                               const TrilinosWrappers::PreconditionJacobi &mass_jacobi)
+        : system(system)
+        , pressure_mass(pressure_mass)
+        , velocity_amg(velocity_amg)
+        , mass_jacobi(mass_jacobi)
+      {}
+
+      void vmult(TrilinosWrappers::MPI::BlockVector       &dst,
+                 const TrilinosWrappers::MPI::BlockVector &src) const
+      {
+        dst.block(1) = 0.;
+        ReductionControl control(200, 1e-30, 1e-3, false, false);
+        SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+        try
+          {
+            cg.solve(pressure_mass, dst.block(1), src.block(1), mass_jacobi);
+          }
+        catch (const SolverControl::NoConvergence &)
+          {
+            // an inexact Schur solve is acceptable inside FGMRES
+          }
+        dst.block(1) *= -1.;
+        TrilinosWrappers::MPI::Vector rhs(src.block(0));
+        system.block(0, 1).vmult(rhs, dst.block(1));
+        rhs.sadd(-1., src.block(0));
+        velocity_amg.vmult(dst.block(0), rhs);
+      }
+
+    private:
+      const TrilinosWrappers::BlockSparseMatrix  &system;
+      const TrilinosWrappers::SparseMatrix       &pressure_mass;
+      const TrilinosWrappers::PreconditionAMG    &velocity_amg;
+      const TrilinosWrappers::PreconditionJacobi &mass_jacobi;
+    };
+
+    std::array<double, 3> bdf_coefficients(const bool   second_order,
+                                           const double dt,
+                                           const double dt_old)
+    {
+      if (!second_order)
+        return {{1., -1., 0.}};
+      // variable-step BDF2, ratio of the new step to the old one
+      const double r = dt / dt_old;
+      return {{(1. + 2. * r) / (1. + r), -(1. + r), r * r / (1. + r)}};
+    }
+  } // namespace
+
+  template <int dim>
+  unsigned int MicropolarProblem<dim>::solve_linear_system()
+  {
+    TimerOutput::Scope scope(timer, "solve");
+    unsigned int       iterations = 0;
+    if (prm.linear_solver == LinearSolverType::direct)
+      {
+        TrilinosWrappers::MPI::Vector rhs(locally_owned_dofs, mpi_communicator);
+        TrilinosWrappers::MPI::Vector x(locally_owned_dofs, mpi_communicator);
+        for (const auto i : locally_owned_dofs)
+          rhs(i) = system_rhs(i);
+        rhs.compress(VectorOperation::insert);
+        SolverControl                  control(1, 0.);
+        TrilinosWrappers::SolverDirect solver(control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
+        solver.solve(monolithic_matrix, x, rhs);
+        for (const auto i : locally_owned_dofs)
+          newton_update(i) = x(i);
+        newton_update.compress(VectorOperation::insert);
+        iterations = 1;
+      }
+    else
+      {
+        std::vector<std::vector<bool>> constant_modes;
+        ComponentMask                  mask(fe->n_components(), true);
+        mask.set(pressure_component, false);
+        DoFTools::extract_constant_modes(dof_handler, mask, constant_modes);
+        const unsigned int n_local = owned_partitioning[0].n_elements();
+        for (auto &mode : constant_modes)
+          mode.resize(n_local);
+
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic              = true;
+        amg_data.higher_order_elements = true;
+        amg_data.smoother_sweeps       = 2;
+        amg_data.aggregation_threshold = 0.02;
+        amg_data.constant_modes        = constant_modes;
+        TrilinosWrappers::PreconditionAMG velocity_amg;
+        velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
+        TrilinosWrappers::PreconditionJacobi mass_jacobi;
+        mass_jacobi.initialize(pressure_mass_matrix.block(1, 1));
+
+        const BlockSchurPreconditioner preconditioner(block_matrix,
+                                                      pressure_mass_matrix.block(1, 1),
+                                                      velocity_amg,
+                                                      mass_jacobi);
+        SolverControl control(prm.max_linear_iterations,
+                              prm.linear_tolerance * system_rhs.l2_norm(),
+                              false,
+                              false);
+        SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
+          control, SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(100));
+        newton_update = 0.;
+        solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+        iterations = control.last_step();
+      }
+    zero_constraints.distribute(newton_update);
+    return iterations;
+  }
+
+  template <int dim>
+  typename MicropolarProblem<dim>::StepResult
+  MicropolarProblem<dim>::solve_step(const double time, const double dt, const std::array<double, 3> &bdf)
+  {
+    StepResult result;
+    TrilinosWrappers::MPI::BlockVector iterate(owned_partitioning, mpi_communicator);
+    iterate = old_solution;
+    apply_boundary_values(time, iterate);
+    solution = iterate;
+
+    const bool single_solve = prm.law->is_linear() && !prm.convective_inertia;
+    double     initial_residual = 0.;
+    for (unsigned int it = 0; it <= prm.max_nonlinear_iterations; ++it)
+      {
+        assemble(solution, true, time, dt, bdf);
+        residual_norm = system_rhs.l2_norm();
+        if (!std::isfinite(residual_norm))
+          {
+            result.reason = "the residual is not a number (NaN or infinite)";
+            return result;
+          }
+        if (it == 0)
+          initial_residual = residual_norm;
+        if (residual_norm <= prm.nonlinear_tolerance * initial_residual || residual_norm == 0.)
+          {
+            result.converged = true;
+            return result;
+          }
+        if (it == prm.max_nonlinear_iterations)
+          break;
+
+        try
+          {
+            const unsigned int n = solve_linear_system();
+            result.linear_iterations += n;
+          }
+        catch (const std::exception &e)
+          {
+            std::string what = e.what();
+            const auto  pos  = what.find('\n', what.find("Additional information"));
+            result.reason = "the linear solver failed (" +
+                            what.substr(0, std::min<std::size_t>(what.size(), 300)) + ")";
+            (void)pos;
+            return result;
+          }
+        ++result.nonlinear_iterations;
+
+        const double update_norm = newton_update.l2_norm();
+        if (!std::isfinite(update_norm))
+          {
+            result.reason = "the Newton update is not a number";
+            return result;
+          }
+
+        // backtracking line search on the residual norm
+        double alpha = 1.;
+        TrilinosWrappers::MPI::BlockVector trial(owned_partitioning, mpi_communicator);
+        trial = iterate;
+        trial.add(alpha, newton_update);
+        if (prm.line_search && !single_solve)
+          for (unsigned int halving = 0; halving < 8; ++halving)
+            {
+              solution = trial;
+              assemble(solution, false, time, dt, bdf);
+              const double trial_norm = system_rhs.l2_norm();
+              if (std::isfinite(trial_norm) && trial_norm <= (1. - 1e-4 * alpha) * residual_norm)
+                break;
+              alpha *= 0.5;
+              trial = iterate;
+              trial.add(alpha, newton_update);
+            }
+        iterate  = trial;
+        solution = iterate;
+
+        if (single_solve || update_norm <= prm.nonlinear_tolerance * iterate.l2_norm())
+          {
+            result.converged = true;
+            return result;
+          }
+      }
+    std::ostringstream s;
+    s << "the " << (prm.nonlinear_method == NonlinearMethod::newton ? "Newton" : "Picard")
+      << " iteration did not converge in " << prm.max_nonlinear_iterations
+      << " iterations (residual " << residual_norm << ", start " << initial_residual << ")";
+    result.reason = s.str();
+    return result;
+  }
+
+  template <int dim>
+  RunStatistics MicropolarProblem<dim>::run(const std::string &output_directory)
+  {
+    RunStatistics stats;
+    const auto    wall_start = std::chrono::steady_clock::now();
+    auto          elapsed    = [&]() {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    };
+    const bool write = !output_directory.empty();
+    std::ostringstream csv;
+    csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s\n";
+    const bool rank0 = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+    auto write_csv = [&]() {
+      if (write && rank0)
+        write_file_atomically(output_directory + "/statistics.csv", csv.str());
+    };
+
+    set_initial_state();
+    double       time  = 0.;
+    unsigned int index = 0;
+    vtu_records.clear();
+
+    if (prm.time_scheme == TimeScheme::steady)
+      {
+        const StepResult r = solve_step(0., 0., {{0., 0., 0.}});
+        stats.nonlinear_iterations = r.nonlinear_iterations;
+        stats.linear_iterations    = r.linear_iterations;
+        stats.max_linear_iterations = r.linear_iterations;
+        stats.steps                = 1;
+        if (!r.converged)
+          {
+            stats.success = false;
+            stats.message = "steady solve failed: " + r.reason;
+          }
+        csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ',' << r.nonlinear_iterations
+            << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+      }
+    else
+      {
+        if (write && prm.write_vtu)
+          output_results(output_directory, index++, time);
+        double dt = prm.time_step, dt_old = prm.time_step;
+        const double end = prm.end_time;
+        unsigned int step = 0;
+        while (time < end * (1. - 1e-12))
+          {
+            double       dt_try = std::min(dt, end - time);
+            unsigned int cuts   = 0;
+            StepResult   r;
+            while (true)
+              {
+                const bool second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
+                r = solve_step(time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
+                stats.nonlinear_iterations += r.nonlinear_iterations;
+                stats.linear_iterations += r.linear_iterations;
+                if (r.converged)
+                  break;
+                if (cuts == prm.max_step_cuts)
+                  break;
+                ++cuts;
+                ++stats.step_cuts;
+                pcout << "step " << step + 1 << " at t = " << time + dt_try << " (dt = " << dt_try
+                      << ") failed: " << r.reason << "; retrying with dt = " << dt_try * prm.step_cut_factor
+                      << std::endl;
+                dt_try *= prm.step_cut_factor;
+              }
+            if (!r.converged)
+              {
+                std::ostringstream s;
+                s << "step " << step + 1 << " from t = " << time << " failed after " << cuts
+                  << " step cuts (last dt = " << dt_try << "): " << r.reason;
+                stats.success = false;
+                stats.message = s.str();
+                solution      = old_solution; // never keep a failed state
+                break;
+              }
+            stats.max_linear_iterations = std::max(stats.max_linear_iterations, r.linear_iterations);
+            older_solution = old_solution;
+            old_solution   = solution;
+            time += dt_try;
+            dt_old = dt_try;
+            ++step;
+            dt = std::min(prm.time_step, dt_try / prm.step_cut_factor);
+
+            const double energy = kinetic_energy();
+            csv << step << ',' << time << ',' << dt_try << ',' << energy << ',' << r.nonlinear_iterations
+                << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+            if (write && prm.write_vtu && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
+              output_results(output_directory, index++, time);
+            if (prm.progress)
+              {
+                const double left = elapsed() / time * (end - time);
+                pcout << "step " << std::setw(5) << step << "  t = " << std::setw(10) << time
+                      << "  dt = " << std::setw(10) << dt_try << "  nonlinear " << r.nonlinear_iterations
+                      << "  linear " << r.linear_iterations;
+                if (prm.print_timings)
+                  pcout << "  elapsed " << std::fixed << std::setprecision(1) << elapsed() << " s  left ~"
+                        << left << " s" << std::defaultfloat << std::setprecision(6);
+                pcout << std::endl;
+              }
+            if (step % 20 == 0)
+              write_csv();
+          }
+        stats.steps = step;
+      }
+    stats.final_time     = time;
+    current_time         = time;
+    stats.kinetic_energy = kinetic_energy();
+    stats.spin_l2_norm   = spin_norm();
+    if (write && prm.write_vtu && stats.success &&
+        (prm.time_scheme == TimeScheme::steady || prm.vtu_interval == 0 ||
+         stats.steps % prm.vtu_interval != 0))
+      output_results(output_directory, index++, time);
+    write_csv();
+
+    const auto &times = timer.get_summary_data(TimerOutput::total_wall_time);
+    auto get = [&](const std::string &name) {
+      const auto it = times.find(name);
+      return it == times.end() ? 0. : it->second;
+    };
+    stats.setup_time    = get("setup");
+    stats.assembly_time = get("assembly");
+    stats.solve_time    = get("solve");
+    stats.output_time   = get("output");
+    return stats;
+  }
+
+  template unsigned int MicropolarProblem<2>::solve_linear_system();
+  template unsigned int MicropolarProblem<3>::solve_linear_system();
+  template MicropolarProblem<2>::StepResult MicropolarProblem<2>::solve_step(double, double, const std::array<double, 3> &);
+  template MicropolarProblem<3>::StepResult MicropolarProblem<3>::solve_step(double, double, const std::array<double, 3> &);
+  template RunStatistics MicropolarProblem<2>::run(const std::string &);
+  template RunStatistics MicropolarProblem<3>::run(const std::string &);
+} // namespace micropolar
