@@ -48,6 +48,7 @@ namespace micropolar
       summary.set_measure("assembly_time_s", s.assembly_time);
       summary.set_measure("solve_time_s", s.solve_time);
       summary.set_measure("output_time_s", s.output_time);
+      summary.set_measure("jacobian_relative_difference", s.jacobian_difference);
     }
 
     template <int dim>

@@ -35,6 +35,33 @@ namespace micropolar
     return dissipation_form(a, x, x, c);
   }
 
+  DissipationFeatures dissipation_features(const double        a,
+                                           const RateMeasures &x,
+                                           const double        c)
+  {
+    DissipationFeatures f;
+    const double        diagonal = std::sqrt(0.3), off_diagonal = std::sqrt(0.6);
+    const auto         &E = x.deviatoric_strain_rate;
+    f[0] = diagonal * E[0][0];
+    f[1] = diagonal * E[1][1];
+    f[2] = diagonal * E[2][2];
+    f[3] = off_diagonal * E[0][1];
+    f[4] = off_diagonal * E[0][2];
+    f[5] = off_diagonal * E[1][2];
+    const double coupling = std::sqrt(c);
+    for (unsigned int d = 0; d < 3; ++d)
+      f[6 + d] = coupling * x.relative_spin[d];
+    const double       length = std::sqrt(0.1) * a;
+    const Tensor<1, 3> curl   = curl_from_gradient(x.spin_gradient);
+    for (unsigned int d = 0; d < 3; ++d)
+      f[9 + d] = length * curl[d];
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        f[12 + 3 * i + j] = std::sqrt(3.) * length * x.spin_gradient[i][j];
+    f[21] = length * trace(x.spin_gradient);
+    return f;
+  }
+
   template <int dim>
   Tensor<2, 3> embed_velocity_gradient(const Tensor<2, dim> &g)
   {

@@ -87,6 +87,8 @@ namespace micropolar
                           const unsigned int n_components,
                           const std::string &constants_text)
     {
+      if (split_list(expression, ';').empty())
+        return; // empty: the zero field
       const auto parts = split_list(expression, ';');
       require(parts.size() == n_components,
               parameter,
@@ -318,12 +320,13 @@ namespace micropolar
                         "no-spin, prescribed, exact or couple-traction-free. "
                         "Boundaries not named are couple-traction-free.");
       prm.declare_entry("prescribed velocity",
-                        "0; 0",
+                        "",
                         Patterns::Anything(),
                         "Velocity on 'prescribed' boundaries: dim "
-                        "expressions in x, y, z, t separated by ';'.");
+                        "expressions in x, y, z, t separated by ';' (empty: "
+                        "zero).");
       prm.declare_entry("prescribed spin",
-                        "0",
+                        "",
                         Patterns::Anything(),
                         "Spin on 'prescribed' boundaries: 1 expression in "
                         "2D, 3 in 3D.");
@@ -333,11 +336,11 @@ namespace micropolar
     prm.enter_subsection("loads");
     {
       prm.declare_entry("body force",
-                        "0; 0",
+                        "",
                         Patterns::Anything(),
                         "Body force per unit mass b: dim expressions.");
       prm.declare_entry("body couple",
-                        "0",
+                        "",
                         Patterns::Anything(),
                         "Body couple per unit mass: 1 expression in 2D, 3 in "
                         "3D (spin scenes only).");
@@ -351,8 +354,8 @@ namespace micropolar
 
     prm.enter_subsection("initial state");
     {
-      prm.declare_entry("velocity", "0; 0", Patterns::Anything(), "Initial velocity: dim expressions.");
-      prm.declare_entry("spin", "0", Patterns::Anything(), "Initial spin: 1 expression in 2D, 3 in 3D.");
+      prm.declare_entry("velocity", "", Patterns::Anything(), "Initial velocity: dim expressions separated by ';' (empty: zero).");
+      prm.declare_entry("spin", "", Patterns::Anything(), "Initial spin: 1 expression in 2D, 3 in 3D (empty: zero).");
     }
     prm.leave_subsection();
 
@@ -381,6 +384,12 @@ namespace micropolar
                         "load.");
       prm.declare_entry("max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
       prm.declare_entry("line search", "true", Patterns::Bool(), "Backtracking line search on the residual norm.");
+      prm.declare_entry("verbose", "false", Patterns::Bool(), "Print the residual of every iteration.");
+      prm.declare_entry("check jacobian",
+                        "false",
+                        Patterns::Bool(),
+                        "Compare the assembled Jacobian with a finite difference of "
+                        "the residual at every iteration (costly; for testing).");
     }
     prm.leave_subsection();
 
@@ -628,7 +637,9 @@ namespace micropolar
             "a number in (0, 1)");
     max_nonlinear_iterations =
       get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
-    line_search = prm.get_bool("line search");
+    line_search       = prm.get_bool("line search");
+    nonlinear_verbose = prm.get_bool("verbose");
+    check_jacobian    = prm.get_bool("check jacobian");
     prm.leave_subsection();
 
     prm.enter_subsection("linear solver");

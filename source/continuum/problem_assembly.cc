@@ -126,15 +126,16 @@ namespace micropolar
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
     // shape function data at one quadrature point
-    std::vector<RateMeasures>   shape_rates(dofs_per_cell);
-    std::vector<Tensor<1, dim>> phi(dofs_per_cell);
-    std::vector<Tensor<2, dim>> grad_phi(dofs_per_cell);
-    std::vector<Tensor<1, 3>>   psi(dofs_per_cell);
-    std::vector<Tensor<2, 3>>   grad_psi(dofs_per_cell);
-    std::vector<double>         q_shape(dofs_per_cell), div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
-    std::vector<unsigned int>   component(dofs_per_cell);
+    std::vector<DissipationFeatures> features(dofs_per_cell);
+    std::vector<double> value_shape(dofs_per_cell), advective(dofs_per_cell), q_shape(dofs_per_cell),
+      div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
+    std::vector<unsigned int> component(dofs_per_cell), spin_row(dofs_per_cell, 0);
     for (unsigned int i = 0; i < dofs_per_cell; ++i)
-      component[i] = fe->system_to_component_index(i).first;
+      {
+        component[i] = fe->system_to_component_index(i).first;
+        if (component[i] >= dim && component[i] < dim + n_spin)
+          spin_row[i] = dim == 2 ? 2 : component[i] - dim; // row of the 3D spin
+      }
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
@@ -215,48 +216,74 @@ namespace micropolar
                 angular += spin_inertia * (grad_w[q] * embed(v[q]));
               }
 
+            const DissipationFeatures state_features = dissipation_features(a, state, coupling);
+            const Tensor<1, 3>        v3             = embed(v[q]);
+            const bool chi_varies = newton && (law.d_chi_d_omega_hat_squared != 0. || law.d_chi_d_pressure != 0.);
+
+            // shape function data: each shape function has one non-zero
+            // component; its dissipation features live in a known range
             for (unsigned int i = 0; i < dofs_per_cell; ++i)
               {
-                const unsigned int c  = component[i];
-                const double       N  = fe_values.shape_value(i, q);
+                const unsigned int   c  = component[i];
+                const double         N  = fe_values.shape_value(i, q);
                 const Tensor<1, dim> dN = fe_values.shape_grad(i, q);
-                phi[i]      = Tensor<1, dim>();
-                grad_phi[i] = Tensor<2, dim>();
-                psi[i]      = Tensor<1, 3>();
-                grad_psi[i] = Tensor<2, 3>();
-                q_shape[i]  = 0.;
-                div_phi[i]  = 0.;
+                value_shape[i]          = N;
+                advective[i]            = dN * v[q];
+                div_phi[i]              = 0.;
+                q_shape[i]              = 0.;
+                form_with_state[i]      = 0.;
+                if (c == pressure_component)
+                  {
+                    q_shape[i] = N;
+                    continue;
+                  }
+                Tensor<2, 3> grad_field;
+                Tensor<1, 3> field;
                 if (c < dim)
                   {
-                    phi[i][c]      = N;
-                    grad_phi[i][c] = dN;
-                    div_phi[i]     = dN[c];
-                  }
-                else if (c < dim + n_spin)
-                  {
-                    const unsigned int s = dim == 2 ? 2 : c - dim;
-                    psi[i][s] = N;
                     for (unsigned int d = 0; d < dim; ++d)
-                      grad_psi[i][s][d] = dN[d];
+                      grad_field[c][d] = dN[d];
+                    div_phi[i] = dN[c];
+                    const RateMeasures m = rate_measures(grad_field, Tensor<1, 3>(), Tensor<2, 3>());
+                    features[i]          = dissipation_features(a, m, micropolar ? coupling : 0.);
                   }
                 else
-                  q_shape[i] = N;
-                shape_rates[i] = rate_measures(embed_velocity_gradient(grad_phi[i]), psi[i], grad_psi[i]);
-                if (!micropolar)
-                  shape_rates[i].relative_spin = Tensor<1, 3>();
-                form_with_state[i] = c == pressure_component ? 0. : dissipation_form(a, state, shape_rates[i], coupling);
+                  {
+                    const unsigned int s = spin_row[i];
+                    field[s]             = N;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      grad_field[s][d] = dN[d];
+                    const RateMeasures m = rate_measures(Tensor<2, 3>(), field, grad_field);
+                    features[i]          = dissipation_features(a, m, coupling);
+                  }
+                const unsigned int first = c < dim ? 0 : 6, last = c < dim ? 9 : 21;
+                double             form  = 0.;
+                for (unsigned int k = first; k < last; ++k)
+                  form += state_features[k] * features[i][k];
+                if (c >= dim)
+                  form -= state_features[21] * features[i][21];
+                form_with_state[i] = form;
               }
 
             for (unsigned int i = 0; i < dofs_per_cell; ++i)
               {
-                const double residual = momentum * phi[i] + angular * psi[i] +
-                                        law.chi * form_with_state[i] - p[q] * div_phi[i] -
+                const unsigned int c = component[i];
+                double             test_load;
+                if (c < dim)
+                  test_load = momentum[c] * value_shape[i];
+                else if (c < dim + n_spin)
+                  test_load = angular[spin_row[i]] * value_shape[i];
+                else
+                  test_load = 0.;
+                const double residual = test_load + law.chi * form_with_state[i] - p[q] * div_phi[i] -
                                         q_shape[i] * div_v[q];
                 cell_rhs(i) -= residual * JxW;
               }
             if (!with_matrix)
               continue;
 
+            const double mass_factor      = transient ? rho * inv_dt * bdf[0] : 0.;
+            const double spin_mass_factor = transient ? spin_inertia * inv_dt * bdf[0] : 0.;
             for (unsigned int i = 0; i < dofs_per_cell; ++i)
               {
                 const unsigned int ci = component[i];
@@ -264,47 +291,63 @@ namespace micropolar
                   {
                     for (unsigned int j = 0; j < dofs_per_cell; ++j)
                       {
-                        cell_matrix(i, j) -= q_shape[i] * div_phi[j] * JxW;
-                        if (!direct)
+                        if (component[j] < dim)
+                          cell_matrix(i, j) -= q_shape[i] * div_phi[j] * JxW;
+                        else if (component[j] == pressure_component && !direct)
                           cell_mass(i, j) += q_shape[i] * q_shape[j] / (viscosity_factor * law.chi) * JxW;
                       }
                     continue;
                   }
+                const bool   i_velocity = ci < dim;
+                const double Ni         = value_shape[i];
                 for (unsigned int j = 0; j < dofs_per_cell; ++j)
                   {
                     const unsigned int cj = component[j];
                     if (cj == pressure_component)
                       {
                         double value = -q_shape[j] * div_phi[i];
-                        if (newton)
+                        if (chi_varies)
                           value += law.d_chi_d_pressure * q_shape[j] * form_with_state[i];
                         cell_matrix(i, j) += value * JxW;
                         continue;
                       }
-                    double value = law.chi * dissipation_form(a, shape_rates[j], shape_rates[i], coupling);
-                    if (newton)
-                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] * form_with_state[i];
-                    if (ci == cj)
+                    const bool j_velocity = cj < dim;
+                    // dissipation of the pair over the entries both can have
+                    double form = 0.;
+                    if (i_velocity && j_velocity)
                       {
-                        if (ci < dim)
-                          value += rho * inv_dt * bdf[0] * phi[j] * phi[i];
-                        else
-                          value += spin_inertia * inv_dt * bdf[0] * psi[j] * psi[i];
+                        const unsigned int last = micropolar ? 9 : 6;
+                        for (unsigned int k = 0; k < last; ++k)
+                          form += features[j][k] * features[i][k];
                       }
-                    if (convective)
+                    else if (i_velocity || j_velocity)
                       {
-                        if (ci < dim)
-                          {
-                            value += rho * ((grad_phi[j] * v[q]) * phi[i]);
-                            if (newton && cj < dim)
-                              value += rho * ((grad_v[q] * phi[j]) * phi[i]);
-                          }
-                        else
-                          {
-                            value += spin_inertia * ((grad_psi[j] * embed(v[q])) * psi[i]);
-                            if (newton && cj < dim)
-                              value += spin_inertia * ((grad_w[q] * embed(phi[j])) * psi[i]);
-                          }
+                        for (unsigned int k = 6; k < 9; ++k)
+                          form += features[j][k] * features[i][k];
+                      }
+                    else
+                      {
+                        for (unsigned int k = 6; k < 21; ++k)
+                          form += features[j][k] * features[i][k];
+                        form -= features[j][21] * features[i][21];
+                      }
+                    double value = law.chi * form;
+                    if (chi_varies)
+                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] * form_with_state[i];
+                    if (i_velocity)
+                      {
+                        if (ci == cj)
+                          value += (mass_factor * value_shape[j] + (convective ? rho * advective[j] : 0.)) * Ni;
+                        if (convective && newton && j_velocity)
+                          value += rho * grad_v[q][ci][cj] * value_shape[j] * Ni;
+                      }
+                    else
+                      {
+                        if (ci == cj)
+                          value += (spin_mass_factor * value_shape[j] + (convective ? spin_inertia * advective[j] : 0.)) *
+                                   Ni;
+                        if (convective && newton && j_velocity)
+                          value += spin_inertia * grad_w[q][spin_row[i]][cj] * value_shape[j] * Ni;
                       }
                     cell_matrix(i, j) += value * JxW;
                   }

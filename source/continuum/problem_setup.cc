@@ -46,12 +46,15 @@ namespace micropolar
           }
         const std::string variables =
           FunctionParser<dim>::default_variable_names() + ",t";
-        velocity_function.initialize(variables,
-                                     split_list(velocity, ';'),
-                                     constants,
-                                     true);
+        auto expressions = [](const std::string &text, const unsigned int n) {
+          auto parts = split_list(text, ';');
+          if (parts.empty())
+            parts.assign(n, "0"); // empty: the zero field
+          return parts;
+        };
+        velocity_function.initialize(variables, expressions(velocity, dim), constants, true);
         if (n_spin > 0)
-          spin_function.initialize(variables, split_list(spin, ';'), constants, true);
+          spin_function.initialize(variables, expressions(spin, n_spin), constants, true);
       }
 
       void set_time(const double t) override

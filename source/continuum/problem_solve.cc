@@ -138,6 +138,50 @@ namespace micropolar
   }
 
   template <int dim>
+  double MicropolarProblem<dim>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &iterate,
+                                                const double                              time,
+                                                const double                              dt,
+                                                const std::array<double, 3>              &bdf)
+  {
+    // J * update against a central difference of the residual along the
+    // update; system_rhs holds -R(iterate) and the matrix J(iterate).
+    TrilinosWrappers::MPI::BlockVector jacobian_times_update(owned_partitioning, mpi_communicator);
+    if (prm.linear_solver == LinearSolverType::direct)
+      {
+        TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator), Ju(locally_owned_dofs, mpi_communicator);
+        for (const auto i : locally_owned_dofs)
+          u(i) = newton_update(i);
+        u.compress(VectorOperation::insert);
+        monolithic_matrix.vmult(Ju, u);
+        for (const auto i : locally_owned_dofs)
+          jacobian_times_update(i) = Ju(i);
+        jacobian_times_update.compress(VectorOperation::insert);
+      }
+    else
+      block_matrix.vmult(jacobian_times_update, newton_update);
+
+    const double epsilon = 1e-6 * std::max(1., iterate.l2_norm()) / std::max(1e-300, newton_update.l2_norm());
+    TrilinosWrappers::MPI::BlockVector difference(owned_partitioning, mpi_communicator), trial(owned_partitioning, mpi_communicator);
+    trial = iterate;
+    trial.add(epsilon, newton_update);
+    solution = trial;
+    assemble(solution, false, time, dt, bdf);
+    difference = system_rhs;
+    trial = iterate;
+    trial.add(-epsilon, newton_update);
+    solution = trial;
+    assemble(solution, false, time, dt, bdf);
+    difference -= system_rhs;
+    difference *= -1. / (2. * epsilon); // (R(+) - R(-)) / 2 eps
+    const double reference = difference.l2_norm();
+    difference -= jacobian_times_update;
+    solution = iterate;
+    const double relative = difference.l2_norm() / std::max(reference, 1e-300);
+    pcout << "    Jacobian check: |J du - finite difference| / |finite difference| = " << relative << std::endl;
+    return relative;
+  }
+
+  template <int dim>
   typename MicropolarProblem<dim>::StepResult
   MicropolarProblem<dim>::solve_step(const double time, const double dt, const std::array<double, 3> &bdf)
   {
@@ -160,6 +204,8 @@ namespace micropolar
           }
         if (it == 0)
           initial_residual = residual_norm;
+        if (prm.nonlinear_verbose)
+          pcout << "    iteration " << it << "  residual " << residual_norm << std::endl;
         if (residual_norm <= prm.nonlinear_tolerance * initial_residual || residual_norm == 0.)
           {
             result.converged = true;
@@ -183,6 +229,8 @@ namespace micropolar
             return result;
           }
         ++result.nonlinear_iterations;
+        if (prm.check_jacobian)
+          jacobian_difference = std::max(jacobian_difference, check_jacobian(iterate, time, dt, bdf));
 
         const double update_norm = newton_update.l2_norm();
         if (!std::isfinite(update_norm))
@@ -330,6 +378,7 @@ namespace micropolar
           }
         stats.steps = step;
       }
+    stats.jacobian_difference = jacobian_difference;
     stats.final_time     = time;
     current_time         = time;
     stats.kinetic_energy = kinetic_energy();
@@ -352,6 +401,8 @@ namespace micropolar
     return stats;
   }
 
+  template double MicropolarProblem<2>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &, double, double, const std::array<double, 3> &);
+  template double MicropolarProblem<3>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &, double, double, const std::array<double, 3> &);
   template unsigned int MicropolarProblem<2>::solve_linear_system();
   template unsigned int MicropolarProblem<3>::solve_linear_system();
   template MicropolarProblem<2>::StepResult MicropolarProblem<2>::solve_step(double, double, const std::array<double, 3> &);

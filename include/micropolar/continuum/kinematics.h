@@ -3,6 +3,8 @@
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
 
+#include <array>
+
 namespace micropolar
 {
   using namespace dealii;
@@ -41,6 +43,21 @@ namespace micropolar
   double omega_hat_squared(double              grain_radius,
                            const RateMeasures &x,
                            double              rotational_coupling = 1.);
+
+  /**
+   * The rate measures flattened with the weights of the dissipation form,
+   * so that dissipation_form(a, x, y, c) = sum_k f(x)_k f(y)_k sign_k with
+   * sign_k = -1 for the divergence entry only. Entries: [0, 6) deviatoric
+   * strain rate, [6, 9) relative spin, [9, 12) curl of the spin, [12, 21)
+   * spin gradient, 21 divergence of the spin. The assembly uses it to form
+   * the dissipation of every pair of shape functions with one short dot
+   * product over the entries both can have.
+   */
+  using DissipationFeatures = std::array<double, 22>;
+
+  DissipationFeatures dissipation_features(double              grain_radius,
+                                           const RateMeasures &x,
+                                           double              rotational_coupling = 1.);
 
   /// The curl of w from its gradient: (curl w)_i = eps_ijk d_j w_k.
   Tensor<1, 3> curl_from_gradient(const Tensor<2, 3> &gradient);

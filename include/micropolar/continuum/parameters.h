@@ -131,6 +131,8 @@ namespace micropolar
     double          nonlinear_tolerance     = 1e-10;
     unsigned int    max_nonlinear_iterations = 30;
     bool            line_search              = true;
+    bool            nonlinear_verbose        = false;
+    bool            check_jacobian           = false;
 
     // linear solver
     LinearSolverType linear_solver            = LinearSolverType::direct;

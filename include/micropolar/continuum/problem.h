@@ -47,6 +47,7 @@ namespace micropolar
     double       assembly_time           = 0.;
     double       solve_time              = 0.;
     double       output_time             = 0.;
+    double       jacobian_difference     = 0.;
   };
 
   /**
@@ -108,6 +109,12 @@ namespace micropolar
     /// Solves the assembled system for newton_update; returns iterations.
     unsigned int solve_linear_system();
 
+    /// Relative difference of the assembled Jacobian and a finite difference.
+    double check_jacobian(const TrilinosWrappers::MPI::BlockVector &iterate,
+                          double                                    time,
+                          double                                    dt,
+                          const std::array<double, 3>              &bdf);
+
     StepResult solve_step(double time, double dt, const std::array<double, 3> &bdf);
 
     double kinetic_energy() const;
@@ -144,6 +151,7 @@ namespace micropolar
     TimerOutput timer;
     double      residual_norm = 0.;
     double      current_time  = 0.;
+    double      jacobian_difference = 0.;
     std::vector<std::pair<double, std::string>> vtu_records;
   };
 } // namespace micropolar
