@@ -1,1 +1,43 @@
 find_package(GTest REQUIRED)
+find_package(MPI REQUIRED)
+
+add_library(micropolar_test_support STATIC test_support.cc gtest_mpi_main.cc)
+target_link_libraries(micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
+target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+deal_ii_setup_target(micropolar_test_support)
+
+foreach(_name kinematics parameters verification mpi_consistency)
+  add_executable(test_${_name} test_${_name}.cc)
+  target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
+  deal_ii_setup_target(test_${_name})
+endforeach()
+
+set(_work ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME kinematics COMMAND test_kinematics WORKING_DIRECTORY ${_work})
+add_test(NAME parameters COMMAND test_parameters WORKING_DIRECTORY ${_work})
+add_test(NAME verification COMMAND test_verification WORKING_DIRECTORY ${_work})
+set_tests_properties(verification PROPERTIES TIMEOUT 1800)
+
+# The same scene on 1 and 2 MPI ranks.
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)
+add_test(NAME mpi_consistency_np2
+         COMMAND ${MPIEXEC_PROGRAM} --oversubscribe -np 2 $<TARGET_FILE:test_mpi_consistency>
+         WORKING_DIRECTORY ${_work})
+set_tests_properties(mpi_consistency_np2 PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  TIMEOUT 900)
+
+# Every parameter file of prm/ and benchmarks/ parses and checks.
+file(GLOB_RECURSE _prm_files RELATIVE ${CMAKE_SOURCE_DIR}
+     ${CMAKE_SOURCE_DIR}/prm/*.prm ${CMAKE_SOURCE_DIR}/benchmarks/*.prm)
+foreach(_file ${_prm_files})
+  string(REPLACE "/" "_" _test ${_file})
+  add_test(NAME check_${_test} COMMAND micropolar --check ${CMAKE_SOURCE_DIR}/${_file}
+           WORKING_DIRECTORY ${_work})
+endforeach()
+
+# The executable on bad input: exit code 2, a message naming the parameter,
+# no output folder created or changed.
+add_test(NAME bad_input_executable
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:micropolar> ${CMAKE_SOURCE_DIR}
+         WORKING_DIRECTORY ${_work})

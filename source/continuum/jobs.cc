@@ -179,6 +179,11 @@ namespace micropolar
   {
     Parameters::declare(handler);
     read_parameter_file(handler, file_name);
+    return parse_and_check(handler, file_name);
+  }
+
+  Parameters parse_and_check(ParameterHandler &handler, const std::string &file_name)
+  {
     Parameters prm;
     prm.parameter_file = file_name;
     prm.parse(handler);
@@ -187,7 +192,7 @@ namespace micropolar
     return prm;
   }
 
-  int run_continuum_job(const Parameters &prm, const ParameterHandler &handler, MPI_Comm comm)
+  int run_continuum_job(const Parameters &prm, const ParameterHandler &handler, MPI_Comm comm, Summary *summary_out)
   {
     const auto  start = std::chrono::steady_clock::now();
     const bool  rank0 = Utilities::MPI::this_mpi_process(comm) == 0;
@@ -225,6 +230,8 @@ namespace micropolar
     summary.set("wall_time_s", seconds_since(start));
     if (rank0)
       summary.write(dir + "/summary.json");
+    if (summary_out)
+      *summary_out = summary;
     return code;
   }
 } // namespace micropolar

@@ -792,7 +792,7 @@ namespace micropolar
     }
     try
       {
-        prm.parse_input(file_name, "", true, true);
+        prm.parse_input(file_name, "", false, false);
       }
     catch (const std::exception &e)
       {
@@ -807,12 +807,12 @@ namespace micropolar
           text = text.substr(0, end);
         std::string flat;
         for (const char c : text)
-          flat += (c == '\n' ? ' ' : c);
-        throw InputError("parameter file",
-                         file_name,
-                         "declared entries only (micropolar "
-                         "--print-parameters lists them): " +
-                           trim(flat));
+          if (!((c == ' ' || c == '\n') && (flat.empty() || flat.back() == ' ')))
+            flat += (c == '\n' ? ' ' : c);
+        throw InputError::with_message("parameter file",
+                                       "cannot read parameter file " + file_name + ": " + trim(flat) +
+                                         " (micropolar --print-parameters lists every entry with its "
+                                         "default and documentation)");
       }
   }
 } // namespace micropolar

@@ -12,6 +12,16 @@ namespace micropolar
     , parameter_name(parameter)
   {}
 
+  InputError::InputError(const std::string &parameter, const std::string &message, MessageTag)
+    : std::runtime_error(message)
+    , parameter_name(parameter)
+  {}
+
+  InputError InputError::with_message(const std::string &parameter, const std::string &message)
+  {
+    return InputError(parameter, message, MessageTag());
+  }
+
   void require(const bool         condition,
                const std::string &parameter,
                const std::string &value,

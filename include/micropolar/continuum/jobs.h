@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <micropolar/continuum/parameters.h>
+#include <micropolar/core/summary.h>
 
 namespace micropolar
 {
@@ -23,7 +24,14 @@ namespace micropolar
    */
   int run_continuum_job(const Parameters       &parameters,
                         const ParameterHandler &handler,
-                        MPI_Comm                communicator);
+                        MPI_Comm                communicator,
+                        Summary                *summary = nullptr);
+
+  /**
+   * Parses and checks what @p handler holds (after read_parameter_file, and
+   * any changes made through it).
+   */
+  Parameters parse_and_check(ParameterHandler &handler, const std::string &file_name);
 
   /// Reads, parses and checks a parameter file (all of it, mesh included).
   Parameters read_and_check(ParameterHandler &handler, const std::string &file_name);

@@ -18,10 +18,16 @@ namespace micropolar
                const std::string &value,
                const std::string &allowed);
 
+    /// An error that is not about one value, with its own full message.
+    static InputError with_message(const std::string &parameter, const std::string &message);
+
     /// The full path of the offending parameter, e.g. "material/grain radius".
     const std::string &parameter() const { return parameter_name; }
 
   private:
+    struct MessageTag
+    {};
+    InputError(const std::string &parameter, const std::string &message, MessageTag);
     std::string parameter_name;
   };
 

@@ -1,0 +1,49 @@
+// The same scene on 2 ranks (p4est, Trilinos) and on 1 rank gives the same
+// errors to 1e-10 relative. Run under mpirun -np 2: every rank also runs
+// the scene alone on MPI_COMM_SELF.
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+using namespace micropolar;
+using micropolar::testing::run_scene;
+
+namespace
+{
+  void expect_same(const Summary &a, const Summary &b, const std::vector<std::string> &names)
+  {
+    for (const auto &name : names)
+      EXPECT_NEAR(a.measure(name), b.measure(name), 1e-10 * std::abs(b.measure(name))) << name;
+  }
+
+  std::string rank_suffix()
+  {
+    return std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+  }
+} // namespace
+
+TEST(MpiConsistency, RunsOnTwoRanks)
+{
+  EXPECT_EQ(Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u);
+}
+
+TEST(MpiConsistency, PoiseuilleDirectSolver)
+{
+  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "4"}};
+  const Summary two = run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np2", changes, MPI_COMM_WORLD);
+  const Summary one =
+    run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
+  expect_same(two, one, {"velocity_l2_error", "spin_l2_error", "velocity_h1_error", "kinetic_energy"});
+}
+
+TEST(MpiConsistency, ManufacturedIterativeSolver)
+{
+  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "3"},
+                                                      {"linear solver/type", "fgmres"},
+                                                      {"linear solver/tolerance", "1e-13"},
+                                                      {"nonlinear solver/tolerance", "1e-13"}};
+  const Summary two = run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np2", changes, MPI_COMM_WORLD);
+  const Summary one =
+    run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
+  expect_same(two, one, {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
+}

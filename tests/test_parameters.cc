@@ -1,0 +1,180 @@
+// Bad input is rejected before any computation, with a message that names
+// the parameter (or file) and the allowed values.
+#include <micropolar/continuum/jobs.h>
+#include <micropolar/core/input_error.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+#include <filesystem>
+#include <fstream>
+
+using namespace micropolar;
+
+namespace
+{
+  /// The Poiseuille scene with one line appended (later lines win).
+  std::string write_scene(const std::string &name, const std::string &extra)
+  {
+    std::filesystem::create_directories("test_input");
+    const std::string file = "test_input/" + name + ".prm";
+    std::ofstream     out(file);
+    out << "include " << micropolar::testing::source_path("prm/micropolar_poiseuille.prm") << "\n"
+        << "subsection output\n  set directory = test_output/never_" << name << "\nend\n"
+        << extra << "\n";
+    return file;
+  }
+
+  /// Expects read_and_check to throw InputError naming @p parameter and @p allowed.
+  void expect_rejected(const std::string &name,
+                       const std::string &extra,
+                       const std::string &parameter,
+                       const std::string &allowed)
+  {
+    const std::string file = write_scene(name, extra);
+    try
+      {
+        ParameterHandler handler;
+        read_and_check(handler, file);
+        FAIL() << "accepted bad input: " << extra;
+      }
+    catch (const InputError &e)
+      {
+        const std::string message = e.what();
+        EXPECT_NE(message.find(parameter), std::string::npos) << message;
+        EXPECT_NE(message.find(allowed), std::string::npos) << message;
+      }
+    EXPECT_FALSE(std::filesystem::exists("test_output/never_" + name));
+  }
+} // namespace
+
+TEST(BadInput, GoodSceneIsAccepted)
+{
+  ParameterHandler handler;
+  EXPECT_NO_THROW(read_and_check(handler, write_scene("good", "")));
+}
+
+TEST(BadInput, UnknownParameter)
+{
+  expect_rejected("unknown", "subsection material\n set grain radiuss = 0.1\nend", "grain radiuss", "print-parameters");
+}
+
+TEST(BadInput, NonPositiveGrainRadius)
+{
+  expect_rejected("radius", "subsection material\n set grain radius = 0\nend", "material/grain radius", "> 0");
+}
+
+TEST(BadInput, NegativeViscosity)
+{
+  expect_rejected("chi",
+                  "subsection material\n subsection newtonian\n  set chi = -1\n end\nend",
+                  "material/newtonian/chi",
+                  "chi > 0");
+}
+
+TEST(BadInput, DegreeZero)
+{
+  expect_rejected("degree", "subsection discretization\n set pressure degree = 0\nend", "discretization/pressure degree", "from 1 to 4");
+}
+
+TEST(BadInput, UnknownLaw)
+{
+  expect_rejected("law", "subsection material\n set law = bingham\nend", "material/law", "newtonian");
+}
+
+TEST(BadInput, UnknownBoundaryType)
+{
+  expect_rejected("boundary",
+                  "subsection boundary conditions\n set velocity = 2: sticky, 3: no-slip\nend",
+                  "boundary conditions/velocity",
+                  "no-slip, prescribed, exact, traction-free");
+}
+
+TEST(BadInput, BoundaryIdNotInMesh)
+{
+  expect_rejected("boundary_id",
+                  "subsection boundary conditions\n set velocity = 7: no-slip\nend",
+                  "boundary conditions/velocity",
+                  "boundary ids of the mesh: 0, 1, 2, 3");
+}
+
+TEST(BadInput, WrongNumberOfComponents)
+{
+  expect_rejected("components",
+                  "subsection verification\n set exact solution = none\n set convergence cycles = 2\nend\n"
+                  "subsection scene\n set job = run\nend\n"
+                  "subsection loads\n set body force = 1\nend",
+                  "loads/body force",
+                  "2 expressions");
+}
+
+TEST(BadInput, UnparsableExpression)
+{
+  expect_rejected("expression",
+                  "subsection scene\n set job = run\nend\nsubsection verification\n set exact solution = none\nend\n"
+                  "subsection loads\n set body force = sin(x; 0\nend",
+                  "loads/body force",
+                  "expressions in x, y");
+}
+
+TEST(BadInput, MissingParameterFile)
+{
+  try
+    {
+      ParameterHandler handler;
+      read_and_check(handler, "test_input/does_not_exist.prm");
+      FAIL();
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("does_not_exist.prm"), std::string::npos);
+    }
+}
+
+TEST(BadInput, MissingMeshFile)
+{
+  expect_rejected("mesh_missing",
+                  "subsection geometry\n set mesh source = gmsh\n set mesh file = /nonexistent/channel.msh\nend",
+                  "geometry/mesh file",
+                  "an existing, readable Gmsh .msh file");
+}
+
+TEST(BadInput, UnparsableMeshFile)
+{
+  std::filesystem::create_directories("test_input");
+  {
+    std::ofstream out("test_input/broken.msh");
+    out << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\nthis is not a node\n";
+  }
+  expect_rejected("mesh_broken",
+                  "subsection geometry\n set mesh source = gmsh\n set mesh file = " +
+                    std::filesystem::absolute("test_input/broken.msh").string() + "\nend",
+                  "geometry/mesh file",
+                  "Gmsh .msh file");
+}
+
+TEST(BadInput, BadGeneratorArguments)
+{
+  expect_rejected("generator",
+                  "subsection geometry\n set generator arguments = 1,8 : 0,-1\nend",
+                  "geometry/generator arguments",
+                  "GridGenerator");
+}
+
+TEST(BadInput, ExistingOutputIsKeptWhenAsked)
+{
+  std::filesystem::create_directories("test_output/keep_me");
+  {
+    std::ofstream out("test_output/keep_me/result.txt");
+    out << "earlier result\n";
+  }
+  const std::string file = write_scene("keep", "subsection output\n set directory = test_output/keep_me\n"
+                                               " set replace existing output = false\nend");
+  ParameterHandler handler;
+  EXPECT_THROW(read_and_check(handler, file), InputError);
+  std::ifstream in("test_output/keep_me/result.txt");
+  std::string   line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "earlier result");
+}

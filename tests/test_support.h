@@ -1,0 +1,30 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/continuum/jobs.h>
+#include <micropolar/core/summary.h>
+
+#include <map>
+#include <string>
+
+namespace micropolar::testing
+{
+  /// A file of the source tree, e.g. source_path("prm/x.prm").
+  std::string source_path(const std::string &relative);
+
+  /**
+   * Runs the scene of @p prm_file in-process with some entries changed
+   * ("subsection/entry" -> value), writing into test_output/@p name, and
+   * returns its summary. Progress and timings are switched off.
+   */
+  Summary run_scene(const std::string                        &prm_file,
+                    const std::string                        &name,
+                    const std::map<std::string, std::string> &changes = {},
+                    MPI_Comm                                  communicator = MPI_COMM_WORLD,
+                    int                                      *exit_code    = nullptr);
+
+  /// Sets "a/b/entry" = value in @p handler.
+  void set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value);
+} // namespace micropolar::testing
