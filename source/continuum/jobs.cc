@@ -27,6 +27,11 @@ namespace micropolar
       summary.set_measure(prefix + "velocity_l2_relative_error", e.velocity_l2 / e.velocity_l2_norm);
       summary.set_measure(prefix + "velocity_h1_error", e.velocity_h1);
       summary.set_measure(prefix + "pressure_l2_error", e.pressure_l2);
+      summary.set_measure(prefix + "velocity_l2_norm", e.velocity_l2_norm);
+      summary.set_measure(prefix + "velocity_h1_norm", e.velocity_h1_norm);
+      summary.set_measure(prefix + "pressure_l2_norm", e.pressure_l2_norm);
+      if (spin)
+        summary.set_measure(prefix + "exact_spin_l2_norm", e.spin_l2_norm);
       if (spin)
         {
           summary.set_measure(prefix + "spin_l2_error", e.spin_l2);

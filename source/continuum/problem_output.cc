@@ -149,7 +149,7 @@ namespace micropolar
     ghosted = shifted;
     TrilinosWrappers::MPI::BlockVector zero(owned_partitioning, relevant_partitioning, mpi_communicator);
 
-    Vector<float> cellwise(triangulation.n_active_cells());
+    Vector<double> cellwise(triangulation.n_active_cells());
     auto norm = [&](const TrilinosWrappers::MPI::BlockVector &u,
                     const unsigned int                        first,
                     const unsigned int                        last,
@@ -206,7 +206,7 @@ namespace micropolar
     if (n_spin == 0)
       return 0.;
     const QGauss<dim>                 quadrature(fe->degree + 2);
-    Vector<float>                     cellwise(triangulation.n_active_cells());
+    Vector<double>                    cellwise(triangulation.n_active_cells());
     const ComponentSelectFunction<dim> mask(std::make_pair(dim, dim + n_spin), fe->n_components());
     VectorTools::integrate_difference(dof_handler,
                                       solution,

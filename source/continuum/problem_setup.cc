@@ -2,6 +2,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
@@ -219,19 +220,36 @@ namespace micropolar
                              locally_relevant_dofs.get_view(n_u, n_u + n_p)};
 
     // Pin one pressure unknown when no boundary fixes the pressure level:
-    // the first owned pressure dof that no other constraint touches.
+    // the unconstrained pressure dof at the lexicographically smallest
+    // support point, a choice independent of the partition into ranks.
     pinned_pressure_dof = numbers::invalid_dof_index;
     setup_constraints(0.);
     if (prm.pin_pressure)
       {
-        types::global_dof_index candidate = std::numeric_limits<types::global_dof_index>::max();
-        for (auto it = locally_owned_dofs.at(n_u); it != locally_owned_dofs.end(); ++it)
-          if (*it >= n_u && !zero_constraints.is_constrained(*it))
+        std::map<types::global_dof_index, Point<dim>> support_points;
+        DoFTools::map_dofs_to_support_points(StaticMappingQ1<dim>::mapping,
+                                             dof_handler,
+                                             support_points,
+                                             fe->component_mask(FEValuesExtractors::Scalar(pressure_component)));
+        auto smaller = [](const Point<dim> &x, const Point<dim> &y) {
+          for (unsigned int d = 0; d < dim; ++d)
+            if (std::abs(x[d] - y[d]) > 1e-12 * (1. + std::abs(y[d])))
+              return x[d] < y[d];
+          return false;
+        };
+        std::pair<Point<dim>, types::global_dof_index> best(Point<dim>(), numbers::invalid_dof_index);
+        for (const auto &[dof, point] : support_points)
+          if (locally_owned_dofs.is_element(dof) && !zero_constraints.is_constrained(dof) &&
+              (best.second == numbers::invalid_dof_index || smaller(point, best.first)))
+            best = {point, dof};
+        const auto all = Utilities::MPI::all_gather(mpi_communicator, best);
+        for (const auto &candidate : all)
+          if (candidate.second != numbers::invalid_dof_index &&
+              (pinned_pressure_dof == numbers::invalid_dof_index || smaller(candidate.first, best.first)))
             {
-              candidate = *it;
-              break;
+              best                = candidate;
+              pinned_pressure_dof = candidate.second;
             }
-        pinned_pressure_dof = Utilities::MPI::min(candidate, mpi_communicator);
         setup_constraints(0.);
       }
 
