@@ -5,6 +5,10 @@
 
 #include "test_support.h"
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 using namespace micropolar;
 using micropolar::testing::run_scene;
 
@@ -115,4 +119,117 @@ TEST(Manufactured, NewtonTangentIsConsistent)
       // quadratic convergence: few iterations per step
       EXPECT_LE(s.measure("nonlinear_iterations") / s.measure("steps"), 5.) << dimension << "D";
     }
+}
+
+// A step whose Newton iteration fails is retried with a cut time step; the
+// run then goes on (and the step grows back) and stays exact in time.
+TEST(NumericalFailure, StepIsCutAndRetried)
+{
+  int           code = -1;
+  const Summary s    = run_scene("prm/manufactured_2d.prm",
+                              "failure_cut",
+                              {{"verification/convergence cycles", "2"},
+                               {"time stepping/time step", "2"},
+                               {"time stepping/end time", "2"},
+                               {"nonlinear solver/max iterations", "3"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_GE(s.measure("step_cuts"), 1);
+  EXPECT_NEAR(s.measure("final_time"), 2., 1e-12);
+  EXPECT_GE(s.measure("velocity_l2_rate"), 2.8);
+}
+
+// When no cut helps, the run stops with a clear message and exit code 3.
+TEST(NumericalFailure, StopsCleanlyAfterBoundedCuts)
+{
+  int           code = -1;
+  const Summary s    = run_scene("prm/manufactured_2d.prm",
+                              "failure_stop",
+                              {{"verification/convergence cycles", "2"},
+                               {"time stepping/time step", "2"},
+                               {"time stepping/end time", "2"},
+                               {"time stepping/max step cuts", "3"},
+                               {"nonlinear solver/max iterations", "2"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  EXPECT_EQ(code, 3);
+  std::ifstream in("test_output/failure_stop/summary.json");
+  std::string   json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(json.find("failed after 3 step cuts"), std::string::npos);
+  EXPECT_NE(json.find("did not converge in 2 iterations"), std::string::npos);
+}
+
+// A NaN in the equations is detected: never written out as a result.
+TEST(NumericalFailure, NotANumberIsDetected)
+{
+  int code = -1;
+  run_scene("prm/micropolar_poiseuille.prm",
+            "failure_nan",
+            {{"scene/job", "run"},
+             {"verification/exact solution", "none"},
+             {"time stepping/scheme", "bdf1"},
+             {"time stepping/end time", "0.3"},
+             {"time stepping/max step cuts", "2"},
+             {"loads/body force", "1/(x-x); 0"}},
+            MPI_COMM_WORLD,
+            &code);
+  EXPECT_EQ(code, 3);
+  std::ifstream in("test_output/failure_nan/summary.json");
+  std::string   json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("not a number"), std::string::npos);
+  // only the initial state was written
+  EXPECT_TRUE(std::filesystem::exists("test_output/failure_nan/solution_0000.pvtu"));
+  EXPECT_FALSE(std::filesystem::exists("test_output/failure_nan/solution_0001.pvtu"));
+}
+
+// The same scene read from a Gmsh file gives the generator's result.
+TEST(Poiseuille, GmshMeshGivesTheSameResult)
+{
+  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "3"}};
+  const Summary generated = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_generated", changes);
+  const Summary read      = run_scene("prm/poiseuille_gmsh.prm", "poiseuille_gmsh", changes);
+  EXPECT_NEAR(read.measure("velocity_l2_error"), generated.measure("velocity_l2_error"), 1e-12);
+  EXPECT_NEAR(read.measure("spin_l2_error"), generated.measure("spin_l2_error"), 1e-12);
+}
+
+// The profile written across the channel against model.md 4.1, written out
+// here independently of the solver's exact-solution class.
+TEST(Poiseuille, ProfileMatchesEringenSolution)
+{
+  run_scene("prm/micropolar_poiseuille.prm", "poiseuille_profile", {{"verification/convergence cycles", "5"}});
+  const double a = 0.25, chi = 1., G = 1., h = 1.;
+  const double mu = -chi / 10., kappa = chi / 2., gamma = 2. * a * a * chi / 5.;
+  const double lambda = std::sqrt(kappa * (2. * mu + kappa) / (gamma * (mu + kappa)));
+  EXPECT_NEAR(lambda, std::sqrt(15.) / (4. * a), 1e-12);
+  const double K = G / (2. * mu + kappa);
+  std::ifstream in("test_output/poiseuille_profile/profile_0000.csv");
+  std::string   line;
+  std::getline(in, line); // time
+  std::getline(in, line); // header
+  EXPECT_EQ(line, "s,x,y,velocity_x,velocity_y,spin,pressure");
+  unsigned int rows = 0;
+  double       max_u = 0., max_du = 0., max_dw = 0.;
+  while (std::getline(in, line))
+    {
+      std::vector<double> v;
+      std::stringstream   stream(line);
+      std::string         item;
+      while (std::getline(stream, item, ','))
+        v.push_back(std::stod(item));
+      ASSERT_EQ(v.size(), 7u);
+      const double y = v[2];
+      const double u = K * (h * h - y * y - kappa * h / ((mu + kappa) * lambda) *
+                                              (std::cosh(lambda * h) - std::cosh(lambda * y)) / std::sinh(lambda * h));
+      const double w = K * (y - h * std::sinh(lambda * y) / std::sinh(lambda * h));
+      max_u  = std::max(max_u, std::abs(u));
+      max_du = std::max(max_du, std::abs(v[3] - u));
+      max_dw = std::max(max_dw, std::abs(v[5] - w));
+      ++rows;
+    }
+  EXPECT_EQ(rows, 81u);
+  EXPECT_LT(max_du, 1e-5 * max_u);
+  EXPECT_LT(max_dw, 1e-5 * max_u);
+  EXPECT_GT(max_u, 1.); // a real flow: u(0) = 10/3 (1 - ...)
 }

@@ -418,6 +418,12 @@ namespace micropolar
                         Patterns::Anything(),
                         "Write fields every n steps (0: final state only).");
       prm.declare_entry("progress", "true", Patterns::Bool(), "Print a progress line per step.");
+      prm.declare_entry("profile",
+                        "",
+                        Patterns::Anything(),
+                        "Sample the fields along a line with every VTU output, "
+                        "into profile_NNNN.csv: 'start : end : points', e.g. "
+                        "'0.1,-1 : 0.1,1 : 101' (empty: no profile).");
       prm.declare_entry("print timings",
                         "true",
                         Patterns::Bool(),
@@ -664,6 +670,36 @@ namespace micropolar
     vtu_interval  = get_count(prm, "output/", "vtu interval", 0, 1000000);
     progress      = prm.get_bool("progress");
     print_timings = prm.get_bool("print timings");
+    profile       = trim(prm.get("profile"));
+    if (!profile.empty())
+      {
+        const auto parts = split_list(profile, ':');
+        const std::string allowed = "'start : end : points' with points of " + std::to_string(dimension) +
+                                    " coordinates and 2..100000 points";
+        require(parts.size() == 3, "output/profile", profile, allowed);
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            const auto coordinates = split_list(parts[k], ',');
+            require(coordinates.size() == dimension, "output/profile", profile, allowed);
+            for (const auto &c : coordinates)
+              try
+                {
+                  std::stod(c);
+                }
+              catch (const std::exception &)
+                {
+                  throw InputError("output/profile", profile, allowed);
+                }
+          }
+        int n = 0;
+        try
+          {
+            n = std::stoi(parts[2]);
+          }
+        catch (const std::exception &)
+          {}
+        require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
+      }
     prm.leave_subsection();
 
     prm.enter_subsection("verification");
@@ -790,12 +826,19 @@ namespace micropolar
               file_name,
               "an existing, readable parameter file");
     }
+    // 'include' lines are resolved relative to the folder of the file
+    namespace fs          = std::filesystem;
+    const fs::path absolute = fs::absolute(file_name);
+    const fs::path previous = fs::current_path();
     try
       {
-        prm.parse_input(file_name, "", false, false);
+        fs::current_path(absolute.parent_path());
+        prm.parse_input(absolute.string(), "", false, false);
+        fs::current_path(previous);
       }
     catch (const std::exception &e)
       {
+        fs::current_path(previous);
         // deal.II's message names the file, the line and the entry; keep
         // its "Additional information" part, without the stack trace.
         std::string text = e.what();

@@ -3,6 +3,8 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <sstream>
+
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
 
@@ -85,6 +87,7 @@ namespace micropolar
           }
       }
     system_rhs = 0.;
+    non_finite_location.clear();
 
     const QGauss<dim> quadrature(fe->degree + 1);
     FEValues<dim>     fe_values(*fe,
@@ -354,6 +357,12 @@ namespace micropolar
               }
           }
 
+        if (!std::isfinite(cell_rhs.l2_norm()) && non_finite_location.empty())
+          {
+            std::ostringstream where;
+            where << "cell centred at (" << cell->center() << ")";
+            non_finite_location = where.str();
+          }
         cell->get_dof_indices(dof_indices);
         zero_constraints.distribute_local_to_global(cell_rhs, dof_indices, system_rhs);
         if (with_matrix)

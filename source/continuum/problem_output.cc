@@ -1,5 +1,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -121,6 +123,8 @@ namespace micropolar
     flags.cycle = index;
     data_out.set_flags(flags);
     const std::string pvtu = data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
+    if (!prm.profile.empty())
+      write_profile(directory, index, time);
     vtu_records.emplace_back(time, pvtu);
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
@@ -128,6 +132,76 @@ namespace micropolar
         DataOutBase::write_pvd_record(pvd, vtu_records);
         write_file_atomically(directory + "/solution.pvd", pvd.str());
       }
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::write_profile(const std::string &directory,
+                                             const unsigned int index,
+                                             const double       time) const
+  {
+    const auto   parts = split_list(prm.profile, ':');
+    Point<dim>   start, end;
+    const auto   a = split_list(parts[0], ','), b = split_list(parts[1], ',');
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        start[d] = std::stod(a[d]);
+        end[d]   = std::stod(b[d]);
+      }
+    const unsigned int n_points     = std::stoi(parts[2]);
+    const unsigned int n_components = fe->n_components();
+    // each rank evaluates the points in its own cells; a point on a
+    // partition boundary is averaged over the ranks that found it
+    std::vector<double> values(n_points * (n_components + 1), 0.);
+    for (unsigned int k = 0; k < n_points; ++k)
+      {
+        const Point<dim> x = start + (end - start) * (double(k) / (n_points - 1));
+        try
+          {
+            const auto found = GridTools::find_active_cell_around_point(StaticMappingQ1<dim>::mapping, dof_handler, x);
+            if (!found.first->is_locally_owned())
+              continue;
+            const Quadrature<dim> point(GeometryInfo<dim>::project_to_unit_cell(found.second));
+            FEValues<dim>         fe_values(*fe, point, update_values);
+            fe_values.reinit(found.first);
+            std::vector<Vector<double>> value(1, Vector<double>(n_components));
+            fe_values.get_function_values(solution, value);
+            for (unsigned int c = 0; c < n_components; ++c)
+              values[k * (n_components + 1) + c] = value[0][c];
+            values[k * (n_components + 1) + n_components] = 1.;
+          }
+        catch (...)
+          {
+            // not in this rank's part of the mesh
+          }
+      }
+    Utilities::MPI::sum(values, mpi_communicator, values);
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
+      return;
+    std::ostringstream csv;
+    csv << "# time = " << time << "\ns";
+    const char *axes[] = {"x", "y", "z"};
+    for (unsigned int d = 0; d < dim; ++d)
+      csv << ',' << axes[d];
+    for (unsigned int d = 0; d < dim; ++d)
+      csv << ",velocity_" << axes[d];
+    for (unsigned int s = 0; s < n_spin; ++s)
+      csv << ",spin" << (n_spin == 1 ? "" : std::string("_") + axes[s]);
+    csv << ",pressure\n";
+    csv.precision(12);
+    for (unsigned int k = 0; k < n_points; ++k)
+      {
+        const double     weight = values[k * (n_components + 1) + n_components];
+        const Point<dim> x      = start + (end - start) * (double(k) / (n_points - 1));
+        if (weight == 0.)
+          continue; // outside the mesh
+        csv << (x - start).norm();
+        for (unsigned int d = 0; d < dim; ++d)
+          csv << ',' << x[d];
+        for (unsigned int c = 0; c < n_components; ++c)
+          csv << ',' << values[k * (n_components + 1) + c] / weight;
+        csv << '\n';
+      }
+    write_file_atomically(directory + "/profile_" + Utilities::int_to_string(index, 4) + ".csv", csv.str());
   }
 
   template <int dim>
@@ -220,6 +294,8 @@ namespace micropolar
 
   template void MicropolarProblem<2>::output_results(const std::string &, unsigned int, double);
   template void MicropolarProblem<3>::output_results(const std::string &, unsigned int, double);
+  template void MicropolarProblem<2>::write_profile(const std::string &, unsigned int, double) const;
+  template void MicropolarProblem<3>::write_profile(const std::string &, unsigned int, double) const;
   template SolutionErrors MicropolarProblem<2>::compute_errors() const;
   template SolutionErrors MicropolarProblem<3>::compute_errors() const;
   template double MicropolarProblem<2>::kinetic_energy() const;

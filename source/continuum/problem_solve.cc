@@ -199,7 +199,11 @@ namespace micropolar
         residual_norm = system_rhs.l2_norm();
         if (!std::isfinite(residual_norm))
           {
-            result.reason = "the residual is not a number (NaN or infinite)";
+            std::string where;
+            for (const auto &location : Utilities::MPI::all_gather(mpi_communicator, non_finite_location))
+              if (where.empty() && !location.empty())
+                where = " in the " + location;
+            result.reason = "the residual is not a number (NaN or infinite)" + where;
             return result;
           }
         if (it == 0)

@@ -146,6 +146,7 @@ namespace micropolar
     bool         write_vtu               = true;
     bool         progress                = true;
     bool         print_timings           = true;
+    std::string  profile; // "x0,y0 : x1,y1 : n", empty: none
 
     // verification
     ExactSolutionKind exact_solution       = ExactSolutionKind::none;

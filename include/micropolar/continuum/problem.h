@@ -120,6 +120,7 @@ namespace micropolar
     double kinetic_energy() const;
     double spin_norm() const;
     void   output_results(const std::string &directory, unsigned int index, double time);
+    void   write_profile(const std::string &directory, unsigned int index, double time) const;
 
     const Parameters &prm;
     MPI_Comm          mpi_communicator;
@@ -151,6 +152,7 @@ namespace micropolar
     TimerOutput timer;
     double      residual_norm = 0.;
     double      current_time  = 0.;
+    std::string non_finite_location; // first cell with a NaN in the last assembly
     double      jacobian_difference = 0.;
     std::vector<std::pair<double, std::string>> vtu_records;
   };
