@@ -233,3 +233,15 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
   EXPECT_LT(max_dw, 1e-5 * max_u);
   EXPECT_GT(max_u, 1.); // a real flow: u(0) = 10/3 (1 - ...)
 }
+
+// The steady manufactured problem (no time derivative in the forcing),
+// with convective inertia: Newton on the steady equations.
+TEST(Manufactured, SteadyConvergesAtOptimalRate2D)
+{
+  const Summary s = run_scene("prm/manufactured_2d.prm",
+                              "manufactured_2d_steady",
+                              {{"time stepping/scheme", "steady"}, {"verification/convergence cycles", "4"}});
+  EXPECT_GE(s.measure("velocity_l2_rate"), 2.8);
+  EXPECT_GE(s.measure("spin_l2_rate"), 2.8);
+  EXPECT_GE(s.measure("pressure_l2_rate"), 1.8);
+}

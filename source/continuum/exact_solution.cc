@@ -251,13 +251,26 @@ namespace micropolar
     , chi(prm.law->evaluate(LawState()).chi)
     , convective(prm.convective_inertia)
     , micropolar(prm.spin)
+    , transient(prm.time_scheme != TimeScheme::steady)
   {}
+
+  template <int dim>
+  double ManufacturedSolution<dim>::time_factor() const
+  {
+    return transient ? 1. + this->get_time() : 1.;
+  }
+
+  template <int dim>
+  double ManufacturedSolution<dim>::time_derivative_factor() const
+  {
+    return transient ? 1. : 0.;
+  }
 
   template <int dim>
   double ManufacturedSolution<dim>::value(const Point<dim>  &p,
                                           const unsigned int component) const
   {
-    const double             g = 1. + this->get_time();
+    const double             g = time_factor();
     const ManufacturedFields m = manufactured_fields(dim);
     double                   v;
     Tensor<1, 3>             gradient;
@@ -275,7 +288,7 @@ namespace micropolar
   Tensor<1, dim> ManufacturedSolution<dim>::gradient(const Point<dim>  &p,
                                                      const unsigned int component) const
   {
-    const double             g = 1. + this->get_time();
+    const double             g = time_factor();
     const ManufacturedFields m = manufactured_fields(dim);
     double                   v;
     Tensor<1, 3>             gradient;
@@ -297,7 +310,7 @@ namespace micropolar
   {
     // rho b = rho dv/dt + rho (grad v) v - div(3/10 chi E) + chi/2 curl r + grad p
     // with v = g V, g = 1 + t (strong form of the weak problem, constant chi)
-    const double                g = 1. + this->get_time();
+    const double                g = time_factor();
     const ManufacturedFields    m = manufactured_fields(dim);
     Tensor<1, 3>                V, W, grad_P;
     Tensor<2, 3>                grad_V, grad_W, hess_P;
@@ -310,7 +323,7 @@ namespace micropolar
     const Tensor<1, 3> lap_V      = laplacian(hess_V);
     const Tensor<1, 3> grad_div_V = gradient_of_divergence(hess_V);
     Tensor<1, 3>       rho_b =
-      density * V - 0.3 * chi * (0.5 * lap_V + grad_div_V / 6.) * g + grad_P * g;
+      density * time_derivative_factor() * V - 0.3 * chi * (0.5 * lap_V + grad_div_V / 6.) * g + grad_P * g;
     if (convective)
       rho_b += density * g * g * (grad_V * V);
     if (micropolar)
@@ -332,7 +345,7 @@ namespace micropolar
       return Tensor<1, 3>();
     // rho l = rho 2/5 a^2 (dw/dt + (grad w) v) - chi r
     //         + a^2/10 chi (2 grad div w - 4 lap w)
-    const double                g = 1. + this->get_time();
+    const double                g = time_factor();
     const double                a = grain_radius;
     const ManufacturedFields    m = manufactured_fields(dim);
     Tensor<1, 3>                V, W;
@@ -342,7 +355,7 @@ namespace micropolar
     evaluate_field(m.spin, p, W, grad_W, hess_W);
     const Tensor<1, 3> r = 0.5 * curl(grad_V) - W;
     Tensor<1, 3>       rho_l =
-      density * 0.4 * a * a * W - chi * r * g +
+      density * time_derivative_factor() * 0.4 * a * a * W - chi * r * g +
       0.1 * a * a * chi *
         (2. * gradient_of_divergence(hess_W) - 4. * laplacian(hess_W)) * g;
     if (convective)

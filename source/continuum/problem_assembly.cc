@@ -114,7 +114,9 @@ namespace micropolar
     const double rho        = prm.density;
     const double spin_inertia = 0.4 * a * a * rho;
     const double inv_dt       = transient ? 1. / dt : 0.;
-    const double viscosity_factor = 3. / 20. + (micropolar ? coupling / 4. : 0.);
+    // Schur complement B A^-1 B^T on gradient fields: the deviatoric
+    // operator -div(3/10 chi E) maps grad phi to -chi/5 grad lap phi
+    const double viscosity_factor = 0.2;
 
     if (exact_solution)
       exact_solution->set_time(time);

@@ -64,9 +64,10 @@ namespace micropolar
   /**
    * A smooth manufactured solution on the unit square or cube with every
    * term active: divergence-free velocity, spin with non-zero divergence and
-   * curl, pressure of zero mean, all growing linearly in time (1 + t) so
-   * that BDF1 and BDF2 are exact in time and the errors measured are those
-   * of the space discretization. The body force and couple come from the
+   * curl, pressure of zero mean, all growing linearly in time (1 + t) in a
+   * transient scene, so that BDF1 and BDF2 are exact in time and the errors
+   * measured are those of the space discretization (constant in a steady
+   * scene). The body force and couple come from the
    * strong form of the equations (constant chi), written out independently
    * of the weak form the solver assembles.
    */
@@ -82,8 +83,12 @@ namespace micropolar
     Tensor<1, 3>   body_couple(const Point<dim> &p) const override;
 
   private:
+    /// 1 + t in a transient scene, 1 in a steady one (then no time derivative)
+    double time_factor() const;
+    double time_derivative_factor() const;
+
     double density, grain_radius, chi;
-    bool   convective, micropolar;
+    bool   convective, micropolar, transient;
   };
 
   template <int dim>
