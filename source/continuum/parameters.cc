@@ -402,6 +402,11 @@ namespace micropolar
                         "(block preconditioner with AMG, large problems).");
       prm.declare_entry("tolerance", "1e-10", Patterns::Anything(), "Relative tolerance of fgmres (> 0, < 1).");
       prm.declare_entry("max iterations", "1000", Patterns::Anything(), "fgmres iterations (1..100000).");
+      prm.declare_entry("restart",
+                        "200",
+                        Patterns::Anything(),
+                        "Krylov vectors kept by fgmres before a restart (2..1000); memory is "
+                        "restart times the size of the solution.");
     }
     prm.leave_subsection();
 
@@ -661,6 +666,7 @@ namespace micropolar
             "a number in (0, 1)");
     max_linear_iterations =
       get_count(prm, "linear solver/", "max iterations", 1, 100000);
+    krylov_restart = get_count(prm, "linear solver/", "restart", 2, 1000);
     prm.leave_subsection();
 
     prm.enter_subsection("output");

@@ -113,6 +113,7 @@ namespace micropolar
         amg_data.higher_order_elements = true;
         amg_data.smoother_sweeps       = 2;
         amg_data.aggregation_threshold = 0.02;
+        amg_data.w_cycle               = true; // iterations flatter in the mesh size than with V-cycles
         amg_data.constant_modes        = constant_modes;
         TrilinosWrappers::PreconditionAMG velocity_amg;
         velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
@@ -128,7 +129,7 @@ namespace micropolar
                               false,
                               false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
-          control, SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(100));
+          control, SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(prm.krylov_restart));
         newton_update = 0.;
         solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
         iterations = control.last_step();

@@ -138,6 +138,7 @@ namespace micropolar
     LinearSolverType linear_solver            = LinearSolverType::direct;
     double           linear_tolerance         = 1e-10;
     unsigned int     max_linear_iterations    = 1000;
+    unsigned int     krylov_restart           = 200;
 
     // output
     std::string  output_directory;
