@@ -30,6 +30,7 @@ set_tests_properties(mpi_consistency_np2 PROPERTIES
 # Every parameter file of prm/ and benchmarks/ parses and checks.
 file(GLOB_RECURSE _prm_files RELATIVE ${CMAKE_SOURCE_DIR}
      ${CMAKE_SOURCE_DIR}/prm/*.prm ${CMAKE_SOURCE_DIR}/benchmarks/*.prm)
+list(FILTER _prm_files EXCLUDE REGEX "/results/")
 foreach(_file ${_prm_files})
   string(REPLACE "/" "_" _test ${_file})
   add_test(NAME check_${_test} COMMAND micropolar --check ${CMAKE_SOURCE_DIR}/${_file}

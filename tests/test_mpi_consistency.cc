@@ -13,7 +13,9 @@ using micropolar::testing::run_scene;
 namespace
 {
   /// pairs of (measure, the norm of the field it is measured on)
-  void expect_same(const Summary &a, const Summary &b, const std::vector<std::pair<std::string, std::string>> &names)
+  void expect_same(const Summary                                          &a,
+                   const Summary                                          &b,
+                   const std::vector<std::pair<std::string, std::string>> &names)
   {
     for (const auto &[name, norm] : names)
       {
@@ -37,9 +39,10 @@ TEST(MpiConsistency, RunsOnTwoRanks)
 TEST(MpiConsistency, PoiseuilleDirectSolver)
 {
   const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "4"}};
-  const Summary two = run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np2", changes, MPI_COMM_WORLD);
-  const Summary one =
-    run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
+  const Summary                            two =
+    run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np2", changes, MPI_COMM_WORLD);
+  const Summary one = run_scene(
+    "prm/micropolar_poiseuille.prm", "mpi_poiseuille_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
   expect_same(two,
               one,
               {{"velocity_l2_error", "velocity_l2_norm"},
@@ -54,9 +57,10 @@ TEST(MpiConsistency, ManufacturedIterativeSolver)
                                                       {"linear solver/type", "fgmres"},
                                                       {"linear solver/tolerance", "1e-14"},
                                                       {"nonlinear solver/tolerance", "1e-14"}};
-  const Summary two = run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np2", changes, MPI_COMM_WORLD);
-  const Summary one =
-    run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
+  const Summary                            two =
+    run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np2", changes, MPI_COMM_WORLD);
+  const Summary one = run_scene(
+    "prm/manufactured_2d.prm", "mpi_manufactured_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
   expect_same(two,
               one,
               {{"velocity_l2_error", "velocity_l2_norm"},

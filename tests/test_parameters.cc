@@ -57,12 +57,16 @@ TEST(BadInput, GoodSceneIsAccepted)
 
 TEST(BadInput, UnknownParameter)
 {
-  expect_rejected("unknown", "subsection material\n set grain radiuss = 0.1\nend", "grain radiuss", "print-parameters");
+  expect_rejected("unknown",
+                  "subsection material\n set grain radiuss = 0.1\nend",
+                  "grain radiuss",
+                  "print-parameters");
 }
 
 TEST(BadInput, NonPositiveGrainRadius)
 {
-  expect_rejected("radius", "subsection material\n set grain radius = 0\nend", "material/grain radius", "> 0");
+  expect_rejected(
+    "radius", "subsection material\n set grain radius = 0\nend", "material/grain radius", "> 0");
 }
 
 TEST(BadInput, NegativeViscosity)
@@ -75,12 +79,16 @@ TEST(BadInput, NegativeViscosity)
 
 TEST(BadInput, DegreeZero)
 {
-  expect_rejected("degree", "subsection discretization\n set pressure degree = 0\nend", "discretization/pressure degree", "from 1 to 4");
+  expect_rejected("degree",
+                  "subsection discretization\n set pressure degree = 0\nend",
+                  "discretization/pressure degree",
+                  "from 1 to 4");
 }
 
 TEST(BadInput, UnknownLaw)
 {
-  expect_rejected("law", "subsection material\n set law = bingham\nend", "material/law", "newtonian");
+  expect_rejected(
+    "law", "subsection material\n set law = bingham\nend", "material/law", "newtonian");
 }
 
 TEST(BadInput, UnknownBoundaryType)
@@ -101,18 +109,20 @@ TEST(BadInput, BoundaryIdNotInMesh)
 
 TEST(BadInput, WrongNumberOfComponents)
 {
-  expect_rejected("components",
-                  "subsection verification\n set exact solution = none\n set convergence cycles = 2\nend\n"
-                  "subsection scene\n set job = run\nend\n"
-                  "subsection loads\n set body force = 1\nend",
-                  "loads/body force",
-                  "2 expressions");
+  expect_rejected(
+    "components",
+    "subsection verification\n set exact solution = none\n set convergence cycles = 2\nend\n"
+    "subsection scene\n set job = run\nend\n"
+    "subsection loads\n set body force = 1\nend",
+    "loads/body force",
+    "2 expressions");
 }
 
 TEST(BadInput, UnparsableExpression)
 {
   expect_rejected("expression",
-                  "subsection scene\n set job = run\nend\nsubsection verification\n set exact solution = none\nend\n"
+                  "subsection scene\n set job = run\nend\nsubsection verification\n set exact "
+                  "solution = none\nend\n"
                   "subsection loads\n set body force = sin(x; 0\nend",
                   "loads/body force",
                   "expressions in x, y");
@@ -134,10 +144,11 @@ TEST(BadInput, MissingParameterFile)
 
 TEST(BadInput, MissingMeshFile)
 {
-  expect_rejected("mesh_missing",
-                  "subsection geometry\n set mesh source = gmsh\n set mesh file = /nonexistent/channel.msh\nend",
-                  "geometry/mesh file",
-                  "an existing, readable Gmsh .msh file");
+  expect_rejected(
+    "mesh_missing",
+    "subsection geometry\n set mesh source = gmsh\n set mesh file = /nonexistent/channel.msh\nend",
+    "geometry/mesh file",
+    "an existing, readable Gmsh .msh file");
 }
 
 TEST(BadInput, UnparsableMeshFile)
@@ -169,9 +180,10 @@ TEST(BadInput, ExistingOutputIsKeptWhenAsked)
     std::ofstream out("test_output/keep_me/result.txt");
     out << "earlier result\n";
   }
-  const std::string file = write_scene("keep", "subsection output\n set directory = test_output/keep_me\n"
-                                               " set replace existing output = false\nend");
-  ParameterHandler handler;
+  const std::string file = write_scene("keep",
+                                       "subsection output\n set directory = test_output/keep_me\n"
+                                       " set replace existing output = false\nend");
+  ParameterHandler  handler;
   EXPECT_THROW(read_and_check(handler, file), InputError);
   std::ifstream in("test_output/keep_me/result.txt");
   std::string   line;

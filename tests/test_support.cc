@@ -11,7 +11,8 @@ namespace micropolar::testing
     return std::string(MICROPOLAR_SOURCE_DIR) + "/" + relative;
   }
 
-  void set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value)
+  void
+  set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value)
   {
     const auto parts = split_list(path, '/');
     for (std::size_t i = 0; i + 1 < parts.size(); ++i)
@@ -35,7 +36,7 @@ namespace micropolar::testing
     set_entry(handler, "output/print timings", "false");
     for (const auto &[path, value] : changes)
       set_entry(handler, path, value);
-    const Parameters prm  = parse_and_check(handler, source_path(prm_file));
+    const Parameters prm = parse_and_check(handler, source_path(prm_file));
     Summary          summary;
     const int        code = run_continuum_job(prm, handler, communicator, &summary);
     if (exit_code)

@@ -21,10 +21,11 @@ namespace micropolar::testing
    */
   Summary run_scene(const std::string                        &prm_file,
                     const std::string                        &name,
-                    const std::map<std::string, std::string> &changes = {},
+                    const std::map<std::string, std::string> &changes      = {},
                     MPI_Comm                                  communicator = MPI_COMM_WORLD,
                     int                                      *exit_code    = nullptr);
 
   /// Sets "a/b/entry" = value in @p handler.
-  void set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value);
+  void
+  set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value);
 } // namespace micropolar::testing

@@ -28,9 +28,10 @@ TEST(Poiseuille, ConvergesAtOptimalRateDegree1)
 // Q3-Q2: rates at least k + 1.8 = 3.8.
 TEST(Poiseuille, ConvergesAtOptimalRateDegree2)
 {
-  const Summary s = run_scene("prm/micropolar_poiseuille.prm",
-                              "poiseuille_k2",
-                              {{"discretization/pressure degree", "2"}, {"verification/convergence cycles", "5"}});
+  const Summary s =
+    run_scene("prm/micropolar_poiseuille.prm",
+              "poiseuille_k2",
+              {{"discretization/pressure degree", "2"}, {"verification/convergence cycles", "5"}});
   EXPECT_GE(s.measure("velocity_l2_rate"), 3.8);
   EXPECT_GE(s.measure("spin_l2_rate"), 3.8);
   EXPECT_LT(s.measure("velocity_l2_relative_error"), 1e-7);
@@ -53,17 +54,21 @@ TEST(Poiseuille, ClassicalLimitIsTheStokesParabola)
 // spin, driven only through the coupling, vanishes.
 TEST(Poiseuille, SpinDecouplesAsCouplingVanishes)
 {
-  const std::map<std::string, std::string> base = {{"scene/job", "run"}, {"geometry/global refinements", "3"}};
-  auto with = [&](const std::string &c) {
-    auto changes = base;
+  const std::map<std::string, std::string> base = {{"scene/job", "run"},
+                                                   {"geometry/global refinements", "3"}};
+  auto                                     with = [&](const std::string &c) {
+    auto changes                                   = base;
     changes["material/rotational coupling factor"] = c;
     return changes;
   };
-  const Summary coupled   = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_coupled", with("1"));
-  const Summary weak      = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_weak", with("1e-4"));
-  const Summary decoupled = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_decoupled", with("1e-8"));
-  const double  ratio_weak      = weak.measure("spin_l2_norm") / coupled.measure("spin_l2_norm");
-  const double  ratio_decoupled = decoupled.measure("spin_l2_norm") / coupled.measure("spin_l2_norm");
+  const Summary coupled =
+    run_scene("prm/micropolar_poiseuille.prm", "poiseuille_coupled", with("1"));
+  const Summary weak = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_weak", with("1e-4"));
+  const Summary decoupled =
+    run_scene("prm/micropolar_poiseuille.prm", "poiseuille_decoupled", with("1e-8"));
+  const double ratio_weak = weak.measure("spin_l2_norm") / coupled.measure("spin_l2_norm");
+  const double ratio_decoupled =
+    decoupled.measure("spin_l2_norm") / coupled.measure("spin_l2_norm");
   EXPECT_LT(ratio_weak, 1e-2);
   EXPECT_LT(ratio_decoupled, 1e-3 * ratio_weak);
   // against the exact solution with the same (weak) coupling
@@ -75,14 +80,20 @@ TEST(Poiseuille, SpinDecouplesAsCouplingVanishes)
 // direct solver's answer to its tolerance.
 TEST(Poiseuille, IterativeSolverAgreesWithDirect)
 {
-  const std::map<std::string, std::string> base = {{"scene/job", "run"}, {"geometry/global refinements", "3"}};
-  auto changes = base;
-  changes["linear solver/type"]      = "fgmres";
-  changes["linear solver/tolerance"] = "1e-12";
-  const Summary direct    = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_direct", base);
-  const Summary iterative = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_fgmres", changes);
-  EXPECT_NEAR(iterative.measure("velocity_l2_error"), direct.measure("velocity_l2_error"), 1e-9 * direct.measure("velocity_l2_error"));
-  EXPECT_NEAR(iterative.measure("spin_l2_error"), direct.measure("spin_l2_error"), 1e-9 * direct.measure("spin_l2_error"));
+  const std::map<std::string, std::string> base    = {{"scene/job", "run"},
+                                                      {"geometry/global refinements", "3"}};
+  auto                                     changes = base;
+  changes["linear solver/type"]                    = "fgmres";
+  changes["linear solver/tolerance"]               = "1e-12";
+  const Summary direct = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_direct", base);
+  const Summary iterative =
+    run_scene("prm/micropolar_poiseuille.prm", "poiseuille_fgmres", changes);
+  EXPECT_NEAR(iterative.measure("velocity_l2_error"),
+              direct.measure("velocity_l2_error"),
+              1e-9 * direct.measure("velocity_l2_error"));
+  EXPECT_NEAR(iterative.measure("spin_l2_error"),
+              direct.measure("spin_l2_error"),
+              1e-9 * direct.measure("spin_l2_error"));
   EXPECT_GT(iterative.measure("linear_iterations"), 1);
 }
 
@@ -129,9 +140,9 @@ TEST(NumericalFailure, StepIsCutAndRetried)
   const Summary s    = run_scene("prm/manufactured_2d.prm",
                               "failure_cut",
                               {{"verification/convergence cycles", "2"},
-                               {"time stepping/time step", "2"},
-                               {"time stepping/end time", "2"},
-                               {"nonlinear solver/max iterations", "3"}},
+                                  {"time stepping/time step", "2"},
+                                  {"time stepping/end time", "2"},
+                                  {"nonlinear solver/max iterations", "3"}},
                               MPI_COMM_WORLD,
                               &code);
   EXPECT_EQ(code, 0);
@@ -147,10 +158,10 @@ TEST(NumericalFailure, StopsCleanlyAfterBoundedCuts)
   const Summary s    = run_scene("prm/manufactured_2d.prm",
                               "failure_stop",
                               {{"verification/convergence cycles", "2"},
-                               {"time stepping/time step", "2"},
-                               {"time stepping/end time", "2"},
-                               {"time stepping/max step cuts", "3"},
-                               {"nonlinear solver/max iterations", "2"}},
+                                  {"time stepping/time step", "2"},
+                                  {"time stepping/end time", "2"},
+                                  {"time stepping/max step cuts", "3"},
+                                  {"nonlinear solver/max iterations", "2"}},
                               MPI_COMM_WORLD,
                               &code);
   EXPECT_EQ(code, 3);
@@ -188,8 +199,9 @@ TEST(NumericalFailure, NotANumberIsDetected)
 TEST(Poiseuille, GmshMeshGivesTheSameResult)
 {
   const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "3"}};
-  const Summary generated = run_scene("prm/micropolar_poiseuille.prm", "poiseuille_generated", changes);
-  const Summary read      = run_scene("prm/poiseuille_gmsh.prm", "poiseuille_gmsh", changes);
+  const Summary                            generated =
+    run_scene("prm/micropolar_poiseuille.prm", "poiseuille_generated", changes);
+  const Summary read = run_scene("prm/poiseuille_gmsh.prm", "poiseuille_gmsh", changes);
   EXPECT_NEAR(read.measure("velocity_l2_error"), generated.measure("velocity_l2_error"), 1e-12);
   EXPECT_NEAR(read.measure("spin_l2_error"), generated.measure("spin_l2_error"), 1e-12);
 }
@@ -198,18 +210,20 @@ TEST(Poiseuille, GmshMeshGivesTheSameResult)
 // here independently of the solver's exact-solution class.
 TEST(Poiseuille, ProfileMatchesEringenSolution)
 {
-  run_scene("prm/micropolar_poiseuille.prm", "poiseuille_profile", {{"verification/convergence cycles", "5"}});
+  run_scene("prm/micropolar_poiseuille.prm",
+            "poiseuille_profile",
+            {{"verification/convergence cycles", "5"}});
   const double a = 0.25, chi = 1., G = 1., h = 1.;
   const double mu = -chi / 10., kappa = chi / 2., gamma = 2. * a * a * chi / 5.;
   const double lambda = std::sqrt(kappa * (2. * mu + kappa) / (gamma * (mu + kappa)));
   EXPECT_NEAR(lambda, std::sqrt(15.) / (4. * a), 1e-12);
-  const double K = G / (2. * mu + kappa);
+  const double  K = G / (2. * mu + kappa);
   std::ifstream in("test_output/poiseuille_profile/profile_0000.csv");
   std::string   line;
   std::getline(in, line); // time
   std::getline(in, line); // header
   EXPECT_EQ(line, "s,x,y,velocity_x,velocity_y,spin,pressure");
-  unsigned int rows = 0;
+  unsigned int rows  = 0;
   double       max_u = 0., max_du = 0., max_dw = 0.;
   while (std::getline(in, line))
     {
@@ -220,12 +234,14 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
         v.push_back(std::stod(item));
       ASSERT_EQ(v.size(), 7u);
       const double y = v[2];
-      const double u = K * (h * h - y * y - kappa * h / ((mu + kappa) * lambda) *
-                                              (std::cosh(lambda * h) - std::cosh(lambda * y)) / std::sinh(lambda * h));
+      const double u =
+        K * (h * h - y * y -
+             kappa * h / ((mu + kappa) * lambda) * (std::cosh(lambda * h) - std::cosh(lambda * y)) /
+               std::sinh(lambda * h));
       const double w = K * (y - h * std::sinh(lambda * y) / std::sinh(lambda * h));
-      max_u  = std::max(max_u, std::abs(u));
-      max_du = std::max(max_du, std::abs(v[3] - u));
-      max_dw = std::max(max_dw, std::abs(v[5] - w));
+      max_u          = std::max(max_u, std::abs(u));
+      max_du         = std::max(max_du, std::abs(v[3] - u));
+      max_dw         = std::max(max_dw, std::abs(v[5] - w));
       ++rows;
     }
   EXPECT_EQ(rows, 81u);
@@ -238,9 +254,10 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
 // with convective inertia: Newton on the steady equations.
 TEST(Manufactured, SteadyConvergesAtOptimalRate2D)
 {
-  const Summary s = run_scene("prm/manufactured_2d.prm",
-                              "manufactured_2d_steady",
-                              {{"time stepping/scheme", "steady"}, {"verification/convergence cycles", "4"}});
+  const Summary s =
+    run_scene("prm/manufactured_2d.prm",
+              "manufactured_2d_steady",
+              {{"time stepping/scheme", "steady"}, {"verification/convergence cycles", "4"}});
   EXPECT_GE(s.measure("velocity_l2_rate"), 2.8);
   EXPECT_GE(s.measure("spin_l2_rate"), 2.8);
   EXPECT_GE(s.measure("pressure_l2_rate"), 1.8);

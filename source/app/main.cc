@@ -31,8 +31,8 @@ int main(int argc, char **argv)
 {
   using namespace micropolar;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const MPI_Comm                           comm  = MPI_COMM_WORLD;
-  const bool                               rank0 = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  const MPI_Comm                           comm = MPI_COMM_WORLD;
+  const bool rank0 = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
 
   if (argc < 2)
     {
@@ -60,7 +60,8 @@ int main(int argc, char **argv)
   std::vector<std::string> files;
   for (int i = check_only ? 2 : 1; i < argc; ++i)
     files.emplace_back(argv[i]);
-  if (files.empty() || (!check_only && files.size() > 1) || (!check_only && files[0].rfind("--", 0) == 0))
+  if (files.empty() || (!check_only && files.size() > 1) ||
+      (!check_only && files[0].rfind("--", 0) == 0))
     {
       if (rank0)
         {

@@ -4,8 +4,9 @@
 namespace micropolar
 {
   NewtonianLaw::NewtonianLaw(const double chi)
-    : chi(chi)
-  {}
+      : chi(chi)
+  {
+  }
 
   LawResponse NewtonianLaw::evaluate(const LawState &) const
   {
@@ -30,8 +31,7 @@ namespace micropolar
     prm.leave_subsection();
   }
 
-  std::unique_ptr<ConstitutiveLaw> create_law(const std::string &name,
-                                              ParameterHandler  &prm)
+  std::unique_ptr<ConstitutiveLaw> create_law(const std::string &name, ParameterHandler &prm)
   {
     if (name == "newtonian")
       {

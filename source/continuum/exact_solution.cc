@@ -7,18 +7,19 @@ namespace micropolar
 {
   template <int dim>
   ExactSolution<dim>::ExactSolution(const unsigned int n_spin_components)
-    : Function<dim>(dim + n_spin_components + 1)
-    , n_spin(n_spin_components)
-  {}
+      : Function<dim>(dim + n_spin_components + 1)
+      , n_spin(n_spin_components)
+  {
+  }
 
   // ---------------------------------------------------------------- Poiseuille
 
   template <int dim>
   PoiseuilleSolution<dim>::PoiseuilleSolution(const Parameters &prm)
-    : ExactSolution<dim>(prm.n_spin_components())
-    , force_per_mass(prm.poiseuille_force / prm.density)
-    , half_width(prm.poiseuille_half_width)
-    , micropolar(prm.spin)
+      : ExactSolution<dim>(prm.n_spin_components())
+      , force_per_mass(prm.poiseuille_force / prm.density)
+      , half_width(prm.poiseuille_half_width)
+      , micropolar(prm.spin)
   {
     const double chi     = prm.law->evaluate(LawState()).chi;
     const double c       = prm.rotational_coupling;
@@ -29,8 +30,7 @@ namespace micropolar
     prefactor            = prm.poiseuille_force / (2. * mu_e + kappa_e);
     if (micropolar && c > 0)
       {
-        lambda = std::sqrt(kappa_e * (2. * mu_e + kappa_e) /
-                           (gamma_e * (mu_e + kappa_e)));
+        lambda       = std::sqrt(kappa_e * (2. * mu_e + kappa_e) / (gamma_e * (mu_e + kappa_e)));
         layer_factor = kappa_e * half_width / ((mu_e + kappa_e) * lambda);
       }
     else
@@ -48,8 +48,7 @@ namespace micropolar
       return prefactor * (h * h - y * y);
     return prefactor *
            (h * h - y * y -
-            layer_factor * (std::cosh(lambda * h) - std::cosh(lambda * y)) /
-              std::sinh(lambda * h));
+            layer_factor * (std::cosh(lambda * h) - std::cosh(lambda * y)) / std::sinh(lambda * h));
   }
 
   template <int dim>
@@ -57,8 +56,7 @@ namespace micropolar
   {
     if (lambda == 0.)
       return -2. * prefactor * y;
-    return prefactor * (-2. * y + layer_factor * lambda *
-                                    std::sinh(lambda * y) /
+    return prefactor * (-2. * y + layer_factor * lambda * std::sinh(lambda * y) /
                                     std::sinh(lambda * half_width));
   }
 
@@ -67,8 +65,7 @@ namespace micropolar
   {
     if (lambda == 0.)
       return 0.;
-    return prefactor * (y - half_width * std::sinh(lambda * y) /
-                              std::sinh(lambda * half_width));
+    return prefactor * (y - half_width * std::sinh(lambda * y) / std::sinh(lambda * half_width));
   }
 
   template <int dim>
@@ -76,13 +73,12 @@ namespace micropolar
   {
     if (lambda == 0.)
       return 0.;
-    return prefactor * (1. - half_width * lambda * std::cosh(lambda * y) /
-                               std::sinh(lambda * half_width));
+    return prefactor *
+           (1. - half_width * lambda * std::cosh(lambda * y) / std::sinh(lambda * half_width));
   }
 
   template <int dim>
-  double PoiseuilleSolution<dim>::value(const Point<dim>  &p,
-                                        const unsigned int component) const
+  double PoiseuilleSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
   {
     // spin about z: component dim in 2D, dim + 2 in 3D
     const unsigned int spin_z = dim == 2 ? dim : dim + 2;
@@ -148,7 +144,7 @@ namespace micropolar
             df[d]  = cosine[d] ? -M_PI * s : M_PI * c;
             ddf[d] = -M_PI * M_PI * f[d];
           }
-        value = amplitude * f[0] * f[1] * f[2];
+        value    = amplitude * f[0] * f[1] * f[2];
         gradient = Tensor<1, 3>();
         hessian  = Tensor<2, 3>();
         for (unsigned int i = 0; i < dim; ++i)
@@ -161,9 +157,7 @@ namespace micropolar
               {
                 double hij = amplitude;
                 for (unsigned int d = 0; d < 3; ++d)
-                  hij *= (d == i && d == j) ? ddf[d] :
-                         (d == i || d == j) ? df[d] :
-                                              f[d];
+                  hij *= (d == i && d == j) ? ddf[d] : (d == i || d == j) ? df[d] : f[d];
                 hessian[i][j] = hij;
               }
           }
@@ -245,14 +239,15 @@ namespace micropolar
 
   template <int dim>
   ManufacturedSolution<dim>::ManufacturedSolution(const Parameters &prm)
-    : ExactSolution<dim>(prm.n_spin_components())
-    , density(prm.density)
-    , grain_radius(prm.grain_radius)
-    , chi(prm.law->evaluate(LawState()).chi)
-    , convective(prm.convective_inertia)
-    , micropolar(prm.spin)
-    , transient(prm.time_scheme != TimeScheme::steady)
-  {}
+      : ExactSolution<dim>(prm.n_spin_components())
+      , density(prm.density)
+      , grain_radius(prm.grain_radius)
+      , chi(prm.law->evaluate(LawState()).chi)
+      , convective(prm.convective_inertia)
+      , micropolar(prm.spin)
+      , transient(prm.time_scheme != TimeScheme::steady)
+  {
+  }
 
   template <int dim>
   double ManufacturedSolution<dim>::time_factor() const
@@ -267,8 +262,7 @@ namespace micropolar
   }
 
   template <int dim>
-  double ManufacturedSolution<dim>::value(const Point<dim>  &p,
-                                          const unsigned int component) const
+  double ManufacturedSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
   {
     const double             g = time_factor();
     const ManufacturedFields m = manufactured_fields(dim);
@@ -322,8 +316,8 @@ namespace micropolar
 
     const Tensor<1, 3> lap_V      = laplacian(hess_V);
     const Tensor<1, 3> grad_div_V = gradient_of_divergence(hess_V);
-    Tensor<1, 3>       rho_b =
-      density * time_derivative_factor() * V - 0.3 * chi * (0.5 * lap_V + grad_div_V / 6.) * g + grad_P * g;
+    Tensor<1, 3>       rho_b      = density * time_derivative_factor() * V -
+                         0.3 * chi * (0.5 * lap_V + grad_div_V / 6.) * g + grad_P * g;
     if (convective)
       rho_b += density * g * g * (grad_V * V);
     if (micropolar)
@@ -356,16 +350,14 @@ namespace micropolar
     const Tensor<1, 3> r = 0.5 * curl(grad_V) - W;
     Tensor<1, 3>       rho_l =
       density * time_derivative_factor() * 0.4 * a * a * W - chi * r * g +
-      0.1 * a * a * chi *
-        (2. * gradient_of_divergence(hess_W) - 4. * laplacian(hess_W)) * g;
+      0.1 * a * a * chi * (2. * gradient_of_divergence(hess_W) - 4. * laplacian(hess_W)) * g;
     if (convective)
       rho_l += density * 0.4 * a * a * g * g * (grad_W * V);
     return rho_l / density;
   }
 
   template <int dim>
-  std::unique_ptr<ExactSolution<dim>>
-  create_exact_solution(const Parameters &prm)
+  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters &prm)
   {
     switch (prm.exact_solution)
       {

@@ -21,10 +21,14 @@ namespace micropolar
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
-    void add_errors(Summary &summary, const SolutionErrors &e, const bool spin, const std::string &prefix)
+    void add_errors(Summary              &summary,
+                    const SolutionErrors &e,
+                    const bool            spin,
+                    const std::string    &prefix)
     {
       summary.set_measure(prefix + "velocity_l2_error", e.velocity_l2);
-      summary.set_measure(prefix + "velocity_l2_relative_error", e.velocity_l2 / e.velocity_l2_norm);
+      summary.set_measure(prefix + "velocity_l2_relative_error",
+                          e.velocity_l2 / e.velocity_l2_norm);
       summary.set_measure(prefix + "velocity_h1_error", e.velocity_h1);
       summary.set_measure(prefix + "pressure_l2_error", e.pressure_l2);
       summary.set_measure(prefix + "velocity_l2_norm", e.velocity_l2_norm);
@@ -67,8 +71,8 @@ namespace micropolar
           MicropolarProblem<dim> problem(prm, comm);
           problem.make_mesh(0);
           problem.setup_system();
-          pcout << "scene " << prm.scene_name << ": " << dim << "D, " << problem.n_cells() << " cells, "
-                << problem.n_dofs() << " unknowns" << std::endl;
+          pcout << "scene " << prm.scene_name << ": " << dim << "D, " << problem.n_cells()
+                << " cells, " << problem.n_dofs() << " unknowns" << std::endl;
           const RunStatistics stats = problem.run(dir);
           summary.set("n_dofs", problem.n_dofs());
           summary.set("n_cells", problem.n_cells());
@@ -88,11 +92,12 @@ namespace micropolar
       // convergence study
       struct Row
       {
-        double h, n_dofs, vl2, vh1, wl2, pl2, wall;
+        double         h, n_dofs, vl2, vh1, wl2, pl2, wall;
         SolutionErrors errors;
       };
       std::vector<Row> rows;
-      pcout << "cycle  cells      unknowns   h          |v-vh|/|v|   |w-wh|/|w|   |p-ph|" << std::endl;
+      pcout << "cycle  cells      unknowns   h          |v-vh|/|v|   |w-wh|/|w|   |p-ph|"
+            << std::endl;
       for (unsigned int cycle = 0; cycle < prm.convergence_cycles; ++cycle)
         {
           const auto             start = std::chrono::steady_clock::now();
@@ -132,13 +137,14 @@ namespace micropolar
                                  {"nonlinear_iterations", stats.nonlinear_iterations},
                                  {"linear_iterations", stats.linear_iterations},
                                  {"wall_time_s", row.wall}});
-          pcout << std::setw(5) << cycle << "  " << std::setw(9) << problem.n_cells() << "  " << std::setw(9)
-                << problem.n_dofs() << "  " << std::scientific << std::setprecision(3) << row.h << "  "
-                << e.velocity_l2 / e.velocity_l2_norm << "    " << (spin ? e.spin_l2 / e.spin_l2_norm : 0.)
-                << "    " << e.pressure_l2 << std::defaultfloat << std::setprecision(6);
+          pcout << std::setw(5) << cycle << "  " << std::setw(9) << problem.n_cells() << "  "
+                << std::setw(9) << problem.n_dofs() << "  " << std::scientific
+                << std::setprecision(3) << row.h << "  " << e.velocity_l2 / e.velocity_l2_norm
+                << "    " << (spin ? e.spin_l2 / e.spin_l2_norm : 0.) << "    " << e.pressure_l2
+                << std::defaultfloat << std::setprecision(6);
           if (prm.print_timings)
-            pcout << "  " << std::fixed << std::setprecision(2) << row.wall << " s" << std::defaultfloat
-                  << std::setprecision(6);
+            pcout << "  " << std::fixed << std::setprecision(2) << row.wall << " s"
+                  << std::defaultfloat << std::setprecision(6);
           pcout << std::endl;
           if (last)
             {
@@ -152,11 +158,12 @@ namespace micropolar
       // rates: the smallest of the pairwise rates over the last three
       // cycles, and the least-squares slope over them
       auto rates = [&](const std::string &name, double Row::*error) {
-        const std::size_t n = rows.size();
+        const std::size_t n       = rows.size();
         double            minimum = std::numeric_limits<double>::infinity();
         for (std::size_t c = (n >= 3 ? n - 2 : 1); c < n; ++c)
           minimum = std::min(minimum,
-                             std::log(rows[c - 1].*error / rows[c].*error) / std::log(rows[c - 1].h / rows[c].h));
+                             std::log(rows[c - 1].*error / rows[c].*error) /
+                               std::log(rows[c - 1].h / rows[c].h));
         const std::size_t first = n >= 3 ? n - 3 : 0;
         double            sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
         for (std::size_t c = first; c < n; ++c)
@@ -167,8 +174,8 @@ namespace micropolar
         const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
         summary.set_measure(name + "_rate", minimum);
         summary.set_measure(name + "_rate_fit", slope);
-        pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares " << slope << ")"
-              << std::setprecision(6) << std::endl;
+        pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
+              << slope << ")" << std::setprecision(6) << std::endl;
       };
       rates("velocity_l2", &Row::vl2);
       rates("velocity_h1", &Row::vh1);
@@ -197,7 +204,10 @@ namespace micropolar
     return prm;
   }
 
-  int run_continuum_job(const Parameters &prm, const ParameterHandler &handler, MPI_Comm comm, Summary *summary_out)
+  int run_continuum_job(const Parameters       &prm,
+                        const ParameterHandler &handler,
+                        MPI_Comm                comm,
+                        Summary                *summary_out)
   {
     const auto  start = std::chrono::steady_clock::now();
     const bool  rank0 = Utilities::MPI::this_mpi_process(comm) == 0;

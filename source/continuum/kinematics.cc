@@ -15,16 +15,13 @@ namespace micropolar
     return curl;
   }
 
-  double dissipation_form(const double        a,
-                          const RateMeasures &x,
-                          const RateMeasures &y,
-                          const double        c)
+  double
+  dissipation_form(const double a, const RateMeasures &x, const RateMeasures &y, const double c)
   {
-    const Tensor<1, 3> curl_x = curl_from_gradient(x.spin_gradient);
-    const Tensor<1, 3> curl_y = curl_from_gradient(y.spin_gradient);
-    const double curvature = curl_x * curl_y +
-                             3. * scalar_product(x.spin_gradient,
-                                                 y.spin_gradient) -
+    const Tensor<1, 3> curl_x    = curl_from_gradient(x.spin_gradient);
+    const Tensor<1, 3> curl_y    = curl_from_gradient(y.spin_gradient);
+    const double       curvature = curl_x * curl_y +
+                             3. * scalar_product(x.spin_gradient, y.spin_gradient) -
                              trace(x.spin_gradient) * trace(y.spin_gradient);
     return 0.3 * (x.deviatoric_strain_rate * y.deviatoric_strain_rate) +
            c * (x.relative_spin * y.relative_spin) + 0.1 * a * a * curvature;
@@ -35,19 +32,17 @@ namespace micropolar
     return dissipation_form(a, x, x, c);
   }
 
-  DissipationFeatures dissipation_features(const double        a,
-                                           const RateMeasures &x,
-                                           const double        c)
+  DissipationFeatures dissipation_features(const double a, const RateMeasures &x, const double c)
   {
     DissipationFeatures f;
     const double        diagonal = std::sqrt(0.3), off_diagonal = std::sqrt(0.6);
     const auto         &E = x.deviatoric_strain_rate;
-    f[0] = diagonal * E[0][0];
-    f[1] = diagonal * E[1][1];
-    f[2] = diagonal * E[2][2];
-    f[3] = off_diagonal * E[0][1];
-    f[4] = off_diagonal * E[0][2];
-    f[5] = off_diagonal * E[1][2];
+    f[0]                  = diagonal * E[0][0];
+    f[1]                  = diagonal * E[1][1];
+    f[2]                  = diagonal * E[2][2];
+    f[3]                  = off_diagonal * E[0][1];
+    f[4]                  = off_diagonal * E[0][2];
+    f[5]                  = off_diagonal * E[1][2];
     const double coupling = std::sqrt(c);
     for (unsigned int d = 0; d < 3; ++d)
       f[6 + d] = coupling * x.relative_spin[d];
@@ -76,9 +71,9 @@ namespace micropolar
                              const Tensor<1, 3> &spin,
                              const Tensor<2, 3> &spin_gradient)
   {
-    RateMeasures m;
+    RateMeasures                m;
     const SymmetricTensor<2, 3> strain_rate = symmetrize(velocity_gradient);
-    m.deviatoric_strain_rate = deviator(strain_rate);
+    m.deviatoric_strain_rate                = deviator(strain_rate);
     // 1/2 curl v from the skew part of the velocity gradient
     m.relative_spin = 0.5 * curl_from_gradient(velocity_gradient) - spin;
     m.spin_gradient = spin_gradient;
@@ -104,16 +99,15 @@ namespace micropolar
           {
             const double phi = 2. * M_PI * k / n_phi;
             Tensor<1, 3> nu;
-            nu[0] = s * std::cos(phi);
-            nu[1] = s * std::sin(phi);
-            nu[2] = z;
-            const Tensor<1, 3> Lnu = L * nu;
+            nu[0]                                = s * std::cos(phi);
+            nu[1]                                = s * std::sin(phi);
+            nu[2]                                = z;
+            const Tensor<1, 3> Lnu               = L * nu;
             const Tensor<1, 3> tangential_strain = Lnu - (nu * Lnu) * nu;
             const Tensor<1, 3> Gnu               = G * nu;
             const Tensor<1, 3> xi =
               2. * a *
-              (tangential_strain - cross_product_3d(w, nu) -
-               a * cross_product_3d(Gnu, nu));
+              (tangential_strain - cross_product_3d(w, nu) - a * cross_product_3d(Gnu, nu));
             sum += wq / n_phi * (xi * xi);
           }
       }

@@ -26,8 +26,8 @@ namespace micropolar
     }
 
     template <typename Enum>
-    Enum select(const std::string                                &parameter,
-                const std::string                                &value,
+    Enum select(const std::string                               &parameter,
+                const std::string                               &value,
                 const std::vector<std::pair<std::string, Enum>> &choices)
     {
       std::string allowed;
@@ -40,8 +40,7 @@ namespace micropolar
       throw InputError(parameter, value, allowed);
     }
 
-    types::boundary_id parse_boundary_id(const std::string &parameter,
-                                         const std::string &text)
+    types::boundary_id parse_boundary_id(const std::string &parameter, const std::string &text)
     {
       try
         {
@@ -51,15 +50,16 @@ namespace micropolar
             return static_cast<types::boundary_id>(id);
         }
       catch (const std::exception &)
-        {}
+        {
+        }
       throw InputError(parameter, text, "a boundary id, an integer 0..254");
     }
 
     // Parses "2: no-slip, 3: prescribed" into a map id -> condition.
     template <typename Condition>
     std::map<types::boundary_id, Condition>
-    parse_conditions(const std::string &parameter,
-                     const std::string &text,
+    parse_conditions(const std::string                                    &parameter,
+                     const std::string                                    &text,
                      const std::vector<std::pair<std::string, Condition>> &choices)
     {
       std::map<types::boundary_id, Condition> conditions;
@@ -70,12 +70,8 @@ namespace micropolar
                   parameter,
                   item,
                   "a list of 'boundary id: type' pairs separated by commas");
-          const auto id =
-            parse_boundary_id(parameter, trim(item.substr(0, colon)));
-          require(conditions.count(id) == 0,
-                  parameter,
-                  item,
-                  "each boundary id at most once");
+          const auto id = parse_boundary_id(parameter, trim(item.substr(0, colon)));
+          require(conditions.count(id) == 0, parameter, item, "each boundary id at most once");
           conditions[id] = select(parameter, trim(item.substr(colon + 1)), choices);
         }
       return conditions;
@@ -93,8 +89,7 @@ namespace micropolar
       require(parts.size() == n_components,
               parameter,
               expression,
-              std::to_string(n_components) +
-                " expressions separated by ';' (one per component)");
+              std::to_string(n_components) + " expressions separated by ';' (one per component)");
       std::map<std::string, double> constants;
       for (const auto &c : split_list(constants_text, ','))
         {
@@ -115,10 +110,8 @@ namespace micropolar
       try
         {
           FunctionParser<dim> f(n_components);
-          f.initialize(FunctionParser<dim>::default_variable_names() + ",t",
-                       parts,
-                       constants,
-                       true);
+          f.initialize(
+            FunctionParser<dim>::default_variable_names() + ",t", parts, constants, true);
           Point<dim> p;
           for (unsigned int d = 0; d < dim; ++d)
             p[d] = 0.1234 + 0.1 * d;
@@ -129,8 +122,7 @@ namespace micropolar
         {
           throw InputError(parameter,
                            expression,
-                           "expressions in x, y" +
-                             std::string(dim == 3 ? ", z" : "") +
+                           "expressions in x, y" + std::string(dim == 3 ? ", z" : "") +
                              " and t that muparser can evaluate");
         }
     }
@@ -148,13 +140,12 @@ namespace micropolar
             }
           catch (...)
             {
-              throw InputError(
-                "geometry/generator arguments",
-                p.generator_name + "(" + p.generator_arguments + ")",
-                "a deal.II GridGenerator function name and its arguments "
-                "separated by ':' (see the deal.II GridGenerator "
-                "documentation), valid in dimension " +
-                  std::to_string(dim));
+              throw InputError("geometry/generator arguments",
+                               p.generator_name + "(" + p.generator_arguments + ")",
+                               "a deal.II GridGenerator function name and its arguments "
+                               "separated by ':' (see the deal.II GridGenerator "
+                               "documentation), valid in dimension " +
+                                 std::to_string(dim));
             }
         }
       else
@@ -188,22 +179,18 @@ namespace micropolar
             }
           catch (...)
             {
-              throw InputError("geometry/mesh file",
-                               p.mesh_file,
-                               "a Gmsh .msh file that deal.II can read");
+              throw InputError(
+                "geometry/mesh file", p.mesh_file, "a Gmsh .msh file that deal.II can read");
             }
         }
-      require(tria.n_active_cells() > 0,
-              "geometry",
-              p.mesh_source,
-              "a mesh with at least one cell");
+      require(
+        tria.n_active_cells() > 0, "geometry", p.mesh_source, "a mesh with at least one cell");
       const auto ids = tria.get_boundary_ids();
       return {ids.begin(), ids.end()};
     }
   } // namespace
 
-  std::vector<std::string> split_list(const std::string &text,
-                                      const char         separator)
+  std::vector<std::string> split_list(const std::string &text, const char separator)
   {
     std::vector<std::string> parts;
     std::stringstream        stream(text);
@@ -216,14 +203,13 @@ namespace micropolar
 
   void Parameters::declare(ParameterHandler &prm)
   {
-    prm.declare_entry("dimension",
-                      "2",
-                      Patterns::Anything(),
-                      "Space dimension: 2 (plane flow, scalar spin) or 3.");
+    prm.declare_entry(
+      "dimension", "2", Patterns::Anything(), "Space dimension: 2 (plane flow, scalar spin) or 3.");
 
     prm.enter_subsection("scene");
     {
-      prm.declare_entry("name", "unnamed", Patterns::Anything(), "Name of the scene, reported in summary.json.");
+      prm.declare_entry(
+        "name", "unnamed", Patterns::Anything(), "Name of the scene, reported in summary.json.");
       prm.declare_entry("job",
                         "run",
                         Patterns::Anything(),
@@ -247,10 +233,8 @@ namespace micropolar
                         Patterns::Anything(),
                         "Grain radius a (> 0): the couple-stress length; the "
                         "spin inertia per unit mass is 2/5 a^2.");
-      prm.declare_entry("law",
-                        "newtonian",
-                        Patterns::Anything(),
-                        "Constitutive law by name. Allowed: newtonian.");
+      prm.declare_entry(
+        "law", "newtonian", Patterns::Anything(), "Constitutive law by name. Allowed: newtonian.");
       prm.declare_entry("convective inertia",
                         "true",
                         Patterns::Bool(),
@@ -291,7 +275,8 @@ namespace micropolar
                         Patterns::Anything(),
                         "Arguments of the GridGenerator function separated "
                         "by ':', e.g. '1,8 : 0,-1 : 0.25,1 : true'.");
-      prm.declare_entry("mesh file", "", Patterns::Anything(), "Gmsh .msh file when mesh source = gmsh.");
+      prm.declare_entry(
+        "mesh file", "", Patterns::Anything(), "Gmsh .msh file when mesh source = gmsh.");
       prm.declare_entry("global refinements",
                         "0",
                         Patterns::Anything(),
@@ -335,10 +320,8 @@ namespace micropolar
 
     prm.enter_subsection("loads");
     {
-      prm.declare_entry("body force",
-                        "",
-                        Patterns::Anything(),
-                        "Body force per unit mass b: dim expressions.");
+      prm.declare_entry(
+        "body force", "", Patterns::Anything(), "Body force per unit mass b: dim expressions.");
       prm.declare_entry("body couple",
                         "",
                         Patterns::Anything(),
@@ -354,8 +337,14 @@ namespace micropolar
 
     prm.enter_subsection("initial state");
     {
-      prm.declare_entry("velocity", "", Patterns::Anything(), "Initial velocity: dim expressions separated by ';' (empty: zero).");
-      prm.declare_entry("spin", "", Patterns::Anything(), "Initial spin: 1 expression in 2D, 3 in 3D (empty: zero).");
+      prm.declare_entry("velocity",
+                        "",
+                        Patterns::Anything(),
+                        "Initial velocity: dim expressions separated by ';' (empty: zero).");
+      prm.declare_entry("spin",
+                        "",
+                        Patterns::Anything(),
+                        "Initial spin: 1 expression in 2D, 3 in 3D (empty: zero).");
     }
     prm.leave_subsection();
 
@@ -369,7 +358,8 @@ namespace micropolar
                         Patterns::Anything(),
                         "How often a failed step is retried with a cut time "
                         "step before the run stops (0..20).");
-      prm.declare_entry("step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
+      prm.declare_entry(
+        "step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
     }
     prm.leave_subsection();
 
@@ -382,9 +372,12 @@ namespace micropolar
                         "Relative residual tolerance (> 0, < 1), relative "
                         "to the residual at the start of the step and the "
                         "load.");
-      prm.declare_entry("max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
-      prm.declare_entry("line search", "true", Patterns::Bool(), "Backtracking line search on the residual norm.");
-      prm.declare_entry("verbose", "false", Patterns::Bool(), "Print the residual of every iteration.");
+      prm.declare_entry(
+        "max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
+      prm.declare_entry(
+        "line search", "true", Patterns::Bool(), "Backtracking line search on the residual norm.");
+      prm.declare_entry(
+        "verbose", "false", Patterns::Bool(), "Print the residual of every iteration.");
       prm.declare_entry("check jacobian",
                         "false",
                         Patterns::Bool(),
@@ -400,8 +393,10 @@ namespace micropolar
                         Patterns::Anything(),
                         "direct (sparse LU, small problems) or fgmres "
                         "(block preconditioner with AMG, large problems).");
-      prm.declare_entry("tolerance", "1e-10", Patterns::Anything(), "Relative tolerance of fgmres (> 0, < 1).");
-      prm.declare_entry("max iterations", "1000", Patterns::Anything(), "fgmres iterations (1..100000).");
+      prm.declare_entry(
+        "tolerance", "1e-10", Patterns::Anything(), "Relative tolerance of fgmres (> 0, < 1).");
+      prm.declare_entry(
+        "max iterations", "1000", Patterns::Anything(), "fgmres iterations (1..100000).");
       prm.declare_entry("restart",
                         "200",
                         Patterns::Anything(),
@@ -446,8 +441,12 @@ namespace micropolar
                         "When set, the body force, body couple and 'exact' "
                         "boundary values come from it and errors are "
                         "measured.");
-      prm.declare_entry("convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
-      prm.declare_entry("poiseuille force", "1", Patterns::Anything(), "Body force G = rho b_x of the Poiseuille solution (> 0).");
+      prm.declare_entry(
+        "convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
+      prm.declare_entry("poiseuille force",
+                        "1",
+                        Patterns::Anything(),
+                        "Body force G = rho b_x of the Poiseuille solution (> 0).");
       prm.declare_entry("poiseuille half width",
                         "1",
                         Patterns::Anything(),
@@ -458,9 +457,7 @@ namespace micropolar
 
   namespace
   {
-    double get_number(ParameterHandler  &prm,
-                      const std::string &path,
-                      const std::string &entry)
+    double get_number(ParameterHandler &prm, const std::string &path, const std::string &entry)
     {
       const std::string text = trim(prm.get(entry));
       try
@@ -471,7 +468,8 @@ namespace micropolar
             return value;
         }
       catch (const std::exception &)
-        {}
+        {
+        }
       throw InputError(path + entry, text, "a number");
     }
 
@@ -490,11 +488,11 @@ namespace micropolar
             return static_cast<unsigned int>(value);
         }
       catch (const std::exception &)
-        {}
+        {
+        }
       throw InputError(path + entry,
                        text,
-                       "an integer from " + std::to_string(min) + " to " +
-                         std::to_string(max));
+                       "an integer from " + std::to_string(min) + " to " + std::to_string(max));
     }
   } // namespace
 
@@ -506,8 +504,7 @@ namespace micropolar
     scene_name = prm.get("name");
     job        = select<Job>("scene/job",
                       prm.get("job"),
-                      {{"run", Job::run},
-                       {"convergence study", Job::convergence_study}});
+                      {{"run", Job::run}, {"convergence study", Job::convergence_study}});
     spin       = prm.get_bool("spin");
     prm.leave_subsection();
 
@@ -515,15 +512,11 @@ namespace micropolar
     density = get_number(prm, "material/", "density");
     require(density > 0, "material/density", to_text(density), "> 0");
     grain_radius = get_number(prm, "material/", "grain radius");
-    require(grain_radius > 0,
-            "material/grain radius",
-            to_text(grain_radius),
-            "> 0");
-    law_name           = prm.get("law");
-    law                = create_law(law_name, prm);
-    convective_inertia = prm.get_bool("convective inertia");
-    rotational_coupling =
-      get_number(prm, "material/", "rotational coupling factor");
+    require(grain_radius > 0, "material/grain radius", to_text(grain_radius), "> 0");
+    law_name            = prm.get("law");
+    law                 = create_law(law_name, prm);
+    convective_inertia  = prm.get_bool("convective inertia");
+    rotational_coupling = get_number(prm, "material/", "rotational coupling factor");
     require(rotational_coupling >= 0,
             "material/rotational coupling factor",
             to_text(rotational_coupling),
@@ -544,47 +537,41 @@ namespace micropolar
     generator_arguments = prm.get("generator arguments");
     mesh_file           = trim(prm.get("mesh file"));
     if (mesh_source == "gmsh" && !mesh_file.empty() &&
-        std::filesystem::path(mesh_file).is_relative() &&
-        !parameter_file.empty())
-      mesh_file = (std::filesystem::path(parameter_file).parent_path() /
-                   mesh_file)
-                    .string();
+        std::filesystem::path(mesh_file).is_relative() && !parameter_file.empty())
+      mesh_file = (std::filesystem::path(parameter_file).parent_path() / mesh_file).string();
     require(mesh_source != "gmsh" || !mesh_file.empty(),
             "geometry/mesh file",
             "",
             "a .msh file name when mesh source = gmsh");
-    global_refinements =
-      get_count(prm, "geometry/", "global refinements", 0, 12);
+    global_refinements = get_count(prm, "geometry/", "global refinements", 0, 12);
     prm.leave_subsection();
 
     prm.enter_subsection("boundary conditions");
     periodic_pairs.clear();
     for (const auto &item : split_list(prm.get("periodic"), ','))
       {
-        const auto parts = split_list(item, ':');
+        const auto        parts = split_list(item, ':');
         const std::string allowed =
-          "'id1:id2:direction' with direction x, y" +
-          std::string(dimension == 3 ? " or z" : "");
+          "'id1:id2:direction' with direction x, y" + std::string(dimension == 3 ? " or z" : "");
         require(parts.size() == 3, "boundary conditions/periodic", item, allowed);
         PeriodicPair pair;
-        pair.first  = parse_boundary_id("boundary conditions/periodic", parts[0]);
-        pair.second = parse_boundary_id("boundary conditions/periodic", parts[1]);
+        pair.first                   = parse_boundary_id("boundary conditions/periodic", parts[0]);
+        pair.second                  = parse_boundary_id("boundary conditions/periodic", parts[1]);
         const std::string directions = dimension == 3 ? "xyz" : "xy";
-        require(parts[2].size() == 1 &&
-                  directions.find(parts[2][0]) != std::string::npos,
+        require(parts[2].size() == 1 && directions.find(parts[2][0]) != std::string::npos,
                 "boundary conditions/periodic",
                 item,
                 allowed);
         pair.direction = directions.find(parts[2][0]);
         periodic_pairs.push_back(pair);
       }
-    velocity_conditions = parse_conditions<VelocityCondition>(
-      "boundary conditions/velocity",
-      prm.get("velocity"),
-      {{"no-slip", VelocityCondition::no_slip},
-       {"prescribed", VelocityCondition::prescribed},
-       {"exact", VelocityCondition::exact},
-       {"traction-free", VelocityCondition::traction_free}});
+    velocity_conditions =
+      parse_conditions<VelocityCondition>("boundary conditions/velocity",
+                                          prm.get("velocity"),
+                                          {{"no-slip", VelocityCondition::no_slip},
+                                           {"prescribed", VelocityCondition::prescribed},
+                                           {"exact", VelocityCondition::exact},
+                                           {"traction-free", VelocityCondition::traction_free}});
     spin_conditions = parse_conditions<SpinCondition>(
       "boundary conditions/spin",
       prm.get("spin"),
@@ -601,8 +588,7 @@ namespace micropolar
     prm.leave_subsection();
     for (const auto &pair : periodic_pairs)
       for (const auto id : {pair.first, pair.second})
-        require(velocity_conditions.count(id) == 0 &&
-                  spin_conditions.count(id) == 0,
+        require(velocity_conditions.count(id) == 0 && spin_conditions.count(id) == 0,
                 "boundary conditions/periodic",
                 std::to_string(id),
                 "boundaries that have no velocity or spin condition");
@@ -619,16 +605,15 @@ namespace micropolar
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
-    time_scheme = select<TimeScheme>("time stepping/scheme",
-                                     prm.get("scheme"),
-                                     {{"steady", TimeScheme::steady},
-                                      {"bdf1", TimeScheme::bdf1},
-                                      {"bdf2", TimeScheme::bdf2}});
+    time_scheme = select<TimeScheme>(
+      "time stepping/scheme",
+      prm.get("scheme"),
+      {{"steady", TimeScheme::steady}, {"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
     time_step = get_number(prm, "time stepping/", "time step");
     require(time_step > 0, "time stepping/time step", to_text(time_step), "> 0");
     end_time = get_number(prm, "time stepping/", "end time");
     require(end_time > 0, "time stepping/end time", to_text(end_time), "> 0");
-    max_step_cuts = get_count(prm, "time stepping/", "max step cuts", 0, 20);
+    max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
     step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
     require(step_cut_factor > 0 && step_cut_factor < 1,
             "time stepping/step cut factor",
@@ -637,51 +622,48 @@ namespace micropolar
     prm.leave_subsection();
 
     prm.enter_subsection("nonlinear solver");
-    nonlinear_method = select<NonlinearMethod>("nonlinear solver/method",
-                                               prm.get("method"),
-                                               {{"newton", NonlinearMethod::newton},
-                                                {"picard", NonlinearMethod::picard}});
+    nonlinear_method = select<NonlinearMethod>(
+      "nonlinear solver/method",
+      prm.get("method"),
+      {{"newton", NonlinearMethod::newton}, {"picard", NonlinearMethod::picard}});
     nonlinear_tolerance = get_number(prm, "nonlinear solver/", "tolerance");
     require(nonlinear_tolerance > 0 && nonlinear_tolerance < 1,
             "nonlinear solver/tolerance",
             to_text(nonlinear_tolerance),
             "a number in (0, 1)");
-    max_nonlinear_iterations =
-      get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
-    line_search       = prm.get_bool("line search");
-    nonlinear_verbose = prm.get_bool("verbose");
-    check_jacobian    = prm.get_bool("check jacobian");
+    max_nonlinear_iterations = get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
+    line_search              = prm.get_bool("line search");
+    nonlinear_verbose        = prm.get_bool("verbose");
+    check_jacobian           = prm.get_bool("check jacobian");
     prm.leave_subsection();
 
     prm.enter_subsection("linear solver");
     linear_solver = select<LinearSolverType>(
       "linear solver/type",
       prm.get("type"),
-      {{"direct", LinearSolverType::direct},
-       {"fgmres", LinearSolverType::fgmres_block_amg}});
+      {{"direct", LinearSolverType::direct}, {"fgmres", LinearSolverType::fgmres_block_amg}});
     linear_tolerance = get_number(prm, "linear solver/", "tolerance");
     require(linear_tolerance > 0 && linear_tolerance < 1,
             "linear solver/tolerance",
             to_text(linear_tolerance),
             "a number in (0, 1)");
-    max_linear_iterations =
-      get_count(prm, "linear solver/", "max iterations", 1, 100000);
-    krylov_restart = get_count(prm, "linear solver/", "restart", 2, 1000);
+    max_linear_iterations = get_count(prm, "linear solver/", "max iterations", 1, 100000);
+    krylov_restart        = get_count(prm, "linear solver/", "restart", 2, 1000);
     prm.leave_subsection();
 
     prm.enter_subsection("output");
     output_directory        = trim(prm.get("directory"));
     replace_existing_output = prm.get_bool("replace existing output");
     write_vtu               = prm.get_bool("vtu");
-    vtu_interval  = get_count(prm, "output/", "vtu interval", 0, 1000000);
-    progress      = prm.get_bool("progress");
-    print_timings = prm.get_bool("print timings");
-    profile       = trim(prm.get("profile"));
+    vtu_interval            = get_count(prm, "output/", "vtu interval", 0, 1000000);
+    progress                = prm.get_bool("progress");
+    print_timings           = prm.get_bool("print timings");
+    profile                 = trim(prm.get("profile"));
     if (!profile.empty())
       {
-        const auto parts = split_list(profile, ':');
-        const std::string allowed = "'start : end : points' with points of " + std::to_string(dimension) +
-                                    " coordinates and 2..100000 points";
+        const auto        parts   = split_list(profile, ':');
+        const std::string allowed = "'start : end : points' with points of " +
+                                    std::to_string(dimension) + " coordinates and 2..100000 points";
         require(parts.size() == 3, "output/profile", profile, allowed);
         for (unsigned int k = 0; k < 2; ++k)
           {
@@ -703,27 +685,23 @@ namespace micropolar
             n = std::stoi(parts[2]);
           }
         catch (const std::exception &)
-          {}
+          {
+          }
         require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
       }
     prm.leave_subsection();
 
     prm.enter_subsection("verification");
-    exact_solution = select<ExactSolutionKind>(
-      "verification/exact solution",
-      prm.get("exact solution"),
-      {{"none", ExactSolutionKind::none},
-       {"poiseuille", ExactSolutionKind::poiseuille},
-       {"manufactured", ExactSolutionKind::manufactured}});
-    convergence_cycles =
-      get_count(prm, "verification/", "convergence cycles", 2, 12);
-    poiseuille_force = get_number(prm, "verification/", "poiseuille force");
-    require(poiseuille_force > 0,
-            "verification/poiseuille force",
-            to_text(poiseuille_force),
-            "> 0");
-    poiseuille_half_width =
-      get_number(prm, "verification/", "poiseuille half width");
+    exact_solution     = select<ExactSolutionKind>("verification/exact solution",
+                                               prm.get("exact solution"),
+                                               {{"none", ExactSolutionKind::none},
+                                                    {"poiseuille", ExactSolutionKind::poiseuille},
+                                                    {"manufactured", ExactSolutionKind::manufactured}});
+    convergence_cycles = get_count(prm, "verification/", "convergence cycles", 2, 12);
+    poiseuille_force   = get_number(prm, "verification/", "poiseuille force");
+    require(
+      poiseuille_force > 0, "verification/poiseuille force", to_text(poiseuille_force), "> 0");
+    poiseuille_half_width = get_number(prm, "verification/", "poiseuille half width");
     require(poiseuille_half_width > 0,
             "verification/poiseuille half width",
             to_text(poiseuille_half_width),
@@ -731,43 +709,35 @@ namespace micropolar
     prm.leave_subsection();
 
     // combinations
-    require(job != Job::convergence_study ||
-              exact_solution != ExactSolutionKind::none,
+    require(job != Job::convergence_study || exact_solution != ExactSolutionKind::none,
             "verification/exact solution",
             "none",
             "poiseuille or manufactured when scene/job = convergence study");
-    require(exact_solution != ExactSolutionKind::manufactured ||
-              law->is_linear(),
+    require(exact_solution != ExactSolutionKind::manufactured || law->is_linear(),
             "material/law",
             law_name,
             "newtonian with verification/exact solution = manufactured");
-    require(exact_solution != ExactSolutionKind::poiseuille ||
-              law->is_linear(),
+    require(exact_solution != ExactSolutionKind::poiseuille || law->is_linear(),
             "verification/exact solution",
             "poiseuille",
             "a scene with the newtonian law");
-    require(exact_solution != ExactSolutionKind::manufactured ||
-              rotational_coupling == 1.,
+    require(exact_solution != ExactSolutionKind::manufactured || rotational_coupling == 1.,
             "material/rotational coupling factor",
             to_text(rotational_coupling),
             "1 with verification/exact solution = manufactured");
     for (const auto &[id, c] : velocity_conditions)
-      require(c != VelocityCondition::exact ||
-                exact_solution != ExactSolutionKind::none,
+      require(c != VelocityCondition::exact || exact_solution != ExactSolutionKind::none,
               "boundary conditions/velocity",
               std::to_string(id) + ": exact",
               "'exact' only with an exact solution");
     for (const auto &[id, c] : spin_conditions)
-      require(c != SpinCondition::exact ||
-                exact_solution != ExactSolutionKind::none,
+      require(c != SpinCondition::exact || exact_solution != ExactSolutionKind::none,
               "boundary conditions/spin",
               std::to_string(id) + ": exact",
               "'exact' only with an exact solution");
 
     const unsigned int n_spin = n_spin_components();
-    auto check = [&](const std::string &name,
-                     const std::string &expression,
-                     const unsigned int n) {
+    auto check = [&](const std::string &name, const std::string &expression, const unsigned int n) {
       if (dimension == 2)
         check_expression<2>(name, expression, n, function_constants);
       else
@@ -786,17 +756,13 @@ namespace micropolar
 
   void Parameters::check_mesh()
   {
-    const std::set<types::boundary_id> ids = dimension == 2 ?
-                                               mesh_boundary_ids<2>(*this) :
-                                               mesh_boundary_ids<3>(*this);
+    const std::set<types::boundary_id> ids =
+      dimension == 2 ? mesh_boundary_ids<2>(*this) : mesh_boundary_ids<3>(*this);
     auto exists = [&](const types::boundary_id id, const std::string &where) {
       std::string present;
       for (const auto i : ids)
         present += (present.empty() ? "" : ", ") + std::to_string(i);
-      require(ids.count(id) > 0,
-              where,
-              std::to_string(id),
-              "boundary ids of the mesh: " + present);
+      require(ids.count(id) > 0, where, std::to_string(id), "boundary ids of the mesh: " + present);
     };
     for (const auto &[id, c] : velocity_conditions)
       exists(id, "boundary conditions/velocity");
@@ -817,8 +783,7 @@ namespace micropolar
       if (periodic.count(id) == 0)
         {
           const auto it = velocity_conditions.find(id);
-          if (it == velocity_conditions.end() ||
-              it->second == VelocityCondition::traction_free)
+          if (it == velocity_conditions.end() || it->second == VelocityCondition::traction_free)
             pin_pressure = false;
         }
   }
@@ -827,13 +792,11 @@ namespace micropolar
   {
     {
       std::ifstream in(file_name);
-      require(static_cast<bool>(in),
-              "parameter file",
-              file_name,
-              "an existing, readable parameter file");
+      require(
+        static_cast<bool>(in), "parameter file", file_name, "an existing, readable parameter file");
     }
     // 'include' lines are resolved relative to the folder of the file
-    namespace fs          = std::filesystem;
+    namespace fs            = std::filesystem;
     const fs::path absolute = fs::absolute(file_name);
     const fs::path previous = fs::current_path();
     try
@@ -858,10 +821,11 @@ namespace micropolar
         for (const char c : text)
           if (!((c == ' ' || c == '\n') && (flat.empty() || flat.back() == ' ')))
             flat += (c == '\n' ? ' ' : c);
-        throw InputError::with_message("parameter file",
-                                       "cannot read parameter file " + file_name + ": " + trim(flat) +
-                                         " (micropolar --print-parameters lists every entry with its "
-                                         "default and documentation)");
+        throw InputError::with_message(
+          "parameter file",
+          "cannot read parameter file " + file_name + ": " + trim(flat) +
+            " (micropolar --print-parameters lists every entry with its "
+            "default and documentation)");
       }
   }
 } // namespace micropolar

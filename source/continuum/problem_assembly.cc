@@ -3,10 +3,10 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
-#include <sstream>
-
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
+
+#include <sstream>
 
 namespace micropolar
 {
@@ -89,11 +89,11 @@ namespace micropolar
     system_rhs = 0.;
     non_finite_location.clear();
 
-    const QGauss<dim> quadrature(fe->degree + 1);
-    FEValues<dim>     fe_values(*fe,
+    const QGauss<dim>  quadrature(fe->degree + 1);
+    FEValues<dim>      fe_values(*fe,
                             quadrature,
-                            update_values | update_gradients |
-                              update_quadrature_points | update_JxW_values);
+                            update_values | update_gradients | update_quadrature_points |
+                              update_JxW_values);
     const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
     const unsigned int n_q           = quadrature.size();
 
@@ -105,13 +105,13 @@ namespace micropolar
     const FEValuesExtractors::Vector velocity(0);
     const FEValuesExtractors::Scalar pressure(pressure_component);
 
-    const bool   transient  = prm.time_scheme != TimeScheme::steady;
-    const bool   newton     = prm.nonlinear_method == NonlinearMethod::newton;
-    const bool   convective = prm.convective_inertia;
-    const bool   micropolar = n_spin > 0;
-    const double a          = prm.grain_radius;
-    const double coupling   = prm.rotational_coupling;
-    const double rho        = prm.density;
+    const bool   transient    = prm.time_scheme != TimeScheme::steady;
+    const bool   newton       = prm.nonlinear_method == NonlinearMethod::newton;
+    const bool   convective   = prm.convective_inertia;
+    const bool   micropolar   = n_spin > 0;
+    const double a            = prm.grain_radius;
+    const double coupling     = prm.rotational_coupling;
+    const double rho          = prm.density;
     const double spin_inertia = 0.4 * a * a * rho;
     const double inv_dt       = transient ? 1. / dt : 0.;
     // Schur complement B A^-1 B^T on gradient fields: the deviatoric
@@ -132,8 +132,8 @@ namespace micropolar
 
     // shape function data at one quadrature point
     std::vector<DissipationFeatures> features(dofs_per_cell);
-    std::vector<double> value_shape(dofs_per_cell), advective(dofs_per_cell), q_shape(dofs_per_cell),
-      div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
+    std::vector<double>              value_shape(dofs_per_cell), advective(dofs_per_cell),
+      q_shape(dofs_per_cell), div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
     std::vector<unsigned int> component(dofs_per_cell), spin_row(dofs_per_cell, 0);
     for (unsigned int i = 0; i < dofs_per_cell; ++i)
       {
@@ -174,17 +174,17 @@ namespace micropolar
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const double JxW = fe_values.JxW(q);
-            const Point<dim> &x = fe_values.quadrature_point(q);
+            const double      JxW = fe_values.JxW(q);
+            const Point<dim> &x   = fe_values.quadrature_point(q);
 
             RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
             if (!micropolar)
               state.relative_spin = Tensor<1, 3>();
             const double omega_hat_sq = omega_hat_squared(a, state, coupling);
-            LawState law_state;
+            LawState     law_state;
             law_state.omega_hat_squared = omega_hat_sq;
             law_state.pressure          = p[q];
-            const LawResponse law = prm.law->evaluate(law_state);
+            const LawResponse law       = prm.law->evaluate(law_state);
 
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
@@ -212,8 +212,10 @@ namespace micropolar
             Tensor<1, 3>   angular  = -rho * l;
             if (transient)
               {
-                momentum += rho * inv_dt * (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]);
-                angular += spin_inertia * inv_dt * (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]);
+                momentum +=
+                  rho * inv_dt * (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]);
+                angular +=
+                  spin_inertia * inv_dt * (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]);
               }
             if (convective)
               {
@@ -222,8 +224,8 @@ namespace micropolar
               }
 
             const DissipationFeatures state_features = dissipation_features(a, state, coupling);
-            const Tensor<1, 3>        v3             = embed(v[q]);
-            const bool chi_varies = newton && (law.d_chi_d_omega_hat_squared != 0. || law.d_chi_d_pressure != 0.);
+            const bool                chi_varies =
+              newton && (law.d_chi_d_omega_hat_squared != 0. || law.d_chi_d_pressure != 0.);
 
             // shape function data: each shape function has one non-zero
             // component; its dissipation features live in a known range
@@ -249,8 +251,9 @@ namespace micropolar
                     for (unsigned int d = 0; d < dim; ++d)
                       grad_field[c][d] = dN[d];
                     div_phi[i] = dN[c];
-                    const RateMeasures m = rate_measures(grad_field, Tensor<1, 3>(), Tensor<2, 3>());
-                    features[i]          = dissipation_features(a, m, micropolar ? coupling : 0.);
+                    const RateMeasures m =
+                      rate_measures(grad_field, Tensor<1, 3>(), Tensor<2, 3>());
+                    features[i] = dissipation_features(a, m, micropolar ? coupling : 0.);
                   }
                 else
                   {
@@ -262,7 +265,7 @@ namespace micropolar
                     features[i]          = dissipation_features(a, m, coupling);
                   }
                 const unsigned int first = c < dim ? 0 : 6, last = c < dim ? 9 : 21;
-                double             form  = 0.;
+                double             form = 0.;
                 for (unsigned int k = first; k < last; ++k)
                   form += state_features[k] * features[i][k];
                 if (c >= dim)
@@ -280,8 +283,8 @@ namespace micropolar
                   test_load = angular[spin_row[i]] * value_shape[i];
                 else
                   test_load = 0.;
-                const double residual = test_load + law.chi * form_with_state[i] - p[q] * div_phi[i] -
-                                        q_shape[i] * div_v[q];
+                const double residual = test_load + law.chi * form_with_state[i] -
+                                        p[q] * div_phi[i] - q_shape[i] * div_v[q];
                 cell_rhs(i) -= residual * JxW;
               }
             if (!with_matrix)
@@ -299,7 +302,8 @@ namespace micropolar
                         if (component[j] < dim)
                           cell_matrix(i, j) -= q_shape[i] * div_phi[j] * JxW;
                         else if (component[j] == pressure_component && !direct)
-                          cell_mass(i, j) += q_shape[i] * q_shape[j] / (viscosity_factor * law.chi) * JxW;
+                          cell_mass(i, j) +=
+                            q_shape[i] * q_shape[j] / (viscosity_factor * law.chi) * JxW;
                       }
                     continue;
                   }
@@ -338,18 +342,22 @@ namespace micropolar
                       }
                     double value = law.chi * form;
                     if (chi_varies)
-                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] * form_with_state[i];
+                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] *
+                               form_with_state[i];
                     if (i_velocity)
                       {
                         if (ci == cj)
-                          value += (mass_factor * value_shape[j] + (convective ? rho * advective[j] : 0.)) * Ni;
+                          value += (mass_factor * value_shape[j] +
+                                    (convective ? rho * advective[j] : 0.)) *
+                                   Ni;
                         if (convective && newton && j_velocity)
                           value += rho * grad_v[q][ci][cj] * value_shape[j] * Ni;
                       }
                     else
                       {
                         if (ci == cj)
-                          value += (spin_mass_factor * value_shape[j] + (convective ? spin_inertia * advective[j] : 0.)) *
+                          value += (spin_mass_factor * value_shape[j] +
+                                    (convective ? spin_inertia * advective[j] : 0.)) *
                                    Ni;
                         if (convective && newton && j_velocity)
                           value += spin_inertia * grad_w[q][spin_row[i]][cj] * value_shape[j] * Ni;
@@ -370,11 +378,13 @@ namespace micropolar
         if (with_matrix)
           {
             if (direct)
-              zero_constraints.distribute_local_to_global(cell_matrix, dof_indices, monolithic_matrix);
+              zero_constraints.distribute_local_to_global(
+                cell_matrix, dof_indices, monolithic_matrix);
             else
               {
                 zero_constraints.distribute_local_to_global(cell_matrix, dof_indices, block_matrix);
-                zero_constraints.distribute_local_to_global(cell_mass, dof_indices, pressure_mass_matrix);
+                zero_constraints.distribute_local_to_global(
+                  cell_mass, dof_indices, pressure_mass_matrix);
               }
           }
       }
@@ -392,6 +402,14 @@ namespace micropolar
       }
   }
 
-  template void MicropolarProblem<2>::assemble(const TrilinosWrappers::MPI::BlockVector &, bool, double, double, const std::array<double, 3> &);
-  template void MicropolarProblem<3>::assemble(const TrilinosWrappers::MPI::BlockVector &, bool, double, double, const std::array<double, 3> &);
+  template void MicropolarProblem<2>::assemble(const TrilinosWrappers::MPI::BlockVector &,
+                                               bool,
+                                               double,
+                                               double,
+                                               const std::array<double, 3> &);
+  template void MicropolarProblem<3>::assemble(const TrilinosWrappers::MPI::BlockVector &,
+                                               bool,
+                                               double,
+                                               double,
+                                               const std::array<double, 3> &);
 } // namespace micropolar

@@ -1,3 +1,4 @@
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
@@ -25,9 +26,10 @@ namespace micropolar
     {
     public:
       DerivedFields(const Parameters &prm)
-        : prm(prm)
-        , n_spin(prm.n_spin_components())
-      {}
+          : prm(prm)
+          , n_spin(prm.n_spin_components())
+      {
+      }
 
       std::vector<std::string> get_names() const override
       {
@@ -44,8 +46,8 @@ namespace micropolar
         std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
           2, DataComponentInterpretation::component_is_scalar);
         for (unsigned int d = 0; d < n_spin; ++d)
-          kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar :
-                                        DataComponentInterpretation::component_is_part_of_vector);
+          kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar
+                                      : DataComponentInterpretation::component_is_part_of_vector);
         return kinds;
       }
 
@@ -75,10 +77,11 @@ namespace micropolar
             if (n_spin == 0)
               m.relative_spin = Tensor<1, 3>();
             LawState state;
-            state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, prm.rotational_coupling);
-            state.pressure          = inputs.solution_values[q][dim + n_spin];
-            computed[q](0)          = std::sqrt(state.omega_hat_squared);
-            computed[q](1)          = prm.law->evaluate(state).chi;
+            state.omega_hat_squared =
+              omega_hat_squared(prm.grain_radius, m, prm.rotational_coupling);
+            state.pressure = inputs.solution_values[q][dim + n_spin];
+            computed[q](0) = std::sqrt(state.omega_hat_squared);
+            computed[q](1) = prm.law->evaluate(state).chi;
             for (unsigned int s = 0; s < n_spin; ++s)
               computed[q](2 + s) = m.relative_spin[n_spin == 1 ? 2 : s];
           }
@@ -95,15 +98,15 @@ namespace micropolar
                                               const unsigned int index,
                                               const double       time)
   {
-    TimerOutput::Scope scope(timer, "output");
-    std::vector<std::string> names(dim, "velocity");
+    TimerOutput::Scope                                                    scope(timer, "output");
+    std::vector<std::string>                                              names(dim, "velocity");
     std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
       dim, DataComponentInterpretation::component_is_part_of_vector);
     for (unsigned int s = 0; s < n_spin; ++s)
       {
         names.emplace_back("spin");
-        kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar :
-                                      DataComponentInterpretation::component_is_part_of_vector);
+        kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar
+                                    : DataComponentInterpretation::component_is_part_of_vector);
       }
     names.emplace_back("pressure");
     kinds.push_back(DataComponentInterpretation::component_is_scalar);
@@ -122,7 +125,8 @@ namespace micropolar
     flags.time  = time;
     flags.cycle = index;
     data_out.set_flags(flags);
-    const std::string pvtu = data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
+    const std::string pvtu =
+      data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
     if (!prm.profile.empty())
       write_profile(directory, index, time);
     vtu_records.emplace_back(time, pvtu);
@@ -139,9 +143,9 @@ namespace micropolar
                                              const unsigned int index,
                                              const double       time) const
   {
-    const auto   parts = split_list(prm.profile, ':');
-    Point<dim>   start, end;
-    const auto   a = split_list(parts[0], ','), b = split_list(parts[1], ',');
+    const auto parts = split_list(prm.profile, ':');
+    Point<dim> start, end;
+    const auto a = split_list(parts[0], ','), b = split_list(parts[1], ',');
     for (unsigned int d = 0; d < dim; ++d)
       {
         start[d] = std::stod(a[d]);
@@ -151,27 +155,41 @@ namespace micropolar
     const unsigned int n_components = fe->n_components();
     // each rank evaluates the points in its own cells; a point on a
     // partition boundary is averaged over the ranks that found it
-    std::vector<double> values(n_points * (n_components + 1), 0.);
+    std::vector<double>     values(n_points * (n_components + 1), 0.);
+    std::vector<Point<dim>> points(n_points);
     for (unsigned int k = 0; k < n_points; ++k)
+      points[k] = start + (end - start) * (double(k) / (n_points - 1));
+    std::vector<bool>           found(n_points, false);
+    std::vector<Vector<double>> value(1, Vector<double>(n_components));
+    const auto                 &mapping = StaticMappingQ1<dim>::mapping;
+    for (const auto &cell : dof_handler.active_cell_iterators())
       {
-        const Point<dim> x = start + (end - start) * (double(k) / (n_points - 1));
-        try
+        if (!cell->is_locally_owned())
+          continue;
+        const BoundingBox<dim> box = cell->bounding_box();
+        for (unsigned int k = 0; k < n_points; ++k)
           {
-            const auto found = GridTools::find_active_cell_around_point(StaticMappingQ1<dim>::mapping, dof_handler, x);
-            if (!found.first->is_locally_owned())
+            if (found[k] || !box.point_inside(points[k], 1e-10))
               continue;
-            const Quadrature<dim> point(GeometryInfo<dim>::project_to_unit_cell(found.second));
-            FEValues<dim>         fe_values(*fe, point, update_values);
-            fe_values.reinit(found.first);
-            std::vector<Vector<double>> value(1, Vector<double>(n_components));
+            Point<dim> unit;
+            try
+              {
+                unit = mapping.transform_real_to_unit_cell(cell, points[k]);
+              }
+            catch (...)
+              {
+                continue;
+              }
+            if (!GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-10))
+              continue;
+            const Quadrature<dim> point(GeometryInfo<dim>::project_to_unit_cell(unit));
+            FEValues<dim>         fe_values(mapping, *fe, point, update_values);
+            fe_values.reinit(cell);
             fe_values.get_function_values(solution, value);
             for (unsigned int c = 0; c < n_components; ++c)
               values[k * (n_components + 1) + c] = value[0][c];
             values[k * (n_components + 1) + n_components] = 1.;
-          }
-        catch (...)
-          {
-            // not in this rank's part of the mesh
+            found[k]                                      = true;
           }
       }
     Utilities::MPI::sum(values, mpi_communicator, values);
@@ -201,7 +219,8 @@ namespace micropolar
           csv << ',' << values[k * (n_components + 1) + c] / weight;
         csv << '\n';
       }
-    write_file_atomically(directory + "/profile_" + Utilities::int_to_string(index, 4) + ".csv", csv.str());
+    write_file_atomically(directory + "/profile_" + Utilities::int_to_string(index, 4) + ".csv",
+                          csv.str());
   }
 
   template <int dim>
@@ -219,25 +238,30 @@ namespace micropolar
     const double mean_pressure =
       VectorTools::compute_mean_value(dof_handler, quadrature, solution, pressure_component);
     shifted.block(1).add(-mean_pressure);
-    TrilinosWrappers::MPI::BlockVector ghosted(owned_partitioning, relevant_partitioning, mpi_communicator);
+    TrilinosWrappers::MPI::BlockVector ghosted(
+      owned_partitioning, relevant_partitioning, mpi_communicator);
     ghosted = shifted;
-    TrilinosWrappers::MPI::BlockVector zero(owned_partitioning, relevant_partitioning, mpi_communicator);
+    TrilinosWrappers::MPI::BlockVector zero(
+      owned_partitioning, relevant_partitioning, mpi_communicator);
 
     Vector<double> cellwise(triangulation.n_active_cells());
-    auto norm = [&](const TrilinosWrappers::MPI::BlockVector &u,
+    auto           norm = [&](const TrilinosWrappers::MPI::BlockVector &u,
                     const unsigned int                        first,
                     const unsigned int                        last,
                     const VectorTools::NormType               type) {
       const ComponentSelectFunction<dim> mask(std::make_pair(first, last), fe->n_components());
-      VectorTools::integrate_difference(dof_handler, u, *exact_solution, cellwise, quadrature, type, &mask);
+      VectorTools::integrate_difference(
+        dof_handler, u, *exact_solution, cellwise, quadrature, type, &mask);
       return VectorTools::compute_global_error(triangulation, cellwise, type);
     };
-    errors.velocity_l2      = norm(ghosted, 0, dim, VectorTools::L2_norm);
-    errors.velocity_h1      = norm(ghosted, 0, dim, VectorTools::H1_seminorm);
-    errors.pressure_l2      = norm(ghosted, pressure_component, pressure_component + 1, VectorTools::L2_norm);
+    errors.velocity_l2 = norm(ghosted, 0, dim, VectorTools::L2_norm);
+    errors.velocity_h1 = norm(ghosted, 0, dim, VectorTools::H1_seminorm);
+    errors.pressure_l2 =
+      norm(ghosted, pressure_component, pressure_component + 1, VectorTools::L2_norm);
     errors.velocity_l2_norm = norm(zero, 0, dim, VectorTools::L2_norm);
     errors.velocity_h1_norm = norm(zero, 0, dim, VectorTools::H1_seminorm);
-    errors.pressure_l2_norm = norm(zero, pressure_component, pressure_component + 1, VectorTools::L2_norm);
+    errors.pressure_l2_norm =
+      norm(zero, pressure_component, pressure_component + 1, VectorTools::L2_norm);
     if (n_spin > 0)
       {
         errors.spin_l2      = norm(ghosted, dim, dim + n_spin, VectorTools::L2_norm);
@@ -249,13 +273,13 @@ namespace micropolar
   template <int dim>
   double MicropolarProblem<dim>::kinetic_energy() const
   {
-    const QGauss<dim> quadrature(fe->degree + 1);
-    FEValues<dim>     fe_values(*fe, quadrature, update_values | update_JxW_values);
+    const QGauss<dim>                quadrature(fe->degree + 1);
+    FEValues<dim>                    fe_values(*fe, quadrature, update_values | update_JxW_values);
     const FEValuesExtractors::Vector velocity(0);
     std::vector<Tensor<1, dim>>      v(quadrature.size());
     std::vector<Vector<double>>      values(quadrature.size(), Vector<double>(fe->n_components()));
-    const double spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
-    double       energy       = 0.;
+    const double                     spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
+    double                           energy       = 0.;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -279,8 +303,8 @@ namespace micropolar
   {
     if (n_spin == 0)
       return 0.;
-    const QGauss<dim>                 quadrature(fe->degree + 2);
-    Vector<double>                    cellwise(triangulation.n_active_cells());
+    const QGauss<dim>                  quadrature(fe->degree + 2);
+    Vector<double>                     cellwise(triangulation.n_active_cells());
     const ComponentSelectFunction<dim> mask(std::make_pair(dim, dim + n_spin), fe->n_components());
     VectorTools::integrate_difference(dof_handler,
                                       solution,
@@ -294,12 +318,14 @@ namespace micropolar
 
   template void MicropolarProblem<2>::output_results(const std::string &, unsigned int, double);
   template void MicropolarProblem<3>::output_results(const std::string &, unsigned int, double);
-  template void MicropolarProblem<2>::write_profile(const std::string &, unsigned int, double) const;
-  template void MicropolarProblem<3>::write_profile(const std::string &, unsigned int, double) const;
+  template void
+  MicropolarProblem<2>::write_profile(const std::string &, unsigned int, double) const;
+  template void
+  MicropolarProblem<3>::write_profile(const std::string &, unsigned int, double) const;
   template SolutionErrors MicropolarProblem<2>::compute_errors() const;
   template SolutionErrors MicropolarProblem<3>::compute_errors() const;
-  template double MicropolarProblem<2>::kinetic_energy() const;
-  template double MicropolarProblem<3>::kinetic_energy() const;
-  template double MicropolarProblem<2>::spin_norm() const;
-  template double MicropolarProblem<3>::spin_norm() const;
+  template double         MicropolarProblem<2>::kinetic_energy() const;
+  template double         MicropolarProblem<3>::kinetic_energy() const;
+  template double         MicropolarProblem<2>::spin_norm() const;
+  template double         MicropolarProblem<3>::spin_norm() const;
 } // namespace micropolar

@@ -2,8 +2,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
-#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
@@ -32,22 +32,21 @@ namespace micropolar
                        const std::string &spin,
                        const unsigned int n_spin,
                        const std::string &constants_text)
-        : Function<dim>(dim + n_spin + 1)
-        , velocity_function(dim)
-        , spin_function(std::max(n_spin, 1u))
-        , n_spin(n_spin)
+          : Function<dim>(dim + n_spin + 1)
+          , velocity_function(dim)
+          , spin_function(std::max(n_spin, 1u))
+          , n_spin(n_spin)
       {
         std::map<std::string, double> constants;
         for (const auto &c : split_list(constants_text, ','))
           {
-            const auto eq = c.find('=');
+            const auto  eq   = c.find('=');
             std::string name = c.substr(0, eq);
             name.erase(name.find_last_not_of(" \t") + 1);
             constants[name] = std::stod(c.substr(eq + 1));
           }
-        const std::string variables =
-          FunctionParser<dim>::default_variable_names() + ",t";
-        auto expressions = [](const std::string &text, const unsigned int n) {
+        const std::string variables   = FunctionParser<dim>::default_variable_names() + ",t";
+        auto              expressions = [](const std::string &text, const unsigned int n) {
           auto parts = split_list(text, ';');
           if (parts.empty())
             parts.assign(n, "0"); // empty: the zero field
@@ -81,21 +80,21 @@ namespace micropolar
   } // namespace
 
   template <int dim>
-  MicropolarProblem<dim>::MicropolarProblem(const Parameters &parameters,
-                                            MPI_Comm          communicator)
-    : prm(parameters)
-    , mpi_communicator(communicator)
-    , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
-    , triangulation(communicator)
-    , dof_handler(triangulation)
-    , n_spin(parameters.n_spin_components())
-    , pressure_component(dim + parameters.n_spin_components())
-    , pinned_pressure_dof(numbers::invalid_dof_index)
-    , timer(communicator, pcout, TimerOutput::never, TimerOutput::wall_times)
+  MicropolarProblem<dim>::MicropolarProblem(const Parameters &parameters, MPI_Comm communicator)
+      : prm(parameters)
+      , mpi_communicator(communicator)
+      , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
+      , triangulation(communicator)
+      , dof_handler(triangulation)
+      , n_spin(parameters.n_spin_components())
+      , pressure_component(dim + parameters.n_spin_components())
+      , pinned_pressure_dof(numbers::invalid_dof_index)
+      , timer(communicator, pcout, TimerOutput::never, TimerOutput::wall_times)
   {
     const unsigned int k = prm.pressure_degree;
     if (n_spin > 0)
-      fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(k + 1), dim, FE_Q<dim>(k + 1), n_spin, FE_Q<dim>(k), 1);
+      fe = std::make_unique<FESystem<dim>>(
+        FE_Q<dim>(k + 1), dim, FE_Q<dim>(k + 1), n_spin, FE_Q<dim>(k), 1);
     else
       fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(k + 1), dim, FE_Q<dim>(k), 1);
 
@@ -120,9 +119,8 @@ namespace micropolar
     TimerOutput::Scope scope(timer, "setup");
     triangulation.clear();
     if (prm.mesh_source == "generator")
-      GridGenerator::generate_from_name_and_arguments(triangulation,
-                                                      prm.generator_name,
-                                                      prm.generator_arguments);
+      GridGenerator::generate_from_name_and_arguments(
+        triangulation, prm.generator_name, prm.generator_arguments);
     else
       {
         GridIn<dim> grid_in;
@@ -136,7 +134,8 @@ namespace micropolar
           typename parallel::distributed::Triangulation<dim>::cell_iterator>>
           pairs;
         for (const auto &pair : prm.periodic_pairs)
-          GridTools::collect_periodic_faces(triangulation, pair.first, pair.second, pair.direction, pairs);
+          GridTools::collect_periodic_faces(
+            triangulation, pair.first, pair.second, pair.direction, pairs);
         triangulation.add_periodicity(pairs);
       }
     triangulation.refine_global(prm.global_refinements + extra_refinements);
@@ -146,8 +145,8 @@ namespace micropolar
   void MicropolarProblem<dim>::setup_constraints(const double time)
   {
     const FEValuesExtractors::Vector velocity(0);
-    const ComponentMask velocity_mask = fe->component_mask(velocity);
-    ComponentMask       spin_mask(fe->n_components(), false);
+    const ComponentMask              velocity_mask = fe->component_mask(velocity);
+    ComponentMask                    spin_mask(fe->n_components(), false);
     for (unsigned int c = dim; c < dim + n_spin; ++c)
       spin_mask.set(c, true);
 
@@ -158,13 +157,13 @@ namespace micropolar
 
     for (const bool homogeneous : {true, false})
       {
-        AffineConstraints<double> &c =
-          homogeneous ? zero_constraints : boundary_value_constraints;
+        AffineConstraints<double> &c = homogeneous ? zero_constraints : boundary_value_constraints;
         c.clear();
         c.reinit(locally_relevant_dofs);
         DoFTools::make_hanging_node_constraints(dof_handler, c);
         for (const auto &pair : prm.periodic_pairs)
-          DoFTools::make_periodicity_constraints(dof_handler, pair.first, pair.second, pair.direction, c);
+          DoFTools::make_periodicity_constraints(
+            dof_handler, pair.first, pair.second, pair.direction, c);
 
         auto function_for = [&](const bool no_motion, const bool exact) -> const Function<dim> & {
           if (homogeneous || no_motion)
@@ -187,8 +186,7 @@ namespace micropolar
             VectorTools::interpolate_boundary_values(
               dof_handler,
               id,
-              function_for(condition == SpinCondition::no_spin,
-                           condition == SpinCondition::exact),
+              function_for(condition == SpinCondition::no_spin, condition == SpinCondition::exact),
               c,
               spin_mask);
         if (pinned_pressure_dof != numbers::invalid_dof_index &&
@@ -214,8 +212,8 @@ namespace micropolar
 
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
-    owned_partitioning = {locally_owned_dofs.get_view(0, n_u),
-                          locally_owned_dofs.get_view(n_u, n_u + n_p)};
+    owned_partitioning    = {locally_owned_dofs.get_view(0, n_u),
+                             locally_owned_dofs.get_view(n_u, n_u + n_p)};
     relevant_partitioning = {locally_relevant_dofs.get_view(0, n_u),
                              locally_relevant_dofs.get_view(n_u, n_u + n_p)};
 
@@ -227,17 +225,19 @@ namespace micropolar
     if (prm.pin_pressure)
       {
         std::map<types::global_dof_index, Point<dim>> support_points;
-        DoFTools::map_dofs_to_support_points(StaticMappingQ1<dim>::mapping,
-                                             dof_handler,
-                                             support_points,
-                                             fe->component_mask(FEValuesExtractors::Scalar(pressure_component)));
+        DoFTools::map_dofs_to_support_points(
+          StaticMappingQ1<dim>::mapping,
+          dof_handler,
+          support_points,
+          fe->component_mask(FEValuesExtractors::Scalar(pressure_component)));
         auto smaller = [](const Point<dim> &x, const Point<dim> &y) {
           for (unsigned int d = 0; d < dim; ++d)
             if (std::abs(x[d] - y[d]) > 1e-12 * (1. + std::abs(y[d])))
               return x[d] < y[d];
           return false;
         };
-        std::pair<Point<dim>, types::global_dof_index> best(Point<dim>(), numbers::invalid_dof_index);
+        std::pair<Point<dim>, types::global_dof_index> best(Point<dim>(),
+                                                            numbers::invalid_dof_index);
         for (const auto &[dof, point] : support_points)
           if (locally_owned_dofs.is_element(dof) && !zero_constraints.is_constrained(dof) &&
               (best.second == numbers::invalid_dof_index || smaller(point, best.first)))
@@ -245,7 +245,8 @@ namespace micropolar
         const auto all = Utilities::MPI::all_gather(mpi_communicator, best);
         for (const auto &candidate : all)
           if (candidate.second != numbers::invalid_dof_index &&
-              (pinned_pressure_dof == numbers::invalid_dof_index || smaller(candidate.first, best.first)))
+              (pinned_pressure_dof == numbers::invalid_dof_index ||
+               smaller(candidate.first, best.first)))
             {
               best                = candidate;
               pinned_pressure_dof = candidate.second;
@@ -256,9 +257,8 @@ namespace micropolar
     Table<2, DoFTools::Coupling> coupling(fe->n_components(), fe->n_components());
     for (unsigned int c = 0; c < fe->n_components(); ++c)
       for (unsigned int d = 0; d < fe->n_components(); ++d)
-        coupling[c][d] = (c == pressure_component && d == pressure_component) ?
-                           DoFTools::none :
-                           DoFTools::always;
+        coupling[c][d] =
+          (c == pressure_component && d == pressure_component) ? DoFTools::none : DoFTools::always;
 
     block_matrix.clear();
     monolithic_matrix.clear();
@@ -267,7 +267,8 @@ namespace micropolar
       {
         DynamicSparsityPattern dsp(locally_relevant_dofs);
         DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, zero_constraints, false);
-        SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+        SparsityTools::distribute_sparsity_pattern(
+          dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
         monolithic_matrix.reinit(locally_owned_dofs, locally_owned_dofs, dsp, mpi_communicator);
       }
     else
@@ -275,19 +276,21 @@ namespace micropolar
         {
           BlockDynamicSparsityPattern dsp(relevant_partitioning);
           DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, zero_constraints, false);
-          SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+          SparsityTools::distribute_sparsity_pattern(
+            dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
           block_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
         }
         {
           Table<2, DoFTools::Coupling> mass_coupling(fe->n_components(), fe->n_components());
           for (unsigned int c = 0; c < fe->n_components(); ++c)
             for (unsigned int d = 0; d < fe->n_components(); ++d)
-              mass_coupling[c][d] = (c == pressure_component && d == pressure_component) ?
-                                      DoFTools::always :
-                                      DoFTools::none;
+              mass_coupling[c][d] = (c == pressure_component && d == pressure_component)
+                                      ? DoFTools::always
+                                      : DoFTools::none;
           BlockDynamicSparsityPattern dsp(relevant_partitioning);
           DoFTools::make_sparsity_pattern(dof_handler, mass_coupling, dsp, zero_constraints, false);
-          SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
+          SparsityTools::distribute_sparsity_pattern(
+            dsp, locally_owned_dofs, mpi_communicator, locally_relevant_dofs);
           pressure_mass_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
         }
       }
@@ -299,7 +302,7 @@ namespace micropolar
   }
 
   template <int dim>
-  void MicropolarProblem<dim>::apply_boundary_values(const double time,
+  void MicropolarProblem<dim>::apply_boundary_values(const double                        time,
                                                      TrilinosWrappers::MPI::BlockVector &owned)
   {
     setup_constraints(time);

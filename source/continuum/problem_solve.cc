@@ -28,21 +28,22 @@ namespace micropolar
     class BlockSchurPreconditioner : public Subscriptor
     {
     public:
-      BlockSchurPreconditioner(const TrilinosWrappers::BlockSparseMatrix &system,
-                               const TrilinosWrappers::SparseMatrix      &pressure_mass,
-                               const TrilinosWrappers::PreconditionAMG   &velocity_amg,
+      BlockSchurPreconditioner(const TrilinosWrappers::BlockSparseMatrix  &system,
+                               const TrilinosWrappers::SparseMatrix       &pressure_mass,
+                               const TrilinosWrappers::PreconditionAMG    &velocity_amg,
                                const TrilinosWrappers::PreconditionJacobi &mass_jacobi)
-        : system(system)
-        , pressure_mass(pressure_mass)
-        , velocity_amg(velocity_amg)
-        , mass_jacobi(mass_jacobi)
-      {}
+          : system(system)
+          , pressure_mass(pressure_mass)
+          , velocity_amg(velocity_amg)
+          , mass_jacobi(mass_jacobi)
+      {
+      }
 
       void vmult(TrilinosWrappers::MPI::BlockVector       &dst,
                  const TrilinosWrappers::MPI::BlockVector &src) const
       {
         dst.block(1) = 0.;
-        ReductionControl control(200, 1e-30, 1e-3, false, false);
+        ReductionControl                        control(200, 1e-30, 1e-3, false, false);
         SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
         try
           {
@@ -66,9 +67,8 @@ namespace micropolar
       const TrilinosWrappers::PreconditionJacobi &mass_jacobi;
     };
 
-    std::array<double, 3> bdf_coefficients(const bool   second_order,
-                                           const double dt,
-                                           const double dt_old)
+    std::array<double, 3>
+    bdf_coefficients(const bool second_order, const double dt, const double dt_old)
     {
       if (!second_order)
         return {{1., -1., 0.}};
@@ -91,7 +91,8 @@ namespace micropolar
           rhs(i) = system_rhs(i);
         rhs.compress(VectorOperation::insert);
         SolverControl                  control(1, 0.);
-        TrilinosWrappers::SolverDirect solver(control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
+        TrilinosWrappers::SolverDirect solver(
+          control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
         solver.solve(monolithic_matrix, x, rhs);
         for (const auto i : locally_owned_dofs)
           newton_update(i) = x(i);
@@ -113,23 +114,20 @@ namespace micropolar
         amg_data.higher_order_elements = true;
         amg_data.smoother_sweeps       = 2;
         amg_data.aggregation_threshold = 0.02;
-        amg_data.w_cycle               = true; // iterations flatter in the mesh size than with V-cycles
-        amg_data.constant_modes        = constant_modes;
+        amg_data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
+        amg_data.constant_modes = constant_modes;
         TrilinosWrappers::PreconditionAMG velocity_amg;
         velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
         TrilinosWrappers::PreconditionJacobi mass_jacobi;
         mass_jacobi.initialize(pressure_mass_matrix.block(1, 1));
 
-        const BlockSchurPreconditioner preconditioner(block_matrix,
-                                                      pressure_mass_matrix.block(1, 1),
-                                                      velocity_amg,
-                                                      mass_jacobi);
-        SolverControl control(prm.max_linear_iterations,
-                              prm.linear_tolerance * system_rhs.l2_norm(),
-                              false,
-                              false);
+        const BlockSchurPreconditioner preconditioner(
+          block_matrix, pressure_mass_matrix.block(1, 1), velocity_amg, mass_jacobi);
+        SolverControl control(
+          prm.max_linear_iterations, prm.linear_tolerance * system_rhs.l2_norm(), false, false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
-          control, SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(prm.krylov_restart));
+          control,
+          SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(prm.krylov_restart));
         newton_update = 0.;
         solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
         iterations = control.last_step();
@@ -149,7 +147,8 @@ namespace micropolar
     TrilinosWrappers::MPI::BlockVector jacobian_times_update(owned_partitioning, mpi_communicator);
     if (prm.linear_solver == LinearSolverType::direct)
       {
-        TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator), Ju(locally_owned_dofs, mpi_communicator);
+        TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator),
+          Ju(locally_owned_dofs, mpi_communicator);
         for (const auto i : locally_owned_dofs)
           u(i) = newton_update(i);
         u.compress(VectorOperation::insert);
@@ -161,14 +160,16 @@ namespace micropolar
     else
       block_matrix.vmult(jacobian_times_update, newton_update);
 
-    const double epsilon = 1e-6 * std::max(1., iterate.l2_norm()) / std::max(1e-300, newton_update.l2_norm());
-    TrilinosWrappers::MPI::BlockVector difference(owned_partitioning, mpi_communicator), trial(owned_partitioning, mpi_communicator);
+    const double epsilon =
+      1e-6 * std::max(1., iterate.l2_norm()) / std::max(1e-300, newton_update.l2_norm());
+    TrilinosWrappers::MPI::BlockVector difference(owned_partitioning, mpi_communicator),
+      trial(owned_partitioning, mpi_communicator);
     trial = iterate;
     trial.add(epsilon, newton_update);
     solution = trial;
     assemble(solution, false, time, dt, bdf);
     difference = system_rhs;
-    trial = iterate;
+    trial      = iterate;
     trial.add(-epsilon, newton_update);
     solution = trial;
     assemble(solution, false, time, dt, bdf);
@@ -176,23 +177,24 @@ namespace micropolar
     difference *= -1. / (2. * epsilon); // (R(+) - R(-)) / 2 eps
     const double reference = difference.l2_norm();
     difference -= jacobian_times_update;
-    solution = iterate;
+    solution              = iterate;
     const double relative = difference.l2_norm() / std::max(reference, 1e-300);
-    pcout << "    Jacobian check: |J du - finite difference| / |finite difference| = " << relative << std::endl;
+    pcout << "    Jacobian check: |J du - finite difference| / |finite difference| = " << relative
+          << std::endl;
     return relative;
   }
 
   template <int dim>
-  typename MicropolarProblem<dim>::StepResult
-  MicropolarProblem<dim>::solve_step(const double time, const double dt, const std::array<double, 3> &bdf)
+  typename MicropolarProblem<dim>::StepResult MicropolarProblem<dim>::solve_step(
+    const double time, const double dt, const std::array<double, 3> &bdf)
   {
-    StepResult result;
+    StepResult                         result;
     TrilinosWrappers::MPI::BlockVector iterate(owned_partitioning, mpi_communicator);
     iterate = old_solution;
     apply_boundary_values(time, iterate);
     solution = iterate;
 
-    const bool single_solve = prm.law->is_linear() && !prm.convective_inertia;
+    const bool single_solve     = prm.law->is_linear() && !prm.convective_inertia;
     double     initial_residual = 0.;
     for (unsigned int it = 0; it <= prm.max_nonlinear_iterations; ++it)
       {
@@ -201,7 +203,8 @@ namespace micropolar
         if (!std::isfinite(residual_norm))
           {
             std::string where;
-            for (const auto &location : Utilities::MPI::all_gather(mpi_communicator, non_finite_location))
+            for (const auto &location :
+                 Utilities::MPI::all_gather(mpi_communicator, non_finite_location))
               if (where.empty() && !location.empty())
                 where = " in the " + location;
             result.reason = "the residual is not a number (NaN or infinite)" + where;
@@ -228,14 +231,15 @@ namespace micropolar
           {
             std::string what = e.what();
             const auto  pos  = what.find('\n', what.find("Additional information"));
-            result.reason = "the linear solver failed (" +
+            result.reason    = "the linear solver failed (" +
                             what.substr(0, std::min<std::size_t>(what.size(), 300)) + ")";
             (void)pos;
             return result;
           }
         ++result.nonlinear_iterations;
         if (prm.check_jacobian)
-          jacobian_difference = std::max(jacobian_difference, check_jacobian(iterate, time, dt, bdf));
+          jacobian_difference =
+            std::max(jacobian_difference, check_jacobian(iterate, time, dt, bdf));
 
         const double update_norm = newton_update.l2_norm();
         if (!std::isfinite(update_norm))
@@ -245,7 +249,7 @@ namespace micropolar
           }
 
         // backtracking line search on the residual norm
-        double alpha = 1.;
+        double                             alpha = 1.;
         TrilinosWrappers::MPI::BlockVector trial(owned_partitioning, mpi_communicator);
         trial = iterate;
         trial.add(alpha, newton_update);
@@ -286,11 +290,11 @@ namespace micropolar
     auto          elapsed    = [&]() {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
-    const bool write = !output_directory.empty();
+    const bool         write = !output_directory.empty();
     std::ostringstream csv;
     csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s\n";
-    const bool rank0 = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
-    auto write_csv = [&]() {
+    const bool rank0     = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+    auto       write_csv = [&]() {
       if (write && rank0)
         write_file_atomically(output_directory + "/statistics.csv", csv.str());
     };
@@ -302,25 +306,25 @@ namespace micropolar
 
     if (prm.time_scheme == TimeScheme::steady)
       {
-        const StepResult r = solve_step(0., 0., {{0., 0., 0.}});
-        stats.nonlinear_iterations = r.nonlinear_iterations;
-        stats.linear_iterations    = r.linear_iterations;
+        const StepResult r          = solve_step(0., 0., {{0., 0., 0.}});
+        stats.nonlinear_iterations  = r.nonlinear_iterations;
+        stats.linear_iterations     = r.linear_iterations;
         stats.max_linear_iterations = r.linear_iterations;
-        stats.steps                = 1;
+        stats.steps                 = 1;
         if (!r.converged)
           {
             stats.success = false;
             stats.message = "steady solve failed: " + r.reason;
           }
-        csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ',' << r.nonlinear_iterations
-            << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+        csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ','
+            << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed() << '\n';
       }
     else
       {
         if (write && prm.write_vtu)
           output_results(output_directory, index++, time);
-        double dt = prm.time_step, dt_old = prm.time_step;
-        const double end = prm.end_time;
+        double       dt = prm.time_step, dt_old = prm.time_step;
+        const double end  = prm.end_time;
         unsigned int step = 0;
         while (time < end * (1. - 1e-12))
           {
@@ -340,8 +344,8 @@ namespace micropolar
                 ++cuts;
                 ++stats.step_cuts;
                 pcout << "step " << step + 1 << " at t = " << time + dt_try << " (dt = " << dt_try
-                      << ") failed: " << r.reason << "; retrying with dt = " << dt_try * prm.step_cut_factor
-                      << std::endl;
+                      << ") failed: " << r.reason
+                      << "; retrying with dt = " << dt_try * prm.step_cut_factor << std::endl;
                 dt_try *= prm.step_cut_factor;
               }
             if (!r.converged)
@@ -354,7 +358,8 @@ namespace micropolar
                 solution      = old_solution; // never keep a failed state
                 break;
               }
-            stats.max_linear_iterations = std::max(stats.max_linear_iterations, r.linear_iterations);
+            stats.max_linear_iterations =
+              std::max(stats.max_linear_iterations, r.linear_iterations);
             older_solution = old_solution;
             old_solution   = solution;
             time += dt_try;
@@ -363,19 +368,20 @@ namespace micropolar
             dt = std::min(prm.time_step, dt_try / prm.step_cut_factor);
 
             const double energy = kinetic_energy();
-            csv << step << ',' << time << ',' << dt_try << ',' << energy << ',' << r.nonlinear_iterations
-                << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+            csv << step << ',' << time << ',' << dt_try << ',' << energy << ','
+                << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed() << '\n';
             if (write && prm.write_vtu && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
               output_results(output_directory, index++, time);
             if (prm.progress)
               {
                 const double left = elapsed() / time * (end - time);
                 pcout << "step " << std::setw(5) << step << "  t = " << std::setw(10) << time
-                      << "  dt = " << std::setw(10) << dt_try << "  nonlinear " << r.nonlinear_iterations
-                      << "  linear " << r.linear_iterations;
+                      << "  dt = " << std::setw(10) << dt_try << "  nonlinear "
+                      << r.nonlinear_iterations << "  linear " << r.linear_iterations;
                 if (prm.print_timings)
-                  pcout << "  elapsed " << std::fixed << std::setprecision(1) << elapsed() << " s  left ~"
-                        << left << " s" << std::defaultfloat << std::setprecision(6);
+                  pcout << "  elapsed " << std::fixed << std::setprecision(1) << elapsed()
+                        << " s  left ~" << left << " s" << std::defaultfloat
+                        << std::setprecision(6);
                 pcout << std::endl;
               }
             if (step % 20 == 0)
@@ -384,10 +390,10 @@ namespace micropolar
         stats.steps = step;
       }
     stats.jacobian_difference = jacobian_difference;
-    stats.final_time     = time;
-    current_time         = time;
-    stats.kinetic_energy = kinetic_energy();
-    stats.spin_l2_norm   = spin_norm();
+    stats.final_time          = time;
+    current_time              = time;
+    stats.kinetic_energy      = kinetic_energy();
+    stats.spin_l2_norm        = spin_norm();
     if (write && prm.write_vtu && stats.success &&
         (prm.time_scheme == TimeScheme::steady || prm.vtu_interval == 0 ||
          stats.steps % prm.vtu_interval != 0))
@@ -395,7 +401,7 @@ namespace micropolar
     write_csv();
 
     const auto &times = timer.get_summary_data(TimerOutput::total_wall_time);
-    auto get = [&](const std::string &name) {
+    auto        get   = [&](const std::string &name) {
       const auto it = times.find(name);
       return it == times.end() ? 0. : it->second;
     };
@@ -406,12 +412,20 @@ namespace micropolar
     return stats;
   }
 
-  template double MicropolarProblem<2>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &, double, double, const std::array<double, 3> &);
-  template double MicropolarProblem<3>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &, double, double, const std::array<double, 3> &);
+  template double MicropolarProblem<2>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &,
+                                                       double,
+                                                       double,
+                                                       const std::array<double, 3> &);
+  template double MicropolarProblem<3>::check_jacobian(const TrilinosWrappers::MPI::BlockVector &,
+                                                       double,
+                                                       double,
+                                                       const std::array<double, 3> &);
   template unsigned int MicropolarProblem<2>::solve_linear_system();
   template unsigned int MicropolarProblem<3>::solve_linear_system();
-  template MicropolarProblem<2>::StepResult MicropolarProblem<2>::solve_step(double, double, const std::array<double, 3> &);
-  template MicropolarProblem<3>::StepResult MicropolarProblem<3>::solve_step(double, double, const std::array<double, 3> &);
+  template MicropolarProblem<2>::StepResult
+  MicropolarProblem<2>::solve_step(double, double, const std::array<double, 3> &);
+  template MicropolarProblem<3>::StepResult
+  MicropolarProblem<3>::solve_step(double, double, const std::array<double, 3> &);
   template RunStatistics MicropolarProblem<2>::run(const std::string &);
   template RunStatistics MicropolarProblem<3>::run(const std::string &);
 } // namespace micropolar

@@ -7,15 +7,17 @@ namespace micropolar
   InputError::InputError(const std::string &parameter,
                          const std::string &value,
                          const std::string &allowed)
-    : std::runtime_error("invalid value '" + value + "' for parameter '" +
-                         parameter + "'; allowed: " + allowed)
-    , parameter_name(parameter)
-  {}
+      : std::runtime_error("invalid value '" + value + "' for parameter '" + parameter +
+                           "'; allowed: " + allowed)
+      , parameter_name(parameter)
+  {
+  }
 
   InputError::InputError(const std::string &parameter, const std::string &message, MessageTag)
-    : std::runtime_error(message)
-    , parameter_name(parameter)
-  {}
+      : std::runtime_error(message)
+      , parameter_name(parameter)
+  {
+  }
 
   InputError InputError::with_message(const std::string &parameter, const std::string &message)
   {

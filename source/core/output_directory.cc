@@ -6,8 +6,7 @@
 
 namespace micropolar
 {
-  void OutputDirectory::check(const std::string &path,
-                              const bool         replace_existing)
+  void OutputDirectory::check(const std::string &path, const bool replace_existing)
   {
     namespace fs = std::filesystem;
     require(!path.empty(), "output/directory", "", "a non-empty folder name");

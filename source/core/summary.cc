@@ -53,8 +53,7 @@ namespace micropolar
     measures[name] = value;
   }
 
-  void Summary::add_table_row(const std::string                   &table,
-                              const std::map<std::string, double> &row)
+  void Summary::add_table_row(const std::string &table, const std::map<std::string, double> &row)
   {
     tables[table].push_back(row);
   }
@@ -76,7 +75,7 @@ namespace micropolar
   {
     std::ostringstream out;
     out << "{\n";
-    bool first = true;
+    bool first     = true;
     auto separator = [&]() {
       if (!first)
         out << ",\n";
@@ -97,8 +96,7 @@ namespace micropolar
     bool first_measure = true;
     for (const auto &[key, value] : measures)
       {
-        out << (first_measure ? "\n" : ",\n") << "    " << quoted(key) << ": "
-            << number(value);
+        out << (first_measure ? "\n" : ",\n") << "    " << quoted(key) << ": " << number(value);
         first_measure = false;
       }
     out << (measures.empty() ? "}" : "\n  }");
@@ -112,8 +110,7 @@ namespace micropolar
             bool first_column = true;
             for (const auto &[column, value] : rows[r])
               {
-                out << (first_column ? "" : ", ") << quoted(column) << ": "
-                    << number(value);
+                out << (first_column ? "" : ", ") << quoted(column) << ": " << number(value);
                 first_column = false;
               }
             out << "}";
@@ -129,8 +126,7 @@ namespace micropolar
     write_file_atomically(file_name, to_json());
   }
 
-  void write_file_atomically(const std::string &file_name,
-                             const std::string &content)
+  void write_file_atomically(const std::string &file_name, const std::string &content)
   {
     const std::string temporary = file_name + ".partial";
     {
@@ -143,7 +139,6 @@ namespace micropolar
         throw std::runtime_error("error while writing file " + temporary);
     }
     if (std::rename(temporary.c_str(), file_name.c_str()) != 0)
-      throw std::runtime_error("cannot rename " + temporary + " to " +
-                               file_name);
+      throw std::runtime_error("cannot rename " + temporary + " to " + file_name);
   }
 } // namespace micropolar

@@ -73,6 +73,5 @@ namespace micropolar
    * subsection of @p prm; throws InputError for an unknown name or a value
    * out of range.
    */
-  std::unique_ptr<ConstitutiveLaw> create_law(const std::string &name,
-                                              ParameterHandler  &prm);
+  std::unique_ptr<ConstitutiveLaw> create_law(const std::string &name, ParameterHandler &prm);
 } // namespace micropolar

@@ -92,6 +92,5 @@ namespace micropolar
   };
 
   template <int dim>
-  std::unique_ptr<ExactSolution<dim>>
-  create_exact_solution(const Parameters &parameters);
+  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters &parameters);
 } // namespace micropolar

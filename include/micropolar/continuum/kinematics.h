@@ -40,9 +40,8 @@ namespace micropolar
    * (1 in Kanatani's theory) scales the r.r term; it exists for the
    * decoupling test (general Eringen moduli kappa_E = c chi/2).
    */
-  double omega_hat_squared(double              grain_radius,
-                           const RateMeasures &x,
-                           double              rotational_coupling = 1.);
+  double
+  omega_hat_squared(double grain_radius, const RateMeasures &x, double rotational_coupling = 1.);
 
   /**
    * The rate measures flattened with the weights of the dissipation form,
@@ -55,9 +54,8 @@ namespace micropolar
    */
   using DissipationFeatures = std::array<double, 22>;
 
-  DissipationFeatures dissipation_features(double              grain_radius,
-                                           const RateMeasures &x,
-                                           double              rotational_coupling = 1.);
+  DissipationFeatures
+  dissipation_features(double grain_radius, const RateMeasures &x, double rotational_coupling = 1.);
 
   /// The curl of w from its gradient: (curl w)_i = eps_ijk d_j w_k.
   Tensor<1, 3> curl_from_gradient(const Tensor<2, 3> &gradient);

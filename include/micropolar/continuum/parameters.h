@@ -18,7 +18,8 @@ namespace micropolar
   enum class Job
   {
     run,              ///< one run of the scene (steady or in time)
-    convergence_study ///< the scene on successively refined meshes, errors against an exact solution
+    convergence_study ///< the scene on successively refined meshes, errors against an exact
+                      ///< solution
   };
 
   enum class TimeScheme
@@ -36,7 +37,7 @@ namespace micropolar
 
   enum class LinearSolverType
   {
-    direct,        ///< sparse direct (Amesos KLU)
+    direct,          ///< sparse direct (Amesos KLU)
     fgmres_block_amg ///< FGMRES, block triangular preconditioner, AMG on the velocity-spin block
   };
 
@@ -91,7 +92,7 @@ namespace micropolar
     double                           grain_radius = 0.1;
     std::string                      law_name;
     std::shared_ptr<ConstitutiveLaw> law;
-    bool                             convective_inertia = true;
+    bool                             convective_inertia  = true;
     double                           rotational_coupling = 1.;
 
     // discretization
@@ -105,12 +106,12 @@ namespace micropolar
     unsigned int global_refinements = 0;
 
     // boundary conditions
-    std::vector<PeriodicPair>                        periodic_pairs;
+    std::vector<PeriodicPair>                       periodic_pairs;
     std::map<types::boundary_id, VelocityCondition> velocity_conditions;
     std::map<types::boundary_id, SpinCondition>     spin_conditions;
-    std::string prescribed_velocity;
-    std::string prescribed_spin;
-    bool        pin_pressure = false; // derived: no boundary lets the pressure level float
+    std::string                                     prescribed_velocity;
+    std::string                                     prescribed_spin;
+    bool pin_pressure = false; // derived: no boundary lets the pressure level float
 
     // loads and initial state
     std::string body_force;
@@ -127,18 +128,18 @@ namespace micropolar
     double       step_cut_factor = 0.5;
 
     // nonlinear solver
-    NonlinearMethod nonlinear_method        = NonlinearMethod::newton;
-    double          nonlinear_tolerance     = 1e-10;
+    NonlinearMethod nonlinear_method         = NonlinearMethod::newton;
+    double          nonlinear_tolerance      = 1e-10;
     unsigned int    max_nonlinear_iterations = 30;
     bool            line_search              = true;
     bool            nonlinear_verbose        = false;
     bool            check_jacobian           = false;
 
     // linear solver
-    LinearSolverType linear_solver            = LinearSolverType::direct;
-    double           linear_tolerance         = 1e-10;
-    unsigned int     max_linear_iterations    = 1000;
-    unsigned int     krylov_restart           = 200;
+    LinearSolverType linear_solver         = LinearSolverType::direct;
+    double           linear_tolerance      = 1e-10;
+    unsigned int     max_linear_iterations = 1000;
+    unsigned int     krylov_restart        = 200;
 
     // output
     std::string  output_directory;
@@ -150,9 +151,9 @@ namespace micropolar
     std::string  profile; // "x0,y0 : x1,y1 : n", empty: none
 
     // verification
-    ExactSolutionKind exact_solution       = ExactSolutionKind::none;
-    unsigned int      convergence_cycles   = 5;
-    double            poiseuille_force     = 1.;
+    ExactSolutionKind exact_solution        = ExactSolutionKind::none;
+    unsigned int      convergence_cycles    = 5;
+    double            poiseuille_force      = 1.;
     double            poiseuille_half_width = 1.;
 
     std::string parameter_file;
@@ -166,10 +167,7 @@ namespace micropolar
     /// Checks the mesh (generator arguments or file) by building it once.
     void check_mesh();
 
-    unsigned int n_spin_components() const
-    {
-      return spin ? (dimension == 2 ? 1 : 3) : 0;
-    }
+    unsigned int n_spin_components() const { return spin ? (dimension == 2 ? 1 : 3) : 0; }
   };
 
   /**

@@ -7,8 +7,8 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/trilinos_parallel_block_vector.h>
 #include <deal.II/lac/trilinos_block_sparse_matrix.h>
+#include <deal.II/lac/trilinos_parallel_block_vector.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <micropolar/continuum/exact_solution.h>
@@ -26,8 +26,7 @@ namespace micropolar
   struct SolutionErrors
   {
     double velocity_l2 = 0., velocity_h1 = 0., spin_l2 = 0., pressure_l2 = 0.;
-    double velocity_l2_norm = 0., velocity_h1_norm = 0., spin_l2_norm = 0.,
-           pressure_l2_norm = 0.;
+    double velocity_l2_norm = 0., velocity_h1_norm = 0., spin_l2_norm = 0., pressure_l2_norm = 0.;
   };
 
   /// What a run of the time loop (or the steady solve) did.
@@ -35,19 +34,19 @@ namespace micropolar
   {
     bool         success = true;
     std::string  message;
-    unsigned int steps                   = 0;
-    unsigned int step_cuts               = 0;
-    unsigned int nonlinear_iterations    = 0;
-    unsigned int linear_iterations       = 0;
-    unsigned int max_linear_iterations   = 0;
-    double       final_time              = 0.;
-    double       kinetic_energy          = 0.;
-    double       spin_l2_norm            = 0.;
-    double       setup_time              = 0.;
-    double       assembly_time           = 0.;
-    double       solve_time              = 0.;
-    double       output_time             = 0.;
-    double       jacobian_difference     = 0.;
+    unsigned int steps                 = 0;
+    unsigned int step_cuts             = 0;
+    unsigned int nonlinear_iterations  = 0;
+    unsigned int linear_iterations     = 0;
+    unsigned int max_linear_iterations = 0;
+    double       final_time            = 0.;
+    double       kinetic_energy        = 0.;
+    double       spin_l2_norm          = 0.;
+    double       setup_time            = 0.;
+    double       assembly_time         = 0.;
+    double       solve_time            = 0.;
+    double       output_time           = 0.;
+    double       jacobian_difference   = 0.;
   };
 
   /**
@@ -122,8 +121,8 @@ namespace micropolar
     void   output_results(const std::string &directory, unsigned int index, double time);
     void   write_profile(const std::string &directory, unsigned int index, double time) const;
 
-    const Parameters &prm;
-    MPI_Comm          mpi_communicator;
+    const Parameters  &prm;
+    MPI_Comm           mpi_communicator;
     ConditionalOStream pcout;
 
     parallel::distributed::Triangulation<dim> triangulation;
@@ -132,22 +131,21 @@ namespace micropolar
     const unsigned int                        n_spin;
     const unsigned int                        pressure_component;
 
-    std::vector<IndexSet> owned_partitioning, relevant_partitioning;
-    IndexSet              locally_owned_dofs, locally_relevant_dofs;
+    std::vector<IndexSet>   owned_partitioning, relevant_partitioning;
+    IndexSet                locally_owned_dofs, locally_relevant_dofs;
     types::global_dof_index pinned_pressure_dof;
 
     AffineConstraints<double> zero_constraints, boundary_value_constraints;
 
-    TrilinosWrappers::BlockSparseMatrix block_matrix;        // fgmres
-    TrilinosWrappers::SparseMatrix      monolithic_matrix;   // direct
+    TrilinosWrappers::BlockSparseMatrix block_matrix;         // fgmres
+    TrilinosWrappers::SparseMatrix      monolithic_matrix;    // direct
     TrilinosWrappers::BlockSparseMatrix pressure_mass_matrix; // Schur approximation
 
     TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
     TrilinosWrappers::MPI::BlockVector system_rhs, newton_update;
 
     std::unique_ptr<ExactSolution<dim>> exact_solution;
-    std::unique_ptr<Function<dim>>      body_force, body_couple, initial_values,
-      prescribed_values;
+    std::unique_ptr<Function<dim>>      body_force, body_couple, initial_values, prescribed_values;
 
     TimerOutput timer;
     double      residual_norm = 0.;

@@ -14,9 +14,7 @@ namespace micropolar
   class InputError : public std::runtime_error
   {
   public:
-    InputError(const std::string &parameter,
-               const std::string &value,
-               const std::string &allowed);
+    InputError(const std::string &parameter, const std::string &value, const std::string &allowed);
 
     /// An error that is not about one value, with its own full message.
     static InputError with_message(const std::string &parameter, const std::string &message);
@@ -26,7 +24,8 @@ namespace micropolar
 
   private:
     struct MessageTag
-    {};
+    {
+    };
     InputError(const std::string &parameter, const std::string &message, MessageTag);
     std::string parameter_name;
   };

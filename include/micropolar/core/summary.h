@@ -18,8 +18,7 @@ namespace micropolar
     void set(const std::string &key, const std::string &value);
     void set(const std::string &key, double value);
     void set_measure(const std::string &name, double value);
-    void add_table_row(const std::string                   &table,
-                       const std::map<std::string, double> &row);
+    void add_table_row(const std::string &table, const std::map<std::string, double> &row);
 
     double measure(const std::string &name) const;
     bool   has_measure(const std::string &name) const;
@@ -30,13 +29,12 @@ namespace micropolar
     void write(const std::string &file_name) const;
 
   private:
-    std::map<std::string, std::string>                 text_entries;
-    std::map<std::string, double>                      number_entries;
-    std::map<std::string, double>                      measures;
+    std::map<std::string, std::string>                                text_entries;
+    std::map<std::string, double>                                     number_entries;
+    std::map<std::string, double>                                     measures;
     std::map<std::string, std::vector<std::map<std::string, double>>> tables;
   };
 
   /// Writes @p content to @p file_name through a temporary file and a rename.
-  void write_file_atomically(const std::string &file_name,
-                             const std::string &content);
+  void write_file_atomically(const std::string &file_name, const std::string &content);
 } // namespace micropolar
