@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <sstream>
 
 using namespace micropolar;
@@ -261,4 +262,34 @@ TEST(Manufactured, SteadyConvergesAtOptimalRate2D)
   EXPECT_GE(s.measure("velocity_l2_rate"), 2.8);
   EXPECT_GE(s.measure("spin_l2_rate"), 2.8);
   EXPECT_GE(s.measure("pressure_l2_rate"), 1.8);
+}
+
+// Time discretization: the manufactured solution with a factor 1 + sin t on
+// a fine Q4-Q3 mesh (space error far below the time error), dt halved
+// twice: BDF1 converges at order 1 and BDF2 at order 2.
+TEST(Manufactured, TimeSteppingOrder)
+{
+  for (const std::string scheme : {"bdf1", "bdf2"})
+    {
+      std::vector<double> errors;
+      for (const std::string dt : {"0.1", "0.05", "0.025"})
+        {
+          const Summary s = run_scene("prm/manufactured_2d.prm",
+                                      "manufactured_time_" + scheme + "_" + dt,
+                                      {{"scene/job", "run"},
+                                       {"verification/manufactured time profile", "sine"},
+                                       {"discretization/pressure degree", "3"},
+                                       {"geometry/global refinements", "2"},
+                                       {"time stepping/scheme", scheme},
+                                       {"time stepping/time step", dt},
+                                       {"time stepping/end time", "0.5"},
+                                       {"output/vtu", "false"}});
+          errors.push_back(s.measure("velocity_l2_error"));
+        }
+      const double order_1 = std::log2(errors[0] / errors[1]);
+      const double order_2 = std::log2(errors[1] / errors[2]);
+      const double expected = scheme == "bdf1" ? 1. : 2.;
+      EXPECT_GT(std::min(order_1, order_2), expected - 0.2) << scheme;
+      EXPECT_LT(std::max(order_1, order_2), expected + 0.3) << scheme;
+    }
 }

@@ -246,19 +246,25 @@ namespace micropolar
       , convective(prm.convective_inertia)
       , micropolar(prm.spin)
       , transient(prm.time_scheme != TimeScheme::steady)
+    , sine_in_time(prm.manufactured_sine_in_time)
   {
   }
 
   template <int dim>
   double ManufacturedSolution<dim>::time_factor() const
   {
-    return transient ? 1. + this->get_time() : 1.;
+    if (!transient)
+      return 1.;
+    const double t = this->get_time();
+    return sine_in_time ? 1. + std::sin(t) : 1. + t;
   }
 
   template <int dim>
   double ManufacturedSolution<dim>::time_derivative_factor() const
   {
-    return transient ? 1. : 0.;
+    if (!transient)
+      return 0.;
+    return sine_in_time ? std::cos(this->get_time()) : 1.;
   }
 
   template <int dim>

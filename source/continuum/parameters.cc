@@ -441,6 +441,12 @@ namespace micropolar
                         "When set, the body force, body couple and 'exact' "
                         "boundary values come from it and errors are "
                         "measured.");
+      prm.declare_entry("manufactured time profile",
+                        "linear",
+                        Patterns::Anything(),
+                        "Time factor of the manufactured solution: linear (1 + t, exact "
+                        "for BDF1 and BDF2: errors of the space discretization) or sine "
+                        "(1 + sin t: errors of the time discretization).");
       prm.declare_entry(
         "convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
       prm.declare_entry("poiseuille force",
@@ -698,7 +704,15 @@ namespace micropolar
                                                     {"poiseuille", ExactSolutionKind::poiseuille},
                                                     {"manufactured", ExactSolutionKind::manufactured}});
     convergence_cycles = get_count(prm, "verification/", "convergence cycles", 2, 12);
-    poiseuille_force   = get_number(prm, "verification/", "poiseuille force");
+    {
+      const std::string profile = prm.get("manufactured time profile");
+      require(profile == "linear" || profile == "sine",
+              "verification/manufactured time profile",
+              profile,
+              "linear, sine");
+      manufactured_sine_in_time = profile == "sine";
+    }
+    poiseuille_force = get_number(prm, "verification/", "poiseuille force");
     require(
       poiseuille_force > 0, "verification/poiseuille force", to_text(poiseuille_force), "> 0");
     poiseuille_half_width = get_number(prm, "verification/", "poiseuille half width");

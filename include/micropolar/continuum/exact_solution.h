@@ -83,12 +83,12 @@ namespace micropolar
     Tensor<1, 3>   body_couple(const Point<dim> &p) const override;
 
   private:
-    /// 1 + t in a transient scene, 1 in a steady one (then no time derivative)
+    /// g(t) = 1 + t (or 1 + sin t) in a transient scene, 1 in a steady one
     double time_factor() const;
     double time_derivative_factor() const;
 
     double density, grain_radius, chi;
-    bool   convective, micropolar, transient;
+    bool   convective, micropolar, transient, sine_in_time;
   };
 
   template <int dim>

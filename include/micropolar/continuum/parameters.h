@@ -154,6 +154,7 @@ namespace micropolar
     ExactSolutionKind exact_solution        = ExactSolutionKind::none;
     unsigned int      convergence_cycles    = 5;
     double            poiseuille_force      = 1.;
+    bool              manufactured_sine_in_time = false;
     double            poiseuille_half_width = 1.;
 
     std::string parameter_file;
