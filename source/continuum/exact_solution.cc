@@ -1,4 +1,5 @@
 #include <micropolar/continuum/exact_solution.h>
+#include <micropolar/continuum/kinematics.h>
 
 #include <array>
 #include <cmath>
@@ -227,14 +228,6 @@ namespace micropolar
       return result;
     }
 
-    Tensor<1, 3> curl(const Tensor<2, 3> &g)
-    {
-      Tensor<1, 3> c;
-      c[0] = g[2][1] - g[1][2];
-      c[1] = g[0][2] - g[2][0];
-      c[2] = g[1][0] - g[0][1];
-      return c;
-    }
   } // namespace
 
   template <int dim>
@@ -246,7 +239,7 @@ namespace micropolar
       , convective(prm.convective_inertia)
       , micropolar(prm.spin)
       , transient(prm.time_scheme != TimeScheme::steady)
-    , sine_in_time(prm.manufactured_sine_in_time)
+      , sine_in_time(prm.manufactured_sine_in_time)
   {
   }
 
@@ -268,37 +261,38 @@ namespace micropolar
   }
 
   template <int dim>
-  double ManufacturedSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
+  void ManufacturedSolution<dim>::evaluate_component(const Point<dim>  &p,
+                                                     const unsigned int component,
+                                                     double            &value,
+                                                     Tensor<1, 3>      &gradient) const
   {
-    const double             g = time_factor();
     const ManufacturedFields m = manufactured_fields(dim);
-    double                   v;
-    Tensor<1, 3>             gradient;
     Tensor<2, 3>             hessian;
     if (component < dim)
-      m.velocity[component].evaluate(p, v, gradient, hessian);
+      m.velocity[component].evaluate(p, value, gradient, hessian);
     else if (component < dim + this->n_spin)
-      m.spin[dim == 2 ? 2 : component - dim].evaluate(p, v, gradient, hessian);
+      m.spin[dim == 2 ? 2 : component - dim].evaluate(p, value, gradient, hessian);
     else
-      m.pressure.evaluate(p, v, gradient, hessian);
-    return g * v;
+      m.pressure.evaluate(p, value, gradient, hessian);
+  }
+
+  template <int dim>
+  double ManufacturedSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
+  {
+    double       v;
+    Tensor<1, 3> gradient;
+    evaluate_component(p, component, v, gradient);
+    return time_factor() * v;
   }
 
   template <int dim>
   Tensor<1, dim> ManufacturedSolution<dim>::gradient(const Point<dim>  &p,
                                                      const unsigned int component) const
   {
-    const double             g = time_factor();
-    const ManufacturedFields m = manufactured_fields(dim);
-    double                   v;
-    Tensor<1, 3>             gradient;
-    Tensor<2, 3>             hessian;
-    if (component < dim)
-      m.velocity[component].evaluate(p, v, gradient, hessian);
-    else if (component < dim + this->n_spin)
-      m.spin[dim == 2 ? 2 : component - dim].evaluate(p, v, gradient, hessian);
-    else
-      m.pressure.evaluate(p, v, gradient, hessian);
+    const double g = time_factor();
+    double       v;
+    Tensor<1, 3> gradient;
+    evaluate_component(p, component, v, gradient);
     Tensor<1, dim> result;
     for (unsigned int d = 0; d < dim; ++d)
       result[d] = g * gradient[d];
@@ -329,7 +323,7 @@ namespace micropolar
     if (micropolar)
       {
         // curl r = 1/2 curl curl v - curl w = 1/2 (grad div v - lap v) - curl w
-        const Tensor<1, 3> curl_r = 0.5 * (grad_div_V - lap_V) - curl(grad_W);
+        const Tensor<1, 3> curl_r = 0.5 * (grad_div_V - lap_V) - curl_from_gradient(grad_W);
         rho_b += 0.5 * chi * curl_r * g;
       }
     Tensor<1, dim> b;
@@ -353,7 +347,7 @@ namespace micropolar
     std::array<Tensor<2, 3>, 3> hess_V, hess_W;
     evaluate_field(m.velocity, p, V, grad_V, hess_V);
     evaluate_field(m.spin, p, W, grad_W, hess_W);
-    const Tensor<1, 3> r = 0.5 * curl(grad_V) - W;
+    const Tensor<1, 3> r = 0.5 * curl_from_gradient(grad_V) - W;
     Tensor<1, 3>       rho_l =
       density * time_derivative_factor() * 0.4 * a * a * W - chi * r * g +
       0.1 * a * a * chi * (2. * gradient_of_divergence(hess_W) - 4. * laplacian(hess_W)) * g;

@@ -86,6 +86,11 @@ namespace micropolar
     /// g(t) = 1 + t (or 1 + sin t) in a transient scene, 1 in a steady one
     double time_factor() const;
     double time_derivative_factor() const;
+    /// The spatial part of one component and its gradient (3D form).
+    void evaluate_component(const Point<dim> &p,
+                            unsigned int      component,
+                            double           &value,
+                            Tensor<1, 3>     &gradient) const;
 
     double density, grain_radius, chi;
     bool   convective, micropolar, transient, sine_in_time;
