@@ -8,7 +8,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$top/build}
 jobs=${JOBS:-$(nproc)}
 
-packages="libdeal.ii-dev libeigen3-dev libgtest-dev cmake g++ make ccache"
+packages="libdeal.ii-dev libeigen3-dev libgtest-dev openmpi-bin cmake g++ make ccache"
 missing=""
 for p in $packages; do
   dpkg -s "$p" > /dev/null 2>&1 || missing="$missing $p"
