@@ -6,7 +6,7 @@ target_link_libraries(micropolar_test_support micropolar_continuum micropolar_co
 target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(micropolar_test_support)
 
-foreach(_name kinematics parameters verification mpi_consistency)
+foreach(_name kinematics laws parameters verification mpi_consistency)
   add_executable(test_${_name} test_${_name}.cc)
   target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
   deal_ii_setup_target(test_${_name})
@@ -14,6 +14,7 @@ endforeach()
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME kinematics COMMAND test_kinematics WORKING_DIRECTORY ${_work})
+add_test(NAME laws COMMAND test_laws WORKING_DIRECTORY ${_work})
 add_test(NAME parameters COMMAND test_parameters WORKING_DIRECTORY ${_work})
 add_test(NAME verification COMMAND test_verification WORKING_DIRECTORY ${_work})
 set_tests_properties(verification PROPERTIES TIMEOUT 1800)

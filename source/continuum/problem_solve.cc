@@ -9,6 +9,7 @@
 #include <micropolar/continuum/problem.h>
 #include <micropolar/core/summary.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -229,11 +230,11 @@ namespace micropolar
           }
         catch (const std::exception &e)
           {
+            // the first lines of the message, without deal.II's stack trace
             std::string what = e.what();
-            const auto  pos  = what.find('\n', what.find("Additional information"));
-            result.reason    = "the linear solver failed (" +
-                            what.substr(0, std::min<std::size_t>(what.size(), 300)) + ")";
-            (void)pos;
+            what             = what.substr(0, std::min(what.find("Stacktrace"), std::size_t(400)));
+            std::replace(what.begin(), what.end(), '\n', ' ');
+            result.reason = "the linear solver failed (" + what + ")";
             return result;
           }
         ++result.nonlinear_iterations;

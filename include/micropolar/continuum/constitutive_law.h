@@ -62,6 +62,41 @@ namespace micropolar
     double chi;
   };
 
+  /**
+   * Kanatani's frictional law of slow flow (model.md section 3, seed
+   * (25)-(29)): chi = sqrt(6) mu p_+ / omega_hat, perfectly plastic, with a
+   * regularization of the singular omega_hat -> 0 limit (Bercovier-Engelman
+   * sqrt(omega_hat^2 + delta^2) or Papanastasiou (1 - exp(-omega_hat/delta)))
+   * and optional bounds chi_min <= chi <= chi_max. Cohesionless: p_+ =
+   * max(p, 0).
+   */
+  class FrictionalLaw : public ConstitutiveLaw
+  {
+  public:
+    enum class Regularization
+    {
+      bercovier_engelman,
+      papanastasiou
+    };
+
+    FrictionalLaw(double         friction_coefficient,
+                  Regularization regularization,
+                  double         delta,
+                  double         chi_min,
+                  double         chi_max);
+    LawResponse evaluate(const LawState &state) const override;
+    bool        is_linear() const override { return false; }
+    std::string name() const override { return "frictional"; }
+
+    /// The name of the regularization, as summary.json reports it.
+    std::string regularization_name() const;
+
+  private:
+    double         friction_coefficient;
+    Regularization regularization;
+    double         delta, chi_min, chi_max;
+  };
+
   /// The names create_law() accepts, for messages and documentation.
   std::vector<std::string> law_names();
 
