@@ -5,9 +5,9 @@
 
 #include "test_support.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <sstream>
 
 using namespace micropolar;
@@ -286,10 +286,50 @@ TEST(Manufactured, TimeSteppingOrder)
                                        {"output/vtu", "false"}});
           errors.push_back(s.measure("velocity_l2_error"));
         }
-      const double order_1 = std::log2(errors[0] / errors[1]);
-      const double order_2 = std::log2(errors[1] / errors[2]);
+      const double order_1  = std::log2(errors[0] / errors[1]);
+      const double order_2  = std::log2(errors[1] / errors[2]);
       const double expected = scheme == "bdf1" ? 1. : 2.;
       EXPECT_GT(std::min(order_1, order_2), expected - 0.2) << scheme;
       EXPECT_LT(std::max(order_1, order_2), expected + 0.3) << scheme;
+    }
+}
+
+// Head start on the frictional chute (model.md 4.2): below the angle of
+// repose the Bercovier-Engelman-regularized layer creeps with
+// omega_hat = delta s / sqrt(1 - s^2) in the bulk, and the pressure is
+// hydrostatic.
+TEST(FrictionalChute, CreepsBelowTheAngleOfRepose)
+{
+  int code = -1;
+  run_scene("prm/chute_slow.prm", "chute_creep", {}, MPI_COMM_WORLD, &code);
+  ASSERT_EQ(code, 0);
+  const double  theta = 25. * M_PI / 180., mu = 0.7, delta = 1e-3;
+  const double  s        = std::tan(theta) / (3. * std::sqrt(10.) / 10. * mu);
+  const double  expected = delta * s / std::sqrt(1. - s * s);
+  std::ifstream in("test_output/chute_creep/profile_0011.csv");
+  std::string   line;
+  std::getline(in, line);
+  std::getline(in, line);
+  std::vector<double> y, u, p;
+  while (std::getline(in, line))
+    {
+      std::vector<double> v;
+      std::stringstream   stream(line);
+      std::string         item;
+      while (std::getline(stream, item, ','))
+        v.push_back(std::stod(item));
+      y.push_back(v[2]);
+      u.push_back(v[3]);
+      p.push_back(v[6]);
+    }
+  ASSERT_EQ(y.size(), 41u);
+  for (std::size_t k = 0; k < y.size(); ++k)
+    EXPECT_NEAR(p[k], std::cos(theta) * (1. - y[k]), 1e-6);
+  for (std::size_t k = 12; k + 4 < y.size(); ++k) // bulk: 0.3 < y < 0.9
+    {
+      // rotation constrained in the bulk: omega_hat^2 = 3/10 E:E = 0.15 u'^2
+      const double shear     = (u[k + 1] - u[k - 1]) / (y[k + 1] - y[k - 1]);
+      const double omega_hat = std::sqrt(0.15) * std::abs(shear);
+      EXPECT_NEAR(omega_hat, expected, 0.02 * expected) << "y = " << y[k];
     }
 }

@@ -225,6 +225,11 @@ namespace micropolar
     summary.set("scene", prm.scene_name);
     summary.set("parameter_file", prm.parameter_file);
     summary.set("law", prm.law_name);
+    if (const auto *frictional = dynamic_cast<const FrictionalLaw *>(prm.law.get()))
+      {
+        summary.set("regularization", frictional->regularization_name());
+        summary.set("regularization_delta", frictional->regularization_delta());
+      }
     summary.set("dimension", prm.dimension);
     summary.set("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
     summary.set("job", prm.job == Job::run ? "run" : "convergence study");

@@ -91,6 +91,8 @@ namespace micropolar
     /// The name of the regularization, as summary.json reports it.
     std::string regularization_name() const;
 
+    double regularization_delta() const { return delta; }
+
   private:
     double         friction_coefficient;
     Regularization regularization;
