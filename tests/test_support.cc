@@ -3,12 +3,39 @@
 #include <micropolar/continuum/parameters.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace micropolar::testing
 {
   std::string source_path(const std::string &relative)
   {
     return std::string(MICROPOLAR_SOURCE_DIR) + "/" + relative;
+  }
+
+  std::string read_text(const std::string &file_name)
+  {
+    std::ifstream in(file_name);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+
+  Profile read_profile(const std::string &file_name)
+  {
+    Profile       profile;
+    std::ifstream in(file_name);
+    std::string   line;
+    std::getline(in, line); // "# time = ..."
+    std::getline(in, profile.header);
+    while (std::getline(in, line))
+      {
+        std::vector<double> row;
+        std::stringstream   stream(line);
+        std::string         item;
+        while (std::getline(stream, item, ','))
+          row.push_back(std::stod(item));
+        profile.rows.push_back(row);
+      }
+    return profile;
   }
 
   void

@@ -8,6 +8,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace micropolar::testing
 {
@@ -24,6 +25,17 @@ namespace micropolar::testing
                     const std::map<std::string, std::string> &changes      = {},
                     MPI_Comm                                  communicator = MPI_COMM_WORLD,
                     int                                      *exit_code    = nullptr);
+
+  /// The whole text of a file (empty if it cannot be read).
+  std::string read_text(const std::string &file_name);
+
+  /// A profile CSV: its column header and its rows of numbers.
+  struct Profile
+  {
+    std::string                      header;
+    std::vector<std::vector<double>> rows;
+  };
+  Profile read_profile(const std::string &file_name);
 
   /// Sets "a/b/entry" = value in @p handler.
   void

@@ -166,8 +166,7 @@ TEST(NumericalFailure, StopsCleanlyAfterBoundedCuts)
                               MPI_COMM_WORLD,
                               &code);
   EXPECT_EQ(code, 3);
-  std::ifstream in("test_output/failure_stop/summary.json");
-  std::string   json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string json = micropolar::testing::read_text("test_output/failure_stop/summary.json");
   EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos);
   EXPECT_NE(json.find("failed after 3 step cuts"), std::string::npos);
   EXPECT_NE(json.find("did not converge in 2 iterations"), std::string::npos);
@@ -188,8 +187,7 @@ TEST(NumericalFailure, NotANumberIsDetected)
             MPI_COMM_WORLD,
             &code);
   EXPECT_EQ(code, 3);
-  std::ifstream in("test_output/failure_nan/summary.json");
-  std::string   json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string json = micropolar::testing::read_text("test_output/failure_nan/summary.json");
   EXPECT_NE(json.find("not a number"), std::string::npos);
   // only the initial state was written
   EXPECT_TRUE(std::filesystem::exists("test_output/failure_nan/solution_0000.pvtu"));
@@ -218,21 +216,14 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
   const double mu = -chi / 10., kappa = chi / 2., gamma = 2. * a * a * chi / 5.;
   const double lambda = std::sqrt(kappa * (2. * mu + kappa) / (gamma * (mu + kappa)));
   EXPECT_NEAR(lambda, std::sqrt(15.) / (4. * a), 1e-12);
-  const double  K = G / (2. * mu + kappa);
-  std::ifstream in("test_output/poiseuille_profile/profile_0000.csv");
-  std::string   line;
-  std::getline(in, line); // time
-  std::getline(in, line); // header
-  EXPECT_EQ(line, "s,x,y,velocity_x,velocity_y,spin,pressure");
-  unsigned int rows  = 0;
-  double       max_u = 0., max_du = 0., max_dw = 0.;
-  while (std::getline(in, line))
+  const double K = G / (2. * mu + kappa);
+  const auto   profile =
+    micropolar::testing::read_profile("test_output/poiseuille_profile/profile_0000.csv");
+  EXPECT_EQ(profile.header, "s,x,y,velocity_x,velocity_y,spin,pressure");
+  const std::size_t rows  = profile.rows.size();
+  double            max_u = 0., max_du = 0., max_dw = 0.;
+  for (const auto &v : profile.rows)
     {
-      std::vector<double> v;
-      std::stringstream   stream(line);
-      std::string         item;
-      while (std::getline(stream, item, ','))
-        v.push_back(std::stod(item));
       ASSERT_EQ(v.size(), 7u);
       const double y = v[2];
       const double u =
@@ -243,7 +234,6 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
       max_u          = std::max(max_u, std::abs(u));
       max_du         = std::max(max_du, std::abs(v[3] - u));
       max_dw         = std::max(max_dw, std::abs(v[5] - w));
-      ++rows;
     }
   EXPECT_EQ(rows, 81u);
   EXPECT_LT(max_du, 1e-5 * max_u);
@@ -303,21 +293,14 @@ TEST(FrictionalChute, CreepsBelowTheAngleOfRepose)
   int code = -1;
   run_scene("prm/chute_slow.prm", "chute_creep", {}, MPI_COMM_WORLD, &code);
   ASSERT_EQ(code, 0);
-  const double  theta = 25. * M_PI / 180., mu = 0.7, delta = 1e-3;
-  const double  s        = std::tan(theta) / (3. * std::sqrt(10.) / 10. * mu);
-  const double  expected = delta * s / std::sqrt(1. - s * s);
-  std::ifstream in("test_output/chute_creep/profile_0011.csv");
-  std::string   line;
-  std::getline(in, line);
-  std::getline(in, line);
+  const double theta = 25. * M_PI / 180., mu = 0.7, delta = 1e-3;
+  const double s        = std::tan(theta) / (3. * std::sqrt(10.) / 10. * mu);
+  const double expected = delta * s / std::sqrt(1. - s * s);
+  const auto   profile =
+    micropolar::testing::read_profile("test_output/chute_creep/profile_0011.csv");
   std::vector<double> y, u, p;
-  while (std::getline(in, line))
+  for (const auto &v : profile.rows)
     {
-      std::vector<double> v;
-      std::stringstream   stream(line);
-      std::string         item;
-      while (std::getline(stream, item, ','))
-        v.push_back(std::stod(item));
       y.push_back(v[2]);
       u.push_back(v[3]);
       p.push_back(v[6]);
