@@ -21,25 +21,20 @@ namespace micropolar
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
-    void add_errors(Summary              &summary,
-                    const SolutionErrors &e,
-                    const bool            spin,
-                    const std::string    &prefix)
+    void add_errors(Summary &summary, const SolutionErrors &e, const bool spin)
     {
-      summary.set_measure(prefix + "velocity_l2_error", e.velocity_l2);
-      summary.set_measure(prefix + "velocity_l2_relative_error",
-                          e.velocity_l2 / e.velocity_l2_norm);
-      summary.set_measure(prefix + "velocity_h1_error", e.velocity_h1);
-      summary.set_measure(prefix + "pressure_l2_error", e.pressure_l2);
-      summary.set_measure(prefix + "velocity_l2_norm", e.velocity_l2_norm);
-      summary.set_measure(prefix + "velocity_h1_norm", e.velocity_h1_norm);
-      summary.set_measure(prefix + "pressure_l2_norm", e.pressure_l2_norm);
-      if (spin)
-        summary.set_measure(prefix + "exact_spin_l2_norm", e.spin_l2_norm);
+      summary.set_measure("velocity_l2_error", e.velocity_l2);
+      summary.set_measure("velocity_l2_relative_error", e.velocity_l2 / e.velocity_l2_norm);
+      summary.set_measure("velocity_h1_error", e.velocity_h1);
+      summary.set_measure("pressure_l2_error", e.pressure_l2);
+      summary.set_measure("velocity_l2_norm", e.velocity_l2_norm);
+      summary.set_measure("velocity_h1_norm", e.velocity_h1_norm);
+      summary.set_measure("pressure_l2_norm", e.pressure_l2_norm);
       if (spin)
         {
-          summary.set_measure(prefix + "spin_l2_error", e.spin_l2);
-          summary.set_measure(prefix + "spin_l2_relative_error", e.spin_l2 / e.spin_l2_norm);
+          summary.set_measure("exact_spin_l2_norm", e.spin_l2_norm);
+          summary.set_measure("spin_l2_error", e.spin_l2);
+          summary.set_measure("spin_l2_relative_error", e.spin_l2 / e.spin_l2_norm);
         }
     }
 
@@ -78,7 +73,7 @@ namespace micropolar
           summary.set("n_cells", problem.n_cells());
           add_statistics(summary, stats);
           if (prm.exact_solution != ExactSolutionKind::none)
-            add_errors(summary, problem.compute_errors(), spin, "");
+            add_errors(summary, problem.compute_errors(), spin);
           if (!stats.success)
             {
               summary.set("status", "failed");
@@ -92,7 +87,7 @@ namespace micropolar
       // convergence study
       struct Row
       {
-        double         h, n_dofs, vl2, vh1, wl2, pl2, wall;
+        double         h, n_dofs, wall;
         SolutionErrors errors;
       };
       std::vector<Row> rows;
@@ -114,14 +109,7 @@ namespace micropolar
               return exit_numerical_failure;
             }
           const SolutionErrors e = problem.compute_errors();
-          Row                  row{problem.mesh_size(),
-                  double(problem.n_dofs()),
-                  e.velocity_l2,
-                  e.velocity_h1,
-                  e.spin_l2,
-                  e.pressure_l2,
-                  seconds_since(start),
-                  e};
+          const Row row{problem.mesh_size(), double(problem.n_dofs()), seconds_since(start), e};
           rows.push_back(row);
           summary.add_table_row("convergence",
                                 {{"cycle", cycle},
@@ -151,24 +139,24 @@ namespace micropolar
               summary.set("n_dofs", problem.n_dofs());
               summary.set("n_cells", problem.n_cells());
               add_statistics(summary, stats);
-              add_errors(summary, e, spin, "");
+              add_errors(summary, e, spin);
             }
         }
 
       // rates: the smallest of the pairwise rates over the last three
       // cycles, and the least-squares slope over them
-      auto rates = [&](const std::string &name, double Row::*error) {
+      auto rates = [&](const std::string &name, double SolutionErrors::*error) {
         const std::size_t n       = rows.size();
         double            minimum = std::numeric_limits<double>::infinity();
         for (std::size_t c = (n >= 3 ? n - 2 : 1); c < n; ++c)
           minimum = std::min(minimum,
-                             std::log(rows[c - 1].*error / rows[c].*error) /
+                             std::log(rows[c - 1].errors.*error / rows[c].errors.*error) /
                                std::log(rows[c - 1].h / rows[c].h));
         const std::size_t first = n >= 3 ? n - 3 : 0;
         double            sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
         for (std::size_t c = first; c < n; ++c)
           {
-            const double x = std::log(rows[c].h), y = std::log(rows[c].*error);
+            const double x = std::log(rows[c].h), y = std::log(rows[c].errors.*error);
             sx += x, sy += y, sxx += x * x, sxy += x * y, m += 1;
           }
         const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
@@ -177,11 +165,11 @@ namespace micropolar
         pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
               << slope << ")" << std::setprecision(6) << std::endl;
       };
-      rates("velocity_l2", &Row::vl2);
-      rates("velocity_h1", &Row::vh1);
+      rates("velocity_l2", &SolutionErrors::velocity_l2);
+      rates("velocity_h1", &SolutionErrors::velocity_h1);
       if (spin)
-        rates("spin_l2", &Row::wl2);
-      rates("pressure_l2", &Row::pl2);
+        rates("spin_l2", &SolutionErrors::spin_l2);
+      rates("pressure_l2", &SolutionErrors::pressure_l2);
       summary.set_measure("cycles", rows.size());
       return exit_success;
     }
