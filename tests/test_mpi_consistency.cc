@@ -55,3 +55,16 @@ TEST(MpiConsistency, ManufacturedIterativeSolver)
   expect_same(
     two, one, {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
 }
+
+TEST(MpiConsistency, Manufactured3D)
+{
+  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "2"},
+                                                      {"linear solver/tolerance", "1e-14"},
+                                                      {"nonlinear solver/tolerance", "1e-14"}};
+  const Summary                            two =
+    run_scene("prm/manufactured_3d.prm", "mpi_manufactured_3d_np2", changes, MPI_COMM_WORLD);
+  const Summary one = run_scene(
+    "prm/manufactured_3d.prm", "mpi_manufactured_3d_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
+  expect_same(
+    two, one, {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
+}
