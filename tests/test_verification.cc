@@ -13,6 +13,23 @@
 using namespace micropolar;
 using micropolar::testing::run_scene;
 
+namespace
+{
+  /// The last profile_NNNN.csv a run wrote into @p folder.
+  std::string last_profile(const std::string &folder)
+  {
+    std::string last;
+    for (const auto &entry : std::filesystem::directory_iterator(folder))
+      {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("profile_", 0) == 0 &&
+            name > std::filesystem::path(last).filename().string())
+          last = entry.path().string();
+      }
+    return last;
+  }
+} // namespace
+
 // model.md 4.1 with Q2-Q1 over six cycles: L2 rates of u and omega at least
 // k + 1.8 = 2.8 over the last three cycles, finest relative error < 1e-7.
 TEST(Poiseuille, ConvergesAtOptimalRateDegree1)
@@ -290,14 +307,16 @@ TEST(Manufactured, TimeSteppingOrder)
 // hydrostatic.
 TEST(FrictionalChute, CreepsBelowTheAngleOfRepose)
 {
-  int code = -1;
-  run_scene("prm/chute_slow.prm", "chute_creep", {}, MPI_COMM_WORLD, &code);
+  int           code    = -1;
+  const Summary summary = run_scene("prm/chute_slow.prm", "chute_creep", {}, MPI_COMM_WORLD, &code);
   ASSERT_EQ(code, 0);
+  // from rest with a hydrostatic first iterate: no step cut is needed
+  EXPECT_EQ(summary.measure("step_cuts"), 0.);
+  EXPECT_NEAR(summary.measure("final_time"), 5., 1e-12);
   const double theta = 25. * M_PI / 180., mu = 0.7, delta = 1e-3;
   const double s        = std::tan(theta) / (3. * std::sqrt(10.) / 10. * mu);
   const double expected = delta * s / std::sqrt(1. - s * s);
-  const auto   profile =
-    micropolar::testing::read_profile("test_output/chute_creep/profile_0011.csv");
+  const auto   profile = micropolar::testing::read_profile(last_profile("test_output/chute_creep"));
   std::vector<double> y, u, p;
   for (const auto &v : profile.rows)
     {

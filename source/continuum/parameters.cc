@@ -346,6 +346,11 @@ namespace micropolar
                         Patterns::Anything(),
                         "Initial spin: 1 expression in 2D, 3 in 3D (empty: zero).");
     }
+    prm.declare_entry("pressure",
+                      "",
+                      Patterns::Anything(),
+                      "Initial pressure, one expression (empty: zero). A first Newton "
+                      "iterate for pressure-dependent laws (for example hydrostatic).");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -608,6 +613,7 @@ namespace micropolar
     prm.enter_subsection("initial state");
     initial_velocity = prm.get("velocity");
     initial_spin     = prm.get("spin");
+    initial_pressure = prm.get("pressure");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -760,6 +766,7 @@ namespace micropolar
     check("boundary conditions/prescribed velocity", prescribed_velocity, dimension);
     check("loads/body force", body_force, dimension);
     check("initial state/velocity", initial_velocity, dimension);
+    check("initial state/pressure", initial_pressure, 1);
     if (spin)
       {
         check("boundary conditions/prescribed spin", prescribed_spin, n_spin);

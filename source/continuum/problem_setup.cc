@@ -31,10 +31,12 @@ namespace micropolar
       FieldExpressions(const std::string &velocity,
                        const std::string &spin,
                        const unsigned int n_spin,
-                       const std::string &constants_text)
+                       const std::string &constants_text,
+                       const std::string &pressure = "")
           : Function<dim>(dim + n_spin + 1)
           , velocity_function(dim)
           , spin_function(std::max(n_spin, 1u))
+          , pressure_function(1)
           , n_spin(n_spin)
       {
         std::map<std::string, double> constants;
@@ -55,6 +57,7 @@ namespace micropolar
         velocity_function.initialize(variables, expressions(velocity, dim), constants, true);
         if (n_spin > 0)
           spin_function.initialize(variables, expressions(spin, n_spin), constants, true);
+        pressure_function.initialize(variables, expressions(pressure, 1), constants, true);
       }
 
       void set_time(const double t) override
@@ -62,6 +65,7 @@ namespace micropolar
         Function<dim>::set_time(t);
         velocity_function.set_time(t);
         spin_function.set_time(t);
+        pressure_function.set_time(t);
       }
 
       double value(const Point<dim> &p, const unsigned int c) const override
@@ -70,11 +74,11 @@ namespace micropolar
           return velocity_function.value(p, c);
         if (c < dim + n_spin)
           return spin_function.value(p, c - dim);
-        return 0.;
+        return pressure_function.value(p);
       }
 
     private:
-      FunctionParser<dim> velocity_function, spin_function;
+      FunctionParser<dim> velocity_function, spin_function, pressure_function;
       const unsigned int  n_spin;
     };
   } // namespace
@@ -102,7 +106,7 @@ namespace micropolar
     body_force     = std::make_unique<FieldExpressions<dim>>(
       prm.body_force, prm.body_couple, n_spin, prm.function_constants);
     initial_values = std::make_unique<FieldExpressions<dim>>(
-      prm.initial_velocity, prm.initial_spin, n_spin, prm.function_constants);
+      prm.initial_velocity, prm.initial_spin, n_spin, prm.function_constants, prm.initial_pressure);
     prescribed_values = std::make_unique<FieldExpressions<dim>>(
       prm.prescribed_velocity, prm.prescribed_spin, n_spin, prm.function_constants);
   }

@@ -118,6 +118,7 @@ namespace micropolar
     std::string body_couple;
     std::string initial_velocity;
     std::string initial_spin;
+    std::string initial_pressure;
     std::string function_constants;
 
     // time stepping
