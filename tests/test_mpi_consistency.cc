@@ -19,9 +19,16 @@ namespace
       }
   }
 
-  std::string rank_suffix()
+  /// Runs @p prm_file on all (2) ranks and alone on each rank, and compares.
+  void expect_same_on_one_and_two_ranks(const std::string                        &prm_file,
+                                        const std::string                        &name,
+                                        const std::map<std::string, std::string> &changes,
+                                        const std::vector<std::string>           &measures)
   {
-    return std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+    const std::string rank = std::to_string(Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+    const Summary     two  = run_scene(prm_file, name + "_np2", changes, MPI_COMM_WORLD);
+    const Summary     one  = run_scene(prm_file, name + "_np1_" + rank, changes, MPI_COMM_SELF);
+    expect_same(two, one, measures);
   }
 } // namespace
 
@@ -32,39 +39,33 @@ TEST(MpiConsistency, RunsOnTwoRanks)
 
 TEST(MpiConsistency, PoiseuilleDirectSolver)
 {
-  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "4"}};
-  const Summary                            two =
-    run_scene("prm/micropolar_poiseuille.prm", "mpi_poiseuille_np2", changes, MPI_COMM_WORLD);
-  const Summary one = run_scene(
-    "prm/micropolar_poiseuille.prm", "mpi_poiseuille_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
-  expect_same(
-    two, one, {"velocity_l2_error", "spin_l2_error", "velocity_h1_error", "kinetic_energy"});
   // (the exact pressure is zero here: its error is round-off, not compared)
+  expect_same_on_one_and_two_ranks(
+    "prm/micropolar_poiseuille.prm",
+    "mpi_poiseuille",
+    {{"verification/convergence cycles", "4"}},
+    {"velocity_l2_error", "spin_l2_error", "velocity_h1_error", "kinetic_energy"});
 }
 
 TEST(MpiConsistency, ManufacturedIterativeSolver)
 {
-  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "3"},
-                                                      {"linear solver/type", "fgmres"},
-                                                      {"linear solver/tolerance", "1e-14"},
-                                                      {"nonlinear solver/tolerance", "1e-14"}};
-  const Summary                            two =
-    run_scene("prm/manufactured_2d.prm", "mpi_manufactured_np2", changes, MPI_COMM_WORLD);
-  const Summary one = run_scene(
-    "prm/manufactured_2d.prm", "mpi_manufactured_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
-  expect_same(
-    two, one, {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
+  expect_same_on_one_and_two_ranks(
+    "prm/manufactured_2d.prm",
+    "mpi_manufactured",
+    {{"verification/convergence cycles", "3"},
+     {"linear solver/type", "fgmres"},
+     {"linear solver/tolerance", "1e-14"},
+     {"nonlinear solver/tolerance", "1e-14"}},
+    {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
 }
 
 TEST(MpiConsistency, Manufactured3D)
 {
-  const std::map<std::string, std::string> changes = {{"verification/convergence cycles", "2"},
-                                                      {"linear solver/tolerance", "1e-14"},
-                                                      {"nonlinear solver/tolerance", "1e-14"}};
-  const Summary                            two =
-    run_scene("prm/manufactured_3d.prm", "mpi_manufactured_3d_np2", changes, MPI_COMM_WORLD);
-  const Summary one = run_scene(
-    "prm/manufactured_3d.prm", "mpi_manufactured_3d_np1_" + rank_suffix(), changes, MPI_COMM_SELF);
-  expect_same(
-    two, one, {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
+  expect_same_on_one_and_two_ranks(
+    "prm/manufactured_3d.prm",
+    "mpi_manufactured_3d",
+    {{"verification/convergence cycles", "2"},
+     {"linear solver/tolerance", "1e-14"},
+     {"nonlinear solver/tolerance", "1e-14"}},
+    {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
 }

@@ -78,10 +78,10 @@ namespace micropolar
     }
 
     template <int dim>
-    void check_expression(const std::string &parameter,
-                          const std::string &expression,
-                          const unsigned int n_components,
-                          const std::string &constants_text)
+    void check_expression(const std::string                   &parameter,
+                          const std::string                   &expression,
+                          const unsigned int                   n_components,
+                          const std::map<std::string, double> &constants)
     {
       if (split_list(expression, ';').empty())
         return; // empty: the zero field
@@ -90,23 +90,6 @@ namespace micropolar
               parameter,
               expression,
               std::to_string(n_components) + " expressions separated by ';' (one per component)");
-      std::map<std::string, double> constants;
-      for (const auto &c : split_list(constants_text, ','))
-        {
-          const auto eq = c.find('=');
-          require(eq != std::string::npos,
-                  "function constants",
-                  c,
-                  "a list of name=value separated by commas");
-          try
-            {
-              constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
-            }
-          catch (const std::exception &)
-            {
-              throw InputError("function constants", c, "name=number");
-            }
-        }
       try
         {
           FunctionParser<dim> f(n_components);
@@ -605,9 +588,25 @@ namespace micropolar
                 "boundaries that have no velocity or spin condition");
 
     prm.enter_subsection("loads");
-    body_force         = prm.get("body force");
-    body_couple        = prm.get("body couple");
-    function_constants = prm.get("function constants");
+    body_force  = prm.get("body force");
+    body_couple = prm.get("body couple");
+    function_constants.clear();
+    for (const auto &c : split_list(prm.get("function constants"), ','))
+      {
+        const auto eq = c.find('=');
+        require(eq != std::string::npos,
+                "loads/function constants",
+                c,
+                "a list of name=value separated by commas");
+        try
+          {
+            function_constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
+          }
+        catch (const std::exception &)
+          {
+            throw InputError("loads/function constants", c, "name=number");
+          }
+      }
     prm.leave_subsection();
 
     prm.enter_subsection("initial state");
@@ -670,21 +669,23 @@ namespace micropolar
     vtu_interval            = get_count(prm, "output/", "vtu interval", 0, 1000000);
     progress                = prm.get_bool("progress");
     print_timings           = prm.get_bool("print timings");
-    profile                 = trim(prm.get("profile"));
-    if (!profile.empty())
+    profile_points          = 0;
+    profile_start.clear();
+    profile_end.clear();
+    if (const std::string profile = trim(prm.get("profile")); !profile.empty())
       {
         const auto        parts   = split_list(profile, ':');
         const std::string allowed = "'start : end : points' with points of " +
                                     std::to_string(dimension) + " coordinates and 2..100000 points";
         require(parts.size() == 3, "output/profile", profile, allowed);
-        for (unsigned int k = 0; k < 2; ++k)
+        for (const unsigned int k : {0u, 1u})
           {
             const auto coordinates = split_list(parts[k], ',');
             require(coordinates.size() == dimension, "output/profile", profile, allowed);
             for (const auto &c : coordinates)
               try
                 {
-                  std::stod(c);
+                  (k == 0 ? profile_start : profile_end).push_back(std::stod(c));
                 }
               catch (const std::exception &)
                 {
@@ -700,6 +701,7 @@ namespace micropolar
           {
           }
         require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
+        profile_points = n;
       }
     prm.leave_subsection();
 

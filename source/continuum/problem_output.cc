@@ -127,7 +127,7 @@ namespace micropolar
     data_out.set_flags(flags);
     const std::string pvtu =
       data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
-    if (!prm.profile.empty())
+    if (prm.profile_points > 0)
       write_profile(directory, index, time);
     vtu_records.emplace_back(time, pvtu);
     if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
@@ -143,15 +143,13 @@ namespace micropolar
                                              const unsigned int index,
                                              const double       time) const
   {
-    const auto parts = split_list(prm.profile, ':');
     Point<dim> start, end;
-    const auto a = split_list(parts[0], ','), b = split_list(parts[1], ',');
     for (unsigned int d = 0; d < dim; ++d)
       {
-        start[d] = std::stod(a[d]);
-        end[d]   = std::stod(b[d]);
+        start[d] = prm.profile_start[d];
+        end[d]   = prm.profile_end[d];
       }
-    const unsigned int n_points     = std::stoi(parts[2]);
+    const unsigned int n_points     = prm.profile_points;
     const unsigned int n_components = fe->n_components();
     // each rank evaluates the points in its own cells; a point on a
     // partition boundary is averaged over the ranks that found it
@@ -208,8 +206,8 @@ namespace micropolar
     csv.precision(12);
     for (unsigned int k = 0; k < n_points; ++k)
       {
-        const double     weight = values[k * (n_components + 1) + n_components];
-        const Point<dim> x      = start + (end - start) * (double(k) / (n_points - 1));
+        const double      weight = values[k * (n_components + 1) + n_components];
+        const Point<dim> &x      = points[k];
         if (weight == 0.)
           continue; // outside the mesh
         csv << (x - start).norm();
@@ -273,13 +271,11 @@ namespace micropolar
   template <int dim>
   double MicropolarProblem<dim>::kinetic_energy() const
   {
-    const QGauss<dim>                quadrature(fe->degree + 1);
-    FEValues<dim>                    fe_values(*fe, quadrature, update_values | update_JxW_values);
-    const FEValuesExtractors::Vector velocity(0);
-    std::vector<Tensor<1, dim>>      v(quadrature.size());
-    std::vector<Vector<double>>      values(quadrature.size(), Vector<double>(fe->n_components()));
-    const double                     spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
-    double                           energy       = 0.;
+    const QGauss<dim>           quadrature(fe->degree + 1);
+    FEValues<dim>               fe_values(*fe, quadrature, update_values | update_JxW_values);
+    std::vector<Vector<double>> values(quadrature.size(), Vector<double>(fe->n_components()));
+    const double                spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
+    double                      energy       = 0.;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {

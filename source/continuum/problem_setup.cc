@@ -28,25 +28,17 @@ namespace micropolar
     class FieldExpressions : public Function<dim>
     {
     public:
-      FieldExpressions(const std::string &velocity,
-                       const std::string &spin,
-                       const unsigned int n_spin,
-                       const std::string &constants_text,
-                       const std::string &pressure = "")
+      FieldExpressions(const std::string                   &velocity,
+                       const std::string                   &spin,
+                       const unsigned int                   n_spin,
+                       const std::map<std::string, double> &constants,
+                       const std::string                   &pressure = "")
           : Function<dim>(dim + n_spin + 1)
           , velocity_function(dim)
           , spin_function(std::max(n_spin, 1u))
           , pressure_function(1)
           , n_spin(n_spin)
       {
-        std::map<std::string, double> constants;
-        for (const auto &c : split_list(constants_text, ','))
-          {
-            const auto  eq   = c.find('=');
-            std::string name = c.substr(0, eq);
-            name.erase(name.find_last_not_of(" \t") + 1);
-            constants[name] = std::stod(c.substr(eq + 1));
-          }
         const std::string variables   = FunctionParser<dim>::default_variable_names() + ",t";
         auto              expressions = [](const std::string &text, const unsigned int n) {
           auto parts = split_list(text, ';');
@@ -146,7 +138,7 @@ namespace micropolar
   }
 
   template <int dim>
-  void MicropolarProblem<dim>::setup_constraints(const double time)
+  void MicropolarProblem<dim>::setup_constraints(const double time, const bool with_homogeneous)
   {
     const FEValuesExtractors::Vector velocity(0);
     const ComponentMask              velocity_mask = fe->component_mask(velocity);
@@ -161,6 +153,8 @@ namespace micropolar
 
     for (const bool homogeneous : {true, false})
       {
+        if (homogeneous && !with_homogeneous)
+          continue; // the homogeneous constraints do not depend on time
         AffineConstraints<double> &c = homogeneous ? zero_constraints : boundary_value_constraints;
         c.clear();
         c.reinit(locally_relevant_dofs);
@@ -309,7 +303,7 @@ namespace micropolar
   void MicropolarProblem<dim>::apply_boundary_values(const double                        time,
                                                      TrilinosWrappers::MPI::BlockVector &owned)
   {
-    setup_constraints(time);
+    setup_constraints(time, false);
     boundary_value_constraints.distribute(owned);
   }
 

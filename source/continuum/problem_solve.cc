@@ -77,6 +77,19 @@ namespace micropolar
       const double r = dt / dt_old;
       return {{(1. + 2. * r) / (1. + r), -(1. + r), r * r / (1. + r)}};
     }
+
+    /**
+     * Copies the owned entries between the block vector of the iterative
+     * path and the monolithic vector of the direct solver (same global
+     * numbering).
+     */
+    template <typename From, typename To>
+    void copy_owned_entries(const IndexSet &owned, const From &from, To &to)
+    {
+      for (const auto i : owned)
+        to(i) = from(i);
+      to.compress(VectorOperation::insert);
+    }
   } // namespace
 
   template <int dim>
@@ -88,16 +101,12 @@ namespace micropolar
       {
         TrilinosWrappers::MPI::Vector rhs(locally_owned_dofs, mpi_communicator);
         TrilinosWrappers::MPI::Vector x(locally_owned_dofs, mpi_communicator);
-        for (const auto i : locally_owned_dofs)
-          rhs(i) = system_rhs(i);
-        rhs.compress(VectorOperation::insert);
+        copy_owned_entries(locally_owned_dofs, system_rhs, rhs);
         SolverControl                  control(1, 0.);
         TrilinosWrappers::SolverDirect solver(
           control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
         solver.solve(monolithic_matrix, x, rhs);
-        for (const auto i : locally_owned_dofs)
-          newton_update(i) = x(i);
-        newton_update.compress(VectorOperation::insert);
+        copy_owned_entries(locally_owned_dofs, x, newton_update);
         iterations = 1;
       }
     else
@@ -150,13 +159,9 @@ namespace micropolar
       {
         TrilinosWrappers::MPI::Vector u(locally_owned_dofs, mpi_communicator),
           Ju(locally_owned_dofs, mpi_communicator);
-        for (const auto i : locally_owned_dofs)
-          u(i) = newton_update(i);
-        u.compress(VectorOperation::insert);
+        copy_owned_entries(locally_owned_dofs, newton_update, u);
         monolithic_matrix.vmult(Ju, u);
-        for (const auto i : locally_owned_dofs)
-          jacobian_times_update(i) = Ju(i);
-        jacobian_times_update.compress(VectorOperation::insert);
+        copy_owned_entries(locally_owned_dofs, Ju, jacobian_times_update);
       }
     else
       block_matrix.vmult(jacobian_times_update, newton_update);

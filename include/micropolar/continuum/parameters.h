@@ -114,12 +114,12 @@ namespace micropolar
     bool pin_pressure = false; // derived: no boundary lets the pressure level float
 
     // loads and initial state
-    std::string body_force;
-    std::string body_couple;
-    std::string initial_velocity;
-    std::string initial_spin;
-    std::string initial_pressure;
-    std::string function_constants;
+    std::string                   body_force;
+    std::string                   body_couple;
+    std::string                   initial_velocity;
+    std::string                   initial_spin;
+    std::string                   initial_pressure;
+    std::map<std::string, double> function_constants; // name -> value, for all expressions
 
     // time stepping
     TimeScheme   time_scheme     = TimeScheme::steady;
@@ -143,20 +143,21 @@ namespace micropolar
     unsigned int     krylov_restart        = 200;
 
     // output
-    std::string  output_directory;
-    bool         replace_existing_output = true;
-    unsigned int vtu_interval            = 1; // 0: final state only
-    bool         write_vtu               = true;
-    bool         progress                = true;
-    bool         print_timings           = true;
-    std::string  profile; // "x0,y0 : x1,y1 : n", empty: none
+    std::string         output_directory;
+    bool                replace_existing_output = true;
+    unsigned int        vtu_interval            = 1; // 0: final state only
+    bool                write_vtu               = true;
+    bool                progress                = true;
+    bool                print_timings           = true;
+    std::vector<double> profile_start, profile_end; // line of the profile output
+    unsigned int        profile_points = 0;         // 0: no profile
 
     // verification
-    ExactSolutionKind exact_solution        = ExactSolutionKind::none;
-    unsigned int      convergence_cycles    = 5;
-    double            poiseuille_force      = 1.;
+    ExactSolutionKind exact_solution            = ExactSolutionKind::none;
+    unsigned int      convergence_cycles        = 5;
+    double            poiseuille_force          = 1.;
     bool              manufactured_sine_in_time = false;
-    double            poiseuille_half_width = 1.;
+    double            poiseuille_half_width     = 1.;
 
     std::string parameter_file;
 

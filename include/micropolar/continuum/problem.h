@@ -93,7 +93,8 @@ namespace micropolar
       unsigned int linear_iterations    = 0;
     };
 
-    void setup_constraints(double time);
+    /// Boundary-value constraints at @p time and, if asked, the homogeneous ones.
+    void setup_constraints(double time, bool with_homogeneous = true);
     void apply_boundary_values(double time, TrilinosWrappers::MPI::BlockVector &owned);
     void set_initial_state();
 
