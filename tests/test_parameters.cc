@@ -2,6 +2,7 @@
 // the parameter (or file) and the allowed values.
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/output_directory.h>
 
 #include <gtest/gtest.h>
 
@@ -189,4 +190,18 @@ TEST(BadInput, ExistingOutputIsKeptWhenAsked)
   std::string   line;
   std::getline(in, line);
   EXPECT_EQ(line, "earlier result");
+}
+
+TEST(OutputFolder, ReplacingRemovesOnlyEarlierRunOutput)
+{
+  std::filesystem::create_directories("test_output/replace_me");
+  for (const std::string name :
+       {"solution_0042.vtu", "profile_0042.csv", "summary.json", "notes.txt"})
+    std::ofstream("test_output/replace_me/" + name) << "earlier\n";
+  OutputDirectory::check("test_output/replace_me", true);
+  OutputDirectory::create("test_output/replace_me");
+  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/solution_0042.vtu"));
+  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/profile_0042.csv"));
+  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists("test_output/replace_me/notes.txt"));
 }

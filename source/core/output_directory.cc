@@ -27,6 +27,19 @@ namespace micropolar
 
   void OutputDirectory::create(const std::string &path)
   {
-    std::filesystem::create_directories(path);
+    namespace fs = std::filesystem;
+    fs::create_directories(path);
+    // Replacing earlier output: remove the files a run writes, so that no
+    // stale step of an earlier, longer run is mistaken for this run's;
+    // other files in the folder are left alone.
+    for (const auto &entry : fs::directory_iterator(path))
+      {
+        const std::string name = entry.path().filename().string();
+        const bool        ours = name.rfind("solution", 0) == 0 || name.rfind("profile_", 0) == 0 ||
+                          name == "statistics.csv" || name == "summary.json" ||
+                          name == "parameters_used.prm";
+        if (ours && entry.is_regular_file())
+          fs::remove(entry.path());
+      }
   }
 } // namespace micropolar

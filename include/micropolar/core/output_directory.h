@@ -16,7 +16,11 @@ namespace micropolar
     /// Checks, without touching the file system, that @p path can be used.
     static void check(const std::string &path, bool replace_existing);
 
-    /// Creates @p path (and parents); call only on rank 0, after check().
+    /**
+     * Creates @p path (and parents) and removes the files an earlier run
+     * wrote there (solution*, profile_*, statistics.csv, summary.json,
+     * parameters_used.prm); call only on rank 0, after check().
+     */
     static void create(const std::string &path);
   };
 } // namespace micropolar
