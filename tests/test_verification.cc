@@ -236,12 +236,14 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
   const double K = G / (2. * mu + kappa);
   const auto   profile =
     micropolar::testing::read_profile("test_output/poiseuille_profile/profile_0000.csv");
-  EXPECT_EQ(profile.header, "s,x,y,velocity_x,velocity_y,spin,pressure");
+  EXPECT_EQ(profile.header,
+            "s,x,y,velocity_x,velocity_y,spin,pressure,omega_hat,chi,shear_stress,stress_ratio,"
+            "relative_spin");
   const std::size_t rows  = profile.rows.size();
-  double            max_u = 0., max_du = 0., max_dw = 0.;
+  double            max_u = 0., max_du = 0., max_dw = 0., max_dstress = 0.;
   for (const auto &v : profile.rows)
     {
-      ASSERT_EQ(v.size(), 7u);
+      ASSERT_EQ(v.size(), 12u);
       const double y = v[2];
       const double u =
         K * (h * h - y * y -
@@ -251,7 +253,13 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
       max_u          = std::max(max_u, std::abs(u));
       max_du         = std::max(max_du, std::abs(v[3] - u));
       max_dw         = std::max(max_dw, std::abs(v[5] - w));
+      // momentum balance across the channel: d(T_xy)/dy + G = 0, T_xy odd in y
+      max_dstress = std::max(max_dstress, std::abs(v[9] + G * y));
+      EXPECT_NEAR(v[8], chi, 1e-14);
     }
+  // the stress is a gradient, one order below the velocity (largest at the
+  // walls: 4.9e-4 on this mesh)
+  EXPECT_LT(max_dstress, 1e-3 * G * h);
   EXPECT_EQ(rows, 81u);
   EXPECT_LT(max_du, 1e-5 * max_u);
   EXPECT_LT(max_dw, 1e-5 * max_u);

@@ -31,6 +31,17 @@ namespace micropolar
   {
   }
 
+  double FrictionalLaw::plastic_dissipation(const LawState &state) const
+  {
+    return std::sqrt(6.) * friction_coefficient * std::max(state.pressure, 0.) *
+           std::sqrt(state.omega_hat_squared);
+  }
+
+  double FrictionalLaw::repose_angle_tangent() const
+  {
+    return 3. * std::sqrt(10.) / 10. * friction_coefficient;
+  }
+
   std::string FrictionalLaw::regularization_name() const
   {
     return regularization == Regularization::bercovier_engelman ? "bercovier-engelman"

@@ -1,3 +1,5 @@
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/utilities.h>
 
 #include <micropolar/continuum/jobs.h>
@@ -6,6 +8,7 @@
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/summary.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -38,7 +41,7 @@ namespace micropolar
         }
     }
 
-    void add_statistics(Summary &summary, const RunStatistics &s)
+    void add_statistics(Summary &summary, const RunStatistics &s, const bool slab)
     {
       summary.set_measure("kinetic_energy", s.kinetic_energy);
       summary.set_measure("spin_l2_norm", s.spin_l2_norm);
@@ -53,6 +56,195 @@ namespace micropolar
       summary.set_measure("solve_time_s", s.solve_time);
       summary.set_measure("output_time_s", s.output_time);
       summary.set_measure("jacobian_relative_difference", s.jacobian_difference);
+      const FlowMeasures &m = s.measures;
+      summary.set_measure("external_power", m.external_power);
+      summary.set_measure("inertial_power", m.inertial_power);
+      summary.set_measure("dissipation", m.dissipation);
+      summary.set_measure("plastic_dissipation", m.plastic_dissipation);
+      summary.set_measure("pressure_power", m.pressure_power);
+      // the discrete power balance external = inertial + dissipation - pressure power
+      const double scale = std::max({std::abs(m.external_power), m.dissipation, 1e-300});
+      summary.set_measure("power_balance_relative_residual",
+                          std::abs(m.external_power - m.inertial_power - m.dissipation +
+                                   m.pressure_power) /
+                            scale);
+      if (slab)
+        {
+          summary.set_measure("slab_mean_velocity", m.slab_mean_velocity);
+          summary.set_measure("slab_acceleration", s.slab_acceleration);
+        }
+    }
+
+    /// The body force of the scene @p prm at the origin at its end time.
+    template <int dim>
+    Tensor<1, dim> body_force_at_origin(const Parameters &prm)
+    {
+      FunctionParser<dim> force(dim);
+      auto                parts = split_list(prm.body_force, ';');
+      if (parts.empty())
+        parts.assign(dim, "0");
+      force.initialize(FunctionParser<dim>::default_variable_names() + ",t",
+                       parts,
+                       prm.function_constants,
+                       true);
+      force.set_time(prm.end_time);
+      Tensor<1, dim> b;
+      for (unsigned int d = 0; d < dim; ++d)
+        b[d] = force.value(Point<dim>(), d);
+      return b;
+    }
+
+    /**
+     * The angle-of-repose job (model.md 4.2): the chute scene is run at the
+     * angles of the sweep until the layer first flows, then the bracket is
+     * bisected. A run flows when its slab acceleration at the end time is
+     * above the threshold; below it the layer has settled into creep. One
+     * more run above the critical angle measures the slab acceleration
+     * against eq. (33).
+     */
+    template <int dim>
+    int angle_of_repose(const Parameters &prm, MPI_Comm comm, Summary &summary)
+    {
+      ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
+      const auto        &law = dynamic_cast<const FrictionalLaw &>(*prm.law);
+      const double       degree        = numbers::PI / 180.;
+      const double       tan_critical  = law.repose_angle_tangent();
+      const double       theory_angle  = std::atan(tan_critical) / degree;
+      unsigned int       trial_counter = 0;
+
+      struct Trial
+      {
+        bool                success = false;
+        std::string         message;
+        bool                flows        = false;
+        double              acceleration = 0., force = 0., predicted = 0.;
+        RunStatistics       stats;
+        types::global_dof_index n_dofs  = 0;
+        unsigned int            n_cells = 0;
+      };
+      auto run_at = [&](const double angle, const std::string &directory) {
+        const auto start = std::chrono::steady_clock::now();
+        Parameters p     = prm;
+        p.function_constants[prm.angle_constant] = angle;
+        p.progress                               = false;
+        if (!directory.empty()) // the acceleration run
+          {
+            if (!prm.acceleration_initial_velocity.empty())
+              p.initial_velocity = prm.acceleration_initial_velocity;
+            if (!prm.acceleration_initial_spin.empty())
+              p.initial_spin = prm.acceleration_initial_spin;
+            p.time_scheme = prm.acceleration_time_scheme;
+            p.time_step   = prm.acceleration_time_step;
+            p.end_time    = prm.acceleration_end_time;
+          }
+        MicropolarProblem<dim> problem(p, comm);
+        problem.make_mesh(0);
+        problem.setup_system();
+        Trial t;
+        t.stats   = problem.run(directory);
+        t.n_dofs  = problem.n_dofs();
+        t.n_cells = problem.n_cells();
+        t.success = t.stats.success;
+        t.message = t.stats.message;
+        const Tensor<1, dim> b = body_force_at_origin<dim>(p);
+        t.force                = b.norm();
+        t.predicted            = b[0] + b[1] * tan_critical; // g cos(theta) (tan theta - tan theta*)
+        t.acceleration         = t.stats.slab_acceleration;
+        t.flows                = t.acceleration > prm.flowing_threshold * t.force;
+        const double wall      = seconds_since(start);
+        summary.add_table_row("angle_trials",
+                              {{"trial", trial_counter++},
+                               {"angle_deg", angle},
+                               {"flows", t.flows ? 1 : 0},
+                               {"slab_acceleration", t.acceleration},
+                               {"slab_acceleration_over_force", t.acceleration / t.force},
+                               {"steps", t.stats.steps},
+                               {"step_cuts", t.stats.step_cuts},
+                               {"nonlinear_iterations", t.stats.nonlinear_iterations},
+                               {"wall_time_s", wall}});
+        pcout << "  theta = " << std::fixed << std::setprecision(4) << angle << " deg: "
+              << (t.success ? (t.flows ? "flows " : "creeps") : "FAILED") << "  slab acceleration "
+              << std::scientific << std::setprecision(3) << t.acceleration << std::defaultfloat
+              << std::setprecision(6) << "  (" << t.stats.nonlinear_iterations
+              << " Newton iterations";
+        if (prm.print_timings)
+          pcout << ", " << std::fixed << std::setprecision(2) << wall << " s" << std::defaultfloat
+                << std::setprecision(6);
+        pcout << ")" << std::endl;
+        return t;
+      };
+      auto fail = [&](const std::string &message) {
+        summary.set("status", "failed");
+        summary.set("message", message);
+        pcout << "micropolar: " << message << std::endl;
+        return exit_numerical_failure;
+      };
+      auto angle_text = [](const double angle) {
+        std::ostringstream s;
+        s << angle << " deg";
+        return s.str();
+      };
+
+      pcout << "angle of repose: mu = " << law.friction() << ", theory atan(3 sqrt(10)/10 mu) = "
+            << theory_angle << " deg" << std::endl;
+      double low = 0., high = 0.;
+      bool   bracketed = false;
+      for (std::size_t k = 0; k < prm.angle_sweep.size() && !bracketed; ++k)
+        {
+          const double angle = prm.angle_sweep[k];
+          const Trial  t     = run_at(angle, "");
+          if (!t.success)
+            return fail("the run at " + prm.angle_constant + " = " + angle_text(angle) +
+                        " failed: " + t.message);
+          if (t.flows && k == 0)
+            return fail("the layer flows already at the first angle of the sweep (" +
+                        angle_text(angle) + "): start 'angle of repose/sweep' lower");
+          if (t.flows)
+            {
+              low       = prm.angle_sweep[k - 1];
+              high      = angle;
+              bracketed = true;
+            }
+        }
+      if (!bracketed)
+        return fail("the layer creeps at every angle of the sweep (up to " +
+                    angle_text(prm.angle_sweep.back()) +
+                    "): extend 'angle of repose/sweep' or lower 'flowing threshold'");
+      while (high - low > prm.angle_tolerance)
+        {
+          const double middle = 0.5 * (low + high);
+          const Trial  t      = run_at(middle, "");
+          if (!t.success)
+            return fail("the run at " + prm.angle_constant + " = " + angle_text(middle) +
+                        " failed: " + t.message);
+          (t.flows ? high : low) = middle;
+        }
+      const double critical = 0.5 * (low + high);
+      pcout << "critical angle " << critical << " deg (bracket " << low << " .. " << high
+            << "), theory " << theory_angle << " deg" << std::endl;
+      summary.set_measure("critical_angle_deg", critical);
+      summary.set_measure("theory_angle_deg", theory_angle);
+      summary.set_measure("critical_angle_error_deg", critical - theory_angle);
+      summary.set_measure("bracket_low_deg", low);
+      summary.set_measure("bracket_high_deg", high);
+      summary.set_measure("trials", trial_counter);
+
+      // the flowing layer above the critical angle, with the scene's output
+      const double accelerating = critical + prm.acceleration_angle_offset;
+      const Trial  t            = run_at(accelerating, prm.output_directory);
+      summary.set("n_dofs", t.n_dofs);
+      summary.set("n_cells", t.n_cells);
+      add_statistics(summary, t.stats, true);
+      if (!t.success)
+        return fail("the run at " + prm.angle_constant + " = " + angle_text(accelerating) +
+                    " failed: " + t.message);
+      summary.set_measure("acceleration_angle_deg", accelerating);
+      summary.set_measure("predicted_slab_acceleration", t.predicted);
+      summary.set_measure("slab_acceleration_ratio", t.acceleration / t.predicted);
+      pcout << "slab acceleration at " << accelerating << " deg: " << t.acceleration
+            << ", eq. (33) " << t.predicted << " (ratio " << t.acceleration / t.predicted << ")"
+            << std::endl;
+      return exit_success;
     }
 
     template <int dim>
@@ -61,6 +253,8 @@ namespace micropolar
       ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
       const std::string  dir  = prm.output_directory;
       const bool         spin = prm.spin;
+      if (prm.job == Job::angle_of_repose)
+        return angle_of_repose<dim>(prm, comm, summary);
       if (prm.job == Job::run)
         {
           MicropolarProblem<dim> problem(prm, comm);
@@ -71,7 +265,7 @@ namespace micropolar
           const RunStatistics stats = problem.run(dir);
           summary.set("n_dofs", problem.n_dofs());
           summary.set("n_cells", problem.n_cells());
-          add_statistics(summary, stats);
+          add_statistics(summary, stats, prm.slab_measures);
           if (prm.exact_solution != ExactSolutionKind::none)
             add_errors(summary, problem.compute_errors(), spin);
           if (!stats.success)
@@ -138,7 +332,7 @@ namespace micropolar
             {
               summary.set("n_dofs", problem.n_dofs());
               summary.set("n_cells", problem.n_cells());
-              add_statistics(summary, stats);
+              add_statistics(summary, stats, prm.slab_measures);
               add_errors(summary, e, spin);
             }
         }
@@ -220,7 +414,10 @@ namespace micropolar
       }
     summary.set("dimension", prm.dimension);
     summary.set("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
-    summary.set("job", prm.job == Job::run ? "run" : "convergence study");
+    summary.set("job",
+                prm.job == Job::run               ? "run" :
+                prm.job == Job::convergence_study ? "convergence study" :
+                                                    "angle of repose");
     summary.set("status", "success");
     int code = exit_success;
     try

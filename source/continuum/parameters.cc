@@ -7,6 +7,7 @@
 #include <micropolar/continuum/parameters.h>
 #include <micropolar/core/input_error.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -199,7 +200,9 @@ namespace micropolar
                         "What to do: 'run' (one run of the scene) or "
                         "'convergence study' (refinement cycles measured "
                         "against the exact solution of subsection "
-                        "verification).");
+                        "verification) or 'angle of repose' (a sweep and a "
+                        "bisection on the slope angle, subsection 'angle of "
+                        "repose'; frictional law).");
       prm.declare_entry("spin",
                         "true",
                         Patterns::Bool(),
@@ -420,6 +423,70 @@ namespace micropolar
     }
     prm.leave_subsection();
 
+    prm.enter_subsection("measures");
+    {
+      prm.declare_entry("slab level",
+                        "",
+                        Patterns::Anything(),
+                        "Level y0 (second coordinate, normal to the slope) of the slab "
+                        "y > y0 whose mean velocity along x and its rate of change "
+                        "(the slab acceleration, model.md 4.2 eq. 33) are measured "
+                        "every step (empty: no slab measures).");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("angle of repose");
+    {
+      prm.declare_entry("angle constant",
+                        "theta_deg",
+                        Patterns::Anything(),
+                        "The function constant (loads/function constants) that is the "
+                        "slope angle in degrees; the job sets it for every run.");
+      prm.declare_entry("sweep",
+                        "20 : 45 : 1",
+                        Patterns::Anything(),
+                        "'first : last : step' in degrees: the angles run in turn until "
+                        "the layer first flows (0 < first < last < 90, step > 0).");
+      prm.declare_entry("tolerance",
+                        "0.01",
+                        Patterns::Anything(),
+                        "Bisection stops when the bracket is narrower than this (degrees, "
+                        "> 0).");
+      prm.declare_entry("flowing threshold",
+                        "1e-4",
+                        Patterns::Anything(),
+                        "The layer flows when the slab acceleration at the end time is "
+                        "above this fraction of |body force| (> 0); below, it creeps.");
+      prm.declare_entry("acceleration angle offset",
+                        "5",
+                        Patterns::Anything(),
+                        "The run that measures the slab acceleration is made at the "
+                        "critical angle plus this (degrees, > 0).");
+      prm.declare_entry("acceleration initial velocity",
+                        "",
+                        Patterns::Anything(),
+                        "Initial velocity of the acceleration run (empty: the scene's). "
+                        "A sheared layer puts the bulk at yield, where eq. (33) holds.");
+      prm.declare_entry("acceleration initial spin",
+                        "",
+                        Patterns::Anything(),
+                        "Initial spin of the acceleration run (empty: the scene's).");
+      prm.declare_entry("acceleration time scheme",
+                        "bdf2",
+                        Patterns::Anything(),
+                        "Time scheme of the acceleration run: bdf1 or bdf2.");
+      prm.declare_entry("acceleration time step",
+                        "0.05",
+                        Patterns::Anything(),
+                        "Time step of the acceleration run (> 0).");
+      prm.declare_entry("acceleration end time",
+                        "1",
+                        Patterns::Anything(),
+                        "End time of the acceleration run (> 0); the slab acceleration "
+                        "is that of its last step.");
+    }
+    prm.leave_subsection();
+
     prm.enter_subsection("verification");
     {
       prm.declare_entry("exact solution",
@@ -498,7 +565,9 @@ namespace micropolar
     scene_name = prm.get("name");
     job        = select<Job>("scene/job",
                       prm.get("job"),
-                      {{"run", Job::run}, {"convergence study", Job::convergence_study}});
+                      {{"run", Job::run},
+                       {"convergence study", Job::convergence_study},
+                       {"angle of repose", Job::angle_of_repose}});
     spin       = prm.get_bool("spin");
     prm.leave_subsection();
 
@@ -705,6 +774,74 @@ namespace micropolar
       }
     prm.leave_subsection();
 
+    prm.enter_subsection("measures");
+    {
+      const std::string level = trim(prm.get("slab level"));
+      slab_measures           = !level.empty();
+      if (slab_measures)
+        slab_level = get_number(prm, "measures/", "slab level");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("angle of repose");
+    {
+      angle_constant            = trim(prm.get("angle constant"));
+      const std::string sweep   = prm.get("sweep");
+      const std::string allowed = "'first : last : step' in degrees, 0 < first < last < 90, "
+                                  "0 < step <= last - first";
+      const auto        parts   = split_list(sweep, ':');
+      require(parts.size() == 3, "angle of repose/sweep", sweep, allowed);
+      std::array<double, 3> numbers{};
+      for (unsigned int k = 0; k < 3; ++k)
+        try
+          {
+            std::size_t used = 0;
+            numbers[k]       = std::stod(parts[k], &used);
+            require(used == parts[k].size(), "angle of repose/sweep", sweep, allowed);
+          }
+        catch (const std::logic_error &)
+          {
+            throw InputError("angle of repose/sweep", sweep, allowed);
+          }
+      const auto [first, last, step] = numbers;
+      require(first > 0 && last < 90 && first < last && step > 0 && step <= last - first,
+              "angle of repose/sweep",
+              sweep,
+              allowed);
+      angle_sweep.clear();
+      for (double angle = first; angle <= last + 1e-9 * step; angle += step)
+        angle_sweep.push_back(angle);
+      angle_tolerance = get_number(prm, "angle of repose/", "tolerance");
+      require(angle_tolerance > 0, "angle of repose/tolerance", to_text(angle_tolerance), "> 0");
+      flowing_threshold = get_number(prm, "angle of repose/", "flowing threshold");
+      require(flowing_threshold > 0,
+              "angle of repose/flowing threshold",
+              to_text(flowing_threshold),
+              "> 0");
+      acceleration_angle_offset = get_number(prm, "angle of repose/", "acceleration angle offset");
+      require(acceleration_angle_offset > 0,
+              "angle of repose/acceleration angle offset",
+              to_text(acceleration_angle_offset),
+              "> 0");
+      acceleration_initial_velocity = trim(prm.get("acceleration initial velocity"));
+      acceleration_initial_spin     = trim(prm.get("acceleration initial spin"));
+      acceleration_time_scheme      = select<TimeScheme>("angle of repose/acceleration time scheme",
+                                                    prm.get("acceleration time scheme"),
+                                                    {{"bdf1", TimeScheme::bdf1},
+                                                     {"bdf2", TimeScheme::bdf2}});
+      acceleration_time_step = get_number(prm, "angle of repose/", "acceleration time step");
+      require(acceleration_time_step > 0,
+              "angle of repose/acceleration time step",
+              to_text(acceleration_time_step),
+              "> 0");
+      acceleration_end_time = get_number(prm, "angle of repose/", "acceleration end time");
+      require(acceleration_end_time > 0,
+              "angle of repose/acceleration end time",
+              to_text(acceleration_end_time),
+              "> 0");
+    }
+    prm.leave_subsection();
+
     prm.enter_subsection("verification");
     exact_solution     = select<ExactSolutionKind>("verification/exact solution",
                                                prm.get("exact solution"),
@@ -747,6 +884,29 @@ namespace micropolar
             "material/rotational coupling factor",
             to_text(rotational_coupling),
             "1 with verification/exact solution = manufactured");
+    if (job == Job::angle_of_repose)
+      {
+        require(dynamic_cast<const FrictionalLaw *>(law.get()) != nullptr,
+                "material/law",
+                law_name,
+                "frictional with scene/job = angle of repose");
+        require(time_scheme != TimeScheme::steady,
+                "time stepping/scheme",
+                "steady",
+                "bdf1 or bdf2 with scene/job = angle of repose (a flowing layer has no "
+                "steady state)");
+        require(slab_measures,
+                "measures/slab level",
+                "",
+                "a level y0 inside the layer with scene/job = angle of repose");
+        std::string names;
+        for (const auto &[name, value] : function_constants)
+          names += (names.empty() ? "" : ", ") + name;
+        require(function_constants.count(angle_constant) == 1,
+                "angle of repose/angle constant",
+                angle_constant,
+                "one of the function constants (" + names + ")");
+      }
     for (const auto &[id, c] : velocity_conditions)
       require(c != VelocityCondition::exact || exact_solution != ExactSolutionKind::none,
               "boundary conditions/velocity",
@@ -769,8 +929,10 @@ namespace micropolar
     check("loads/body force", body_force, dimension);
     check("initial state/velocity", initial_velocity, dimension);
     check("initial state/pressure", initial_pressure, 1);
+    check("angle of repose/acceleration initial velocity", acceleration_initial_velocity, dimension);
     if (spin)
       {
+        check("angle of repose/acceleration initial spin", acceleration_initial_spin, n_spin);
         check("boundary conditions/prescribed spin", prescribed_spin, n_spin);
         check("loads/body couple", body_couple, n_spin);
         check("initial state/spin", initial_spin, n_spin);

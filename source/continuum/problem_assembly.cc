@@ -6,66 +6,15 @@
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
 
+#include "quadrature_fields.h"
+
 #include <sstream>
 
 namespace micropolar
 {
-  namespace
-  {
-    /// The spin of a dim-dimensional scene at the quadrature points, in 3D form.
-    template <int dim>
-    void spin_in_3d(const FEValues<dim>                      &fe_values,
-                    const TrilinosWrappers::MPI::BlockVector &vector,
-                    const unsigned int                        first_spin_component,
-                    std::vector<Tensor<1, 3>>                &values,
-                    std::vector<Tensor<2, 3>>                *gradients)
-    {
-      const unsigned int n_q = fe_values.n_quadrature_points;
-      values.assign(n_q, Tensor<1, 3>());
-      if (gradients)
-        gradients->assign(n_q, Tensor<2, 3>());
-      if constexpr (dim == 2)
-        {
-          const FEValuesExtractors::Scalar spin(first_spin_component);
-          std::vector<double>              w(n_q);
-          fe_values[spin].get_function_values(vector, w);
-          for (unsigned int q = 0; q < n_q; ++q)
-            values[q][2] = w[q];
-          if (gradients)
-            {
-              std::vector<Tensor<1, 2>> g(n_q);
-              fe_values[spin].get_function_gradients(vector, g);
-              for (unsigned int q = 0; q < n_q; ++q)
-                for (unsigned int d = 0; d < 2; ++d)
-                  (*gradients)[q][2][d] = g[q][d];
-            }
-        }
-      else
-        {
-          const FEValuesExtractors::Vector spin(first_spin_component);
-          std::vector<Tensor<1, 3>>        w(n_q);
-          fe_values[spin].get_function_values(vector, w);
-          for (unsigned int q = 0; q < n_q; ++q)
-            values[q] = w[q];
-          if (gradients)
-            {
-              std::vector<Tensor<2, 3>> g(n_q);
-              fe_values[spin].get_function_gradients(vector, g);
-              for (unsigned int q = 0; q < n_q; ++q)
-                (*gradients)[q] = g[q];
-            }
-        }
-    }
 
-    template <int dim>
-    Tensor<1, 3> embed(const Tensor<1, dim> &v)
-    {
-      Tensor<1, 3> e;
-      for (unsigned int d = 0; d < dim; ++d)
-        e[d] = v[d];
-      return e;
-    }
-  } // namespace
+  using internal::embed;
+  using internal::spin_in_3d;
 
   template <int dim>
   void MicropolarProblem<dim>::assemble(const TrilinosWrappers::MPI::BlockVector &iterate,

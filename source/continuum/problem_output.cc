@@ -18,9 +18,64 @@ namespace micropolar
   namespace
   {
     /**
-     * Derived fields for ParaView: omega_hat, chi of the law and the spin
-     * relative to the flow r = 1/2 curl v - w (scalar in plane flow).
+     * What the fields give at one point beyond themselves: omega_hat, chi of
+     * the law, the spin relative to the flow r = 1/2 curl v - w, and the
+     * shear stress T_xy = chi (3/10 E_xy - c/2 r_z) (the x component of the
+     * traction on a plane normal to y: across the depth of a chute) with its
+     * ratio to the pressure.
      */
+    struct PointQuantities
+    {
+      double       omega_hat = 0., chi = 0., shear_stress = 0., stress_ratio = 0.;
+      Tensor<1, 3> relative_spin;
+    };
+
+    template <int dim>
+    PointQuantities point_quantities(const Parameters                  &prm,
+                                     const unsigned int                 n_spin,
+                                     const Vector<double>              &values,
+                                     const std::vector<Tensor<1, dim>> &gradients)
+    {
+      Tensor<2, 3> L, G;
+      Tensor<1, 3> w;
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int j = 0; j < dim; ++j)
+          L[i][j] = gradients[i][j];
+      for (unsigned int s = 0; s < n_spin; ++s)
+        {
+          const unsigned int row = n_spin == 1 ? 2 : s;
+          w[row]                 = values[dim + s];
+          for (unsigned int j = 0; j < dim; ++j)
+            G[row][j] = gradients[dim + s][j];
+        }
+      RateMeasures m = rate_measures(L, w, G);
+      if (n_spin == 0)
+        m.relative_spin = Tensor<1, 3>();
+      const double coupling = n_spin > 0 ? prm.rotational_coupling : 0.;
+      LawState     state;
+      state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
+      state.pressure          = values[dim + n_spin];
+      PointQuantities result;
+      result.omega_hat     = std::sqrt(state.omega_hat_squared);
+      result.chi           = prm.law->evaluate(state).chi;
+      result.relative_spin = m.relative_spin;
+      result.shear_stress =
+        result.chi * (0.3 * m.deviatoric_strain_rate[0][1] - 0.5 * coupling * m.relative_spin[2]);
+      result.stress_ratio = state.pressure != 0. ? result.shear_stress / state.pressure : 0.;
+      return result;
+    }
+
+    /// The names of the PointQuantities columns, relative spin last.
+    std::vector<std::string> point_quantity_names(const unsigned int n_spin)
+    {
+      std::vector<std::string> names = {"omega_hat", "chi", "shear_stress", "stress_ratio"};
+      for (unsigned int d = 0; d < n_spin; ++d)
+        names.emplace_back(n_spin == 1 ? "relative_spin" :
+                                         std::string("relative_spin_") + "xyz"[d]);
+      return names;
+    }
+
+    /// The derived fields of PointQuantities for ParaView.
     template <int dim>
     class DerivedFields : public DataPostprocessor<dim>
     {
@@ -33,10 +88,9 @@ namespace micropolar
 
       std::vector<std::string> get_names() const override
       {
-        std::vector<std::string> names = {"omega_hat", "chi"};
-        if (n_spin > 0)
-          for (unsigned int d = 0; d < n_spin; ++d)
-            names.emplace_back("relative_spin");
+        auto names = point_quantity_names(n_spin);
+        for (unsigned int d = 0; d < n_spin; ++d)
+          names[4 + d] = "relative_spin"; // one vector in 3D
         return names;
       }
 
@@ -44,7 +98,7 @@ namespace micropolar
       get_data_component_interpretation() const override
       {
         std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
-          2, DataComponentInterpretation::component_is_scalar);
+          4, DataComponentInterpretation::component_is_scalar);
         for (unsigned int d = 0; d < n_spin; ++d)
           kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar
                                       : DataComponentInterpretation::component_is_part_of_vector);
@@ -61,29 +115,14 @@ namespace micropolar
       {
         for (unsigned int q = 0; q < inputs.solution_values.size(); ++q)
           {
-            Tensor<2, 3> L, G;
-            Tensor<1, 3> w;
-            for (unsigned int i = 0; i < dim; ++i)
-              for (unsigned int j = 0; j < dim; ++j)
-                L[i][j] = inputs.solution_gradients[q][i][j];
+            const PointQuantities r = point_quantities<dim>(
+              prm, n_spin, inputs.solution_values[q], inputs.solution_gradients[q]);
+            computed[q](0) = r.omega_hat;
+            computed[q](1) = r.chi;
+            computed[q](2) = r.shear_stress;
+            computed[q](3) = r.stress_ratio;
             for (unsigned int s = 0; s < n_spin; ++s)
-              {
-                const unsigned int row = n_spin == 1 ? 2 : s;
-                w[row]                 = inputs.solution_values[q][dim + s];
-                for (unsigned int j = 0; j < dim; ++j)
-                  G[row][j] = inputs.solution_gradients[q][dim + s][j];
-              }
-            RateMeasures m = rate_measures(L, w, G);
-            if (n_spin == 0)
-              m.relative_spin = Tensor<1, 3>();
-            LawState state;
-            state.omega_hat_squared =
-              omega_hat_squared(prm.grain_radius, m, prm.rotational_coupling);
-            state.pressure = inputs.solution_values[q][dim + n_spin];
-            computed[q](0) = std::sqrt(state.omega_hat_squared);
-            computed[q](1) = prm.law->evaluate(state).chi;
-            for (unsigned int s = 0; s < n_spin; ++s)
-              computed[q](2 + s) = m.relative_spin[n_spin == 1 ? 2 : s];
+              computed[q](4 + s) = r.relative_spin[n_spin == 1 ? 2 : s];
           }
       }
 
@@ -151,14 +190,18 @@ namespace micropolar
       }
     const unsigned int n_points     = prm.profile_points;
     const unsigned int n_components = fe->n_components();
+    const unsigned int n_derived    = 4 + n_spin;
+    const unsigned int n_columns    = n_components + n_derived;
     // each rank evaluates the points in its own cells; a point on a
     // partition boundary is averaged over the ranks that found it
-    std::vector<double>     values(n_points * (n_components + 1), 0.);
+    std::vector<double>     values(n_points * (n_columns + 1), 0.);
     std::vector<Point<dim>> points(n_points);
     for (unsigned int k = 0; k < n_points; ++k)
       points[k] = start + (end - start) * (double(k) / (n_points - 1));
     std::vector<bool>           found(n_points, false);
-    std::vector<Vector<double>> value(1, Vector<double>(n_components));
+    std::vector<Vector<double>>              value(1, Vector<double>(n_components));
+    std::vector<std::vector<Tensor<1, dim>>> gradient(1,
+                                                      std::vector<Tensor<1, dim>>(n_components));
     const auto                 &mapping = StaticMappingQ1<dim>::mapping;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
@@ -181,12 +224,22 @@ namespace micropolar
             if (!GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-10))
               continue;
             const Quadrature<dim> point(GeometryInfo<dim>::project_to_unit_cell(unit));
-            FEValues<dim>         fe_values(mapping, *fe, point, update_values);
+            FEValues<dim> fe_values(mapping, *fe, point, update_values | update_gradients);
             fe_values.reinit(cell);
             fe_values.get_function_values(solution, value);
+            fe_values.get_function_gradients(solution, gradient);
+            double *row = &values[k * (n_columns + 1)];
             for (unsigned int c = 0; c < n_components; ++c)
-              values[k * (n_components + 1) + c] = value[0][c];
-            values[k * (n_components + 1) + n_components] = 1.;
+              row[c] = value[0][c];
+            const PointQuantities derived =
+              point_quantities<dim>(prm, n_spin, value[0], gradient[0]);
+            row[n_components]     = derived.omega_hat;
+            row[n_components + 1] = derived.chi;
+            row[n_components + 2] = derived.shear_stress;
+            row[n_components + 3] = derived.stress_ratio;
+            for (unsigned int s = 0; s < n_spin; ++s)
+              row[n_components + 4 + s] = derived.relative_spin[n_spin == 1 ? 2 : s];
+            row[n_columns] = 1.;
             found[k]                                      = true;
           }
       }
@@ -202,19 +255,22 @@ namespace micropolar
       csv << ",velocity_" << axes[d];
     for (unsigned int s = 0; s < n_spin; ++s)
       csv << ",spin" << (n_spin == 1 ? "" : std::string("_") + axes[s]);
-    csv << ",pressure\n";
+    csv << ",pressure";
+    for (const auto &name : point_quantity_names(n_spin))
+      csv << ',' << name;
+    csv << '\n';
     csv.precision(12);
     for (unsigned int k = 0; k < n_points; ++k)
       {
-        const double      weight = values[k * (n_components + 1) + n_components];
+        const double      weight = values[k * (n_columns + 1) + n_columns];
         const Point<dim> &x      = points[k];
         if (weight == 0.)
           continue; // outside the mesh
         csv << (x - start).norm();
         for (unsigned int d = 0; d < dim; ++d)
           csv << ',' << x[d];
-        for (unsigned int c = 0; c < n_components; ++c)
-          csv << ',' << values[k * (n_components + 1) + c] / weight;
+        for (unsigned int c = 0; c < n_columns; ++c)
+          csv << ',' << values[k * (n_columns + 1) + c] / weight;
         csv << '\n';
       }
     write_file_atomically(directory + "/profile_" + Utilities::int_to_string(index, 4) + ".csv",

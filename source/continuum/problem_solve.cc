@@ -298,7 +298,19 @@ namespace micropolar
     };
     const bool         write = !output_directory.empty();
     std::ostringstream csv;
-    csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s\n";
+    csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s,"
+           "external_power,inertial_power,dissipation,plastic_dissipation";
+    if (prm.slab_measures)
+      csv << ",slab_mean_velocity,slab_acceleration";
+    csv << '\n';
+    csv.precision(10);
+    auto csv_measures = [&](const FlowMeasures &m, const double slab_acceleration) {
+      csv << ',' << m.external_power << ',' << m.inertial_power << ',' << m.dissipation << ','
+          << m.plastic_dissipation;
+      if (prm.slab_measures)
+        csv << ',' << m.slab_mean_velocity << ',' << slab_acceleration;
+      csv << '\n';
+    };
     const bool rank0     = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
     auto       write_csv = [&]() {
       if (write && rank0)
@@ -306,6 +318,8 @@ namespace micropolar
     };
 
     set_initial_state();
+    if (prm.time_scheme != TimeScheme::steady)
+      stats.measures = compute_flow_measures(0., 0., {{0., 0., 0.}});
     double       time  = 0.;
     unsigned int index = 0;
     vtu_records.clear();
@@ -322,8 +336,10 @@ namespace micropolar
             stats.success = false;
             stats.message = "steady solve failed: " + r.reason;
           }
+        stats.measures = compute_flow_measures(0., 0., {{0., 0., 0.}});
         csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ','
-            << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+            << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
+        csv_measures(stats.measures, 0.);
       }
     else
       {
@@ -366,6 +382,14 @@ namespace micropolar
               }
             stats.max_linear_iterations =
               std::max(stats.max_linear_iterations, r.linear_iterations);
+            {
+              const bool second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
+              const FlowMeasures m =
+                compute_flow_measures(time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
+              stats.slab_acceleration =
+                (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / dt_try;
+              stats.measures = m;
+            }
             older_solution = old_solution;
             old_solution   = solution;
             time += dt_try;
@@ -375,7 +399,8 @@ namespace micropolar
 
             const double energy = kinetic_energy();
             csv << step << ',' << time << ',' << dt_try << ',' << energy << ','
-                << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed() << '\n';
+                << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
+            csv_measures(stats.measures, stats.slab_acceleration);
             if (write && prm.write_vtu && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
               output_results(output_directory, index++, time);
             if (prm.progress)

@@ -93,6 +93,18 @@ namespace micropolar
 
     double regularization_delta() const { return delta; }
 
+    double friction() const { return friction_coefficient; }
+
+    /// The dissipation of the perfectly plastic law, sqrt(6) mu p_+ omega_hat (eq. 25).
+    double plastic_dissipation(const LawState &state) const;
+
+    /**
+     * tan theta* = 3 sqrt(10)/10 mu: the stress ratio of material at yield
+     * with its rotation constrained, the tangent of the angle of repose
+     * (model.md 4.2).
+     */
+    double repose_angle_tangent() const;
+
   private:
     double         friction_coefficient;
     Regularization regularization;

@@ -18,8 +18,8 @@ namespace micropolar
   enum class Job
   {
     run,              ///< one run of the scene (steady or in time)
-    convergence_study ///< the scene on successively refined meshes, errors against an exact
-                      ///< solution
+    convergence_study, ///< the scene on refined meshes, errors against an exact solution
+    angle_of_repose    ///< sweep and bisection on the slope angle: the critical angle of a layer
   };
 
   enum class TimeScheme
@@ -158,6 +158,22 @@ namespace micropolar
     double            poiseuille_force          = 1.;
     bool              manufactured_sine_in_time = false;
     double            poiseuille_half_width     = 1.;
+
+    // measures of subsection "measures": the slab y > slab_level (y is the
+    // second coordinate, normal to the slope of a chute)
+    bool   slab_measures = false;
+    double slab_level    = 0.5;
+
+    // the angle-of-repose job
+    std::string         angle_constant = "theta_deg"; // function constant varied
+    std::vector<double> angle_sweep;                  // angles of the sweep, in degrees
+    double              angle_tolerance          = 0.01;
+    double              flowing_threshold        = 1e-4; // slab acceleration / |b|
+    double              acceleration_angle_offset = 5.;  // degrees above the critical angle
+    std::string         acceleration_initial_velocity, acceleration_initial_spin; // empty: scene's
+    TimeScheme          acceleration_time_scheme = TimeScheme::bdf2;
+    double              acceleration_time_step   = 0.05;
+    double              acceleration_end_time    = 1.;
 
     std::string parameter_file;
 

@@ -29,6 +29,23 @@ namespace micropolar
     double velocity_l2_norm = 0., velocity_h1_norm = 0., spin_l2_norm = 0., pressure_l2_norm = 0.;
   };
 
+  /**
+   * Integral measures of the state after a step. With the discrete solution
+   * itself as test function the weak form gives, to solver tolerance,
+   *   external_power = inertial_power + dissipation - pressure_power,
+   * the discrete power balance; pressure_power vanishes with the discrete
+   * continuity equation.
+   */
+  struct FlowMeasures
+  {
+    double slab_mean_velocity  = 0.; ///< mean of v_x over y > slab level
+    double external_power      = 0.; ///< int rho (b.v + l.w)
+    double inertial_power      = 0.; ///< int rho (dv/dt).v + 2/5 a^2 rho (dw/dt).w, as discretized
+    double dissipation         = 0.; ///< int chi omega_hat^2
+    double plastic_dissipation = 0.; ///< int sqrt(6) mu p_+ omega_hat (frictional law only)
+    double pressure_power      = 0.; ///< int p div v
+  };
+
   /// What a run of the time loop (or the steady solve) did.
   struct RunStatistics
   {
@@ -47,6 +64,8 @@ namespace micropolar
     double       solve_time            = 0.;
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
+    FlowMeasures measures;                 ///< after the last step
+    double       slab_acceleration = 0.;   ///< d/dt slab_mean_velocity over the last step
   };
 
   /**
@@ -116,6 +135,9 @@ namespace micropolar
                           const std::array<double, 3>              &bdf);
 
     StepResult solve_step(double time, double dt, const std::array<double, 3> &bdf);
+
+    /// Measures of the current solution after a step to @p time of size @p dt.
+    FlowMeasures compute_flow_measures(double time, double dt, const std::array<double, 3> &bdf);
 
     double kinetic_energy() const;
     double spin_norm() const;

@@ -1,0 +1,140 @@
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+
+#include <micropolar/continuum/kinematics.h>
+#include <micropolar/continuum/problem.h>
+
+#include "quadrature_fields.h"
+
+namespace micropolar
+{
+  template <int dim>
+  FlowMeasures MicropolarProblem<dim>::compute_flow_measures(const double                 time,
+                                                             const double                 dt,
+                                                             const std::array<double, 3> &bdf)
+  {
+    // the quadrature of the assembly, so that the power balance holds to
+    // the tolerance of the solver
+    const QGauss<dim>  quadrature(fe->degree + 1);
+    FEValues<dim>      fe_values(*fe,
+                            quadrature,
+                            update_values | update_gradients | update_quadrature_points |
+                              update_JxW_values);
+    const unsigned int n_q = quadrature.size();
+
+    const FEValuesExtractors::Vector velocity(0);
+    const FEValuesExtractors::Scalar pressure(pressure_component);
+    const bool                       transient  = prm.time_scheme != TimeScheme::steady && dt > 0;
+    const bool                       micropolar = n_spin > 0;
+    const double                     a          = prm.grain_radius;
+    const double                     rho        = prm.density;
+    const double                     spin_inertia = 0.4 * a * a * rho;
+    const auto *frictional = dynamic_cast<const FrictionalLaw *>(prm.law.get());
+
+    if (exact_solution)
+      exact_solution->set_time(time);
+    body_force->set_time(time);
+
+    std::vector<Tensor<1, dim>> v(n_q), v_old(n_q), v_older(n_q);
+    std::vector<Tensor<2, dim>> grad_v(n_q);
+    std::vector<double>         p(n_q), div_v(n_q);
+    std::vector<Tensor<1, 3>>   w(n_q), w_old(n_q), w_older(n_q);
+    std::vector<Tensor<2, 3>>   grad_w(n_q);
+    std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
+
+    // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
+    std::vector<double> sums(7, 0.);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        fe_values.reinit(cell);
+        fe_values[velocity].get_function_values(solution, v);
+        fe_values[velocity].get_function_gradients(solution, grad_v);
+        fe_values[velocity].get_function_divergences(solution, div_v);
+        fe_values[pressure].get_function_values(solution, p);
+        if (transient)
+          {
+            fe_values[velocity].get_function_values(old_solution, v_old);
+            fe_values[velocity].get_function_values(older_solution, v_older);
+          }
+        if (micropolar)
+          {
+            internal::spin_in_3d(fe_values, solution, dim, w, &grad_w);
+            if (transient)
+              {
+                internal::spin_in_3d<dim>(fe_values, old_solution, dim, w_old, nullptr);
+                internal::spin_in_3d<dim>(fe_values, older_solution, dim, w_older, nullptr);
+              }
+          }
+        if (!exact_solution)
+          body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
+
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const double      JxW = fe_values.JxW(q);
+            const Point<dim> &x   = fe_values.quadrature_point(q);
+
+            Tensor<1, dim> b;
+            Tensor<1, 3>   l;
+            if (exact_solution)
+              {
+                b = exact_solution->body_force(x);
+                l = exact_solution->body_couple(x);
+              }
+            else
+              {
+                for (unsigned int d = 0; d < dim; ++d)
+                  b[d] = load_values[q][d];
+                for (unsigned int s = 0; s < n_spin; ++s)
+                  l[dim == 2 ? 2 : s] = load_values[q][dim + s];
+              }
+
+            RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
+            if (!micropolar)
+              state.relative_spin = Tensor<1, 3>();
+            LawState law_state;
+            law_state.omega_hat_squared =
+              omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
+            law_state.pressure = p[q];
+            const double chi   = prm.law->evaluate(law_state).chi;
+
+            sums[2] += rho * (b * v[q] + l * w[q]) * JxW;
+            if (transient)
+              {
+                const Tensor<1, dim> dv =
+                  (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]) / dt;
+                const Tensor<1, 3> dw = (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]) / dt;
+                sums[3] += (rho * dv * v[q] + spin_inertia * dw * w[q]) * JxW;
+              }
+            if (prm.convective_inertia)
+              sums[3] += (rho * (grad_v[q] * v[q]) * v[q] +
+                          spin_inertia * (grad_w[q] * internal::embed(v[q])) * w[q]) *
+                         JxW;
+            sums[4] += chi * law_state.omega_hat_squared * JxW;
+            if (frictional)
+              sums[5] += frictional->plastic_dissipation(law_state) * JxW;
+            sums[6] += p[q] * div_v[q] * JxW;
+            if (prm.slab_measures && x[1] > prm.slab_level)
+              {
+                sums[0] += v[q][0] * JxW;
+                sums[1] += JxW;
+              }
+          }
+      }
+    Utilities::MPI::sum(sums, mpi_communicator, sums);
+    FlowMeasures m;
+    m.slab_mean_velocity  = sums[1] > 0 ? sums[0] / sums[1] : 0.;
+    m.external_power      = sums[2];
+    m.inertial_power      = sums[3];
+    m.dissipation         = sums[4];
+    m.plastic_dissipation = sums[5];
+    m.pressure_power      = sums[6];
+    return m;
+  }
+
+  template FlowMeasures
+  MicropolarProblem<2>::compute_flow_measures(double, double, const std::array<double, 3> &);
+  template FlowMeasures
+  MicropolarProblem<3>::compute_flow_measures(double, double, const std::array<double, 3> &);
+} // namespace micropolar
