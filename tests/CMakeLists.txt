@@ -6,7 +6,7 @@ target_link_libraries(micropolar_test_support micropolar_continuum micropolar_co
 target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(micropolar_test_support)
 
-foreach(_name kinematics laws parameters verification mpi_consistency)
+foreach(_name kinematics laws parameters verification frictional mpi_consistency)
   add_executable(test_${_name} test_${_name}.cc)
   target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
   deal_ii_setup_target(test_${_name})
@@ -18,6 +18,8 @@ add_test(NAME laws COMMAND test_laws WORKING_DIRECTORY ${_work})
 add_test(NAME parameters COMMAND test_parameters WORKING_DIRECTORY ${_work})
 add_test(NAME verification COMMAND test_verification WORKING_DIRECTORY ${_work})
 set_tests_properties(verification PROPERTIES TIMEOUT 1800)
+add_test(NAME frictional COMMAND test_frictional WORKING_DIRECTORY ${_work})
+set_tests_properties(frictional PROPERTIES TIMEOUT 1800)
 
 # The same scene on 1 and 2 MPI ranks.
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)

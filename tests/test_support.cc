@@ -2,6 +2,9 @@
 
 #include <micropolar/continuum/parameters.h>
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +39,33 @@ namespace micropolar::testing
         profile.rows.push_back(row);
       }
     return profile;
+  }
+
+  std::vector<double> column(const Profile &profile, const std::string &name)
+  {
+    const auto names = split_list(profile.header, ',');
+    const auto it    = std::find(names.begin(), names.end(), name);
+    EXPECT_TRUE(it != names.end()) << "no column " << name << " in " << profile.header;
+    std::vector<double> values;
+    if (it == names.end())
+      return values;
+    const std::size_t k = it - names.begin();
+    for (const auto &row : profile.rows)
+      values.push_back(row.at(k));
+    return values;
+  }
+
+  std::string last_profile(const std::string &folder)
+  {
+    std::string last;
+    for (const auto &entry : std::filesystem::directory_iterator(folder))
+      {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("profile_", 0) == 0 &&
+            name > std::filesystem::path(last).filename().string())
+          last = entry.path().string();
+      }
+    return last;
   }
 
   void

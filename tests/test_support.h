@@ -37,6 +37,12 @@ namespace micropolar::testing
   };
   Profile read_profile(const std::string &file_name);
 
+  /// The column @p name of @p profile (fails the test if there is none).
+  std::vector<double> column(const Profile &profile, const std::string &name);
+
+  /// The profile_NNNN.csv of @p folder with the largest NNNN.
+  std::string last_profile(const std::string &folder);
+
   /// Sets "a/b/entry" = value in @p handler.
   void
   set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value);

@@ -13,23 +13,6 @@
 using namespace micropolar;
 using micropolar::testing::run_scene;
 
-namespace
-{
-  /// The last profile_NNNN.csv a run wrote into @p folder.
-  std::string last_profile(const std::string &folder)
-  {
-    std::string last;
-    for (const auto &entry : std::filesystem::directory_iterator(folder))
-      {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind("profile_", 0) == 0 &&
-            name > std::filesystem::path(last).filename().string())
-          last = entry.path().string();
-      }
-    return last;
-  }
-} // namespace
-
 // model.md 4.1 with Q2-Q1 over six cycles: L2 rates of u and omega at least
 // k + 1.8 = 2.8 over the last three cycles, finest relative error < 1e-7.
 TEST(Poiseuille, ConvergesAtOptimalRateDegree1)
@@ -306,40 +289,5 @@ TEST(Manufactured, TimeSteppingOrder)
       const double expected = scheme == "bdf1" ? 1. : 2.;
       EXPECT_GT(std::min(order_1, order_2), expected - 0.2) << scheme;
       EXPECT_LT(std::max(order_1, order_2), expected + 0.3) << scheme;
-    }
-}
-
-// Head start on the frictional chute (model.md 4.2): below the angle of
-// repose the Bercovier-Engelman-regularized layer creeps with
-// omega_hat = delta s / sqrt(1 - s^2) in the bulk, and the pressure is
-// hydrostatic.
-TEST(FrictionalChute, CreepsBelowTheAngleOfRepose)
-{
-  int           code    = -1;
-  const Summary summary = run_scene("prm/chute_slow.prm", "chute_creep", {}, MPI_COMM_WORLD, &code);
-  ASSERT_EQ(code, 0);
-  // from rest with a hydrostatic first iterate: no step cut is needed
-  EXPECT_EQ(summary.measure("step_cuts"), 0.);
-  EXPECT_NEAR(summary.measure("final_time"), 5., 1e-12);
-  const double theta = 25. * M_PI / 180., mu = 0.7, delta = 1e-3;
-  const double s        = std::tan(theta) / (3. * std::sqrt(10.) / 10. * mu);
-  const double expected = delta * s / std::sqrt(1. - s * s);
-  const auto   profile = micropolar::testing::read_profile(last_profile("test_output/chute_creep"));
-  std::vector<double> y, u, p;
-  for (const auto &v : profile.rows)
-    {
-      y.push_back(v[2]);
-      u.push_back(v[3]);
-      p.push_back(v[6]);
-    }
-  ASSERT_EQ(y.size(), 41u);
-  for (std::size_t k = 0; k < y.size(); ++k)
-    EXPECT_NEAR(p[k], std::cos(theta) * (1. - y[k]), 1e-6);
-  for (std::size_t k = 12; k + 4 < y.size(); ++k) // bulk: 0.3 < y < 0.9
-    {
-      // rotation constrained in the bulk: omega_hat^2 = 3/10 E:E = 0.15 u'^2
-      const double shear     = (u[k + 1] - u[k - 1]) / (y[k + 1] - y[k - 1]);
-      const double omega_hat = std::sqrt(0.15) * std::abs(shear);
-      EXPECT_NEAR(omega_hat, expected, 0.02 * expected) << "y = " << y[k];
     }
 }

@@ -62,16 +62,18 @@ namespace micropolar
       summary.set_measure("dissipation", m.dissipation);
       summary.set_measure("plastic_dissipation", m.plastic_dissipation);
       summary.set_measure("pressure_power", m.pressure_power);
+      summary.set_measure("explicit_time_step_limit", m.explicit_time_step);
       // the discrete power balance external = inertial + dissipation - pressure power
       const double scale = std::max({std::abs(m.external_power), m.dissipation, 1e-300});
-      summary.set_measure("power_balance_relative_residual",
-                          std::abs(m.external_power - m.inertial_power - m.dissipation +
-                                   m.pressure_power) /
-                            scale);
+      summary.set_measure(
+        "power_balance_relative_residual",
+        std::abs(m.external_power - m.inertial_power - m.dissipation + m.pressure_power) / scale);
       if (slab)
         {
           summary.set_measure("slab_mean_velocity", m.slab_mean_velocity);
           summary.set_measure("slab_acceleration", s.slab_acceleration);
+          summary.set_measure("normal_velocity_ratio",
+                              m.max_velocity > 0 ? m.max_normal_velocity / m.max_velocity : 0.);
         }
     }
 
@@ -83,10 +85,8 @@ namespace micropolar
       auto                parts = split_list(prm.body_force, ';');
       if (parts.empty())
         parts.assign(dim, "0");
-      force.initialize(FunctionParser<dim>::default_variable_names() + ",t",
-                       parts,
-                       prm.function_constants,
-                       true);
+      force.initialize(
+        FunctionParser<dim>::default_variable_names() + ",t", parts, prm.function_constants, true);
       force.set_time(prm.end_time);
       Tensor<1, dim> b;
       for (unsigned int d = 0; d < dim; ++d)
@@ -106,7 +106,7 @@ namespace micropolar
     int angle_of_repose(const Parameters &prm, MPI_Comm comm, Summary &summary)
     {
       ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
-      const auto        &law = dynamic_cast<const FrictionalLaw &>(*prm.law);
+      const auto        &law           = dynamic_cast<const FrictionalLaw &>(*prm.law);
       const double       degree        = numbers::PI / 180.;
       const double       tan_critical  = law.repose_angle_tangent();
       const double       theory_angle  = std::atan(tan_critical) / degree;
@@ -114,17 +114,17 @@ namespace micropolar
 
       struct Trial
       {
-        bool                success = false;
-        std::string         message;
-        bool                flows        = false;
-        double              acceleration = 0., force = 0., predicted = 0.;
-        RunStatistics       stats;
+        bool                    success = false;
+        std::string             message;
+        bool                    flows        = false;
+        double                  acceleration = 0., force = 0., predicted = 0.;
+        RunStatistics           stats;
         types::global_dof_index n_dofs  = 0;
         unsigned int            n_cells = 0;
       };
       auto run_at = [&](const double angle, const std::string &directory) {
-        const auto start = std::chrono::steady_clock::now();
-        Parameters p     = prm;
+        const auto start                         = std::chrono::steady_clock::now();
+        Parameters p                             = prm;
         p.function_constants[prm.angle_constant] = angle;
         p.progress                               = false;
         if (!directory.empty()) // the acceleration run
@@ -141,17 +141,17 @@ namespace micropolar
         problem.make_mesh(0);
         problem.setup_system();
         Trial t;
-        t.stats   = problem.run(directory);
-        t.n_dofs  = problem.n_dofs();
-        t.n_cells = problem.n_cells();
-        t.success = t.stats.success;
-        t.message = t.stats.message;
+        t.stats                = problem.run(directory);
+        t.n_dofs               = problem.n_dofs();
+        t.n_cells              = problem.n_cells();
+        t.success              = t.stats.success;
+        t.message              = t.stats.message;
         const Tensor<1, dim> b = body_force_at_origin<dim>(p);
         t.force                = b.norm();
-        t.predicted            = b[0] + b[1] * tan_critical; // g cos(theta) (tan theta - tan theta*)
-        t.acceleration         = t.stats.slab_acceleration;
-        t.flows                = t.acceleration > prm.flowing_threshold * t.force;
-        const double wall      = seconds_since(start);
+        t.predicted       = b[0] + b[1] * tan_critical; // g cos(theta) (tan theta - tan theta*)
+        t.acceleration    = t.stats.slab_acceleration;
+        t.flows           = t.acceleration > prm.flowing_threshold * t.force;
+        const double wall = seconds_since(start);
         summary.add_table_row("angle_trials",
                               {{"trial", trial_counter++},
                                {"angle_deg", angle},
@@ -162,10 +162,10 @@ namespace micropolar
                                {"step_cuts", t.stats.step_cuts},
                                {"nonlinear_iterations", t.stats.nonlinear_iterations},
                                {"wall_time_s", wall}});
-        pcout << "  theta = " << std::fixed << std::setprecision(4) << angle << " deg: "
-              << (t.success ? (t.flows ? "flows " : "creeps") : "FAILED") << "  slab acceleration "
-              << std::scientific << std::setprecision(3) << t.acceleration << std::defaultfloat
-              << std::setprecision(6) << "  (" << t.stats.nonlinear_iterations
+        pcout << "  theta = " << std::fixed << std::setprecision(4) << angle
+              << " deg: " << (t.success ? (t.flows ? "flows " : "creeps") : "FAILED")
+              << "  slab acceleration " << std::scientific << std::setprecision(3) << t.acceleration
+              << std::defaultfloat << std::setprecision(6) << "  (" << t.stats.nonlinear_iterations
               << " Newton iterations";
         if (prm.print_timings)
           pcout << ", " << std::fixed << std::setprecision(2) << wall << " s" << std::defaultfloat
@@ -185,8 +185,8 @@ namespace micropolar
         return s.str();
       };
 
-      pcout << "angle of repose: mu = " << law.friction() << ", theory atan(3 sqrt(10)/10 mu) = "
-            << theory_angle << " deg" << std::endl;
+      pcout << "angle of repose: mu = " << law.friction()
+            << ", theory atan(3 sqrt(10)/10 mu) = " << theory_angle << " deg" << std::endl;
       double low = 0., high = 0.;
       bool   bracketed = false;
       for (std::size_t k = 0; k < prm.angle_sweep.size() && !bracketed; ++k)
@@ -415,9 +415,9 @@ namespace micropolar
     summary.set("dimension", prm.dimension);
     summary.set("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
     summary.set("job",
-                prm.job == Job::run               ? "run" :
-                prm.job == Job::convergence_study ? "convergence study" :
-                                                    "angle of repose");
+                prm.job == Job::run                 ? "run"
+                : prm.job == Job::convergence_study ? "convergence study"
+                                                    : "angle of repose");
     summary.set("status", "success");
     int code = exit_success;
     try

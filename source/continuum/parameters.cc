@@ -432,6 +432,14 @@ namespace micropolar
                         "y > y0 whose mean velocity along x and its rate of change "
                         "(the slab acceleration, model.md 4.2 eq. 33) are measured "
                         "every step (empty: no slab measures).");
+      prm.declare_entry("parallel flow tolerance",
+                        "1e-6",
+                        Patterns::Anything(),
+                        "With slab measures: the run stops (exit 3) when the velocity "
+                        "normal to the slope exceeds this fraction of the largest "
+                        "velocity, i.e. when the layer has left the parallel flow (an "
+                        "instability of the rate-independent law where the mesh does "
+                        "not resolve the grain radius). >= 0; 0: no check.");
     }
     prm.leave_subsection();
 
@@ -566,8 +574,8 @@ namespace micropolar
     job        = select<Job>("scene/job",
                       prm.get("job"),
                       {{"run", Job::run},
-                       {"convergence study", Job::convergence_study},
-                       {"angle of repose", Job::angle_of_repose}});
+                              {"convergence study", Job::convergence_study},
+                              {"angle of repose", Job::angle_of_repose}});
     spin       = prm.get_bool("spin");
     prm.leave_subsection();
 
@@ -780,6 +788,11 @@ namespace micropolar
       slab_measures           = !level.empty();
       if (slab_measures)
         slab_level = get_number(prm, "measures/", "slab level");
+      parallel_flow_tolerance = get_number(prm, "measures/", "parallel flow tolerance");
+      require(parallel_flow_tolerance >= 0,
+              "measures/parallel flow tolerance",
+              to_text(parallel_flow_tolerance),
+              ">= 0");
     }
     prm.leave_subsection();
 
@@ -825,10 +838,10 @@ namespace micropolar
               "> 0");
       acceleration_initial_velocity = trim(prm.get("acceleration initial velocity"));
       acceleration_initial_spin     = trim(prm.get("acceleration initial spin"));
-      acceleration_time_scheme      = select<TimeScheme>("angle of repose/acceleration time scheme",
-                                                    prm.get("acceleration time scheme"),
-                                                    {{"bdf1", TimeScheme::bdf1},
-                                                     {"bdf2", TimeScheme::bdf2}});
+      acceleration_time_scheme =
+        select<TimeScheme>("angle of repose/acceleration time scheme",
+                           prm.get("acceleration time scheme"),
+                           {{"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
       acceleration_time_step = get_number(prm, "angle of repose/", "acceleration time step");
       require(acceleration_time_step > 0,
               "angle of repose/acceleration time step",
@@ -929,7 +942,8 @@ namespace micropolar
     check("loads/body force", body_force, dimension);
     check("initial state/velocity", initial_velocity, dimension);
     check("initial state/pressure", initial_pressure, 1);
-    check("angle of repose/acceleration initial velocity", acceleration_initial_velocity, dimension);
+    check(
+      "angle of repose/acceleration initial velocity", acceleration_initial_velocity, dimension);
     if (spin)
       {
         check("angle of repose/acceleration initial spin", acceleration_initial_spin, n_spin);
@@ -973,6 +987,59 @@ namespace micropolar
         }
   }
 
+  namespace
+  {
+    /// Where a line of an expanded parameter file came from.
+    struct LineOrigin
+    {
+      std::string  file;
+      unsigned int line;
+    };
+
+    /**
+     * Appends the lines of @p file to @p text, each 'include' line replaced
+     * by the file it names, resolved relative to the folder of the file
+     * that names it (recursively; at most 16 levels).
+     */
+    void expand_includes(const std::filesystem::path &file,
+                         std::string                 &text,
+                         std::vector<LineOrigin>     &origins,
+                         const unsigned int           depth)
+    {
+      std::ifstream in(file);
+      std::string   line;
+      unsigned int  number = 0;
+      while (std::getline(in, line))
+        {
+          ++number;
+          const std::string stripped = trim(line);
+          const bool        is_include =
+            (stripped.rfind("include", 0) == 0 || stripped.rfind("INCLUDE", 0) == 0) &&
+            stripped.size() > 7 && (stripped[7] == ' ' || stripped[7] == '\t');
+          if (!is_include)
+            {
+              text += line + '\n';
+              origins.push_back({file.string(), number});
+              continue;
+            }
+          const std::string           name     = trim(stripped.substr(8));
+          const std::filesystem::path included = std::filesystem::path(name).is_absolute()
+                                                   ? std::filesystem::path(name)
+                                                   : file.parent_path() / name;
+          const std::string           where    = file.string() + ", line " + std::to_string(number);
+          require(std::ifstream(included).good(),
+                  "parameter file",
+                  name,
+                  "an existing, readable file (included from " + where + ")");
+          require(depth < 16,
+                  "parameter file",
+                  name,
+                  "at most 16 levels of 'include' (included from " + where + ")");
+          expand_includes(included, text, origins, depth + 1);
+        }
+    }
+  } // namespace
+
   void read_parameter_file(ParameterHandler &prm, const std::string &file_name)
   {
     {
@@ -980,21 +1047,20 @@ namespace micropolar
       require(
         static_cast<bool>(in), "parameter file", file_name, "an existing, readable parameter file");
     }
-    // 'include' lines are resolved relative to the folder of the file
-    namespace fs            = std::filesystem;
-    const fs::path absolute = fs::absolute(file_name);
-    const fs::path previous = fs::current_path();
+    // 'include' lines are resolved relative to the folder of the file that
+    // has them; messages name the file and line of the original text
+    std::string             text;
+    std::vector<LineOrigin> origins;
+    expand_includes(std::filesystem::absolute(file_name), text, origins, 0);
     try
       {
-        fs::current_path(absolute.parent_path());
-        prm.parse_input(absolute.string(), "", false, false);
-        fs::current_path(previous);
+        prm.parse_input_from_string(text, "", false);
       }
     catch (const std::exception &e)
       {
-        fs::current_path(previous);
-        // deal.II's message names the file, the line and the entry; keep
-        // its "Additional information" part, without the stack trace.
+        // deal.II's message names the line and the entry; keep its
+        // "Additional information" part, without the stack trace, and name
+        // the line of the original file
         std::string text = e.what();
         const auto  pos  = text.find("Additional information:");
         if (pos != std::string::npos)
@@ -1006,9 +1072,26 @@ namespace micropolar
         for (const char c : text)
           if (!((c == ' ' || c == '\n') && (flat.empty() || flat.back() == ' ')))
             flat += (c == '\n' ? ' ' : c);
+        flat                = trim(flat);
+        const auto line_pos = flat.find("Line <");
+        if (line_pos != std::string::npos)
+          {
+            const auto close = flat.find('>', line_pos);
+            const auto colon = flat.find(">:", close + 1);
+            try
+              {
+                const unsigned int n = std::stoul(flat.substr(line_pos + 6, close - line_pos - 6));
+                if (n >= 1 && n <= origins.size() && colon != std::string::npos)
+                  flat = flat.substr(0, line_pos) + "line " + std::to_string(origins[n - 1].line) +
+                         " of " + origins[n - 1].file + flat.substr(colon + 1);
+              }
+            catch (const std::exception &)
+              {
+              }
+          }
         throw InputError::with_message(
           "parameter file",
-          "cannot read parameter file " + file_name + ": " + trim(flat) +
+          "cannot read parameter file " + file_name + ": " + flat +
             " (micropolar --print-parameters lists every entry with its "
             "default and documentation)");
       }

@@ -6,6 +6,8 @@
 
 #include "quadrature_fields.h"
 
+#include <limits>
+
 namespace micropolar
 {
   template <int dim>
@@ -24,10 +26,10 @@ namespace micropolar
 
     const FEValuesExtractors::Vector velocity(0);
     const FEValuesExtractors::Scalar pressure(pressure_component);
-    const bool                       transient  = prm.time_scheme != TimeScheme::steady && dt > 0;
-    const bool                       micropolar = n_spin > 0;
-    const double                     a          = prm.grain_radius;
-    const double                     rho        = prm.density;
+    const bool                       transient    = prm.time_scheme != TimeScheme::steady && dt > 0;
+    const bool                       micropolar   = n_spin > 0;
+    const double                     a            = prm.grain_radius;
+    const double                     rho          = prm.density;
     const double                     spin_inertia = 0.4 * a * a * rho;
     const auto *frictional = dynamic_cast<const FrictionalLaw *>(prm.law.get());
 
@@ -44,11 +46,15 @@ namespace micropolar
 
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
     std::vector<double> sums(7, 0.);
+    double              explicit_step = std::numeric_limits<double>::max();
+    double              max_normal = 0., max_speed = 0.;
+    const double        velocity_degree = fe->base_element(0).degree;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
           continue;
         fe_values.reinit(cell);
+        const double h = cell->minimum_vertex_distance() / velocity_degree;
         fe_values[velocity].get_function_values(solution, v);
         fe_values[velocity].get_function_gradients(solution, grad_v);
         fe_values[velocity].get_function_divergences(solution, div_v);
@@ -98,13 +104,21 @@ namespace micropolar
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
             law_state.pressure = p[q];
             const double chi   = prm.law->evaluate(law_state).chi;
+            if (chi > 0)
+              explicit_step = std::min(
+                explicit_step,
+                std::min(rho * h * h / (2. * chi),
+                         micropolar ? spin_inertia / chi : std::numeric_limits<double>::max()));
 
+            max_normal = std::max(max_normal, std::abs(v[q][1]));
+            max_speed  = std::max(max_speed, v[q].norm());
             sums[2] += rho * (b * v[q] + l * w[q]) * JxW;
             if (transient)
               {
                 const Tensor<1, dim> dv =
                   (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]) / dt;
-                const Tensor<1, 3> dw = (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]) / dt;
+                const Tensor<1, 3> dw =
+                  (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]) / dt;
                 sums[3] += (rho * dv * v[q] + spin_inertia * dw * w[q]) * JxW;
               }
             if (prm.convective_inertia)
@@ -130,6 +144,9 @@ namespace micropolar
     m.dissipation         = sums[4];
     m.plastic_dissipation = sums[5];
     m.pressure_power      = sums[6];
+    m.explicit_time_step  = Utilities::MPI::min(explicit_step, mpi_communicator);
+    m.max_normal_velocity = Utilities::MPI::max(max_normal, mpi_communicator);
+    m.max_velocity        = Utilities::MPI::max(max_speed, mpi_communicator);
     return m;
   }
 

@@ -70,8 +70,8 @@ namespace micropolar
     {
       std::vector<std::string> names = {"omega_hat", "chi", "shear_stress", "stress_ratio"};
       for (unsigned int d = 0; d < n_spin; ++d)
-        names.emplace_back(n_spin == 1 ? "relative_spin" :
-                                         std::string("relative_spin_") + "xyz"[d]);
+        names.emplace_back(n_spin == 1 ? "relative_spin"
+                                       : std::string("relative_spin_") + "xyz"[d]);
       return names;
     }
 
@@ -150,31 +150,34 @@ namespace micropolar
     names.emplace_back("pressure");
     kinds.push_back(DataComponentInterpretation::component_is_scalar);
 
-    const DerivedFields<dim> derived(prm);
-    DataOut<dim>             data_out;
-    data_out.attach_dof_handler(dof_handler);
-    data_out.add_data_vector(solution, names, DataOut<dim>::type_dof_data, kinds);
-    data_out.add_data_vector(solution, derived);
-    Vector<float> subdomain(triangulation.n_active_cells());
-    subdomain = static_cast<float>(triangulation.locally_owned_subdomain());
-    data_out.add_data_vector(subdomain, "subdomain");
-    data_out.build_patches(fe->degree);
+    if (prm.write_vtu)
+      {
+        const DerivedFields<dim> derived(prm);
+        DataOut<dim>             data_out;
+        data_out.attach_dof_handler(dof_handler);
+        data_out.add_data_vector(solution, names, DataOut<dim>::type_dof_data, kinds);
+        data_out.add_data_vector(solution, derived);
+        Vector<float> subdomain(triangulation.n_active_cells());
+        subdomain = static_cast<float>(triangulation.locally_owned_subdomain());
+        data_out.add_data_vector(subdomain, "subdomain");
+        data_out.build_patches(fe->degree);
 
-    DataOutBase::VtkFlags flags;
-    flags.time  = time;
-    flags.cycle = index;
-    data_out.set_flags(flags);
-    const std::string pvtu =
-      data_out.write_vtu_with_pvtu_record(directory + "/", "solution", index, mpi_communicator, 4);
+        DataOutBase::VtkFlags flags;
+        flags.time  = time;
+        flags.cycle = index;
+        data_out.set_flags(flags);
+        const std::string pvtu = data_out.write_vtu_with_pvtu_record(
+          directory + "/", "solution", index, mpi_communicator, 4);
+        vtu_records.emplace_back(time, pvtu);
+        if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+          {
+            std::ostringstream pvd;
+            DataOutBase::write_pvd_record(pvd, vtu_records);
+            write_file_atomically(directory + "/solution.pvd", pvd.str());
+          }
+      }
     if (prm.profile_points > 0)
       write_profile(directory, index, time);
-    vtu_records.emplace_back(time, pvtu);
-    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, vtu_records);
-        write_file_atomically(directory + "/solution.pvd", pvd.str());
-      }
   }
 
   template <int dim>
@@ -198,11 +201,10 @@ namespace micropolar
     std::vector<Point<dim>> points(n_points);
     for (unsigned int k = 0; k < n_points; ++k)
       points[k] = start + (end - start) * (double(k) / (n_points - 1));
-    std::vector<bool>           found(n_points, false);
+    std::vector<bool>                        found(n_points, false);
     std::vector<Vector<double>>              value(1, Vector<double>(n_components));
-    std::vector<std::vector<Tensor<1, dim>>> gradient(1,
-                                                      std::vector<Tensor<1, dim>>(n_components));
-    const auto                 &mapping = StaticMappingQ1<dim>::mapping;
+    std::vector<std::vector<Tensor<1, dim>>> gradient(1, std::vector<Tensor<1, dim>>(n_components));
+    const auto                              &mapping = StaticMappingQ1<dim>::mapping;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -224,7 +226,7 @@ namespace micropolar
             if (!GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-10))
               continue;
             const Quadrature<dim> point(GeometryInfo<dim>::project_to_unit_cell(unit));
-            FEValues<dim> fe_values(mapping, *fe, point, update_values | update_gradients);
+            FEValues<dim>         fe_values(mapping, *fe, point, update_values | update_gradients);
             fe_values.reinit(cell);
             fe_values.get_function_values(solution, value);
             fe_values.get_function_gradients(solution, gradient);
@@ -240,7 +242,7 @@ namespace micropolar
             for (unsigned int s = 0; s < n_spin; ++s)
               row[n_components + 4 + s] = derived.relative_spin[n_spin == 1 ? 2 : s];
             row[n_columns] = 1.;
-            found[k]                                      = true;
+            found[k]       = true;
           }
       }
     Utilities::MPI::sum(values, mpi_communicator, values);

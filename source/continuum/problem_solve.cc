@@ -1,5 +1,6 @@
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
@@ -296,7 +297,9 @@ namespace micropolar
     auto          elapsed    = [&]() {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
-    const bool         write = !output_directory.empty();
+    const bool write = !output_directory.empty();
+    // VTU and the profile are written at the same steps
+    const bool         fields_output = prm.write_vtu || prm.profile_points > 0;
     std::ostringstream csv;
     csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s,"
            "external_power,inertial_power,dissipation,plastic_dissipation";
@@ -343,7 +346,7 @@ namespace micropolar
       }
     else
       {
-        if (write && prm.write_vtu)
+        if (write && fields_output)
           output_results(output_directory, index++, time);
         double       dt = prm.time_step, dt_old = prm.time_step;
         const double end  = prm.end_time;
@@ -383,13 +386,33 @@ namespace micropolar
             stats.max_linear_iterations =
               std::max(stats.max_linear_iterations, r.linear_iterations);
             {
-              const bool second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
-              const FlowMeasures m =
-                compute_flow_measures(time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
+              const bool         second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
+              const FlowMeasures m      = compute_flow_measures(
+                time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
               stats.slab_acceleration =
                 (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / dt_try;
               stats.measures = m;
             }
+            if (prm.slab_measures && prm.parallel_flow_tolerance > 0 &&
+                stats.measures.max_normal_velocity >
+                  prm.parallel_flow_tolerance * stats.measures.max_velocity)
+              {
+                std::ostringstream s;
+                s << "step " << step + 1 << " at t = " << time + dt_try
+                  << ": the layer left the parallel flow (max |v_y| / max |v| = "
+                  << stats.measures.max_normal_velocity / stats.measures.max_velocity
+                  << " > measures/parallel flow tolerance = " << prm.parallel_flow_tolerance
+                  << "): a shear-banding instability of the rate-independent law, which the "
+                     "couple stress regularizes only where the mesh resolves the grain radius "
+                     "(smallest cell / a = "
+                  << GridTools::minimal_cell_diameter(triangulation) / std::sqrt(double(dim)) /
+                       prm.grain_radius
+                  << "); refine the mesh or raise the grain radius";
+                stats.success = false;
+                stats.message = s.str();
+                solution      = old_solution;
+                break;
+              }
             older_solution = old_solution;
             old_solution   = solution;
             time += dt_try;
@@ -401,7 +424,7 @@ namespace micropolar
             csv << step << ',' << time << ',' << dt_try << ',' << energy << ','
                 << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
             csv_measures(stats.measures, stats.slab_acceleration);
-            if (write && prm.write_vtu && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
+            if (write && fields_output && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
               output_results(output_directory, index++, time);
             if (prm.progress)
               {
@@ -425,7 +448,7 @@ namespace micropolar
     current_time              = time;
     stats.kinetic_energy      = kinetic_energy();
     stats.spin_l2_norm        = spin_norm();
-    if (write && prm.write_vtu && stats.success &&
+    if (write && fields_output && stats.success &&
         (prm.time_scheme == TimeScheme::steady || prm.vtu_interval == 0 ||
          stats.steps % prm.vtu_interval != 0))
       output_results(output_directory, index++, time);

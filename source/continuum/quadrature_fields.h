@@ -17,10 +17,10 @@ namespace micropolar
     /// The spin of a dim-dimensional scene at the quadrature points, in 3D form.
     template <int dim>
     inline void spin_in_3d(const FEValues<dim>                      &fe_values,
-                    const TrilinosWrappers::MPI::BlockVector &vector,
-                    const unsigned int                        first_spin_component,
-                    std::vector<Tensor<1, 3>>                &values,
-                    std::vector<Tensor<2, 3>>                *gradients)
+                           const TrilinosWrappers::MPI::BlockVector &vector,
+                           const unsigned int                        first_spin_component,
+                           std::vector<Tensor<1, 3>>                &values,
+                           std::vector<Tensor<2, 3>>                *gradients)
     {
       const unsigned int n_q = fe_values.n_quadrature_points;
       values.assign(n_q, Tensor<1, 3>());

@@ -71,6 +71,12 @@ namespace micropolar
     return measures.count(name) > 0;
   }
 
+  std::vector<std::map<std::string, double>> Summary::table(const std::string &name) const
+  {
+    const auto it = tables.find(name);
+    return it == tables.end() ? std::vector<std::map<std::string, double>>() : it->second;
+  }
+
   std::string Summary::to_json() const
   {
     std::ostringstream out;

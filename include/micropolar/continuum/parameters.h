@@ -17,7 +17,7 @@ namespace micropolar
   /// What a run does with its scene.
   enum class Job
   {
-    run,              ///< one run of the scene (steady or in time)
+    run,               ///< one run of the scene (steady or in time)
     convergence_study, ///< the scene on refined meshes, errors against an exact solution
     angle_of_repose    ///< sweep and bisection on the slope angle: the critical angle of a layer
   };
@@ -161,15 +161,16 @@ namespace micropolar
 
     // measures of subsection "measures": the slab y > slab_level (y is the
     // second coordinate, normal to the slope of a chute)
-    bool   slab_measures = false;
-    double slab_level    = 0.5;
+    bool   slab_measures           = false;
+    double slab_level              = 0.5;
+    double parallel_flow_tolerance = 1e-6; // max |v_y| / max |v| a layer may reach (0: no check)
 
     // the angle-of-repose job
     std::string         angle_constant = "theta_deg"; // function constant varied
     std::vector<double> angle_sweep;                  // angles of the sweep, in degrees
-    double              angle_tolerance          = 0.01;
-    double              flowing_threshold        = 1e-4; // slab acceleration / |b|
-    double              acceleration_angle_offset = 5.;  // degrees above the critical angle
+    double              angle_tolerance           = 0.01;
+    double              flowing_threshold         = 1e-4; // slab acceleration / |b|
+    double              acceleration_angle_offset = 5.;   // degrees above the critical angle
     std::string         acceleration_initial_velocity, acceleration_initial_spin; // empty: scene's
     TimeScheme          acceleration_time_scheme = TimeScheme::bdf2;
     double              acceleration_time_step   = 0.05;

@@ -44,6 +44,11 @@ namespace micropolar
     double dissipation         = 0.; ///< int chi omega_hat^2
     double plastic_dissipation = 0.; ///< int sqrt(6) mu p_+ omega_hat (frictional law only)
     double pressure_power      = 0.; ///< int p div v
+    /// forward Euler limit: min over cells of rho h^2 / (2 chi) and 2/5 a^2 rho / chi
+    /// (h: smallest vertex distance over the velocity degree)
+    double explicit_time_step  = 0.;
+    double max_normal_velocity = 0.; ///< max |v_y| at the quadrature points
+    double max_velocity        = 0.; ///< max |v| at the quadrature points
   };
 
   /// What a run of the time loop (or the steady solve) did.
@@ -64,8 +69,8 @@ namespace micropolar
     double       solve_time            = 0.;
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
-    FlowMeasures measures;                 ///< after the last step
-    double       slab_acceleration = 0.;   ///< d/dt slab_mean_velocity over the last step
+    FlowMeasures measures;               ///< after the last step
+    double       slab_acceleration = 0.; ///< d/dt slab_mean_velocity over the last step
   };
 
   /**

@@ -23,6 +23,9 @@ namespace micropolar
     double measure(const std::string &name) const;
     bool   has_measure(const std::string &name) const;
 
+    /// The rows of table @p name (empty if there is none).
+    std::vector<std::map<std::string, double>> table(const std::string &name) const;
+
     std::string to_json() const;
 
     /// Writes to @p file_name through a temporary file and a rename.
