@@ -20,11 +20,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-# One library per layer: core knows nothing of the others, continuum knows core.
+# One library per layer: core knows nothing of the others, continuum and
+# particles know core only.
 add_library(micropolar_core
   source/core/input_error.cc
   source/core/summary.cc
-  source/core/output_directory.cc)
+  source/core/output_directory.cc
+  source/core/parameter_file.cc)
 target_include_directories(micropolar_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(micropolar_core)
 
@@ -43,8 +45,20 @@ target_include_directories(micropolar_continuum PUBLIC ${CMAKE_SOURCE_DIR}/inclu
 target_link_libraries(micropolar_continuum micropolar_core)
 deal_ii_setup_target(micropolar_continuum)
 
+# The particle module: no mesh, only core; threads over particles with OpenMP.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+add_library(micropolar_particles
+  source/particles/kernel.cc
+  source/particles/sdpd.cc
+  source/particles/particle_job.cc)
+target_include_directories(micropolar_particles PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(micropolar_particles micropolar_core OpenMP::OpenMP_CXX)
+# the pair loops are the hot path of particle scenes
+target_compile_options(micropolar_particles PRIVATE $<$<CONFIG:Release>:-O3>)
+deal_ii_setup_target(micropolar_particles)
+
 add_executable(micropolar source/app/main.cc)
-target_link_libraries(micropolar micropolar_continuum micropolar_core)
+target_link_libraries(micropolar micropolar_continuum micropolar_particles micropolar_core)
 deal_ii_setup_target(micropolar)
 
 option(MICROPOLAR_BUILD_TESTS "Build the test suite" ON)

@@ -3,6 +3,8 @@
 
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/parameter_file.h>
+#include <micropolar/particles/particle_job.h>
 
 #include <iostream>
 #include <string>
@@ -17,9 +19,12 @@ namespace
            "  micropolar FILE.prm                  run the scene of a parameter file\n"
            "  mpirun -np N micropolar FILE.prm     the same, distributed over N ranks\n"
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
-           "  micropolar --print-parameters        every parameter with default and documentation\n"
+           "  micropolar --print-parameters [particles]\n"
+           "                                       every parameter with default and documentation\n"
+           "                                       (of continuum scenes, or of particle scenes)\n"
            "  micropolar --help                    this text\n"
            "\n"
+           "A file with 'set module = particles' is a particle (SDPD) scene.\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
            "summary.json. Exit codes: 0 success, 1 internal error, 2 bad input,\n"
@@ -50,7 +55,10 @@ int main(int argc, char **argv)
   if (first == "--print-parameters")
     {
       dealii::ParameterHandler handler;
-      Parameters::declare(handler);
+      if (argc > 2 && std::string(argv[2]) == "particles")
+        particles::ParticleParameters::declare(handler);
+      else
+        Parameters::declare(handler);
       if (rank0)
         handler.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       return exit_success;
@@ -77,7 +85,25 @@ int main(int argc, char **argv)
       try
         {
           dealii::ParameterHandler handler;
-          const Parameters         prm = read_and_check(handler, file);
+          const std::string        module = module_of(file);
+          require(module == "continuum" || module == "particles",
+                  "module",
+                  module,
+                  "continuum, particles");
+          if (module == "particles")
+            {
+              const auto prm = particles::read_particle_parameters(handler, file);
+              if (check_only)
+                {
+                  if (rank0)
+                    std::cout << file << ": ok" << std::endl;
+                  continue;
+                }
+              // one state per run; several states run as several processes
+              code = rank0 ? particles::run_particle_job(prm, handler) : exit_success;
+              continue;
+            }
+          const Parameters prm = read_and_check(handler, file);
           if (check_only)
             {
               if (rank0)

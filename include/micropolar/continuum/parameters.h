@@ -4,6 +4,7 @@
 #include <deal.II/base/types.h>
 
 #include <micropolar/continuum/constitutive_law.h>
+#include <micropolar/core/parameter_file.h>
 
 #include <map>
 #include <memory>
@@ -190,12 +191,4 @@ namespace micropolar
     unsigned int n_spin_components() const { return spin ? (dimension == 2 ? 1 : 3) : 0; }
   };
 
-  /**
-   * Reads @p file_name into @p prm (with deal.II's "include"), turning
-   * deal.II's parse errors into InputError naming the file, line and entry.
-   */
-  void read_parameter_file(ParameterHandler &prm, const std::string &file_name);
-
-  /// Splits "a; b; c" into its trimmed parts.
-  std::vector<std::string> split_list(const std::string &text, char separator);
 } // namespace micropolar

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace micropolar
+{
+  /// @p text without leading and trailing white space.
+  std::string trim(const std::string &text);
+
+  /// The non-empty, trimmed items of @p text between @p separator.
+  std::vector<std::string> split_list(const std::string &text, char separator);
+
+  /**
+   * Reads @p file_name into @p prm. 'include' lines are resolved relative
+   * to the folder of the file that has them (also in included files);
+   * deal.II's parse errors become InputError naming the file and line of
+   * the original text.
+   */
+  void read_parameter_file(dealii::ParameterHandler &prm, const std::string &file_name);
+
+  /**
+   * The module a parameter file runs: the value of its top-level
+   * 'set module = ...' (includes followed), "continuum" if it has none.
+   * Throws InputError for a missing file.
+   */
+  std::string module_of(const std::string &file_name);
+} // namespace micropolar

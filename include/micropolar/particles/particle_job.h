@@ -1,0 +1,50 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/core/summary.h>
+#include <micropolar/particles/sdpd.h>
+
+#include <string>
+
+namespace micropolar::particles
+{
+  /**
+   * A particle scene as its parameter file states it: the SDPD settings in
+   * 2D or 3D, how long to run, when to sample, where to write. Declared,
+   * read and checked in one place; a bad value raises InputError naming
+   * the entry and the allowed values before anything runs.
+   */
+  struct ParticleParameters
+  {
+    unsigned int    dimension = 2;
+    std::string     scene_name;
+    SdpdSettings<3> settings; // box_lengths[2] unused in 2D
+    std::string     kernel_name            = "lucy";
+    std::string     equation_of_state_name = "linear";
+    unsigned int    steps                  = 1000;
+    unsigned int    sample_start           = 100;
+    unsigned int    sample_interval        = 10;
+    std::string     output_directory;
+    bool            replace_existing_output = true;
+    bool            progress                = true;
+    std::string     parameter_file;
+
+    static void declare(dealii::ParameterHandler &prm);
+    void        parse(dealii::ParameterHandler &prm);
+  };
+
+  /// Reads and checks a particle parameter file.
+  ParticleParameters read_particle_parameters(dealii::ParameterHandler &handler,
+                                              const std::string        &file_name);
+
+  /**
+   * Runs a particle scene: creates the output folder, writes
+   * parameters_used.prm, runs the SDPD state, samples the temperature and
+   * the pressure tensor over the window, writes samples.csv and
+   * summary.json. Returns 0, or 3 if the state became unstable.
+   */
+  int run_particle_job(const ParticleParameters       &parameters,
+                       const dealii::ParameterHandler &handler,
+                       Summary                        *summary = nullptr);
+} // namespace micropolar::particles

@@ -1,0 +1,135 @@
+#pragma once
+
+#include <micropolar/particles/kernel.h>
+#include <micropolar/particles/random.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace micropolar::particles
+{
+  /// The equation of state p(rho) of the SDPD fluid.
+  struct EquationOfState
+  {
+    enum class Type
+    {
+      linear, ///< p = p_b + c^2 (rho - rho0)
+      tait    ///< p = p_b + rho0 c^2 / gamma ((rho/rho0)^gamma - 1)
+    };
+    Type   type                = Type::linear;
+    double reference_density   = 1.;
+    double sound_speed         = 10.;
+    double exponent            = 7.;
+    double background_pressure = 0.;
+
+    double pressure(double density) const;
+  };
+
+  /// Everything an SDPD state needs: box, fluid, kernel, integration.
+  template <int dim>
+  struct SdpdSettings
+  {
+    std::array<double, dim>    box_lengths{};
+    double                     shear_rate   = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    double                     spacing      = 1.; ///< initial lattice spacing
+    typename Kernel<dim>::Type kernel       = Kernel<dim>::Type::lucy;
+    double                     cutoff_ratio = 3.; ///< kernel cut-off / spacing
+    EquationOfState            equation_of_state;
+    double                     viscosity   = 1.;
+    double                     temperature = 1.; ///< k_B T
+    double                     body_force  = 0.; ///< per unit mass along x
+    double                     time_step   = 1e-3;
+    std::uint64_t              seed        = 1;
+    unsigned int               threads     = 1;
+  };
+
+  /// Time averages of the samplers over a window.
+  template <int dim>
+  struct SdpdAverages
+  {
+    unsigned int            samples = 0;
+    std::array<double, dim> temperature_ratio{}; ///< m <(v_a - u_a)^2> / k_B T per component
+    std::array<std::array<double, dim>, dim> pressure_tensor{}; ///< kinetic + pair virial
+    std::array<std::array<double, dim>, dim> kinetic_pressure{};
+    double                                   number_density = 0.;
+  };
+
+  /**
+   * A periodic SDPD fluid (Espanol and Revenga 2003, isothermal) of equal
+   * particles in a box, optionally sheared through Lees-Edwards sliding
+   * periodic images: SPH number density, pressure pair force, viscous pair
+   * force and the random pair force with the symmetric traceless Wiener
+   * matrix, whose amplitudes follow from the fluctuation-dissipation
+   * theorem (doc/sdpd.md derives the factors in 2D and 3D). Pairs are found
+   * with cell lists; every particle sums its own pairs, so forces do not
+   * depend on the number of threads; the noise of a pair is a counter-based
+   * function of (seed, step, pair). Integrated by velocity Verlet with the
+   * Groot-Warren velocity predictor (lambda = 1/2).
+   */
+  template <int dim>
+  class SdpdSystem
+  {
+  public:
+    explicit SdpdSystem(const SdpdSettings<dim> &settings);
+
+    /// Places particles on a lattice at rest plus thermal velocities at
+    /// k_B T (zero total momentum) plus the Lees-Edwards shear profile.
+    void initialize_lattice();
+
+    /// Advances one time step.
+    void step();
+
+    /// Steps since the start, time.
+    std::uint64_t steps() const { return step_count; }
+    double        time() const { return step_count * settings.time_step; }
+
+    unsigned int n_particles() const { return n; }
+    double       particle_mass() const { return mass; }
+    double       mean_neighbours() const;
+
+    /// Total momentum (per component) relative to the shear profile's.
+    std::array<double, dim> total_momentum() const;
+
+    /// The instantaneous pressure tensor: kinetic (peculiar velocities) + virial.
+    std::array<std::array<double, dim>, dim> pressure_tensor(bool kinetic_only = false) const;
+
+    /// m <(v_a - u_a)^2> / k_B T per component, now.
+    std::array<double, dim> temperature_ratio() const;
+
+    /// Largest stable time step by the sound-speed and viscous limits.
+    double stable_time_step() const;
+
+    /// The force limit of the current state: 0.25 sqrt(h m / max |f|).
+    double force_time_step() const;
+
+    // the state, structure of arrays: x[dim * i + d]
+    std::vector<double> position, velocity, force, density;
+
+  private:
+    void   build_cells();
+    void   compute_density();
+    void   compute_forces();
+    void   wrap(unsigned int i);
+    double shear_offset() const;
+
+    template <typename PairFunction>
+    void for_each_neighbour(unsigned int i, PairFunction &&f) const;
+
+    SdpdSettings<dim>   settings;
+    Kernel<dim>         kernel;
+    CounterRandom       random;
+    unsigned int        n          = 0;
+    double              mass       = 0.;
+    std::uint64_t       step_count = 0;
+    std::vector<double> pressure; // p_i / d_i^2
+    std::vector<double> inverse_density;
+    std::vector<double> virial; // per particle, dim x dim, half of its pairs
+
+    // cell lists
+    std::array<unsigned int, dim> n_cells{};
+    std::array<double, dim>       cell_size{};
+    std::vector<unsigned int>     cell_start, cell_particles;
+  };
+} // namespace micropolar::particles

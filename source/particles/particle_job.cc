@@ -1,0 +1,415 @@
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/output_directory.h>
+#include <micropolar/core/parameter_file.h>
+#include <micropolar/particles/particle_job.h>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace micropolar::particles
+{
+  using namespace dealii;
+
+  namespace
+  {
+    double number(ParameterHandler &prm, const std::string &path, const std::string &entry)
+    {
+      const std::string text = trim(prm.get(entry));
+      try
+        {
+          std::size_t  used  = 0;
+          const double value = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(value))
+            return value;
+        }
+      catch (const std::exception &)
+        {
+        }
+      throw InputError(path + entry, text, "a number");
+    }
+
+    double positive(ParameterHandler &prm, const std::string &path, const std::string &entry)
+    {
+      const double value = number(prm, path, entry);
+      require(value > 0, path + entry, trim(prm.get(entry)), "a number > 0");
+      return value;
+    }
+
+    unsigned long count(ParameterHandler   &prm,
+                        const std::string  &path,
+                        const std::string  &entry,
+                        const unsigned long min,
+                        const unsigned long max)
+    {
+      const std::string text = trim(prm.get(entry));
+      const std::string allowed =
+        "an integer from " + std::to_string(min) + " to " + std::to_string(max);
+      try
+        {
+          std::size_t         used  = 0;
+          const unsigned long value = std::stoul(text, &used);
+          if (used == text.size() && value >= min && value <= max && text[0] != '-')
+            return value;
+        }
+      catch (const std::exception &)
+        {
+        }
+      throw InputError(path + entry, text, allowed);
+    }
+
+    std::string text_of(const double x)
+    {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    }
+  } // namespace
+
+  void ParticleParameters::declare(ParameterHandler &prm)
+  {
+    prm.declare_entry("module", "particles", Patterns::Anything(), "particles: the SDPD module.");
+    prm.declare_entry("dimension", "2", Patterns::Anything(), "2 or 3.");
+    prm.enter_subsection("scene");
+    prm.declare_entry("name", "unnamed", Patterns::Anything(), "Name, reported in summary.json.");
+    prm.declare_entry("job", "run", Patterns::Anything(), "run: one SDPD state.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("particles");
+    prm.declare_entry("box",
+                      "20, 20",
+                      Patterns::Anything(),
+                      "Box lengths, one per dimension, each a multiple of the lattice "
+                      "spacing and at least three kernel cut-offs.");
+    prm.declare_entry("lattice spacing", "1", Patterns::Anything(), "Initial spacing (> 0).");
+    prm.declare_entry("kernel", "lucy", Patterns::Anything(), "lucy or wendland (Wendland C2).");
+    prm.declare_entry(
+      "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
+    prm.declare_entry("density", "1", Patterns::Anything(), "Reference mass density rho0 (> 0).");
+    prm.declare_entry("viscosity", "1", Patterns::Anything(), "Shear viscosity eta (> 0).");
+    prm.declare_entry("temperature", "1", Patterns::Anything(), "k_B T (>= 0; 0: no noise).");
+    prm.declare_entry("equation of state", "linear", Patterns::Anything(), "linear or tait.");
+    prm.declare_entry("sound speed", "10", Patterns::Anything(), "c (> 0).");
+    prm.declare_entry("tait exponent", "7", Patterns::Anything(), "gamma of Tait (> 1).");
+    prm.declare_entry("background pressure", "0", Patterns::Anything(), "p_b.");
+    prm.declare_entry("shear rate",
+                      "0",
+                      Patterns::Anything(),
+                      "Lees-Edwards shear rate: v_x = rate (y - L_y/2) (0: periodic box).");
+    prm.declare_entry("body force", "0", Patterns::Anything(), "Per unit mass along x.");
+    prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
+    prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    prm.declare_entry("time step",
+                      "0.005",
+                      Patterns::Anything(),
+                      "dt (> 0, at most the sound-speed, viscous and force limits).");
+    prm.declare_entry("steps", "1000", Patterns::Anything(), "Number of steps (1..1e9).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("sampling");
+    prm.declare_entry("start", "100", Patterns::Anything(), "First sampled step.");
+    prm.declare_entry("interval", "10", Patterns::Anything(), "Steps between samples (>= 1).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("output");
+    prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
+    prm.declare_entry("replace existing output",
+                      "true",
+                      Patterns::Bool(),
+                      "false: refuse to write into a non-empty folder.");
+    prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    prm.leave_subsection();
+  }
+
+  void ParticleParameters::parse(ParameterHandler &prm)
+  {
+    require(trim(prm.get("module")) == "particles",
+            "module",
+            prm.get("module"),
+            "particles in a particle scene");
+    dimension = count(prm, "", "dimension", 2, 3);
+    prm.enter_subsection("scene");
+    scene_name = prm.get("name");
+    require(trim(prm.get("job")) == "run", "scene/job", prm.get("job"), "run");
+    prm.leave_subsection();
+
+    prm.enter_subsection("particles");
+    auto &s   = settings;
+    s.spacing = positive(prm, "particles/", "lattice spacing");
+    {
+      const auto        parts = split_list(prm.get("box"), ',');
+      const std::string allowed =
+        std::to_string(dimension) + " lengths > 0, multiples of the lattice spacing";
+      require(parts.size() == dimension, "particles/box", prm.get("box"), allowed);
+      for (unsigned int d = 0; d < dimension; ++d)
+        {
+          double length = 0.;
+          try
+            {
+              length = std::stod(parts[d]);
+            }
+          catch (const std::exception &)
+            {
+            }
+          const double cells = length / s.spacing;
+          require(length > 0 && std::abs(cells - std::round(cells)) < 1e-9 * cells,
+                  "particles/box",
+                  prm.get("box"),
+                  allowed);
+          s.box_lengths[d] = length;
+        }
+    }
+    kernel_name    = trim(prm.get("kernel"));
+    s.kernel       = Kernel<3>::type_from_name(kernel_name);
+    s.cutoff_ratio = number(prm, "particles/", "cutoff");
+    require(s.cutoff_ratio >= 1.5 && s.cutoff_ratio <= 6,
+            "particles/cutoff",
+            prm.get("cutoff"),
+            "a number from 1.5 to 6");
+    for (unsigned int d = 0; d < dimension; ++d)
+      require(s.box_lengths[d] >= 3 * s.cutoff_ratio * s.spacing,
+              "particles/box",
+              prm.get("box"),
+              "lengths of at least three kernel cut-offs (" +
+                text_of(3 * s.cutoff_ratio * s.spacing) + ")");
+    s.equation_of_state.reference_density = positive(prm, "particles/", "density");
+    s.viscosity                           = positive(prm, "particles/", "viscosity");
+    s.temperature                         = number(prm, "particles/", "temperature");
+    require(s.temperature >= 0, "particles/temperature", prm.get("temperature"), ">= 0");
+    equation_of_state_name = trim(prm.get("equation of state"));
+    require(equation_of_state_name == "linear" || equation_of_state_name == "tait",
+            "particles/equation of state",
+            equation_of_state_name,
+            "linear, tait");
+    s.equation_of_state.type = equation_of_state_name == "linear" ? EquationOfState::Type::linear
+                                                                  : EquationOfState::Type::tait;
+    s.equation_of_state.sound_speed = positive(prm, "particles/", "sound speed");
+    s.equation_of_state.exponent    = number(prm, "particles/", "tait exponent");
+    require(
+      s.equation_of_state.exponent > 1, "particles/tait exponent", prm.get("tait exponent"), "> 1");
+    s.equation_of_state.background_pressure = number(prm, "particles/", "background pressure");
+    s.shear_rate                            = number(prm, "particles/", "shear rate");
+    s.body_force                            = number(prm, "particles/", "body force");
+    s.seed    = count(prm, "particles/", "seed", 0, 9223372036854775807UL);
+    s.threads = count(prm, "particles/", "threads", 1, 256);
+    prm.leave_subsection();
+
+    prm.enter_subsection("time stepping");
+    s.time_step = positive(prm, "time stepping/", "time step");
+    steps       = count(prm, "time stepping/", "steps", 1, 1000000000);
+    prm.leave_subsection();
+
+    prm.enter_subsection("sampling");
+    sample_start    = count(prm, "sampling/", "start", 0, 1000000000);
+    sample_interval = count(prm, "sampling/", "interval", 1, 1000000000);
+    require(sample_start < steps,
+            "sampling/start",
+            prm.get("start"),
+            "a step before time stepping/steps = " + std::to_string(steps));
+    prm.leave_subsection();
+
+    prm.enter_subsection("output");
+    output_directory        = trim(prm.get("directory"));
+    replace_existing_output = prm.get_bool("replace existing output");
+    progress                = prm.get_bool("progress");
+    prm.leave_subsection();
+  }
+
+  ParticleParameters read_particle_parameters(ParameterHandler &handler, const std::string &file)
+  {
+    ParticleParameters::declare(handler);
+    read_parameter_file(handler, file);
+    ParticleParameters p;
+    p.parameter_file = file;
+    p.parse(handler);
+    OutputDirectory::check(p.output_directory, p.replace_existing_output);
+    return p;
+  }
+
+  namespace
+  {
+    template <int dim>
+    int run_dim(const ParticleParameters &prm, Summary &summary)
+    {
+      SdpdSettings<dim> s;
+      const auto       &t = prm.settings;
+      for (unsigned int d = 0; d < dim; ++d)
+        s.box_lengths[d] = t.box_lengths[d];
+      s.shear_rate        = t.shear_rate;
+      s.spacing           = t.spacing;
+      s.kernel            = Kernel<dim>::type_from_name(prm.kernel_name);
+      s.cutoff_ratio      = t.cutoff_ratio;
+      s.equation_of_state = t.equation_of_state;
+      s.viscosity         = t.viscosity;
+      s.temperature       = t.temperature;
+      s.body_force        = t.body_force;
+      s.time_step         = t.time_step;
+      s.seed              = t.seed;
+      s.threads           = t.threads;
+
+      SdpdSystem<dim> system(s);
+      // the time step against the sound-speed and viscous limits, before
+      // anything runs
+      const double stable = system.stable_time_step();
+      if (s.time_step > stable)
+        throw InputError("time stepping/time step",
+                         text_of(s.time_step),
+                         "<= " + text_of(stable) +
+                           " (0.25 h / max(c, sqrt(kT/m)) and 0.125 h^2 rho / eta, h the "
+                           "kernel cut-off)");
+      const auto &dir = prm.output_directory;
+      OutputDirectory::create(dir);
+      system.initialize_lattice();
+      const double force_limit = system.force_time_step();
+      summary.set("n_particles", system.n_particles());
+      summary.set_measure("mean_neighbours", system.mean_neighbours());
+      summary.set_measure("stable_time_step", stable);
+      summary.set_measure("force_time_step", force_limit);
+      if (s.time_step > force_limit)
+        {
+          std::ostringstream m;
+          m << "time stepping/time step = " << s.time_step << " is above the force limit "
+            << force_limit << " (0.25 sqrt(h m / max |f|)) of the initial state";
+          summary.set("status", "failed");
+          summary.set("message", m.str());
+          std::cerr << "micropolar: " << m.str() << std::endl;
+          return 3;
+        }
+
+      std::ostringstream csv;
+      const char        *axes = "xyz";
+      csv << "step,time";
+      for (unsigned int d = 0; d < dim; ++d)
+        csv << ",temperature_ratio_" << axes[d];
+      for (unsigned int p = 0; p < dim; ++p)
+        for (unsigned int q = 0; q < dim; ++q)
+          csv << ",pressure_" << axes[p] << axes[q];
+      for (unsigned int d = 0; d < dim; ++d)
+        csv << ",momentum_" << axes[d];
+      csv << '\n';
+      csv.precision(10);
+
+      const auto        start = std::chrono::steady_clock::now();
+      SdpdAverages<dim> average;
+      double            largest_momentum = 0.;
+      for (unsigned int step = 1; step <= prm.steps; ++step)
+        {
+          system.step();
+          if (step < prm.sample_start || (step - prm.sample_start) % prm.sample_interval != 0)
+            continue;
+          const auto T      = system.temperature_ratio();
+          const auto P      = system.pressure_tensor();
+          const auto M      = system.total_momentum();
+          bool       finite = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            finite = finite && std::isfinite(T[d]);
+          if (!finite)
+            {
+              std::ostringstream m;
+              m << "the state is not finite at step " << step << " (t = " << system.time()
+                << "): lower time stepping/time step";
+              summary.set("status", "failed");
+              summary.set("message", m.str());
+              std::cerr << "micropolar: " << m.str() << std::endl;
+              return 3;
+            }
+          ++average.samples;
+          csv << step << ',' << system.time();
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              average.temperature_ratio[d] += T[d];
+              csv << ',' << T[d];
+            }
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              {
+                average.pressure_tensor[p][q] += P[p][q];
+                csv << ',' << P[p][q];
+              }
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              csv << ',' << M[d];
+              if (s.shear_rate == 0.)
+                largest_momentum = std::max(largest_momentum, std::abs(M[d]));
+            }
+          csv << '\n';
+          if (prm.progress && average.samples % 100 == 0)
+            std::cout << "step " << step << "  t = " << system.time() << "  T/T0 = " << T[0]
+                      << std::endl;
+        }
+      const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      write_file_atomically(dir + "/samples.csv", csv.str());
+
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          average.temperature_ratio[d] /= average.samples;
+          summary.set_measure(std::string("temperature_ratio_") + axes[d],
+                              average.temperature_ratio[d]);
+        }
+      for (unsigned int p = 0; p < dim; ++p)
+        for (unsigned int q = 0; q < dim; ++q)
+          {
+            average.pressure_tensor[p][q] /= average.samples;
+            summary.set_measure(std::string("pressure_") + axes[p] + axes[q],
+                                average.pressure_tensor[p][q]);
+          }
+      if (s.shear_rate != 0.)
+        {
+          const double eta =
+            -0.5 * (average.pressure_tensor[0][1] + average.pressure_tensor[1][0]) / s.shear_rate;
+          summary.set_measure("shear_viscosity", eta);
+          summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
+          summary.set_measure("first_normal_stress_difference",
+                              -(average.pressure_tensor[0][0] - average.pressure_tensor[1][1]));
+        }
+      else
+        {
+          // momentum scale: N m sqrt(kT/m)
+          const double scale = system.n_particles() *
+                               std::sqrt(system.particle_mass() * std::max(s.temperature, 1e-300));
+          summary.set_measure("max_momentum", largest_momentum);
+          summary.set_measure("max_momentum_relative", largest_momentum / scale);
+        }
+      summary.set_measure("samples", average.samples);
+      summary.set_measure("steps", prm.steps);
+      summary.set_measure("time_step", s.time_step);
+      summary.set_measure("run_time_s", wall);
+      summary.set_measure("particle_steps_per_second",
+                          system.n_particles() * double(prm.steps) / wall);
+      return 0;
+    }
+  } // namespace
+
+  int run_particle_job(const ParticleParameters &prm,
+                       const ParameterHandler   &handler,
+                       Summary                  *summary_out)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    Summary    summary;
+    summary.set("scene", prm.scene_name);
+    summary.set("parameter_file", prm.parameter_file);
+    summary.set("module", "particles");
+    summary.set("dimension", prm.dimension);
+    summary.set("kernel", prm.kernel_name);
+    summary.set("equation_of_state", prm.equation_of_state_name);
+    summary.set("integrator", "velocity Verlet, Groot-Warren predictor lambda = 1/2");
+    summary.set("status", "success");
+    int code = 0;
+    code     = prm.dimension == 2 ? run_dim<2>(prm, summary) : run_dim<3>(prm, summary);
+    std::ostringstream used;
+    handler.print_parameters(used, ParameterHandler::PRM);
+    write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
+    summary.set("wall_time_s",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    summary.write(prm.output_directory + "/summary.json");
+    if (summary_out)
+      *summary_out = summary;
+    return code;
+  }
+} // namespace micropolar::particles

@@ -1,0 +1,501 @@
+#include <micropolar/particles/sdpd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace micropolar::particles
+{
+  double EquationOfState::pressure(const double rho) const
+  {
+    const double c2 = sound_speed * sound_speed;
+    if (type == Type::linear)
+      return background_pressure + c2 * (rho - reference_density);
+    return background_pressure +
+           reference_density * c2 / exponent * (std::pow(rho / reference_density, exponent) - 1.);
+  }
+
+  template <int dim>
+  SdpdSystem<dim>::SdpdSystem(const SdpdSettings<dim> &s)
+      : settings(s)
+      , kernel(s.kernel, s.cutoff_ratio * s.spacing)
+      , random(s.seed)
+  {
+    mass = s.equation_of_state.reference_density * std::pow(s.spacing, dim);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        n_cells[d] = static_cast<unsigned int>(std::floor(s.box_lengths[d] / kernel.cutoff()));
+        if (n_cells[d] < 3)
+          throw std::invalid_argument("the box must be at least three kernel cut-offs long in "
+                                      "every direction");
+        cell_size[d] = s.box_lengths[d] / n_cells[d];
+      }
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::shear_offset() const
+  {
+    if (dim < 2 || settings.shear_rate == 0.)
+      return 0.;
+    const double lx     = settings.box_lengths[0];
+    const double offset = std::fmod(settings.shear_rate * settings.box_lengths[1] * time(), lx);
+    return offset < 0 ? offset + lx : offset;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::initialize_lattice()
+  {
+    std::array<unsigned int, dim> counts{};
+    n = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        counts[d] =
+          static_cast<unsigned int>(std::lround(settings.box_lengths[d] / settings.spacing));
+        n *= counts[d];
+      }
+    position.assign(dim * n, 0.);
+    velocity.assign(dim * n, 0.);
+    force.assign(dim * n, 0.);
+    density.assign(n, 0.);
+    inverse_density.assign(n, 0.);
+    pressure.assign(n, 0.);
+    virial.assign(dim * dim * n, 0.);
+    const double thermal = std::sqrt(settings.temperature / mass);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        unsigned int rest = i;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            position[dim * i + d] = (rest % counts[d] + 0.5) * settings.box_lengths[d] / counts[d];
+            rest /= counts[d];
+            // counter ~0 is never a step: the initial velocities
+            velocity[dim * i + d] = thermal * random.normal(~std::uint64_t(0), i, 0, d);
+          }
+      }
+    // zero total momentum, then the shear profile
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        double mean = 0.;
+        for (unsigned int i = 0; i < n; ++i)
+          mean += velocity[dim * i + d];
+        mean /= n;
+        for (unsigned int i = 0; i < n; ++i)
+          velocity[dim * i + d] -= mean;
+      }
+    if (settings.shear_rate != 0.)
+      for (unsigned int i = 0; i < n; ++i)
+        velocity[dim * i] +=
+          settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+    step_count = 0;
+    build_cells();
+    compute_density();
+    compute_forces();
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::wrap(const unsigned int i)
+  {
+    double *x = &position[dim * i];
+    if (settings.shear_rate != 0.)
+      {
+        const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
+        if (x[1] >= ly)
+          {
+            x[1] -= ly;
+            x[0] -= shear_offset();
+            velocity[dim * i] -= jump;
+          }
+        else if (x[1] < 0)
+          {
+            x[1] += ly;
+            x[0] += shear_offset();
+            velocity[dim * i] += jump;
+          }
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double l = settings.box_lengths[d];
+        x[d] -= l * std::floor(x[d] / l);
+        if (x[d] >= l) // round-off of the floor
+          x[d] -= l;
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::build_cells()
+  {
+    unsigned int total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      total *= n_cells[d];
+    std::vector<unsigned int> cell_of(n);
+    cell_start.assign(total + 1, 0);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        unsigned int index = 0, stride = 1;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const unsigned int c = std::min(
+              n_cells[d] - 1, static_cast<unsigned int>(position[dim * i + d] / cell_size[d]));
+            index += c * stride;
+            stride *= n_cells[d];
+          }
+        cell_of[i] = index;
+        ++cell_start[index + 1];
+      }
+    std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+    cell_particles.resize(n);
+    std::vector<unsigned int> fill(cell_start.begin(), cell_start.end() - 1);
+    for (unsigned int i = 0; i < n; ++i) // particles in increasing order in each cell
+      cell_particles[fill[cell_of[i]]++] = i;
+  }
+
+  template <int dim>
+  template <typename PairFunction>
+  void SdpdSystem<dim>::for_each_neighbour(const unsigned int i, PairFunction &&f) const
+  {
+    const double        *x = &position[dim * i];
+    std::array<int, dim> own{};
+    for (unsigned int d = 0; d < dim; ++d)
+      own[d] = std::min<int>(n_cells[d] - 1, static_cast<int>(x[d] / cell_size[d]));
+    const double offset = shear_offset();
+    const int    nx     = n_cells[0];
+
+    auto visit_cell = [&](const unsigned int index) {
+      for (unsigned int k = cell_start[index]; k < cell_start[index + 1]; ++k)
+        {
+          const unsigned int j = cell_particles[k];
+          if (j != i)
+            f(j);
+        }
+    };
+    if constexpr (dim == 2)
+      {
+        const int ny = n_cells[1];
+        for (int oy = -1; oy <= 1; ++oy)
+          {
+            int    row = own[1] + oy;
+            double xs  = x[0]; // where to look along x in that row
+            if (row < 0)
+              row += ny, xs += offset;
+            else if (row >= ny)
+              row -= ny, xs -= offset;
+            xs -= settings.box_lengths[0] * std::floor(xs / settings.box_lengths[0]);
+            const int centre = std::min(nx - 1, static_cast<int>(xs / cell_size[0]));
+            for (int ox = -1; ox <= 1; ++ox)
+              visit_cell(((centre + ox + nx) % nx) + nx * row);
+          }
+      }
+    else
+      {
+        const int ny = n_cells[1], nz = n_cells[2];
+        for (int oz = -1; oz <= 1; ++oz)
+          {
+            const int layer = (own[2] + oz + nz) % nz;
+            for (int oy = -1; oy <= 1; ++oy)
+              {
+                int    row = own[1] + oy;
+                double xs  = x[0];
+                if (row < 0)
+                  row += ny, xs += offset;
+                else if (row >= ny)
+                  row -= ny, xs -= offset;
+                xs -= settings.box_lengths[0] * std::floor(xs / settings.box_lengths[0]);
+                const int centre = std::min(nx - 1, static_cast<int>(xs / cell_size[0]));
+                for (int ox = -1; ox <= 1; ++ox)
+                  visit_cell(((centre + ox + nx) % nx) + nx * (row + ny * layer));
+              }
+          }
+      }
+  }
+
+  namespace
+  {
+    /// r_ij and v_ij = v_i - v_j with the Lees-Edwards minimum image.
+    template <int dim>
+    inline void separation(const double                  *xi,
+                           const double                  *xj,
+                           const double                  *vi,
+                           const double                  *vj,
+                           const std::array<double, dim> &box,
+                           const double                   offset,
+                           const double                   jump,
+                           double                        *r,
+                           double                        *v)
+    {
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          r[d] = xi[d] - xj[d];
+          v[d] = vi[d] - vj[d];
+        }
+      if (r[1] > 0.5 * box[1])
+        {
+          r[1] -= box[1];
+          r[0] -= offset;
+          v[0] -= jump;
+        }
+      else if (r[1] < -0.5 * box[1])
+        {
+          r[1] += box[1];
+          r[0] += offset;
+          v[0] += jump;
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        if (d != 1)
+          r[d] -= box[d] * std::round(r[d] / box[d]);
+    }
+  } // namespace
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_density()
+  {
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const double self = kernel.value(0.);
+    const double h2   = kernel.cutoff() * kernel.cutoff();
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        double sum = self;
+        for_each_neighbour(i, [&](const unsigned int j) {
+          double r[dim], v[dim];
+          separation<dim>(&position[dim * i],
+                          &position[dim * j],
+                          &velocity[dim * i],
+                          &velocity[dim * j],
+                          settings.box_lengths,
+                          offset,
+                          jump,
+                          r,
+                          v);
+          double r2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            r2 += r[d] * r[d];
+          if (r2 < h2)
+            sum += kernel.value(std::sqrt(r2));
+        });
+        density[i]         = sum;
+        inverse_density[i] = 1. / sum;
+        // stored as p_i / d_i^2, the form the pair force uses
+        pressure[i] = settings.equation_of_state.pressure(mass * sum) / (sum * sum);
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_forces()
+  {
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const double h2  = kernel.cutoff() * kernel.cutoff();
+    const double dt  = settings.time_step;
+    const double eta = settings.viscosity, kT = settings.temperature;
+    // viscous pair force -gamma (a v_ij + b e (e.v_ij)), gamma = F/(d_i d_j),
+    // and the random force (A dW_sym_traceless + B tr(dW)/D) e / dt with
+    // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md)
+    const double D = dim;
+    const double a = eta * (D + 2.) / D, b = eta * (D + 2.) * (D - 2.) / D;
+    const double noise_a        = 4. * kT * a,
+                 noise_b        = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
+    const double        sqrt_dt = std::sqrt(dt), sqrt_half_dt = std::sqrt(0.5 * dt);
+    const std::uint64_t step = step_count;
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        double f[dim]             = {};
+        f[0]                      = mass * settings.body_force;
+        double       w[dim * dim] = {};
+        const double pi_term      = pressure[i];
+        for_each_neighbour(i, [&](const unsigned int j) {
+          double r[dim], v[dim];
+          separation<dim>(&position[dim * i],
+                          &position[dim * j],
+                          &velocity[dim * i],
+                          &velocity[dim * j],
+                          settings.box_lengths,
+                          offset,
+                          jump,
+                          r,
+                          v);
+          double r2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            r2 += r[d] * r[d];
+          if (r2 >= h2 || r2 == 0.)
+            return;
+          const double distance = std::sqrt(r2);
+          const double F        = kernel.gradient_factor(distance);
+          const double gamma    = F * inverse_density[i] * inverse_density[j];
+          double       e[dim], ev = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              e[d] = r[d] / distance;
+              ev += e[d] * v[d];
+            }
+          // the Wiener matrix of the pair (the same from both sides): its
+          // symmetric traceless part and its trace
+          const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
+          double              S[dim][dim], trace = 0.;
+          if constexpr (dim == 2)
+            {
+              // [[s1, s2], [s2, -s1]], each of variance dt/2
+              const double s1 = sqrt_half_dt * CounterRandom::centred(key, 0);
+              const double s2 = sqrt_half_dt * CounterRandom::centred(key, 1);
+              S[0][0] = s1, S[0][1] = s2, S[1][0] = s2, S[1][1] = -s1;
+            }
+          else
+            {
+              double W[dim][dim];
+              for (unsigned int p = 0; p < dim; ++p)
+                for (unsigned int q = 0; q < dim; ++q)
+                  W[p][q] = sqrt_dt * CounterRandom::centred(key, p * dim + q);
+              for (unsigned int p = 0; p < dim; ++p)
+                trace += W[p][p];
+              for (unsigned int p = 0; p < dim; ++p)
+                for (unsigned int q = 0; q < dim; ++q)
+                  S[p][q] = 0.5 * (W[p][q] + W[q][p]) - (p == q ? trace / D : 0.);
+            }
+          const double A            = std::sqrt(noise_a * gamma);
+          const double B            = dim == 2 ? 0. : std::sqrt(noise_b * gamma);
+          const double conservative = (pi_term + pressure[j]) * F;
+          for (unsigned int p = 0; p < dim; ++p)
+            {
+              double noise = 0.;
+              for (unsigned int q = 0; q < dim; ++q)
+                noise += S[p][q] * e[q];
+              const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
+                                (A * noise + B * trace / D * e[p]) / dt;
+              f[p] += fp;
+              for (unsigned int q = 0; q < dim; ++q)
+                w[q * dim + p] += 0.5 * r[q] * fp;
+            }
+        });
+        for (unsigned int d = 0; d < dim; ++d)
+          force[dim * i + d] = f[d];
+        for (unsigned int k = 0; k < dim * dim; ++k)
+          virial[dim * dim * i + k] = w[k];
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::step()
+  {
+    const double dt = settings.time_step, half = 0.5 * dt / mass;
+    for (unsigned int k = 0; k < dim * n; ++k)
+      velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
+    for (unsigned int k = 0; k < dim * n; ++k)
+      position[k] += dt * velocity[k];
+    ++step_count;
+    for (unsigned int i = 0; i < n; ++i)
+      wrap(i);
+    build_cells();
+    compute_density();
+    compute_forces();
+    for (unsigned int k = 0; k < dim * n; ++k)
+      velocity[k] += half * force[k];
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::mean_neighbours() const
+  {
+    const double h2    = kernel.cutoff() * kernel.cutoff();
+    double       total = 0.;
+    for (unsigned int i = 0; i < n; ++i)
+      for_each_neighbour(i, [&](const unsigned int j) {
+        double r[dim], v[dim];
+        separation<dim>(&position[dim * i],
+                        &position[dim * j],
+                        &velocity[dim * i],
+                        &velocity[dim * j],
+                        settings.box_lengths,
+                        shear_offset(),
+                        0.,
+                        r,
+                        v);
+        double r2 = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          r2 += r[d] * r[d];
+        total += r2 < h2 ? 1. : 0.;
+      });
+    return total / n;
+  }
+
+  template <int dim>
+  std::array<double, dim> SdpdSystem<dim>::total_momentum() const
+  {
+    std::array<double, dim> p{};
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] +=
+          mass *
+          (velocity[dim * i + d] -
+           (d == 0 ? settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1])
+                   : 0.));
+    return p;
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim>
+  SdpdSystem<dim>::pressure_tensor(const bool kinetic_only) const
+  {
+    double volume = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= settings.box_lengths[d];
+    std::array<std::array<double, dim>, dim> P{};
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        double u[dim];
+        for (unsigned int d = 0; d < dim; ++d)
+          u[d] = velocity[dim * i + d];
+        u[0] -= settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            P[p][q] +=
+              mass * u[p] * u[q] + (kinetic_only ? 0. : virial[dim * dim * i + p * dim + q]);
+      }
+    for (auto &row : P)
+      for (auto &entry : row)
+        entry /= volume;
+    return P;
+  }
+
+  template <int dim>
+  std::array<double, dim> SdpdSystem<dim>::temperature_ratio() const
+  {
+    double volume = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= settings.box_lengths[d];
+    const auto              P = pressure_tensor(true);
+    std::array<double, dim> ratio{};
+    // N - 1 degrees of freedom per component: the total momentum is fixed
+    for (unsigned int d = 0; d < dim; ++d)
+      ratio[d] = P[d][d] * volume / ((n - 1.) * settings.temperature);
+    return ratio;
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::stable_time_step() const
+  {
+    const double h       = kernel.cutoff();
+    const double rho     = settings.equation_of_state.reference_density;
+    const double thermal = std::sqrt(settings.temperature / mass);
+    const double sound   = 0.25 * h / std::max(settings.equation_of_state.sound_speed, thermal);
+    const double viscous = 0.125 * h * h * rho / settings.viscosity;
+    return std::min(sound, viscous);
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::force_time_step() const
+  {
+    double largest = 0.;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        double f2 = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          f2 += force[dim * i + d] * force[dim * i + d];
+        largest = std::max(largest, f2);
+      }
+    largest = std::sqrt(largest);
+    return largest > 0 ? 0.25 * std::sqrt(kernel.cutoff() * mass / largest)
+                       : std::numeric_limits<double>::infinity();
+  }
+
+  template class SdpdSystem<2>;
+  template class SdpdSystem<3>;
+} // namespace micropolar::particles
