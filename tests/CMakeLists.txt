@@ -12,6 +12,10 @@ foreach(_name kinematics laws parameters verification frictional mpi_consistency
   deal_ii_setup_target(test_${_name})
 endforeach()
 
+add_executable(test_particles test_particles.cc)
+target_link_libraries(test_particles micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
+deal_ii_setup_target(test_particles)
+
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 add_test(NAME kinematics COMMAND test_kinematics WORKING_DIRECTORY ${_work})
 add_test(NAME laws COMMAND test_laws WORKING_DIRECTORY ${_work})
@@ -19,6 +23,8 @@ add_test(NAME parameters COMMAND test_parameters WORKING_DIRECTORY ${_work})
 add_test(NAME verification COMMAND test_verification WORKING_DIRECTORY ${_work})
 set_tests_properties(verification PROPERTIES TIMEOUT 1800)
 add_test(NAME frictional COMMAND test_frictional WORKING_DIRECTORY ${_work})
+add_test(NAME particles COMMAND test_particles WORKING_DIRECTORY ${_work})
+set_tests_properties(particles PROPERTIES TIMEOUT 1800)
 set_tests_properties(frictional PROPERTIES TIMEOUT 1800)
 
 # The same scene on 1 and 2 MPI ranks.

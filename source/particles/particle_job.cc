@@ -304,10 +304,12 @@ namespace micropolar::particles
             continue;
           const auto T      = system.temperature_ratio();
           const auto P      = system.pressure_tensor();
+          const auto K      = system.pressure_tensor(true);
           const auto M      = system.total_momentum();
           bool       finite = true;
-          for (unsigned int d = 0; d < dim; ++d)
-            finite = finite && std::isfinite(T[d]);
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              finite = finite && std::isfinite(P[p][q]);
           if (!finite)
             {
               std::ostringstream m;
@@ -329,6 +331,7 @@ namespace micropolar::particles
             for (unsigned int q = 0; q < dim; ++q)
               {
                 average.pressure_tensor[p][q] += P[p][q];
+                average.kinetic_pressure[p][q] += K[p][q];
                 csv << ',' << P[p][q];
               }
           for (unsigned int d = 0; d < dim; ++d)
@@ -356,13 +359,18 @@ namespace micropolar::particles
         for (unsigned int q = 0; q < dim; ++q)
           {
             average.pressure_tensor[p][q] /= average.samples;
+            average.kinetic_pressure[p][q] /= average.samples;
+            summary.set_measure(std::string("kinetic_pressure_") + axes[p] + axes[q],
+                                average.kinetic_pressure[p][q]);
             summary.set_measure(std::string("pressure_") + axes[p] + axes[q],
                                 average.pressure_tensor[p][q]);
           }
       if (s.shear_rate != 0.)
         {
-          const double eta =
-            -0.5 * (average.pressure_tensor[0][1] + average.pressure_tensor[1][0]) / s.shear_rate;
+          // the flux of x momentum across planes normal to y, P_yx = (1/V) sum
+          // (m u_y u_x + r_y f_x): the SDPD viscous pair force is not central,
+          // so the virial is not symmetric and P_xy is not this flux
+          const double eta = -average.pressure_tensor[1][0] / s.shear_rate;
           summary.set_measure("shear_viscosity", eta);
           summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
           summary.set_measure("first_normal_stress_difference",

@@ -209,42 +209,8 @@ namespace micropolar::particles
       }
   }
 
-  namespace
-  {
-    /// r_ij and v_ij = v_i - v_j with the Lees-Edwards minimum image.
-    template <int dim>
-    inline void separation(const double                  *xi,
-                           const double                  *xj,
-                           const double                  *vi,
-                           const double                  *vj,
-                           const std::array<double, dim> &box,
-                           const double                   offset,
-                           const double                   jump,
-                           double                        *r,
-                           double                        *v)
-    {
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          r[d] = xi[d] - xj[d];
-          v[d] = vi[d] - vj[d];
-        }
-      if (r[1] > 0.5 * box[1])
-        {
-          r[1] -= box[1];
-          r[0] -= offset;
-          v[0] -= jump;
-        }
-      else if (r[1] < -0.5 * box[1])
-        {
-          r[1] += box[1];
-          r[0] += offset;
-          v[0] += jump;
-        }
-      for (unsigned int d = 0; d < dim; ++d)
-        if (d != 1)
-          r[d] -= box[d] * std::round(r[d] / box[d]);
-    }
-  } // namespace
+  using internal::separation;
+
 
   template <int dim>
   void SdpdSystem<dim>::compute_density()
@@ -328,39 +294,17 @@ namespace micropolar::particles
               e[d] = r[d] / distance;
               ev += e[d] * v[d];
             }
-          // the Wiener matrix of the pair (the same from both sides): its
-          // symmetric traceless part and its trace
+          // the Wiener increments of the pair (the same from both sides)
           const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
-          double              S[dim][dim], trace = 0.;
-          if constexpr (dim == 2)
-            {
-              // [[s1, s2], [s2, -s1]], each of variance dt/2
-              const double s1 = sqrt_half_dt * CounterRandom::centred(key, 0);
-              const double s2 = sqrt_half_dt * CounterRandom::centred(key, 1);
-              S[0][0] = s1, S[0][1] = s2, S[1][0] = s2, S[1][1] = -s1;
-            }
-          else
-            {
-              double W[dim][dim];
-              for (unsigned int p = 0; p < dim; ++p)
-                for (unsigned int q = 0; q < dim; ++q)
-                  W[p][q] = sqrt_dt * CounterRandom::centred(key, p * dim + q);
-              for (unsigned int p = 0; p < dim; ++p)
-                trace += W[p][p];
-              for (unsigned int p = 0; p < dim; ++p)
-                for (unsigned int q = 0; q < dim; ++q)
-                  S[p][q] = 0.5 * (W[p][q] + W[q][p]) - (p == q ? trace / D : 0.);
-            }
+          double              traceless[dim], trace;
+          internal::pair_noise<dim>(key, e, dt, traceless, trace);
           const double A            = std::sqrt(noise_a * gamma);
           const double B            = dim == 2 ? 0. : std::sqrt(noise_b * gamma);
           const double conservative = (pi_term + pressure[j]) * F;
           for (unsigned int p = 0; p < dim; ++p)
             {
-              double noise = 0.;
-              for (unsigned int q = 0; q < dim; ++q)
-                noise += S[p][q] * e[q];
               const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
-                                (A * noise + B * trace / D * e[p]) / dt;
+                                (A * traceless[p] + B * trace / D * e[p]) / dt;
               f[p] += fp;
               for (unsigned int q = 0; q < dim; ++q)
                 w[q * dim + p] += 0.5 * r[q] * fp;
@@ -465,7 +409,8 @@ namespace micropolar::particles
     std::array<double, dim> ratio{};
     // N - 1 degrees of freedom per component: the total momentum is fixed
     for (unsigned int d = 0; d < dim; ++d)
-      ratio[d] = P[d][d] * volume / ((n - 1.) * settings.temperature);
+      ratio[d] =
+        settings.temperature > 0 ? P[d][d] * volume / ((n - 1.) * settings.temperature) : 0.;
     return ratio;
   }
 

@@ -4,12 +4,91 @@
 #include <micropolar/particles/random.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace micropolar::particles
 {
+  namespace internal
+  {
+    /// r_ij and v_ij = v_i - v_j with the Lees-Edwards minimum image.
+    template <int dim>
+    inline void separation(const double                  *xi,
+                           const double                  *xj,
+                           const double                  *vi,
+                           const double                  *vj,
+                           const std::array<double, dim> &box,
+                           const double                   offset,
+                           const double                   jump,
+                           double                        *r,
+                           double                        *v)
+    {
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          r[d] = xi[d] - xj[d];
+          v[d] = vi[d] - vj[d];
+        }
+      if (r[1] > 0.5 * box[1])
+        {
+          r[1] -= box[1];
+          r[0] -= offset;
+          v[0] -= jump;
+        }
+      else if (r[1] < -0.5 * box[1])
+        {
+          r[1] += box[1];
+          r[0] += offset;
+          v[0] += jump;
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        if (d != 1)
+          r[d] -= box[d] * std::round(r[d] / box[d]);
+    }
+
+    /**
+     * The Wiener increments of one pair over a step dt, contracted with the
+     * unit vector e: traceless = (dW_sym - tr(dW)/D I) e and trace = tr(dW),
+     * dW a D x D matrix of independent increments of variance dt (drawn as
+     * uniform numbers of that variance). In 2D the symmetric traceless part
+     * is drawn directly, [[s1, s2], [s2, -s1]] with var s = dt/2 (the trace
+     * does not enter the 2D force). Covariances (doc/sdpd.md):
+     * <traceless traceless^T> = dt/2 (I + (1 - 2/D) e e^T), <trace^2> = D dt.
+     */
+    template <int dim>
+    inline void pair_noise(
+      const std::uint64_t key, const double *e, const double dt, double *traceless, double &trace)
+    {
+      if constexpr (dim == 2)
+        {
+          const double scale = std::sqrt(0.5 * dt);
+          const double s1    = scale * CounterRandom::centred(key, 0),
+                       s2    = scale * CounterRandom::centred(key, 1);
+          traceless[0]       = s1 * e[0] + s2 * e[1];
+          traceless[1]       = s2 * e[0] - s1 * e[1];
+          trace              = 0.;
+        }
+      else
+        {
+          const double scale = std::sqrt(dt);
+          double       W[dim][dim];
+          trace = 0.;
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              W[p][q] = scale * CounterRandom::centred(key, p * dim + q);
+          for (unsigned int p = 0; p < dim; ++p)
+            trace += W[p][p];
+          for (unsigned int p = 0; p < dim; ++p)
+            {
+              traceless[p] = 0.;
+              for (unsigned int q = 0; q < dim; ++q)
+                traceless[p] += (0.5 * (W[p][q] + W[q][p]) - (p == q ? trace / dim : 0.)) * e[q];
+            }
+        }
+    }
+  } // namespace internal
+
   /// The equation of state p(rho) of the SDPD fluid.
   struct EquationOfState
   {

@@ -1,0 +1,342 @@
+// The SDPD particle module (model.md 5): kernels, the pair noise and its
+// covariance (fluctuation-dissipation), equal and opposite pair forces,
+// Lees-Edwards images, the equilibrium temperature, the shear viscosity,
+// determinism over threads, and bad input.
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/core/input_error.h>
+#include <micropolar/particles/particle_job.h>
+#include <micropolar/particles/sdpd.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+#include <cmath>
+#include <filesystem>
+
+using namespace micropolar;
+using namespace micropolar::particles;
+using micropolar::testing::set_entry;
+using micropolar::testing::source_path;
+
+namespace
+{
+  /// int W over the plane or space by the midpoint rule in r.
+  template <int dim>
+  double kernel_integral(const Kernel<dim> &kernel)
+  {
+    const unsigned int n = 200000;
+    const double       h = kernel.cutoff(), dr = h / n;
+    double             sum = 0.;
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const double r = (k + 0.5) * dr;
+        sum += kernel.value(r) * (dim == 2 ? 2. * M_PI * r : 4. * M_PI * r * r) * dr;
+      }
+    return sum;
+  }
+
+  /// Runs a particle scene with changed entries; returns its summary.
+  Summary run_particles(const std::string                        &prm_file,
+                        const std::string                        &name,
+                        const std::map<std::string, std::string> &changes = {},
+                        int                                      *code    = nullptr)
+  {
+    dealii::ParameterHandler handler;
+    ParticleParameters::declare(handler);
+    read_parameter_file(handler, source_path(prm_file));
+    set_entry(handler, "output/directory", "test_output/" + name);
+    set_entry(handler, "output/progress", "false");
+    for (const auto &[path, value] : changes)
+      set_entry(handler, path, value);
+    ParticleParameters prm;
+    prm.parameter_file = prm_file;
+    prm.parse(handler);
+    Summary   summary;
+    const int c = run_particle_job(prm, handler, &summary);
+    if (code)
+      *code = c;
+    return summary;
+  }
+} // namespace
+
+// Both kernels integrate to one in 2D and 3D, and F = -W'(r)/r matches a
+// central difference of W.
+TEST(Kernel, NormalisedWithConsistentGradient)
+{
+  for (const auto type : {Kernel<2>::Type::lucy, Kernel<2>::Type::wendland_c2})
+    {
+      const Kernel<2> k2(type, 2.5);
+      const Kernel<3> k3(
+        type == Kernel<2>::Type::lucy ? Kernel<3>::Type::lucy : Kernel<3>::Type::wendland_c2, 2.5);
+      EXPECT_NEAR(kernel_integral(k2), 1., 1e-8) << Kernel<2>::name(type);
+      EXPECT_NEAR(kernel_integral(k3), 1., 1e-8) << Kernel<2>::name(type);
+      for (const double r : {0.1, 0.7, 1.3, 2.0, 2.4})
+        {
+          const double eps         = 1e-6;
+          const double derivative2 = (k2.value(r + eps) - k2.value(r - eps)) / (2 * eps);
+          const double derivative3 = (k3.value(r + eps) - k3.value(r - eps)) / (2 * eps);
+          EXPECT_NEAR(
+            k2.gradient_factor(r), -derivative2 / r, 1e-7 * k2.gradient_factor(r) + 1e-12);
+          EXPECT_NEAR(
+            k3.gradient_factor(r), -derivative3 / r, 1e-7 * k3.gradient_factor(r) + 1e-12);
+        }
+      EXPECT_EQ(k2.value(2.5), 0.);
+      EXPECT_EQ(k2.gradient_factor(2.6), 0.);
+    }
+}
+
+// The pair noise has the covariance the fluctuation-dissipation theorem
+// needs: A^2 <t t^T> + B^2 <tr^2>/D^2 e e^T = 2 kT gamma (a I + b e e^T) dt
+// with a = eta (D+2)/D, b = eta (D+2)(D-2)/D, A^2 = 4 kT a gamma,
+// B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md). Sampled over 4e5
+// pair keys; the mean is zero.
+template <int dim>
+void check_noise_covariance()
+{
+  const CounterRandom random(42);
+  const double        dt = 0.01, kT = 0.7, eta = 1.3, gamma = 0.9, D = dim;
+  double              e[dim];
+  for (unsigned int d = 0; d < dim; ++d)
+    e[d] = 1. + d;
+  double norm = 0.;
+  for (unsigned int d = 0; d < dim; ++d)
+    norm += e[d] * e[d];
+  for (unsigned int d = 0; d < dim; ++d)
+    e[d] /= std::sqrt(norm);
+  const double       a = eta * (D + 2.) / D, b = eta * (D + 2.) * (D - 2.) / D;
+  const double       A = std::sqrt(4. * kT * a * gamma);
+  const double       B = std::sqrt(2. * kT * gamma * eta * (D + 2.) * (D - 2.) * (D - 1.) / D);
+  const unsigned int samples   = 400000;
+  double             mean[dim] = {}, covariance[dim][dim] = {};
+  for (unsigned int k = 0; k < samples; ++k)
+    {
+      double traceless[dim], trace;
+      particles::internal::pair_noise<dim>(random.pair_key(7, k, k + 1), e, dt, traceless, trace);
+      double x[dim];
+      for (unsigned int p = 0; p < dim; ++p)
+        x[p] = A * traceless[p] + B * trace / D * e[p];
+      for (unsigned int p = 0; p < dim; ++p)
+        {
+          mean[p] += x[p] / samples;
+          for (unsigned int q = 0; q < dim; ++q)
+            covariance[p][q] += x[p] * x[q] / samples;
+        }
+    }
+  for (unsigned int p = 0; p < dim; ++p)
+    {
+      EXPECT_NEAR(mean[p], 0., 0.01 * std::sqrt(2. * kT * gamma * (a + b) * dt));
+      for (unsigned int q = 0; q < dim; ++q)
+        {
+          const double expected = 2. * kT * gamma * (a * (p == q) + b * e[p] * e[q]) * dt;
+          EXPECT_NEAR(covariance[p][q], expected, 0.01 * 2. * kT * gamma * (a + b) * dt)
+            << dim << "D " << p << q;
+        }
+    }
+}
+
+TEST(PairNoise, CovarianceSatisfiesFluctuationDissipation2D)
+{
+  check_noise_covariance<2>();
+}
+
+TEST(PairNoise, CovarianceSatisfiesFluctuationDissipation3D)
+{
+  check_noise_covariance<3>();
+}
+
+// The counter-based numbers: uniform of unit variance, the same for the
+// same counters, different for different ones.
+TEST(PairNoise, CounterBasedNumbers)
+{
+  const CounterRandom random(3);
+  EXPECT_EQ(random.pair_key(5, 1, 2), random.pair_key(5, 1, 2));
+  EXPECT_NE(random.pair_key(5, 1, 2), random.pair_key(6, 1, 2));
+  EXPECT_NE(random.pair_key(5, 1, 2), random.pair_key(5, 2, 1));
+  double sum = 0., sum2 = 0.;
+  for (unsigned int k = 0; k < 100000; ++k)
+    {
+      const double x = CounterRandom::centred(random.pair_key(1, k, 0), 0);
+      EXPECT_LE(std::abs(x), std::sqrt(3.));
+      sum += x, sum2 += x * x;
+    }
+  EXPECT_NEAR(sum / 1e5, 0., 0.01);
+  EXPECT_NEAR(sum2 / 1e5, 1., 0.01);
+}
+
+// Lees-Edwards minimum image: a particle near the bottom sees one near the
+// top through the image above, shifted by the offset and the velocity jump.
+TEST(LeesEdwards, ImageMapping)
+{
+  const std::array<double, 2> box{{10., 12.}};
+  const double                offset = 3.25, jump = 0.5 * 12.;
+  const double xi[2] = {1., 0.5}, xj[2] = {3.75, 11.5}, vi[2] = {0.1, 0.2}, vj[2] = {-0.3, 0.};
+  double       r[2], v[2];
+  particles::internal::separation<2>(xi, xj, vi, vj, box, offset, jump, r, v);
+  // j's image below the box: (3.75 - 3.25, 11.5 - 12) = (0.5, -0.5)
+  EXPECT_NEAR(r[0], 0.5, 1e-14);
+  EXPECT_NEAR(r[1], 1.0, 1e-14);
+  EXPECT_NEAR(v[0], 0.1 - (-0.3 - jump), 1e-14);
+  EXPECT_NEAR(v[1], 0.2, 1e-14);
+  // and the other way round: exactly opposite
+  double r2[2], v2[2];
+  particles::internal::separation<2>(xj, xi, vj, vi, box, offset, jump, r2, v2);
+  for (unsigned int d = 0; d < 2; ++d)
+    {
+      EXPECT_NEAR(r2[d], -r[d], 1e-14);
+      EXPECT_NEAR(v2[d], -v[d], 1e-14);
+    }
+  // periodic wrap along x
+  const double xk[2] = {9.5, 0.5};
+  particles::internal::separation<2>(xi, xk, vi, vi, box, offset, jump, r, v);
+  EXPECT_NEAR(r[0], 1.5, 1e-14);
+  EXPECT_NEAR(r[1], 0., 1e-14);
+}
+
+// Pair forces are equal and opposite: the forces of a thermal state sum to
+// round-off, in 2D and 3D, and the total momentum stays at round-off.
+template <int dim>
+void check_momentum()
+{
+  SdpdSettings<dim> s;
+  for (unsigned int d = 0; d < dim; ++d)
+    s.box_lengths[d] = 10.;
+  s.cutoff_ratio = 3.;
+  s.temperature  = 1.;
+  s.time_step    = 0.005;
+  SdpdSystem<dim> system(s);
+  system.initialize_lattice();
+  for (unsigned int k = 0; k < 50; ++k)
+    system.step();
+  double net[dim] = {}, scale = 0.;
+  for (unsigned int i = 0; i < system.n_particles(); ++i)
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        net[d] += system.force[dim * i + d];
+        scale += std::abs(system.force[dim * i + d]);
+      }
+  const auto   momentum = system.total_momentum();
+  const double thermal  = system.n_particles() * std::sqrt(system.particle_mass() * s.temperature);
+  for (unsigned int d = 0; d < dim; ++d)
+    {
+      EXPECT_LT(std::abs(net[d]), 1e-12 * scale) << dim << "D";
+      EXPECT_LT(std::abs(momentum[d]), 1e-12 * thermal) << dim << "D";
+    }
+}
+
+TEST(PairForces, EqualAndOpposite2D)
+{
+  check_momentum<2>();
+}
+
+TEST(PairForces, EqualAndOpposite3D)
+{
+  check_momentum<3>();
+}
+
+// Equilibrium (prm/sdpd_equilibrium.prm): m <v_a^2> / k_B T within 2 % of 1
+// per component; momentum conserved to round-off.
+TEST(SdpdScenes, EquilibriumTemperature)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_equilibrium.prm", "sdpd_equilibrium", {}, &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_NEAR(s.measure("temperature_ratio_x"), 1., 0.02);
+  EXPECT_NEAR(s.measure("temperature_ratio_y"), 1., 0.02);
+  EXPECT_LT(s.measure("max_momentum_relative"), 1e-12);
+}
+
+// The same state in 3D (Wendland kernel): within 2 %.
+TEST(SdpdScenes, EquilibriumTemperature3D)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_equilibrium.prm",
+                                  "sdpd_equilibrium_3d",
+                                  {{"dimension", "3"},
+                                      {"particles/box", "10, 10, 10"},
+                                      {"particles/kernel", "wendland"},
+                                      {"particles/cutoff", "2.5"},
+                                      {"time stepping/steps", "1500"}},
+                                  &code);
+  ASSERT_EQ(code, 0);
+  for (const std::string c : {"x", "y", "z"})
+    EXPECT_NEAR(s.measure("temperature_ratio_" + c), 1., 0.02) << c;
+  EXPECT_LT(s.measure("max_momentum_relative"), 1e-12);
+}
+
+// A run does not depend on the number of threads.
+TEST(SdpdScenes, SameResultWithOneAndTwoThreads)
+{
+  const std::map<std::string, std::string> short_run = {{"time stepping/steps", "300"},
+                                                        {"sampling/start", "100"}};
+  auto                                     one = short_run, two = short_run;
+  one["particles/threads"] = "1";
+  two["particles/threads"] = "2";
+  const Summary a          = run_particles("prm/sdpd_equilibrium.prm", "sdpd_threads_1", one);
+  const Summary b          = run_particles("prm/sdpd_equilibrium.prm", "sdpd_threads_2", two);
+  EXPECT_EQ(a.measure("temperature_ratio_x"), b.measure("temperature_ratio_x"));
+  EXPECT_EQ(a.measure("pressure_xy"), b.measure("pressure_xy"));
+}
+
+// Lees-Edwards shear without noise: the viscous pair force on the sheared
+// lattice gives the input viscosity to the lattice-sum error (0.2 %).
+TEST(SdpdScenes, ShearViscosityWithoutNoise)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_shear_viscosity.prm",
+                                  "sdpd_shear_cold",
+                                  {{"particles/temperature", "0"},
+                                      {"particles/cutoff", "3"},
+                                      {"time stepping/steps", "1000"},
+                                      {"sampling/start", "200"}},
+                                  &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_NEAR(s.measure("shear_viscosity_ratio"), 1., 0.005);
+}
+
+// Lees-Edwards shear at k_B T = 1 (prm/sdpd_shear_viscosity.prm): the
+// measured viscosity within 5 % of the input at eta = 5, 10 and shear
+// rates 0.5, 1.
+TEST(SdpdScenes, ShearViscosityTwoViscositiesTwoRates)
+{
+  unsigned int seed = 7;
+  for (const double eta : {5., 10.})
+    for (const double rate : {0.5, 1.})
+      {
+        int           code = -1;
+        const Summary s    = run_particles("prm/sdpd_shear_viscosity.prm",
+                                        "sdpd_shear",
+                                        {{"particles/viscosity", std::to_string(eta)},
+                                            {"particles/shear rate", std::to_string(rate)},
+                                            {"particles/seed", std::to_string(seed++)}},
+                                        &code);
+        ASSERT_EQ(code, 0);
+        EXPECT_NEAR(s.measure("shear_viscosity_ratio"), 1., 0.05) << eta << " " << rate;
+      }
+}
+
+// Bad input: a time step above the stable limit and a box shorter than
+// three cut-offs are named, and nothing is written.
+TEST(SdpdScenes, BadInputNamesTheParameter)
+{
+  for (const auto &[entry, value, name] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+         {"time stepping/time step", "0.2", "time stepping/time step"},
+         {"particles/box", "6, 32", "particles/box"},
+         {"particles/kernel", "gauss", "particles/kernel"}})
+    {
+      const std::string folder = "test_output/sdpd_bad_input";
+      std::filesystem::remove_all(folder);
+      try
+        {
+          run_particles("prm/sdpd_equilibrium.prm", "sdpd_bad_input", {{entry, value}});
+          ADD_FAILURE() << "no error for " << entry << " = " << value;
+        }
+      catch (const InputError &e)
+        {
+          EXPECT_EQ(e.parameter(), name);
+        }
+      EXPECT_FALSE(std::filesystem::exists(folder)) << entry;
+    }
+}
