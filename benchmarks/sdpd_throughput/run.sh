@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# SDPD throughput: particle-steps per second of periodic boxes at rest
+# (k_B T = 1, Lucy kernel, cut-off 3 spacings: 24 neighbours in 2D, 3D
+# cut-off 2 spacings: 32 neighbours), 1e3 to 1e6 particles, 1 and 2 threads.
+# Writes throughput.csv and throughput.png beside this script.
+source "$(dirname "$0")/../common.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+out=$here/results
+rm -rf "$out"
+mkdir -p "$out"
+particle_scene() { # name dim box steps threads cutoff
+  cat > "$out/$1.prm" <<PRM
+include $top/prm/sdpd_equilibrium.prm
+set dimension = $2
+subsection particles
+  set box     = $3
+  set cutoff  = $6
+  set threads = $5
+end
+subsection time stepping
+  set steps = $4
+end
+subsection sampling
+  set start    = 0
+  set interval = $4
+end
+subsection output
+  set directory = $out/$1
+  set progress  = false
+end
+PRM
+  "$exe" "$out/$1.prm"
+}
+for threads in 1 2; do
+  # 2D: 32^2 .. 1024^2 particles
+  for side in 32 100 316 1000; do
+    steps=$(( 4000000 / (side * side) + 5 ))
+    particle_scene d2_n${side}_t$threads 2 "$side, $side" $steps $threads 3
+  done
+  # 3D: 10^3 .. 100^3 particles
+  for side in 10 22 46 100; do
+    steps=$(( 2000000 / (side * side * side) + 3 ))
+    particle_scene d3_n${side}_t$threads 3 "$side, $side, $side" $steps $threads 2
+  done
+done
+"$python" - "$out" "$here/throughput.csv" <<'PY'
+import json, pathlib, sys
+rows = []
+for s in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
+    d = json.loads(s.read_text()); m = d["measures"]
+    name = s.parent.name
+    rows.append((d["dimension"], d["n_particles"], int(name.rsplit("_t", 1)[1]), m["mean_neighbours"],
+                 m["steps"], m["run_time_s"], m["particle_steps_per_second"],
+                 1e9 / m["particle_steps_per_second"], m["peak_memory_mb"]))
+rows.sort()
+# memory per particle: the growth of the peak resident memory over the
+# smallest run of the same dimension (the libraries take about 150 MB)
+base = {}
+for r in rows:
+    base.setdefault(r[0], r)
+with open(sys.argv[2], "w") as f:
+    f.write("dimension,particles,threads,mean_neighbours,steps,run_time_s,particle_steps_per_second,"
+            "ns_per_particle_step,peak_memory_mb,memory_bytes_per_particle\n")
+    for r in rows:
+        b = base[r[0]]
+        per = (r[8] - b[8]) * 1048576 / (r[1] - b[1]) if r[1] > b[1] else float("nan")
+        f.write(",".join(str(x) for x in r[:9] + (per,)) + "\n")
+PY
+"$python" "$here/plot.py" "$here/throughput.csv" "$here/throughput.png"
+echo "wrote $here/throughput.csv and throughput.png"
