@@ -515,18 +515,7 @@ namespace micropolar
   {
     double get_number(ParameterHandler &prm, const std::string &path, const std::string &entry)
     {
-      const std::string text = trim(prm.get(entry));
-      try
-        {
-          std::size_t  used  = 0;
-          const double value = std::stod(text, &used);
-          if (used == text.size())
-            return value;
-        }
-      catch (const std::exception &)
-        {
-        }
-      throw InputError(path + entry, text, "a number");
+      return parse_number(prm.get(entry), path + entry);
     }
 
     unsigned int get_count(ParameterHandler  &prm,

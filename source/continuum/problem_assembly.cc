@@ -137,24 +137,7 @@ namespace micropolar
 
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
-            if (exact_solution)
-              {
-                b = exact_solution->body_force(x);
-                l = exact_solution->body_couple(x);
-              }
-            else
-              {
-                for (unsigned int d = 0; d < dim; ++d)
-                  b[d] = load_values[q][d];
-                if (micropolar)
-                  {
-                    if (dim == 2)
-                      l[2] = load_values[q][dim];
-                    else
-                      for (unsigned int d = 0; d < n_spin; ++d)
-                        l[d] = load_values[q][dim + d];
-                  }
-              }
+            internal::loads_at(exact_solution.get(), x, load_values[q], n_spin, b, l);
 
             // inertia: rho (dv/dt + (grad v) v - b), spin inertia likewise
             Tensor<1, dim> momentum = -rho * b;

@@ -83,18 +83,7 @@ namespace micropolar
 
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
-            if (exact_solution)
-              {
-                b = exact_solution->body_force(x);
-                l = exact_solution->body_couple(x);
-              }
-            else
-              {
-                for (unsigned int d = 0; d < dim; ++d)
-                  b[d] = load_values[q][d];
-                for (unsigned int s = 0; s < n_spin; ++s)
-                  l[dim == 2 ? 2 : s] = load_values[q][dim + s];
-              }
+            internal::loads_at(exact_solution.get(), x, load_values[q], n_spin, b, l);
 
             RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
             if (!micropolar)

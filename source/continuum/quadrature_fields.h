@@ -67,5 +67,32 @@ namespace micropolar
         e[d] = v[d];
       return e;
     }
+
+    /**
+     * The body force b and body couple l (3D form) at a quadrature point:
+     * from the exact solution if there is one, else from the values of the
+     * load expressions there (force components first, then the couple).
+     */
+    template <int dim, typename ExactSolutionType>
+    inline void loads_at(const ExactSolutionType *exact,
+                         const Point<dim>        &x,
+                         const Vector<double>    &load_values,
+                         const unsigned int       n_spin,
+                         Tensor<1, dim>          &b,
+                         Tensor<1, 3>            &l)
+    {
+      b = Tensor<1, dim>();
+      l = Tensor<1, 3>();
+      if (exact)
+        {
+          b = exact->body_force(x);
+          l = exact->body_couple(x);
+          return;
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        b[d] = load_values[d];
+      for (unsigned int s = 0; s < n_spin; ++s)
+        l[dim == 2 ? 2 : s] = load_values[dim + s];
+    }
   } // namespace internal
 } // namespace micropolar

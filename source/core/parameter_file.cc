@@ -1,6 +1,7 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,6 +17,22 @@ namespace micropolar
       return "";
     const auto last = text.find_last_not_of(" \t\r\n");
     return text.substr(first, last - first + 1);
+  }
+
+  double parse_number(const std::string &text, const std::string &parameter)
+  {
+    const std::string t = trim(text);
+    try
+      {
+        std::size_t  used  = 0;
+        const double value = std::stod(t, &used);
+        if (used == t.size() && std::isfinite(value))
+          return value;
+      }
+    catch (const std::exception &)
+      {
+      }
+    throw InputError(parameter, t, "a number");
   }
 
   std::vector<std::string> split_list(const std::string &text, const char separator)

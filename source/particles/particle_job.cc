@@ -4,8 +4,8 @@
 #include <micropolar/particles/particle_job.h>
 
 #include <chrono>
-#include <fstream>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -18,18 +18,7 @@ namespace micropolar::particles
   {
     double number(ParameterHandler &prm, const std::string &path, const std::string &entry)
     {
-      const std::string text = trim(prm.get(entry));
-      try
-        {
-          std::size_t  used  = 0;
-          const double value = std::stod(text, &used);
-          if (used == text.size() && std::isfinite(value))
-            return value;
-        }
-      catch (const std::exception &)
-        {
-        }
-      throw InputError(path + entry, text, "a number");
+      return parse_number(prm.get(entry), path + entry);
     }
 
     double positive(ParameterHandler &prm, const std::string &path, const std::string &entry)

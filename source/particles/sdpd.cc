@@ -211,33 +211,42 @@ namespace micropolar::particles
 
   using internal::separation;
 
+  template <int dim>
+  template <typename PairFunction>
+  void SdpdSystem<dim>::for_each_pair(const unsigned int i, PairFunction &&f) const
+  {
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const double h2 = kernel.cutoff() * kernel.cutoff();
+    for_each_neighbour(i, [&](const unsigned int j) {
+      double r[dim], v[dim];
+      separation<dim>(&position[dim * i],
+                      &position[dim * j],
+                      &velocity[dim * i],
+                      &velocity[dim * j],
+                      settings.box_lengths,
+                      offset,
+                      jump,
+                      r,
+                      v);
+      double r2 = 0.;
+      for (unsigned int d = 0; d < dim; ++d)
+        r2 += r[d] * r[d];
+      if (r2 < h2 && r2 > 0.)
+        f(j, r, v, r2);
+    });
+  }
+
 
   template <int dim>
   void SdpdSystem<dim>::compute_density()
   {
-    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     const double self = kernel.value(0.);
-    const double h2   = kernel.cutoff() * kernel.cutoff();
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n; ++i)
       {
         double sum = self;
-        for_each_neighbour(i, [&](const unsigned int j) {
-          double r[dim], v[dim];
-          separation<dim>(&position[dim * i],
-                          &position[dim * j],
-                          &velocity[dim * i],
-                          &velocity[dim * j],
-                          settings.box_lengths,
-                          offset,
-                          jump,
-                          r,
-                          v);
-          double r2 = 0.;
-          for (unsigned int d = 0; d < dim; ++d)
-            r2 += r[d] * r[d];
-          if (r2 < h2)
-            sum += kernel.value(std::sqrt(r2));
+        for_each_pair(i, [&](unsigned int, const double *, const double *, const double r2) {
+          sum += kernel.value(std::sqrt(r2));
         });
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
@@ -249,8 +258,6 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::compute_forces()
   {
-    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
-    const double h2  = kernel.cutoff() * kernel.cutoff();
     const double dt  = settings.time_step;
     const double eta = settings.viscosity, kT = settings.temperature;
     // viscous pair force -gamma (a v_ij + b e (e.v_ij)), gamma = F/(d_i d_j),
@@ -258,9 +265,8 @@ namespace micropolar::particles
     // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md)
     const double D = dim;
     const double a = eta * (D + 2.) / D, b = eta * (D + 2.) * (D - 2.) / D;
-    const double noise_a        = 4. * kT * a,
-                 noise_b        = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
-    const double        sqrt_dt = std::sqrt(dt), sqrt_half_dt = std::sqrt(0.5 * dt);
+    const double noise_a     = 4. * kT * a,
+                 noise_b     = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
     const std::uint64_t step = step_count;
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n; ++i)
@@ -269,47 +275,33 @@ namespace micropolar::particles
         f[0]                      = mass * settings.body_force;
         double       w[dim * dim] = {};
         const double pi_term      = pressure[i];
-        for_each_neighbour(i, [&](const unsigned int j) {
-          double r[dim], v[dim];
-          separation<dim>(&position[dim * i],
-                          &position[dim * j],
-                          &velocity[dim * i],
-                          &velocity[dim * j],
-                          settings.box_lengths,
-                          offset,
-                          jump,
-                          r,
-                          v);
-          double r2 = 0.;
-          for (unsigned int d = 0; d < dim; ++d)
-            r2 += r[d] * r[d];
-          if (r2 >= h2 || r2 == 0.)
-            return;
-          const double distance = std::sqrt(r2);
-          const double F        = kernel.gradient_factor(distance);
-          const double gamma    = F * inverse_density[i] * inverse_density[j];
-          double       e[dim], ev = 0.;
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              e[d] = r[d] / distance;
-              ev += e[d] * v[d];
-            }
-          // the Wiener increments of the pair (the same from both sides)
-          const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
-          double              traceless[dim], trace;
-          internal::pair_noise<dim>(key, e, dt, traceless, trace);
-          const double A            = std::sqrt(noise_a * gamma);
-          const double B            = dim == 2 ? 0. : std::sqrt(noise_b * gamma);
-          const double conservative = (pi_term + pressure[j]) * F;
-          for (unsigned int p = 0; p < dim; ++p)
-            {
-              const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
-                                (A * traceless[p] + B * trace / D * e[p]) / dt;
-              f[p] += fp;
-              for (unsigned int q = 0; q < dim; ++q)
-                w[q * dim + p] += 0.5 * r[q] * fp;
-            }
-        });
+        for_each_pair(
+          i, [&](const unsigned int j, const double *r, const double *v, const double r2) {
+            const double distance = std::sqrt(r2);
+            const double F        = kernel.gradient_factor(distance);
+            const double gamma    = F * inverse_density[i] * inverse_density[j];
+            double       e[dim], ev = 0.;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                e[d] = r[d] / distance;
+                ev += e[d] * v[d];
+              }
+            // the Wiener increments of the pair (the same from both sides)
+            const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
+            double              traceless[dim], trace;
+            internal::pair_noise<dim>(key, e, dt, traceless, trace);
+            const double A            = std::sqrt(noise_a * gamma);
+            const double B            = dim == 2 ? 0. : std::sqrt(noise_b * gamma);
+            const double conservative = (pi_term + pressure[j]) * F;
+            for (unsigned int p = 0; p < dim; ++p)
+              {
+                const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
+                                  (A * traceless[p] + B * trace / D * e[p]) / dt;
+                f[p] += fp;
+                for (unsigned int q = 0; q < dim; ++q)
+                  w[q * dim + p] += 0.5 * r[q] * fp;
+              }
+          });
         for (unsigned int d = 0; d < dim; ++d)
           force[dim * i + d] = f[d];
         for (unsigned int k = 0; k < dim * dim; ++k)
@@ -338,25 +330,9 @@ namespace micropolar::particles
   template <int dim>
   double SdpdSystem<dim>::mean_neighbours() const
   {
-    const double h2    = kernel.cutoff() * kernel.cutoff();
-    double       total = 0.;
+    double total = 0.;
     for (unsigned int i = 0; i < n; ++i)
-      for_each_neighbour(i, [&](const unsigned int j) {
-        double r[dim], v[dim];
-        separation<dim>(&position[dim * i],
-                        &position[dim * j],
-                        &velocity[dim * i],
-                        &velocity[dim * j],
-                        settings.box_lengths,
-                        shear_offset(),
-                        0.,
-                        r,
-                        v);
-        double r2 = 0.;
-        for (unsigned int d = 0; d < dim; ++d)
-          r2 += r[d] * r[d];
-        total += r2 < h2 ? 1. : 0.;
-      });
+      for_each_pair(i, [&](unsigned int, const double *, const double *, double) { total += 1.; });
     return total / n;
   }
 

@@ -13,6 +13,9 @@ namespace micropolar
   /// The non-empty, trimmed items of @p text between @p separator.
   std::vector<std::string> split_list(const std::string &text, char separator);
 
+  /// @p text as a number; InputError naming @p parameter if it is not one.
+  double parse_number(const std::string &text, const std::string &parameter);
+
   /**
    * Reads @p file_name into @p prm. 'include' lines are resolved relative
    * to the folder of the file that has them (also in included files);

@@ -193,8 +193,14 @@ namespace micropolar::particles
     void   wrap(unsigned int i);
     double shear_offset() const;
 
+    /// Calls f(j) for every particle j != i in the cells around i.
     template <typename PairFunction>
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
+
+    /// Calls f(j, r_ij, v_ij, |r_ij|^2) for every j within the cut-off of i
+    /// (Lees-Edwards minimum image), in the order of the cell lists.
+    template <typename PairFunction>
+    void for_each_pair(unsigned int i, PairFunction &&f) const;
 
     SdpdSettings<dim>   settings;
     Kernel<dim>         kernel;
