@@ -169,13 +169,17 @@ namespace micropolar::particles
             f(j);
         }
     };
-    if constexpr (dim == 2)
+    // layers along z (one in 2D), rows along y (across the sliding
+    // boundary the x position to look at is shifted), columns along x
+    const int ny = n_cells[1], nz = dim == 3 ? n_cells[dim - 1] : 1;
+    const int layers = dim == 3 ? 1 : 0;
+    for (int oz = -layers; oz <= layers; ++oz)
       {
-        const int ny = n_cells[1];
+        const int layer = dim == 3 ? (own[dim - 1] + oz + nz) % nz : 0;
         for (int oy = -1; oy <= 1; ++oy)
           {
             int    row = own[1] + oy;
-            double xs  = x[0]; // where to look along x in that row
+            double xs  = x[0];
             if (row < 0)
               row += ny, xs += offset;
             else if (row >= ny)
@@ -183,28 +187,7 @@ namespace micropolar::particles
             xs -= settings.box_lengths[0] * std::floor(xs / settings.box_lengths[0]);
             const int centre = std::min(nx - 1, static_cast<int>(xs / cell_size[0]));
             for (int ox = -1; ox <= 1; ++ox)
-              visit_cell(((centre + ox + nx) % nx) + nx * row);
-          }
-      }
-    else
-      {
-        const int ny = n_cells[1], nz = n_cells[2];
-        for (int oz = -1; oz <= 1; ++oz)
-          {
-            const int layer = (own[2] + oz + nz) % nz;
-            for (int oy = -1; oy <= 1; ++oy)
-              {
-                int    row = own[1] + oy;
-                double xs  = x[0];
-                if (row < 0)
-                  row += ny, xs += offset;
-                else if (row >= ny)
-                  row -= ny, xs -= offset;
-                xs -= settings.box_lengths[0] * std::floor(xs / settings.box_lengths[0]);
-                const int centre = std::min(nx - 1, static_cast<int>(xs / cell_size[0]));
-                for (int ox = -1; ox <= 1; ++ox)
-                  visit_cell(((centre + ox + nx) % nx) + nx * (row + ny * layer));
-              }
+              visit_cell(((centre + ox + nx) % nx) + nx * (row + ny * layer));
           }
       }
   }
