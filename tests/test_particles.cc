@@ -340,3 +340,73 @@ TEST(SdpdScenes, BadInputNamesTheParameter)
       EXPECT_FALSE(std::filesystem::exists(folder)) << entry;
     }
 }
+
+namespace
+{
+  /// Starting Poiseuille flow between walls at y = 0 and L (Morris et al. 1997).
+  double starting_poiseuille(
+    const double y, const double t, const double F, const double nu, const double L)
+  {
+    double u = F / (2. * nu) * y * (L - y);
+    for (unsigned int n = 0; n < 200; ++n)
+      {
+        const double k = 2. * n + 1.;
+        u -= 4. * F * L * L / (nu * std::pow(M_PI * k, 3)) * std::sin(k * M_PI * y / L) *
+             std::exp(-k * k * M_PI * M_PI * nu * t / (L * L));
+      }
+    return u;
+  }
+
+  /// The relative L2 difference of a profile_NNNN.csv against @p exact(y).
+  template <typename Exact>
+  double profile_error(const std::string &file, Exact &&exact)
+  {
+    const auto profile = micropolar::testing::read_profile(file);
+    const auto y       = micropolar::testing::column(profile, "y"),
+               u       = micropolar::testing::column(profile, "velocity_x");
+    double difference = 0., norm = 0.;
+    for (std::size_t k = 0; k < y.size(); ++k)
+      {
+        difference += std::pow(u[k] - exact(y[k]), 2);
+        norm += std::pow(exact(y[k]), 2);
+      }
+    EXPECT_GT(y.size(), 10u) << file;
+    return std::sqrt(difference / norm);
+  }
+} // namespace
+
+// Body-force-driven flow between walls of frozen particles
+// (prm/sdpd_poiseuille.prm): the profile at t = 2, 5, 40 (nu t / L^2 =
+// 0.05, 0.125, 1) against the series solution, L2 relative error < 2 %.
+TEST(SdpdScenes, StartingPoiseuilleFlowBetweenWalls)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_poiseuille.prm", "sdpd_poiseuille", {}, &code);
+  ASSERT_EQ(code, 0);
+  ASSERT_EQ(s.measure("profiles"), 3.);
+  const double times[] = {2., 5., 40.};
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      const std::string file =
+        "test_output/sdpd_poiseuille/profile_000" + std::to_string(k) + ".csv";
+      const double error = profile_error(
+        file, [&](const double y) { return starting_poiseuille(y, times[k], 0.01, 10., 20.); });
+      EXPECT_LT(error, 0.02) << "t = " << times[k];
+    }
+}
+
+// A moving upper wall: the steady Couette profile u = U y / L within 2 %.
+TEST(SdpdScenes, CouetteFlowBetweenMovingWalls)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_poiseuille.prm",
+                                  "sdpd_couette",
+                                  {{"particles/body force", "0"},
+                                      {"particles/wall velocity", "0.05"},
+                                      {"sampling/profile times", "40"}},
+                                  &code);
+  ASSERT_EQ(code, 0);
+  const double error = profile_error("test_output/sdpd_couette/profile_0000.csv",
+                                     [](const double y) { return 0.05 * y / 20.; });
+  EXPECT_LT(error, 0.02);
+}

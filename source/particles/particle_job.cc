@@ -1,3 +1,5 @@
+#include <deal.II/base/utilities.h>
+
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
@@ -100,6 +102,13 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "Lees-Edwards shear rate: v_x = rate (y - L_y/2) (0: periodic box).");
     prm.declare_entry("body force", "0", Patterns::Anything(), "Per unit mass along x.");
+    prm.declare_entry("walls",
+                      "false",
+                      Patterns::Bool(),
+                      "true: walls of frozen particles (as thick as the cut-off) below y = 0 and "
+                      "above y = L_y with the no-slip treatment of Morris et al. (1997); y is "
+                      "then not periodic.");
+    prm.declare_entry("wall velocity", "0", Patterns::Anything(), "x velocity of the upper wall.");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
     prm.leave_subsection();
@@ -115,6 +124,11 @@ namespace micropolar::particles
     prm.enter_subsection("sampling");
     prm.declare_entry("start", "100", Patterns::Anything(), "First sampled step.");
     prm.declare_entry("interval", "10", Patterns::Anything(), "Steps between samples (>= 1).");
+    prm.declare_entry("profile times",
+                      "",
+                      Patterns::Anything(),
+                      "Times at which the x velocity across y (one bin per lattice row) is "
+                      "written to profile_NNNN.csv, comma-separated, in (0, steps dt].");
     prm.leave_subsection();
 
     prm.enter_subsection("output");
@@ -196,6 +210,12 @@ namespace micropolar::particles
     s.equation_of_state.background_pressure = number(prm, "particles/", "background pressure");
     s.shear_rate                            = number(prm, "particles/", "shear rate");
     s.body_force                            = number(prm, "particles/", "body force");
+    s.walls                                 = prm.get_bool("walls");
+    s.wall_velocity                         = number(prm, "particles/", "wall velocity");
+    require(!s.walls || s.shear_rate == 0.,
+            "particles/shear rate",
+            prm.get("shear rate"),
+            "0 with particles/walls = true (Lees-Edwards images need a periodic y)");
     s.seed    = count(prm, "particles/", "seed", 0, 9223372036854775807UL);
     s.threads = count(prm, "particles/", "threads", 1, 256);
     prm.leave_subsection();
@@ -208,6 +228,16 @@ namespace micropolar::particles
     prm.enter_subsection("sampling");
     sample_start    = count(prm, "sampling/", "start", 0, 1000000000);
     sample_interval = count(prm, "sampling/", "interval", 1, 1000000000);
+    profile_times.clear();
+    for (const auto &item : split_list(prm.get("profile times"), ','))
+      {
+        const double t = parse_number(item, "sampling/profile times");
+        require(t > 0 && t <= steps * s.time_step * (1 + 1e-12),
+                "sampling/profile times",
+                prm.get("profile times"),
+                "times in (0, steps x time step]");
+        profile_times.push_back(t);
+      }
     require(sample_start < steps,
             "sampling/start",
             prm.get("start"),
@@ -249,6 +279,8 @@ namespace micropolar::particles
       s.viscosity         = t.viscosity;
       s.temperature       = t.temperature;
       s.body_force        = t.body_force;
+      s.walls             = t.walls;
+      s.wall_velocity     = t.wall_velocity;
       s.time_step         = t.time_step;
       s.seed              = t.seed;
       s.threads           = t.threads;
@@ -298,9 +330,25 @@ namespace micropolar::particles
       const auto        start = std::chrono::steady_clock::now();
       SdpdAverages<dim> average;
       double            largest_momentum = 0.;
+      unsigned int      profiles         = 0;
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
+          for (const double t : prm.profile_times)
+            if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
+              {
+                const unsigned int bins =
+                  std::lround(s.box_lengths[1] / s.spacing); // one per lattice row
+                const auto         u = system.velocity_profile(bins);
+                std::ostringstream profile;
+                profile << "# time = " << system.time() << "\ny,velocity_x\n";
+                profile.precision(12);
+                for (unsigned int b = 0; b < bins; ++b)
+                  profile << (b + 0.5) * s.box_lengths[1] / bins << ',' << u[b] << '\n';
+                write_file_atomically(dir + "/profile_" + Utilities::int_to_string(profiles++, 4) +
+                                        ".csv",
+                                      profile.str());
+              }
           if (step < prm.sample_start || (step - prm.sample_start) % prm.sample_interval != 0)
             continue;
           const auto T      = system.temperature_ratio();
@@ -386,6 +434,7 @@ namespace micropolar::particles
           summary.set_measure("max_momentum_relative", largest_momentum / scale);
         }
       summary.set_measure("samples", average.samples);
+      summary.set_measure("profiles", profiles);
       summary.set_measure("steps", prm.steps);
       summary.set_measure("time_step", s.time_step);
       summary.set_measure("run_time_s", wall);

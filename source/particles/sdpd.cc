@@ -23,13 +23,19 @@ namespace micropolar::particles
       , random(s.seed)
   {
     mass = s.equation_of_state.reference_density * std::pow(s.spacing, dim);
+    if (s.walls)
+      {
+        wall_thickness = std::ceil(kernel.cutoff() / s.spacing - 1e-12) * s.spacing;
+        cell_origin_y  = -wall_thickness;
+      }
     for (unsigned int d = 0; d < dim; ++d)
       {
-        n_cells[d] = static_cast<unsigned int>(std::floor(s.box_lengths[d] / kernel.cutoff()));
+        const double length = s.box_lengths[d] + (d == 1 ? 2. * wall_thickness : 0.);
+        n_cells[d]          = static_cast<unsigned int>(std::floor(length / kernel.cutoff()));
         if (n_cells[d] < 3)
           throw std::invalid_argument("the box must be at least three kernel cut-offs long in "
                                       "every direction");
-        cell_size[d] = s.box_lengths[d] / n_cells[d];
+        cell_size[d] = length / n_cells[d];
       }
   }
 
@@ -54,6 +60,14 @@ namespace micropolar::particles
           static_cast<unsigned int>(std::lround(settings.box_lengths[d] / settings.spacing));
         n *= counts[d];
       }
+    n_fluid = n;
+    // walls: layers of frozen particles on the same lattice below y = 0
+    // and above y = L_y, as thick as the cut-off
+    const unsigned int layers =
+      settings.walls ? static_cast<unsigned int>(std::lround(wall_thickness / settings.spacing))
+                     : 0;
+    const unsigned int per_layer = n_fluid / counts[1];
+    n += 2 * layers * per_layer;
     position.assign(dim * n, 0.);
     velocity.assign(dim * n, 0.);
     force.assign(dim * n, 0.);
@@ -62,7 +76,7 @@ namespace micropolar::particles
     pressure.assign(n, 0.);
     virial.assign(dim * dim * n, 0.);
     const double thermal = std::sqrt(settings.temperature / mass);
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       {
         unsigned int rest = i;
         for (unsigned int d = 0; d < dim; ++d)
@@ -73,18 +87,40 @@ namespace micropolar::particles
             velocity[dim * i + d] = thermal * random.normal(~std::uint64_t(0), i, 0, d);
           }
       }
+    for (unsigned int k = 0; k < n - n_fluid; ++k)
+      {
+        const unsigned int i        = n_fluid + k;
+        const unsigned int layer    = k / per_layer;
+        const unsigned int in_layer = k % per_layer;
+        const bool         upper    = layer >= layers;
+        const unsigned int depth    = upper ? layer - layers : layer;
+        unsigned int       rest     = in_layer;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            if (d == 1)
+              {
+                position[dim * i + 1] =
+                  upper ? settings.box_lengths[1] + (depth + 0.5) * settings.spacing
+                        : -(depth + 0.5) * settings.spacing;
+                continue;
+              }
+            position[dim * i + d] = (rest % counts[d] + 0.5) * settings.box_lengths[d] / counts[d];
+            rest /= counts[d];
+          }
+        velocity[dim * i] = upper ? settings.wall_velocity : 0.;
+      }
     // zero total momentum, then the shear profile
     for (unsigned int d = 0; d < dim; ++d)
       {
         double mean = 0.;
-        for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int i = 0; i < n_fluid; ++i)
           mean += velocity[dim * i + d];
-        mean /= n;
-        for (unsigned int i = 0; i < n; ++i)
+        mean /= n_fluid;
+        for (unsigned int i = 0; i < n_fluid; ++i)
           velocity[dim * i + d] -= mean;
       }
     if (settings.shear_rate != 0.)
-      for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int i = 0; i < n_fluid; ++i)
         velocity[dim * i] +=
           settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
     step_count = 0;
@@ -115,6 +151,8 @@ namespace micropolar::particles
       }
     for (unsigned int d = 0; d < dim; ++d)
       {
+        if (d == 1 && settings.walls)
+          continue; // the walls hold the fluid in 0 < y < L_y
         const double l = settings.box_lengths[d];
         x[d] -= l * std::floor(x[d] / l);
         if (x[d] >= l) // round-off of the floor
@@ -135,8 +173,9 @@ namespace micropolar::particles
         unsigned int index = 0, stride = 1;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            const unsigned int c = std::min(
-              n_cells[d] - 1, static_cast<unsigned int>(position[dim * i + d] / cell_size[d]));
+            const double       y = position[dim * i + d] - (d == 1 ? cell_origin_y : 0.);
+            const unsigned int c =
+              std::min(n_cells[d] - 1, static_cast<unsigned int>(std::max(y, 0.) / cell_size[d]));
             index += c * stride;
             stride *= n_cells[d];
           }
@@ -157,7 +196,9 @@ namespace micropolar::particles
     const double        *x = &position[dim * i];
     std::array<int, dim> own{};
     for (unsigned int d = 0; d < dim; ++d)
-      own[d] = std::min<int>(n_cells[d] - 1, static_cast<int>(x[d] / cell_size[d]));
+      own[d] = std::min<int>(
+        n_cells[d] - 1,
+        static_cast<int>(std::max(x[d] - (d == 1 ? cell_origin_y : 0.), 0.) / cell_size[d]));
     const double offset = shear_offset();
     const int    nx     = n_cells[0];
 
@@ -180,6 +221,8 @@ namespace micropolar::particles
           {
             int    row = own[1] + oy;
             double xs  = x[0];
+            if ((row < 0 || row >= ny) && settings.walls)
+              continue; // walls: y is not periodic
             if (row < 0)
               row += ny, xs += offset;
             else if (row >= ny)
@@ -210,7 +253,8 @@ namespace micropolar::particles
                       offset,
                       jump,
                       r,
-                      v);
+                      v,
+                      !settings.walls);
       double r2 = 0.;
       for (unsigned int d = 0; d < dim; ++d)
         r2 += r[d] * r[d];
@@ -225,7 +269,7 @@ namespace micropolar::particles
   {
     const double self = kernel.value(0.);
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double sum = self;
         for_each_pair(i, [&](unsigned int, const double *, const double *, const double r2) {
@@ -251,19 +295,36 @@ namespace micropolar::particles
     const double noise_a     = 4. * kT * a,
                  noise_b     = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
     const std::uint64_t step = step_count;
+    const double        ly   = settings.box_lengths[1];
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double f[dim]             = {};
         f[0]                      = mass * settings.body_force;
         double       w[dim * dim] = {};
         const double pi_term      = pressure[i];
         for_each_pair(
-          i, [&](const unsigned int j, const double *r, const double *v, const double r2) {
+          i, [&](const unsigned int j, const double *r, const double *relative, const double r2) {
+            const bool   wall     = j >= n_fluid;
             const double distance = std::sqrt(r2);
             const double F        = kernel.gradient_factor(distance);
-            const double gamma    = F * inverse_density[i] * inverse_density[j];
-            double       e[dim], ev = 0.;
+            // a wall particle takes the density and pressure of the fluid
+            // particle it meets, and (Morris et al. 1997) a velocity
+            // extrapolated across the wall surface: v_ij = beta (v_i - v_wall),
+            // beta = min(1.5, 1 + d_wall / d_fluid) with the distances to the surface
+            const double gamma = F * inverse_density[i] * inverse_density[wall ? i : j];
+            double       beta  = 1.;
+            if (wall)
+              {
+                const double yi = position[dim * i + 1], yj = position[dim * j + 1];
+                const double fluid_distance = yj < 0 ? yi : ly - yi;
+                const double wall_distance  = yj < 0 ? -yj : yj - ly;
+                beta = 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
+              }
+            double v[dim];
+            for (unsigned int d = 0; d < dim; ++d)
+              v[d] = beta * relative[d];
+            double e[dim], ev = 0.;
             for (unsigned int d = 0; d < dim; ++d)
               {
                 e[d] = r[d] / distance;
@@ -273,9 +334,9 @@ namespace micropolar::particles
             const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
             double              traceless[dim], trace;
             internal::pair_noise<dim>(key, e, dt, traceless, trace);
-            const double A            = std::sqrt(noise_a * gamma);
-            const double B            = dim == 2 ? 0. : std::sqrt(noise_b * gamma);
-            const double conservative = (pi_term + pressure[j]) * F;
+            const double A            = std::sqrt(noise_a * beta * gamma);
+            const double B            = dim == 2 ? 0. : std::sqrt(noise_b * beta * gamma);
+            const double conservative = (pi_term + (wall ? pi_term : pressure[j])) * F;
             for (unsigned int p = 0; p < dim; ++p)
               {
                 const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
@@ -296,17 +357,18 @@ namespace micropolar::particles
   void SdpdSystem<dim>::step()
   {
     const double dt = settings.time_step, half = 0.5 * dt / mass;
-    for (unsigned int k = 0; k < dim * n; ++k)
+    // only the fluid moves; wall particles are frozen
+    for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
-    for (unsigned int k = 0; k < dim * n; ++k)
+    for (unsigned int k = 0; k < dim * n_fluid; ++k)
       position[k] += dt * velocity[k];
     ++step_count;
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       wrap(i);
     build_cells();
     compute_density();
     compute_forces();
-    for (unsigned int k = 0; k < dim * n; ++k)
+    for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
   }
 
@@ -314,7 +376,7 @@ namespace micropolar::particles
   double SdpdSystem<dim>::mean_neighbours() const
   {
     double total = 0.;
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       for_each_pair(i, [&](unsigned int, const double *, const double *, double) { total += 1.; });
     return total / n;
   }
@@ -323,7 +385,7 @@ namespace micropolar::particles
   std::array<double, dim> SdpdSystem<dim>::total_momentum() const
   {
     std::array<double, dim> p{};
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       for (unsigned int d = 0; d < dim; ++d)
         p[d] +=
           mass *
@@ -341,7 +403,7 @@ namespace micropolar::particles
     for (unsigned int d = 0; d < dim; ++d)
       volume *= settings.box_lengths[d];
     std::array<std::array<double, dim>, dim> P{};
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double u[dim];
         for (unsigned int d = 0; d < dim; ++d)
@@ -369,7 +431,7 @@ namespace micropolar::particles
     // N - 1 degrees of freedom per component: the total momentum is fixed
     for (unsigned int d = 0; d < dim; ++d)
       ratio[d] =
-        settings.temperature > 0 ? P[d][d] * volume / ((n - 1.) * settings.temperature) : 0.;
+        settings.temperature > 0 ? P[d][d] * volume / ((n_fluid - 1.) * settings.temperature) : 0.;
     return ratio;
   }
 
@@ -388,7 +450,7 @@ namespace micropolar::particles
   double SdpdSystem<dim>::force_time_step() const
   {
     double largest = 0.;
-    for (unsigned int i = 0; i < n; ++i)
+    for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double f2 = 0.;
         for (unsigned int d = 0; d < dim; ++d)
@@ -398,6 +460,25 @@ namespace micropolar::particles
     largest = std::sqrt(largest);
     return largest > 0 ? 0.25 * std::sqrt(kernel.cutoff() * mass / largest)
                        : std::numeric_limits<double>::infinity();
+  }
+
+  template <int dim>
+  std::vector<double> SdpdSystem<dim>::velocity_profile(const unsigned int bins) const
+  {
+    std::vector<double> sum(bins, 0.), count(bins, 0.);
+    const double        ly = settings.box_lengths[1];
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        const double y = position[dim * i + 1];
+        if (y < 0 || y >= ly)
+          continue;
+        const unsigned int b = std::min(bins - 1, static_cast<unsigned int>(y / ly * bins));
+        sum[b] += velocity[dim * i];
+        count[b] += 1.;
+      }
+    for (unsigned int b = 0; b < bins; ++b)
+      sum[b] = count[b] > 0 ? sum[b] / count[b] : 0.;
+    return sum;
   }
 
   template class SdpdSystem<2>;

@@ -6,6 +6,7 @@
 #include <micropolar/particles/sdpd.h>
 
 #include <string>
+#include <vector>
 
 namespace micropolar::particles
 {
@@ -17,18 +18,19 @@ namespace micropolar::particles
    */
   struct ParticleParameters
   {
-    unsigned int    dimension = 2;
-    std::string     scene_name;
-    SdpdSettings<3> settings; // box_lengths[2] unused in 2D
-    std::string     kernel_name            = "lucy";
-    std::string     equation_of_state_name = "linear";
-    unsigned int    steps                  = 1000;
-    unsigned int    sample_start           = 100;
-    unsigned int    sample_interval        = 10;
-    std::string     output_directory;
-    bool            replace_existing_output = true;
-    bool            progress                = true;
-    std::string     parameter_file;
+    unsigned int        dimension = 2;
+    std::string         scene_name;
+    SdpdSettings<3>     settings; // box_lengths[2] unused in 2D
+    std::string         kernel_name            = "lucy";
+    std::string         equation_of_state_name = "linear";
+    unsigned int        steps                  = 1000;
+    unsigned int        sample_start           = 100;
+    unsigned int        sample_interval        = 10;
+    std::vector<double> profile_times; ///< times of the velocity profiles (profile_NNNN.csv)
+    std::string         output_directory;
+    bool                replace_existing_output = true;
+    bool                progress                = true;
+    std::string         parameter_file;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

@@ -23,14 +23,17 @@ namespace micropolar::particles
                            const double                   offset,
                            const double                   jump,
                            double                        *r,
-                           double                        *v)
+                           double                        *v,
+                           const bool                     periodic_y = true)
     {
       for (unsigned int d = 0; d < dim; ++d)
         {
           r[d] = xi[d] - xj[d];
           v[d] = vi[d] - vj[d];
         }
-      if (r[1] > 0.5 * box[1])
+      if (!periodic_y)
+        ;
+      else if (r[1] > 0.5 * box[1])
         {
           r[1] -= box[1];
           r[0] -= offset;
@@ -110,9 +113,11 @@ namespace micropolar::particles
   template <int dim>
   struct SdpdSettings
   {
-    std::array<double, dim>    box_lengths{};
-    double                     shear_rate   = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
-    double                     spacing      = 1.; ///< initial lattice spacing
+    std::array<double, dim> box_lengths{};
+    double                  shear_rate = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    bool   walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
+    double wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
+    double spacing       = 1.;    ///< initial lattice spacing
     typename Kernel<dim>::Type kernel       = Kernel<dim>::Type::lucy;
     double                     cutoff_ratio = 3.; ///< kernel cut-off / spacing
     EquationOfState            equation_of_state;
@@ -164,9 +169,13 @@ namespace micropolar::particles
     std::uint64_t steps() const { return step_count; }
     double        time() const { return step_count * settings.time_step; }
 
-    unsigned int n_particles() const { return n; }
-    double       particle_mass() const { return mass; }
-    double       mean_neighbours() const;
+    /// The fluid particles (wall particles come after them in the arrays).
+    unsigned int n_particles() const { return n_fluid; }
+
+    /// Mean x velocity of the fluid in @p bins slabs across 0 < y < L_y.
+    std::vector<double> velocity_profile(unsigned int bins) const;
+    double              particle_mass() const { return mass; }
+    double              mean_neighbours() const;
 
     /// Total momentum (per component) relative to the shear profile's.
     std::array<double, dim> total_momentum() const;
@@ -205,9 +214,12 @@ namespace micropolar::particles
     SdpdSettings<dim>   settings;
     Kernel<dim>         kernel;
     CounterRandom       random;
-    unsigned int        n          = 0;
-    double              mass       = 0.;
-    std::uint64_t       step_count = 0;
+    unsigned int        n              = 0; // fluid + wall particles
+    unsigned int        n_fluid        = 0;
+    double              wall_thickness = 0.; // layers of frozen particles: at least a cut-off
+    double              cell_origin_y  = 0.; // lowest y of the cell grid
+    double              mass           = 0.;
+    std::uint64_t       step_count     = 0;
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;
     std::vector<double> virial; // per particle, dim x dim, half of its pairs
