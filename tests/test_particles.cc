@@ -410,3 +410,31 @@ TEST(SdpdScenes, CouetteFlowBetweenMovingWalls)
                                      [](const double y) { return 0.05 * y / 20.; });
   EXPECT_LT(error, 0.02);
 }
+
+// One rigid disk in Lees-Edwards shear (prm/sdpd_sphere_in_shear.prm,
+// central viscous force): it rotates at half the vorticity within 3 %.
+TEST(SdpdScenes, RigidDiskRotatesAtHalfTheVorticity)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_sphere_in_shear.prm", "sdpd_disk", {}, &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_NEAR(s.measure("body_spin_over_half_vorticity_0"), 1., 0.03);
+  EXPECT_NEAR(s.measure("body_angular_velocity_0"), -0.05, 0.0015);
+}
+
+// Rigid disks are 2D bodies: a 3D file with one is refused, naming the entry.
+TEST(SdpdScenes, RigidDisksOnlyIn2D)
+{
+  try
+    {
+      run_particles("prm/sdpd_sphere_in_shear.prm",
+                    "sdpd_disk_3d",
+                    {{"dimension", "3"}, {"particles/box", "32, 32, 32"}});
+      ADD_FAILURE() << "no error";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_EQ(e.parameter(), "particles/rigid disks");
+    }
+  EXPECT_FALSE(std::filesystem::exists("test_output/sdpd_disk_3d"));
+}

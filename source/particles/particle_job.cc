@@ -109,6 +109,17 @@ namespace micropolar::particles
                       "above y = L_y with the no-slip treatment of Morris et al. (1997); y is "
                       "then not periodic.");
     prm.declare_entry("wall velocity", "0", Patterns::Anything(), "x velocity of the upper wall.");
+    prm.declare_entry("viscous force",
+                      "espanol-revenga",
+                      Patterns::Anything(),
+                      "espanol-revenga (a v_ij + b e(e.v_ij), zero bulk viscosity) or central "
+                      "(along e only: conserves angular momentum, bulk viscosity eta (D+2)/D; "
+                      "needed for the rotation of suspended bodies).");
+    prm.declare_entry("rigid disks",
+                      "",
+                      Patterns::Anything(),
+                      "2D only: 'x, y, radius; ...': the lattice particles inside each disk "
+                      "move as one rigid body under the summed force and torque.");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
     prm.leave_subsection();
@@ -212,6 +223,30 @@ namespace micropolar::particles
     s.body_force                            = number(prm, "particles/", "body force");
     s.walls                                 = prm.get_bool("walls");
     s.wall_velocity                         = number(prm, "particles/", "wall velocity");
+    {
+      const std::string viscous = trim(prm.get("viscous force"));
+      require(viscous == "espanol-revenga" || viscous == "central",
+              "particles/viscous force",
+              viscous,
+              "espanol-revenga, central");
+      s.central_viscous_force = viscous == "central";
+    }
+    s.bodies.clear();
+    for (const auto &item : split_list(prm.get("rigid disks"), ';'))
+      {
+        const auto        parts   = split_list(item, ',');
+        const std::string allowed = "'x, y, radius; ...' inside the box, radius > spacing, 2D";
+        require(parts.size() == 3 && dimension == 2, "particles/rigid disks", item, allowed);
+        std::array<double, 3> disk{};
+        for (unsigned int k = 0; k < 3; ++k)
+          disk[k] = parse_number(parts[k], "particles/rigid disks");
+        require(disk[2] > s.spacing && disk[0] >= 0 && disk[0] < s.box_lengths[0] && disk[1] >= 0 &&
+                  disk[1] < s.box_lengths[1],
+                "particles/rigid disks",
+                item,
+                allowed);
+        s.bodies.push_back(disk);
+      }
     require(!s.walls || s.shear_rate == 0.,
             "particles/shear rate",
             prm.get("shear rate"),
@@ -271,19 +306,21 @@ namespace micropolar::particles
       const auto       &t = prm.settings;
       for (unsigned int d = 0; d < dim; ++d)
         s.box_lengths[d] = t.box_lengths[d];
-      s.shear_rate        = t.shear_rate;
-      s.spacing           = t.spacing;
-      s.kernel            = Kernel<dim>::type_from_name(prm.kernel_name);
-      s.cutoff_ratio      = t.cutoff_ratio;
-      s.equation_of_state = t.equation_of_state;
-      s.viscosity         = t.viscosity;
-      s.temperature       = t.temperature;
-      s.body_force        = t.body_force;
-      s.walls             = t.walls;
-      s.wall_velocity     = t.wall_velocity;
-      s.time_step         = t.time_step;
-      s.seed              = t.seed;
-      s.threads           = t.threads;
+      s.shear_rate            = t.shear_rate;
+      s.spacing               = t.spacing;
+      s.kernel                = Kernel<dim>::type_from_name(prm.kernel_name);
+      s.cutoff_ratio          = t.cutoff_ratio;
+      s.equation_of_state     = t.equation_of_state;
+      s.viscosity             = t.viscosity;
+      s.temperature           = t.temperature;
+      s.body_force            = t.body_force;
+      s.walls                 = t.walls;
+      s.bodies                = t.bodies;
+      s.central_viscous_force = t.central_viscous_force;
+      s.wall_velocity         = t.wall_velocity;
+      s.time_step             = t.time_step;
+      s.seed                  = t.seed;
+      s.threads               = t.threads;
 
       SdpdSystem<dim> system(s);
       // the time step against the sound-speed and viscous limits, before
@@ -327,10 +364,11 @@ namespace micropolar::particles
       csv << '\n';
       csv.precision(10);
 
-      const auto        start = std::chrono::steady_clock::now();
-      SdpdAverages<dim> average;
-      double            largest_momentum = 0.;
-      unsigned int      profiles         = 0;
+      const auto          start = std::chrono::steady_clock::now();
+      SdpdAverages<dim>   average;
+      double              largest_momentum = 0.;
+      unsigned int        profiles         = 0;
+      std::vector<double> body_spin(system.n_bodies(), 0.);
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
@@ -370,6 +408,8 @@ namespace micropolar::particles
               return 3;
             }
           ++average.samples;
+          for (unsigned int b = 0; b < system.n_bodies(); ++b)
+            body_spin[b] += system.body_angular_velocity(b);
           csv << step << ',' << system.time();
           for (unsigned int d = 0; d < dim; ++d)
             {
@@ -432,6 +472,14 @@ namespace micropolar::particles
                                std::sqrt(system.particle_mass() * std::max(s.temperature, 1e-300));
           summary.set_measure("max_momentum", largest_momentum);
           summary.set_measure("max_momentum_relative", largest_momentum / scale);
+        }
+      for (unsigned int b = 0; b < system.n_bodies(); ++b)
+        {
+          const double w = body_spin[b] / average.samples;
+          summary.set_measure("body_angular_velocity_" + std::to_string(b), w);
+          if (s.shear_rate != 0.) // half the vorticity of v_x = rate y is -rate/2
+            summary.set_measure("body_spin_over_half_vorticity_" + std::to_string(b),
+                                w / (-0.5 * s.shear_rate));
         }
       summary.set_measure("samples", average.samples);
       summary.set_measure("profiles", profiles);

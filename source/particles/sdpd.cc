@@ -123,6 +123,42 @@ namespace micropolar::particles
       for (unsigned int i = 0; i < n_fluid; ++i)
         velocity[dim * i] +=
           settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+    // rigid disks: the lattice particles inside, moving with the flow at the
+    // centre, not rotating
+    body_of.assign(n, -1);
+    bodies.clear();
+    for (const auto &spec : settings.bodies)
+      {
+        Body body;
+        for (unsigned int i = 0; i < n_fluid; ++i)
+          {
+            double r2 = 0.;
+            for (unsigned int d = 0; d < 2; ++d)
+              r2 += std::pow(position[dim * i + d] - spec[d], 2);
+            if (r2 < spec[2] * spec[2])
+              {
+                body_of[i] = bodies.size();
+                body.members.push_back(i);
+              }
+          }
+        if (body.members.empty())
+          throw std::invalid_argument("a rigid body has no lattice particle inside");
+        for (const unsigned int i : body.members)
+          for (unsigned int d = 0; d < dim; ++d)
+            body.centre[d] += position[dim * i + d] / body.members.size();
+        body.mass = mass * body.members.size();
+        for (const unsigned int i : body.members)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              const double offset = position[dim * i + d] - body.centre[d];
+              body.offsets.push_back(offset);
+              if (d < 2)
+                body.inertia += mass * offset * offset;
+            }
+        body.velocity[0] = settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
+        place_body_members(body);
+        bodies.push_back(body);
+      }
     step_count = 0;
     build_cells();
     compute_density();
@@ -239,7 +275,8 @@ namespace micropolar::particles
 
   template <int dim>
   template <typename PairFunction>
-  void SdpdSystem<dim>::for_each_pair(const unsigned int i, PairFunction &&f) const
+  void
+  SdpdSystem<dim>::for_each_pair(const unsigned int i, PairFunction &&f, const bool same_body) const
   {
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     const double h2 = kernel.cutoff() * kernel.cutoff();
@@ -258,7 +295,7 @@ namespace micropolar::particles
       double r2 = 0.;
       for (unsigned int d = 0; d < dim; ++d)
         r2 += r[d] * r[d];
-      if (r2 < h2 && r2 > 0.)
+      if (r2 < h2 && r2 > 0. && (same_body || body_of[i] < 0 || body_of[i] != body_of[j]))
         f(j, r, v, r2);
     });
   }
@@ -272,9 +309,12 @@ namespace micropolar::particles
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double sum = self;
-        for_each_pair(i, [&](unsigned int, const double *, const double *, const double r2) {
-          sum += kernel.value(std::sqrt(r2));
-        });
+        for_each_pair(
+          i,
+          [&](unsigned int, const double *, const double *, const double r2) {
+            sum += kernel.value(std::sqrt(r2));
+          },
+          true);
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
         // stored as p_i / d_i^2, the form the pair force uses
@@ -290,8 +330,10 @@ namespace micropolar::particles
     // viscous pair force -gamma (a v_ij + b e (e.v_ij)), gamma = F/(d_i d_j),
     // and the random force (A dW_sym_traceless + B tr(dW)/D) e / dt with
     // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md)
-    const double D = dim;
-    const double a = eta * (D + 2.) / D, b = eta * (D + 2.) * (D - 2.) / D;
+    const double D           = dim;
+    const bool   central     = settings.central_viscous_force;
+    const double a           = central ? 0. : eta * (D + 2.) / D;
+    const double b           = central ? 2. * (D + 2.) * eta : eta * (D + 2.) * (D - 2.) / D;
     const double noise_a     = 4. * kT * a,
                  noise_b     = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
     const std::uint64_t step = step_count;
@@ -334,8 +376,14 @@ namespace micropolar::particles
             const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
             double              traceless[dim], trace;
             internal::pair_noise<dim>(key, e, dt, traceless, trace);
-            const double A            = std::sqrt(noise_a * beta * gamma);
-            const double B            = dim == 2 ? 0. : std::sqrt(noise_b * beta * gamma);
+            double A = std::sqrt(noise_a * beta * gamma);
+            double B = dim == 2 ? 0. : std::sqrt(noise_b * beta * gamma);
+            if (central) // one scalar increment along e: variance 2 kT gamma b dt
+              {
+                A     = 0.;
+                B     = std::sqrt(2. * kT * b * beta * gamma);
+                trace = D * std::sqrt(dt) * CounterRandom::centred(key, 15);
+              }
             const double conservative = (pi_term + (wall ? pi_term : pressure[j])) * F;
             for (unsigned int p = 0; p < dim; ++p)
               {
@@ -357,19 +405,89 @@ namespace micropolar::particles
   void SdpdSystem<dim>::step()
   {
     const double dt = settings.time_step, half = 0.5 * dt / mass;
-    // only the fluid moves; wall particles are frozen
+    // only the fluid moves; wall particles are frozen; body members follow
+    // their body (translation and rotation by velocity Verlet too)
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
+    kick_bodies(0.5 * dt);
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       position[k] += dt * velocity[k];
+    for (auto &body : bodies)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          body.centre[d] += dt * body.velocity[d];
+        body.centre[0] -=
+          settings.box_lengths[0] * std::floor(body.centre[0] / settings.box_lengths[0]);
+        body.angle += dt * body.angular_velocity;
+        place_body_members(body);
+      }
     ++step_count;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      wrap(i);
+      if (body_of[i] < 0)
+        wrap(i);
     build_cells();
     compute_density();
     compute_forces();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
+    kick_bodies(0.5 * dt);
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::place_body_members(Body &body)
+  {
+    const double c = std::cos(body.angle), s = std::sin(body.angle);
+    for (std::size_t k = 0; k < body.members.size(); ++k)
+      {
+        const unsigned int i  = body.members[k];
+        const double      *o  = &body.offsets[dim * k];
+        const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
+        position[dim * i]     = body.centre[0] + rx;
+        position[dim * i + 1] = body.centre[1] + ry;
+        position[dim * i] -=
+          settings.box_lengths[0] * std::floor(position[dim * i] / settings.box_lengths[0]);
+        velocity[dim * i]     = body.velocity[0] - body.angular_velocity * ry;
+        velocity[dim * i + 1] = body.velocity[1] + body.angular_velocity * rx;
+        for (unsigned int d = 2; d < dim; ++d)
+          {
+            position[dim * i + d] = body.centre[d] + o[d];
+            velocity[dim * i + d] = body.velocity[d];
+          }
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::kick_bodies(const double dt)
+  {
+    // force and torque (about z) from the members' forces, then the
+    // members' velocities from the body's (the velocity-Verlet half kick)
+    for (auto &body : bodies)
+      {
+        double       total[dim] = {}, torque = 0.;
+        const double c = std::cos(body.angle), s = std::sin(body.angle);
+        for (std::size_t k = 0; k < body.members.size(); ++k)
+          {
+            const unsigned int i  = body.members[k];
+            const double      *o  = &body.offsets[dim * k];
+            const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
+            for (unsigned int d = 0; d < dim; ++d)
+              total[d] += force[dim * i + d];
+            torque += rx * force[dim * i + 1] - ry * force[dim * i];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          body.velocity[d] += dt * total[d] / body.mass;
+        body.angular_velocity += dt * torque / body.inertia;
+        for (std::size_t k = 0; k < body.members.size(); ++k)
+          {
+            const unsigned int i  = body.members[k];
+            const double      *o  = &body.offsets[dim * k];
+            const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
+            velocity[dim * i]     = body.velocity[0] - body.angular_velocity * ry;
+            velocity[dim * i + 1] = body.velocity[1] + body.angular_velocity * rx;
+            for (unsigned int d = 2; d < dim; ++d)
+              velocity[dim * i + d] = body.velocity[d];
+          }
+      }
   }
 
   template <int dim>
@@ -378,7 +496,7 @@ namespace micropolar::particles
     double total = 0.;
     for (unsigned int i = 0; i < n_fluid; ++i)
       for_each_pair(i, [&](unsigned int, const double *, const double *, double) { total += 1.; });
-    return total / n;
+    return total / n_fluid;
   }
 
   template <int dim>

@@ -115,6 +115,13 @@ namespace micropolar::particles
   {
     std::array<double, dim> box_lengths{};
     double                  shear_rate = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    /// rigid disks (2D): centre x, centre y, radius; the lattice particles
+    /// inside move as one body
+    std::vector<std::array<double, 3>> bodies;
+    /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
+    /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
+    /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
+    bool   central_viscous_force = false;
     bool   walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
     double wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
     double spacing       = 1.;    ///< initial lattice spacing
@@ -172,6 +179,11 @@ namespace micropolar::particles
     /// The fluid particles (wall particles come after them in the arrays).
     unsigned int n_particles() const { return n_fluid; }
 
+    /// Angular velocity of rigid body @p b (2D: about z).
+    double body_angular_velocity(unsigned int b) const { return bodies[b].angular_velocity; }
+
+    unsigned int n_bodies() const { return bodies.size(); }
+
     /// Mean x velocity of the fluid in @p bins slabs across 0 < y < L_y.
     std::vector<double> velocity_profile(unsigned int bins) const;
     double              particle_mass() const { return mass; }
@@ -207,19 +219,35 @@ namespace micropolar::particles
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
 
     /// Calls f(j, r_ij, v_ij, |r_ij|^2) for every j within the cut-off of i
-    /// (Lees-Edwards minimum image), in the order of the cell lists.
+    /// (Lees-Edwards minimum image), in the order of the cell lists. Pairs
+    /// inside one rigid body are left out unless @p same_body (the density
+    /// counts them; forces between them do nothing to a rigid body).
     template <typename PairFunction>
-    void for_each_pair(unsigned int i, PairFunction &&f) const;
+    void for_each_pair(unsigned int i, PairFunction &&f, bool same_body = false) const;
 
-    SdpdSettings<dim>   settings;
-    Kernel<dim>         kernel;
-    CounterRandom       random;
-    unsigned int        n              = 0; // fluid + wall particles
-    unsigned int        n_fluid        = 0;
-    double              wall_thickness = 0.; // layers of frozen particles: at least a cut-off
-    double              cell_origin_y  = 0.; // lowest y of the cell grid
-    double              mass           = 0.;
-    std::uint64_t       step_count     = 0;
+    SdpdSettings<dim> settings;
+    Kernel<dim>       kernel;
+    CounterRandom     random;
+    unsigned int      n              = 0; // fluid + wall particles
+    unsigned int      n_fluid        = 0;
+    double            wall_thickness = 0.; // layers of frozen particles: at least a cut-off
+    double            cell_origin_y  = 0.; // lowest y of the cell grid
+    double            mass           = 0.;
+    std::uint64_t     step_count     = 0;
+    /// A rigid disk: its member particles, their offsets from the centre at
+    /// angle 0, and its translation and rotation.
+    struct Body
+    {
+      std::vector<unsigned int> members;
+      std::vector<double>       offsets; // dim per member
+      double                    centre[dim] = {}, velocity[dim] = {};
+      double                    angle = 0., angular_velocity = 0., mass = 0., inertia = 0.;
+    };
+    std::vector<Body> bodies;
+    std::vector<int>  body_of; // body of a particle, -1 for the fluid and walls
+    void              place_body_members(Body &body);
+    void              kick_bodies(double dt);
+
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;
     std::vector<double> virial; // per particle, dim x dim, half of its pairs
