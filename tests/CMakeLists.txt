@@ -36,6 +36,14 @@ set_tests_properties(mpi_consistency_np2 PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
   TIMEOUT 900)
 
+# Independent particle states over two ranks.
+add_test(NAME particle_states_np2
+         COMMAND ${MPIEXEC_PROGRAM} --oversubscribe -np 2 $<TARGET_FILE:test_particles> --gtest_filter=SdpdStates.*
+         WORKING_DIRECTORY ${_work})
+set_tests_properties(particle_states_np2 PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  TIMEOUT 900)
+
 # Every parameter file of prm/ and benchmarks/ parses and checks.
 file(GLOB_RECURSE _prm_files RELATIVE ${CMAKE_SOURCE_DIR}
      ${CMAKE_SOURCE_DIR}/prm/*.prm ${CMAKE_SOURCE_DIR}/benchmarks/*.prm)

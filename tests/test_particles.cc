@@ -41,7 +41,8 @@ namespace
   Summary run_particles(const std::string                        &prm_file,
                         const std::string                        &name,
                         const std::map<std::string, std::string> &changes = {},
-                        int                                      *code    = nullptr)
+                        int                                      *code    = nullptr,
+                        MPI_Comm                                  comm    = MPI_COMM_SELF)
   {
     dealii::ParameterHandler handler;
     ParticleParameters::declare(handler);
@@ -54,7 +55,7 @@ namespace
     prm.parameter_file = prm_file;
     prm.parse(handler);
     Summary   summary;
-    const int c = run_particle_job(prm, handler, &summary);
+    const int c = run_particle_job(prm, handler, comm, &summary);
     if (code)
       *code = c;
     return summary;
@@ -437,4 +438,30 @@ TEST(SdpdScenes, RigidDisksOnlyIn2D)
       EXPECT_EQ(e.parameter(), "particles/rigid disks");
     }
   EXPECT_FALSE(std::filesystem::exists("test_output/sdpd_disk_3d"));
+}
+
+// Several independent states (seeds 1, 2, 3) spread over the MPI ranks
+// (ctest runs this under mpirun -np 2 as well): each writes its folder, and
+// summary.json holds the mean over the states and its standard error.
+TEST(SdpdStates, IndependentStatesOverRanks)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_equilibrium.prm",
+                                  "sdpd_states",
+                                  {{"particles/states", "3"},
+                                      {"particles/box", "16, 16"},
+                                      {"particles/threads", "1"},
+                                      {"time stepping/steps", "1500"}},
+                                  &code,
+                                  MPI_COMM_WORLD);
+  EXPECT_EQ(code, 0);
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    return;
+  EXPECT_EQ(s.measure("states"), 3.);
+  EXPECT_NEAR(s.measure("temperature_ratio_x"), 1., 0.03);
+  EXPECT_GT(s.measure("temperature_ratio_x_standard_error"), 0.);
+  EXPECT_LT(s.measure("temperature_ratio_x_standard_error"), 0.03);
+  for (const std::string k : {"0000", "0001", "0002"})
+    EXPECT_TRUE(std::filesystem::exists("test_output/sdpd_states/state_" + k + "/summary.json"))
+      << k;
 }

@@ -99,8 +99,8 @@ int main(int argc, char **argv)
                     std::cout << file << ": ok" << std::endl;
                   continue;
                 }
-              // one state per run; several states run as several processes
-              code = rank0 ? particles::run_particle_job(prm, handler) : exit_success;
+              // one state runs on rank 0; several states spread over the ranks
+              code = particles::run_particle_job(prm, handler, comm);
               continue;
             }
           const Parameters prm = read_and_check(handler, file);

@@ -1,3 +1,4 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
 #include <micropolar/core/input_error.h>
@@ -5,6 +6,9 @@
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/particles/particle_job.h>
 
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/vector.hpp>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -122,6 +126,11 @@ namespace micropolar::particles
                       "move as one rigid body under the summed force and torque.");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
+    prm.declare_entry("states",
+                      "1",
+                      Patterns::Anything(),
+                      "Independent states with seeds seed, seed + 1, ... (1..10000), spread "
+                      "over the MPI ranks; summary.json averages their measures.");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -253,11 +262,26 @@ namespace micropolar::particles
             "0 with particles/walls = true (Lees-Edwards images need a periodic y)");
     s.seed    = count(prm, "particles/", "seed", 0, 9223372036854775807UL);
     s.threads = count(prm, "particles/", "threads", 1, 256);
+    states    = count(prm, "particles/", "states", 1, 10000);
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
     s.time_step = positive(prm, "time stepping/", "time step");
     steps       = count(prm, "time stepping/", "steps", 1, 1000000000);
+    {
+      // the sound-speed and viscous limits (SdpdSystem::stable_time_step)
+      const double h       = s.cutoff_ratio * s.spacing;
+      const double m       = s.equation_of_state.reference_density * std::pow(s.spacing, dimension);
+      const double thermal = std::sqrt(s.temperature / m);
+      const double stable =
+        std::min(0.25 * h / std::max(s.equation_of_state.sound_speed, thermal),
+                 0.125 * h * h * s.equation_of_state.reference_density / s.viscosity);
+      require(s.time_step <= stable,
+              "time stepping/time step",
+              text_of(s.time_step),
+              "<= " + text_of(stable) +
+                " (0.25 h / max(c, sqrt(kT/m)) and 0.125 h^2 rho / eta, h the kernel cut-off)");
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("sampling");
@@ -326,12 +350,7 @@ namespace micropolar::particles
       // the time step against the sound-speed and viscous limits, before
       // anything runs
       const double stable = system.stable_time_step();
-      if (s.time_step > stable)
-        throw InputError("time stepping/time step",
-                         text_of(s.time_step),
-                         "<= " + text_of(stable) +
-                           " (0.25 h / max(c, sqrt(kT/m)) and 0.125 h^2 rho / eta, h the "
-                           "kernel cut-off)");
+
       const auto &dir = prm.output_directory;
       OutputDirectory::create(dir);
       system.initialize_lattice();
@@ -493,28 +512,110 @@ namespace micropolar::particles
     }
   } // namespace
 
+  namespace
+  {
+    /// One state: run_dim into prm.output_directory, with summary.json.
+    int run_state(const ParticleParameters &prm, const ParameterHandler &handler, Summary &summary)
+    {
+      const auto start = std::chrono::steady_clock::now();
+      summary.set("scene", prm.scene_name);
+      summary.set("parameter_file", prm.parameter_file);
+      summary.set("module", "particles");
+      summary.set("dimension", prm.dimension);
+      summary.set("kernel", prm.kernel_name);
+      summary.set("equation_of_state", prm.equation_of_state_name);
+      summary.set("integrator", "velocity Verlet, Groot-Warren predictor lambda = 1/2");
+      summary.set("seed", double(prm.settings.seed));
+      summary.set("status", "success");
+      const int code = prm.dimension == 2 ? run_dim<2>(prm, summary) : run_dim<3>(prm, summary);
+      std::ostringstream used;
+      handler.print_parameters(used, ParameterHandler::PRM);
+      write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
+      summary.set("wall_time_s",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      summary.write(prm.output_directory + "/summary.json");
+      return code;
+    }
+  } // namespace
+
   int run_particle_job(const ParticleParameters &prm,
                        const ParameterHandler   &handler,
+                       MPI_Comm                  comm,
                        Summary                  *summary_out)
   {
+    const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
+    Summary            summary;
+    if (prm.states == 1)
+      {
+        // one state needs no MPI: rank 0 runs it
+        int code = 0;
+        if (rank == 0)
+          code = run_state(prm, handler, summary);
+        code = Utilities::MPI::max(code, comm);
+        if (summary_out)
+          *summary_out = summary;
+        return code;
+      }
+
     const auto start = std::chrono::steady_clock::now();
-    Summary    summary;
-    summary.set("scene", prm.scene_name);
-    summary.set("parameter_file", prm.parameter_file);
-    summary.set("module", "particles");
-    summary.set("dimension", prm.dimension);
-    summary.set("kernel", prm.kernel_name);
-    summary.set("equation_of_state", prm.equation_of_state_name);
-    summary.set("integrator", "velocity Verlet, Groot-Warren predictor lambda = 1/2");
-    summary.set("status", "success");
-    int code = 0;
-    code     = prm.dimension == 2 ? run_dim<2>(prm, summary) : run_dim<3>(prm, summary);
-    std::ostringstream used;
-    handler.print_parameters(used, ParameterHandler::PRM);
-    write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
-    summary.set("wall_time_s",
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    summary.write(prm.output_directory + "/summary.json");
+    if (rank == 0)
+      OutputDirectory::create(prm.output_directory);
+    MPI_Barrier(comm);
+    std::vector<std::map<std::string, double>> mine;
+    int                                        code = 0;
+    for (unsigned int k = rank; k < prm.states; k += ranks)
+      {
+        ParticleParameters state = prm;
+        state.settings.seed      = prm.settings.seed + k;
+        state.output_directory = prm.output_directory + "/state_" + Utilities::int_to_string(k, 4);
+        Summary s;
+        code = std::max(code, run_state(state, handler, s));
+        mine.push_back(s.all_measures());
+      }
+    code                = Utilities::MPI::max(code, comm);
+    const auto gathered = Utilities::MPI::gather(comm, mine, 0);
+    if (rank == 0)
+      {
+        std::vector<std::map<std::string, double>> all;
+        for (const auto &part : gathered)
+          all.insert(all.end(), part.begin(), part.end());
+        summary.set("scene", prm.scene_name);
+        summary.set("parameter_file", prm.parameter_file);
+        summary.set("module", "particles");
+        summary.set("status", code == 0 ? "success" : "failed");
+        summary.set("mpi_ranks", ranks);
+        summary.set_measure("states", all.size());
+        // the mean of every measure over the states and its standard error
+        for (const auto &[name, first] : all.front())
+          {
+            double sum = 0., sum2 = 0.;
+            bool   everywhere = true;
+            for (const auto &m : all)
+              {
+                const auto it = m.find(name);
+                if (it == m.end())
+                  {
+                    everywhere = false;
+                    break;
+                  }
+                sum += it->second, sum2 += it->second * it->second;
+              }
+            if (!everywhere)
+              continue;
+            const double n = all.size(), mean = sum / n;
+            summary.set_measure(name, mean);
+            summary.set_measure(name + "_standard_error",
+                                std::sqrt(std::max(sum2 / n - mean * mean, 0.) / (n - 1.)));
+          }
+        std::ostringstream used;
+        handler.print_parameters(used, ParameterHandler::PRM);
+        write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
+        summary.set(
+          "wall_time_s",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        summary.write(prm.output_directory + "/summary.json");
+      }
     if (summary_out)
       *summary_out = summary;
     return code;

@@ -23,6 +23,9 @@ namespace micropolar
     double measure(const std::string &name) const;
     bool   has_measure(const std::string &name) const;
 
+    /// All measures by name.
+    const std::map<std::string, double> &all_measures() const { return measures; }
+
     /// The rows of table @p name (empty if there is none).
     std::vector<std::map<std::string, double>> table(const std::string &name) const;
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <micropolar/core/summary.h>
@@ -27,6 +28,7 @@ namespace micropolar::particles
     unsigned int        sample_start           = 100;
     unsigned int        sample_interval        = 10;
     std::vector<double> profile_times; ///< times of the velocity profiles (profile_NNNN.csv)
+    unsigned int        states = 1;    ///< independent states (seeds seed, seed + 1, ...)
     std::string         output_directory;
     bool                replace_existing_output = true;
     bool                progress                = true;
@@ -44,9 +46,14 @@ namespace micropolar::particles
    * Runs a particle scene: creates the output folder, writes
    * parameters_used.prm, runs the SDPD state, samples the temperature and
    * the pressure tensor over the window, writes samples.csv and
-   * summary.json. Returns 0, or 3 if the state became unstable.
+   * summary.json. Returns 0, or 3 if the state became unstable. With
+   * particles/states = n > 1 the n independent states (seeds seed ..
+   * seed + n - 1) are spread round-robin over the ranks of
+   * @p communicator, each writes into state_K/, and summary.json holds the
+   * mean of every measure over the states and its standard error.
    */
   int run_particle_job(const ParticleParameters       &parameters,
                        const dealii::ParameterHandler &handler,
-                       Summary                        *summary = nullptr);
+                       MPI_Comm                        communicator = MPI_COMM_SELF,
+                       Summary                        *summary      = nullptr);
 } // namespace micropolar::particles
