@@ -465,3 +465,21 @@ TEST(SdpdStates, IndependentStatesOverRanks)
     EXPECT_TRUE(std::filesystem::exists("test_output/sdpd_states/state_" + k + "/summary.json"))
       << k;
 }
+
+// A dilute suspension of rigid disks (prm/sdpd_suspension.prm, phi = 0.054):
+// the relative viscosity, the suspension's over the same fluid's without
+// disks, within 10 % of the dilute limit 1 + 2 phi.
+TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
+{
+  int           code       = -1;
+  const Summary suspension = run_particles("prm/sdpd_suspension.prm", "sdpd_suspension", {}, &code);
+  ASSERT_EQ(code, 0);
+  const Summary fluid = run_particles(
+    "prm/sdpd_suspension.prm", "sdpd_suspension_fluid", {{"particles/rigid disks", ""}}, &code);
+  ASSERT_EQ(code, 0);
+  const double phi = suspension.measure("solid_fraction");
+  EXPECT_NEAR(phi, 0.054, 0.002);
+  const double relative = suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
+  EXPECT_NEAR(relative / (1. + 2. * phi), 1., 0.1);
+  EXPECT_GT(relative, 1.); // the disks do raise the viscosity
+}

@@ -357,6 +357,8 @@ namespace micropolar::particles
       const double force_limit = system.force_time_step();
       summary.set("n_particles", system.n_particles());
       summary.set_measure("mean_neighbours", system.mean_neighbours());
+      if (system.n_bodies() > 0)
+        summary.set_measure("solid_fraction", system.solid_fraction());
       summary.set_measure("stable_time_step", stable);
       summary.set_measure("force_time_step", force_limit);
       if (s.time_step > force_limit)

@@ -126,6 +126,7 @@ namespace micropolar::particles
     // rigid disks: the lattice particles inside, moving with the flow at the
     // centre, not rotating
     body_of.assign(n, -1);
+    centre_offset.assign(dim * n, 0.);
     bodies.clear();
     for (const auto &spec : settings.bodies)
       {
@@ -146,7 +147,8 @@ namespace micropolar::particles
         for (const unsigned int i : body.members)
           for (unsigned int d = 0; d < dim; ++d)
             body.centre[d] += position[dim * i + d] / body.members.size();
-        body.mass = mass * body.members.size();
+        body.mass   = mass * body.members.size();
+        body.radius = spec[2];
         for (const unsigned int i : body.members)
           for (unsigned int d = 0; d < dim; ++d)
             {
@@ -356,16 +358,18 @@ namespace micropolar::particles
             // beta = min(1.5, 1 + d_wall / d_fluid) with the distances to the surface
             const double gamma = F * inverse_density[i] * inverse_density[wall ? i : j];
             double       beta  = 1.;
+            double       v[dim];
+            for (unsigned int d = 0; d < dim; ++d)
+              v[d] = relative[d];
             if (wall)
               {
                 const double yi = position[dim * i + 1], yj = position[dim * j + 1];
                 const double fluid_distance = yj < 0 ? yi : ly - yi;
                 const double wall_distance  = yj < 0 ? -yj : yj - ly;
                 beta = 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
+                for (unsigned int d = 0; d < dim; ++d)
+                  v[d] = beta * relative[d];
               }
-            double v[dim];
-            for (unsigned int d = 0; d < dim; ++d)
-              v[d] = beta * relative[d];
             double e[dim], ev = 0.;
             for (unsigned int d = 0; d < dim; ++d)
               {
@@ -390,8 +394,11 @@ namespace micropolar::particles
                 const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
                                   (A * traceless[p] + B * trace / D * e[p]) / dt;
                 f[p] += fp;
+                // the molecular virial: a body counts at its centre (its
+                // rigid constraint forces carry the rest of the stress)
                 for (unsigned int q = 0; q < dim; ++q)
-                  w[q * dim + p] += 0.5 * r[q] * fp;
+                  w[q * dim + p] +=
+                    0.5 * (r[q] - centre_offset[dim * i + q] + centre_offset[dim * j + q]) * fp;
               }
           });
         for (unsigned int d = 0; d < dim; ++d)
@@ -442,8 +449,10 @@ namespace micropolar::particles
         const unsigned int i  = body.members[k];
         const double      *o  = &body.offsets[dim * k];
         const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
-        position[dim * i]     = body.centre[0] + rx;
-        position[dim * i + 1] = body.centre[1] + ry;
+        position[dim * i]          = body.centre[0] + rx;
+        position[dim * i + 1]      = body.centre[1] + ry;
+        centre_offset[dim * i]     = rx;
+        centre_offset[dim * i + 1] = ry;
         position[dim * i] -=
           settings.box_lengths[0] * std::floor(position[dim * i] / settings.box_lengths[0]);
         velocity[dim * i]     = body.velocity[0] - body.angular_velocity * ry;
@@ -527,10 +536,20 @@ namespace micropolar::particles
         for (unsigned int d = 0; d < dim; ++d)
           u[d] = velocity[dim * i + d];
         u[0] -= settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+        const double m = body_of[i] < 0 ? mass : 0.; // bodies: at their centres below
         for (unsigned int p = 0; p < dim; ++p)
           for (unsigned int q = 0; q < dim; ++q)
-            P[p][q] +=
-              mass * u[p] * u[q] + (kinetic_only ? 0. : virial[dim * dim * i + p * dim + q]);
+            P[p][q] += m * u[p] * u[q] + (kinetic_only ? 0. : virial[dim * dim * i + p * dim + q]);
+      }
+    for (const auto &body : bodies)
+      {
+        double u[dim];
+        for (unsigned int d = 0; d < dim; ++d)
+          u[d] = body.velocity[d];
+        u[0] -= settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            P[p][q] += body.mass * u[p] * u[q];
       }
     for (auto &row : P)
       for (auto &entry : row)
@@ -546,10 +565,14 @@ namespace micropolar::particles
       volume *= settings.box_lengths[d];
     const auto              P = pressure_tensor(true);
     std::array<double, dim> ratio{};
-    // N - 1 degrees of freedom per component: the total momentum is fixed
+    // N - 1 degrees of freedom per component (the total momentum is fixed),
+    // a rigid body counting as one translating particle
+    double free = n_fluid + bodies.size();
+    for (const auto &b : bodies)
+      free -= b.members.size();
     for (unsigned int d = 0; d < dim; ++d)
       ratio[d] =
-        settings.temperature > 0 ? P[d][d] * volume / ((n_fluid - 1.) * settings.temperature) : 0.;
+        settings.temperature > 0 ? P[d][d] * volume / ((free - 1.) * settings.temperature) : 0.;
     return ratio;
   }
 

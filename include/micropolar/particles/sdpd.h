@@ -184,6 +184,15 @@ namespace micropolar::particles
 
     unsigned int n_bodies() const { return bodies.size(); }
 
+    /// Body particles over all fluid and body particles.
+    double solid_fraction() const
+    {
+      std::size_t members = 0;
+      for (const auto &b : bodies)
+        members += b.members.size();
+      return double(members) / n_fluid;
+    }
+
     /// Mean x velocity of the fluid in @p bins slabs across 0 < y < L_y.
     std::vector<double> velocity_profile(unsigned int bins) const;
     double              particle_mass() const { return mass; }
@@ -241,12 +250,13 @@ namespace micropolar::particles
       std::vector<unsigned int> members;
       std::vector<double>       offsets; // dim per member
       double                    centre[dim] = {}, velocity[dim] = {};
-      double                    angle = 0., angular_velocity = 0., mass = 0., inertia = 0.;
+      double angle = 0., angular_velocity = 0., mass = 0., inertia = 0., radius = 0.;
     };
-    std::vector<Body> bodies;
-    std::vector<int>  body_of; // body of a particle, -1 for the fluid and walls
-    void              place_body_members(Body &body);
-    void              kick_bodies(double dt);
+    std::vector<Body>   bodies;
+    std::vector<int>    body_of;       // body of a particle, -1 for the fluid and walls
+    std::vector<double> centre_offset; // r_i - centre of its body (0 for the fluid)
+    void                place_body_members(Body &body);
+    void                kick_bodies(double dt);
 
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;
