@@ -14,7 +14,6 @@ namespace micropolar
 {
 
   using internal::embed;
-  using internal::spin_in_3d;
 
   template <int dim>
   void MicropolarProblem<dim>::assemble(const TrilinosWrappers::MPI::BlockVector &iterate,
@@ -51,8 +50,6 @@ namespace micropolar
     Vector<double>                       cell_rhs(dofs_per_cell);
     std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
 
-    const FEValuesExtractors::Vector velocity(0);
-    const FEValuesExtractors::Scalar pressure(pressure_component);
 
     const bool   transient    = prm.time_scheme != TimeScheme::steady;
     const bool   newton       = prm.nonlinear_method == NonlinearMethod::newton;
@@ -72,11 +69,8 @@ namespace micropolar
     body_force->set_time(time);
 
     // current iterate and history at the quadrature points
-    std::vector<Tensor<1, dim>> v(n_q), v_old(n_q), v_older(n_q);
-    std::vector<Tensor<2, dim>> grad_v(n_q);
-    std::vector<double>         p(n_q), div_v(n_q);
-    std::vector<Tensor<1, 3>>   w(n_q), w_old(n_q), w_older(n_q);
-    std::vector<Tensor<2, 3>>   grad_w(n_q);
+    internal::QuadratureFields<dim> fields(n_q);
+    const auto &[v, v_old, v_older, grad_v, p, div_v, w, w_old, w_older, grad_w] = fields;
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
     // shape function data at one quadrature point
@@ -100,24 +94,13 @@ namespace micropolar
         cell_mass   = 0.;
         cell_rhs    = 0.;
 
-        fe_values[velocity].get_function_values(iterate, v);
-        fe_values[velocity].get_function_gradients(iterate, grad_v);
-        fe_values[velocity].get_function_divergences(iterate, div_v);
-        fe_values[pressure].get_function_values(iterate, p);
-        if (transient)
-          {
-            fe_values[velocity].get_function_values(old_solution, v_old);
-            fe_values[velocity].get_function_values(older_solution, v_older);
-          }
-        if (micropolar)
-          {
-            spin_in_3d(fe_values, iterate, dim, w, &grad_w);
-            if (transient)
-              {
-                spin_in_3d<dim>(fe_values, old_solution, dim, w_old, nullptr);
-                spin_in_3d<dim>(fe_values, older_solution, dim, w_older, nullptr);
-              }
-          }
+        fields.reinit(fe_values,
+                      iterate,
+                      old_solution,
+                      older_solution,
+                      pressure_component,
+                      transient,
+                      micropolar);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
 

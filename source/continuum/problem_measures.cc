@@ -24,24 +24,19 @@ namespace micropolar
                               update_JxW_values);
     const unsigned int n_q = quadrature.size();
 
-    const FEValuesExtractors::Vector velocity(0);
-    const FEValuesExtractors::Scalar pressure(pressure_component);
-    const bool                       transient    = prm.time_scheme != TimeScheme::steady && dt > 0;
-    const bool                       micropolar   = n_spin > 0;
-    const double                     a            = prm.grain_radius;
-    const double                     rho          = prm.density;
-    const double                     spin_inertia = 0.4 * a * a * rho;
-    const auto *frictional = dynamic_cast<const FrictionalLaw *>(prm.law.get());
+    const bool   transient    = prm.time_scheme != TimeScheme::steady && dt > 0;
+    const bool   micropolar   = n_spin > 0;
+    const double a            = prm.grain_radius;
+    const double rho          = prm.density;
+    const double spin_inertia = 0.4 * a * a * rho;
+    const auto  *frictional   = dynamic_cast<const FrictionalLaw *>(prm.law.get());
 
     if (exact_solution)
       exact_solution->set_time(time);
     body_force->set_time(time);
 
-    std::vector<Tensor<1, dim>> v(n_q), v_old(n_q), v_older(n_q);
-    std::vector<Tensor<2, dim>> grad_v(n_q);
-    std::vector<double>         p(n_q), div_v(n_q);
-    std::vector<Tensor<1, 3>>   w(n_q), w_old(n_q), w_older(n_q);
-    std::vector<Tensor<2, 3>>   grad_w(n_q);
+    internal::QuadratureFields<dim> fields(n_q);
+    const auto &[v, v_old, v_older, grad_v, p, div_v, w, w_old, w_older, grad_w] = fields;
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
@@ -55,24 +50,13 @@ namespace micropolar
           continue;
         fe_values.reinit(cell);
         const double h = cell->minimum_vertex_distance() / velocity_degree;
-        fe_values[velocity].get_function_values(solution, v);
-        fe_values[velocity].get_function_gradients(solution, grad_v);
-        fe_values[velocity].get_function_divergences(solution, div_v);
-        fe_values[pressure].get_function_values(solution, p);
-        if (transient)
-          {
-            fe_values[velocity].get_function_values(old_solution, v_old);
-            fe_values[velocity].get_function_values(older_solution, v_older);
-          }
-        if (micropolar)
-          {
-            internal::spin_in_3d(fe_values, solution, dim, w, &grad_w);
-            if (transient)
-              {
-                internal::spin_in_3d<dim>(fe_values, old_solution, dim, w_old, nullptr);
-                internal::spin_in_3d<dim>(fe_values, older_solution, dim, w_older, nullptr);
-              }
-          }
+        fields.reinit(fe_values,
+                      solution,
+                      old_solution,
+                      older_solution,
+                      pressure_component,
+                      transient,
+                      micropolar);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
 

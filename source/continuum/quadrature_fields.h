@@ -94,5 +94,66 @@ namespace micropolar
       for (unsigned int s = 0; s < n_spin; ++s)
         l[dim == 2 ? 2 : s] = load_values[dim + s];
     }
+
+    /**
+     * The fields of a solution and its two predecessors at the quadrature
+     * points of a cell, as the assembly and the measures both need them:
+     * velocity (value, gradient, divergence), pressure, spin in 3D form
+     * (value, gradient), and the history values of velocity and spin for
+     * the BDF time derivative (only if @p transient).
+     */
+    template <int dim>
+    struct QuadratureFields
+    {
+      explicit QuadratureFields(const unsigned int n_q)
+          : v(n_q)
+          , v_old(n_q)
+          , v_older(n_q)
+          , grad_v(n_q)
+          , p(n_q)
+          , div_v(n_q)
+          , w(n_q)
+          , w_old(n_q)
+          , w_older(n_q)
+          , grad_w(n_q)
+      {
+      }
+
+      void reinit(const FEValues<dim>                      &fe_values,
+                  const TrilinosWrappers::MPI::BlockVector &current,
+                  const TrilinosWrappers::MPI::BlockVector &old,
+                  const TrilinosWrappers::MPI::BlockVector &older,
+                  const unsigned int                        pressure_component,
+                  const bool                                transient,
+                  const bool                                micropolar)
+      {
+        const FEValuesExtractors::Vector velocity(0);
+        const FEValuesExtractors::Scalar pressure(pressure_component);
+        fe_values[velocity].get_function_values(current, v);
+        fe_values[velocity].get_function_gradients(current, grad_v);
+        fe_values[velocity].get_function_divergences(current, div_v);
+        fe_values[pressure].get_function_values(current, p);
+        if (transient)
+          {
+            fe_values[velocity].get_function_values(old, v_old);
+            fe_values[velocity].get_function_values(older, v_older);
+          }
+        if (micropolar)
+          {
+            spin_in_3d(fe_values, current, dim, w, &grad_w);
+            if (transient)
+              {
+                spin_in_3d<dim>(fe_values, old, dim, w_old, nullptr);
+                spin_in_3d<dim>(fe_values, older, dim, w_older, nullptr);
+              }
+          }
+      }
+
+      std::vector<Tensor<1, dim>> v, v_old, v_older;
+      std::vector<Tensor<2, dim>> grad_v;
+      std::vector<double>         p, div_v;
+      std::vector<Tensor<1, 3>>   w, w_old, w_older;
+      std::vector<Tensor<2, 3>>   grad_w;
+    };
   } // namespace internal
 } // namespace micropolar
