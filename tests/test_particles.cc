@@ -69,8 +69,7 @@ TEST(Kernel, NormalisedWithConsistentGradient)
   for (const auto type : {Kernel<2>::Type::lucy, Kernel<2>::Type::wendland_c2})
     {
       const Kernel<2> k2(type, 2.5);
-      const Kernel<3> k3(
-        type == Kernel<2>::Type::lucy ? Kernel<3>::Type::lucy : Kernel<3>::Type::wendland_c2, 2.5);
+      const Kernel<3> k3(type, 2.5);
       EXPECT_NEAR(kernel_integral(k2), 1., 1e-8) << Kernel<2>::name(type);
       EXPECT_NEAR(kernel_integral(k3), 1., 1e-8) << Kernel<2>::name(type);
       for (const double r : {0.1, 0.7, 1.3, 2.0, 2.4})
@@ -170,7 +169,7 @@ TEST(PairNoise, CounterBasedNumbers)
 // top through the image above, shifted by the offset and the velocity jump.
 TEST(LeesEdwards, ImageMapping)
 {
-  const std::array<double, 2> box{{10., 12.}};
+  const std::array<double, 3> box{{10., 12., 0.}};
   const double                offset = 3.25, jump = 0.5 * 12.;
   const double xi[2] = {1., 0.5}, xj[2] = {3.75, 11.5}, vi[2] = {0.1, 0.2}, vj[2] = {-0.3, 0.};
   double       r[2], v[2];
@@ -200,7 +199,7 @@ TEST(LeesEdwards, ImageMapping)
 template <int dim>
 void check_momentum()
 {
-  SdpdSettings<dim> s;
+  SdpdSettings s;
   for (unsigned int d = 0; d < dim; ++d)
     s.box_lengths[d] = 10.;
   s.cutoff_ratio = 3.;

@@ -524,20 +524,7 @@ namespace micropolar
                            const unsigned int min,
                            const unsigned int max)
     {
-      const std::string text = trim(prm.get(entry));
-      try
-        {
-          std::size_t used  = 0;
-          const long  value = std::stol(text, &used);
-          if (used == text.size() && value >= min && value <= max)
-            return static_cast<unsigned int>(value);
-        }
-      catch (const std::exception &)
-        {
-        }
-      throw InputError(path + entry,
-                       text,
-                       "an integer from " + std::to_string(min) + " to " + std::to_string(max));
+      return static_cast<unsigned int>(parse_count(prm.get(entry), path + entry, min, max));
     }
   } // namespace
 

@@ -35,6 +35,26 @@ namespace micropolar
     throw InputError(parameter, t, "a number");
   }
 
+  unsigned long parse_count(const std::string  &text,
+                            const std::string  &parameter,
+                            const unsigned long min,
+                            const unsigned long max)
+  {
+    const std::string t = trim(text);
+    try
+      {
+        std::size_t         used  = 0;
+        const unsigned long value = std::stoul(t, &used);
+        if (used == t.size() && value >= min && value <= max && t[0] != '-')
+          return value;
+      }
+    catch (const std::exception &)
+      {
+      }
+    throw InputError(
+      parameter, t, "an integer from " + std::to_string(min) + " to " + std::to_string(max));
+  }
+
   std::vector<std::string> split_list(const std::string &text, const char separator)
   {
     std::vector<std::string> parts;

@@ -40,20 +40,7 @@ namespace micropolar::particles
                         const unsigned long min,
                         const unsigned long max)
     {
-      const std::string text = trim(prm.get(entry));
-      const std::string allowed =
-        "an integer from " + std::to_string(min) + " to " + std::to_string(max);
-      try
-        {
-          std::size_t         used  = 0;
-          const unsigned long value = std::stoul(text, &used);
-          if (used == text.size() && value >= min && value <= max && text[0] != '-')
-            return value;
-        }
-      catch (const std::exception &)
-        {
-        }
-      throw InputError(path + entry, text, allowed);
+      return parse_count(prm.get(entry), path + entry, min, max);
     }
 
     /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
@@ -269,13 +256,7 @@ namespace micropolar::particles
     s.time_step = positive(prm, "time stepping/", "time step");
     steps       = count(prm, "time stepping/", "steps", 1, 1000000000);
     {
-      // the sound-speed and viscous limits (SdpdSystem::stable_time_step)
-      const double h       = s.cutoff_ratio * s.spacing;
-      const double m       = s.equation_of_state.reference_density * std::pow(s.spacing, dimension);
-      const double thermal = std::sqrt(s.temperature / m);
-      const double stable =
-        std::min(0.25 * h / std::max(s.equation_of_state.sound_speed, thermal),
-                 0.125 * h * h * s.equation_of_state.reference_density / s.viscosity);
+      const double stable = stable_time_step(s, dimension);
       require(s.time_step <= stable,
               "time stepping/time step",
               text_of(s.time_step),
@@ -326,30 +307,9 @@ namespace micropolar::particles
     template <int dim>
     int run_dim(const ParticleParameters &prm, Summary &summary)
     {
-      SdpdSettings<dim> s;
-      const auto       &t = prm.settings;
-      for (unsigned int d = 0; d < dim; ++d)
-        s.box_lengths[d] = t.box_lengths[d];
-      s.shear_rate            = t.shear_rate;
-      s.spacing               = t.spacing;
-      s.kernel                = Kernel<dim>::type_from_name(prm.kernel_name);
-      s.cutoff_ratio          = t.cutoff_ratio;
-      s.equation_of_state     = t.equation_of_state;
-      s.viscosity             = t.viscosity;
-      s.temperature           = t.temperature;
-      s.body_force            = t.body_force;
-      s.walls                 = t.walls;
-      s.bodies                = t.bodies;
-      s.central_viscous_force = t.central_viscous_force;
-      s.wall_velocity         = t.wall_velocity;
-      s.time_step             = t.time_step;
-      s.seed                  = t.seed;
-      s.threads               = t.threads;
-
-      SdpdSystem<dim> system(s);
-      // the time step against the sound-speed and viscous limits, before
-      // anything runs
-      const double stable = system.stable_time_step();
+      const SdpdSettings &s = prm.settings;
+      SdpdSystem<dim>     system(s);
+      const double        stable = system.stable_time_step(); // checked while parsing
 
       const auto &dir = prm.output_directory;
       OutputDirectory::create(dir);

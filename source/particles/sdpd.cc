@@ -17,7 +17,7 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  SdpdSystem<dim>::SdpdSystem(const SdpdSettings<dim> &s)
+  SdpdSystem<dim>::SdpdSystem(const SdpdSettings &s)
       : settings(s)
       , kernel(s.kernel, s.cutoff_ratio * s.spacing)
       , random(s.seed)
@@ -576,15 +576,21 @@ namespace micropolar::particles
     return ratio;
   }
 
-  template <int dim>
-  double SdpdSystem<dim>::stable_time_step() const
+  double stable_time_step(const SdpdSettings &settings, const unsigned int dim)
   {
-    const double h       = kernel.cutoff();
+    const double h       = settings.cutoff_ratio * settings.spacing;
     const double rho     = settings.equation_of_state.reference_density;
+    const double mass    = rho * std::pow(settings.spacing, dim);
     const double thermal = std::sqrt(settings.temperature / mass);
     const double sound   = 0.25 * h / std::max(settings.equation_of_state.sound_speed, thermal);
     const double viscous = 0.125 * h * h * rho / settings.viscosity;
     return std::min(sound, viscous);
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::stable_time_step() const
+  {
+    return particles::stable_time_step(settings, dim);
   }
 
   template <int dim>

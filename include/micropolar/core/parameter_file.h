@@ -16,6 +16,12 @@ namespace micropolar
   /// @p text as a number; InputError naming @p parameter if it is not one.
   double parse_number(const std::string &text, const std::string &parameter);
 
+  /// @p text as an integer in [min, max]; InputError naming @p parameter otherwise.
+  unsigned long parse_count(const std::string &text,
+                            const std::string &parameter,
+                            unsigned long      min,
+                            unsigned long      max);
+
   /**
    * Reads @p file_name into @p prm. 'include' lines are resolved relative
    * to the folder of the file that has them (also in included files);

@@ -11,15 +11,18 @@ namespace micropolar::particles
    * one, with F(r) = -W'(r)/r >= 0, the form in which SDPD uses its
    * gradient: grad W(r_ij) = -r_ij F(r_ij).
    */
+  /// The kernels of the particle module.
+  enum class KernelType
+  {
+    lucy,       ///< W = C (1 + 3q)(1 - q)^3, q = r/h
+    wendland_c2 ///< W = C (1 - q)^4 (1 + 4q)
+  };
+
   template <int dim>
   class Kernel
   {
   public:
-    enum class Type
-    {
-      lucy,       ///< W = C (1 + 3q)(1 - q)^3, q = r/h
-      wendland_c2 ///< W = C (1 - q)^4 (1 + 4q)
-    };
+    using Type = KernelType;
 
     Kernel(Type type, double cutoff);
 

@@ -21,7 +21,7 @@ namespace micropolar::particles
   {
     unsigned int        dimension = 2;
     std::string         scene_name;
-    SdpdSettings<3>     settings; // box_lengths[2] unused in 2D
+    SdpdSettings        settings;
     std::string         kernel_name            = "lucy";
     std::string         equation_of_state_name = "linear";
     unsigned int        steps                  = 1000;

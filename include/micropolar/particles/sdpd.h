@@ -15,16 +15,16 @@ namespace micropolar::particles
   {
     /// r_ij and v_ij = v_i - v_j with the Lees-Edwards minimum image.
     template <int dim>
-    inline void separation(const double                  *xi,
-                           const double                  *xj,
-                           const double                  *vi,
-                           const double                  *vj,
-                           const std::array<double, dim> &box,
-                           const double                   offset,
-                           const double                   jump,
-                           double                        *r,
-                           double                        *v,
-                           const bool                     periodic_y = true)
+    inline void separation(const double                *xi,
+                           const double                *xj,
+                           const double                *vi,
+                           const double                *vj,
+                           const std::array<double, 3> &box,
+                           const double                 offset,
+                           const double                 jump,
+                           double                      *r,
+                           double                      *v,
+                           const bool                   periodic_y = true)
     {
       for (unsigned int d = 0; d < dim; ++d)
         {
@@ -92,6 +92,15 @@ namespace micropolar::particles
     }
   } // namespace internal
 
+  struct SdpdSettings;
+
+  /**
+   * The largest stable time step of a state in @p dim dimensions by the
+   * sound-speed and viscous limits: min(0.25 h / max(c, sqrt(kT/m)),
+   * 0.125 h^2 rho / eta), h the kernel cut-off, m = rho dx^dim.
+   */
+  double stable_time_step(const SdpdSettings &settings, unsigned int dim);
+
   /// The equation of state p(rho) of the SDPD fluid.
   struct EquationOfState
   {
@@ -109,31 +118,33 @@ namespace micropolar::particles
     double pressure(double density) const;
   };
 
-  /// Everything an SDPD state needs: box, fluid, kernel, integration.
-  template <int dim>
+  /**
+   * Everything an SDPD state needs: box, fluid, kernel, integration. The
+   * same for 2D and 3D (a 2D state uses the first two box lengths).
+   */
   struct SdpdSettings
   {
-    std::array<double, dim> box_lengths{};
-    double                  shear_rate = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    std::array<double, 3> box_lengths{};
+    double                shear_rate = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
     /// rigid disks (2D): centre x, centre y, radius; the lattice particles
     /// inside move as one body
     std::vector<std::array<double, 3>> bodies;
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
-    bool   central_viscous_force = false;
-    bool   walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
-    double wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
-    double spacing       = 1.;    ///< initial lattice spacing
-    typename Kernel<dim>::Type kernel       = Kernel<dim>::Type::lucy;
-    double                     cutoff_ratio = 3.; ///< kernel cut-off / spacing
-    EquationOfState            equation_of_state;
-    double                     viscosity   = 1.;
-    double                     temperature = 1.; ///< k_B T
-    double                     body_force  = 0.; ///< per unit mass along x
-    double                     time_step   = 1e-3;
-    std::uint64_t              seed        = 1;
-    unsigned int               threads     = 1;
+    bool            central_viscous_force = false;
+    bool            walls = false;      ///< walls of frozen particles below y = 0 and above y = L_y
+    double          wall_velocity = 0.; ///< x velocity of the upper wall (the lower one is at rest)
+    double          spacing       = 1.; ///< initial lattice spacing
+    KernelType      kernel        = KernelType::lucy;
+    double          cutoff_ratio  = 3.; ///< kernel cut-off / spacing
+    EquationOfState equation_of_state;
+    double          viscosity   = 1.;
+    double          temperature = 1.; ///< k_B T
+    double          body_force  = 0.; ///< per unit mass along x
+    double          time_step   = 1e-3;
+    std::uint64_t   seed        = 1;
+    unsigned int    threads     = 1;
   };
 
   /// Time averages of the samplers over a window.
@@ -163,7 +174,7 @@ namespace micropolar::particles
   class SdpdSystem
   {
   public:
-    explicit SdpdSystem(const SdpdSettings<dim> &settings);
+    explicit SdpdSystem(const SdpdSettings &settings);
 
     /// Places particles on a lattice at rest plus thermal velocities at
     /// k_B T (zero total momentum) plus the Lees-Edwards shear profile.
@@ -234,15 +245,15 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_pair(unsigned int i, PairFunction &&f, bool same_body = false) const;
 
-    SdpdSettings<dim> settings;
-    Kernel<dim>       kernel;
-    CounterRandom     random;
-    unsigned int      n              = 0; // fluid + wall particles
-    unsigned int      n_fluid        = 0;
-    double            wall_thickness = 0.; // layers of frozen particles: at least a cut-off
-    double            cell_origin_y  = 0.; // lowest y of the cell grid
-    double            mass           = 0.;
-    std::uint64_t     step_count     = 0;
+    SdpdSettings  settings;
+    Kernel<dim>   kernel;
+    CounterRandom random;
+    unsigned int  n              = 0; // fluid + wall particles
+    unsigned int  n_fluid        = 0;
+    double        wall_thickness = 0.; // layers of frozen particles: at least a cut-off
+    double        cell_origin_y  = 0.; // lowest y of the cell grid
+    double        mass           = 0.;
+    std::uint64_t step_count     = 0;
     /// A rigid disk: its member particles, their offsets from the centre at
     /// angle 0, and its translation and rotation.
     struct Body
