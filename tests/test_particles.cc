@@ -422,8 +422,9 @@ TEST(SdpdScenes, RigidDiskRotatesAtHalfTheVorticity)
   EXPECT_NEAR(s.measure("body_angular_velocity_0"), -0.05, 0.0015);
 }
 
-// Rigid disks are 2D bodies: a 3D file with one is refused, naming the entry.
-TEST(SdpdScenes, RigidDisksOnlyIn2D)
+// A body needs a centre coordinate per dimension: a 3D file with a 2D disk
+// (x, y, radius) is refused, naming the entry.
+TEST(SdpdScenes, RigidBodyCoordinatesPerDimension)
 {
   try
     {
@@ -434,7 +435,7 @@ TEST(SdpdScenes, RigidDisksOnlyIn2D)
     }
   catch (const InputError &e)
     {
-      EXPECT_EQ(e.parameter(), "particles/rigid disks");
+      EXPECT_EQ(e.parameter(), "particles/rigid bodies");
     }
   EXPECT_FALSE(std::filesystem::exists("test_output/sdpd_disk_3d"));
 }
@@ -474,7 +475,7 @@ TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
   const Summary suspension = run_particles("prm/sdpd_suspension.prm", "sdpd_suspension", {}, &code);
   ASSERT_EQ(code, 0);
   const Summary fluid = run_particles(
-    "prm/sdpd_suspension.prm", "sdpd_suspension_fluid", {{"particles/rigid disks", ""}}, &code);
+    "prm/sdpd_suspension.prm", "sdpd_suspension_fluid", {{"particles/rigid bodies", ""}}, &code);
   ASSERT_EQ(code, 0);
   const double phi = suspension.measure("solid_fraction");
   EXPECT_NEAR(phi, 0.054, 0.002);

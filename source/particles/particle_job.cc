@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace micropolar::particles
@@ -106,11 +107,12 @@ namespace micropolar::particles
                       "espanol-revenga (a v_ij + b e(e.v_ij), zero bulk viscosity) or central "
                       "(along e only: conserves angular momentum, bulk viscosity eta (D+2)/D; "
                       "needed for the rotation of suspended bodies).");
-    prm.declare_entry("rigid disks",
+    prm.declare_entry("rigid bodies",
                       "",
                       Patterns::Anything(),
-                      "2D only: 'x, y, radius; ...': the lattice particles inside each disk "
-                      "move as one rigid body under the summed force and torque.");
+                      "Rigid disks (2D: 'x, y, radius; ...') or spheres (3D: 'x, y, z, radius; "
+                      "...'): the lattice particles inside each move as one rigid body under "
+                      "the summed force and torque.");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
     prm.declare_entry("states",
@@ -118,6 +120,24 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "Independent states with seeds seed, seed + 1, ... (1..10000), spread "
                       "over the MPI ranks; summary.json averages their measures.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("lubrication");
+    prm.declare_entry("enabled",
+                      "false",
+                      Patterns::Bool(),
+                      "true: the pairwise lubrication correction between rigid bodies closer "
+                      "than the cut-off gap (normal ~ 1/h and tangential ~ ln(1/h) for spheres, "
+                      "h^-3/2 and h^-1/2 for disks), integrated implicitly pair by pair.");
+    prm.declare_entry("cutoff gap",
+                      "1",
+                      Patterns::Anything(),
+                      "h_c (> minimum gap): the surface gap below which the correction acts, "
+                      "about the gap the particles still resolve (a lattice spacing).");
+    prm.declare_entry("minimum gap",
+                      "0.01",
+                      Patterns::Anything(),
+                      "h_min (> 0): the resistance is held at its value at this gap.");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -228,20 +248,21 @@ namespace micropolar::particles
       s.central_viscous_force = viscous == "central";
     }
     s.bodies.clear();
-    for (const auto &item : split_list(prm.get("rigid disks"), ';'))
+    for (const auto &item : split_list(prm.get("rigid bodies"), ';'))
       {
-        const auto        parts   = split_list(item, ',');
-        const std::string allowed = "'x, y, radius; ...' inside the box, radius > spacing, 2D";
-        require(parts.size() == 3 && dimension == 2, "particles/rigid disks", item, allowed);
-        std::array<double, 3> disk{};
-        for (unsigned int k = 0; k < 3; ++k)
-          disk[k] = parse_number(parts[k], "particles/rigid disks");
-        require(disk[2] > s.spacing && disk[0] >= 0 && disk[0] < s.box_lengths[0] && disk[1] >= 0 &&
-                  disk[1] < s.box_lengths[1],
-                "particles/rigid disks",
-                item,
-                allowed);
-        s.bodies.push_back(disk);
+        const auto        parts = split_list(item, ',');
+        const std::string allowed =
+          dimension == 2 ? "'x, y, radius; ...' (2D disks) inside the box, radius > spacing"
+                         : "'x, y, z, radius; ...' (3D spheres) inside the box, radius > spacing";
+        require(parts.size() == dimension + 1, "particles/rigid bodies", item, allowed);
+        std::array<double, 4> body{};
+        for (unsigned int k = 0; k <= dimension; ++k)
+          body[k == dimension ? 3 : k] = parse_number(parts[k], "particles/rigid bodies");
+        bool inside = body[3] > s.spacing;
+        for (unsigned int d = 0; d < dimension; ++d)
+          inside = inside && body[d] >= 0 && body[d] < s.box_lengths[d];
+        require(inside, "particles/rigid bodies", item, allowed);
+        s.bodies.push_back(body);
       }
     require(!s.walls || s.shear_rate == 0.,
             "particles/shear rate",
@@ -250,6 +271,17 @@ namespace micropolar::particles
     s.seed    = count(prm, "particles/", "seed", 0, 9223372036854775807UL);
     s.threads = count(prm, "particles/", "threads", 1, 256);
     states    = count(prm, "particles/", "states", 1, 10000);
+    prm.leave_subsection();
+
+    prm.enter_subsection("lubrication");
+    s.lubrication.enabled     = prm.get_bool("enabled");
+    s.lubrication.viscosity   = s.viscosity;
+    s.lubrication.minimum_gap = positive(prm, "lubrication/", "minimum gap");
+    s.lubrication.cutoff_gap  = number(prm, "lubrication/", "cutoff gap");
+    require(s.lubrication.cutoff_gap > s.lubrication.minimum_gap,
+            "lubrication/cutoff gap",
+            prm.get("cutoff gap"),
+            "a gap > lubrication/minimum gap = " + text_of(s.lubrication.minimum_gap));
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -345,14 +377,26 @@ namespace micropolar::particles
       csv << '\n';
       csv.precision(10);
 
-      const auto          start = std::chrono::steady_clock::now();
-      SdpdAverages<dim>   average;
-      double              largest_momentum = 0.;
-      unsigned int        profiles         = 0;
-      std::vector<double> body_spin(system.n_bodies(), 0.);
+      const auto           start = std::chrono::steady_clock::now();
+      SdpdAverages<dim>    average;
+      double               largest_momentum = 0.;
+      unsigned int         profiles         = 0;
+      std::vector<Vector3> body_spin(system.n_bodies(), Vector3{});
+      // the window-averaged profiles across y, one bin per lattice row:
+      // fluid velocity, body spin (bodies binned by their centres)
+      const unsigned int  bins = std::lround(s.box_lengths[1] / s.spacing);
+      std::vector<double> mean_velocity(bins, 0.), spin_sum(bins, 0.), spin_count(bins, 0.);
+      double              smallest_gap      = std::numeric_limits<double>::infinity();
+      unsigned int        overlapping_steps = 0;
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
+          if (system.n_bodies() > 1)
+            {
+              smallest_gap = std::min(smallest_gap, system.smallest_gap());
+              if (system.smallest_gap() < 0.)
+                ++overlapping_steps;
+            }
           for (const double t : prm.profile_times)
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
               {
@@ -390,7 +434,24 @@ namespace micropolar::particles
             }
           ++average.samples;
           for (unsigned int b = 0; b < system.n_bodies(); ++b)
-            body_spin[b] += system.body_angular_velocity(b);
+            {
+              const auto &body = system.body(b);
+              for (unsigned int d = 0; d < 3; ++d)
+                body_spin[b][d] += body.angular_velocity[d];
+              const double y = body.centre[1];
+              if (y >= 0 && y < s.box_lengths[1])
+                {
+                  const unsigned int k =
+                    std::min(bins - 1, static_cast<unsigned int>(y / s.box_lengths[1] * bins));
+                  spin_sum[k] += body.angular_velocity[2];
+                  spin_count[k] += 1.;
+                }
+            }
+          {
+            const auto u = system.velocity_profile(bins);
+            for (unsigned int k = 0; k < bins; ++k)
+              mean_velocity[k] += u[k];
+          }
           csv << step << ',' << system.time();
           for (unsigned int d = 0; d < dim; ++d)
             {
@@ -418,6 +479,27 @@ namespace micropolar::particles
       const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       write_file_atomically(dir + "/samples.csv", csv.str());
+      {
+        // half the vorticity of the mean flow, -(1/2) du_x/dy, by central
+        // differences (one-sided at the ends), beside the mean body spin
+        std::ostringstream profile;
+        profile << "# window-averaged over " << average.samples << " samples from step "
+                << prm.sample_start << "\ny,velocity_x,half_vorticity_z,body_spin_z,body_samples\n";
+        profile.precision(10);
+        const double dy = s.box_lengths[1] / bins;
+        for (unsigned int k = 0; k < bins; ++k)
+          mean_velocity[k] /= std::max(1u, average.samples);
+        for (unsigned int k = 0; k < bins; ++k)
+          {
+            const unsigned int lo = k == 0 ? 0 : k - 1, hi = k + 1 == bins ? k : k + 1;
+            const double       half_vorticity =
+              -0.5 * (mean_velocity[hi] - mean_velocity[lo]) / ((hi - lo) * dy);
+            profile << (k + 0.5) * dy << ',' << mean_velocity[k] << ',' << half_vorticity << ','
+                    << (spin_count[k] > 0 ? spin_sum[k] / spin_count[k] : 0.) << ','
+                    << spin_count[k] << '\n';
+          }
+        write_file_atomically(dir + "/profile.csv", profile.str());
+      }
 
       for (unsigned int d = 0; d < dim; ++d)
         {
@@ -443,8 +525,13 @@ namespace micropolar::particles
           const double eta = -average.pressure_tensor[1][0] / s.shear_rate;
           summary.set_measure("shear_viscosity", eta);
           summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
+          // N1 = sigma_xx - sigma_yy, N2 = sigma_yy - sigma_zz (3D), sigma = -P
           summary.set_measure("first_normal_stress_difference",
                               -(average.pressure_tensor[0][0] - average.pressure_tensor[1][1]));
+          if (dim == 3)
+            summary.set_measure(
+              "second_normal_stress_difference",
+              -(average.pressure_tensor[1][1] - average.pressure_tensor[dim - 1][dim - 1]));
         }
       else
         {
@@ -454,13 +541,30 @@ namespace micropolar::particles
           summary.set_measure("max_momentum", largest_momentum);
           summary.set_measure("max_momentum_relative", largest_momentum / scale);
         }
+      if (system.n_bodies() > 1)
+        {
+          summary.set_measure("smallest_gap", smallest_gap);
+          summary.set_measure("overlapping_steps", overlapping_steps);
+        }
       for (unsigned int b = 0; b < system.n_bodies(); ++b)
         {
-          const double w = body_spin[b] / average.samples;
+          const double w = body_spin[b][2] / average.samples;
           summary.set_measure("body_angular_velocity_" + std::to_string(b), w);
+          if (dim == 3)
+            for (unsigned int d = 0; d < 2; ++d)
+              summary.set_measure("body_angular_velocity_" + std::string(1, axes[d]) + "_" +
+                                    std::to_string(b),
+                                  body_spin[b][d] / average.samples);
           if (s.shear_rate != 0.) // half the vorticity of v_x = rate y is -rate/2
             summary.set_measure("body_spin_over_half_vorticity_" + std::to_string(b),
                                 w / (-0.5 * s.shear_rate));
+        }
+      if (system.n_bodies() > 1 && s.shear_rate != 0.)
+        {
+          double mean = 0.;
+          for (const auto &w : body_spin)
+            mean += w[2] / average.samples / system.n_bodies();
+          summary.set_measure("mean_body_spin_over_half_vorticity", mean / (-0.5 * s.shear_rate));
         }
       summary.set_measure("samples", average.samples);
       summary.set_measure("profiles", profiles);

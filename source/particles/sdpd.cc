@@ -123,41 +123,42 @@ namespace micropolar::particles
       for (unsigned int i = 0; i < n_fluid; ++i)
         velocity[dim * i] +=
           settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
-    // rigid disks: the lattice particles inside, moving with the flow at the
-    // centre, not rotating
+    // rigid bodies: the lattice particles inside (minimum image), moving
+    // with the flow at the centre, not rotating
     body_of.assign(n, -1);
     centre_offset.assign(dim * n, 0.);
+    member_jump.assign(n, 0.);
     bodies.clear();
     for (const auto &spec : settings.bodies)
       {
-        Body body;
+        std::vector<unsigned int> inside;
+        std::vector<double>       unwrapped;
+        const double              radius = spec[3];
         for (unsigned int i = 0; i < n_fluid; ++i)
           {
-            double r2 = 0.;
-            for (unsigned int d = 0; d < 2; ++d)
-              r2 += std::pow(position[dim * i + d] - spec[d], 2);
-            if (r2 < spec[2] * spec[2])
+            double r[dim], r2 = 0.;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                r[d] = position[dim * i + d] - spec[d];
+                if (!(d == 1 && settings.walls))
+                  r[d] -= settings.box_lengths[d] * std::round(r[d] / settings.box_lengths[d]);
+                r2 += r[d] * r[d];
+              }
+            if (r2 < radius * radius && body_of[i] < 0)
               {
                 body_of[i] = bodies.size();
-                body.members.push_back(i);
+                inside.push_back(i);
+                for (unsigned int d = 0; d < dim; ++d)
+                  unwrapped.push_back(spec[d] + r[d]);
               }
           }
-        if (body.members.empty())
-          throw std::invalid_argument("a rigid body has no lattice particle inside");
-        for (const unsigned int i : body.members)
-          for (unsigned int d = 0; d < dim; ++d)
-            body.centre[d] += position[dim * i + d] / body.members.size();
-        body.mass   = mass * body.members.size();
-        body.radius = spec[2];
-        for (const unsigned int i : body.members)
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              const double offset = position[dim * i + d] - body.centre[d];
-              body.offsets.push_back(offset);
-              if (d < 2)
-                body.inertia += mass * offset * offset;
-            }
+        if (inside.size() < 2)
+          throw std::invalid_argument("a rigid body has fewer than two lattice particles inside");
+        RigidBody<dim> body;
+        body.set_members(inside, unwrapped, mass);
+        body.radius      = radius;
         body.velocity[0] = settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
+        wrap_body(body);
         place_body_members(body);
         bodies.push_back(body);
       }
@@ -409,26 +410,53 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  void SdpdSystem<dim>::lubricate(const double dt)
+  {
+    if (bodies.size() < 2)
+      return;
+    std::array<double, dim * dim> w{};
+    last_smallest_gap =
+      std::min(last_smallest_gap,
+               apply_lubrication<dim>(bodies,
+                                      settings.lubrication,
+                                      settings.box_lengths,
+                                      shear_offset(),
+                                      settings.shear_rate * settings.box_lengths[1],
+                                      settings.walls,
+                                      dt,
+                                      w));
+    // two half steps: the mean force over the step is half the sum of J / (dt/2)
+    for (unsigned int k = 0; k < dim * dim; ++k)
+      lubrication_virial[k] += 0.5 * w[k];
+    for (const auto &body : bodies)
+      set_member_velocities(body);
+  }
+
+  template <int dim>
   void SdpdSystem<dim>::step()
   {
     const double dt = settings.time_step, half = 0.5 * dt / mass;
-    // only the fluid moves; wall particles are frozen; body members follow
-    // their body (translation and rotation by velocity Verlet too)
+    // Strang splitting: the lubrication of the bodies over dt/2, the
+    // velocity-Verlet step of the particles and bodies, the lubrication over
+    // dt/2. Only the fluid moves; wall particles are frozen; body members
+    // follow their body.
+    lubrication_virial = {};
+    last_smallest_gap  = std::numeric_limits<double>::infinity();
+    lubricate(0.5 * dt);
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
     kick_bodies(0.5 * dt);
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       position[k] += dt * velocity[k];
+    ++step_count;
     for (auto &body : bodies)
       {
         for (unsigned int d = 0; d < dim; ++d)
           body.centre[d] += dt * body.velocity[d];
-        body.centre[0] -=
-          settings.box_lengths[0] * std::floor(body.centre[0] / settings.box_lengths[0]);
-        body.angle += dt * body.angular_velocity;
+        body.rotate(dt);
+        wrap_body(body);
         place_body_members(body);
       }
-    ++step_count;
     for (unsigned int i = 0; i < n_fluid; ++i)
       if (body_of[i] < 0)
         wrap(i);
@@ -438,64 +466,111 @@ namespace micropolar::particles
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
     kick_bodies(0.5 * dt);
+    lubricate(0.5 * dt);
   }
 
   template <int dim>
-  void SdpdSystem<dim>::place_body_members(Body &body)
+  void SdpdSystem<dim>::wrap_body(RigidBody<dim> &body)
   {
-    const double c = std::cos(body.angle), s = std::sin(body.angle);
+    double *x = body.centre.data();
+    if (settings.shear_rate != 0.)
+      {
+        const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
+        if (x[1] >= ly)
+          x[1] -= ly, x[0] -= shear_offset(), body.velocity[0] -= jump;
+        else if (x[1] < 0)
+          x[1] += ly, x[0] += shear_offset(), body.velocity[0] += jump;
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      if (!(d == 1 && settings.walls))
+        {
+          const double l = settings.box_lengths[d];
+          x[d] -= l * std::floor(x[d] / l);
+          if (x[d] >= l)
+            x[d] -= l;
+        }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::place_body_members(RigidBody<dim> &body)
+  {
+    // members at centre + R o, each wrapped into the box like a fluid
+    // particle (a Lees-Edwards image carries the velocity jump)
+    const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
+    for (std::size_t k = 0; k < body.members.size(); ++k)
+      {
+        const unsigned int i   = body.members[k];
+        const Vector3      arm = body.arm(k);
+        double            *x   = &position[dim * i];
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x[d]                       = body.centre[d] + arm[d];
+            centre_offset[dim * i + d] = arm[d];
+          }
+        member_jump[i] = 0.;
+        if (settings.shear_rate != 0.)
+          {
+            if (x[1] >= ly)
+              x[1] -= ly, x[0] -= shear_offset(), member_jump[i] = -jump;
+            else if (x[1] < 0)
+              x[1] += ly, x[0] += shear_offset(), member_jump[i] = jump;
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          if (!(d == 1 && settings.walls))
+            {
+              const double l = settings.box_lengths[d];
+              x[d] -= l * std::floor(x[d] / l);
+              if (x[d] >= l)
+                x[d] -= l;
+            }
+      }
+    set_member_velocities(body);
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::set_member_velocities(const RigidBody<dim> &body)
+  {
+    const Vector3 &w = body.angular_velocity;
     for (std::size_t k = 0; k < body.members.size(); ++k)
       {
         const unsigned int i  = body.members[k];
-        const double      *o  = &body.offsets[dim * k];
-        const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
-        position[dim * i]          = body.centre[0] + rx;
-        position[dim * i + 1]      = body.centre[1] + ry;
-        centre_offset[dim * i]     = rx;
-        centre_offset[dim * i + 1] = ry;
-        position[dim * i] -=
-          settings.box_lengths[0] * std::floor(position[dim * i] / settings.box_lengths[0]);
-        velocity[dim * i]     = body.velocity[0] - body.angular_velocity * ry;
-        velocity[dim * i + 1] = body.velocity[1] + body.angular_velocity * rx;
-        for (unsigned int d = 2; d < dim; ++d)
-          {
-            position[dim * i + d] = body.centre[d] + o[d];
-            velocity[dim * i + d] = body.velocity[d];
-          }
+        const double      *r  = &centre_offset[dim * i];
+        double             rz = dim == 3 ? r[dim - 1] : 0.;
+        // v = V + omega x r
+        const double spin[3] = {
+          w[1] * rz - w[2] * r[1], w[2] * r[0] - w[0] * rz, w[0] * r[1] - w[1] * r[0]};
+        for (unsigned int d = 0; d < dim; ++d)
+          velocity[dim * i + d] = body.velocity[d] + spin[d];
+        velocity[dim * i] += member_jump[i];
       }
   }
 
   template <int dim>
   void SdpdSystem<dim>::kick_bodies(const double dt)
   {
-    // force and torque (about z) from the members' forces, then the
-    // members' velocities from the body's (the velocity-Verlet half kick)
+    // force and torque from the members' forces, then the members'
+    // velocities from the body's (the velocity-Verlet half kick)
     for (auto &body : bodies)
       {
-        double       total[dim] = {}, torque = 0.;
-        const double c = std::cos(body.angle), s = std::sin(body.angle);
+        Vector3 total{}, torque{};
         for (std::size_t k = 0; k < body.members.size(); ++k)
           {
-            const unsigned int i  = body.members[k];
-            const double      *o  = &body.offsets[dim * k];
-            const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
+            const unsigned int i = body.members[k];
+            const double      *r = &centre_offset[dim * i];
+            Vector3            f{};
             for (unsigned int d = 0; d < dim; ++d)
-              total[d] += force[dim * i + d];
-            torque += rx * force[dim * i + 1] - ry * force[dim * i];
+              f[d] = force[dim * i + d], total[d] += f[d];
+            const double rz = dim == 3 ? r[dim - 1] : 0.;
+            torque[0] += r[1] * f[2] - rz * f[1];
+            torque[1] += rz * f[0] - r[0] * f[2];
+            torque[2] += r[0] * f[1] - r[1] * f[0];
           }
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
-        body.angular_velocity += dt * torque / body.inertia;
-        for (std::size_t k = 0; k < body.members.size(); ++k)
-          {
-            const unsigned int i  = body.members[k];
-            const double      *o  = &body.offsets[dim * k];
-            const double       rx = c * o[0] - s * o[1], ry = s * o[0] + c * o[1];
-            velocity[dim * i]     = body.velocity[0] - body.angular_velocity * ry;
-            velocity[dim * i + 1] = body.velocity[1] + body.angular_velocity * rx;
-            for (unsigned int d = 2; d < dim; ++d)
-              velocity[dim * i + d] = body.velocity[d];
-          }
+        for (unsigned int d = 0; d < 3; ++d)
+          body.angular_momentum[d] += dt * torque[d];
+        body.update_angular_velocity();
+        set_member_velocities(body);
       }
   }
 
@@ -541,6 +616,10 @@ namespace micropolar::particles
           for (unsigned int q = 0; q < dim; ++q)
             P[p][q] += m * u[p] * u[q] + (kinetic_only ? 0. : virial[dim * dim * i + p * dim + q]);
       }
+    if (!kinetic_only)
+      for (unsigned int p = 0; p < dim; ++p)
+        for (unsigned int q = 0; q < dim; ++q)
+          P[p][q] += lubrication_virial[p * dim + q];
     for (const auto &body : bodies)
       {
         double u[dim];

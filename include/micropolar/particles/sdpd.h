@@ -2,10 +2,12 @@
 
 #include <micropolar/particles/kernel.h>
 #include <micropolar/particles/random.h>
+#include <micropolar/particles/rigid_body.h>
 
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -126,9 +128,11 @@ namespace micropolar::particles
   {
     std::array<double, 3> box_lengths{};
     double                shear_rate = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
-    /// rigid disks (2D): centre x, centre y, radius; the lattice particles
-    /// inside move as one body
-    std::vector<std::array<double, 3>> bodies;
+    /// rigid bodies, disks in 2D and spheres in 3D: centre x, y, z (unused
+    /// in 2D), radius; the lattice particles inside move as one body
+    std::vector<std::array<double, 4>> bodies;
+    /// the lubrication correction between nearby bodies
+    LubricationSettings lubrication;
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
@@ -190,8 +194,15 @@ namespace micropolar::particles
     /// The fluid particles (wall particles come after them in the arrays).
     unsigned int n_particles() const { return n_fluid; }
 
-    /// Angular velocity of rigid body @p b (2D: about z).
-    double body_angular_velocity(unsigned int b) const { return bodies[b].angular_velocity; }
+    /// Angular velocity of rigid body @p b about z (the vorticity axis of the shear).
+    double body_angular_velocity(unsigned int b) const { return bodies[b].angular_velocity[2]; }
+
+    /// Rigid body @p b.
+    const RigidBody<dim> &body(unsigned int b) const { return bodies[b]; }
+
+    /// The smallest gap between two bodies in the last step (infinite
+    /// without two bodies).
+    double smallest_gap() const { return last_smallest_gap; }
 
     unsigned int n_bodies() const { return bodies.size(); }
 
@@ -254,20 +265,17 @@ namespace micropolar::particles
     double        cell_origin_y  = 0.; // lowest y of the cell grid
     double        mass           = 0.;
     std::uint64_t step_count     = 0;
-    /// A rigid disk: its member particles, their offsets from the centre at
-    /// angle 0, and its translation and rotation.
-    struct Body
-    {
-      std::vector<unsigned int> members;
-      std::vector<double>       offsets; // dim per member
-      double                    centre[dim] = {}, velocity[dim] = {};
-      double angle = 0., angular_velocity = 0., mass = 0., inertia = 0., radius = 0.;
-    };
-    std::vector<Body>   bodies;
-    std::vector<int>    body_of;       // body of a particle, -1 for the fluid and walls
-    std::vector<double> centre_offset; // r_i - centre of its body (0 for the fluid)
-    void                place_body_members(Body &body);
-    void                kick_bodies(double dt);
+    std::vector<RigidBody<dim>>   bodies;
+    std::vector<int>              body_of;       // body of a particle, -1 for the fluid and walls
+    std::vector<double>           centre_offset; // r_i - centre of its body (0 for the fluid)
+    std::vector<double>           member_jump;   // x velocity of a member's Lees-Edwards image
+    std::array<double, dim * dim> lubrication_virial{}; // sum r_ab (x) F_ab of the last step
+    double                        last_smallest_gap = std::numeric_limits<double>::infinity();
+    void                          place_body_members(RigidBody<dim> &body);
+    void                          set_member_velocities(const RigidBody<dim> &body);
+    void                          wrap_body(RigidBody<dim> &body);
+    void                          lubricate(double dt);
+    void                          kick_bodies(double dt);
 
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;

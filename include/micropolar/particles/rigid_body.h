@@ -1,0 +1,111 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+namespace micropolar::particles
+{
+  /// 3-vectors and 3 x 3 matrices (row-major) of the rigid-body algebra.
+  using Vector3 = std::array<double, 3>;
+  using Matrix3 = std::array<double, 9>;
+
+  /**
+   * A suspended rigid particle (a disk in 2D, a sphere in 3D): the lattice
+   * particles it was cut from move with its translation and rotation. The
+   * rotation is held as a matrix (body to space frame) and the rotational
+   * state as the angular momentum; the angular velocity follows from the
+   * body-frame inertia tensor, omega = R I^-1 R^T L. In 2D the same algebra
+   * runs with z = 0 offsets, the torque and the spin then lie along z.
+   */
+  template <int dim>
+  struct RigidBody
+  {
+    std::vector<unsigned int> members; ///< indices of the member particles
+    std::vector<double>       offsets; ///< member offsets from the centre, body frame, dim each
+    std::array<double, dim>   centre{}, velocity{};
+    Vector3                   angular_momentum{}, angular_velocity{};
+    Matrix3                   rotation{{1., 0., 0., 0., 1., 0., 0., 0., 1.}};
+    Matrix3                   inverse_inertia{}; ///< body frame
+    double                    mass = 0., radius = 0.;
+
+    /// Sets mass, centre, offsets and inertia from the members' positions
+    /// (all of mass @p particle_mass, minimum image already taken).
+    void set_members(const std::vector<unsigned int> &indices,
+                     const std::vector<double>       &positions,
+                     double                           particle_mass);
+
+    /// The space-frame arm R o_k of member k (z = 0 in 2D).
+    Vector3 arm(unsigned int k) const;
+
+    /// omega = R I^-1 R^T L.
+    void update_angular_velocity();
+
+    /// Sets the angular velocity (and the angular momentum that goes with it).
+    void set_angular_velocity(const Vector3 &omega);
+
+    /// Rotates by the angle |omega| dt about omega (exact for a constant spin).
+    void rotate(double dt);
+
+    /// Adds an impulse @p J applied at @p arm from the centre.
+    void apply_impulse(const Vector3 &J, const Vector3 &arm);
+
+    /// The velocity change at @p arm per unit impulse along @p t applied at
+    /// @p arm, projected on @p t (1/m + t.(I^-1 (arm x t)) x arm).
+    double inverse_mass_along(const Vector3 &t, const Vector3 &arm) const;
+
+    /// The space-frame inverse inertia R I^-1 R^T.
+    Matrix3 space_inverse_inertia() const;
+  };
+
+  /**
+   * The lubrication correction between nearby rigid bodies: the analytic
+   * near-contact resistance that the particle resolution cannot produce in
+   * a gap narrower than a few lattice spacings. For a gap h below the
+   * cut-off h_c the pair feels F = -c_n(h) U_n n - c_t(h) V_t, with U_n the
+   * normal and V_t the tangential relative velocity of the surfaces at the
+   * middle of the gap and c(h) = c_analytic(max(h, h_min)) - c_analytic(h_c)
+   * (continuous at h_c, bounded at contact). Spheres (3D, Kim and Karrila
+   * 1991): c_n = 6 pi eta R*^2 / h, c_t = 6 pi eta R_i 4 beta (2 + beta +
+   * 2 beta^2) / (15 (1 + beta)^3) ln(1/h), R* = R_i R_j / (R_i + R_j), beta
+   * = R_j / R_i. Disks (2D, per unit length, Reynolds lubrication of two
+   * cylinders): c_n = 3 pi eta / 2 (2 R* / h)^(3/2), c_t = pi eta (2 R* /
+   * h)^(1/2). doc/sdpd.md derives the 2D forms.
+   */
+  struct LubricationSettings
+  {
+    bool   enabled     = false;
+    double viscosity   = 1.;
+    double cutoff_gap  = 1.;   ///< h_c: the correction acts in gaps below it
+    double minimum_gap = 0.01; ///< h_min: the resistance is held at its value there
+  };
+
+  /// The resistance coefficients (normal, tangential) of a pair at gap @p h.
+  template <int dim>
+  std::array<double, 2> lubrication_coefficients(const LubricationSettings &settings,
+                                                 double                     radius_i,
+                                                 double                     radius_j,
+                                                 double                     gap);
+
+  /**
+   * Applies the lubrication correction to all pairs of @p bodies over a
+   * time @p dt, pair by pair (a Shardlow-type splitting): each pair's normal
+   * and tangential relative velocities decay implicitly, u' = u / (1 + c k
+   * dt) with k the pair's inverse mass along the direction, so a pair never
+   * overshoots however large c dt / m is (the singular 1/h of spheres and
+   * h^-3/2 of disks are stable for any dt). Momentum and angular momentum
+   * are conserved pair by pair (equal and opposite impulses at the middle
+   * of the gap). The minimum image uses @p box with a Lees-Edwards
+   * @p offset and velocity @p jump (y periodic unless @p walls). Adds the
+   * pair virial sum r_ij (x) J_ij / dt to @p virial (dim x dim, row-major)
+   * and returns the smallest gap met.
+   */
+  template <int dim>
+  double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
+                           const LubricationSettings     &settings,
+                           const std::array<double, 3>   &box,
+                           double                         offset,
+                           double                         jump,
+                           bool                           walls,
+                           double                         dt,
+                           std::array<double, dim * dim> &virial);
+} // namespace micropolar::particles

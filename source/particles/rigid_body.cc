@@ -1,0 +1,332 @@
+#include <micropolar/particles/rigid_body.h>
+#include <micropolar/particles/sdpd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace micropolar::particles
+{
+  namespace
+  {
+    Vector3 cross(const Vector3 &a, const Vector3 &b)
+    {
+      return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+    }
+
+    double dot(const Vector3 &a, const Vector3 &b)
+    {
+      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    }
+
+    Vector3 times(const Matrix3 &A, const Vector3 &x)
+    {
+      Vector3 y{};
+      for (unsigned int p = 0; p < 3; ++p)
+        for (unsigned int q = 0; q < 3; ++q)
+          y[p] += A[3 * p + q] * x[q];
+      return y;
+    }
+
+    Vector3 transpose_times(const Matrix3 &A, const Vector3 &x)
+    {
+      Vector3 y{};
+      for (unsigned int p = 0; p < 3; ++p)
+        for (unsigned int q = 0; q < 3; ++q)
+          y[q] += A[3 * p + q] * x[p];
+      return y;
+    }
+
+    Matrix3 product(const Matrix3 &A, const Matrix3 &B)
+    {
+      Matrix3 C{};
+      for (unsigned int p = 0; p < 3; ++p)
+        for (unsigned int q = 0; q < 3; ++q)
+          for (unsigned int k = 0; k < 3; ++k)
+            C[3 * p + q] += A[3 * p + k] * B[3 * k + q];
+      return C;
+    }
+
+    Matrix3 inverse(const Matrix3 &A)
+    {
+      const double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                         A[2] * (A[3] * A[7] - A[4] * A[6]);
+      if (!(std::abs(det) > 0.))
+        throw std::invalid_argument("a rigid body has a singular inertia tensor (too few members)");
+      const Matrix3 C{{A[4] * A[8] - A[5] * A[7],
+                       A[2] * A[7] - A[1] * A[8],
+                       A[1] * A[5] - A[2] * A[4],
+                       A[5] * A[6] - A[3] * A[8],
+                       A[0] * A[8] - A[2] * A[6],
+                       A[2] * A[3] - A[0] * A[5],
+                       A[3] * A[7] - A[4] * A[6],
+                       A[1] * A[6] - A[0] * A[7],
+                       A[0] * A[4] - A[1] * A[3]}};
+      Matrix3       inv{};
+      for (unsigned int k = 0; k < 9; ++k)
+        inv[k] = C[k] / det;
+      return inv;
+    }
+  } // namespace
+
+  template <int dim>
+  void RigidBody<dim>::set_members(const std::vector<unsigned int> &indices,
+                                   const std::vector<double>       &positions,
+                                   const double                     particle_mass)
+  {
+    members = indices;
+    mass    = particle_mass * members.size();
+    centre  = {};
+    for (std::size_t k = 0; k < members.size(); ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        centre[d] += positions[dim * k + d] / members.size();
+    offsets.assign(dim * members.size(), 0.);
+    Matrix3 inertia{};
+    for (std::size_t k = 0; k < members.size(); ++k)
+      {
+        Vector3 o{};
+        for (unsigned int d = 0; d < dim; ++d)
+          o[d] = offsets[dim * k + d] = positions[dim * k + d] - centre[d];
+        const double o2 = dot(o, o);
+        for (unsigned int p = 0; p < 3; ++p)
+          for (unsigned int q = 0; q < 3; ++q)
+            inertia[3 * p + q] += particle_mass * ((p == q ? o2 : 0.) - o[p] * o[q]);
+      }
+    if (dim == 2) // the in-plane entries of a flat body do not enter its rotation
+      inertia[0] = inertia[4] = inertia[8];
+    inverse_inertia = inverse(inertia);
+    rotation        = {{1., 0., 0., 0., 1., 0., 0., 0., 1.}};
+    update_angular_velocity();
+  }
+
+  template <int dim>
+  Vector3 RigidBody<dim>::arm(const unsigned int k) const
+  {
+    Vector3 o{};
+    for (unsigned int d = 0; d < dim; ++d)
+      o[d] = offsets[dim * k + d];
+    return times(rotation, o);
+  }
+
+  template <int dim>
+  Matrix3 RigidBody<dim>::space_inverse_inertia() const
+  {
+    Matrix3 RT{};
+    for (unsigned int p = 0; p < 3; ++p)
+      for (unsigned int q = 0; q < 3; ++q)
+        RT[3 * p + q] = rotation[3 * q + p];
+    return product(rotation, product(inverse_inertia, RT));
+  }
+
+  template <int dim>
+  void RigidBody<dim>::update_angular_velocity()
+  {
+    angular_velocity =
+      times(rotation, times(inverse_inertia, transpose_times(rotation, angular_momentum)));
+    if (dim == 2)
+      angular_velocity[0] = angular_velocity[1] = 0.;
+  }
+
+  template <int dim>
+  void RigidBody<dim>::set_angular_velocity(const Vector3 &omega)
+  {
+    // L = R I R^T omega
+    const Matrix3 inertia = inverse(inverse_inertia);
+    angular_momentum      = times(rotation, times(inertia, transpose_times(rotation, omega)));
+    update_angular_velocity();
+  }
+
+  template <int dim>
+  void RigidBody<dim>::rotate(const double dt)
+  {
+    const double speed = std::sqrt(dot(angular_velocity, angular_velocity));
+    const double angle = speed * dt;
+    if (angle == 0.)
+      return;
+    Vector3 k{};
+    for (unsigned int d = 0; d < 3; ++d)
+      k[d] = angular_velocity[d] / speed;
+    const double c = std::cos(angle), s = std::sin(angle);
+    // Rodrigues: Q = c I + s [k]x + (1 - c) k k^T
+    const Matrix3 Q{{c + (1 - c) * k[0] * k[0],
+                     -s * k[2] + (1 - c) * k[0] * k[1],
+                     s * k[1] + (1 - c) * k[0] * k[2],
+                     s * k[2] + (1 - c) * k[1] * k[0],
+                     c + (1 - c) * k[1] * k[1],
+                     -s * k[0] + (1 - c) * k[1] * k[2],
+                     -s * k[1] + (1 - c) * k[2] * k[0],
+                     s * k[0] + (1 - c) * k[2] * k[1],
+                     c + (1 - c) * k[2] * k[2]}};
+    rotation = product(Q, rotation);
+    update_angular_velocity();
+  }
+
+  template <int dim>
+  void RigidBody<dim>::apply_impulse(const Vector3 &J, const Vector3 &at)
+  {
+    for (unsigned int d = 0; d < dim; ++d)
+      velocity[d] += J[d] / mass;
+    const Vector3 torque = cross(at, J);
+    for (unsigned int d = 0; d < 3; ++d)
+      angular_momentum[d] += torque[d];
+    update_angular_velocity();
+  }
+
+  template <int dim>
+  double RigidBody<dim>::inverse_mass_along(const Vector3 &t, const Vector3 &at) const
+  {
+    const Vector3 spin_change = times(space_inverse_inertia(), cross(at, t));
+    return 1. / mass + dot(t, cross(spin_change, at));
+  }
+
+  template <int dim>
+  std::array<double, 2> lubrication_coefficients(const LubricationSettings &s,
+                                                 const double               radius_i,
+                                                 const double               radius_j,
+                                                 const double               gap)
+  {
+    if (!s.enabled || gap >= s.cutoff_gap)
+      return {{0., 0.}};
+    const double h       = std::max(gap, s.minimum_gap);
+    const double reduced = radius_i * radius_j / (radius_i + radius_j);
+    const double eta     = s.viscosity;
+    const double pi      = M_PI;
+    if constexpr (dim == 3)
+      {
+        const double beta       = radius_j / radius_i;
+        const double tangential = 6. * pi * eta * radius_i * 4. * beta *
+                                  (2. + beta + 2. * beta * beta) / (15. * std::pow(1. + beta, 3));
+        return {{6. * pi * eta * reduced * reduced * (1. / h - 1. / s.cutoff_gap),
+                 tangential * std::log(s.cutoff_gap / h)}};
+      }
+    else
+      {
+        const double l = 2. * reduced;
+        return {{1.5 * pi * eta * (std::pow(l / h, 1.5) - std::pow(l / s.cutoff_gap, 1.5)),
+                 pi * eta * (std::sqrt(l / h) - std::sqrt(l / s.cutoff_gap))}};
+      }
+  }
+
+  template <int dim>
+  double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
+                           const LubricationSettings     &settings,
+                           const std::array<double, 3>   &box,
+                           const double                   offset,
+                           const double                   jump,
+                           const bool                     walls,
+                           const double                   dt,
+                           std::array<double, dim * dim> &virial)
+  {
+    double smallest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      for (std::size_t j = i + 1; j < bodies.size(); ++j)
+        {
+          auto  &a = bodies[i];
+          auto  &b = bodies[j];
+          double r[dim], v[dim];
+          internal::separation<dim>(a.centre.data(),
+                                    b.centre.data(),
+                                    a.velocity.data(),
+                                    b.velocity.data(),
+                                    box,
+                                    offset,
+                                    jump,
+                                    r,
+                                    v,
+                                    !walls);
+          double distance = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            distance += r[d] * r[d];
+          distance         = std::sqrt(distance);
+          const double gap = distance - a.radius - b.radius;
+          smallest         = std::min(smallest, gap);
+          if (!settings.enabled || gap >= settings.cutoff_gap)
+            continue;
+          const auto c = lubrication_coefficients<dim>(settings, a.radius, b.radius, gap);
+          // n from a to b; the arms reach the middle of the gap
+          Vector3 n{}, relative{};
+          for (unsigned int d = 0; d < dim; ++d)
+            n[d] = -r[d] / distance, relative[d] = v[d];
+          Vector3 arm_a{}, arm_b{};
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              arm_a[d] = (a.radius + 0.5 * gap) * n[d];
+              arm_b[d] = -(b.radius + 0.5 * gap) * n[d];
+            }
+          Vector3 total{}; // the impulse on a
+          Vector3 image{}; // the Lees-Edwards velocity jump between the images
+          for (unsigned int d = 0; d < dim; ++d)
+            image[d] = v[d] - (a.velocity[d] - b.velocity[d]);
+          // normal: U = (v_a - v_b).n decays implicitly
+          {
+            const double U = dot(relative, n), k = 1. / a.mass + 1. / b.mass;
+            const double change = U * (1. - 1. / (1. + c[0] * k * dt)); // U - U'
+            Vector3      J{};
+            for (unsigned int d = 0; d < 3; ++d)
+              J[d] = -change / k * n[d], total[d] += J[d];
+            a.apply_impulse(J, arm_a);
+            for (auto &x : J)
+              x = -x;
+            b.apply_impulse(J, arm_b);
+          }
+          // tangential: the surfaces' relative velocity at the middle of the gap
+          {
+            const Vector3 spin_a = cross(a.angular_velocity, arm_a),
+                          spin_b = cross(b.angular_velocity, arm_b);
+            Vector3 surface{};
+            for (unsigned int d = 0; d < dim; ++d)
+              surface[d] = a.velocity[d] - b.velocity[d] + image[d];
+            for (unsigned int d = 0; d < 3; ++d)
+              surface[d] += spin_a[d] - spin_b[d];
+            const double normal = dot(surface, n);
+            Vector3      t{};
+            for (unsigned int d = 0; d < 3; ++d)
+              t[d] = surface[d] - normal * n[d];
+            const double V = std::sqrt(dot(t, t));
+            if (V > 0. && c[1] > 0.)
+              {
+                for (auto &x : t)
+                  x /= V;
+                const double k = a.inverse_mass_along(t, arm_a) + b.inverse_mass_along(t, arm_b);
+                const double change = V * (1. - 1. / (1. + c[1] * k * dt));
+                Vector3      J{};
+                for (unsigned int d = 0; d < 3; ++d)
+                  J[d] = -change / k * t[d], total[d] += J[d];
+                a.apply_impulse(J, arm_a);
+                for (auto &x : J)
+                  x = -x;
+                b.apply_impulse(J, arm_b);
+              }
+          }
+          // the pair virial r_ab (x) F_a, F_a = J_a / dt
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              virial[p * dim + q] += r[p] * total[q] / dt;
+        }
+    return smallest;
+  }
+
+  template struct RigidBody<2>;
+  template struct RigidBody<3>;
+  template std::array<double, 2>
+  lubrication_coefficients<2>(const LubricationSettings &, double, double, double);
+  template std::array<double, 2>
+                  lubrication_coefficients<3>(const LubricationSettings &, double, double, double);
+  template double apply_lubrication<2>(std::vector<RigidBody<2>> &,
+                                       const LubricationSettings &,
+                                       const std::array<double, 3> &,
+                                       double,
+                                       double,
+                                       bool,
+                                       double,
+                                       std::array<double, 4> &);
+  template double apply_lubrication<3>(std::vector<RigidBody<3>> &,
+                                       const LubricationSettings &,
+                                       const std::array<double, 3> &,
+                                       double,
+                                       double,
+                                       bool,
+                                       double,
+                                       std::array<double, 9> &);
+} // namespace micropolar::particles
