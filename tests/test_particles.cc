@@ -324,7 +324,13 @@ TEST(SdpdScenes, BadInputNamesTheParameter)
        std::vector<std::tuple<std::string, std::string, std::string>>{
          {"time stepping/time step", "0.2", "time stepping/time step"},
          {"particles/box", "6, 32", "particles/box"},
-         {"particles/kernel", "gauss", "particles/kernel"}})
+         {"particles/kernel", "gauss", "particles/kernel"},
+         {"particles/rigid bodies", "10, 10, 0.5", "particles/rigid bodies"},
+         {"particles/rigid bodies", "10, 40, 3", "particles/rigid bodies"},
+         {"particles/rigid bodies", "10, 10, 3; 15, 10, 3", "particles/rigid bodies"},
+         {"particles/rigid bodies", "2, 10, 3; 29, 10, 3", "particles/rigid bodies"},
+         {"lubrication/minimum gap", "0", "lubrication/minimum gap"},
+         {"lubrication/cutoff gap", "0.001", "lubrication/cutoff gap"}})
     {
       const std::string folder = "test_output/sdpd_bad_input";
       std::filesystem::remove_all(folder);
@@ -422,6 +428,28 @@ TEST(SdpdScenes, RigidDiskRotatesAtHalfTheVorticity)
   EXPECT_NEAR(s.measure("body_angular_velocity_0"), -0.05, 0.0015);
 }
 
+// One rigid sphere in 3D Lees-Edwards shear (prm/sdpd_sphere_in_shear_3d.prm):
+// it rotates about the vorticity axis at half the vorticity within 3 %, and
+// its spin about the other two axes is below a tenth of that.
+TEST(SdpdScenes, RigidSphereRotatesAtHalfTheVorticity)
+{
+  int           code = -1;
+  const Summary s = run_particles("prm/sdpd_sphere_in_shear_3d.prm", "sdpd_sphere_3d", {}, &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_NEAR(s.measure("body_spin_over_half_vorticity_0"), 1., 0.03);
+  EXPECT_LT(std::abs(s.measure("body_angular_velocity_x_0")), 0.005);
+  EXPECT_LT(std::abs(s.measure("body_angular_velocity_y_0")), 0.005);
+  // the window-averaged spin profile: the body's bin holds its spin
+  const auto profile  = micropolar::testing::read_profile("test_output/sdpd_sphere_3d/profile.csv");
+  const auto spin     = micropolar::testing::column(profile, "body_spin_z");
+  const auto count    = micropolar::testing::column(profile, "body_samples");
+  double     spin_sum = 0., samples = 0.;
+  for (std::size_t k = 0; k < spin.size(); ++k)
+    spin_sum += spin[k] * count[k], samples += count[k];
+  EXPECT_EQ(samples, s.measure("samples"));
+  EXPECT_NEAR(spin_sum / samples, s.measure("body_angular_velocity_0"), 1e-9);
+}
+
 // A body needs a centre coordinate per dimension: a 3D file with a 2D disk
 // (x, y, radius) is refused, naming the entry.
 TEST(SdpdScenes, RigidBodyCoordinatesPerDimension)
@@ -482,4 +510,23 @@ TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
   const double relative = suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
   EXPECT_NEAR(relative / (1. + 2. * phi), 1., 0.1);
   EXPECT_GT(relative, 1.); // the disks do raise the viscosity
+}
+
+// A dense suspension (prm/sdpd_suspension_dense.prm, 16 disks, phi = 0.40)
+// with the lubrication correction: it runs to the end, no two disks ever
+// overlap (without the correction they do, in a third of the steps: see
+// doc/sdpd.md), the relative viscosity is above the dilute limit
+// 1 + 2 phi, and the normal stress difference is reported and finite.
+TEST(SdpdScenes, DenseSuspensionWithLubrication)
+{
+  int           code = -1;
+  const Summary s    = run_particles("prm/sdpd_suspension_dense.prm", "sdpd_dense", {}, &code);
+  ASSERT_EQ(code, 0);
+  const double phi = s.measure("solid_fraction");
+  EXPECT_NEAR(phi, 0.4, 0.01);
+  EXPECT_EQ(s.measure("overlapping_steps"), 0.);
+  EXPECT_GT(s.measure("smallest_gap"), 0.01);
+  EXPECT_GT(s.measure("shear_viscosity_ratio"), 1. + 2. * phi);
+  EXPECT_TRUE(std::isfinite(s.measure("first_normal_stress_difference")));
+  EXPECT_NEAR(s.measure("mean_body_spin_over_half_vorticity"), 1., 0.1);
 }

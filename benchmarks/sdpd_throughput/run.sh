@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SDPD throughput: particle-steps per second of periodic boxes at rest
-# (k_B T = 1, Lucy kernel, cut-off 3 spacings: 24 neighbours in 2D, 3D
+# (k_B T = 1, Lucy kernel, cut-off 3.1 spacings: 28 neighbours on the
+# initial lattice and 29 in the molten fluid in 2D, 3D
 # cut-off 2 spacings: 32 neighbours), 1e3 to 1e6 particles, 1 and 2 threads.
 # Writes throughput.csv and throughput.png beside this script.
 source "$(dirname "$0")/../common.sh"
@@ -35,7 +36,7 @@ for threads in 1 2; do
   # 2D: 32^2 .. 1024^2 particles
   for side in 32 100 316 1000; do
     steps=$(( 4000000 / (side * side) + 5 ))
-    particle_scene d2_n${side}_t$threads 2 "$side, $side" $steps $threads 3
+    particle_scene d2_n${side}_t$threads 2 "$side, $side" $steps $threads 3.1
   done
   # 3D: 10^3 .. 100^3 particles
   for side in 10 22 46 100; do

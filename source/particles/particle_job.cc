@@ -262,6 +262,21 @@ namespace micropolar::particles
         for (unsigned int d = 0; d < dimension; ++d)
           inside = inside && body[d] >= 0 && body[d] < s.box_lengths[d];
         require(inside, "particles/rigid bodies", item, allowed);
+        for (const auto &other : s.bodies) // no two bodies overlap (minimum image)
+          {
+            double r2 = 0.;
+            for (unsigned int d = 0; d < dimension; ++d)
+              {
+                const double l = s.box_lengths[d];
+                double       r = body[d] - other[d];
+                r -= l * std::round(r / l);
+                r2 += r * r;
+              }
+            require(std::sqrt(r2) >= body[3] + other[3],
+                    "particles/rigid bodies",
+                    item,
+                    "bodies that do not overlap (periodic images included)");
+          }
         s.bodies.push_back(body);
       }
     require(!s.walls || s.shear_rate == 0.,
@@ -566,6 +581,7 @@ namespace micropolar::particles
             mean += w[2] / average.samples / system.n_bodies();
           summary.set_measure("mean_body_spin_over_half_vorticity", mean / (-0.5 * s.shear_rate));
         }
+      summary.set_measure("mean_neighbours_end", system.mean_neighbours());
       summary.set_measure("samples", average.samples);
       summary.set_measure("profiles", profiles);
       summary.set_measure("steps", prm.steps);
@@ -590,7 +606,9 @@ namespace micropolar::particles
       summary.set("dimension", prm.dimension);
       summary.set("kernel", prm.kernel_name);
       summary.set("equation_of_state", prm.equation_of_state_name);
-      summary.set("integrator", "velocity Verlet, Groot-Warren predictor lambda = 1/2");
+      summary.set("integrator",
+                  "velocity Verlet, Groot-Warren predictor lambda = 1/2; lubrication: implicit "
+                  "pair updates, Strang splitting around the Verlet step");
       summary.set("seed", double(prm.settings.seed));
       summary.set("status", "success");
       const int code = prm.dimension == 2 ? run_dim<2>(prm, summary) : run_dim<3>(prm, summary);

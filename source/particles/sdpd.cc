@@ -307,21 +307,76 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::compute_density()
   {
+    // the density pass also lists every particle's neighbours within the
+    // cut-off (in the order of the cell lists) for the force pass of the
+    // same positions: one cell search per step
     const double self = kernel.value(0.);
-#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    if (neighbour_capacity == 0)
+      {
+        const double volume = dim == 2
+                                ? M_PI * std::pow(kernel.cutoff() / settings.spacing, 2)
+                                : 4. / 3. * M_PI * std::pow(kernel.cutoff() / settings.spacing, 3);
+        neighbour_capacity  = static_cast<unsigned int>(1.5 * volume) + 8;
+      }
+    neighbour_count.resize(n_fluid);
+    neighbour_list.resize(std::size_t(n_fluid) * neighbour_capacity);
+    unsigned int most = 0;
+#pragma omp parallel for schedule(static) num_threads(settings.threads) reduction(max : most)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
-        double sum = self;
+        double        sum   = self;
+        unsigned int  count = 0;
+        unsigned int *list  = &neighbour_list[std::size_t(i) * neighbour_capacity];
         for_each_pair(
           i,
-          [&](unsigned int, const double *, const double *, const double r2) {
+          [&](const unsigned int j, const double *, const double *, const double r2) {
             sum += kernel.value(std::sqrt(r2));
+            if (count < neighbour_capacity)
+              list[count] = j;
+            ++count;
           },
           true);
+        neighbour_count[i] = count;
+        most               = std::max(most, count);
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
         // stored as p_i / d_i^2, the form the pair force uses
         pressure[i] = settings.equation_of_state.pressure(mass * sum) / (sum * sum);
+      }
+    if (most > neighbour_capacity) // a dense spot: more room, list again
+      {
+        neighbour_capacity = most + most / 2;
+        compute_density();
+      }
+  }
+
+  template <int dim>
+  template <typename PairFunction>
+  void SdpdSystem<dim>::for_each_listed_pair(const unsigned int i, PairFunction &&f) const
+  {
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const unsigned int *list = &neighbour_list[std::size_t(i) * neighbour_capacity];
+    const int           own  = body_of[i];
+    for (unsigned int k = 0; k < neighbour_count[i]; ++k)
+      {
+        const unsigned int j = list[k];
+        if (own >= 0 && own == body_of[j])
+          continue; // forces inside a rigid body do nothing to it
+        double r[dim], v[dim];
+        separation<dim>(&position[dim * i],
+                        &position[dim * j],
+                        &velocity[dim * i],
+                        &velocity[dim * j],
+                        settings.box_lengths,
+                        offset,
+                        jump,
+                        r,
+                        v,
+                        !settings.walls);
+        double r2 = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          r2 += r[d] * r[d];
+        f(j, r, v, r2);
       }
   }
 
@@ -348,7 +403,7 @@ namespace micropolar::particles
         f[0]                      = mass * settings.body_force;
         double       w[dim * dim] = {};
         const double pi_term      = pressure[i];
-        for_each_pair(
+        for_each_listed_pair(
           i, [&](const unsigned int j, const double *r, const double *relative, const double r2) {
             const bool   wall     = j >= n_fluid;
             const double distance = std::sqrt(r2);

@@ -256,6 +256,17 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_pair(unsigned int i, PairFunction &&f, bool same_body = false) const;
 
+    /// Calls f(j, r_ij, v_ij, |r_ij|^2) for the neighbours j of fluid
+    /// particle i that compute_density() listed, leaving out pairs inside
+    /// one rigid body.
+    template <typename PairFunction>
+    void for_each_listed_pair(unsigned int i, PairFunction &&f) const;
+
+    // the neighbours within the cut-off of each fluid particle, at most
+    // neighbour_capacity each (grown when a particle has more)
+    unsigned int              neighbour_capacity = 0;
+    std::vector<unsigned int> neighbour_count, neighbour_list;
+
     SdpdSettings  settings;
     Kernel<dim>   kernel;
     CounterRandom random;
