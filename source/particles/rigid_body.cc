@@ -29,13 +29,18 @@ namespace micropolar::particles
       return y;
     }
 
-    Vector3 transpose_times(const Matrix3 &A, const Vector3 &x)
+    Matrix3 transpose(const Matrix3 &A)
     {
-      Vector3 y{};
+      Matrix3 T{};
       for (unsigned int p = 0; p < 3; ++p)
         for (unsigned int q = 0; q < 3; ++q)
-          y[q] += A[3 * p + q] * x[p];
-      return y;
+          T[3 * p + q] = A[3 * q + p];
+      return T;
+    }
+
+    Vector3 transpose_times(const Matrix3 &A, const Vector3 &x)
+    {
+      return times(transpose(A), x);
     }
 
     Matrix3 product(const Matrix3 &A, const Matrix3 &B)
@@ -112,11 +117,7 @@ namespace micropolar::particles
   template <int dim>
   Matrix3 RigidBody<dim>::space_inverse_inertia() const
   {
-    Matrix3 RT{};
-    for (unsigned int p = 0; p < 3; ++p)
-      for (unsigned int q = 0; q < 3; ++q)
-        RT[3 * p + q] = rotation[3 * q + p];
-    return product(rotation, product(inverse_inertia, RT));
+    return product(rotation, product(inverse_inertia, transpose(rotation)));
   }
 
   template <int dim>

@@ -169,24 +169,16 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void SdpdSystem<dim>::wrap(const unsigned int i)
+  double SdpdSystem<dim>::wrap_position(double *x) const
   {
-    double *x = &position[dim * i];
+    double velocity_jump = 0.;
     if (settings.shear_rate != 0.)
       {
         const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
         if (x[1] >= ly)
-          {
-            x[1] -= ly;
-            x[0] -= shear_offset();
-            velocity[dim * i] -= jump;
-          }
+          x[1] -= ly, x[0] -= shear_offset(), velocity_jump = -jump;
         else if (x[1] < 0)
-          {
-            x[1] += ly;
-            x[0] += shear_offset();
-            velocity[dim * i] += jump;
-          }
+          x[1] += ly, x[0] += shear_offset(), velocity_jump = jump;
       }
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -197,6 +189,13 @@ namespace micropolar::particles
         if (x[d] >= l) // round-off of the floor
           x[d] -= l;
       }
+    return velocity_jump;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::wrap(const unsigned int i)
+  {
+    velocity[dim * i] += wrap_position(&position[dim * i]);
   }
 
   template <int dim>
@@ -277,6 +276,30 @@ namespace micropolar::particles
   using internal::separation;
 
   template <int dim>
+  inline double SdpdSystem<dim>::pair_separation(const unsigned int i,
+                                                 const unsigned int j,
+                                                 const double       offset,
+                                                 const double       jump,
+                                                 double            *r,
+                                                 double            *v) const
+  {
+    separation<dim>(&position[dim * i],
+                    &position[dim * j],
+                    &velocity[dim * i],
+                    &velocity[dim * j],
+                    settings.box_lengths,
+                    offset,
+                    jump,
+                    r,
+                    v,
+                    !settings.walls);
+    double r2 = 0.;
+    for (unsigned int d = 0; d < dim; ++d)
+      r2 += r[d] * r[d];
+    return r2;
+  }
+
+  template <int dim>
   template <typename PairFunction>
   void
   SdpdSystem<dim>::for_each_pair(const unsigned int i, PairFunction &&f, const bool same_body) const
@@ -284,20 +307,8 @@ namespace micropolar::particles
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     const double h2 = kernel.cutoff() * kernel.cutoff();
     for_each_neighbour(i, [&](const unsigned int j) {
-      double r[dim], v[dim];
-      separation<dim>(&position[dim * i],
-                      &position[dim * j],
-                      &velocity[dim * i],
-                      &velocity[dim * j],
-                      settings.box_lengths,
-                      offset,
-                      jump,
-                      r,
-                      v,
-                      !settings.walls);
-      double r2 = 0.;
-      for (unsigned int d = 0; d < dim; ++d)
-        r2 += r[d] * r[d];
+      double       r[dim], v[dim];
+      const double r2 = pair_separation(i, j, offset, jump, r, v);
       if (r2 < h2 && r2 > 0. && (same_body || body_of[i] < 0 || body_of[i] != body_of[j]))
         f(j, r, v, r2);
     });
@@ -362,20 +373,8 @@ namespace micropolar::particles
         const unsigned int j = list[k];
         if (own >= 0 && own == body_of[j])
           continue; // forces inside a rigid body do nothing to it
-        double r[dim], v[dim];
-        separation<dim>(&position[dim * i],
-                        &position[dim * j],
-                        &velocity[dim * i],
-                        &velocity[dim * j],
-                        settings.box_lengths,
-                        offset,
-                        jump,
-                        r,
-                        v,
-                        !settings.walls);
-        double r2 = 0.;
-        for (unsigned int d = 0; d < dim; ++d)
-          r2 += r[d] * r[d];
+        double       r[dim], v[dim];
+        const double r2 = pair_separation(i, j, offset, jump, r, v);
         f(j, r, v, r2);
       }
   }
@@ -527,23 +526,7 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::wrap_body(RigidBody<dim> &body)
   {
-    double *x = body.centre.data();
-    if (settings.shear_rate != 0.)
-      {
-        const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
-        if (x[1] >= ly)
-          x[1] -= ly, x[0] -= shear_offset(), body.velocity[0] -= jump;
-        else if (x[1] < 0)
-          x[1] += ly, x[0] += shear_offset(), body.velocity[0] += jump;
-      }
-    for (unsigned int d = 0; d < dim; ++d)
-      if (!(d == 1 && settings.walls))
-        {
-          const double l = settings.box_lengths[d];
-          x[d] -= l * std::floor(x[d] / l);
-          if (x[d] >= l)
-            x[d] -= l;
-        }
+    body.velocity[0] += wrap_position(body.centre.data());
   }
 
   template <int dim>
@@ -551,7 +534,6 @@ namespace micropolar::particles
   {
     // members at centre + R o, each wrapped into the box like a fluid
     // particle (a Lees-Edwards image carries the velocity jump)
-    const double ly = settings.box_lengths[1], jump = settings.shear_rate * ly;
     for (std::size_t k = 0; k < body.members.size(); ++k)
       {
         const unsigned int i   = body.members[k];
@@ -562,22 +544,7 @@ namespace micropolar::particles
             x[d]                       = body.centre[d] + arm[d];
             centre_offset[dim * i + d] = arm[d];
           }
-        member_jump[i] = 0.;
-        if (settings.shear_rate != 0.)
-          {
-            if (x[1] >= ly)
-              x[1] -= ly, x[0] -= shear_offset(), member_jump[i] = -jump;
-            else if (x[1] < 0)
-              x[1] += ly, x[0] += shear_offset(), member_jump[i] = jump;
-          }
-        for (unsigned int d = 0; d < dim; ++d)
-          if (!(d == 1 && settings.walls))
-            {
-              const double l = settings.box_lengths[d];
-              x[d] -= l * std::floor(x[d] / l);
-              if (x[d] >= l)
-                x[d] -= l;
-            }
+        member_jump[i] = wrap_position(x);
       }
     set_member_velocities(body);
   }

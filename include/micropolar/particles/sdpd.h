@@ -239,11 +239,18 @@ namespace micropolar::particles
     std::vector<double> position, velocity, force, density;
 
   private:
-    void   build_cells();
-    void   compute_density();
-    void   compute_forces();
-    void   wrap(unsigned int i);
+    void build_cells();
+    void compute_density();
+    void compute_forces();
+    void wrap(unsigned int i);
+    /// Wraps @p x into the box (Lees-Edwards across y); returns the jump
+    /// of the x velocity that goes with the image.
+    double wrap_position(double *x) const;
     double shear_offset() const;
+
+    /// r_ij and v_ij (minimum image, Lees-Edwards @p offset and @p jump); returns |r_ij|^2.
+    double pair_separation(
+      unsigned int i, unsigned int j, double offset, double jump, double *r, double *v) const;
 
     /// Calls f(j) for every particle j != i in the cells around i.
     template <typename PairFunction>
