@@ -19,7 +19,8 @@ for dim in ("2", "3"):
 ax.axhline(2000, color="k", ls=":", label="goal 2D: 5e5 particle-steps/s per core")
 ax.set_xlabel("particles")
 ax.set_ylabel("wall time per particle-step (ns)")
-ax.legend(fontsize=7)
+ax.set_ylim(top=ax.get_ylim()[1] * 2.2)  # room for the legend above the lines
+ax.legend(fontsize=7, loc="upper right")
 ax.grid(alpha=0.3, which="both")
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=120)

@@ -2,7 +2,8 @@
 # SDPD throughput: particle-steps per second of periodic boxes at rest
 # (k_B T = 1, Lucy kernel, cut-off 3.1 spacings: 28 neighbours on the
 # initial lattice and 29 in the molten fluid in 2D, 3D
-# cut-off 2 spacings: 32 neighbours), 1e3 to 1e6 particles, 1 and 2 threads.
+# cut-off 2 spacings: 26 neighbours on the lattice), 1e3 to 1e6 particles,
+# 1 and 2 threads.
 # Writes throughput.csv and throughput.png beside this script.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
@@ -32,28 +33,34 @@ end
 PRM
   "$exe" "$out/$1.prm"
 }
-for threads in 1 2; do
-  # 2D: 32^2 .. 1024^2 particles
-  for side in 32 100 316 1000; do
-    steps=$(( 4000000 / (side * side) + 5 ))
-    particle_scene d2_n${side}_t$threads 2 "$side, $side" $steps $threads 3.1
-  done
-  # 3D: 10^3 .. 100^3 particles
-  for side in 10 22 46 100; do
-    steps=$(( 2000000 / (side * side * side) + 3 ))
-    particle_scene d3_n${side}_t$threads 3 "$side, $side, $side" $steps $threads 2
+# each case three times, the fastest kept: this VM's speed varies by up to
+# 1.4x from run to run with the load of its host
+for repeat in 1 2 3; do
+  for threads in 1 2; do
+    # 2D: 32^2 .. 1024^2 particles
+    for side in 32 100 316 1000; do
+      steps=$(( 3000000 / (side * side) + 5 ))
+      particle_scene d2_n${side}_t${threads}_r$repeat 2 "$side, $side" $steps $threads 3.1
+    done
+    # 3D: 10^3 .. 100^3 particles
+    for side in 10 22 46 100; do
+      steps=$(( 1500000 / (side * side * side) + 3 ))
+      particle_scene d3_n${side}_t${threads}_r$repeat 3 "$side, $side, $side" $steps $threads 2
+    done
   done
 done
 "$python" - "$out" "$here/throughput.csv" <<'PY'
 import json, pathlib, sys
-rows = []
+best = {}
 for s in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
     d = json.loads(s.read_text()); m = d["measures"]
-    name = s.parent.name
-    rows.append((d["dimension"], d["n_particles"], int(name.rsplit("_t", 1)[1]), m["mean_neighbours"],
-                 m["steps"], m["run_time_s"], m["particle_steps_per_second"],
-                 1e9 / m["particle_steps_per_second"], m["peak_memory_mb"]))
-rows.sort()
+    case, repeat = s.parent.name.rsplit("_r", 1)
+    row = (d["dimension"], d["n_particles"], int(case.rsplit("_t", 1)[1]), m["mean_neighbours"],
+           m["steps"], m["run_time_s"], m["particle_steps_per_second"],
+           1e9 / m["particle_steps_per_second"], m["peak_memory_mb"])
+    if case not in best or row[6] > best[case][6]:
+        best[case] = row
+rows = sorted(best.values())
 # memory per particle: the growth of the peak resident memory over the
 # smallest run of the same dimension (the libraries take about 150 MB)
 base = {}
