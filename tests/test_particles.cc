@@ -512,6 +512,26 @@ TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
   EXPECT_GT(relative, 1.); // the disks do raise the viscosity
 }
 
+// The same in 3D (prm/sdpd_suspension_3d.prm, one sphere, phi = 0.054):
+// the relative viscosity within 10 % of Einstein's 1 + 2.5 phi.
+TEST(SdpdScenes, DiluteSphereSuspensionRelativeViscosity)
+{
+  int           code = -1;
+  const Summary suspension =
+    run_particles("prm/sdpd_suspension_3d.prm", "sdpd_suspension_3d", {}, &code);
+  ASSERT_EQ(code, 0);
+  const Summary fluid = run_particles("prm/sdpd_suspension_3d.prm",
+                                      "sdpd_suspension_3d_fluid",
+                                      {{"particles/rigid bodies", ""}},
+                                      &code);
+  ASSERT_EQ(code, 0);
+  const double phi = suspension.measure("solid_fraction");
+  EXPECT_NEAR(phi, 0.054, 0.001);
+  const double relative = suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
+  EXPECT_NEAR(relative / (1. + 2.5 * phi), 1., 0.1);
+  EXPECT_GT(relative, 1.); // the sphere does raise the viscosity
+}
+
 // A dense suspension (prm/sdpd_suspension_dense.prm, 16 disks, phi = 0.40)
 // with the lubrication correction: it runs to the end, no two disks ever
 // overlap (without the correction they do, in a third of the steps: see
