@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 using namespace micropolar;
 using namespace micropolar::particles;
@@ -448,6 +449,43 @@ TEST(SdpdScenes, RigidSphereRotatesAtHalfTheVorticity)
     spin_sum += spin[k] * count[k], samples += count[k];
   EXPECT_EQ(samples, s.measure("samples"));
   EXPECT_NEAR(spin_sum / samples, s.measure("body_angular_velocity_0"), 1e-9);
+}
+
+// Particle snapshots for ParaView: particles_NNNN.vtu every interval,
+// listed with their times in particles.pvd; every particle is a vertex, the
+// kind array marks the members of the disk (as many as its lattice
+// particles) and the walls.
+TEST(SdpdScenes, SnapshotsForParaView)
+{
+  int           code = -1;
+  const Summary s    = run_particles(
+    "prm/sdpd_sphere_in_shear.prm",
+    "sdpd_snapshots",
+    {{"time stepping/steps", "20"}, {"sampling/start", "0"}, {"output/snapshot interval", "10"}},
+    &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_EQ(s.measure("snapshots"), 2.);
+  const std::string pvd =
+    micropolar::testing::read_text("test_output/sdpd_snapshots/particles.pvd");
+  EXPECT_NE(pvd.find("timestep=\"0.1\""), std::string::npos) << pvd; // dt 0.01, steps 10, 20
+  EXPECT_NE(pvd.find("particles_0001.vtu"), std::string::npos);
+  const std::string vtu =
+    micropolar::testing::read_text("test_output/sdpd_snapshots/particles_0001.vtu");
+  const unsigned int n = 32 * 32; // the box of the scene, spacing 1, no walls
+  EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
+  // the kind array: 1 for the disk's members, 0 for the fluid
+  const auto start = vtu.find("Name=\"kind\"");
+  ASSERT_NE(start, std::string::npos);
+  std::istringstream kinds(vtu.substr(vtu.find('>', start) + 1));
+  unsigned int       members = 0, fluid = 0;
+  for (unsigned int i = 0; i < n; ++i)
+    {
+      int kind = -1;
+      kinds >> kind;
+      members += kind == 1, fluid += kind == 0;
+    }
+  EXPECT_EQ(members + fluid, n);
+  EXPECT_NEAR(double(members) / n, s.measure("solid_fraction"), 1e-12);
 }
 
 // A body needs a centre coordinate per dimension: a 3D file with a 2D disk

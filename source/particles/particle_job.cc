@@ -165,6 +165,12 @@ namespace micropolar::particles
                       Patterns::Bool(),
                       "false: refuse to write into a non-empty folder.");
     prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    prm.declare_entry("snapshot interval",
+                      "0",
+                      Patterns::Anything(),
+                      "Steps between particle snapshots particles_NNNN.vtu (positions, "
+                      "velocity, density, body, kind: 0 fluid, 1 body, 2 wall) listed in "
+                      "particles.pvd for ParaView; 0: none.");
     prm.leave_subsection();
   }
 
@@ -335,6 +341,7 @@ namespace micropolar::particles
     output_directory        = trim(prm.get("directory"));
     replace_existing_output = prm.get_bool("replace existing output");
     progress                = prm.get_bool("progress");
+    snapshot_interval       = count(prm, "output/", "snapshot interval", 0, 1000000000);
     prm.leave_subsection();
   }
 
@@ -351,6 +358,50 @@ namespace micropolar::particles
 
   namespace
   {
+    /// The particles of @p system as a VTK unstructured grid of vertices.
+    template <int dim>
+    std::string snapshot_vtu(const SdpdSystem<dim> &system)
+    {
+      const unsigned int n = system.n_all_particles();
+      std::ostringstream out;
+      out.precision(8);
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
+          << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n
+          << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">\n";
+      auto vector = [&](const std::vector<double> &x) {
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int d = 0; d < 3; ++d)
+            out << (d < dim ? x[dim * i + d] : 0.) << (d == 2 ? '\n' : ' ');
+      };
+      vector(system.position);
+      out << "</DataArray>\n</Points>\n<Cells>\n"
+          << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i)
+        out << i << '\n';
+      out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i)
+        out << i + 1 << '\n';
+      out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i)
+        out << "1\n"; // VTK_VERTEX
+      out << "</DataArray>\n</Cells>\n<PointData Vectors=\"velocity\">\n"
+          << "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
+             "format=\"ascii\">\n";
+      vector(system.velocity);
+      out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i) // walls carry no density of their own
+        out << (i < system.n_particles() ? system.particle_mass() * system.density[i] : 0.) << '\n';
+      out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i)
+        out << system.body_of_particle(i) << '\n';
+      out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
+      for (unsigned int i = 0; i < n; ++i)
+        out << (i >= system.n_particles() ? 2 : system.body_of_particle(i) >= 0 ? 1 : 0) << '\n';
+      out << "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+      return out.str();
+    }
+
     template <int dim>
     int run_dim(const ParticleParameters &prm, Summary &summary)
     {
@@ -403,9 +454,17 @@ namespace micropolar::particles
       std::vector<double> mean_velocity(bins, 0.), spin_sum(bins, 0.), spin_count(bins, 0.);
       double              smallest_gap      = std::numeric_limits<double>::infinity();
       unsigned int        overlapping_steps = 0;
+      std::vector<std::pair<double, std::string>> snapshots; // time, file
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
+          if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
+            {
+              const std::string name =
+                "particles_" + Utilities::int_to_string(snapshots.size(), 4) + ".vtu";
+              write_file_atomically(dir + "/" + name, snapshot_vtu(system));
+              snapshots.emplace_back(system.time(), name);
+            }
           if (system.n_bodies() > 1)
             {
               smallest_gap = std::min(smallest_gap, system.smallest_gap());
@@ -494,6 +553,18 @@ namespace micropolar::particles
       const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       write_file_atomically(dir + "/samples.csv", csv.str());
+      if (!snapshots.empty())
+        {
+          std::ostringstream pvd;
+          pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
+              << "<Collection>\n";
+          for (const auto &[t, name] : snapshots)
+            pvd << "<DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name
+                << "\"/>\n";
+          pvd << "</Collection>\n</VTKFile>\n";
+          write_file_atomically(dir + "/particles.pvd", pvd.str());
+          summary.set_measure("snapshots", snapshots.size());
+        }
       {
         // half the vorticity of the mean flow, -(1/2) du_x/dy, by central
         // differences (one-sided at the ends), beside the mean body spin
@@ -538,6 +609,7 @@ namespace micropolar::particles
           // (m u_y u_x + r_y f_x): the SDPD viscous pair force is not central,
           // so the virial is not symmetric and P_xy is not this flux
           const double eta = -average.pressure_tensor[1][0] / s.shear_rate;
+          summary.set_measure("shear_rate", s.shear_rate);
           summary.set_measure("shear_viscosity", eta);
           summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
           // N1 = sigma_xx - sigma_yy, N2 = sigma_yy - sigma_zz (3D), sigma = -P

@@ -32,6 +32,7 @@ namespace micropolar::particles
     std::string         output_directory;
     bool                replace_existing_output = true;
     bool                progress                = true;
+    unsigned int        snapshot_interval       = 0; ///< steps between particles_NNNN.vtu, 0: none
     std::string         parameter_file;
 
     static void declare(dealii::ParameterHandler &prm);

@@ -206,6 +206,12 @@ namespace micropolar::particles
 
     unsigned int n_bodies() const { return bodies.size(); }
 
+    /// Fluid, body and wall particles (the length of the state arrays / dim).
+    unsigned int n_all_particles() const { return n; }
+
+    /// The rigid body particle @p i belongs to, -1 for the fluid and walls.
+    int body_of_particle(unsigned int i) const { return body_of[i]; }
+
     /// Body particles over all fluid and body particles.
     double solid_fraction() const
     {
