@@ -348,6 +348,56 @@ TEST(SdpdScenes, BadInputNamesTheParameter)
     }
 }
 
+// Velocity Verlet of the viscous pair force loses stability near 0.085 h^2
+// rho / eta (Lucy, cut-off 3: stable at 0.078, a runaway at 0.09 and 0.1).
+// The parse-time limit 0.06 h^2 rho / eta refuses such a step; a state run
+// there anyway (the system class does not check) is caught by the
+// instability check that the job makes after every step, long before the
+// numbers overflow.
+TEST(SdpdStability, ViscousLimitAndRunawayDetection)
+{
+  try
+    {
+      run_particles("prm/sdpd_equilibrium.prm",
+                    "sdpd_viscous_limit",
+                    {{"particles/viscosity", "50"}, {"time stepping/time step", "0.018"}});
+      ADD_FAILURE() << "no error";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_EQ(e.parameter(), "time stepping/time step");
+    }
+  SdpdSettings settings;
+  settings.box_lengths = {{32., 32., 0.}};
+  settings.viscosity   = 50.;
+  settings.time_step   = 0.1 * 9. / 50.; // 0.1 h^2 rho / eta
+  SdpdSystem<2> system(settings);
+  system.initialize_lattice();
+  unsigned int caught = 0;
+  for (unsigned int step = 1; step <= 5000 && caught == 0; ++step)
+    {
+      system.step();
+      if (!system.instability().empty())
+        caught = step;
+    }
+  ASSERT_GT(caught, 0u) << "the runaway was not caught";
+  double largest = 0.;
+  for (const double v : system.velocity)
+    largest = std::max(largest, std::abs(v));
+  EXPECT_TRUE(std::isfinite(largest)) << "caught only after the overflow";
+  EXPECT_NE(system.instability().find("kernel cut-offs per step"), std::string::npos);
+  // at the stable 0.06 h^2 rho / eta the same state keeps its temperature
+  settings.time_step = 0.06 * 9. / 50.;
+  SdpdSystem<2> stable(settings);
+  stable.initialize_lattice();
+  for (unsigned int step = 1; step <= 1000; ++step)
+    {
+      stable.step();
+      ASSERT_TRUE(stable.instability().empty()) << "step " << step;
+    }
+  EXPECT_NEAR(stable.temperature_ratio()[0], 1., 0.1);
+}
+
 namespace
 {
   /// Starting Poiseuille flow between walls at y = 0 and L (Morris et al. 1997).

@@ -314,7 +314,8 @@ namespace micropolar::particles
               "time stepping/time step",
               text_of(s.time_step),
               "<= " + text_of(stable) +
-                " (0.25 h / max(c, sqrt(kT/m)) and 0.125 h^2 rho / eta, h the kernel cut-off)");
+                " (0.25 h / max(c, sqrt(kT/m), fastest imposed flow) and 0.06 h^2 rho / eta, h "
+                "the kernel cut-off)");
     }
     prm.leave_subsection();
 
@@ -458,6 +459,17 @@ namespace micropolar::particles
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
+          if (const std::string where = system.instability(); !where.empty())
+            {
+              std::ostringstream m;
+              m << "the state went unstable at step " << step << " (t = " << system.time()
+                << "): " << where << "; lower time stepping/time step = " << s.time_step;
+              summary.set("status", "failed");
+              summary.set("message", m.str());
+              std::cerr << "micropolar: " << m.str() << std::endl;
+              write_file_atomically(dir + "/samples.csv", csv.str());
+              return 3;
+            }
           if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
             {
               const std::string name =

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace micropolar::particles
@@ -683,8 +684,14 @@ namespace micropolar::particles
     const double rho     = settings.equation_of_state.reference_density;
     const double mass    = rho * std::pow(settings.spacing, dim);
     const double thermal = std::sqrt(settings.temperature / mass);
-    const double sound   = 0.25 * h / std::max(settings.equation_of_state.sound_speed, thermal);
-    const double viscous = 0.125 * h * h * rho / settings.viscosity;
+    // the fastest imposed flow: the Lees-Edwards profile at y = 0, L_y, a wall
+    const double flow = std::max(std::abs(settings.shear_rate) * 0.5 * settings.box_lengths[1],
+                                 std::abs(settings.wall_velocity));
+    const double sound =
+      0.25 * h / std::max({settings.equation_of_state.sound_speed, thermal, flow});
+    // measured (doc/sdpd.md): velocity Verlet loses stability at 0.08 to 0.09
+    // h^2 rho / eta (Lucy, cut-off 3), 0.09 to 0.1 (Wendland, cut-off 2)
+    const double viscous = 0.06 * h * h * rho / settings.viscosity;
     return std::min(sound, viscous);
   }
 
@@ -708,6 +715,49 @@ namespace micropolar::particles
     largest = std::sqrt(largest);
     return largest > 0 ? 0.25 * std::sqrt(kernel.cutoff() * mass / largest)
                        : std::numeric_limits<double>::infinity();
+  }
+
+  template <int dim>
+  std::string SdpdSystem<dim>::instability() const
+  {
+    // the largest peculiar speed (relative to the imposed shear profile and
+    // the mean velocity): a particle that jumps a whole cut-off in one step
+    // has left its neighbourhood unresolved; a runaway passes there long
+    // before it overflows (thermal speeds at the sound-speed limit move
+    // 0.25 cut-offs per step)
+    std::array<double, dim> mean{};
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        mean[d] += velocity[dim * i + d] / n_fluid;
+    double       fastest = 0.;
+    unsigned int where   = 0;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        double u2 = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            double u = velocity[dim * i + d] - mean[d];
+            if (d == 0)
+              u -= settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+            u2 += u * u;
+          }
+        if (!(u2 <= fastest * fastest)) // also NaN
+          {
+            fastest = std::sqrt(u2), where = i;
+            if (!std::isfinite(fastest))
+              break;
+          }
+      }
+    const double moved = fastest * settings.time_step / kernel.cutoff();
+    if (std::isfinite(moved) && moved <= 1.)
+      return "";
+    std::ostringstream m;
+    m << "particle " << where << " at (";
+    for (unsigned int d = 0; d < dim; ++d)
+      m << (d ? ", " : "") << position[dim * where + d];
+    m << ") moves " << moved << " kernel cut-offs per step (peculiar speed " << fastest
+      << "; at most 1 allowed)";
+    return m.str();
   }
 
   template <int dim>

@@ -98,8 +98,9 @@ namespace micropolar::particles
 
   /**
    * The largest stable time step of a state in @p dim dimensions by the
-   * sound-speed and viscous limits: min(0.25 h / max(c, sqrt(kT/m)),
-   * 0.125 h^2 rho / eta), h the kernel cut-off, m = rho dx^dim.
+   * sound-speed and viscous limits: min(0.25 h / max(c, sqrt(kT/m), u_max),
+   * 0.06 h^2 rho / eta), h the kernel cut-off, m = rho dx^dim, u_max the
+   * fastest imposed flow (Lees-Edwards at the box faces, a moving wall).
    */
   double stable_time_step(const SdpdSettings &settings, unsigned int dim);
 
@@ -237,6 +238,11 @@ namespace micropolar::particles
 
     /// Largest stable time step by the sound-speed and viscous limits.
     double stable_time_step() const;
+
+    /// Empty if the state is sound; else where it is not: a non-finite
+    /// velocity, or a particle whose speed relative to the imposed flow
+    /// carries it more than a kernel cut-off in one step.
+    std::string instability() const;
 
     /// The force limit of the current state: 0.25 sqrt(h m / max |f|).
     double force_time_step() const;
