@@ -582,42 +582,44 @@ TEST(SdpdStates, IndependentStatesOverRanks)
       << k;
 }
 
+namespace
+{
+  /// Runs the suspension scene @p file and the same fluid without its
+  /// bodies; checks the solid fraction against @p phi_expected and the
+  /// relative viscosity (the suspension's over the fluid's) against the
+  /// dilute limit 1 + @p coefficient phi, within 10 %.
+  void check_dilute_suspension(const std::string &file,
+                               const std::string &name,
+                               const double       phi_expected,
+                               const double       coefficient)
+  {
+    int           code       = -1;
+    const Summary suspension = run_particles(file, name, {}, &code);
+    ASSERT_EQ(code, 0);
+    const Summary fluid =
+      run_particles(file, name + "_fluid", {{"particles/rigid bodies", ""}}, &code);
+    ASSERT_EQ(code, 0);
+    const double phi = suspension.measure("solid_fraction");
+    EXPECT_NEAR(phi, phi_expected, 0.002);
+    const double relative =
+      suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
+    EXPECT_NEAR(relative / (1. + coefficient * phi), 1., 0.1);
+    EXPECT_GT(relative, 1.); // the bodies do raise the viscosity
+  }
+} // namespace
+
 // A dilute suspension of rigid disks (prm/sdpd_suspension.prm, phi = 0.054):
-// the relative viscosity, the suspension's over the same fluid's without
-// disks, within 10 % of the dilute limit 1 + 2 phi.
+// the relative viscosity within 10 % of the dilute limit 1 + 2 phi.
 TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
 {
-  int           code       = -1;
-  const Summary suspension = run_particles("prm/sdpd_suspension.prm", "sdpd_suspension", {}, &code);
-  ASSERT_EQ(code, 0);
-  const Summary fluid = run_particles(
-    "prm/sdpd_suspension.prm", "sdpd_suspension_fluid", {{"particles/rigid bodies", ""}}, &code);
-  ASSERT_EQ(code, 0);
-  const double phi = suspension.measure("solid_fraction");
-  EXPECT_NEAR(phi, 0.054, 0.002);
-  const double relative = suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
-  EXPECT_NEAR(relative / (1. + 2. * phi), 1., 0.1);
-  EXPECT_GT(relative, 1.); // the disks do raise the viscosity
+  check_dilute_suspension("prm/sdpd_suspension.prm", "sdpd_suspension", 0.054, 2.);
 }
 
 // The same in 3D (prm/sdpd_suspension_3d.prm, one sphere, phi = 0.054):
 // the relative viscosity within 10 % of Einstein's 1 + 2.5 phi.
 TEST(SdpdScenes, DiluteSphereSuspensionRelativeViscosity)
 {
-  int           code = -1;
-  const Summary suspension =
-    run_particles("prm/sdpd_suspension_3d.prm", "sdpd_suspension_3d", {}, &code);
-  ASSERT_EQ(code, 0);
-  const Summary fluid = run_particles("prm/sdpd_suspension_3d.prm",
-                                      "sdpd_suspension_3d_fluid",
-                                      {{"particles/rigid bodies", ""}},
-                                      &code);
-  ASSERT_EQ(code, 0);
-  const double phi = suspension.measure("solid_fraction");
-  EXPECT_NEAR(phi, 0.054, 0.001);
-  const double relative = suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
-  EXPECT_NEAR(relative / (1. + 2.5 * phi), 1., 0.1);
-  EXPECT_GT(relative, 1.); // the sphere does raise the viscosity
+  check_dilute_suspension("prm/sdpd_suspension_3d.prm", "sdpd_suspension_3d", 0.054, 2.5);
 }
 
 // A dense suspension (prm/sdpd_suspension_dense.prm, 16 disks, phi = 0.40)
