@@ -511,22 +511,6 @@ namespace micropolar
     prm.leave_subsection();
   }
 
-  namespace
-  {
-    double get_number(ParameterHandler &prm, const std::string &path, const std::string &entry)
-    {
-      return parse_number(prm.get(entry), path + entry);
-    }
-
-    unsigned int get_count(ParameterHandler  &prm,
-                           const std::string &path,
-                           const std::string &entry,
-                           const unsigned int min,
-                           const unsigned int max)
-    {
-      return static_cast<unsigned int>(parse_count(prm.get(entry), path + entry, min, max));
-    }
-  } // namespace
 
   void Parameters::parse(ParameterHandler &prm)
   {
@@ -547,10 +531,8 @@ namespace micropolar
     prm.leave_subsection();
 
     prm.enter_subsection("material");
-    density = get_number(prm, "material/", "density");
-    require(density > 0, "material/density", to_text(density), "> 0");
-    grain_radius = get_number(prm, "material/", "grain radius");
-    require(grain_radius > 0, "material/grain radius", to_text(grain_radius), "> 0");
+    density             = get_positive(prm, "material/", "density");
+    grain_radius        = get_positive(prm, "material/", "grain radius");
     law_name            = prm.get("law");
     law                 = create_law(law_name, prm);
     convective_inertia  = prm.get_bool("convective inertia");
@@ -664,10 +646,8 @@ namespace micropolar
       "time stepping/scheme",
       prm.get("scheme"),
       {{"steady", TimeScheme::steady}, {"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
-    time_step = get_number(prm, "time stepping/", "time step");
-    require(time_step > 0, "time stepping/time step", to_text(time_step), "> 0");
-    end_time = get_number(prm, "time stepping/", "end time");
-    require(end_time > 0, "time stepping/end time", to_text(end_time), "> 0");
+    time_step       = get_positive(prm, "time stepping/", "time step");
+    end_time        = get_positive(prm, "time stepping/", "end time");
     max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
     step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
     require(step_cut_factor > 0 && step_cut_factor < 1,
@@ -791,34 +771,18 @@ namespace micropolar
       angle_sweep.clear();
       for (double angle = first; angle <= last + 1e-9 * step; angle += step)
         angle_sweep.push_back(angle);
-      angle_tolerance = get_number(prm, "angle of repose/", "tolerance");
-      require(angle_tolerance > 0, "angle of repose/tolerance", to_text(angle_tolerance), "> 0");
-      flowing_threshold = get_number(prm, "angle of repose/", "flowing threshold");
-      require(flowing_threshold > 0,
-              "angle of repose/flowing threshold",
-              to_text(flowing_threshold),
-              "> 0");
-      acceleration_angle_offset = get_number(prm, "angle of repose/", "acceleration angle offset");
-      require(acceleration_angle_offset > 0,
-              "angle of repose/acceleration angle offset",
-              to_text(acceleration_angle_offset),
-              "> 0");
+      angle_tolerance   = get_positive(prm, "angle of repose/", "tolerance");
+      flowing_threshold = get_positive(prm, "angle of repose/", "flowing threshold");
+      acceleration_angle_offset =
+        get_positive(prm, "angle of repose/", "acceleration angle offset");
       acceleration_initial_velocity = trim(prm.get("acceleration initial velocity"));
       acceleration_initial_spin     = trim(prm.get("acceleration initial spin"));
       acceleration_time_scheme =
         select<TimeScheme>("angle of repose/acceleration time scheme",
                            prm.get("acceleration time scheme"),
                            {{"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
-      acceleration_time_step = get_number(prm, "angle of repose/", "acceleration time step");
-      require(acceleration_time_step > 0,
-              "angle of repose/acceleration time step",
-              to_text(acceleration_time_step),
-              "> 0");
-      acceleration_end_time = get_number(prm, "angle of repose/", "acceleration end time");
-      require(acceleration_end_time > 0,
-              "angle of repose/acceleration end time",
-              to_text(acceleration_end_time),
-              "> 0");
+      acceleration_time_step = get_positive(prm, "angle of repose/", "acceleration time step");
+      acceleration_end_time  = get_positive(prm, "angle of repose/", "acceleration end time");
     }
     prm.leave_subsection();
 
@@ -837,14 +801,8 @@ namespace micropolar
               "linear, sine");
       manufactured_sine_in_time = profile == "sine";
     }
-    poiseuille_force = get_number(prm, "verification/", "poiseuille force");
-    require(
-      poiseuille_force > 0, "verification/poiseuille force", to_text(poiseuille_force), "> 0");
-    poiseuille_half_width = get_number(prm, "verification/", "poiseuille half width");
-    require(poiseuille_half_width > 0,
-            "verification/poiseuille half width",
-            to_text(poiseuille_half_width),
-            "> 0");
+    poiseuille_force      = get_positive(prm, "verification/", "poiseuille force");
+    poiseuille_half_width = get_positive(prm, "verification/", "poiseuille half width");
     prm.leave_subsection();
 
     // combinations

@@ -55,6 +55,29 @@ namespace micropolar
       parameter, t, "an integer from " + std::to_string(min) + " to " + std::to_string(max));
   }
 
+  double
+  get_number(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry)
+  {
+    return parse_number(prm.get(entry), path + entry);
+  }
+
+  double
+  get_positive(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry)
+  {
+    const double value = get_number(prm, path, entry);
+    require(value > 0, path + entry, trim(prm.get(entry)), "a number > 0");
+    return value;
+  }
+
+  unsigned long get_count(dealii::ParameterHandler &prm,
+                          const std::string        &path,
+                          const std::string        &entry,
+                          const unsigned long       min,
+                          const unsigned long       max)
+  {
+    return parse_count(prm.get(entry), path + entry, min, max);
+  }
+
   std::vector<std::string> split_list(const std::string &text, const char separator)
   {
     std::vector<std::string> parts;

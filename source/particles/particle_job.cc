@@ -23,27 +23,6 @@ namespace micropolar::particles
 
   namespace
   {
-    double number(ParameterHandler &prm, const std::string &path, const std::string &entry)
-    {
-      return parse_number(prm.get(entry), path + entry);
-    }
-
-    double positive(ParameterHandler &prm, const std::string &path, const std::string &entry)
-    {
-      const double value = number(prm, path, entry);
-      require(value > 0, path + entry, trim(prm.get(entry)), "a number > 0");
-      return value;
-    }
-
-    unsigned long count(ParameterHandler   &prm,
-                        const std::string  &path,
-                        const std::string  &entry,
-                        const unsigned long min,
-                        const unsigned long max)
-    {
-      return parse_count(prm.get(entry), path + entry, min, max);
-    }
-
     /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
     double peak_memory_mb()
     {
@@ -180,7 +159,7 @@ namespace micropolar::particles
             "module",
             prm.get("module"),
             "particles in a particle scene");
-    dimension = count(prm, "", "dimension", 2, 3);
+    dimension = get_count(prm, "", "dimension", 2, 3);
     prm.enter_subsection("scene");
     scene_name = prm.get("name");
     require(trim(prm.get("job")) == "run", "scene/job", prm.get("job"), "run");
@@ -188,7 +167,7 @@ namespace micropolar::particles
 
     prm.enter_subsection("particles");
     auto &s   = settings;
-    s.spacing = positive(prm, "particles/", "lattice spacing");
+    s.spacing = get_positive(prm, "particles/", "lattice spacing");
     {
       const auto        parts = split_list(prm.get("box"), ',');
       const std::string allowed =
@@ -214,7 +193,7 @@ namespace micropolar::particles
     }
     kernel_name    = trim(prm.get("kernel"));
     s.kernel       = Kernel<3>::type_from_name(kernel_name);
-    s.cutoff_ratio = number(prm, "particles/", "cutoff");
+    s.cutoff_ratio = get_number(prm, "particles/", "cutoff");
     require(s.cutoff_ratio >= 1.5 && s.cutoff_ratio <= 6,
             "particles/cutoff",
             prm.get("cutoff"),
@@ -225,9 +204,9 @@ namespace micropolar::particles
               prm.get("box"),
               "lengths of at least three kernel cut-offs (" +
                 text_of(3 * s.cutoff_ratio * s.spacing) + ")");
-    s.equation_of_state.reference_density = positive(prm, "particles/", "density");
-    s.viscosity                           = positive(prm, "particles/", "viscosity");
-    s.temperature                         = number(prm, "particles/", "temperature");
+    s.equation_of_state.reference_density = get_positive(prm, "particles/", "density");
+    s.viscosity                           = get_positive(prm, "particles/", "viscosity");
+    s.temperature                         = get_number(prm, "particles/", "temperature");
     require(s.temperature >= 0, "particles/temperature", prm.get("temperature"), ">= 0");
     equation_of_state_name = trim(prm.get("equation of state"));
     require(equation_of_state_name == "linear" || equation_of_state_name == "tait",
@@ -236,15 +215,15 @@ namespace micropolar::particles
             "linear, tait");
     s.equation_of_state.type = equation_of_state_name == "linear" ? EquationOfState::Type::linear
                                                                   : EquationOfState::Type::tait;
-    s.equation_of_state.sound_speed = positive(prm, "particles/", "sound speed");
-    s.equation_of_state.exponent    = number(prm, "particles/", "tait exponent");
+    s.equation_of_state.sound_speed = get_positive(prm, "particles/", "sound speed");
+    s.equation_of_state.exponent    = get_number(prm, "particles/", "tait exponent");
     require(
       s.equation_of_state.exponent > 1, "particles/tait exponent", prm.get("tait exponent"), "> 1");
-    s.equation_of_state.background_pressure = number(prm, "particles/", "background pressure");
-    s.shear_rate                            = number(prm, "particles/", "shear rate");
-    s.body_force                            = number(prm, "particles/", "body force");
+    s.equation_of_state.background_pressure = get_number(prm, "particles/", "background pressure");
+    s.shear_rate                            = get_number(prm, "particles/", "shear rate");
+    s.body_force                            = get_number(prm, "particles/", "body force");
     s.walls                                 = prm.get_bool("walls");
-    s.wall_velocity                         = number(prm, "particles/", "wall velocity");
+    s.wall_velocity                         = get_number(prm, "particles/", "wall velocity");
     {
       const std::string viscous = trim(prm.get("viscous force"));
       require(viscous == "espanol-revenga" || viscous == "central",
@@ -289,16 +268,16 @@ namespace micropolar::particles
             "particles/shear rate",
             prm.get("shear rate"),
             "0 with particles/walls = true (Lees-Edwards images need a periodic y)");
-    s.seed    = count(prm, "particles/", "seed", 0, 9223372036854775807UL);
-    s.threads = count(prm, "particles/", "threads", 1, 256);
-    states    = count(prm, "particles/", "states", 1, 10000);
+    s.seed    = get_count(prm, "particles/", "seed", 0, 9223372036854775807UL);
+    s.threads = get_count(prm, "particles/", "threads", 1, 256);
+    states    = get_count(prm, "particles/", "states", 1, 10000);
     prm.leave_subsection();
 
     prm.enter_subsection("lubrication");
     s.lubrication.enabled     = prm.get_bool("enabled");
     s.lubrication.viscosity   = s.viscosity;
-    s.lubrication.minimum_gap = positive(prm, "lubrication/", "minimum gap");
-    s.lubrication.cutoff_gap  = number(prm, "lubrication/", "cutoff gap");
+    s.lubrication.minimum_gap = get_positive(prm, "lubrication/", "minimum gap");
+    s.lubrication.cutoff_gap  = get_number(prm, "lubrication/", "cutoff gap");
     require(s.lubrication.cutoff_gap > s.lubrication.minimum_gap,
             "lubrication/cutoff gap",
             prm.get("cutoff gap"),
@@ -306,8 +285,8 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
-    s.time_step = positive(prm, "time stepping/", "time step");
-    steps       = count(prm, "time stepping/", "steps", 1, 1000000000);
+    s.time_step = get_positive(prm, "time stepping/", "time step");
+    steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
     {
       const double stable = stable_time_step(s, dimension);
       require(s.time_step <= stable,
@@ -320,8 +299,8 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("sampling");
-    sample_start    = count(prm, "sampling/", "start", 0, 1000000000);
-    sample_interval = count(prm, "sampling/", "interval", 1, 1000000000);
+    sample_start    = get_count(prm, "sampling/", "start", 0, 1000000000);
+    sample_interval = get_count(prm, "sampling/", "interval", 1, 1000000000);
     profile_times.clear();
     for (const auto &item : split_list(prm.get("profile times"), ','))
       {
@@ -342,7 +321,7 @@ namespace micropolar::particles
     output_directory        = trim(prm.get("directory"));
     replace_existing_output = prm.get_bool("replace existing output");
     progress                = prm.get_bool("progress");
-    snapshot_interval       = count(prm, "output/", "snapshot interval", 0, 1000000000);
+    snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
     prm.leave_subsection();
   }
 

@@ -22,6 +22,22 @@ namespace micropolar
                             unsigned long      min,
                             unsigned long      max);
 
+  /// The entry @p entry of the current subsection of @p prm as a number;
+  /// messages name it as @p path + @p entry ("time stepping/time step").
+  double
+  get_number(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry);
+
+  /// The same, and > 0 (InputError naming the entry otherwise).
+  double
+  get_positive(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry);
+
+  /// The entry as an integer in [min, max].
+  unsigned long get_count(dealii::ParameterHandler &prm,
+                          const std::string        &path,
+                          const std::string        &entry,
+                          unsigned long             min,
+                          unsigned long             max);
+
   /**
    * Reads @p file_name into @p prm. 'include' lines are resolved relative
    * to the folder of the file that has them (also in included files);
