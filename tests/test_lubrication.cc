@@ -31,11 +31,12 @@ namespace
   {
     LubricationSettings s;
     s.enabled     = true;
-    s.viscosity   = 1.;
     s.cutoff_gap  = cutoff;
     s.minimum_gap = minimum;
     return s;
   }
+
+  const double viscosity = 1.; // of the fluid around the bodies
 
   const std::array<double, 3> big_box{{1e6, 1e6, 1e6}};
 
@@ -79,11 +80,11 @@ TEST(Lubrication, NormalResistanceMatchesReynoldsIntegral)
 {
   const double radius = 4., h = 4e-4;
   const auto   s = settings(1e9, 1e-12); // cut-off far away: the bare resistance
-  EXPECT_NEAR(lubrication_coefficients<3>(s, radius, radius, h)[0] /
+  EXPECT_NEAR(lubrication_coefficients<3>(s, viscosity, radius, radius, h)[0] /
                 reynolds_squeeze_force<3>(radius, h),
               1.,
               0.01);
-  EXPECT_NEAR(lubrication_coefficients<2>(s, radius, radius, h)[0] /
+  EXPECT_NEAR(lubrication_coefficients<2>(s, viscosity, radius, radius, h)[0] /
                 reynolds_squeeze_force<2>(radius, h),
               1.,
               0.01);
@@ -96,16 +97,16 @@ TEST(Lubrication, CutoffsAndScaling)
   const auto s = settings(1., 0.01);
   for (const double h : {1., 1.5})
     {
-      EXPECT_EQ(lubrication_coefficients<3>(s, 4., 4., h)[0], 0.);
-      EXPECT_EQ(lubrication_coefficients<2>(s, 4., 4., h)[1], 0.);
+      EXPECT_EQ(lubrication_coefficients<3>(s, viscosity, 4., 4., h)[0], 0.);
+      EXPECT_EQ(lubrication_coefficients<2>(s, viscosity, 4., 4., h)[1], 0.);
     }
-  EXPECT_NEAR(lubrication_coefficients<3>(s, 4., 4., 0.999999)[0], 0., 1e-4);
-  EXPECT_EQ(lubrication_coefficients<3>(s, 4., 4., 0.001)[0],
-            lubrication_coefficients<3>(s, 4., 4., 0.01)[0]);
-  EXPECT_EQ(lubrication_coefficients<2>(s, 4., 2., -0.5)[0],
-            lubrication_coefficients<2>(s, 4., 2., 0.01)[0]);
-  const auto a = lubrication_coefficients<3>(s, 4., 4., 0.1),
-             b = lubrication_coefficients<3>(s, 4., 4., 0.01);
+  EXPECT_NEAR(lubrication_coefficients<3>(s, viscosity, 4., 4., 0.999999)[0], 0., 1e-4);
+  EXPECT_EQ(lubrication_coefficients<3>(s, viscosity, 4., 4., 0.001)[0],
+            lubrication_coefficients<3>(s, viscosity, 4., 4., 0.01)[0]);
+  EXPECT_EQ(lubrication_coefficients<2>(s, viscosity, 4., 2., -0.5)[0],
+            lubrication_coefficients<2>(s, viscosity, 4., 2., 0.01)[0]);
+  const auto a = lubrication_coefficients<3>(s, viscosity, 4., 4., 0.1),
+             b = lubrication_coefficients<3>(s, viscosity, 4., 4., 0.01);
   EXPECT_NEAR(b[1] / a[1], std::log(100.) / std::log(10.), 1e-12);
   // equal spheres: 6 pi eta R / 6 ln(1/h) = pi eta R ln(h_c/h)
   EXPECT_NEAR(b[1], M_PI * 4. * std::log(100.), 1e-9);
@@ -129,21 +130,21 @@ void approach_stops_at_predicted_gap()
   for (unsigned int k = 0; k < n; ++k)
     {
       const double h = target + (k + 0.5) * (h0 - target) / n;
-      integral += lubrication_coefficients<dim>(s, R, R, h)[0] * (h0 - target) / n;
+      integral += lubrication_coefficients<dim>(s, viscosity, R, R, h)[0] * (h0 - target) / n;
     }
-  const double U0                    = integral / mu;
-  bodies[0].velocity[0]              = 0.5 * U0;
-  bodies[1].velocity[0]              = -0.5 * U0;
-  const double                  rate = lubrication_coefficients<dim>(s, R, R, target)[0] / mu;
-  const double                  dt   = 0.01 / rate;
+  const double U0       = integral / mu;
+  bodies[0].velocity[0] = 0.5 * U0;
+  bodies[1].velocity[0] = -0.5 * U0;
+  const double rate     = lubrication_coefficients<dim>(s, viscosity, R, R, target)[0] / mu;
+  const double dt       = 0.01 / rate;
   std::array<double, dim * dim> virial{};
   for (double t = 0.; t < 10. * h0 / U0 + 60. / rate; t += dt)
     {
-      apply_lubrication<dim>(bodies, s, big_box, 0., 0., false, 0.5 * dt, virial);
+      apply_lubrication<dim>(bodies, s, viscosity, big_box, 0., 0., false, 0.5 * dt, virial);
       for (auto &b : bodies)
         for (unsigned int d = 0; d < dim; ++d)
           b.centre[d] += dt * b.velocity[d];
-      apply_lubrication<dim>(bodies, s, big_box, 0., 0., false, 0.5 * dt, virial);
+      apply_lubrication<dim>(bodies, s, viscosity, big_box, 0., 0., false, 0.5 * dt, virial);
     }
   EXPECT_NEAR(gap(bodies) / target, 1., 0.01) << dim << "D";
   EXPECT_LT(std::abs(bodies[0].velocity[0]), 1e-6 * U0);
@@ -168,15 +169,16 @@ TEST(Lubrication, StableFarAboveExplicitLimit)
   const double              R = 4.;
   const auto                s = settings(1., 1e-3);
   std::vector<RigidBody<3>> bodies{ball<3>({}, R), ball<3>({{2. * R + 0.5, 0., 0.}}, R)};
-  const double explicit_limit = bodies[0].mass / lubrication_coefficients<3>(s, R, R, 1e-3)[0];
-  const double dt = 1e4 * explicit_limit, push = 10.;
+  const double              explicit_limit =
+    bodies[0].mass / lubrication_coefficients<3>(s, viscosity, R, R, 1e-3)[0];
+  const double          dt = 1e4 * explicit_limit, push = 10.;
   std::array<double, 9> virial{};
   double                last_speed = 0.;
   for (unsigned int k = 0; k < 2000; ++k)
     {
       bodies[0].velocity[0] += dt * push / bodies[0].mass;
       bodies[1].velocity[0] -= dt * push / bodies[1].mass;
-      apply_lubrication<3>(bodies, s, big_box, 0., 0., false, dt, virial);
+      apply_lubrication<3>(bodies, s, viscosity, big_box, 0., 0., false, dt, virial);
       const double speed = bodies[0].velocity[0] - bodies[1].velocity[0];
       ASSERT_TRUE(std::isfinite(speed));
       EXPECT_GE(speed, -1e-12) << "step " << k; // never pushed apart
@@ -186,7 +188,8 @@ TEST(Lubrication, StableFarAboveExplicitLimit)
     }
   EXPECT_GT(last_speed, 0.); // still creeping together under the push
   // the creep at h_min: the pair resistance c U balances the push
-  EXPECT_NEAR(last_speed * lubrication_coefficients<3>(s, R, R, 1e-3)[0] / push, 1., 0.05);
+  EXPECT_NEAR(
+    last_speed * lubrication_coefficients<3>(s, viscosity, R, R, 1e-3)[0] / push, 1., 0.05);
 }
 
 // Three spheres near contact with random velocities and spins: the pair
@@ -227,7 +230,8 @@ TEST(Lubrication, ConservesMomentumAndAngularMomentum)
   double  e0, e1;
   totals(p0, L0, e0);
   std::array<double, 9> virial{};
-  const double smallest = apply_lubrication<3>(bodies, s, big_box, 0., 0., false, 0.1, virial);
+  const double          smallest =
+    apply_lubrication<3>(bodies, s, viscosity, big_box, 0., 0., false, 0.1, virial);
   totals(p1, L1, e1);
   EXPECT_LT(smallest, 0.5);
   for (unsigned int d = 0; d < 3; ++d)
@@ -251,12 +255,12 @@ TEST(Lubrication, TangentialSlidingDecaysWithRigidBodyInverseMass)
   bodies[0].velocity[0]     = 1.;
   const double          arm = R + 0.5 * h;
   const double          k   = 2. * (1. / bodies[0].mass + arm * arm * bodies[0].inverse_inertia[0]);
-  const double          c   = lubrication_coefficients<3>(s, R, R, h)[1];
+  const double          c   = lubrication_coefficients<3>(s, viscosity, R, R, h)[1];
   const double          dt  = 1e-3 / (c * k);
   const unsigned int    steps = 2000;
   std::array<double, 9> virial{};
   for (unsigned int n = 0; n < steps; ++n)
-    apply_lubrication<3>(bodies, s, big_box, 0., 0., false, dt, virial);
+    apply_lubrication<3>(bodies, s, viscosity, big_box, 0., 0., false, dt, virial);
   // the surfaces at the middle of the gap: v_x + (omega x arm)_x
   const double surface_a = bodies[0].velocity[0] - bodies[0].angular_velocity[2] * arm;
   const double surface_b = bodies[1].velocity[0] + bodies[1].angular_velocity[2] * arm;

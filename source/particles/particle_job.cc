@@ -275,7 +275,6 @@ namespace micropolar::particles
 
     prm.enter_subsection("lubrication");
     s.lubrication.enabled     = prm.get_bool("enabled");
-    s.lubrication.viscosity   = s.viscosity;
     s.lubrication.minimum_gap = get_positive(prm, "lubrication/", "minimum gap");
     s.lubrication.cutoff_gap  = get_number(prm, "lubrication/", "cutoff gap");
     require(s.lubrication.cutoff_gap > s.lubrication.minimum_gap,

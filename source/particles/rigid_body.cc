@@ -183,6 +183,7 @@ namespace micropolar::particles
 
   template <int dim>
   std::array<double, 2> lubrication_coefficients(const LubricationSettings &s,
+                                                 const double               viscosity,
                                                  const double               radius_i,
                                                  const double               radius_j,
                                                  const double               gap)
@@ -191,7 +192,7 @@ namespace micropolar::particles
       return {{0., 0.}};
     const double h       = std::max(gap, s.minimum_gap);
     const double reduced = radius_i * radius_j / (radius_i + radius_j);
-    const double eta     = s.viscosity;
+    const double eta     = viscosity;
     const double pi      = M_PI;
     if constexpr (dim == 3)
       {
@@ -212,6 +213,7 @@ namespace micropolar::particles
   template <int dim>
   double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
                            const LubricationSettings     &settings,
+                           const double                   viscosity,
                            const std::array<double, 3>   &box,
                            const double                   offset,
                            const double                   jump,
@@ -244,7 +246,8 @@ namespace micropolar::particles
           smallest         = std::min(smallest, gap);
           if (!settings.enabled || gap >= settings.cutoff_gap)
             continue;
-          const auto c = lubrication_coefficients<dim>(settings, a.radius, b.radius, gap);
+          const auto c =
+            lubrication_coefficients<dim>(settings, viscosity, a.radius, b.radius, gap);
           // n from a to b; the arms reach the middle of the gap
           Vector3 n{}, relative{};
           for (unsigned int d = 0; d < dim; ++d)
@@ -311,11 +314,12 @@ namespace micropolar::particles
   template struct RigidBody<2>;
   template struct RigidBody<3>;
   template std::array<double, 2>
-  lubrication_coefficients<2>(const LubricationSettings &, double, double, double);
+  lubrication_coefficients<2>(const LubricationSettings &, double, double, double, double);
   template std::array<double, 2>
-                  lubrication_coefficients<3>(const LubricationSettings &, double, double, double);
+  lubrication_coefficients<3>(const LubricationSettings &, double, double, double, double);
   template double apply_lubrication<2>(std::vector<RigidBody<2>> &,
                                        const LubricationSettings &,
+                                       double,
                                        const std::array<double, 3> &,
                                        double,
                                        double,
@@ -324,6 +328,7 @@ namespace micropolar::particles
                                        std::array<double, 4> &);
   template double apply_lubrication<3>(std::vector<RigidBody<3>> &,
                                        const LubricationSettings &,
+                                       double,
                                        const std::array<double, 3> &,
                                        double,
                                        double,

@@ -474,12 +474,15 @@ namespace micropolar::particles
       std::min(last_smallest_gap,
                apply_lubrication<dim>(bodies,
                                       settings.lubrication,
+                                      settings.viscosity,
                                       settings.box_lengths,
                                       shear_offset(),
                                       settings.shear_rate * settings.box_lengths[1],
                                       settings.walls,
                                       dt,
                                       w));
+    if (!settings.lubrication.enabled)
+      return; // only the smallest gap was measured: no impulse, nothing to update
     // two half steps: the mean force over the step is half the sum of J / (dt/2)
     for (unsigned int k = 0; k < dim * dim; ++k)
       lubrication_virial[k] += 0.5 * w[k];

@@ -74,14 +74,15 @@ namespace micropolar::particles
   struct LubricationSettings
   {
     bool   enabled     = false;
-    double viscosity   = 1.;
     double cutoff_gap  = 1.;   ///< h_c: the correction acts in gaps below it
     double minimum_gap = 0.01; ///< h_min: the resistance is held at its value there
   };
 
-  /// The resistance coefficients (normal, tangential) of a pair at gap @p h.
+  /// The resistance coefficients (normal, tangential) of a pair at gap @p h
+  /// in a fluid of shear viscosity @p viscosity.
   template <int dim>
   std::array<double, 2> lubrication_coefficients(const LubricationSettings &settings,
+                                                 double                     viscosity,
                                                  double                     radius_i,
                                                  double                     radius_j,
                                                  double                     gap);
@@ -102,6 +103,7 @@ namespace micropolar::particles
   template <int dim>
   double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
                            const LubricationSettings     &settings,
+                           double                         viscosity,
                            const std::array<double, 3>   &box,
                            double                         offset,
                            double                         jump,
