@@ -28,13 +28,20 @@ add_library(micropolar_core
   source/core/output_directory.cc
   source/core/parameter_file.cc)
 target_include_directories(micropolar_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+# summary.json is written and read with nlohmann::json (Debian: nlohmann-json3-dev)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(micropolar_core nlohmann_json::nlohmann_json)
 deal_ii_setup_target(micropolar_core)
 
 add_library(micropolar_continuum
   source/continuum/kinematics.cc
-  source/continuum/constitutive_law.cc
+  source/continuum/law_registry.cc
+  source/continuum/laws/newtonian_law.cc
+  source/continuum/laws/frictional_law.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc
+  source/continuum/time_stepper.cc
+  source/continuum/fields.cc
   source/continuum/problem_setup.cc
   source/continuum/problem_assembly.cc
   source/continuum/problem_solve.cc

@@ -8,7 +8,7 @@ top=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$top/build}
 jobs=${JOBS:-$(nproc)}
 
-packages="libdeal.ii-dev libeigen3-dev libgtest-dev openmpi-bin cmake g++ make ccache"
+packages="libdeal.ii-dev libeigen3-dev libgtest-dev nlohmann-json3-dev openmpi-bin cmake g++ make ccache"
 missing=""
 for p in $packages; do
   dpkg -s "$p" > /dev/null 2>&1 || missing="$missing $p"
@@ -32,7 +32,7 @@ case "$mode" in
     ;;
   test)
     cd "$build"
-    ctest --output-on-failure -j 1
+    ctest --output-on-failure -j "$jobs"
     ;;
   *)
     echo "usage: scripts/setup.sh run|test" >&2

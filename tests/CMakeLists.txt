@@ -6,7 +6,7 @@ target_link_libraries(micropolar_test_support micropolar_continuum micropolar_co
 target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(micropolar_test_support)
 
-foreach(_name kinematics laws parameters verification frictional mpi_consistency)
+foreach(_name kinematics laws parameters verification frictional mpi_consistency time_stepper)
   add_executable(test_${_name} test_${_name}.cc)
   target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
   deal_ii_setup_target(test_${_name})
@@ -16,20 +16,40 @@ add_executable(test_particles test_particles.cc)
 target_link_libraries(test_particles micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
 deal_ii_setup_target(test_particles)
 
+add_executable(test_summary test_summary.cc)
+target_link_libraries(test_summary micropolar_core GTest::gtest GTest::gtest_main)
+deal_ii_setup_target(test_summary)
+
 add_executable(test_lubrication test_lubrication.cc)
 target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::gtest_main)
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
-add_test(NAME kinematics COMMAND test_kinematics WORKING_DIRECTORY ${_work})
-add_test(NAME laws COMMAND test_laws WORKING_DIRECTORY ${_work})
-add_test(NAME parameters COMMAND test_parameters WORKING_DIRECTORY ${_work})
-add_test(NAME verification COMMAND test_verification WORKING_DIRECTORY ${_work})
-set_tests_properties(verification PROPERTIES TIMEOUT 1800)
-add_test(NAME frictional COMMAND test_frictional WORKING_DIRECTORY ${_work})
-add_test(NAME lubrication COMMAND test_lubrication WORKING_DIRECTORY ${_work})
-add_test(NAME particles COMMAND test_particles WORKING_DIRECTORY ${_work})
-set_tests_properties(particles PROPERTIES TIMEOUT 1800)
-set_tests_properties(frictional PROPERTIES TIMEOUT 1800)
+# Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side
+# by side, a failure names the case).
+include(GoogleTest)
+foreach(_name kinematics laws parameters verification frictional lubrication particles time_stepper summary)
+  gtest_discover_tests(test_${_name}
+    WORKING_DIRECTORY ${_work}
+    TEST_PREFIX "${_name}."
+    PROPERTIES TIMEOUT 1800
+    DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Regression scenes (tests/regression/README.md): each runs the executable
+# and compares its summary.json with the stored one.
+add_executable(compare_summary compare_summary.cc)
+target_link_libraries(compare_summary micropolar_core)
+deal_ii_setup_target(compare_summary)
+file(GLOB _regression_scenes ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.prm)
+foreach(_scene ${_regression_scenes})
+  get_filename_component(_name ${_scene} NAME_WE)
+  add_test(NAME regression.${_name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/run.sh $<TARGET_FILE:micropolar>
+                   $<TARGET_FILE:compare_summary> ${_scene}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/regression/expected/${_name}.json
+           WORKING_DIRECTORY ${_work})
+  set_tests_properties(regression.${_name} PROPERTIES TIMEOUT 900)
+endforeach()
 
 # The same scene on 1 and 2 MPI ranks.
 find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec REQUIRED)

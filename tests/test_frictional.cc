@@ -477,3 +477,75 @@ TEST(StiffCases, TimeStepFarBeyondTheExplicitLimit)
   EXPECT_EQ(s.measure("steps"), 10.);
   EXPECT_LE(s.measure("nonlinear_iterations"), 60.);
 }
+
+// The Newton tangent of the frictional law against a central difference of
+// the residual, on periodic chutes (the periodic rows are constraints and
+// are left out of the comparison: before they were compared too and the
+// check reported relative differences of 13 and 665 on these scenes).
+// Creep (chute_slow) and flow (chute_flowing, BDF2, convective) both within
+// 1e-6; the difference is the O(eps^2) of the central difference and round-off.
+TEST(NewtonTangent, FrictionalJacobianMatchesFiniteDifferenceOnPeriodicChutes)
+{
+  for (const std::string scene : {"chute_slow", "chute_flowing"})
+    {
+      const Summary s = run_scene("prm/" + scene + ".prm",
+                                  scene + "_jacobian",
+                                  {{"nonlinear solver/check jacobian", "true"},
+                                   {"time stepping/end time", "0.1"},
+                                   {"output/vtu", "false"}});
+      EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6) << scene;
+      EXPECT_GT(s.measure("jacobian_relative_difference"), 0.) << scene;
+    }
+}
+
+// FGMRES with the block preconditioner from a zero pressure, where the
+// frictional chi vanishes: the Schur weight is finite (its inertial part
+// rho c0 h^2/dt holds it) and the run gives the direct solver's result.
+// Before, the weight was 1/(0.2 chi) = inf and every step cut failed.
+TEST(LinearSolver, FgmresFromZeroPressureWithFrictionalLaw)
+{
+  const std::map<std::string, std::string> zero_start = {
+    {"initial state/pressure", "0"}, {"output/vtu", "false"}, {"time stepping/end time", "2"}};
+  auto fgmres                       = zero_start;
+  fgmres["linear solver/type"]      = "fgmres";
+  fgmres["linear solver/tolerance"] = "1e-10";
+  int           code_direct = -1, code_fgmres = -1;
+  const Summary direct    = run_scene("prm/chute_slow.prm",
+                                   "chute_slow_zero_pressure_direct",
+                                   zero_start,
+                                   MPI_COMM_WORLD,
+                                   &code_direct);
+  const Summary iterative = run_scene(
+    "prm/chute_slow.prm", "chute_slow_zero_pressure_fgmres", fgmres, MPI_COMM_WORLD, &code_fgmres);
+  ASSERT_EQ(code_direct, 0);
+  ASSERT_EQ(code_fgmres, 0) << "FGMRES failed from a zero pressure";
+  EXPECT_EQ(iterative.measure("step_cuts"), 0.);
+  EXPECT_NEAR(iterative.measure("kinetic_energy") / direct.measure("kinetic_energy"), 1., 1e-6);
+  EXPECT_NEAR(iterative.measure("dissipation") / direct.measure("dissipation"), 1., 1e-6);
+}
+
+// A run whose time-step control cut the step in most steps still succeeds,
+// but says so: a warning in summary.json and the count in the progress line
+// (chute_flowing with Picard iterations, which need the cuts at dt = 0.05).
+// A run without cuts has no warnings.
+TEST(TimeStepControl, ManyStepCutsAreReportedAsWarnings)
+{
+  const Summary picard = run_scene("prm/chute_flowing.prm",
+                                   "chute_flowing_picard_warnings",
+                                   {{"nonlinear solver/method", "picard"},
+                                    {"time stepping/end time", "0.2"},
+                                    {"output/vtu", "false"}});
+  EXPECT_EQ(picard.text("status"), "success");
+  ASSERT_GT(picard.measure("step_cuts"), 0.);
+  ASSERT_FALSE(picard.warnings().empty());
+  EXPECT_NE(picard.warnings()[0].find("cut the step"), std::string::npos) << picard.warnings()[0];
+  // and it is in the file, read back
+  const Summary read = Summary::read("test_output/chute_flowing_picard_warnings/summary.json");
+  EXPECT_EQ(read.warnings(), picard.warnings());
+
+  const Summary newton = run_scene("prm/chute_flowing.prm",
+                                   "chute_flowing_newton_warnings",
+                                   {{"time stepping/end time", "0.2"}, {"output/vtu", "false"}});
+  EXPECT_EQ(newton.measure("step_cuts"), 0.);
+  EXPECT_TRUE(newton.warnings().empty());
+}

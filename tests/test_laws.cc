@@ -2,8 +2,10 @@
 // the Newton tangent is built from.
 #include <deal.II/base/parameter_handler.h>
 
-#include <micropolar/continuum/constitutive_law.h>
+#include <micropolar/continuum/laws/frictional_law.h>
+#include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/summary.h>
 
 #include <gtest/gtest.h>
 
@@ -104,4 +106,39 @@ TEST(Laws, CreatedByNameWithCheckedParameters)
       EXPECT_NE(std::string(e.what()).find("material/frictional/delta"), std::string::npos);
     }
   EXPECT_THROW(create_law("coulomb", prm), InputError);
+}
+
+// Every registered law declares its parameters, is documented in the
+// 'material/law' entry, is created by name from its defaults and reports
+// itself; only the frictional law has an angle of repose and a plastic
+// dissipation, and none of the slow-flow laws gives a constitutive pressure.
+TEST(Laws, RegistryDescribesAndCreatesEveryLaw)
+{
+  ParameterHandler prm;
+  declare_law_parameters(prm);
+  const std::string documentation = law_documentation();
+  ASSERT_EQ(law_names().size(), registered_laws().size());
+  for (const auto &description : registered_laws())
+    {
+      EXPECT_NE(documentation.find(description.name + " ("), std::string::npos) << description.name;
+      const auto law = create_law(description.name, prm);
+      EXPECT_EQ(law->name(), description.name);
+      EXPECT_FALSE(law->pressure_is_constitutive());
+      Summary summary;
+      law->report(summary);
+    }
+  const auto frictional = create_law("frictional", prm);
+  ASSERT_TRUE(frictional->repose_angle_tangent().has_value());
+  EXPECT_NEAR(*frictional->repose_angle_tangent(), 3. * std::sqrt(10.) / 10. * 0.7, 1e-15);
+  EXPECT_FALSE(create_law("newtonian", prm)->repose_angle_tangent().has_value());
+  LawState state;
+  state.omega_hat_squared = 0.25;
+  state.pressure          = 2.;
+  EXPECT_NEAR(frictional->plastic_dissipation(state), std::sqrt(6.) * 0.7 * 2. * 0.5, 1e-14);
+  EXPECT_EQ(create_law("newtonian", prm)->plastic_dissipation(state), 0.);
+  // the law reports its regularization into summary.json
+  Summary summary;
+  frictional->report(summary);
+  EXPECT_NE(summary.to_json().find("\"regularization\": \"bercovier-engelman\""),
+            std::string::npos);
 }

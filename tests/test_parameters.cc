@@ -3,6 +3,7 @@
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/output_directory.h>
+#include <micropolar/core/parameter_file.h>
 
 #include <gtest/gtest.h>
 
@@ -204,4 +205,27 @@ TEST(OutputFolder, ReplacingRemovesOnlyEarlierRunOutput)
   EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/profile_0042.csv"));
   EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/summary.json"));
   EXPECT_TRUE(std::filesystem::exists("test_output/replace_me/notes.txt"));
+}
+
+// The module of a file is read with deal.II's comment syntax: a trailing
+// comment after 'set module' or after 'end' does not hide the entry (both
+// were refused as unknown modules before), an escaped '\#' stays text, and
+// a 'set module' inside a subsection is not the file's module.
+TEST(ModuleOf, CommentsAndNesting)
+{
+  std::filesystem::create_directories("test_input");
+  auto module_of_text = [](const std::string &name, const std::string &text) {
+    const std::string file = "test_input/module_" + name + ".prm";
+    std::ofstream(file) << text;
+    return module_of(file);
+  };
+  EXPECT_EQ(module_of_text("trailing", "set module = particles  # SDPD\n"), "particles");
+  EXPECT_EQ(module_of_text("end_comment",
+                           "subsection scene # the scene\n  set name = x\nend # done\n"
+                           "set module = particles\n"),
+            "particles");
+  EXPECT_EQ(module_of_text("nested", "subsection scene\n  set module = particles\nend\n"),
+            "continuum");
+  EXPECT_EQ(module_of_text("commented_out", "# set module = particles\n"), "continuum");
+  EXPECT_EQ(module_of_text("none", "set dimension = 2\n"), "continuum");
 }

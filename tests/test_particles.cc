@@ -584,14 +584,25 @@ TEST(SdpdStates, IndependentStatesOverRanks)
 
 namespace
 {
-  /// Runs the suspension scene @p file and the same fluid without its
-  /// bodies; checks the solid fraction against @p phi_expected and the
-  /// relative viscosity (the suspension's over the fluid's) against the
-  /// dilute limit 1 + @p coefficient phi, within 10 %.
+  /**
+   * Runs the suspension scene @p file and the same fluid without its
+   * bodies; checks the solid fraction against @p phi_expected and the
+   * intrinsic viscosity (eta_r - 1) / phi_h against the dilute limit
+   * @p coefficient (2 for disks, Einstein's 2.5 for spheres) within 15 %.
+   * phi_h is the solid fraction of the hydrodynamic radius R - 0.4
+   * spacings (doc/sdpd.md: the no-slip surface of a body of frozen members
+   * lies 0.39 (2D) to 0.43 (3D) spacings inside the members' radius). The
+   * band is the spread of that correction over 2D and 3D (+-5 %) plus the
+   * statistical error of the increment eta_r - 1 in these runs (~8 %); the
+   * earlier band (eta_r within 10 % of 1 + 2 phi) admitted any intrinsic
+   * viscosity from 0 to 4.
+   */
   void check_dilute_suspension(const std::string &file,
                                const std::string &name,
                                const double       phi_expected,
-                               const double       coefficient)
+                               const double       coefficient,
+                               const double       radius,
+                               const unsigned int dimension)
   {
     int           code       = -1;
     const Summary suspension = run_particles(file, name, {}, &code);
@@ -603,8 +614,10 @@ namespace
     EXPECT_NEAR(phi, phi_expected, 0.002);
     const double relative =
       suspension.measure("shear_viscosity") / fluid.measure("shear_viscosity");
-    EXPECT_NEAR(relative / (1. + coefficient * phi), 1., 0.1);
-    EXPECT_GT(relative, 1.); // the bodies do raise the viscosity
+    const double phi_hydrodynamic = phi * std::pow((radius - 0.4) / radius, dimension);
+    const double intrinsic        = (relative - 1.) / phi_hydrodynamic;
+    EXPECT_NEAR(intrinsic / coefficient, 1., 0.15)
+      << "eta_r = " << relative << ", phi = " << phi << ", phi_h = " << phi_hydrodynamic;
   }
 } // namespace
 
@@ -612,21 +625,24 @@ namespace
 // the relative viscosity within 10 % of the dilute limit 1 + 2 phi.
 TEST(SdpdScenes, DiluteSuspensionRelativeViscosity)
 {
-  check_dilute_suspension("prm/sdpd_suspension.prm", "sdpd_suspension", 0.054, 2.);
+  check_dilute_suspension("prm/sdpd_suspension.prm", "sdpd_suspension", 0.054, 2., 4., 2);
 }
 
 // The same in 3D (prm/sdpd_suspension_3d.prm, one sphere, phi = 0.054):
 // the relative viscosity within 10 % of Einstein's 1 + 2.5 phi.
 TEST(SdpdScenes, DiluteSphereSuspensionRelativeViscosity)
 {
-  check_dilute_suspension("prm/sdpd_suspension_3d.prm", "sdpd_suspension_3d", 0.054, 2.5);
+  check_dilute_suspension("prm/sdpd_suspension_3d.prm", "sdpd_suspension_3d", 0.054, 2.5, 3., 3);
 }
 
 // A dense suspension (prm/sdpd_suspension_dense.prm, 16 disks, phi = 0.40)
 // with the lubrication correction: it runs to the end, no two disks ever
-// overlap (without the correction they do, in a third of the steps: see
-// doc/sdpd.md), the relative viscosity is above the dilute limit
-// 1 + 2 phi, and the normal stress difference is reported and finite.
+// overlap and the smallest gap stays above the minimum gap; the same scene
+// without the correction does overlap (in a third of the steps over the
+// full run, doc/sdpd.md; here over the first 5000 steps), so the assertion
+// on overlaps is one a broken lubrication fails. The disks turn with the
+// flow. The normal stress difference is reported, not asserted: a single
+// run's value has a statistical error of its own size.
 TEST(SdpdScenes, DenseSuspensionWithLubrication)
 {
   int           code = -1;
@@ -637,6 +653,14 @@ TEST(SdpdScenes, DenseSuspensionWithLubrication)
   EXPECT_EQ(s.measure("overlapping_steps"), 0.);
   EXPECT_GT(s.measure("smallest_gap"), 0.01);
   EXPECT_GT(s.measure("shear_viscosity_ratio"), 1. + 2. * phi);
-  EXPECT_TRUE(std::isfinite(s.measure("first_normal_stress_difference")));
   EXPECT_NEAR(s.measure("mean_body_spin_over_half_vorticity"), 1., 0.1);
+
+  const Summary without =
+    run_particles("prm/sdpd_suspension_dense.prm",
+                  "sdpd_dense_without_lubrication",
+                  {{"lubrication/enabled", "false"}, {"time stepping/steps", "5000"}},
+                  &code);
+  ASSERT_EQ(code, 0);
+  EXPECT_GT(without.measure("overlapping_steps"), 100.);
+  EXPECT_LT(without.measure("smallest_gap"), 0.);
 }

@@ -7,17 +7,26 @@
 namespace micropolar
 {
   template <int dim>
-  ExactSolution<dim>::ExactSolution(const unsigned int n_spin_components)
-      : Function<dim>(dim + n_spin_components + 1)
-      , n_spin(n_spin_components)
+  ExactSolution<dim>::ExactSolution(const FieldLayout<dim> &layout)
+      : Function<dim>(layout.n_components())
+      , layout(layout)
+      , n_spin(layout.n_components(FieldKind::spin))
   {
+  }
+
+  template <int dim>
+  std::pair<FieldKind, unsigned int> ExactSolution<dim>::component(const unsigned int c) const
+  {
+    const FieldKind    kind  = layout.kind_of_component(c);
+    const unsigned int index = c - layout.first_component(kind);
+    return {kind, kind == FieldKind::spin && dim == 2 ? 2 : index};
   }
 
   // ---------------------------------------------------------------- Poiseuille
 
   template <int dim>
-  PoiseuilleSolution<dim>::PoiseuilleSolution(const Parameters &prm)
-      : ExactSolution<dim>(prm.n_spin_components())
+  PoiseuilleSolution<dim>::PoiseuilleSolution(const Parameters &prm, const FieldLayout<dim> &layout)
+      : ExactSolution<dim>(layout)
       , force_per_mass(prm.poiseuille_force / prm.density)
       , half_width(prm.poiseuille_half_width)
       , micropolar(prm.spin)
@@ -81,11 +90,10 @@ namespace micropolar
   template <int dim>
   double PoiseuilleSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
   {
-    // spin about z: component dim in 2D, dim + 2 in 3D
-    const unsigned int spin_z = dim == 2 ? dim : dim + 2;
-    if (component == 0)
+    const auto [kind, row] = this->component(component);
+    if (kind == FieldKind::velocity && row == 0)
       return velocity(p[1]);
-    if (this->n_spin > 0 && component == spin_z)
+    if (kind == FieldKind::spin && row == 2) // spin about z
       return spin(p[1]);
     return 0.;
   }
@@ -94,11 +102,11 @@ namespace micropolar
   Tensor<1, dim> PoiseuilleSolution<dim>::gradient(const Point<dim>  &p,
                                                    const unsigned int component) const
   {
-    const unsigned int spin_z = dim == 2 ? dim : dim + 2;
-    Tensor<1, dim>     g;
-    if (component == 0)
+    const auto [kind, row] = this->component(component);
+    Tensor<1, dim> g;
+    if (kind == FieldKind::velocity && row == 0)
       g[1] = velocity_derivative(p[1]);
-    else if (this->n_spin > 0 && component == spin_z)
+    else if (kind == FieldKind::spin && row == 2)
       g[1] = spin_derivative(p[1]);
     return g;
   }
@@ -231,8 +239,9 @@ namespace micropolar
   } // namespace
 
   template <int dim>
-  ManufacturedSolution<dim>::ManufacturedSolution(const Parameters &prm)
-      : ExactSolution<dim>(prm.n_spin_components())
+  ManufacturedSolution<dim>::ManufacturedSolution(const Parameters       &prm,
+                                                  const FieldLayout<dim> &layout)
+      : ExactSolution<dim>(layout)
       , density(prm.density)
       , grain_radius(prm.grain_radius)
       , chi(prm.law->evaluate(LawState()).chi)
@@ -268,12 +277,18 @@ namespace micropolar
   {
     const ManufacturedFields m = manufactured_fields(dim);
     Tensor<2, 3>             hessian;
-    if (component < dim)
-      m.velocity[component].evaluate(p, value, gradient, hessian);
-    else if (component < dim + this->n_spin)
-      m.spin[dim == 2 ? 2 : component - dim].evaluate(p, value, gradient, hessian);
-    else
+    const auto [kind, row] = this->component(component);
+    if (kind == FieldKind::velocity)
+      m.velocity[row].evaluate(p, value, gradient, hessian);
+    else if (kind == FieldKind::spin)
+      m.spin[row].evaluate(p, value, gradient, hessian);
+    else if (kind == FieldKind::pressure)
       m.pressure.evaluate(p, value, gradient, hessian);
+    else
+      {
+        value    = 0.;
+        gradient = Tensor<1, 3>();
+      }
   }
 
   template <int dim>
@@ -357,14 +372,15 @@ namespace micropolar
   }
 
   template <int dim>
-  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters &prm)
+  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters       &prm,
+                                                            const FieldLayout<dim> &layout)
   {
     switch (prm.exact_solution)
       {
         case ExactSolutionKind::poiseuille:
-          return std::make_unique<PoiseuilleSolution<dim>>(prm);
+          return std::make_unique<PoiseuilleSolution<dim>>(prm, layout);
         case ExactSolutionKind::manufactured:
-          return std::make_unique<ManufacturedSolution<dim>>(prm);
+          return std::make_unique<ManufacturedSolution<dim>>(prm, layout);
         default:
           return nullptr;
       }
@@ -376,6 +392,8 @@ namespace micropolar
   template class PoiseuilleSolution<3>;
   template class ManufacturedSolution<2>;
   template class ManufacturedSolution<3>;
-  template std::unique_ptr<ExactSolution<2>> create_exact_solution<2>(const Parameters &);
-  template std::unique_ptr<ExactSolution<3>> create_exact_solution<3>(const Parameters &);
+  template std::unique_ptr<ExactSolution<2>> create_exact_solution<2>(const Parameters &,
+                                                                      const FieldLayout<2> &);
+  template std::unique_ptr<ExactSolution<3>> create_exact_solution<3>(const Parameters &,
+                                                                      const FieldLayout<3> &);
 } // namespace micropolar

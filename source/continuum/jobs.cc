@@ -48,6 +48,8 @@ namespace micropolar
       summary.set_measure("final_time", s.final_time);
       summary.set_measure("steps", s.steps);
       summary.set_measure("step_cuts", s.step_cuts);
+      for (const auto &warning : s.warnings)
+        summary.add_warning(warning);
       summary.set_measure("nonlinear_iterations", s.nonlinear_iterations);
       summary.set_measure("linear_iterations", s.linear_iterations);
       summary.set_measure("max_linear_iterations_per_step", s.max_linear_iterations);
@@ -106,11 +108,11 @@ namespace micropolar
     int angle_of_repose(const Parameters &prm, MPI_Comm comm, Summary &summary)
     {
       ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
-      const auto        &law           = dynamic_cast<const FrictionalLaw &>(*prm.law);
-      const double       degree        = numbers::PI / 180.;
-      const double       tan_critical  = law.repose_angle_tangent();
-      const double       theory_angle  = std::atan(tan_critical) / degree;
-      unsigned int       trial_counter = 0;
+      const double       degree = numbers::PI / 180.;
+      // the parse checked that the law has an angle of repose
+      const double tan_critical  = prm.law->repose_angle_tangent().value();
+      const double theory_angle  = std::atan(tan_critical) / degree;
+      unsigned int trial_counter = 0;
 
       struct Trial
       {
@@ -185,8 +187,8 @@ namespace micropolar
         return s.str();
       };
 
-      pcout << "angle of repose: mu = " << law.friction()
-            << ", theory atan(3 sqrt(10)/10 mu) = " << theory_angle << " deg" << std::endl;
+      pcout << "angle of repose: " << prm.law_name << " law, theory " << theory_angle << " deg"
+            << std::endl;
       double low = 0., high = 0.;
       bool   bracketed = false;
       for (std::size_t k = 0; k < prm.angle_sweep.size() && !bracketed; ++k)
@@ -407,11 +409,7 @@ namespace micropolar
     summary.set("scene", prm.scene_name);
     summary.set("parameter_file", prm.parameter_file);
     summary.set("law", prm.law_name);
-    if (const auto *frictional = dynamic_cast<const FrictionalLaw *>(prm.law.get()))
-      {
-        summary.set("regularization", frictional->regularization_name());
-        summary.set("regularization_delta", frictional->regularization_delta());
-      }
+    prm.law->report(summary);
     summary.set("dimension", prm.dimension);
     summary.set("mpi_ranks", Utilities::MPI::n_mpi_processes(comm));
     summary.set("job",

@@ -206,8 +206,7 @@ namespace micropolar
                         Patterns::Anything(),
                         "Grain radius a (> 0): the couple-stress length; the "
                         "spin inertia per unit mass is 2/5 a^2.");
-      prm.declare_entry(
-        "law", "newtonian", Patterns::Anything(), "Constitutive law by name. Allowed: newtonian.");
+      prm.declare_entry("law", "newtonian", Patterns::Anything(), law_documentation());
       prm.declare_entry("convective inertia",
                         "true",
                         Patterns::Bool(),
@@ -347,9 +346,10 @@ namespace micropolar
       prm.declare_entry("tolerance",
                         "1e-10",
                         Patterns::Anything(),
-                        "Relative residual tolerance (> 0, < 1), relative "
-                        "to the residual at the start of the step and the "
-                        "load.");
+                        "Relative tolerance (> 0, < 1): a step has converged when the "
+                        "residual norm is at most this times the residual norm of the "
+                        "first iterate of the step, or when the norm of the update is at "
+                        "most this times the norm of the iterate.");
       prm.declare_entry(
         "max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
       prm.declare_entry(
@@ -531,10 +531,15 @@ namespace micropolar
     prm.leave_subsection();
 
     prm.enter_subsection("material");
-    density             = get_positive(prm, "material/", "density");
-    grain_radius        = get_positive(prm, "material/", "grain radius");
-    law_name            = prm.get("law");
-    law                 = create_law(law_name, prm);
+    density      = get_positive(prm, "material/", "density");
+    grain_radius = get_positive(prm, "material/", "grain radius");
+    law_name     = prm.get("law");
+    law          = create_law(law_name, prm);
+    require(!law->pressure_is_constitutive(),
+            "material/law",
+            law_name,
+            "a law with the pressure as the multiplier of incompressibility (the "
+            "density field of the fast regime is not part of this version)");
     convective_inertia  = prm.get_bool("convective inertia");
     rotational_coupling = get_number(prm, "material/", "rotational coupling factor");
     require(rotational_coupling >= 0,
@@ -824,10 +829,10 @@ namespace micropolar
             "1 with verification/exact solution = manufactured");
     if (job == Job::angle_of_repose)
       {
-        require(dynamic_cast<const FrictionalLaw *>(law.get()) != nullptr,
+        require(law->repose_angle_tangent().has_value(),
                 "material/law",
                 law_name,
-                "frictional with scene/job = angle of repose");
+                "a law with an angle of repose (frictional) with scene/job = angle of repose");
         require(time_scheme != TimeScheme::steady,
                 "time stepping/scheme",
                 "steady",

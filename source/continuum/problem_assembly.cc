@@ -8,12 +8,308 @@
 
 #include "quadrature_fields.h"
 
+#include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace micropolar
 {
-
   using internal::embed;
+
+  namespace
+  {
+    /// The role of a shape function in the incompressible equations.
+    enum class Role
+    {
+      velocity,
+      spin,
+      pressure
+    };
+
+    /// The role of each field the incompressible assembly has terms for;
+    /// any other field is an error (no field is assembled as another).
+    template <int dim>
+    Role role_of(const FieldLayout<dim> &layout, const unsigned int component)
+    {
+      const FieldKind kind = layout.kind_of_component(component);
+      switch (kind)
+        {
+          case FieldKind::velocity:
+            return Role::velocity;
+          case FieldKind::spin:
+            return Role::spin;
+          case FieldKind::pressure:
+            return Role::pressure;
+          default:
+            throw std::logic_error("the incompressible micropolar assembly has no term for the "
+                                   "field " +
+                                   field_name(kind));
+        }
+    }
+
+    /**
+     * What the weak form needs at one quadrature point from the current
+     * iterate: the law's response, the dissipation features of the state,
+     * and the loads of the momentum and angular-momentum balances (inertia
+     * and body loads, everything but the stresses).
+     */
+    template <int dim>
+    struct PointState
+    {
+      LawResponse         law;
+      DissipationFeatures features;
+      Tensor<1, dim>      momentum; ///< rho (dv/dt + (grad v) v - b)
+      Tensor<1, 3>        angular;  ///< 2/5 a^2 rho (dw/dt + (grad w) v) - rho l
+      bool                chi_varies = false;
+    };
+
+    /// The per-shape-function data at one quadrature point.
+    struct ShapeData
+    {
+      std::vector<DissipationFeatures> features;
+      std::vector<double> value, advective, pressure_value, divergence, form_with_state;
+      explicit ShapeData(const unsigned int n)
+          : features(n)
+          , value(n)
+          , advective(n)
+          , pressure_value(n)
+          , divergence(n)
+          , form_with_state(n)
+      {
+      }
+    };
+
+    /// The constants of the weak form of one assembly.
+    struct FormConstants
+    {
+      bool   transient, newton, convective, micropolar, direct;
+      double a, coupling, rho, spin_inertia, inv_dt;
+    };
+
+    /**
+     * The pointwise kernel: the state of the iterate at quadrature point q,
+     * its law response and the inertial and body loads.
+     */
+    template <int dim>
+    PointState<dim> point_state(const FormConstants                   &k,
+                                const ConstitutiveLaw                 &law,
+                                const internal::QuadratureFields<dim> &f,
+                                const unsigned int                     q,
+                                const std::array<double, 3>           &bdf,
+                                const Tensor<1, dim>                  &b,
+                                const Tensor<1, 3>                    &l,
+                                const bool                             newton)
+    {
+      PointState<dim> s;
+      RateMeasures state = rate_measures(embed_velocity_gradient(f.grad_v[q]), f.w[q], f.grad_w[q]);
+      if (!k.micropolar)
+        state.relative_spin = Tensor<1, 3>();
+      LawState law_state;
+      law_state.omega_hat_squared = omega_hat_squared(k.a, state, k.coupling);
+      law_state.pressure          = f.p[q];
+      law_state.density           = k.rho;
+      law_state.grain_radius      = k.a;
+      s.law                       = law.evaluate(law_state);
+
+      s.momentum = -k.rho * b;
+      s.angular  = -k.rho * l;
+      if (k.transient)
+        {
+          s.momentum +=
+            k.rho * k.inv_dt * (bdf[0] * f.v[q] + bdf[1] * f.v_old[q] + bdf[2] * f.v_older[q]);
+          s.angular += k.spin_inertia * k.inv_dt *
+                       (bdf[0] * f.w[q] + bdf[1] * f.w_old[q] + bdf[2] * f.w_older[q]);
+        }
+      if (k.convective)
+        {
+          s.momentum += k.rho * (f.grad_v[q] * f.v[q]);
+          s.angular += k.spin_inertia * (f.grad_w[q] * embed(f.v[q]));
+        }
+      s.features = dissipation_features(k.a, state, k.coupling);
+      s.chi_varies =
+        newton && (s.law.d_chi_d_omega_hat_squared != 0. || s.law.d_chi_d_pressure != 0.);
+      return s;
+    }
+
+    /**
+     * The shape functions at q: values, divergences, their dissipation
+     * features (each has one non-zero component, so its features live in a
+     * known range) and their dissipation form with the state.
+     */
+    template <int dim>
+    void shape_data(const FormConstants             &k,
+                    const FEValues<dim>             &fe_values,
+                    const unsigned int               q,
+                    const std::vector<Role>         &role,
+                    const std::vector<unsigned int> &row,
+                    const Tensor<1, dim>            &velocity,
+                    const DissipationFeatures       &state_features,
+                    ShapeData                       &d)
+    {
+      for (unsigned int i = 0; i < role.size(); ++i)
+        {
+          const double         N  = fe_values.shape_value(i, q);
+          const Tensor<1, dim> dN = fe_values.shape_grad(i, q);
+          d.value[i]              = N;
+          d.advective[i]          = dN * velocity;
+          d.divergence[i]         = 0.;
+          d.pressure_value[i]     = 0.;
+          d.form_with_state[i]    = 0.;
+          if (role[i] == Role::pressure)
+            {
+              d.pressure_value[i] = N;
+              continue;
+            }
+          Tensor<2, 3> grad_field;
+          Tensor<1, 3> field;
+          if (role[i] == Role::velocity)
+            {
+              for (unsigned int e = 0; e < dim; ++e)
+                grad_field[row[i]][e] = dN[e];
+              d.divergence[i]      = dN[row[i]];
+              const RateMeasures m = rate_measures(grad_field, Tensor<1, 3>(), Tensor<2, 3>());
+              d.features[i]        = dissipation_features(k.a, m, k.micropolar ? k.coupling : 0.);
+            }
+          else
+            {
+              field[row[i]] = N;
+              for (unsigned int e = 0; e < dim; ++e)
+                grad_field[row[i]][e] = dN[e];
+              const RateMeasures m = rate_measures(Tensor<2, 3>(), field, grad_field);
+              d.features[i]        = dissipation_features(k.a, m, k.coupling);
+            }
+          const bool         v     = role[i] == Role::velocity;
+          const unsigned int first = v ? 0 : 6, last = v ? 9 : 21;
+          double             form = 0.;
+          for (unsigned int e = first; e < last; ++e)
+            form += state_features[e] * d.features[i][e];
+          if (!v)
+            form -= state_features[21] * d.features[i][21];
+          d.form_with_state[i] = form;
+        }
+    }
+
+    /// The residual of the weak form tested with every shape function,
+    /// added (negated, as the right-hand side) to @p cell_rhs.
+    template <int dim>
+    void add_residual(const PointState<dim>           &s,
+                      const ShapeData                 &d,
+                      const std::vector<Role>         &role,
+                      const std::vector<unsigned int> &row,
+                      const double                     pressure,
+                      const double                     divergence,
+                      const double                     JxW,
+                      Vector<double>                  &cell_rhs)
+    {
+      for (unsigned int i = 0; i < role.size(); ++i)
+        {
+          double test_load = 0.;
+          if (role[i] == Role::velocity)
+            test_load = s.momentum[row[i]] * d.value[i];
+          else if (role[i] == Role::spin)
+            test_load = s.angular[row[i]] * d.value[i];
+          const double residual = test_load + s.law.chi * d.form_with_state[i] -
+                                  pressure * d.divergence[i] - d.pressure_value[i] * divergence;
+          cell_rhs(i) -= residual * JxW;
+        }
+    }
+
+    /**
+     * The Newton tangent (or the Picard matrix) of the residual, and the
+     * pressure mass matrix of the Schur approximation weighted by
+     * 1 / @p schur_viscosity.
+     */
+    template <int dim>
+    void add_tangent(const FormConstants             &k,
+                     const PointState<dim>           &s,
+                     const ShapeData                 &d,
+                     const std::vector<Role>         &role,
+                     const std::vector<unsigned int> &row,
+                     const Tensor<2, dim>            &grad_v,
+                     const Tensor<2, 3>              &grad_w,
+                     const std::array<double, 3>     &bdf,
+                     const double                     schur_viscosity,
+                     const double                     JxW,
+                     FullMatrix<double>              &cell_matrix,
+                     FullMatrix<double>              &cell_mass)
+    {
+      const unsigned int n                = role.size();
+      const double       mass_factor      = k.transient ? k.rho * k.inv_dt * bdf[0] : 0.;
+      const double       spin_mass_factor = k.transient ? k.spin_inertia * k.inv_dt * bdf[0] : 0.;
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          if (role[i] == Role::pressure)
+            {
+              for (unsigned int j = 0; j < n; ++j)
+                {
+                  if (role[j] == Role::velocity)
+                    cell_matrix(i, j) -= d.pressure_value[i] * d.divergence[j] * JxW;
+                  else if (role[j] == Role::pressure && !k.direct)
+                    cell_mass(i, j) +=
+                      d.pressure_value[i] * d.pressure_value[j] / schur_viscosity * JxW;
+                }
+              continue;
+            }
+          const bool   i_velocity = role[i] == Role::velocity;
+          const double Ni         = d.value[i];
+          for (unsigned int j = 0; j < n; ++j)
+            {
+              if (role[j] == Role::pressure)
+                {
+                  double value = -d.pressure_value[j] * d.divergence[i];
+                  if (s.chi_varies)
+                    value += s.law.d_chi_d_pressure * d.pressure_value[j] * d.form_with_state[i];
+                  cell_matrix(i, j) += value * JxW;
+                  continue;
+                }
+              const bool j_velocity = role[j] == Role::velocity;
+              // dissipation of the pair over the entries both can have
+              double form = 0.;
+              if (i_velocity && j_velocity)
+                {
+                  const unsigned int last = k.micropolar ? 9 : 6;
+                  for (unsigned int e = 0; e < last; ++e)
+                    form += d.features[j][e] * d.features[i][e];
+                }
+              else if (i_velocity || j_velocity)
+                {
+                  for (unsigned int e = 6; e < 9; ++e)
+                    form += d.features[j][e] * d.features[i][e];
+                }
+              else
+                {
+                  for (unsigned int e = 6; e < 21; ++e)
+                    form += d.features[j][e] * d.features[i][e];
+                  form -= d.features[j][21] * d.features[i][21];
+                }
+              double value = s.law.chi * form;
+              if (s.chi_varies)
+                value += 2. * s.law.d_chi_d_omega_hat_squared * d.form_with_state[j] *
+                         d.form_with_state[i];
+              const bool same = role[i] == role[j] && row[i] == row[j];
+              if (i_velocity)
+                {
+                  if (same)
+                    value +=
+                      (mass_factor * d.value[j] + (k.convective ? k.rho * d.advective[j] : 0.)) *
+                      Ni;
+                  if (k.convective && k.newton && j_velocity)
+                    value += k.rho * grad_v[row[i]][row[j]] * d.value[j] * Ni;
+                }
+              else
+                {
+                  if (same)
+                    value += (spin_mass_factor * d.value[j] +
+                              (k.convective ? k.spin_inertia * d.advective[j] : 0.)) *
+                             Ni;
+                  if (k.convective && k.newton && j_velocity)
+                    value += k.spin_inertia * grad_w[row[i]][row[j]] * d.value[j] * Ni;
+                }
+              cell_matrix(i, j) += value * JxW;
+            }
+        }
+    }
+  } // namespace
 
   template <int dim>
   void MicropolarProblem<dim>::assemble(const TrilinosWrappers::MPI::BlockVector &iterate,
@@ -23,10 +319,11 @@ namespace micropolar
                                         const std::array<double, 3>              &bdf)
   {
     TimerOutput::Scope scope(timer, "assembly");
-    const bool         direct = prm.linear_solver == LinearSolverType::direct;
+    FormConstants      k;
+    k.direct = prm.linear_solver == LinearSolverType::direct;
     if (with_matrix)
       {
-        if (direct)
+        if (k.direct)
           monolithic_matrix = 0.;
         else
           {
@@ -50,19 +347,24 @@ namespace micropolar
     Vector<double>                       cell_rhs(dofs_per_cell);
     std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
 
-
-    const bool   transient    = prm.time_scheme != TimeScheme::steady;
-    const bool   newton       = prm.nonlinear_method == NonlinearMethod::newton;
-    const bool   convective   = prm.convective_inertia;
-    const bool   micropolar   = n_spin > 0;
-    const double a            = prm.grain_radius;
-    const double coupling     = prm.rotational_coupling;
-    const double rho          = prm.density;
-    const double spin_inertia = 0.4 * a * a * rho;
-    const double inv_dt       = transient ? 1. / dt : 0.;
+    k.transient    = prm.time_scheme != TimeScheme::steady;
+    k.newton       = prm.nonlinear_method == NonlinearMethod::newton;
+    k.convective   = prm.convective_inertia;
+    k.micropolar   = n_spin > 0;
+    k.a            = prm.grain_radius;
+    k.coupling     = prm.rotational_coupling;
+    k.rho          = prm.density;
+    k.spin_inertia = 0.4 * k.a * k.a * k.rho;
+    k.inv_dt       = k.transient ? 1. / dt : 0.;
     // Schur complement B A^-1 B^T on gradient fields: the deviatoric
-    // operator -div(3/10 chi E) maps grad phi to -chi/5 grad lap phi
+    // operator -div(3/10 chi E) maps grad phi to -chi/5 grad lap phi, so
+    // S^-1 ~ (chi/5) M_p^-1 where dissipation dominates. Where inertia
+    // dominates (chi -> 0, as at p = 0 in the frictional law) A ~ rho c0/dt
+    // M and S^-1 ~ (rho c0/dt) L_p^-1, which on the scale of the cell is
+    // rho c0 h^2/dt M_p^-1 (Cahouet-Chabard). The weight of the pressure
+    // mass matrix is the inverse of the sum, finite wherever the step is.
     const double viscosity_factor = 0.2;
+    const double velocity_degree  = layout.field(FieldKind::velocity).degree;
 
     if (exact_solution)
       exact_solution->set_time(time);
@@ -70,216 +372,63 @@ namespace micropolar
 
     // current iterate and history at the quadrature points
     internal::QuadratureFields<dim> fields(n_q);
-    const auto &[v, v_old, v_older, grad_v, p, div_v, w, w_old, w_older, grad_w] = fields;
-    std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
+    std::vector<Vector<double>>     load_values(n_q, Vector<double>(fe->n_components()));
 
-    // shape function data at one quadrature point
-    std::vector<DissipationFeatures> features(dofs_per_cell);
-    std::vector<double>              value_shape(dofs_per_cell), advective(dofs_per_cell),
-      q_shape(dofs_per_cell), div_phi(dofs_per_cell), form_with_state(dofs_per_cell);
-    std::vector<unsigned int> component(dofs_per_cell), spin_row(dofs_per_cell, 0);
+    // the role of every shape function and its row in the 3D form of its
+    // field (the 2D spin is the z row)
+    std::vector<Role>         role(dofs_per_cell);
+    std::vector<unsigned int> row(dofs_per_cell, 0);
     for (unsigned int i = 0; i < dofs_per_cell; ++i)
       {
-        component[i] = fe->system_to_component_index(i).first;
-        if (component[i] >= dim && component[i] < dim + n_spin)
-          spin_row[i] = dim == 2 ? 2 : component[i] - dim; // row of the 3D spin
+        const unsigned int c = fe->system_to_component_index(i).first;
+        role[i]              = role_of(layout, c);
+        if (role[i] == Role::velocity)
+          row[i] = c - layout.first_component(FieldKind::velocity);
+        else if (role[i] == Role::spin)
+          row[i] = dim == 2 ? 2 : c - spin_component;
       }
+    ShapeData shapes(dofs_per_cell);
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
           continue;
         fe_values.reinit(cell);
+        const double cell_size = cell->minimum_vertex_distance() / velocity_degree;
+        const double inertial_viscosity =
+          k.transient ? k.rho * bdf[0] * k.inv_dt * cell_size * cell_size : 0.;
         cell_matrix = 0.;
         cell_mass   = 0.;
         cell_rhs    = 0.;
 
-        fields.reinit(fe_values,
-                      iterate,
-                      old_solution,
-                      older_solution,
-                      pressure_component,
-                      transient,
-                      micropolar);
+        fields.reinit(fe_values, iterate, old_solution, older_solution, layout, k.transient);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const double      JxW = fe_values.JxW(q);
-            const Point<dim> &x   = fe_values.quadrature_point(q);
-
-            RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
-            if (!micropolar)
-              state.relative_spin = Tensor<1, 3>();
-            const double omega_hat_sq = omega_hat_squared(a, state, coupling);
-            LawState     law_state;
-            law_state.omega_hat_squared = omega_hat_sq;
-            law_state.pressure          = p[q];
-            const LawResponse law       = prm.law->evaluate(law_state);
-
+            const double   JxW = fe_values.JxW(q);
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
-            internal::loads_at(exact_solution.get(), x, load_values[q], n_spin, b, l);
-
-            // inertia: rho (dv/dt + (grad v) v - b), spin inertia likewise
-            Tensor<1, dim> momentum = -rho * b;
-            Tensor<1, 3>   angular  = -rho * l;
-            if (transient)
-              {
-                momentum +=
-                  rho * inv_dt * (bdf[0] * v[q] + bdf[1] * v_old[q] + bdf[2] * v_older[q]);
-                angular +=
-                  spin_inertia * inv_dt * (bdf[0] * w[q] + bdf[1] * w_old[q] + bdf[2] * w_older[q]);
-              }
-            if (convective)
-              {
-                momentum += rho * (grad_v[q] * v[q]);
-                angular += spin_inertia * (grad_w[q] * embed(v[q]));
-              }
-
-            const DissipationFeatures state_features = dissipation_features(a, state, coupling);
-            const bool                chi_varies =
-              newton && (law.d_chi_d_omega_hat_squared != 0. || law.d_chi_d_pressure != 0.);
-
-            // shape function data: each shape function has one non-zero
-            // component; its dissipation features live in a known range
-            for (unsigned int i = 0; i < dofs_per_cell; ++i)
-              {
-                const unsigned int   c  = component[i];
-                const double         N  = fe_values.shape_value(i, q);
-                const Tensor<1, dim> dN = fe_values.shape_grad(i, q);
-                value_shape[i]          = N;
-                advective[i]            = dN * v[q];
-                div_phi[i]              = 0.;
-                q_shape[i]              = 0.;
-                form_with_state[i]      = 0.;
-                if (c == pressure_component)
-                  {
-                    q_shape[i] = N;
-                    continue;
-                  }
-                Tensor<2, 3> grad_field;
-                Tensor<1, 3> field;
-                if (c < dim)
-                  {
-                    for (unsigned int d = 0; d < dim; ++d)
-                      grad_field[c][d] = dN[d];
-                    div_phi[i] = dN[c];
-                    const RateMeasures m =
-                      rate_measures(grad_field, Tensor<1, 3>(), Tensor<2, 3>());
-                    features[i] = dissipation_features(a, m, micropolar ? coupling : 0.);
-                  }
-                else
-                  {
-                    const unsigned int s = spin_row[i];
-                    field[s]             = N;
-                    for (unsigned int d = 0; d < dim; ++d)
-                      grad_field[s][d] = dN[d];
-                    const RateMeasures m = rate_measures(Tensor<2, 3>(), field, grad_field);
-                    features[i]          = dissipation_features(a, m, coupling);
-                  }
-                const unsigned int first = c < dim ? 0 : 6, last = c < dim ? 9 : 21;
-                double             form = 0.;
-                for (unsigned int k = first; k < last; ++k)
-                  form += state_features[k] * features[i][k];
-                if (c >= dim)
-                  form -= state_features[21] * features[i][21];
-                form_with_state[i] = form;
-              }
-
-            for (unsigned int i = 0; i < dofs_per_cell; ++i)
-              {
-                const unsigned int c = component[i];
-                double             test_load;
-                if (c < dim)
-                  test_load = momentum[c] * value_shape[i];
-                else if (c < dim + n_spin)
-                  test_load = angular[spin_row[i]] * value_shape[i];
-                else
-                  test_load = 0.;
-                const double residual = test_load + law.chi * form_with_state[i] -
-                                        p[q] * div_phi[i] - q_shape[i] * div_v[q];
-                cell_rhs(i) -= residual * JxW;
-              }
-            if (!with_matrix)
-              continue;
-
-            const double mass_factor      = transient ? rho * inv_dt * bdf[0] : 0.;
-            const double spin_mass_factor = transient ? spin_inertia * inv_dt * bdf[0] : 0.;
-            for (unsigned int i = 0; i < dofs_per_cell; ++i)
-              {
-                const unsigned int ci = component[i];
-                if (ci == pressure_component)
-                  {
-                    for (unsigned int j = 0; j < dofs_per_cell; ++j)
-                      {
-                        if (component[j] < dim)
-                          cell_matrix(i, j) -= q_shape[i] * div_phi[j] * JxW;
-                        else if (component[j] == pressure_component && !direct)
-                          cell_mass(i, j) +=
-                            q_shape[i] * q_shape[j] / (viscosity_factor * law.chi) * JxW;
-                      }
-                    continue;
-                  }
-                const bool   i_velocity = ci < dim;
-                const double Ni         = value_shape[i];
-                for (unsigned int j = 0; j < dofs_per_cell; ++j)
-                  {
-                    const unsigned int cj = component[j];
-                    if (cj == pressure_component)
-                      {
-                        double value = -q_shape[j] * div_phi[i];
-                        if (chi_varies)
-                          value += law.d_chi_d_pressure * q_shape[j] * form_with_state[i];
-                        cell_matrix(i, j) += value * JxW;
-                        continue;
-                      }
-                    const bool j_velocity = cj < dim;
-                    // dissipation of the pair over the entries both can have
-                    double form = 0.;
-                    if (i_velocity && j_velocity)
-                      {
-                        const unsigned int last = micropolar ? 9 : 6;
-                        for (unsigned int k = 0; k < last; ++k)
-                          form += features[j][k] * features[i][k];
-                      }
-                    else if (i_velocity || j_velocity)
-                      {
-                        for (unsigned int k = 6; k < 9; ++k)
-                          form += features[j][k] * features[i][k];
-                      }
-                    else
-                      {
-                        for (unsigned int k = 6; k < 21; ++k)
-                          form += features[j][k] * features[i][k];
-                        form -= features[j][21] * features[i][21];
-                      }
-                    double value = law.chi * form;
-                    if (chi_varies)
-                      value += 2. * law.d_chi_d_omega_hat_squared * form_with_state[j] *
-                               form_with_state[i];
-                    if (i_velocity)
-                      {
-                        if (ci == cj)
-                          value += (mass_factor * value_shape[j] +
-                                    (convective ? rho * advective[j] : 0.)) *
-                                   Ni;
-                        if (convective && newton && j_velocity)
-                          value += rho * grad_v[q][ci][cj] * value_shape[j] * Ni;
-                      }
-                    else
-                      {
-                        if (ci == cj)
-                          value += (spin_mass_factor * value_shape[j] +
-                                    (convective ? spin_inertia * advective[j] : 0.)) *
-                                   Ni;
-                        if (convective && newton && j_velocity)
-                          value += spin_inertia * grad_w[q][spin_row[i]][cj] * value_shape[j] * Ni;
-                      }
-                    cell_matrix(i, j) += value * JxW;
-                  }
-              }
+            internal::loads_at(
+              exact_solution.get(), fe_values.quadrature_point(q), load_values[q], layout, b, l);
+            const PointState<dim> s = point_state(k, *prm.law, fields, q, bdf, b, l, k.newton);
+            shape_data(k, fe_values, q, role, row, fields.v[q], s.features, shapes);
+            add_residual(s, shapes, role, row, fields.p[q], fields.div_v[q], JxW, cell_rhs);
+            if (with_matrix)
+              add_tangent(k,
+                          s,
+                          shapes,
+                          role,
+                          row,
+                          fields.grad_v[q],
+                          fields.grad_w[q],
+                          bdf,
+                          std::max(viscosity_factor * s.law.chi + inertial_viscosity,
+                                   std::numeric_limits<double>::min()),
+                          JxW,
+                          cell_matrix,
+                          cell_mass);
           }
 
         if (!std::isfinite(cell_rhs.l2_norm()) && non_finite_location.empty())
@@ -292,7 +441,7 @@ namespace micropolar
         zero_constraints.distribute_local_to_global(cell_rhs, dof_indices, system_rhs);
         if (with_matrix)
           {
-            if (direct)
+            if (k.direct)
               zero_constraints.distribute_local_to_global(
                 cell_matrix, dof_indices, monolithic_matrix);
             else
@@ -307,7 +456,7 @@ namespace micropolar
     system_rhs.compress(VectorOperation::add);
     if (with_matrix)
       {
-        if (direct)
+        if (k.direct)
           monolithic_matrix.compress(VectorOperation::add);
         else
           {

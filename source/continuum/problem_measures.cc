@@ -29,7 +29,6 @@ namespace micropolar
     const double a            = prm.grain_radius;
     const double rho          = prm.density;
     const double spin_inertia = 0.4 * a * a * rho;
-    const auto  *frictional   = dynamic_cast<const FrictionalLaw *>(prm.law.get());
 
     if (exact_solution)
       exact_solution->set_time(time);
@@ -50,13 +49,7 @@ namespace micropolar
           continue;
         fe_values.reinit(cell);
         const double h = cell->minimum_vertex_distance() / velocity_degree;
-        fields.reinit(fe_values,
-                      solution,
-                      old_solution,
-                      older_solution,
-                      pressure_component,
-                      transient,
-                      micropolar);
+        fields.reinit(fe_values, solution, old_solution, older_solution, layout, transient);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
 
@@ -67,7 +60,7 @@ namespace micropolar
 
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
-            internal::loads_at(exact_solution.get(), x, load_values[q], n_spin, b, l);
+            internal::loads_at(exact_solution.get(), x, load_values[q], layout, b, l);
 
             RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
             if (!micropolar)
@@ -75,8 +68,10 @@ namespace micropolar
             LawState law_state;
             law_state.omega_hat_squared =
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
-            law_state.pressure = p[q];
-            const double chi   = prm.law->evaluate(law_state).chi;
+            law_state.pressure     = p[q];
+            law_state.density      = rho;
+            law_state.grain_radius = a;
+            const double chi       = prm.law->evaluate(law_state).chi;
             if (chi > 0)
               explicit_step = std::min(
                 explicit_step,
@@ -99,8 +94,7 @@ namespace micropolar
                           spin_inertia * (grad_w[q] * internal::embed(v[q])) * w[q]) *
                          JxW;
             sums[4] += chi * law_state.omega_hat_squared * JxW;
-            if (frictional)
-              sums[5] += frictional->plastic_dissipation(law_state) * JxW;
+            sums[5] += prm.law->plastic_dissipation(law_state) * JxW;
             sums[6] += p[q] * div_v[q] * JxW;
             if (prm.slab_measures && x[1] > prm.slab_level)
               {

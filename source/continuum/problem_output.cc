@@ -32,21 +32,24 @@ namespace micropolar
 
     template <int dim>
     PointQuantities point_quantities(const Parameters                  &prm,
-                                     const unsigned int                 n_spin,
+                                     const FieldLayout<dim>            &layout,
                                      const Vector<double>              &values,
                                      const std::vector<Tensor<1, dim>> &gradients)
     {
-      Tensor<2, 3> L, G;
-      Tensor<1, 3> w;
+      Tensor<2, 3>       L, G;
+      Tensor<1, 3>       w;
+      const unsigned int v      = layout.first_component(FieldKind::velocity);
+      const unsigned int n_spin = layout.n_components(FieldKind::spin);
       for (unsigned int i = 0; i < dim; ++i)
         for (unsigned int j = 0; j < dim; ++j)
-          L[i][j] = gradients[i][j];
+          L[i][j] = gradients[v + i][j];
       for (unsigned int s = 0; s < n_spin; ++s)
         {
           const unsigned int row = n_spin == 1 ? 2 : s;
-          w[row]                 = values[dim + s];
+          const unsigned int c   = layout.first_component(FieldKind::spin) + s;
+          w[row]                 = values[c];
           for (unsigned int j = 0; j < dim; ++j)
-            G[row][j] = gradients[dim + s][j];
+            G[row][j] = gradients[c][j];
         }
       RateMeasures m = rate_measures(L, w, G);
       if (n_spin == 0)
@@ -54,7 +57,9 @@ namespace micropolar
       const double coupling = n_spin > 0 ? prm.rotational_coupling : 0.;
       LawState     state;
       state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
-      state.pressure          = values[dim + n_spin];
+      state.pressure          = values[layout.first_component(FieldKind::pressure)];
+      state.density           = prm.density;
+      state.grain_radius      = prm.grain_radius;
       PointQuantities result;
       result.omega_hat     = std::sqrt(state.omega_hat_squared);
       result.chi           = prm.law->evaluate(state).chi;
@@ -80,9 +85,10 @@ namespace micropolar
     class DerivedFields : public DataPostprocessor<dim>
     {
     public:
-      DerivedFields(const Parameters &prm)
+      DerivedFields(const Parameters &prm, const FieldLayout<dim> &layout)
           : prm(prm)
-          , n_spin(prm.n_spin_components())
+          , layout(layout)
+          , n_spin(layout.n_components(FieldKind::spin))
       {
       }
 
@@ -116,7 +122,7 @@ namespace micropolar
         for (unsigned int q = 0; q < inputs.solution_values.size(); ++q)
           {
             const PointQuantities r = point_quantities<dim>(
-              prm, n_spin, inputs.solution_values[q], inputs.solution_gradients[q]);
+              prm, layout, inputs.solution_values[q], inputs.solution_gradients[q]);
             computed[q](0) = r.omega_hat;
             computed[q](1) = r.chi;
             computed[q](2) = r.shear_stress;
@@ -127,8 +133,9 @@ namespace micropolar
       }
 
     private:
-      const Parameters  &prm;
-      const unsigned int n_spin;
+      const Parameters       &prm;
+      const FieldLayout<dim> &layout;
+      const unsigned int      n_spin;
     };
   } // namespace
 
@@ -137,22 +144,13 @@ namespace micropolar
                                               const unsigned int index,
                                               const double       time)
   {
-    TimerOutput::Scope                                                    scope(timer, "output");
-    std::vector<std::string>                                              names(dim, "velocity");
-    std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
-      dim, DataComponentInterpretation::component_is_part_of_vector);
-    for (unsigned int s = 0; s < n_spin; ++s)
-      {
-        names.emplace_back("spin");
-        kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar
-                                    : DataComponentInterpretation::component_is_part_of_vector);
-      }
-    names.emplace_back("pressure");
-    kinds.push_back(DataComponentInterpretation::component_is_scalar);
+    TimerOutput::Scope scope(timer, "output");
+    const auto         names = layout.output_names();
+    const auto         kinds = layout.output_interpretations();
 
     if (prm.write_vtu)
       {
-        const DerivedFields<dim> derived(prm);
+        const DerivedFields<dim> derived(prm, layout);
         DataOut<dim>             data_out;
         data_out.attach_dof_handler(dof_handler);
         data_out.add_data_vector(solution, names, DataOut<dim>::type_dof_data, kinds);
@@ -234,7 +232,7 @@ namespace micropolar
             for (unsigned int c = 0; c < n_components; ++c)
               row[c] = value[0][c];
             const PointQuantities derived =
-              point_quantities<dim>(prm, n_spin, value[0], gradient[0]);
+              point_quantities<dim>(prm, layout, value[0], gradient[0]);
             row[n_components]     = derived.omega_hat;
             row[n_components + 1] = derived.chi;
             row[n_components + 2] = derived.shear_stress;
@@ -253,11 +251,8 @@ namespace micropolar
     const char *axes[] = {"x", "y", "z"};
     for (unsigned int d = 0; d < dim; ++d)
       csv << ',' << axes[d];
-    for (unsigned int d = 0; d < dim; ++d)
-      csv << ",velocity_" << axes[d];
-    for (unsigned int s = 0; s < n_spin; ++s)
-      csv << ",spin" << (n_spin == 1 ? "" : std::string("_") + axes[s]);
-    csv << ",pressure";
+    for (const auto &name : layout.column_names())
+      csv << ',' << name;
     for (const auto &name : point_quantity_names(n_spin))
       csv << ',' << name;
     csv << '\n';
@@ -293,7 +288,7 @@ namespace micropolar
     shifted = solution;
     const double mean_pressure =
       VectorTools::compute_mean_value(dof_handler, quadrature, solution, pressure_component);
-    shifted.block(1).add(-mean_pressure);
+    shifted.block(layout.field(FieldKind::pressure).block).add(-mean_pressure);
     TrilinosWrappers::MPI::BlockVector ghosted(
       owned_partitioning, relevant_partitioning, mpi_communicator);
     ghosted = shifted;
@@ -310,18 +305,23 @@ namespace micropolar
         dof_handler, u, *exact_solution, cellwise, quadrature, type, &mask);
       return VectorTools::compute_global_error(triangulation, cellwise, type);
     };
-    errors.velocity_l2 = norm(ghosted, 0, dim, VectorTools::L2_norm);
-    errors.velocity_h1 = norm(ghosted, 0, dim, VectorTools::H1_seminorm);
-    errors.pressure_l2 =
-      norm(ghosted, pressure_component, pressure_component + 1, VectorTools::L2_norm);
-    errors.velocity_l2_norm = norm(zero, 0, dim, VectorTools::L2_norm);
-    errors.velocity_h1_norm = norm(zero, 0, dim, VectorTools::H1_seminorm);
-    errors.pressure_l2_norm =
-      norm(zero, pressure_component, pressure_component + 1, VectorTools::L2_norm);
-    if (n_spin > 0)
+    // the component range of each field from the layout
+    auto range = [&](const FieldKind kind) {
+      const unsigned int first = layout.first_component(kind);
+      return std::make_pair(first, first + layout.n_components(kind));
+    };
+    const auto v = range(FieldKind::velocity), p = range(FieldKind::pressure);
+    errors.velocity_l2      = norm(ghosted, v.first, v.second, VectorTools::L2_norm);
+    errors.velocity_h1      = norm(ghosted, v.first, v.second, VectorTools::H1_seminorm);
+    errors.pressure_l2      = norm(ghosted, p.first, p.second, VectorTools::L2_norm);
+    errors.velocity_l2_norm = norm(zero, v.first, v.second, VectorTools::L2_norm);
+    errors.velocity_h1_norm = norm(zero, v.first, v.second, VectorTools::H1_seminorm);
+    errors.pressure_l2_norm = norm(zero, p.first, p.second, VectorTools::L2_norm);
+    if (layout.has(FieldKind::spin))
       {
-        errors.spin_l2      = norm(ghosted, dim, dim + n_spin, VectorTools::L2_norm);
-        errors.spin_l2_norm = norm(zero, dim, dim + n_spin, VectorTools::L2_norm);
+        const auto w        = range(FieldKind::spin);
+        errors.spin_l2      = norm(ghosted, w.first, w.second, VectorTools::L2_norm);
+        errors.spin_l2_norm = norm(zero, w.first, w.second, VectorTools::L2_norm);
       }
     return errors;
   }
@@ -341,11 +341,12 @@ namespace micropolar
           fe_values.get_function_values(solution, values);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
-              double e = 0.;
+              double             e = 0.;
+              const unsigned int v = layout.first_component(FieldKind::velocity);
               for (unsigned int d = 0; d < dim; ++d)
-                e += values[q][d] * values[q][d];
+                e += values[q][v + d] * values[q][v + d];
               for (unsigned int s = 0; s < n_spin; ++s)
-                e += spin_inertia * values[q][dim + s] * values[q][dim + s];
+                e += spin_inertia * values[q][spin_component + s] * values[q][spin_component + s];
               energy += 0.5 * prm.density * e * fe_values.JxW(q);
             }
         }
@@ -359,7 +360,8 @@ namespace micropolar
       return 0.;
     const QGauss<dim>                  quadrature(fe->degree + 2);
     Vector<double>                     cellwise(triangulation.n_active_cells());
-    const ComponentSelectFunction<dim> mask(std::make_pair(dim, dim + n_spin), fe->n_components());
+    const ComponentSelectFunction<dim> mask(std::make_pair(spin_component, spin_component + n_spin),
+                                            fe->n_components());
     VectorTools::integrate_difference(dof_handler,
                                       solution,
                                       Functions::ZeroFunction<dim>(fe->n_components()),

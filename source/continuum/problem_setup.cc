@@ -21,57 +21,58 @@ namespace micropolar
   namespace
   {
     /**
-     * A function with all components of the finite element, built from
-     * parsed expressions for the velocity and the spin (pressure zero).
+     * A function with all components of the scene's fields, built from
+     * parsed expressions for the velocity, the spin and the pressure; a
+     * field without an expression (or an empty one) is zero.
      */
     template <int dim>
     class FieldExpressions : public Function<dim>
     {
     public:
-      FieldExpressions(const std::string                   &velocity,
+      FieldExpressions(const FieldLayout<dim>              &layout,
+                       const std::string                   &velocity,
                        const std::string                   &spin,
-                       const unsigned int                   n_spin,
                        const std::map<std::string, double> &constants,
                        const std::string                   &pressure = "")
-          : Function<dim>(dim + n_spin + 1)
-          , velocity_function(dim)
-          , spin_function(std::max(n_spin, 1u))
-          , pressure_function(1)
-          , n_spin(n_spin)
+          : Function<dim>(layout.n_components())
+          , layout(layout)
       {
-        const std::string variables   = FunctionParser<dim>::default_variable_names() + ",t";
-        auto              expressions = [](const std::string &text, const unsigned int n) {
-          auto parts = split_list(text, ';');
-          if (parts.empty())
-            parts.assign(n, "0"); // empty: the zero field
-          return parts;
-        };
-        velocity_function.initialize(variables, expressions(velocity, dim), constants, true);
-        if (n_spin > 0)
-          spin_function.initialize(variables, expressions(spin, n_spin), constants, true);
-        pressure_function.initialize(variables, expressions(pressure, 1), constants, true);
+        const std::string variables = FunctionParser<dim>::default_variable_names() + ",t";
+        for (const auto &[kind, text] :
+             {std::pair<FieldKind, std::string>{FieldKind::velocity, velocity},
+              {FieldKind::spin, spin},
+              {FieldKind::pressure, pressure}})
+          {
+            if (!layout.has(kind))
+              continue;
+            const unsigned int n     = layout.n_components(kind);
+            auto               parts = split_list(text, ';');
+            if (parts.empty())
+              parts.assign(n, "0"); // empty: the zero field
+            auto parser = std::make_unique<FunctionParser<dim>>(n);
+            parser->initialize(variables, parts, constants, true);
+            expressions[kind] = std::move(parser);
+          }
       }
 
       void set_time(const double t) override
       {
         Function<dim>::set_time(t);
-        velocity_function.set_time(t);
-        spin_function.set_time(t);
-        pressure_function.set_time(t);
+        for (auto &[kind, parser] : expressions)
+          parser->set_time(t);
       }
 
       double value(const Point<dim> &p, const unsigned int c) const override
       {
-        if (c < dim)
-          return velocity_function.value(p, c);
-        if (c < dim + n_spin)
-          return spin_function.value(p, c - dim);
-        return pressure_function.value(p);
+        const FieldKind kind = layout.kind_of_component(c);
+        const auto      it   = expressions.find(kind);
+        return it == expressions.end() ? 0.
+                                       : it->second->value(p, c - layout.first_component(kind));
       }
 
     private:
-      FunctionParser<dim> velocity_function, spin_function, pressure_function;
-      const unsigned int  n_spin;
+      const FieldLayout<dim>                                   &layout;
+      std::map<FieldKind, std::unique_ptr<FunctionParser<dim>>> expressions;
     };
   } // namespace
 
@@ -81,26 +82,22 @@ namespace micropolar
       , mpi_communicator(communicator)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
       , triangulation(communicator)
+      , layout(FieldLayout<dim>::incompressible_micropolar(parameters))
+      , fe(layout.make_finite_element())
       , dof_handler(triangulation)
-      , n_spin(parameters.n_spin_components())
-      , pressure_component(dim + parameters.n_spin_components())
+      , n_spin(layout.n_components(FieldKind::spin))
+      , spin_component(n_spin > 0 ? layout.first_component(FieldKind::spin) : 0)
+      , pressure_component(layout.first_component(FieldKind::pressure))
       , pinned_pressure_dof(numbers::invalid_dof_index)
       , timer(communicator, pcout, TimerOutput::never, TimerOutput::wall_times)
   {
-    const unsigned int k = prm.pressure_degree;
-    if (n_spin > 0)
-      fe = std::make_unique<FESystem<dim>>(
-        FE_Q<dim>(k + 1), dim, FE_Q<dim>(k + 1), n_spin, FE_Q<dim>(k), 1);
-    else
-      fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(k + 1), dim, FE_Q<dim>(k), 1);
-
-    exact_solution = create_exact_solution<dim>(prm);
+    exact_solution = create_exact_solution<dim>(prm, layout);
     body_force     = std::make_unique<FieldExpressions<dim>>(
-      prm.body_force, prm.body_couple, n_spin, prm.function_constants);
+      layout, prm.body_force, prm.body_couple, prm.function_constants);
     initial_values = std::make_unique<FieldExpressions<dim>>(
-      prm.initial_velocity, prm.initial_spin, n_spin, prm.function_constants, prm.initial_pressure);
+      layout, prm.initial_velocity, prm.initial_spin, prm.function_constants, prm.initial_pressure);
     prescribed_values = std::make_unique<FieldExpressions<dim>>(
-      prm.prescribed_velocity, prm.prescribed_spin, n_spin, prm.function_constants);
+      layout, prm.prescribed_velocity, prm.prescribed_spin, prm.function_constants);
   }
 
   template <int dim>
@@ -140,11 +137,8 @@ namespace micropolar
   template <int dim>
   void MicropolarProblem<dim>::setup_constraints(const double time, const bool with_homogeneous)
   {
-    const FEValuesExtractors::Vector velocity(0);
-    const ComponentMask              velocity_mask = fe->component_mask(velocity);
-    ComponentMask                    spin_mask(fe->n_components(), false);
-    for (unsigned int c = dim; c < dim + n_spin; ++c)
-      spin_mask.set(c, true);
+    const ComponentMask velocity_mask = layout.mask(FieldKind::velocity);
+    const ComponentMask spin_mask     = layout.mask(FieldKind::spin);
 
     if (exact_solution)
       exact_solution->set_time(time);
@@ -200,20 +194,24 @@ namespace micropolar
     TimerOutput::Scope scope(timer, "setup");
     dof_handler.distribute_dofs(*fe);
     DoFRenumbering::Cuthill_McKee(dof_handler);
-    std::vector<unsigned int> block_component(fe->n_components(), 0);
-    block_component[pressure_component] = 1;
+    const std::vector<unsigned int> block_component = layout.block_of_each_component();
     DoFRenumbering::component_wise(dof_handler, block_component);
 
     const std::vector<types::global_dof_index> dofs_per_block =
       DoFTools::count_dofs_per_fe_block(dof_handler, block_component);
-    const types::global_dof_index n_u = dofs_per_block[0], n_p = dofs_per_block[1];
 
     locally_owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, locally_relevant_dofs);
-    owned_partitioning    = {locally_owned_dofs.get_view(0, n_u),
-                             locally_owned_dofs.get_view(n_u, n_u + n_p)};
-    relevant_partitioning = {locally_relevant_dofs.get_view(0, n_u),
-                             locally_relevant_dofs.get_view(n_u, n_u + n_p)};
+    owned_partitioning.clear();
+    relevant_partitioning.clear();
+    types::global_dof_index block_start = 0;
+    for (const auto n : dofs_per_block)
+      {
+        owned_partitioning.push_back(locally_owned_dofs.get_view(block_start, block_start + n));
+        relevant_partitioning.push_back(
+          locally_relevant_dofs.get_view(block_start, block_start + n));
+        block_start += n;
+      }
 
     // Pin one pressure unknown when no boundary fixes the pressure level:
     // the unconstrained pressure dof at the lexicographically smallest
@@ -223,11 +221,10 @@ namespace micropolar
     if (prm.pin_pressure)
       {
         std::map<types::global_dof_index, Point<dim>> support_points;
-        DoFTools::map_dofs_to_support_points(
-          StaticMappingQ1<dim>::mapping,
-          dof_handler,
-          support_points,
-          fe->component_mask(FEValuesExtractors::Scalar(pressure_component)));
+        DoFTools::map_dofs_to_support_points(StaticMappingQ1<dim>::mapping,
+                                             dof_handler,
+                                             support_points,
+                                             layout.mask(FieldKind::pressure));
         auto smaller = [](const Point<dim> &x, const Point<dim> &y) {
           for (unsigned int d = 0; d < dim; ++d)
             if (std::abs(x[d] - y[d]) > 1e-12 * (1. + std::abs(y[d])))
@@ -255,8 +252,7 @@ namespace micropolar
     Table<2, DoFTools::Coupling> coupling(fe->n_components(), fe->n_components());
     for (unsigned int c = 0; c < fe->n_components(); ++c)
       for (unsigned int d = 0; d < fe->n_components(); ++d)
-        coupling[c][d] =
-          (c == pressure_component && d == pressure_component) ? DoFTools::none : DoFTools::always;
+        coupling[c][d] = layout.couples(c, d) ? DoFTools::always : DoFTools::none;
 
     block_matrix.clear();
     monolithic_matrix.clear();
@@ -284,7 +280,7 @@ namespace micropolar
             for (unsigned int d = 0; d < fe->n_components(); ++d)
               mass_coupling[c][d] = (c == pressure_component && d == pressure_component)
                                       ? DoFTools::always
-                                      : DoFTools::none;
+                                      : DoFTools::none; // the Schur approximation
           BlockDynamicSparsityPattern dsp(relevant_partitioning);
           DoFTools::make_sparsity_pattern(dof_handler, mass_coupling, dsp, zero_constraints, false);
           SparsityTools::distribute_sparsity_pattern(

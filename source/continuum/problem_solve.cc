@@ -8,6 +8,7 @@
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <micropolar/continuum/problem.h>
+#include <micropolar/continuum/time_stepper.h>
 #include <micropolar/core/summary.h>
 
 #include <algorithm>
@@ -69,16 +70,6 @@ namespace micropolar
       const TrilinosWrappers::PreconditionJacobi &mass_jacobi;
     };
 
-    std::array<double, 3>
-    bdf_coefficients(const bool second_order, const double dt, const double dt_old)
-    {
-      if (!second_order)
-        return {{1., -1., 0.}};
-      // variable-step BDF2, ratio of the new step to the old one
-      const double r = dt / dt_old;
-      return {{(1. + 2. * r) / (1. + r), -(1. + r), r * r / (1. + r)}};
-    }
-
     /**
      * Copies the owned entries between the block vector of the iterative
      * path and the monolithic vector of the direct solver (same global
@@ -113,9 +104,7 @@ namespace micropolar
     else
       {
         std::vector<std::vector<bool>> constant_modes;
-        ComponentMask                  mask(fe->n_components(), true);
-        mask.set(pressure_component, false);
-        DoFTools::extract_constant_modes(dof_handler, mask, constant_modes);
+        DoFTools::extract_constant_modes(dof_handler, layout.non_multiplier_mask(), constant_modes);
         const unsigned int n_local = owned_partitioning[0].n_elements();
         for (auto &mode : constant_modes)
           mode.resize(n_local);
@@ -182,6 +171,17 @@ namespace micropolar
     assemble(solution, false, time, dt, bdf);
     difference -= system_rhs;
     difference *= -1. / (2. * epsilon); // (R(+) - R(-)) / 2 eps
+    // Constrained rows (Dirichlet, periodic, hanging, the pinned pressure)
+    // are not equations of the residual: the assembled matrix holds a
+    // scaled identity there and the residual zero, so they are left out.
+    for (const auto i : locally_owned_dofs)
+      if (zero_constraints.is_constrained(i))
+        {
+          difference(i)            = 0.;
+          jacobian_times_update(i) = 0.;
+        }
+    difference.compress(VectorOperation::insert);
+    jacobian_times_update.compress(VectorOperation::insert);
     const double reference = difference.l2_norm();
     difference -= jacobian_times_update;
     solution              = iterate;
@@ -348,36 +348,37 @@ namespace micropolar
       {
         if (write && fields_output)
           output_results(output_directory, index++, time);
-        double       dt = prm.time_step, dt_old = prm.time_step;
-        const double end  = prm.end_time;
-        unsigned int step = 0;
-        while (time < end * (1. - 1e-12))
+        TimeStepper::Settings control;
+        control.second_order = prm.time_scheme == TimeScheme::bdf2;
+        control.time_step    = prm.time_step;
+        control.end_time     = prm.end_time;
+        control.cut_factor   = prm.step_cut_factor;
+        control.max_cuts     = prm.max_step_cuts;
+        TimeStepper  stepper(control);
+        const double end = prm.end_time;
+        while (!stepper.finished())
           {
-            double       dt_try = std::min(dt, end - time);
-            unsigned int cuts   = 0;
-            StepResult   r;
-            while (true)
-              {
-                const bool second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
-                r = solve_step(time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
+            StepResult r;
+            const auto outcome = stepper.advance(
+              [&](const double t, const double dt, const std::array<double, 3> &bdf) {
+                r = solve_step(t, dt, bdf);
                 stats.nonlinear_iterations += r.nonlinear_iterations;
                 stats.linear_iterations += r.linear_iterations;
-                if (r.converged)
-                  break;
-                if (cuts == prm.max_step_cuts)
-                  break;
-                ++cuts;
+                return TimeStepper::Attempt{r.converged, r.reason};
+              },
+              [&](const double t, const double dt, const std::string &reason) {
                 ++stats.step_cuts;
-                pcout << "step " << step + 1 << " at t = " << time + dt_try << " (dt = " << dt_try
-                      << ") failed: " << r.reason
-                      << "; retrying with dt = " << dt_try * prm.step_cut_factor << std::endl;
-                dt_try *= prm.step_cut_factor;
-              }
-            if (!r.converged)
+                pcout << "step " << stepper.steps() + 1 << " at t = " << t << " (dt = " << dt
+                      << ") failed: " << reason
+                      << "; retrying with dt = " << dt * prm.step_cut_factor << std::endl;
+              });
+            const unsigned int step = stepper.steps() + 1;
+            if (!outcome.accepted)
               {
                 std::ostringstream s;
-                s << "step " << step + 1 << " from t = " << time << " failed after " << cuts
-                  << " step cuts (last dt = " << dt_try << "): " << r.reason;
+                s << "step " << step << " from t = " << stepper.time() << " failed after "
+                  << outcome.cuts << " step cuts (last dt = " << outcome.dt
+                  << "): " << outcome.reason;
                 stats.success = false;
                 stats.message = s.str();
                 solution      = old_solution; // never keep a failed state
@@ -386,11 +387,10 @@ namespace micropolar
             stats.max_linear_iterations =
               std::max(stats.max_linear_iterations, r.linear_iterations);
             {
-              const bool         second = prm.time_scheme == TimeScheme::bdf2 && step > 0;
-              const FlowMeasures m      = compute_flow_measures(
-                time + dt_try, dt_try, bdf_coefficients(second, dt_try, dt_old));
+              const FlowMeasures m =
+                compute_flow_measures(outcome.time, outcome.dt, stepper.coefficients(outcome.dt));
               stats.slab_acceleration =
-                (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / dt_try;
+                (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / outcome.dt;
               stats.measures = m;
             }
             if (prm.slab_measures && prm.parallel_flow_tolerance > 0 &&
@@ -398,7 +398,7 @@ namespace micropolar
                   prm.parallel_flow_tolerance * stats.measures.max_velocity)
               {
                 std::ostringstream s;
-                s << "step " << step + 1 << " at t = " << time + dt_try
+                s << "step " << step << " at t = " << outcome.time
                   << ": the layer left the parallel flow (max |v_y| / max |v| = "
                   << stats.measures.max_normal_velocity / stats.measures.max_velocity
                   << " > measures/parallel flow tolerance = " << prm.parallel_flow_tolerance
@@ -415,13 +415,11 @@ namespace micropolar
               }
             older_solution = old_solution;
             old_solution   = solution;
-            time += dt_try;
-            dt_old = dt_try;
-            ++step;
-            dt = std::min(prm.time_step, dt_try / prm.step_cut_factor);
+            stepper.accept(outcome);
+            time = stepper.time();
 
             const double energy = kinetic_energy();
-            csv << step << ',' << time << ',' << dt_try << ',' << energy << ','
+            csv << step << ',' << time << ',' << outcome.dt << ',' << energy << ','
                 << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
             csv_measures(stats.measures, stats.slab_acceleration);
             if (write && fields_output && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
@@ -430,8 +428,11 @@ namespace micropolar
               {
                 const double left = elapsed() / time * (end - time);
                 pcout << "step " << std::setw(5) << step << "  t = " << std::setw(10) << time
-                      << "  dt = " << std::setw(10) << dt_try << "  nonlinear "
+                      << "  dt = " << std::setw(10) << outcome.dt << "  nonlinear "
                       << r.nonlinear_iterations << "  linear " << r.linear_iterations;
+                if (outcome.cuts > 0)
+                  pcout << "  cuts " << outcome.cuts << " (" << stepper.total_cuts() << " in "
+                        << step << " steps)";
                 if (prm.print_timings)
                   pcout << "  elapsed " << std::fixed << std::setprecision(1) << elapsed()
                         << " s  left ~" << left << " s" << std::defaultfloat
@@ -441,7 +442,10 @@ namespace micropolar
             if (step % 20 == 0)
               write_csv();
           }
-        stats.steps = step;
+        stats.steps    = stepper.steps();
+        stats.warnings = stepper.warnings();
+        for (const auto &warning : stats.warnings)
+          pcout << "warning: " << warning << std::endl;
       }
     stats.jacobian_difference = jacobian_difference;
     stats.final_time          = time;

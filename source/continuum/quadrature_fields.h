@@ -6,6 +6,8 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/trilinos_parallel_block_vector.h>
 
+#include <micropolar/continuum/fields.h>
+
 #include <vector>
 
 namespace micropolar
@@ -77,7 +79,7 @@ namespace micropolar
     inline void loads_at(const ExactSolutionType *exact,
                          const Point<dim>        &x,
                          const Vector<double>    &load_values,
-                         const unsigned int       n_spin,
+                         const FieldLayout<dim>  &layout,
                          Tensor<1, dim>          &b,
                          Tensor<1, 3>            &l)
     {
@@ -89,10 +91,15 @@ namespace micropolar
           l = exact->body_couple(x);
           return;
         }
+      const unsigned int v = layout.first_component(FieldKind::velocity);
       for (unsigned int d = 0; d < dim; ++d)
-        b[d] = load_values[d];
-      for (unsigned int s = 0; s < n_spin; ++s)
-        l[dim == 2 ? 2 : s] = load_values[dim + s];
+        b[d] = load_values[v + d];
+      if (layout.has(FieldKind::spin))
+        {
+          const unsigned int w = layout.first_component(FieldKind::spin);
+          for (unsigned int s = 0; s < layout.n_components(FieldKind::spin); ++s)
+            l[dim == 2 ? 2 : s] = load_values[w + s];
+        }
     }
 
     /**
@@ -123,12 +130,13 @@ namespace micropolar
                   const TrilinosWrappers::MPI::BlockVector &current,
                   const TrilinosWrappers::MPI::BlockVector &old,
                   const TrilinosWrappers::MPI::BlockVector &older,
-                  const unsigned int                        pressure_component,
-                  const bool                                transient,
-                  const bool                                micropolar)
+                  const FieldLayout<dim>                   &layout,
+                  const bool                                transient)
       {
-        const FEValuesExtractors::Vector velocity(0);
-        const FEValuesExtractors::Scalar pressure(pressure_component);
+        const FEValuesExtractors::Vector velocity(layout.first_component(FieldKind::velocity));
+        const FEValuesExtractors::Scalar pressure(layout.first_component(FieldKind::pressure));
+        const bool                       micropolar = layout.has(FieldKind::spin);
+        const unsigned int spin = micropolar ? layout.first_component(FieldKind::spin) : 0;
         fe_values[velocity].get_function_values(current, v);
         fe_values[velocity].get_function_gradients(current, grad_v);
         fe_values[velocity].get_function_divergences(current, div_v);
@@ -140,11 +148,11 @@ namespace micropolar
           }
         if (micropolar)
           {
-            spin_in_3d(fe_values, current, dim, w, &grad_w);
+            spin_in_3d(fe_values, current, spin, w, &grad_w);
             if (transient)
               {
-                spin_in_3d<dim>(fe_values, old, dim, w_old, nullptr);
-                spin_in_3d<dim>(fe_values, older, dim, w_older, nullptr);
+                spin_in_3d<dim>(fe_values, old, spin, w_old, nullptr);
+                spin_in_3d<dim>(fe_values, older, spin, w_older, nullptr);
               }
           }
       }

@@ -212,7 +212,21 @@ namespace micropolar
     int                depth = 0;
     while (std::getline(lines, line))
       {
-        const std::string t = trim(line);
+        // deal.II's syntax: a comment runs from an unescaped '#' to the end of the line
+        std::string uncommented;
+        for (std::size_t i = 0; i < line.size(); ++i)
+          {
+            if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '#')
+              {
+                uncommented += '#';
+                ++i;
+                continue;
+              }
+            if (line[i] == '#')
+              break;
+            uncommented += line[i];
+          }
+        const std::string t = trim(uncommented);
         if (t.rfind("subsection", 0) == 0)
           ++depth;
         else if (t == "end")

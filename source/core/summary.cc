@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,31 +12,20 @@ namespace micropolar
 {
   namespace
   {
-    std::string quoted(const std::string &text)
+    /// A number as JSON: null for NaN and infinities, which JSON cannot hold.
+    nlohmann::json number(const double value)
     {
-      std::string out = "\"";
-      for (const char c : text)
-        {
-          if (c == '"' || c == '\\')
-            out += '\\';
-          if (c == '\n')
-            {
-              out += "\\n";
-              continue;
-            }
-          out += c;
-        }
-      return out + "\"";
+      return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
     }
 
-    std::string number(const double value)
+    /// A JSON number, or NaN for null.
+    double number_from(const nlohmann::json &value, const std::string &where)
     {
-      if (!std::isfinite(value))
-        return "null";
-      std::ostringstream s;
-      s.precision(15);
-      s << value;
-      return s.str();
+      if (value.is_null())
+        return std::numeric_limits<double>::quiet_NaN();
+      if (!value.is_number())
+        throw std::runtime_error("summary.json: " + where + " is not a number");
+      return value.get<double>();
     }
   } // namespace
 
@@ -77,54 +68,111 @@ namespace micropolar
     return it == tables.end() ? std::vector<std::map<std::string, double>>() : it->second;
   }
 
+  void Summary::add_warning(const std::string &text)
+  {
+    warning_list.push_back(text);
+  }
+
   std::string Summary::to_json() const
   {
-    std::ostringstream out;
-    out << "{\n";
-    bool first     = true;
-    auto separator = [&]() {
-      if (!first)
-        out << ",\n";
-      first = false;
-    };
+    nlohmann::json out = nlohmann::json::object();
     for (const auto &[key, value] : text_entries)
-      {
-        separator();
-        out << "  " << quoted(key) << ": " << quoted(value);
-      }
+      out[key] = value;
     for (const auto &[key, value] : number_entries)
-      {
-        separator();
-        out << "  " << quoted(key) << ": " << number(value);
-      }
-    separator();
-    out << "  \"measures\": {";
-    bool first_measure = true;
+      out[key] = number(value);
+    nlohmann::json &m = out["measures"] = nlohmann::json::object();
     for (const auto &[key, value] : measures)
-      {
-        out << (first_measure ? "\n" : ",\n") << "    " << quoted(key) << ": " << number(value);
-        first_measure = false;
-      }
-    out << (measures.empty() ? "}" : "\n  }");
+      m[key] = number(value);
     for (const auto &[name, rows] : tables)
       {
-        separator();
-        out << "  " << quoted(name) << ": [";
-        for (std::size_t r = 0; r < rows.size(); ++r)
+        nlohmann::json &t = out[name] = nlohmann::json::array();
+        for (const auto &row : rows)
           {
-            out << (r == 0 ? "\n" : ",\n") << "    {";
-            bool first_column = true;
-            for (const auto &[column, value] : rows[r])
-              {
-                out << (first_column ? "" : ", ") << quoted(column) << ": " << number(value);
-                first_column = false;
-              }
-            out << "}";
+            nlohmann::json r = nlohmann::json::object();
+            for (const auto &[column, value] : row)
+              r[column] = number(value);
+            t.push_back(r);
           }
-        out << (rows.empty() ? "]" : "\n  ]");
       }
-    out << "\n}\n";
-    return out.str();
+    if (!warning_list.empty())
+      out["warnings"] = warning_list;
+    // invalid UTF-8 in a message (a file name, say) is replaced, not fatal
+    return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  }
+
+  Summary Summary::from_json(const std::string &text)
+  {
+    nlohmann::json in;
+    try
+      {
+        in = nlohmann::json::parse(text);
+      }
+    catch (const nlohmann::json::parse_error &e)
+      {
+        throw std::runtime_error(std::string("summary.json: not JSON: ") + e.what());
+      }
+    if (!in.is_object())
+      throw std::runtime_error("summary.json: not a JSON object");
+    Summary summary;
+    for (const auto &[key, value] : in.items())
+      {
+        if (key == "measures")
+          {
+            if (!value.is_object())
+              throw std::runtime_error("summary.json: measures is not an object");
+            for (const auto &[name, measure] : value.items())
+              summary.measures[name] = number_from(measure, "measures/" + name);
+          }
+        else if (key == "warnings" && value.is_array())
+          for (const auto &warning : value)
+            summary.warning_list.push_back(warning.get<std::string>());
+        else if (value.is_string())
+          summary.text_entries[key] = value.get<std::string>();
+        else if (value.is_number() || value.is_null())
+          summary.number_entries[key] = number_from(value, key);
+        else if (value.is_array())
+          {
+            auto &rows = summary.tables[key];
+            for (const auto &row : value)
+              {
+                if (!row.is_object())
+                  throw std::runtime_error("summary.json: a row of " + key + " is not an object");
+                std::map<std::string, double> r;
+                for (const auto &[column, cell] : row.items())
+                  r[column] = number_from(cell, key + "/" + column);
+                rows.push_back(r);
+              }
+          }
+        else
+          throw std::runtime_error("summary.json: entry " + key + " has an unknown type");
+      }
+    return summary;
+  }
+
+  Summary Summary::read(const std::string &file_name)
+  {
+    std::ifstream in(file_name);
+    if (!in)
+      throw std::runtime_error("cannot read " + file_name);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return from_json(text.str());
+  }
+
+  std::string Summary::text(const std::string &key) const
+  {
+    const auto it = text_entries.find(key);
+    if (it == text_entries.end())
+      throw std::out_of_range("no entry named " + key);
+    return it->second;
+  }
+
+  double Summary::number_entry(const std::string &key) const
+  {
+    const auto it = number_entries.find(key);
+    if (it == number_entries.end())
+      throw std::out_of_range("no entry named " + key);
+    return it->second;
   }
 
   void Summary::write(const std::string &file_name) const

@@ -1,3 +1,4 @@
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
@@ -337,47 +338,46 @@ namespace micropolar::particles
 
   namespace
   {
-    /// The particles of @p system as a VTK unstructured grid of vertices.
+    /**
+     * The particles of @p system as a VTK unstructured grid of vertices,
+     * through deal.II's DataOutBase (base64, zlib-compressed VTU): one
+     * zero-dimensional patch per particle with velocity, density, body and
+     * kind (0 fluid, 1 body member, 2 wall).
+     */
     template <int dim>
     std::string snapshot_vtu(const SdpdSystem<dim> &system)
     {
-      const unsigned int n = system.n_all_particles();
+      const unsigned int                      n = system.n_all_particles();
+      std::vector<DataOutBase::Patch<0, dim>> patches(n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          auto &patch = patches[i];
+          for (unsigned int d = 0; d < dim; ++d)
+            patch.vertices[0][d] = system.position[dim * i + d];
+          patch.patch_index = i;
+          patch.data.reinit(dim + 3, 1);
+          for (unsigned int d = 0; d < dim; ++d)
+            patch.data(d, 0) = system.velocity[dim * i + d];
+          // walls carry no density of their own
+          patch.data(dim, 0) =
+            i < system.n_particles() ? system.particle_mass() * system.density[i] : 0.;
+          patch.data(dim + 1, 0) = system.body_of_particle(i);
+          patch.data(dim + 2, 0) = i >= system.n_particles()         ? 2
+                                   : system.body_of_particle(i) >= 0 ? 1
+                                                                     : 0;
+        }
+      std::vector<std::string> names(dim, "velocity");
+      names.insert(names.end(), {"density", "body", "kind"});
+      const std::vector<std::tuple<unsigned int,
+                                   unsigned int,
+                                   std::string,
+                                   DataComponentInterpretation::DataComponentInterpretation>>
+        vectors = {
+          {0, dim - 1, "velocity", DataComponentInterpretation::component_is_part_of_vector}};
+      DataOutBase::VtkFlags flags;
+      flags.compression_level = DataOutBase::VtkFlags::best_speed;
       std::ostringstream out;
-      out.precision(8);
-      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n"
-          << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n
-          << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
-             "format=\"ascii\">\n";
-      auto vector = [&](const std::vector<double> &x) {
-        for (unsigned int i = 0; i < n; ++i)
-          for (unsigned int d = 0; d < 3; ++d)
-            out << (d < dim ? x[dim * i + d] : 0.) << (d == 2 ? '\n' : ' ');
-      };
-      vector(system.position);
-      out << "</DataArray>\n</Points>\n<Cells>\n"
-          << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i)
-        out << i << '\n';
-      out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i)
-        out << i + 1 << '\n';
-      out << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i)
-        out << "1\n"; // VTK_VERTEX
-      out << "</DataArray>\n</Cells>\n<PointData Vectors=\"velocity\">\n"
-          << "<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
-             "format=\"ascii\">\n";
-      vector(system.velocity);
-      out << "</DataArray>\n<DataArray type=\"Float64\" Name=\"density\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i) // walls carry no density of their own
-        out << (i < system.n_particles() ? system.particle_mass() * system.density[i] : 0.) << '\n';
-      out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i)
-        out << system.body_of_particle(i) << '\n';
-      out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"kind\" format=\"ascii\">\n";
-      for (unsigned int i = 0; i < n; ++i)
-        out << (i >= system.n_particles() ? 2 : system.body_of_particle(i) >= 0 ? 1 : 0) << '\n';
-      out << "</DataArray>\n</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+      DataOutBase::write_vtu(patches, names, vectors, flags, out);
       return out.str();
     }
 
@@ -546,12 +546,7 @@ namespace micropolar::particles
       if (!snapshots.empty())
         {
           std::ostringstream pvd;
-          pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
-              << "<Collection>\n";
-          for (const auto &[t, name] : snapshots)
-            pvd << "<DataSet timestep=\"" << t << "\" group=\"\" part=\"0\" file=\"" << name
-                << "\"/>\n";
-          pvd << "</Collection>\n</VTKFile>\n";
+          DataOutBase::write_pvd_record(pvd, snapshots);
           write_file_atomically(dir + "/particles.pvd", pvd.str());
           summary.set_measure("snapshots", snapshots.size());
         }

@@ -2,7 +2,9 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,31 +12,55 @@ namespace micropolar
 {
   using namespace dealii;
 
-  /// The local state a constitutive law may depend on.
+  class Summary;
+
+  /**
+   * The local state a constitutive law may depend on at one point. The
+   * slow-flow laws read omega_hat^2 and the pressure multiplier; the fields
+   * of the fast regime (density, fluctuation energy) and the grain radius
+   * are carried so that laws of the collisional family take the same input.
+   * A scene without a density or fluctuation-energy field fills in the
+   * constant bulk density and zero.
+   */
   struct LawState
   {
-    double omega_hat_squared = 0.;
-    double pressure          = 0.;
+    double omega_hat_squared  = 0.; ///< the dissipation rate measure omega_hat^2 (model.md 2)
+    double pressure           = 0.; ///< the pressure: multiplier or constitutive (see below)
+    double density            = 0.; ///< the bulk density rho
+    double fluctuation_energy = 0.; ///< the fluctuation energy eps per unit mass
+    double grain_radius       = 0.; ///< the grain radius a
   };
 
   /**
-   * What a law returns at one point: the dissipation coefficient chi and its
-   * derivatives with respect to omega_hat^2 and to p, from which the
-   * assembly builds the consistent Newton tangent.
+   * What a law returns at one point: the dissipation coefficient chi, the
+   * constitutive pressure if the law has one, and every derivative the
+   * assembly needs for the consistent Newton tangent.
    */
   struct LawResponse
   {
-    double chi                       = 0.;
-    double d_chi_d_omega_hat_squared = 0.;
-    double d_chi_d_pressure          = 0.;
+    double chi                        = 0.;
+    double d_chi_d_omega_hat_squared  = 0.;
+    double d_chi_d_pressure           = 0.;
+    double d_chi_d_density            = 0.;
+    double d_chi_d_fluctuation_energy = 0.;
+
+    /// The pressure of an equation of state, p(rho, eps, omega_hat^2); only
+    /// laws whose pressure_is_constitutive() is true fill these.
+    double pressure                        = 0.;
+    double d_pressure_d_omega_hat_squared  = 0.;
+    double d_pressure_d_density            = 0.;
+    double d_pressure_d_fluctuation_energy = 0.;
   };
 
   /**
    * A constitutive law of the Kanatani family: Phi = F(omega_hat), the
-   * stresses follow from chi = F'(omega_hat)/(k omega_hat). The assembly
-   * only ever sees chi and its derivatives, so frictional and collisional
-   * laws plug in without change to it. Laws are chosen by name from the
-   * parameter file through create_law().
+   * stresses follow from chi = F'(omega_hat)/(k omega_hat). The slow-flow
+   * assembly sees chi and its derivatives with respect to omega_hat^2 and
+   * the pressure multiplier. A law whose pressure comes from an equation of
+   * state (pressure_is_constitutive()) needs the density field of the
+   * fast-regime formulation; scenes without it refuse such a law while
+   * parsing. Laws are registered by name (registered_laws()) and created
+   * from the parameter file through create_law().
    */
   class ConstitutiveLaw
   {
@@ -47,72 +73,51 @@ namespace micropolar
     virtual bool is_linear() const = 0;
 
     virtual std::string name() const = 0;
-  };
 
-  /// The micropolar Newtonian law: constant chi (verification law).
-  class NewtonianLaw : public ConstitutiveLaw
-  {
-  public:
-    explicit NewtonianLaw(double chi);
-    LawResponse evaluate(const LawState &state) const override;
-    bool        is_linear() const override { return true; }
-    std::string name() const override { return "newtonian"; }
+    /// True when the law gives the pressure (an equation of state) instead
+    /// of taking it as the multiplier of incompressibility.
+    virtual bool pressure_is_constitutive() const { return false; }
 
-  private:
-    double chi;
+    /// The dissipation of the law's rate-independent (plastic) limit at
+    /// @p state; zero for laws without a yield stress.
+    virtual double plastic_dissipation(const LawState & /*state*/) const { return 0.; }
+
+    /// tan of the angle of repose of the law, for the laws that have one
+    /// (the angle-of-repose job needs it).
+    virtual std::optional<double> repose_angle_tangent() const { return std::nullopt; }
+
+    /// Writes the law's own entries (its parameters as run) into summary.json.
+    virtual void report(Summary & /*summary*/) const {}
   };
 
   /**
-   * Kanatani's frictional law of slow flow (model.md section 3, seed
-   * (25)-(29)): chi = sqrt(6) mu p_+ / omega_hat, perfectly plastic, with a
-   * regularization of the singular omega_hat -> 0 limit (Bercovier-Engelman
-   * sqrt(omega_hat^2 + delta^2) or Papanastasiou (1 - exp(-omega_hat/delta)))
-   * and optional bounds chi_min <= chi <= chi_max. Cohesionless: p_+ =
-   * max(p, 0).
+   * A registered law: its name in 'material/law', a description (the
+   * documentation of --print-parameters), the declaration of its
+   * parameters (inside 'material/NAME') and the factory that reads them.
    */
-  class FrictionalLaw : public ConstitutiveLaw
+  struct LawDescription
   {
-  public:
-    enum class Regularization
-    {
-      bercovier_engelman,
-      papanastasiou
-    };
-
-    FrictionalLaw(double         friction_coefficient,
-                  Regularization regularization,
-                  double         delta,
-                  double         chi_min,
-                  double         chi_max);
-    LawResponse evaluate(const LawState &state) const override;
-    bool        is_linear() const override { return false; }
-    std::string name() const override { return "frictional"; }
-
-    /// The name of the regularization, as summary.json reports it.
-    std::string regularization_name() const;
-
-    double regularization_delta() const { return delta; }
-
-    double friction() const { return friction_coefficient; }
-
-    /// The dissipation of the perfectly plastic law, sqrt(6) mu p_+ omega_hat (eq. 25).
-    double plastic_dissipation(const LawState &state) const;
-
-    /**
-     * tan theta* = 3 sqrt(10)/10 mu: the stress ratio of material at yield
-     * with its rotation constrained, the tangent of the angle of repose
-     * (model.md 4.2).
-     */
-    double repose_angle_tangent() const;
-
-  private:
-    double         friction_coefficient;
-    Regularization regularization;
-    double         delta, chi_min, chi_max;
+    std::string                             name;
+    std::string                             description;
+    std::function<void(ParameterHandler &)> declare_parameters;
+    /// Creates the law from the current subsection 'material/NAME'; entry
+    /// names in messages start with the given path ("material/NAME/").
+    std::function<std::unique_ptr<ConstitutiveLaw>(ParameterHandler &, const std::string &path)>
+      create;
   };
+
+  /**
+   * Every law the solver knows, in the order of the documentation. Adding a
+   * law is one file with its class and its LawDescription, and one line in
+   * law_registry.cc.
+   */
+  const std::vector<LawDescription> &registered_laws();
 
   /// The names create_law() accepts, for messages and documentation.
   std::vector<std::string> law_names();
+
+  /// The documentation of the 'material/law' entry: each law with its description.
+  std::string law_documentation();
 
   /// Declares the subsection of each law inside the current subsection.
   void declare_law_parameters(ParameterHandler &prm);

@@ -4,6 +4,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 
 #include <memory>
@@ -15,22 +16,27 @@ namespace micropolar
   /**
    * An exact solution (v, w, p) of the continuum equations, with the body
    * force and body couple (per unit mass) that make it one. As a Function
-   * it has the components of the finite element: dim velocity components,
-   * then the spin components (1 in 2D, 3 in 3D, none without spin), then the
-   * pressure. Time is read with get_time().
+   * it has the components of the scene's field layout; component() says
+   * which field and which of its components a component number is (the
+   * spin of a 2D scene is its z component). Time is read with get_time().
    */
   template <int dim>
   class ExactSolution : public Function<dim>
   {
   public:
-    ExactSolution(unsigned int n_spin_components);
+    explicit ExactSolution(const FieldLayout<dim> &layout);
 
     virtual Tensor<1, dim> body_force(const Point<dim> &p) const = 0;
 
     /// Body couple per unit mass in 3D form (plane flow: z component only).
     virtual Tensor<1, 3> body_couple(const Point<dim> &p) const = 0;
 
-    const unsigned int n_spin;
+    /// The field of component @p c and its row in 3D form (velocity: 0..dim-1,
+    /// spin: 0..2 with the 2D spin as 2, scalars: 0).
+    std::pair<FieldKind, unsigned int> component(unsigned int c) const;
+
+    const FieldLayout<dim> layout;
+    const unsigned int     n_spin;
   };
 
   /**
@@ -44,7 +50,7 @@ namespace micropolar
   class PoiseuilleSolution : public ExactSolution<dim>
   {
   public:
-    PoiseuilleSolution(const Parameters &parameters);
+    PoiseuilleSolution(const Parameters &parameters, const FieldLayout<dim> &layout);
 
     double         value(const Point<dim> &p, unsigned int component) const override;
     Tensor<1, dim> gradient(const Point<dim> &p, unsigned int component) const override;
@@ -75,7 +81,7 @@ namespace micropolar
   class ManufacturedSolution : public ExactSolution<dim>
   {
   public:
-    ManufacturedSolution(const Parameters &parameters);
+    ManufacturedSolution(const Parameters &parameters, const FieldLayout<dim> &layout);
 
     double         value(const Point<dim> &p, unsigned int component) const override;
     Tensor<1, dim> gradient(const Point<dim> &p, unsigned int component) const override;
@@ -97,5 +103,6 @@ namespace micropolar
   };
 
   template <int dim>
-  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters &parameters);
+  std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters       &parameters,
+                                                            const FieldLayout<dim> &layout);
 } // namespace micropolar

@@ -38,7 +38,7 @@ namespace micropolar
 
   enum class LinearSolverType
   {
-    direct,          ///< sparse direct (Amesos KLU)
+    direct,          ///< sparse direct (MUMPS through Trilinos Amesos)
     fgmres_block_amg ///< FGMRES, block triangular preconditioner, AMG on the velocity-spin block
   };
 

@@ -12,6 +12,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <micropolar/continuum/exact_solution.h>
+#include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 
 #include <memory>
@@ -71,11 +72,14 @@ namespace micropolar
     double       jacobian_difference   = 0.;
     FlowMeasures measures;               ///< after the last step
     double       slab_acceleration = 0.; ///< d/dt slab_mean_velocity over the last step
+    /// what the user should know of a successful run (TimeStepper::warnings())
+    std::vector<std::string> warnings;
   };
 
   /**
-   * The finite-element problem of a continuum scene: mesh, fields (velocity,
-   * spin if the scene has it, pressure), the Newton or Picard iteration on
+   * The finite-element problem of a continuum scene: mesh, the fields its
+   * FieldLayout declares (velocity, spin if the scene has it, pressure),
+   * the Newton or Picard iteration on
    * the weak form of model.md section 2 with the chosen constitutive law,
    * BDF1/BDF2 time stepping with step cuts on failure, linear solvers and
    * output. Distributed with p4est and Trilinos; the same code serves
@@ -154,10 +158,13 @@ namespace micropolar
     ConditionalOStream pcout;
 
     parallel::distributed::Triangulation<dim> triangulation;
-    std::unique_ptr<FESystem<dim>>            fe;
-    DoFHandler<dim>                           dof_handler;
-    const unsigned int                        n_spin;
-    const unsigned int                        pressure_component;
+    /// the fields of the scene; the FESystem, blocks, masks and names follow from it
+    const FieldLayout<dim>         layout;
+    std::unique_ptr<FESystem<dim>> fe;
+    DoFHandler<dim>                dof_handler;
+    const unsigned int             n_spin;             ///< components of the spin (0: none)
+    const unsigned int             spin_component;     ///< first spin component (if any)
+    const unsigned int             pressure_component; ///< the pressure component
 
     std::vector<IndexSet>   owned_partitioning, relevant_partitioning;
     IndexSet                locally_owned_dofs, locally_relevant_dofs;

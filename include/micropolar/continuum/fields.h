@@ -1,0 +1,116 @@
+#pragma once
+
+#include <deal.II/fe/component_mask.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/numerics/data_component_interpretation.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace micropolar
+{
+  using namespace dealii;
+
+  class Parameters;
+
+  /**
+   * What a field is in the balance laws. The assembly, the constraints and
+   * the measures ask for fields by their kind, never by a component number:
+   * a kind the assembly has no term for is an error, not a spin.
+   */
+  enum class FieldKind
+  {
+    velocity,          ///< v, dim components
+    spin,              ///< w, 1 component in 2D (about z), 3 in 3D
+    pressure,          ///< p, the multiplier of incompressibility
+    density,           ///< rho (the fast regime; not assembled in this version)
+    fluctuation_energy ///< eps (the fast regime; not assembled in this version)
+  };
+
+  /// The name of @p kind as the output and messages use it.
+  std::string field_name(FieldKind kind);
+
+  /**
+   * One field of a continuum scene: its kind, number of components,
+   * polynomial degree of its continuous Lagrange element, and the block of
+   * the linear system it belongs to. A multiplier field (the pressure) has
+   * no diagonal block of its own in the system matrix.
+   */
+  struct FieldDeclaration
+  {
+    FieldKind    kind;
+    unsigned int n_components = 1;
+    unsigned int degree       = 1;
+    unsigned int block        = 0;
+    bool         multiplier   = false;
+  };
+
+  /**
+   * The fields a scene declares, in the order of the components of its
+   * finite element. Everything that depends on which fields there are is
+   * derived from it: the FESystem, the block of every component, the
+   * component masks of the constraints, the names and interpretations of
+   * the VTU output and the profile columns, and the component ranges of
+   * the error norms. A scene without a field has no degrees of freedom,
+   * assembly term or output column for it.
+   */
+  template <int dim>
+  class FieldLayout
+  {
+  public:
+    /// Appends a field (components after those declared before it).
+    void declare(const FieldDeclaration &field);
+
+    /// The fields of the incompressible micropolar scenes: velocity (Q(k+1)),
+    /// spin (Q(k+1), if the scene has it) in block 0, pressure (Qk) in block 1.
+    static FieldLayout incompressible_micropolar(const Parameters &prm);
+
+    const std::vector<FieldDeclaration> &fields() const { return declared; }
+
+    bool has(FieldKind kind) const;
+
+    /// The declaration of @p kind; throws if the scene has no such field.
+    const FieldDeclaration &field(FieldKind kind) const;
+
+    /// The first component of @p kind; throws if the scene has no such field.
+    unsigned int first_component(FieldKind kind) const;
+
+    /// The number of components of @p kind (0 if the scene has no such field).
+    unsigned int n_components(FieldKind kind) const;
+
+    unsigned int n_components() const;
+    unsigned int n_blocks() const;
+
+    /// The kind of the field component @p c belongs to.
+    FieldKind kind_of_component(unsigned int c) const;
+
+    /// The block of every component, for DoFRenumbering::component_wise.
+    std::vector<unsigned int> block_of_each_component() const;
+
+    /// True when components @p c and @p d couple in the system matrix
+    /// (all pairs but two components of one multiplier field).
+    bool couples(unsigned int c, unsigned int d) const;
+
+    /// The FESystem of the declared fields, in their order.
+    std::unique_ptr<FESystem<dim>> make_finite_element() const;
+
+    /// The mask of the components of @p kind (all false if there is none).
+    ComponentMask mask(FieldKind kind) const;
+
+    /// The mask of the components of every field that is not a multiplier.
+    ComponentMask non_multiplier_mask() const;
+
+    /// Names and interpretations of the components for DataOut.
+    std::vector<std::string> output_names() const;
+    std::vector<DataComponentInterpretation::DataComponentInterpretation>
+    output_interpretations() const;
+
+    /// The CSV column of every component: velocity_x, spin (2D) or spin_x, pressure...
+    std::vector<std::string> column_names() const;
+
+  private:
+    std::vector<FieldDeclaration> declared;
+    std::vector<unsigned int>     first; // first component of each declared field
+  };
+} // namespace micropolar

@@ -1,0 +1,196 @@
+#include <deal.II/fe/fe_q.h>
+
+#include <micropolar/continuum/fields.h>
+#include <micropolar/continuum/parameters.h>
+
+#include <stdexcept>
+
+namespace micropolar
+{
+  std::string field_name(const FieldKind kind)
+  {
+    switch (kind)
+      {
+        case FieldKind::velocity:
+          return "velocity";
+        case FieldKind::spin:
+          return "spin";
+        case FieldKind::pressure:
+          return "pressure";
+        case FieldKind::density:
+          return "density";
+        case FieldKind::fluctuation_energy:
+          return "fluctuation_energy";
+      }
+    return "unknown";
+  }
+
+  template <int dim>
+  void FieldLayout<dim>::declare(const FieldDeclaration &field)
+  {
+    if (has(field.kind))
+      throw std::logic_error("the field " + field_name(field.kind) + " is declared twice");
+    first.push_back(n_components());
+    declared.push_back(field);
+  }
+
+  template <int dim>
+  FieldLayout<dim> FieldLayout<dim>::incompressible_micropolar(const Parameters &prm)
+  {
+    FieldLayout<dim>   layout;
+    const unsigned int k = prm.pressure_degree;
+    layout.declare({FieldKind::velocity, dim, k + 1, 0, false});
+    if (prm.n_spin_components() > 0)
+      layout.declare({FieldKind::spin, prm.n_spin_components(), k + 1, 0, false});
+    layout.declare({FieldKind::pressure, 1, k, 1, true});
+    return layout;
+  }
+
+  template <int dim>
+  bool FieldLayout<dim>::has(const FieldKind kind) const
+  {
+    for (const auto &f : declared)
+      if (f.kind == kind)
+        return true;
+    return false;
+  }
+
+  template <int dim>
+  const FieldDeclaration &FieldLayout<dim>::field(const FieldKind kind) const
+  {
+    for (const auto &f : declared)
+      if (f.kind == kind)
+        return f;
+    throw std::logic_error("the scene has no " + field_name(kind) + " field");
+  }
+
+  template <int dim>
+  unsigned int FieldLayout<dim>::first_component(const FieldKind kind) const
+  {
+    for (unsigned int i = 0; i < declared.size(); ++i)
+      if (declared[i].kind == kind)
+        return first[i];
+    throw std::logic_error("the scene has no " + field_name(kind) + " field");
+  }
+
+  template <int dim>
+  unsigned int FieldLayout<dim>::n_components(const FieldKind kind) const
+  {
+    return has(kind) ? field(kind).n_components : 0;
+  }
+
+  template <int dim>
+  unsigned int FieldLayout<dim>::n_components() const
+  {
+    unsigned int n = 0;
+    for (const auto &f : declared)
+      n += f.n_components;
+    return n;
+  }
+
+  template <int dim>
+  unsigned int FieldLayout<dim>::n_blocks() const
+  {
+    unsigned int n = 0;
+    for (const auto &f : declared)
+      n = std::max(n, f.block + 1);
+    return n;
+  }
+
+  template <int dim>
+  FieldKind FieldLayout<dim>::kind_of_component(const unsigned int c) const
+  {
+    for (unsigned int i = 0; i < declared.size(); ++i)
+      if (c >= first[i] && c < first[i] + declared[i].n_components)
+        return declared[i].kind;
+    throw std::logic_error("component " + std::to_string(c) + " belongs to no field");
+  }
+
+  template <int dim>
+  std::vector<unsigned int> FieldLayout<dim>::block_of_each_component() const
+  {
+    std::vector<unsigned int> blocks;
+    for (const auto &f : declared)
+      blocks.insert(blocks.end(), f.n_components, f.block);
+    return blocks;
+  }
+
+  template <int dim>
+  bool FieldLayout<dim>::couples(const unsigned int c, const unsigned int d) const
+  {
+    const FieldKind kc = kind_of_component(c), kd = kind_of_component(d);
+    return !(kc == kd && field(kc).multiplier);
+  }
+
+  template <int dim>
+  std::unique_ptr<FESystem<dim>> FieldLayout<dim>::make_finite_element() const
+  {
+    std::vector<const FiniteElement<dim> *> elements;
+    std::vector<unsigned int>               multiplicities;
+    std::vector<std::unique_ptr<FE_Q<dim>>> storage;
+    for (const auto &f : declared)
+      {
+        storage.push_back(std::make_unique<FE_Q<dim>>(f.degree));
+        elements.push_back(storage.back().get());
+        multiplicities.push_back(f.n_components);
+      }
+    return std::make_unique<FESystem<dim>>(elements, multiplicities);
+  }
+
+  template <int dim>
+  ComponentMask FieldLayout<dim>::mask(const FieldKind kind) const
+  {
+    ComponentMask m(n_components(), false);
+    if (has(kind))
+      for (unsigned int c = 0; c < field(kind).n_components; ++c)
+        m.set(first_component(kind) + c, true);
+    return m;
+  }
+
+  template <int dim>
+  ComponentMask FieldLayout<dim>::non_multiplier_mask() const
+  {
+    ComponentMask m(n_components(), false);
+    for (unsigned int i = 0; i < declared.size(); ++i)
+      if (!declared[i].multiplier)
+        for (unsigned int c = 0; c < declared[i].n_components; ++c)
+          m.set(first[i] + c, true);
+    return m;
+  }
+
+  template <int dim>
+  std::vector<std::string> FieldLayout<dim>::output_names() const
+  {
+    std::vector<std::string> names;
+    for (const auto &f : declared)
+      names.insert(names.end(), f.n_components, field_name(f.kind));
+    return names;
+  }
+
+  template <int dim>
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  FieldLayout<dim>::output_interpretations() const
+  {
+    std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds;
+    for (const auto &f : declared)
+      kinds.insert(kinds.end(),
+                   f.n_components,
+                   f.n_components == 1 ? DataComponentInterpretation::component_is_scalar
+                                       : DataComponentInterpretation::component_is_part_of_vector);
+    return kinds;
+  }
+
+  template <int dim>
+  std::vector<std::string> FieldLayout<dim>::column_names() const
+  {
+    std::vector<std::string> names;
+    for (const auto &f : declared)
+      for (unsigned int c = 0; c < f.n_components; ++c)
+        names.push_back(f.n_components == 1 ? field_name(f.kind)
+                                            : field_name(f.kind) + "_" + "xyz"[c]);
+    return names;
+  }
+
+  template class FieldLayout<2>;
+  template class FieldLayout<3>;
+} // namespace micropolar
