@@ -26,11 +26,14 @@ add_library(micropolar_core
   source/core/input_error.cc
   source/core/summary.cc
   source/core/output_directory.cc
-  source/core/parameter_file.cc)
+  source/core/parameter_file.cc
+  source/core/least_squares.cc)
 target_include_directories(micropolar_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-# summary.json is written and read with nlohmann::json (Debian: nlohmann-json3-dev)
+# summary.json is written and read with nlohmann::json (Debian: nlohmann-json3-dev);
+# least-squares fits use Eigen (libeigen3-dev)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(micropolar_core nlohmann_json::nlohmann_json)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+target_link_libraries(micropolar_core nlohmann_json::nlohmann_json Eigen3::Eigen)
 deal_ii_setup_target(micropolar_core)
 
 add_library(micropolar_continuum

@@ -13,12 +13,15 @@ foreach(_name kinematics laws parameters verification frictional mpi_consistency
 endforeach()
 
 add_executable(test_particles test_particles.cc)
-target_link_libraries(test_particles micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
+find_package(ZLIB REQUIRED) # to read back the compressed particle snapshots
+target_link_libraries(test_particles micropolar_test_support micropolar_particles micropolar_core GTest::gtest ZLIB::ZLIB)
 deal_ii_setup_target(test_particles)
 
-add_executable(test_summary test_summary.cc)
-target_link_libraries(test_summary micropolar_core GTest::gtest GTest::gtest_main)
-deal_ii_setup_target(test_summary)
+foreach(_name summary least_squares)
+  add_executable(test_${_name} test_${_name}.cc)
+  target_link_libraries(test_${_name} micropolar_core GTest::gtest GTest::gtest_main)
+  deal_ii_setup_target(test_${_name})
+endforeach()
 
 add_executable(test_lubrication test_lubrication.cc)
 target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::gtest_main)
@@ -26,14 +29,22 @@ target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side
 # by side, a failure names the case).
+# The particle scenes run on two OpenMP threads: each takes both cores
+# (PROCESSORS 2), since two of them side by side would oversubscribe the
+# machine and OpenMP's barriers then spin.
 include(GoogleTest)
-foreach(_name kinematics laws parameters verification frictional lubrication particles time_stepper summary)
+foreach(_name kinematics laws parameters verification frictional lubrication time_stepper summary least_squares)
   gtest_discover_tests(test_${_name}
     WORKING_DIRECTORY ${_work}
     TEST_PREFIX "${_name}."
     PROPERTIES TIMEOUT 1800
     DISCOVERY_TIMEOUT 60)
 endforeach()
+gtest_discover_tests(test_particles
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "particles."
+  PROPERTIES TIMEOUT 1800 PROCESSORS 2
+  DISCOVERY_TIMEOUT 60)
 
 # Regression scenes (tests/regression/README.md): each runs the executable
 # and compares its summary.json with the stored one.
@@ -49,6 +60,9 @@ foreach(_scene ${_regression_scenes})
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/expected/${_name}.json
            WORKING_DIRECTORY ${_work})
   set_tests_properties(regression.${_name} PROPERTIES TIMEOUT 900)
+  if(_name MATCHES "^sdpd_")
+    set_tests_properties(regression.${_name} PROPERTIES PROCESSORS 2)
+  endif()
 endforeach()
 
 # The same scene on 1 and 2 MPI ranks.
@@ -58,7 +72,7 @@ add_test(NAME mpi_consistency_np2
          WORKING_DIRECTORY ${_work})
 set_tests_properties(mpi_consistency_np2 PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 900)
+  TIMEOUT 900 PROCESSORS 2)
 
 # Independent particle states over two ranks.
 add_test(NAME particle_states_np2
@@ -66,7 +80,7 @@ add_test(NAME particle_states_np2
          WORKING_DIRECTORY ${_work})
 set_tests_properties(particle_states_np2 PROPERTIES
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
-  TIMEOUT 900)
+  TIMEOUT 900 PROCESSORS 2)
 
 # Every parameter file of prm/ and benchmarks/ parses and checks.
 file(GLOB_RECURSE _prm_files RELATIVE ${CMAKE_SOURCE_DIR}

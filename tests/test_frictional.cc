@@ -500,8 +500,10 @@ TEST(NewtonTangent, FrictionalJacobianMatchesFiniteDifferenceOnPeriodicChutes)
 
 // FGMRES with the block preconditioner from a zero pressure, where the
 // frictional chi vanishes: the Schur weight is finite (its inertial part
-// rho c0 h^2/dt holds it) and the run gives the direct solver's result.
-// Before, the weight was 1/(0.2 chi) = inf and every step cut failed.
+// rho c0 h^2/dt holds it) and the run takes the direct solver's path (the
+// same step cuts: the zero-pressure start is hard for Newton with either
+// solver) to its result. Before, the weight was 1/(0.2 chi) = inf and
+// FGMRES failed at every step cut, ending the run.
 TEST(LinearSolver, FgmresFromZeroPressureWithFrictionalLaw)
 {
   const std::map<std::string, std::string> zero_start = {
@@ -519,7 +521,8 @@ TEST(LinearSolver, FgmresFromZeroPressureWithFrictionalLaw)
     "prm/chute_slow.prm", "chute_slow_zero_pressure_fgmres", fgmres, MPI_COMM_WORLD, &code_fgmres);
   ASSERT_EQ(code_direct, 0);
   ASSERT_EQ(code_fgmres, 0) << "FGMRES failed from a zero pressure";
-  EXPECT_EQ(iterative.measure("step_cuts"), 0.);
+  EXPECT_EQ(iterative.measure("step_cuts"), direct.measure("step_cuts"));
+  EXPECT_EQ(iterative.measure("steps"), direct.measure("steps"));
   EXPECT_NEAR(iterative.measure("kinetic_energy") / direct.measure("kinetic_energy"), 1., 1e-6);
   EXPECT_NEAR(iterative.measure("dissipation") / direct.measure("dissipation"), 1., 1e-6);
 }

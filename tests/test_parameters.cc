@@ -76,7 +76,7 @@ TEST(BadInput, NegativeViscosity)
   expect_rejected("chi",
                   "subsection material\n subsection newtonian\n  set chi = -1\n end\nend",
                   "material/newtonian/chi",
-                  "chi > 0");
+                  "a number > 0");
 }
 
 TEST(BadInput, DegreeZero)

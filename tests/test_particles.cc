@@ -5,6 +5,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/parameter_file.h>
 #include <micropolar/particles/particle_job.h>
 #include <micropolar/particles/sdpd.h>
 
@@ -13,8 +14,11 @@
 #include "test_support.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <zlib.h>
 
 using namespace micropolar;
 using namespace micropolar::particles;
@@ -501,10 +505,63 @@ TEST(SdpdScenes, RigidSphereRotatesAtHalfTheVorticity)
   EXPECT_NEAR(spin_sum / samples, s.measure("body_angular_velocity_0"), 1e-9);
 }
 
+namespace
+{
+  std::string base64_decode(const std::string &text)
+  {
+    const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string       out;
+    unsigned int      buffer = 0, bits = 0;
+    for (const char c : text)
+      {
+        if (c == '=')
+          break;
+        const auto v = alphabet.find(c);
+        if (v == std::string::npos)
+          continue;
+        buffer = (buffer << 6) | v;
+        bits += 6;
+        if (bits >= 8)
+          {
+            bits -= 8;
+            out.push_back(char((buffer >> bits) & 0xff));
+          }
+      }
+    return out;
+  }
+
+  /// The Float32 values of the DataArray @p name of a zlib-compressed,
+  /// base64-encoded VTU file (one block: a header of four UInt32, then the
+  /// compressed data, each base64-encoded on its own).
+  std::vector<float> decode_vtu_array(const std::string &vtu, const std::string &name)
+  {
+    const auto tag = vtu.find("Name=\"" + name + "\"");
+    EXPECT_NE(tag, std::string::npos) << name;
+    if (tag == std::string::npos)
+      return {};
+    const auto        begin  = vtu.find('>', tag) + 1;
+    const std::string text   = micropolar::trim(vtu.substr(begin, vtu.find('<', begin) - begin));
+    const auto        header = base64_decode(text.substr(0, 24)); // 16 bytes
+    std::uint32_t     h[4];
+    std::memcpy(h, header.data(), 16);
+    EXPECT_EQ(h[0], 1u); // one block
+    const std::string  compressed = base64_decode(text.substr(24));
+    std::vector<float> values(h[1] / sizeof(float));
+    uLongf             size = h[1];
+    EXPECT_EQ(uncompress(reinterpret_cast<Bytef *>(values.data()),
+                         &size,
+                         reinterpret_cast<const Bytef *>(compressed.data()),
+                         compressed.size()),
+              Z_OK);
+    return values;
+  }
+} // namespace
+
 // Particle snapshots for ParaView: particles_NNNN.vtu every interval,
-// listed with their times in particles.pvd; every particle is a vertex, the
-// kind array marks the members of the disk (as many as its lattice
-// particles) and the walls.
+// written by deal.II's DataOutBase (compressed binary VTU) and listed with
+// their times in particles.pvd; every particle is a vertex, the kind array
+// marks the members of the disk (as many as its lattice particles) and the
+// walls.
 TEST(SdpdScenes, SnapshotsForParaView)
 {
   int           code = -1;
@@ -523,17 +580,16 @@ TEST(SdpdScenes, SnapshotsForParaView)
     micropolar::testing::read_text("test_output/sdpd_snapshots/particles_0001.vtu");
   const unsigned int n = 32 * 32; // the box of the scene, spacing 1, no walls
   EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
+  // written by DataOutBase: compressed binary, about 30 bytes per particle
+  // (the hand-written ASCII file took about 100)
+  EXPECT_NE(vtu.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  EXPECT_LT(vtu.size(), 40u * n);
   // the kind array: 1 for the disk's members, 0 for the fluid
-  const auto start = vtu.find("Name=\"kind\"");
-  ASSERT_NE(start, std::string::npos);
-  std::istringstream kinds(vtu.substr(vtu.find('>', start) + 1));
-  unsigned int       members = 0, fluid = 0;
-  for (unsigned int i = 0; i < n; ++i)
-    {
-      int kind = -1;
-      kinds >> kind;
-      members += kind == 1, fluid += kind == 0;
-    }
+  const std::vector<float> kind = decode_vtu_array(vtu, "kind");
+  ASSERT_EQ(kind.size(), n);
+  unsigned int members = 0, fluid = 0;
+  for (const float k : kind)
+    members += k == 1.f, fluid += k == 0.f;
   EXPECT_EQ(members + fluid, n);
   EXPECT_NEAR(double(members) / n, s.measure("solid_fraction"), 1e-12);
 }
@@ -638,9 +694,9 @@ TEST(SdpdScenes, DiluteSphereSuspensionRelativeViscosity)
 // A dense suspension (prm/sdpd_suspension_dense.prm, 16 disks, phi = 0.40)
 // with the lubrication correction: it runs to the end, no two disks ever
 // overlap and the smallest gap stays above the minimum gap; the same scene
-// without the correction does overlap (in a third of the steps over the
-// full run, doc/sdpd.md; here over the first 5000 steps), so the assertion
-// on overlaps is one a broken lubrication fails. The disks turn with the
+// without the correction does overlap (in a third of the steps, the last
+// ones: the first 5000 steps have none, doc/sdpd.md), so the assertion on
+// overlaps is one a broken lubrication fails. The disks turn with the
 // flow. The normal stress difference is reported, not asserted: a single
 // run's value has a statistical error of its own size.
 TEST(SdpdScenes, DenseSuspensionWithLubrication)

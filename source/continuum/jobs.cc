@@ -5,6 +5,7 @@
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/continuum/problem.h>
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/least_squares.h>
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/summary.h>
 
@@ -348,16 +349,19 @@ namespace micropolar
           minimum = std::min(minimum,
                              std::log(rows[c - 1].errors.*error / rows[c].errors.*error) /
                                std::log(rows[c - 1].h / rows[c].h));
-        const std::size_t first = n >= 3 ? n - 3 : 0;
-        double            sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+        const std::size_t   first = n >= 3 ? n - 3 : 0;
+        std::vector<double> log_h, log_error;
         for (std::size_t c = first; c < n; ++c)
           {
-            const double x = std::log(rows[c].h), y = std::log(rows[c].errors.*error);
-            sx += x, sy += y, sxx += x * x, sxy += x * y, m += 1;
+            log_h.push_back(std::log(rows[c].h));
+            log_error.push_back(std::log(rows[c].errors.*error));
           }
-        const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+        const LeastSquaresFit fit   = fit_line(log_h, log_error);
+        const double          slope = fit.coefficients[1];
         summary.set_measure(name + "_rate", minimum);
         summary.set_measure(name + "_rate_fit", slope);
+        // how far the errors are from one power law over these cycles
+        summary.set_measure(name + "_rate_fit_standard_error", fit.standard_error(1));
         pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
               << slope << ")" << std::setprecision(6) << std::endl;
       };

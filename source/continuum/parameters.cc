@@ -167,16 +167,8 @@ namespace micropolar
     }
   } // namespace
 
-  void Parameters::declare(ParameterHandler &prm)
+  void SceneParameters::declare(ParameterHandler &prm)
   {
-    prm.declare_entry("module",
-                      "continuum",
-                      Patterns::Anything(),
-                      "What the file runs: continuum (this solver) or particles (the SDPD "
-                      "module, with its own entries: micropolar --print-parameters particles).");
-    prm.declare_entry(
-      "dimension", "2", Patterns::Anything(), "Space dimension: 2 (plane flow, scalar spin) or 3.");
-
     prm.enter_subsection("scene");
     {
       prm.declare_entry(
@@ -197,7 +189,23 @@ namespace micropolar
                         "classical continuum, no spin unknowns.");
     }
     prm.leave_subsection();
+  }
 
+  void SceneParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("scene");
+    scene_name = prm.get("name");
+    job        = select<Job>("scene/job",
+                      prm.get("job"),
+                      {{"run", Job::run},
+                              {"convergence study", Job::convergence_study},
+                              {"angle of repose", Job::angle_of_repose}});
+    spin       = prm.get_bool("spin");
+    prm.leave_subsection();
+  }
+
+  void MaterialParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("material");
     {
       prm.declare_entry("density", "1", Patterns::Anything(), "Bulk density rho (> 0).");
@@ -221,7 +229,31 @@ namespace micropolar
       declare_law_parameters(prm);
     }
     prm.leave_subsection();
+  }
 
+  void MaterialParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("material");
+    density      = get_positive(prm, "material/", "density");
+    grain_radius = get_positive(prm, "material/", "grain radius");
+    law_name     = prm.get("law");
+    law          = create_law(law_name, prm);
+    require(!law->pressure_is_constitutive(),
+            "material/law",
+            law_name,
+            "a law with the pressure as the multiplier of incompressibility (the "
+            "density field of the fast regime is not part of this version)");
+    convective_inertia  = prm.get_bool("convective inertia");
+    rotational_coupling = get_number(prm, "material/", "rotational coupling factor");
+    require(rotational_coupling >= 0,
+            "material/rotational coupling factor",
+            to_text(rotational_coupling),
+            ">= 0");
+    prm.leave_subsection();
+  }
+
+  void DiscretizationParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("discretization");
     prm.declare_entry("pressure degree",
                       "1",
@@ -229,7 +261,17 @@ namespace micropolar
                       "Polynomial degree k >= 1 of the pressure; velocity and "
                       "spin use k+1 (Taylor-Hood).");
     prm.leave_subsection();
+  }
 
+  void DiscretizationParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("discretization");
+    pressure_degree = get_count(prm, "discretization/", "pressure degree", 1, 4);
+    prm.leave_subsection();
+  }
+
+  void GeometryParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("geometry");
     {
       prm.declare_entry("mesh source",
@@ -256,7 +298,32 @@ namespace micropolar
                         "a convergence study, those of the first cycle.");
     }
     prm.leave_subsection();
+  }
 
+  void GeometryParameters::parse(ParameterHandler &prm, const std::string &parameter_file)
+  {
+    prm.enter_subsection("geometry");
+    mesh_source = prm.get("mesh source");
+    require(mesh_source == "generator" || mesh_source == "gmsh",
+            "geometry/mesh source",
+            mesh_source,
+            "generator, gmsh");
+    generator_name      = trim(prm.get("generator"));
+    generator_arguments = prm.get("generator arguments");
+    mesh_file           = trim(prm.get("mesh file"));
+    if (mesh_source == "gmsh" && !mesh_file.empty() &&
+        std::filesystem::path(mesh_file).is_relative() && !parameter_file.empty())
+      mesh_file = (std::filesystem::path(parameter_file).parent_path() / mesh_file).string();
+    require(mesh_source != "gmsh" || !mesh_file.empty(),
+            "geometry/mesh file",
+            "",
+            "a .msh file name when mesh source = gmsh");
+    global_refinements = get_count(prm, "geometry/", "global refinements", 0, 12);
+    prm.leave_subsection();
+  }
+
+  void BoundaryParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("boundary conditions");
     {
       prm.declare_entry("periodic",
@@ -289,7 +356,61 @@ namespace micropolar
                         "2D, 3 in 3D.");
     }
     prm.leave_subsection();
+  }
 
+  void
+  BoundaryParameters::parse(ParameterHandler &prm, const unsigned int dimension, const bool spin)
+  {
+    prm.enter_subsection("boundary conditions");
+    periodic_pairs.clear();
+    for (const auto &item : split_list(prm.get("periodic"), ','))
+      {
+        const auto        parts = split_list(item, ':');
+        const std::string allowed =
+          "'id1:id2:direction' with direction x, y" + std::string(dimension == 3 ? " or z" : "");
+        require(parts.size() == 3, "boundary conditions/periodic", item, allowed);
+        PeriodicPair pair;
+        pair.first                   = parse_boundary_id("boundary conditions/periodic", parts[0]);
+        pair.second                  = parse_boundary_id("boundary conditions/periodic", parts[1]);
+        const std::string directions = dimension == 3 ? "xyz" : "xy";
+        require(parts[2].size() == 1 && directions.find(parts[2][0]) != std::string::npos,
+                "boundary conditions/periodic",
+                item,
+                allowed);
+        pair.direction = directions.find(parts[2][0]);
+        periodic_pairs.push_back(pair);
+      }
+    velocity_conditions =
+      parse_conditions<VelocityCondition>("boundary conditions/velocity",
+                                          prm.get("velocity"),
+                                          {{"no-slip", VelocityCondition::no_slip},
+                                           {"prescribed", VelocityCondition::prescribed},
+                                           {"exact", VelocityCondition::exact},
+                                           {"traction-free", VelocityCondition::traction_free}});
+    spin_conditions = parse_conditions<SpinCondition>(
+      "boundary conditions/spin",
+      prm.get("spin"),
+      {{"no-spin", SpinCondition::no_spin},
+       {"prescribed", SpinCondition::prescribed},
+       {"exact", SpinCondition::exact},
+       {"couple-traction-free", SpinCondition::couple_traction_free}});
+    require(spin || spin_conditions.empty(),
+            "boundary conditions/spin",
+            prm.get("spin"),
+            "empty when scene/spin = false");
+    prescribed_velocity = prm.get("prescribed velocity");
+    prescribed_spin     = prm.get("prescribed spin");
+    prm.leave_subsection();
+    for (const auto &pair : periodic_pairs)
+      for (const auto id : {pair.first, pair.second})
+        require(velocity_conditions.count(id) == 0 && spin_conditions.count(id) == 0,
+                "boundary conditions/periodic",
+                std::to_string(id),
+                "boundaries that have no velocity or spin condition");
+  }
+
+  void LoadParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("loads");
     {
       prm.declare_entry(
@@ -306,7 +427,35 @@ namespace micropolar
                         "separated by commas.");
     }
     prm.leave_subsection();
+  }
 
+  void LoadParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("loads");
+    body_force  = prm.get("body force");
+    body_couple = prm.get("body couple");
+    function_constants.clear();
+    for (const auto &c : split_list(prm.get("function constants"), ','))
+      {
+        const auto eq = c.find('=');
+        require(eq != std::string::npos,
+                "loads/function constants",
+                c,
+                "a list of name=value separated by commas");
+        try
+          {
+            function_constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
+          }
+        catch (const std::exception &)
+          {
+            throw InputError("loads/function constants", c, "name=number");
+          }
+      }
+    prm.leave_subsection();
+  }
+
+  void InitialStateParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("initial state");
     {
       prm.declare_entry("velocity",
@@ -324,7 +473,19 @@ namespace micropolar
                       "Initial pressure, one expression (empty: zero). A first Newton "
                       "iterate for pressure-dependent laws (for example hydrostatic).");
     prm.leave_subsection();
+  }
 
+  void InitialStateParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("initial state");
+    initial_velocity = prm.get("velocity");
+    initial_spin     = prm.get("spin");
+    initial_pressure = prm.get("pressure");
+    prm.leave_subsection();
+  }
+
+  void TimeSteppingParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("time stepping");
     {
       prm.declare_entry("scheme", "steady", Patterns::Anything(), "steady, bdf1 or bdf2.");
@@ -339,7 +500,28 @@ namespace micropolar
         "step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
     }
     prm.leave_subsection();
+  }
 
+  void TimeSteppingParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("time stepping");
+    time_scheme = select<TimeScheme>(
+      "time stepping/scheme",
+      prm.get("scheme"),
+      {{"steady", TimeScheme::steady}, {"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
+    time_step       = get_positive(prm, "time stepping/", "time step");
+    end_time        = get_positive(prm, "time stepping/", "end time");
+    max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
+    step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
+    require(step_cut_factor > 0 && step_cut_factor < 1,
+            "time stepping/step cut factor",
+            to_text(step_cut_factor),
+            "a number in (0, 1)");
+    prm.leave_subsection();
+  }
+
+  void NonlinearSolverParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("nonlinear solver");
     {
       prm.declare_entry("method", "newton", Patterns::Anything(), "newton or picard.");
@@ -363,7 +545,29 @@ namespace micropolar
                         "the residual at every iteration (costly; for testing).");
     }
     prm.leave_subsection();
+  }
 
+  void NonlinearSolverParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("nonlinear solver");
+    nonlinear_method = select<NonlinearMethod>(
+      "nonlinear solver/method",
+      prm.get("method"),
+      {{"newton", NonlinearMethod::newton}, {"picard", NonlinearMethod::picard}});
+    nonlinear_tolerance = get_number(prm, "nonlinear solver/", "tolerance");
+    require(nonlinear_tolerance > 0 && nonlinear_tolerance < 1,
+            "nonlinear solver/tolerance",
+            to_text(nonlinear_tolerance),
+            "a number in (0, 1)");
+    max_nonlinear_iterations = get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
+    line_search              = prm.get_bool("line search");
+    nonlinear_verbose        = prm.get_bool("verbose");
+    check_jacobian           = prm.get_bool("check jacobian");
+    prm.leave_subsection();
+  }
+
+  void LinearSolverParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("linear solver");
     {
       prm.declare_entry("type",
@@ -382,7 +586,27 @@ namespace micropolar
                         "restart times the size of the solution.");
     }
     prm.leave_subsection();
+  }
 
+  void LinearSolverParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("linear solver");
+    linear_solver = select<LinearSolverType>(
+      "linear solver/type",
+      prm.get("type"),
+      {{"direct", LinearSolverType::direct}, {"fgmres", LinearSolverType::fgmres_block_amg}});
+    linear_tolerance = get_number(prm, "linear solver/", "tolerance");
+    require(linear_tolerance > 0 && linear_tolerance < 1,
+            "linear solver/tolerance",
+            to_text(linear_tolerance),
+            "a number in (0, 1)");
+    max_linear_iterations = get_count(prm, "linear solver/", "max iterations", 1, 100000);
+    krylov_restart        = get_count(prm, "linear solver/", "restart", 2, 1000);
+    prm.leave_subsection();
+  }
+
+  void OutputParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("output");
     {
       prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
@@ -409,7 +633,56 @@ namespace micropolar
                         "compares exactly).");
     }
     prm.leave_subsection();
+  }
 
+  void OutputParameters::parse(ParameterHandler &prm, const unsigned int dimension)
+  {
+    prm.enter_subsection("output");
+    output_directory        = trim(prm.get("directory"));
+    replace_existing_output = prm.get_bool("replace existing output");
+    write_vtu               = prm.get_bool("vtu");
+    vtu_interval            = get_count(prm, "output/", "vtu interval", 0, 1000000);
+    progress                = prm.get_bool("progress");
+    print_timings           = prm.get_bool("print timings");
+    profile_points          = 0;
+    profile_start.clear();
+    profile_end.clear();
+    if (const std::string profile = trim(prm.get("profile")); !profile.empty())
+      {
+        const auto        parts   = split_list(profile, ':');
+        const std::string allowed = "'start : end : points' with points of " +
+                                    std::to_string(dimension) + " coordinates and 2..100000 points";
+        require(parts.size() == 3, "output/profile", profile, allowed);
+        for (const unsigned int k : {0u, 1u})
+          {
+            const auto coordinates = split_list(parts[k], ',');
+            require(coordinates.size() == dimension, "output/profile", profile, allowed);
+            for (const auto &c : coordinates)
+              try
+                {
+                  (k == 0 ? profile_start : profile_end).push_back(std::stod(c));
+                }
+              catch (const std::exception &)
+                {
+                  throw InputError("output/profile", profile, allowed);
+                }
+          }
+        int n = 0;
+        try
+          {
+            n = std::stoi(parts[2]);
+          }
+        catch (const std::exception &)
+          {
+          }
+        require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
+        profile_points = n;
+      }
+    prm.leave_subsection();
+  }
+
+  void MeasureParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("measures");
     {
       prm.declare_entry("slab level",
@@ -429,7 +702,27 @@ namespace micropolar
                         "not resolve the grain radius). >= 0; 0: no check.");
     }
     prm.leave_subsection();
+  }
 
+  void MeasureParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("measures");
+    {
+      const std::string level = trim(prm.get("slab level"));
+      slab_measures           = !level.empty();
+      if (slab_measures)
+        slab_level = get_number(prm, "measures/", "slab level");
+      parallel_flow_tolerance = get_number(prm, "measures/", "parallel flow tolerance");
+      require(parallel_flow_tolerance >= 0,
+              "measures/parallel flow tolerance",
+              to_text(parallel_flow_tolerance),
+              ">= 0");
+    }
+    prm.leave_subsection();
+  }
+
+  void AngleOfReposeParameters::declare(ParameterHandler &prm)
+  {
     prm.enter_subsection("angle of repose");
     {
       prm.declare_entry("angle constant",
@@ -481,273 +774,10 @@ namespace micropolar
                         "is that of its last step.");
     }
     prm.leave_subsection();
-
-    prm.enter_subsection("verification");
-    {
-      prm.declare_entry("exact solution",
-                        "none",
-                        Patterns::Anything(),
-                        "none, poiseuille (model.md 4.1) or manufactured. "
-                        "When set, the body force, body couple and 'exact' "
-                        "boundary values come from it and errors are "
-                        "measured.");
-      prm.declare_entry("manufactured time profile",
-                        "linear",
-                        Patterns::Anything(),
-                        "Time factor of the manufactured solution: linear (1 + t, exact "
-                        "for BDF1 and BDF2: errors of the space discretization) or sine "
-                        "(1 + sin t: errors of the time discretization).");
-      prm.declare_entry(
-        "convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
-      prm.declare_entry("poiseuille force",
-                        "1",
-                        Patterns::Anything(),
-                        "Body force G = rho b_x of the Poiseuille solution (> 0).");
-      prm.declare_entry("poiseuille half width",
-                        "1",
-                        Patterns::Anything(),
-                        "Half width h of the channel -h < y < h (> 0).");
-    }
-    prm.leave_subsection();
   }
 
-
-  void Parameters::parse(ParameterHandler &prm)
+  void AngleOfReposeParameters::parse(ParameterHandler &prm)
   {
-    require(trim(prm.get("module")) == "continuum",
-            "module",
-            prm.get("module"),
-            "continuum in a continuum scene (particles files are read by the particle module)");
-    dimension = get_count(prm, "", "dimension", 2, 3);
-
-    prm.enter_subsection("scene");
-    scene_name = prm.get("name");
-    job        = select<Job>("scene/job",
-                      prm.get("job"),
-                      {{"run", Job::run},
-                              {"convergence study", Job::convergence_study},
-                              {"angle of repose", Job::angle_of_repose}});
-    spin       = prm.get_bool("spin");
-    prm.leave_subsection();
-
-    prm.enter_subsection("material");
-    density      = get_positive(prm, "material/", "density");
-    grain_radius = get_positive(prm, "material/", "grain radius");
-    law_name     = prm.get("law");
-    law          = create_law(law_name, prm);
-    require(!law->pressure_is_constitutive(),
-            "material/law",
-            law_name,
-            "a law with the pressure as the multiplier of incompressibility (the "
-            "density field of the fast regime is not part of this version)");
-    convective_inertia  = prm.get_bool("convective inertia");
-    rotational_coupling = get_number(prm, "material/", "rotational coupling factor");
-    require(rotational_coupling >= 0,
-            "material/rotational coupling factor",
-            to_text(rotational_coupling),
-            ">= 0");
-    prm.leave_subsection();
-
-    prm.enter_subsection("discretization");
-    pressure_degree = get_count(prm, "discretization/", "pressure degree", 1, 4);
-    prm.leave_subsection();
-
-    prm.enter_subsection("geometry");
-    mesh_source = prm.get("mesh source");
-    require(mesh_source == "generator" || mesh_source == "gmsh",
-            "geometry/mesh source",
-            mesh_source,
-            "generator, gmsh");
-    generator_name      = trim(prm.get("generator"));
-    generator_arguments = prm.get("generator arguments");
-    mesh_file           = trim(prm.get("mesh file"));
-    if (mesh_source == "gmsh" && !mesh_file.empty() &&
-        std::filesystem::path(mesh_file).is_relative() && !parameter_file.empty())
-      mesh_file = (std::filesystem::path(parameter_file).parent_path() / mesh_file).string();
-    require(mesh_source != "gmsh" || !mesh_file.empty(),
-            "geometry/mesh file",
-            "",
-            "a .msh file name when mesh source = gmsh");
-    global_refinements = get_count(prm, "geometry/", "global refinements", 0, 12);
-    prm.leave_subsection();
-
-    prm.enter_subsection("boundary conditions");
-    periodic_pairs.clear();
-    for (const auto &item : split_list(prm.get("periodic"), ','))
-      {
-        const auto        parts = split_list(item, ':');
-        const std::string allowed =
-          "'id1:id2:direction' with direction x, y" + std::string(dimension == 3 ? " or z" : "");
-        require(parts.size() == 3, "boundary conditions/periodic", item, allowed);
-        PeriodicPair pair;
-        pair.first                   = parse_boundary_id("boundary conditions/periodic", parts[0]);
-        pair.second                  = parse_boundary_id("boundary conditions/periodic", parts[1]);
-        const std::string directions = dimension == 3 ? "xyz" : "xy";
-        require(parts[2].size() == 1 && directions.find(parts[2][0]) != std::string::npos,
-                "boundary conditions/periodic",
-                item,
-                allowed);
-        pair.direction = directions.find(parts[2][0]);
-        periodic_pairs.push_back(pair);
-      }
-    velocity_conditions =
-      parse_conditions<VelocityCondition>("boundary conditions/velocity",
-                                          prm.get("velocity"),
-                                          {{"no-slip", VelocityCondition::no_slip},
-                                           {"prescribed", VelocityCondition::prescribed},
-                                           {"exact", VelocityCondition::exact},
-                                           {"traction-free", VelocityCondition::traction_free}});
-    spin_conditions = parse_conditions<SpinCondition>(
-      "boundary conditions/spin",
-      prm.get("spin"),
-      {{"no-spin", SpinCondition::no_spin},
-       {"prescribed", SpinCondition::prescribed},
-       {"exact", SpinCondition::exact},
-       {"couple-traction-free", SpinCondition::couple_traction_free}});
-    require(spin || spin_conditions.empty(),
-            "boundary conditions/spin",
-            prm.get("spin"),
-            "empty when scene/spin = false");
-    prescribed_velocity = prm.get("prescribed velocity");
-    prescribed_spin     = prm.get("prescribed spin");
-    prm.leave_subsection();
-    for (const auto &pair : periodic_pairs)
-      for (const auto id : {pair.first, pair.second})
-        require(velocity_conditions.count(id) == 0 && spin_conditions.count(id) == 0,
-                "boundary conditions/periodic",
-                std::to_string(id),
-                "boundaries that have no velocity or spin condition");
-
-    prm.enter_subsection("loads");
-    body_force  = prm.get("body force");
-    body_couple = prm.get("body couple");
-    function_constants.clear();
-    for (const auto &c : split_list(prm.get("function constants"), ','))
-      {
-        const auto eq = c.find('=');
-        require(eq != std::string::npos,
-                "loads/function constants",
-                c,
-                "a list of name=value separated by commas");
-        try
-          {
-            function_constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
-          }
-        catch (const std::exception &)
-          {
-            throw InputError("loads/function constants", c, "name=number");
-          }
-      }
-    prm.leave_subsection();
-
-    prm.enter_subsection("initial state");
-    initial_velocity = prm.get("velocity");
-    initial_spin     = prm.get("spin");
-    initial_pressure = prm.get("pressure");
-    prm.leave_subsection();
-
-    prm.enter_subsection("time stepping");
-    time_scheme = select<TimeScheme>(
-      "time stepping/scheme",
-      prm.get("scheme"),
-      {{"steady", TimeScheme::steady}, {"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
-    time_step       = get_positive(prm, "time stepping/", "time step");
-    end_time        = get_positive(prm, "time stepping/", "end time");
-    max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
-    step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
-    require(step_cut_factor > 0 && step_cut_factor < 1,
-            "time stepping/step cut factor",
-            to_text(step_cut_factor),
-            "a number in (0, 1)");
-    prm.leave_subsection();
-
-    prm.enter_subsection("nonlinear solver");
-    nonlinear_method = select<NonlinearMethod>(
-      "nonlinear solver/method",
-      prm.get("method"),
-      {{"newton", NonlinearMethod::newton}, {"picard", NonlinearMethod::picard}});
-    nonlinear_tolerance = get_number(prm, "nonlinear solver/", "tolerance");
-    require(nonlinear_tolerance > 0 && nonlinear_tolerance < 1,
-            "nonlinear solver/tolerance",
-            to_text(nonlinear_tolerance),
-            "a number in (0, 1)");
-    max_nonlinear_iterations = get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
-    line_search              = prm.get_bool("line search");
-    nonlinear_verbose        = prm.get_bool("verbose");
-    check_jacobian           = prm.get_bool("check jacobian");
-    prm.leave_subsection();
-
-    prm.enter_subsection("linear solver");
-    linear_solver = select<LinearSolverType>(
-      "linear solver/type",
-      prm.get("type"),
-      {{"direct", LinearSolverType::direct}, {"fgmres", LinearSolverType::fgmres_block_amg}});
-    linear_tolerance = get_number(prm, "linear solver/", "tolerance");
-    require(linear_tolerance > 0 && linear_tolerance < 1,
-            "linear solver/tolerance",
-            to_text(linear_tolerance),
-            "a number in (0, 1)");
-    max_linear_iterations = get_count(prm, "linear solver/", "max iterations", 1, 100000);
-    krylov_restart        = get_count(prm, "linear solver/", "restart", 2, 1000);
-    prm.leave_subsection();
-
-    prm.enter_subsection("output");
-    output_directory        = trim(prm.get("directory"));
-    replace_existing_output = prm.get_bool("replace existing output");
-    write_vtu               = prm.get_bool("vtu");
-    vtu_interval            = get_count(prm, "output/", "vtu interval", 0, 1000000);
-    progress                = prm.get_bool("progress");
-    print_timings           = prm.get_bool("print timings");
-    profile_points          = 0;
-    profile_start.clear();
-    profile_end.clear();
-    if (const std::string profile = trim(prm.get("profile")); !profile.empty())
-      {
-        const auto        parts   = split_list(profile, ':');
-        const std::string allowed = "'start : end : points' with points of " +
-                                    std::to_string(dimension) + " coordinates and 2..100000 points";
-        require(parts.size() == 3, "output/profile", profile, allowed);
-        for (const unsigned int k : {0u, 1u})
-          {
-            const auto coordinates = split_list(parts[k], ',');
-            require(coordinates.size() == dimension, "output/profile", profile, allowed);
-            for (const auto &c : coordinates)
-              try
-                {
-                  (k == 0 ? profile_start : profile_end).push_back(std::stod(c));
-                }
-              catch (const std::exception &)
-                {
-                  throw InputError("output/profile", profile, allowed);
-                }
-          }
-        int n = 0;
-        try
-          {
-            n = std::stoi(parts[2]);
-          }
-        catch (const std::exception &)
-          {
-          }
-        require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
-        profile_points = n;
-      }
-    prm.leave_subsection();
-
-    prm.enter_subsection("measures");
-    {
-      const std::string level = trim(prm.get("slab level"));
-      slab_measures           = !level.empty();
-      if (slab_measures)
-        slab_level = get_number(prm, "measures/", "slab level");
-      parallel_flow_tolerance = get_number(prm, "measures/", "parallel flow tolerance");
-      require(parallel_flow_tolerance >= 0,
-              "measures/parallel flow tolerance",
-              to_text(parallel_flow_tolerance),
-              ">= 0");
-    }
-    prm.leave_subsection();
-
     prm.enter_subsection("angle of repose");
     {
       angle_constant            = trim(prm.get("angle constant"));
@@ -790,7 +820,41 @@ namespace micropolar
       acceleration_end_time  = get_positive(prm, "angle of repose/", "acceleration end time");
     }
     prm.leave_subsection();
+  }
 
+  void VerificationParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("verification");
+    {
+      prm.declare_entry("exact solution",
+                        "none",
+                        Patterns::Anything(),
+                        "none, poiseuille (model.md 4.1) or manufactured. "
+                        "When set, the body force, body couple and 'exact' "
+                        "boundary values come from it and errors are "
+                        "measured.");
+      prm.declare_entry("manufactured time profile",
+                        "linear",
+                        Patterns::Anything(),
+                        "Time factor of the manufactured solution: linear (1 + t, exact "
+                        "for BDF1 and BDF2: errors of the space discretization) or sine "
+                        "(1 + sin t: errors of the time discretization).");
+      prm.declare_entry(
+        "convergence cycles", "5", Patterns::Anything(), "Cycles of a convergence study (2..12).");
+      prm.declare_entry("poiseuille force",
+                        "1",
+                        Patterns::Anything(),
+                        "Body force G = rho b_x of the Poiseuille solution (> 0).");
+      prm.declare_entry("poiseuille half width",
+                        "1",
+                        Patterns::Anything(),
+                        "Half width h of the channel -h < y < h (> 0).");
+    }
+    prm.leave_subsection();
+  }
+
+  void VerificationParameters::parse(ParameterHandler &prm)
+  {
     prm.enter_subsection("verification");
     exact_solution     = select<ExactSolutionKind>("verification/exact solution",
                                                prm.get("exact solution"),
@@ -809,8 +873,60 @@ namespace micropolar
     poiseuille_force      = get_positive(prm, "verification/", "poiseuille force");
     poiseuille_half_width = get_positive(prm, "verification/", "poiseuille half width");
     prm.leave_subsection();
+  }
 
-    // combinations
+  void Parameters::declare(ParameterHandler &prm)
+  {
+    prm.declare_entry("module",
+                      "continuum",
+                      Patterns::Anything(),
+                      "What the file runs: continuum (this solver) or particles (the SDPD "
+                      "module, with its own entries: micropolar --print-parameters particles).");
+    prm.declare_entry(
+      "dimension", "2", Patterns::Anything(), "Space dimension: 2 (plane flow, scalar spin) or 3.");
+    SceneParameters::declare(prm);
+    MaterialParameters::declare(prm);
+    DiscretizationParameters::declare(prm);
+    GeometryParameters::declare(prm);
+    BoundaryParameters::declare(prm);
+    LoadParameters::declare(prm);
+    InitialStateParameters::declare(prm);
+    TimeSteppingParameters::declare(prm);
+    NonlinearSolverParameters::declare(prm);
+    LinearSolverParameters::declare(prm);
+    OutputParameters::declare(prm);
+    MeasureParameters::declare(prm);
+    AngleOfReposeParameters::declare(prm);
+    VerificationParameters::declare(prm);
+  }
+
+  void Parameters::parse(ParameterHandler &prm)
+  {
+    require(trim(prm.get("module")) == "continuum",
+            "module",
+            prm.get("module"),
+            "continuum in a continuum scene (particles files are read by the particle module)");
+    dimension = get_count(prm, "", "dimension", 2, 3);
+
+    SceneParameters::parse(prm);
+    MaterialParameters::parse(prm);
+    DiscretizationParameters::parse(prm);
+    GeometryParameters::parse(prm, parameter_file);
+    BoundaryParameters::parse(prm, dimension, spin);
+    LoadParameters::parse(prm);
+    InitialStateParameters::parse(prm);
+    TimeSteppingParameters::parse(prm);
+    NonlinearSolverParameters::parse(prm);
+    LinearSolverParameters::parse(prm);
+    OutputParameters::parse(prm, dimension);
+    MeasureParameters::parse(prm);
+    AngleOfReposeParameters::parse(prm);
+    VerificationParameters::parse(prm);
+    check_combinations();
+  }
+
+  void Parameters::check_combinations() const
+  {
     require(job != Job::convergence_study || exact_solution != ExactSolutionKind::none,
             "verification/exact solution",
             "none",

@@ -73,22 +73,22 @@ namespace micropolar
     unsigned int       direction;
   };
 
-  /**
-   * Every parameter of a continuum scene, declared, read and checked in one
-   * place. The parameter file uses deal.II's ParameterHandler syntax; every
-   * value is checked when it is read, and a bad value raises InputError
-   * naming the parameter and the allowed values. Nothing is computed and no
-   * file is written before check() has passed.
-   */
-  struct Parameters
+  /// Subsection "scene": what runs.
+  struct SceneParameters
   {
-    // scene
-    unsigned int dimension = 2;
-    std::string  scene_name;
-    Job          job  = Job::run;
-    bool         spin = true;
+    std::string scene_name;
+    Job         job  = Job::run;
+    bool        spin = true;
 
-    // material
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "material": density, grain radius and the constitutive law.
+  struct MaterialParameters
+  {
     double                           density      = 1.;
     double                           grain_radius = 0.1;
     std::string                      law_name;
@@ -96,17 +96,41 @@ namespace micropolar
     bool                             convective_inertia  = true;
     double                           rotational_coupling = 1.;
 
-    // discretization
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "discretization".
+  struct DiscretizationParameters
+  {
     unsigned int pressure_degree = 1;
 
-    // geometry and mesh
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "geometry": the mesh (a file name is relative to the parameter file).
+  struct GeometryParameters
+  {
     std::string  mesh_source; // "generator" or "gmsh"
     std::string  generator_name;
     std::string  generator_arguments;
     std::string  mesh_file;
     unsigned int global_refinements = 0;
 
-    // boundary conditions
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm, const std::string &parameter_file);
+  };
+
+  /// Subsection "boundary conditions".
+  struct BoundaryParameters
+  {
     std::vector<PeriodicPair>                       periodic_pairs;
     std::map<types::boundary_id, VelocityCondition> velocity_conditions;
     std::map<types::boundary_id, SpinCondition>     spin_conditions;
@@ -114,22 +138,56 @@ namespace micropolar
     std::string                                     prescribed_spin;
     bool pin_pressure = false; // derived: no boundary lets the pressure level float
 
-    // loads and initial state
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm, unsigned int dimension, bool spin);
+  };
+
+  /// Subsection "loads": body force and couple, and the constants of every expression.
+  struct LoadParameters
+  {
     std::string                   body_force;
     std::string                   body_couple;
-    std::string                   initial_velocity;
-    std::string                   initial_spin;
-    std::string                   initial_pressure;
     std::map<std::string, double> function_constants; // name -> value, for all expressions
 
-    // time stepping
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "initial state".
+  struct InitialStateParameters
+  {
+    std::string initial_velocity;
+    std::string initial_spin;
+    std::string initial_pressure;
+
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "time stepping".
+  struct TimeSteppingParameters
+  {
     TimeScheme   time_scheme     = TimeScheme::steady;
     double       time_step       = 0.1;
     double       end_time        = 1.;
     unsigned int max_step_cuts   = 5;
     double       step_cut_factor = 0.5;
 
-    // nonlinear solver
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "nonlinear solver".
+  struct NonlinearSolverParameters
+  {
     NonlinearMethod nonlinear_method         = NonlinearMethod::newton;
     double          nonlinear_tolerance      = 1e-10;
     unsigned int    max_nonlinear_iterations = 30;
@@ -137,13 +195,29 @@ namespace micropolar
     bool            nonlinear_verbose        = false;
     bool            check_jacobian           = false;
 
-    // linear solver
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "linear solver".
+  struct LinearSolverParameters
+  {
     LinearSolverType linear_solver         = LinearSolverType::direct;
     double           linear_tolerance      = 1e-10;
     unsigned int     max_linear_iterations = 1000;
     unsigned int     krylov_restart        = 200;
 
-    // output
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "output": folder, VTU, progress, the profile line.
+  struct OutputParameters
+  {
     std::string         output_directory;
     bool                replace_existing_output = true;
     unsigned int        vtu_interval            = 1; // 0: final state only
@@ -153,20 +227,28 @@ namespace micropolar
     std::vector<double> profile_start, profile_end; // line of the profile output
     unsigned int        profile_points = 0;         // 0: no profile
 
-    // verification
-    ExactSolutionKind exact_solution            = ExactSolutionKind::none;
-    unsigned int      convergence_cycles        = 5;
-    double            poiseuille_force          = 1.;
-    bool              manufactured_sine_in_time = false;
-    double            poiseuille_half_width     = 1.;
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm, unsigned int dimension);
+  };
 
-    // measures of subsection "measures": the slab y > slab_level (y is the
-    // second coordinate, normal to the slope of a chute)
+  /// Subsection "measures": the slab y > slab_level (y normal to the slope of a chute).
+  struct MeasureParameters
+  {
     bool   slab_measures           = false;
     double slab_level              = 0.5;
     double parallel_flow_tolerance = 1e-6; // max |v_y| / max |v| a layer may reach (0: no check)
 
-    // the angle-of-repose job
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "angle of repose": the sweep, the bisection and the acceleration run.
+  struct AngleOfReposeParameters
+  {
     std::string         angle_constant = "theta_deg"; // function constant varied
     std::vector<double> angle_sweep;                  // angles of the sweep, in degrees
     double              angle_tolerance           = 0.01;
@@ -177,7 +259,52 @@ namespace micropolar
     double              acceleration_time_step   = 0.05;
     double              acceleration_end_time    = 1.;
 
-    std::string parameter_file;
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /// Subsection "verification": exact solutions and convergence studies.
+  struct VerificationParameters
+  {
+    ExactSolutionKind exact_solution            = ExactSolutionKind::none;
+    unsigned int      convergence_cycles        = 5;
+    double            poiseuille_force          = 1.;
+    bool              manufactured_sine_in_time = false;
+    double            poiseuille_half_width     = 1.;
+
+    /// Declares the entries of the subsection with defaults and documentation.
+    static void declare(ParameterHandler &prm);
+    /// Reads and checks them; InputError names the entry.
+    void parse(ParameterHandler &prm);
+  };
+
+  /**
+   * Every parameter of a continuum scene: one struct per subsection, each
+   * declaring and parsing its own entries, and the checks of combinations
+   * across subsections. The parameter file uses deal.II's ParameterHandler
+   * syntax; every value is checked when it is read, and a bad value raises
+   * InputError naming the parameter and the allowed values. Nothing is
+   * computed and no file is written before the checks have passed.
+   */
+  struct Parameters : SceneParameters,
+                      MaterialParameters,
+                      DiscretizationParameters,
+                      GeometryParameters,
+                      BoundaryParameters,
+                      LoadParameters,
+                      InitialStateParameters,
+                      TimeSteppingParameters,
+                      NonlinearSolverParameters,
+                      LinearSolverParameters,
+                      OutputParameters,
+                      MeasureParameters,
+                      AngleOfReposeParameters,
+                      VerificationParameters
+  {
+    unsigned int dimension = 2;
+    std::string  parameter_file;
 
     /// Declares every entry with its default, pattern and documentation.
     static void declare(ParameterHandler &prm);
@@ -189,6 +316,10 @@ namespace micropolar
     void check_mesh();
 
     unsigned int n_spin_components() const { return spin ? (dimension == 2 ? 1 : 3) : 0; }
+
+  private:
+    /// The checks that involve more than one subsection.
+    void check_combinations() const;
   };
 
 } // namespace micropolar
