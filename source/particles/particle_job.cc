@@ -381,6 +381,274 @@ namespace micropolar::particles
       return out.str();
     }
 
+    /// Fails the run: status and message in summary.json, the message on stderr.
+    int fail(Summary &summary, const std::string &message)
+    {
+      summary.set("status", "failed");
+      summary.set("message", message);
+      std::cerr << "micropolar: " << message << std::endl;
+      return 3;
+    }
+
+    /**
+     * The sampler of a particle run: every sample step it records the
+     * temperature ratios, the pressure tensor (full and kinetic part), the
+     * total momentum, the spin of every body and the velocity and body-spin
+     * profiles across y (one bin per lattice row); it writes samples.csv and
+     * the window-averaged profile.csv, and reports the averages.
+     */
+    template <int dim>
+    class Sampler
+    {
+    public:
+      Sampler(const SdpdSystem<dim> &system, const SdpdSettings &settings)
+          : settings(settings)
+          , body_spin(system.n_bodies(), Vector3{})
+          , bins(std::lround(settings.box_lengths[1] / settings.spacing))
+          , mean_velocity(bins, 0.)
+          , spin_sum(bins, 0.)
+          , spin_count(bins, 0.)
+      {
+        csv << "step,time";
+        for (unsigned int d = 0; d < dim; ++d)
+          csv << ",temperature_ratio_" << axes[d];
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            csv << ",pressure_" << axes[p] << axes[q];
+        for (unsigned int d = 0; d < dim; ++d)
+          csv << ",momentum_" << axes[d];
+        csv << '\n';
+        csv.precision(10);
+      }
+
+      /// Records a sample; false (and nothing recorded) if the pressure
+      /// tensor is not finite.
+      bool record(const SdpdSystem<dim> &system, const unsigned int step)
+      {
+        const auto T      = system.temperature_ratio();
+        const auto P      = system.pressure_tensor();
+        const auto K      = system.pressure_tensor(true);
+        const auto M      = system.total_momentum();
+        bool       finite = true;
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            finite = finite && std::isfinite(P[p][q]);
+        if (!finite)
+          return false;
+        ++average.samples;
+        for (unsigned int b = 0; b < system.n_bodies(); ++b)
+          {
+            const auto &body = system.body(b);
+            for (unsigned int d = 0; d < 3; ++d)
+              body_spin[b][d] += body.angular_velocity[d];
+            const double y = body.centre[1];
+            if (y >= 0 && y < settings.box_lengths[1])
+              {
+                const unsigned int k =
+                  std::min(bins - 1, static_cast<unsigned int>(y / settings.box_lengths[1] * bins));
+                spin_sum[k] += body.angular_velocity[2];
+                spin_count[k] += 1.;
+              }
+          }
+        {
+          const auto u = system.velocity_profile(bins);
+          for (unsigned int k = 0; k < bins; ++k)
+            mean_velocity[k] += u[k];
+        }
+        csv << step << ',' << system.time();
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            average.temperature_ratio[d] += T[d];
+            csv << ',' << T[d];
+          }
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            {
+              average.pressure_tensor[p][q] += P[p][q];
+              average.kinetic_pressure[p][q] += K[p][q];
+              csv << ',' << P[p][q];
+            }
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            csv << ',' << M[d];
+            if (settings.shear_rate == 0.)
+              largest_momentum = std::max(largest_momentum, std::abs(M[d]));
+          }
+        csv << '\n';
+        last_temperature_ratio = T[0];
+        return true;
+      }
+
+      unsigned int samples() const { return average.samples; }
+      double       temperature_ratio_x() const { return last_temperature_ratio; }
+
+      void write_samples(const std::string &dir) const
+      {
+        write_file_atomically(dir + "/samples.csv", csv.str());
+      }
+
+      /// profile.csv: the mean fluid velocity, half the vorticity of the mean
+      /// flow -(1/2) du_x/dy (central differences, one-sided at the ends) and
+      /// the mean body spin across y.
+      void write_profile(const std::string &dir, const unsigned int sample_start)
+      {
+        std::ostringstream profile;
+        profile << "# window-averaged over " << average.samples << " samples from step "
+                << sample_start << "\ny,velocity_x,half_vorticity_z,body_spin_z,body_samples\n";
+        profile.precision(10);
+        const double dy = settings.box_lengths[1] / bins;
+        for (unsigned int k = 0; k < bins; ++k)
+          mean_velocity[k] /= std::max(1u, average.samples);
+        for (unsigned int k = 0; k < bins; ++k)
+          {
+            const unsigned int lo = k == 0 ? 0 : k - 1, hi = k + 1 == bins ? k : k + 1;
+            const double       half_vorticity =
+              -0.5 * (mean_velocity[hi] - mean_velocity[lo]) / ((hi - lo) * dy);
+            profile << (k + 0.5) * dy << ',' << mean_velocity[k] << ',' << half_vorticity << ','
+                    << (spin_count[k] > 0 ? spin_sum[k] / spin_count[k] : 0.) << ','
+                    << spin_count[k] << '\n';
+          }
+        write_file_atomically(dir + "/profile.csv", profile.str());
+      }
+
+      /// The averages into summary.json: temperatures, pressure tensor, the
+      /// shear viscosity and normal stress differences under shear (or the
+      /// largest momentum at rest), the body spins.
+      void report(const SdpdSystem<dim> &system, Summary &summary)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            average.temperature_ratio[d] /= average.samples;
+            summary.set_measure(std::string("temperature_ratio_") + axes[d],
+                                average.temperature_ratio[d]);
+          }
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            {
+              average.pressure_tensor[p][q] /= average.samples;
+              average.kinetic_pressure[p][q] /= average.samples;
+              summary.set_measure(std::string("kinetic_pressure_") + axes[p] + axes[q],
+                                  average.kinetic_pressure[p][q]);
+              summary.set_measure(std::string("pressure_") + axes[p] + axes[q],
+                                  average.pressure_tensor[p][q]);
+            }
+        const SdpdSettings &s = settings;
+        if (s.shear_rate != 0.)
+          {
+            // the flux of x momentum across planes normal to y, P_yx = (1/V) sum
+            // (m u_y u_x + r_y f_x): the SDPD viscous pair force is not central,
+            // so the virial is not symmetric and P_xy is not this flux
+            const double eta = -average.pressure_tensor[1][0] / s.shear_rate;
+            summary.set_measure("shear_rate", s.shear_rate);
+            summary.set_measure("shear_viscosity", eta);
+            summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
+            // N1 = sigma_xx - sigma_yy, N2 = sigma_yy - sigma_zz (3D), sigma = -P
+            summary.set_measure("first_normal_stress_difference",
+                                -(average.pressure_tensor[0][0] - average.pressure_tensor[1][1]));
+            if (dim == 3)
+              summary.set_measure(
+                "second_normal_stress_difference",
+                -(average.pressure_tensor[1][1] - average.pressure_tensor[dim - 1][dim - 1]));
+          }
+        else
+          {
+            // momentum scale: N m sqrt(kT/m)
+            const double scale = system.n_particles() * std::sqrt(system.particle_mass() *
+                                                                  std::max(s.temperature, 1e-300));
+            summary.set_measure("max_momentum", largest_momentum);
+            summary.set_measure("max_momentum_relative", largest_momentum / scale);
+          }
+        for (unsigned int b = 0; b < system.n_bodies(); ++b)
+          {
+            const double w = body_spin[b][2] / average.samples;
+            summary.set_measure("body_angular_velocity_" + std::to_string(b), w);
+            if (dim == 3)
+              for (unsigned int d = 0; d < 2; ++d)
+                summary.set_measure("body_angular_velocity_" + std::string(1, axes[d]) + "_" +
+                                      std::to_string(b),
+                                    body_spin[b][d] / average.samples);
+            if (s.shear_rate != 0.) // half the vorticity of v_x = rate y is -rate/2
+              summary.set_measure("body_spin_over_half_vorticity_" + std::to_string(b),
+                                  w / (-0.5 * s.shear_rate));
+          }
+        if (system.n_bodies() > 1 && s.shear_rate != 0.)
+          {
+            double mean = 0.;
+            for (const auto &w : body_spin)
+              mean += w[2] / average.samples / system.n_bodies();
+            summary.set_measure("mean_body_spin_over_half_vorticity", mean / (-0.5 * s.shear_rate));
+          }
+        summary.set_measure("samples", average.samples);
+      }
+
+    private:
+      static constexpr const char *axes = "xyz";
+      const SdpdSettings          &settings;
+      std::ostringstream           csv;
+      SdpdAverages<dim>            average;
+      double                       largest_momentum       = 0.;
+      double                       last_temperature_ratio = 0.;
+      std::vector<Vector3>         body_spin;
+      const unsigned int           bins;
+      std::vector<double>          mean_velocity, spin_sum, spin_count;
+    };
+
+    /// The particle snapshots of a run (particles_NNNN.vtu) and their PVD record.
+    template <int dim>
+    class SnapshotWriter
+    {
+    public:
+      explicit SnapshotWriter(const std::string &dir)
+          : dir(dir)
+      {
+      }
+
+      void write(const SdpdSystem<dim> &system)
+      {
+        const std::string name =
+          "particles_" + Utilities::int_to_string(snapshots.size(), 4) + ".vtu";
+        write_file_atomically(dir + "/" + name, snapshot_vtu(system));
+        snapshots.emplace_back(system.time(), name);
+      }
+
+      /// particles.pvd and the count in summary.json (if there were any).
+      void finish(Summary &summary) const
+      {
+        if (snapshots.empty())
+          return;
+        std::ostringstream pvd;
+        DataOutBase::write_pvd_record(pvd, snapshots);
+        write_file_atomically(dir + "/particles.pvd", pvd.str());
+        summary.set_measure("snapshots", snapshots.size());
+      }
+
+    private:
+      const std::string                           dir;
+      std::vector<std::pair<double, std::string>> snapshots; // time, file
+    };
+
+    /// The instantaneous velocity profile across y at a given time (profile_NNNN.csv).
+    template <int dim>
+    void write_velocity_profile(const SdpdSystem<dim> &system,
+                                const SdpdSettings    &s,
+                                const std::string     &file)
+    {
+      const unsigned int bins = std::lround(s.box_lengths[1] / s.spacing); // one per lattice row
+      const auto         u    = system.velocity_profile(bins);
+      std::ostringstream profile;
+      profile << "# time = " << system.time() << "\ny,velocity_x\n";
+      profile.precision(12);
+      for (unsigned int b = 0; b < bins; ++b)
+        profile << (b + 0.5) * s.box_lengths[1] / bins << ',' << u[b] << '\n';
+      write_file_atomically(file, profile.str());
+    }
+
+    /**
+     * One particle state from the lattice to the end: the time-step checks
+     * of the initial state, the steps with the instability check after
+     * each, the snapshots, the gap monitor of the bodies, the profiles at
+     * given times and the samples; then the files and summary.json.
+     */
     template <int dim>
     int run_dim(const ParticleParameters &prm, Summary &summary)
     {
@@ -403,37 +671,15 @@ namespace micropolar::particles
           std::ostringstream m;
           m << "time stepping/time step = " << s.time_step << " is above the force limit "
             << force_limit << " (0.25 sqrt(h m / max |f|)) of the initial state";
-          summary.set("status", "failed");
-          summary.set("message", m.str());
-          std::cerr << "micropolar: " << m.str() << std::endl;
-          return 3;
+          return fail(summary, m.str());
         }
 
-      std::ostringstream csv;
-      const char        *axes = "xyz";
-      csv << "step,time";
-      for (unsigned int d = 0; d < dim; ++d)
-        csv << ",temperature_ratio_" << axes[d];
-      for (unsigned int p = 0; p < dim; ++p)
-        for (unsigned int q = 0; q < dim; ++q)
-          csv << ",pressure_" << axes[p] << axes[q];
-      for (unsigned int d = 0; d < dim; ++d)
-        csv << ",momentum_" << axes[d];
-      csv << '\n';
-      csv.precision(10);
-
-      const auto           start = std::chrono::steady_clock::now();
-      SdpdAverages<dim>    average;
-      double               largest_momentum = 0.;
-      unsigned int         profiles         = 0;
-      std::vector<Vector3> body_spin(system.n_bodies(), Vector3{});
-      // the window-averaged profiles across y, one bin per lattice row:
-      // fluid velocity, body spin (bodies binned by their centres)
-      const unsigned int  bins = std::lround(s.box_lengths[1] / s.spacing);
-      std::vector<double> mean_velocity(bins, 0.), spin_sum(bins, 0.), spin_count(bins, 0.);
+      const auto          start = std::chrono::steady_clock::now();
+      Sampler<dim>        sampler(system, s);
+      SnapshotWriter<dim> snapshots(dir);
+      unsigned int        profiles          = 0;
       double              smallest_gap      = std::numeric_limits<double>::infinity();
       unsigned int        overlapping_steps = 0;
-      std::vector<std::pair<double, std::string>> snapshots; // time, file
       for (unsigned int step = 1; step <= prm.steps; ++step)
         {
           system.step();
@@ -442,19 +688,11 @@ namespace micropolar::particles
               std::ostringstream m;
               m << "the state went unstable at step " << step << " (t = " << system.time()
                 << "): " << where << "; lower time stepping/time step = " << s.time_step;
-              summary.set("status", "failed");
-              summary.set("message", m.str());
-              std::cerr << "micropolar: " << m.str() << std::endl;
-              write_file_atomically(dir + "/samples.csv", csv.str());
-              return 3;
+              sampler.write_samples(dir);
+              return fail(summary, m.str());
             }
           if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
-            {
-              const std::string name =
-                "particles_" + Utilities::int_to_string(snapshots.size(), 4) + ".vtu";
-              write_file_atomically(dir + "/" + name, snapshot_vtu(system));
-              snapshots.emplace_back(system.time(), name);
-            }
+            snapshots.write(system);
           if (system.n_bodies() > 1)
             {
               smallest_gap = std::min(smallest_gap, system.smallest_gap());
@@ -463,183 +701,33 @@ namespace micropolar::particles
             }
           for (const double t : prm.profile_times)
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
-              {
-                const unsigned int bins =
-                  std::lround(s.box_lengths[1] / s.spacing); // one per lattice row
-                const auto         u = system.velocity_profile(bins);
-                std::ostringstream profile;
-                profile << "# time = " << system.time() << "\ny,velocity_x\n";
-                profile.precision(12);
-                for (unsigned int b = 0; b < bins; ++b)
-                  profile << (b + 0.5) * s.box_lengths[1] / bins << ',' << u[b] << '\n';
-                write_file_atomically(dir + "/profile_" + Utilities::int_to_string(profiles++, 4) +
-                                        ".csv",
-                                      profile.str());
-              }
+              write_velocity_profile(
+                system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
           if (step < prm.sample_start || (step - prm.sample_start) % prm.sample_interval != 0)
             continue;
-          const auto T      = system.temperature_ratio();
-          const auto P      = system.pressure_tensor();
-          const auto K      = system.pressure_tensor(true);
-          const auto M      = system.total_momentum();
-          bool       finite = true;
-          for (unsigned int p = 0; p < dim; ++p)
-            for (unsigned int q = 0; q < dim; ++q)
-              finite = finite && std::isfinite(P[p][q]);
-          if (!finite)
+          if (!sampler.record(system, step))
             {
               std::ostringstream m;
               m << "the state is not finite at step " << step << " (t = " << system.time()
                 << "): lower time stepping/time step";
-              summary.set("status", "failed");
-              summary.set("message", m.str());
-              std::cerr << "micropolar: " << m.str() << std::endl;
-              return 3;
+              return fail(summary, m.str());
             }
-          ++average.samples;
-          for (unsigned int b = 0; b < system.n_bodies(); ++b)
-            {
-              const auto &body = system.body(b);
-              for (unsigned int d = 0; d < 3; ++d)
-                body_spin[b][d] += body.angular_velocity[d];
-              const double y = body.centre[1];
-              if (y >= 0 && y < s.box_lengths[1])
-                {
-                  const unsigned int k =
-                    std::min(bins - 1, static_cast<unsigned int>(y / s.box_lengths[1] * bins));
-                  spin_sum[k] += body.angular_velocity[2];
-                  spin_count[k] += 1.;
-                }
-            }
-          {
-            const auto u = system.velocity_profile(bins);
-            for (unsigned int k = 0; k < bins; ++k)
-              mean_velocity[k] += u[k];
-          }
-          csv << step << ',' << system.time();
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              average.temperature_ratio[d] += T[d];
-              csv << ',' << T[d];
-            }
-          for (unsigned int p = 0; p < dim; ++p)
-            for (unsigned int q = 0; q < dim; ++q)
-              {
-                average.pressure_tensor[p][q] += P[p][q];
-                average.kinetic_pressure[p][q] += K[p][q];
-                csv << ',' << P[p][q];
-              }
-          for (unsigned int d = 0; d < dim; ++d)
-            {
-              csv << ',' << M[d];
-              if (s.shear_rate == 0.)
-                largest_momentum = std::max(largest_momentum, std::abs(M[d]));
-            }
-          csv << '\n';
-          if (prm.progress && average.samples % 100 == 0)
-            std::cout << "step " << step << "  t = " << system.time() << "  T/T0 = " << T[0]
-                      << std::endl;
+          if (prm.progress && sampler.samples() % 100 == 0)
+            std::cout << "step " << step << "  t = " << system.time()
+                      << "  T/T0 = " << sampler.temperature_ratio_x() << std::endl;
         }
       const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      write_file_atomically(dir + "/samples.csv", csv.str());
-      if (!snapshots.empty())
-        {
-          std::ostringstream pvd;
-          DataOutBase::write_pvd_record(pvd, snapshots);
-          write_file_atomically(dir + "/particles.pvd", pvd.str());
-          summary.set_measure("snapshots", snapshots.size());
-        }
-      {
-        // half the vorticity of the mean flow, -(1/2) du_x/dy, by central
-        // differences (one-sided at the ends), beside the mean body spin
-        std::ostringstream profile;
-        profile << "# window-averaged over " << average.samples << " samples from step "
-                << prm.sample_start << "\ny,velocity_x,half_vorticity_z,body_spin_z,body_samples\n";
-        profile.precision(10);
-        const double dy = s.box_lengths[1] / bins;
-        for (unsigned int k = 0; k < bins; ++k)
-          mean_velocity[k] /= std::max(1u, average.samples);
-        for (unsigned int k = 0; k < bins; ++k)
-          {
-            const unsigned int lo = k == 0 ? 0 : k - 1, hi = k + 1 == bins ? k : k + 1;
-            const double       half_vorticity =
-              -0.5 * (mean_velocity[hi] - mean_velocity[lo]) / ((hi - lo) * dy);
-            profile << (k + 0.5) * dy << ',' << mean_velocity[k] << ',' << half_vorticity << ','
-                    << (spin_count[k] > 0 ? spin_sum[k] / spin_count[k] : 0.) << ','
-                    << spin_count[k] << '\n';
-          }
-        write_file_atomically(dir + "/profile.csv", profile.str());
-      }
-
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          average.temperature_ratio[d] /= average.samples;
-          summary.set_measure(std::string("temperature_ratio_") + axes[d],
-                              average.temperature_ratio[d]);
-        }
-      for (unsigned int p = 0; p < dim; ++p)
-        for (unsigned int q = 0; q < dim; ++q)
-          {
-            average.pressure_tensor[p][q] /= average.samples;
-            average.kinetic_pressure[p][q] /= average.samples;
-            summary.set_measure(std::string("kinetic_pressure_") + axes[p] + axes[q],
-                                average.kinetic_pressure[p][q]);
-            summary.set_measure(std::string("pressure_") + axes[p] + axes[q],
-                                average.pressure_tensor[p][q]);
-          }
-      if (s.shear_rate != 0.)
-        {
-          // the flux of x momentum across planes normal to y, P_yx = (1/V) sum
-          // (m u_y u_x + r_y f_x): the SDPD viscous pair force is not central,
-          // so the virial is not symmetric and P_xy is not this flux
-          const double eta = -average.pressure_tensor[1][0] / s.shear_rate;
-          summary.set_measure("shear_rate", s.shear_rate);
-          summary.set_measure("shear_viscosity", eta);
-          summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
-          // N1 = sigma_xx - sigma_yy, N2 = sigma_yy - sigma_zz (3D), sigma = -P
-          summary.set_measure("first_normal_stress_difference",
-                              -(average.pressure_tensor[0][0] - average.pressure_tensor[1][1]));
-          if (dim == 3)
-            summary.set_measure(
-              "second_normal_stress_difference",
-              -(average.pressure_tensor[1][1] - average.pressure_tensor[dim - 1][dim - 1]));
-        }
-      else
-        {
-          // momentum scale: N m sqrt(kT/m)
-          const double scale = system.n_particles() *
-                               std::sqrt(system.particle_mass() * std::max(s.temperature, 1e-300));
-          summary.set_measure("max_momentum", largest_momentum);
-          summary.set_measure("max_momentum_relative", largest_momentum / scale);
-        }
+      sampler.write_samples(dir);
+      snapshots.finish(summary);
+      sampler.write_profile(dir, prm.sample_start);
+      sampler.report(system, summary);
       if (system.n_bodies() > 1)
         {
           summary.set_measure("smallest_gap", smallest_gap);
           summary.set_measure("overlapping_steps", overlapping_steps);
         }
-      for (unsigned int b = 0; b < system.n_bodies(); ++b)
-        {
-          const double w = body_spin[b][2] / average.samples;
-          summary.set_measure("body_angular_velocity_" + std::to_string(b), w);
-          if (dim == 3)
-            for (unsigned int d = 0; d < 2; ++d)
-              summary.set_measure("body_angular_velocity_" + std::string(1, axes[d]) + "_" +
-                                    std::to_string(b),
-                                  body_spin[b][d] / average.samples);
-          if (s.shear_rate != 0.) // half the vorticity of v_x = rate y is -rate/2
-            summary.set_measure("body_spin_over_half_vorticity_" + std::to_string(b),
-                                w / (-0.5 * s.shear_rate));
-        }
-      if (system.n_bodies() > 1 && s.shear_rate != 0.)
-        {
-          double mean = 0.;
-          for (const auto &w : body_spin)
-            mean += w[2] / average.samples / system.n_bodies();
-          summary.set_measure("mean_body_spin_over_half_vorticity", mean / (-0.5 * s.shear_rate));
-        }
       summary.set_measure("mean_neighbours_end", system.mean_neighbours());
-      summary.set_measure("samples", average.samples);
       summary.set_measure("profiles", profiles);
       summary.set_measure("steps", prm.steps);
       summary.set_measure("time_step", s.time_step);
