@@ -512,11 +512,7 @@ namespace micropolar
     time_step       = get_positive(prm, "time stepping/", "time step");
     end_time        = get_positive(prm, "time stepping/", "end time");
     max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
-    step_cut_factor = get_number(prm, "time stepping/", "step cut factor");
-    require(step_cut_factor > 0 && step_cut_factor < 1,
-            "time stepping/step cut factor",
-            to_text(step_cut_factor),
-            "a number in (0, 1)");
+    step_cut_factor = get_fraction(prm, "time stepping/", "step cut factor");
     prm.leave_subsection();
   }
 
@@ -554,11 +550,7 @@ namespace micropolar
       "nonlinear solver/method",
       prm.get("method"),
       {{"newton", NonlinearMethod::newton}, {"picard", NonlinearMethod::picard}});
-    nonlinear_tolerance = get_number(prm, "nonlinear solver/", "tolerance");
-    require(nonlinear_tolerance > 0 && nonlinear_tolerance < 1,
-            "nonlinear solver/tolerance",
-            to_text(nonlinear_tolerance),
-            "a number in (0, 1)");
+    nonlinear_tolerance      = get_fraction(prm, "nonlinear solver/", "tolerance");
     max_nonlinear_iterations = get_count(prm, "nonlinear solver/", "max iterations", 1, 1000);
     line_search              = prm.get_bool("line search");
     nonlinear_verbose        = prm.get_bool("verbose");
@@ -595,11 +587,7 @@ namespace micropolar
       "linear solver/type",
       prm.get("type"),
       {{"direct", LinearSolverType::direct}, {"fgmres", LinearSolverType::fgmres_block_amg}});
-    linear_tolerance = get_number(prm, "linear solver/", "tolerance");
-    require(linear_tolerance > 0 && linear_tolerance < 1,
-            "linear solver/tolerance",
-            to_text(linear_tolerance),
-            "a number in (0, 1)");
+    linear_tolerance      = get_fraction(prm, "linear solver/", "tolerance");
     max_linear_iterations = get_count(prm, "linear solver/", "max iterations", 1, 100000);
     krylov_restart        = get_count(prm, "linear solver/", "restart", 2, 1000);
     prm.leave_subsection();
@@ -902,11 +890,10 @@ namespace micropolar
 
   void Parameters::parse(ParameterHandler &prm)
   {
-    require(trim(prm.get("module")) == "continuum",
-            "module",
-            prm.get("module"),
-            "continuum in a continuum scene (particles files are read by the particle module)");
-    dimension = get_count(prm, "", "dimension", 2, 3);
+    dimension = read_module_and_dimension(
+      prm,
+      "continuum",
+      "continuum in a continuum scene (particles files are read by the particle module)");
 
     SceneParameters::parse(prm);
     MaterialParameters::parse(prm);

@@ -69,6 +69,22 @@ namespace micropolar
     return value;
   }
 
+  double
+  get_fraction(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry)
+  {
+    const double value = get_number(prm, path, entry);
+    require(value > 0 && value < 1, path + entry, trim(prm.get(entry)), "a number in (0, 1)");
+    return value;
+  }
+
+  unsigned int read_module_and_dimension(dealii::ParameterHandler &prm,
+                                         const std::string        &module,
+                                         const std::string        &what)
+  {
+    require(trim(prm.get("module")) == module, "module", prm.get("module"), what);
+    return get_count(prm, "", "dimension", 2, 3);
+  }
+
   unsigned long get_count(dealii::ParameterHandler &prm,
                           const std::string        &path,
                           const std::string        &entry,

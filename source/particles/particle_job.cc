@@ -156,11 +156,7 @@ namespace micropolar::particles
 
   void ParticleParameters::parse(ParameterHandler &prm)
   {
-    require(trim(prm.get("module")) == "particles",
-            "module",
-            prm.get("module"),
-            "particles in a particle scene");
-    dimension = get_count(prm, "", "dimension", 2, 3);
+    dimension = read_module_and_dimension(prm, "particles", "particles in a particle scene");
     prm.enter_subsection("scene");
     scene_name = prm.get("name");
     require(trim(prm.get("job")) == "run", "scene/job", prm.get("job"), "run");

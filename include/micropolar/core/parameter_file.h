@@ -31,6 +31,16 @@ namespace micropolar
   double
   get_positive(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry);
 
+  /// The same, and in the open interval (0, 1).
+  double
+  get_fraction(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry);
+
+  /// Checks the top-level 'module' entry is @p module (InputError with
+  /// @p what as the allowed value otherwise) and returns 'dimension' (2 or 3).
+  unsigned int read_module_and_dimension(dealii::ParameterHandler &prm,
+                                         const std::string        &module,
+                                         const std::string        &what);
+
   /// The entry as an integer in [min, max].
   unsigned long get_count(dealii::ParameterHandler &prm,
                           const std::string        &path,
