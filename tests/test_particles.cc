@@ -648,10 +648,11 @@ namespace
    * phi_h is the solid fraction of the hydrodynamic radius R - 0.4
    * spacings (doc/sdpd.md: the no-slip surface of a body of frozen members
    * lies 0.39 (2D) to 0.43 (3D) spacings inside the members' radius). The
-   * band is the spread of that correction over 2D and 3D (+-5 %) plus the
-   * statistical error of the increment eta_r - 1 in these runs (~8 %); the
-   * earlier band (eta_r within 10 % of 1 + 2 phi) admitted any intrinsic
-   * viscosity from 0 to 4.
+   * band is the spread of that correction (2 % in 2D, 4 % in 3D) plus the
+   * statistical error of one run's increment eta_r - 1, which is only 8 %
+   * of eta (several %); measured 2.02 (2D) and 2.34 (3D). The earlier band
+   * (eta_r within 10 % of 1 + 2 phi) admitted any intrinsic viscosity from
+   * 0 to 4.
    */
   void check_dilute_suspension(const std::string &file,
                                const std::string &name,
@@ -711,11 +712,10 @@ TEST(SdpdScenes, DenseSuspensionWithLubrication)
   EXPECT_GT(s.measure("shear_viscosity_ratio"), 1. + 2. * phi);
   EXPECT_NEAR(s.measure("mean_body_spin_over_half_vorticity"), 1., 0.1);
 
-  const Summary without =
-    run_particles("prm/sdpd_suspension_dense.prm",
-                  "sdpd_dense_without_lubrication",
-                  {{"lubrication/enabled", "false"}, {"time stepping/steps", "5000"}},
-                  &code);
+  const Summary without = run_particles("prm/sdpd_suspension_dense.prm",
+                                        "sdpd_dense_without_lubrication",
+                                        {{"lubrication/enabled", "false"}},
+                                        &code);
   ASSERT_EQ(code, 0);
   EXPECT_GT(without.measure("overlapping_steps"), 100.);
   EXPECT_LT(without.measure("smallest_gap"), 0.);

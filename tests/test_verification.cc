@@ -291,3 +291,41 @@ TEST(Manufactured, TimeSteppingOrder)
       EXPECT_LT(std::max(order_1, order_2), expected + 0.3) << scheme;
     }
 }
+
+// An exact solution given by expressions (verification/exact solution =
+// expressions) on the Stokes limit (no spin, no convection, eta = 3 chi/20 = 1): the
+// divergence-free v = (y^2, x^2) and p = x + y lie in the Q2-Q1 space, so
+// with the body force -eta lap v + grad p = (-1, -1) and exact velocity on
+// the boundary the discrete solution is exact to round-off; a body force
+// with the wrong sign, or exact values that missed a field, would leave an
+// O(1) error. The same scene with a Q2-exact but wrong pressure shows the
+// pressure error is measured.
+TEST(ExpressionSolution, StokesPolynomialIsReproducedExactly)
+{
+  const std::map<std::string, std::string> scene = {
+    {"scene/job", "run"},
+    {"scene/spin", "false"},
+    {"boundary conditions/spin", ""},
+    {"boundary conditions/periodic", ""},
+    {"boundary conditions/velocity", "0: exact, 1: exact, 2: exact, 3: exact"},
+    {"material/newtonian/chi", "6.666666666666667"},
+    {"material/convective inertia", "false"},
+    {"geometry/generator arguments", "2,2 : 0,0 : 1,1 : true"},
+    {"geometry/global refinements", "2"},
+    {"loads/body force", "-1; -1"},
+    {"verification/exact solution", "expressions"},
+    {"verification/exact velocity", "y^2; x^2"},
+    {"verification/exact pressure", "x + y"},
+    {"output/vtu", "false"},
+    {"output/profile", ""}};
+  const Summary s = run_scene("prm/micropolar_poiseuille.prm", "expression_stokes", scene);
+  EXPECT_LT(s.measure("velocity_l2_relative_error"), 1e-10);
+  EXPECT_LT(s.measure("velocity_h1_error"), 1e-6); // difference-quotient gradients
+  EXPECT_LT(s.measure("pressure_l2_error"), 1e-9);
+  EXPECT_GT(s.measure("pressure_l2_norm"), 0.1);
+
+  auto wrong                           = scene;
+  wrong["verification/exact pressure"] = "2 * (x + y)";
+  const Summary w = run_scene("prm/micropolar_poiseuille.prm", "expression_stokes_wrong", wrong);
+  EXPECT_GT(w.measure("pressure_l2_error"), 0.1);
+}

@@ -1,5 +1,6 @@
 #include <micropolar/continuum/exact_solution.h>
 #include <micropolar/continuum/kinematics.h>
+#include <micropolar/core/parameter_file.h>
 
 #include <array>
 #include <cmath>
@@ -371,6 +372,94 @@ namespace micropolar
     return rho_l / density;
   }
 
+  // ---------------------------------------------------------------- expressions
+
+  namespace
+  {
+    /// Initializes @p f with the ';'-separated @p text (empty: zero).
+    template <int dim>
+    void initialize(FunctionParser<dim>                 &f,
+                    const std::string                   &text,
+                    const std::map<std::string, double> &constants)
+    {
+      auto parts = split_list(text, ';');
+      if (parts.empty())
+        parts.assign(f.n_components, "0");
+      f.initialize(FunctionParser<dim>::default_variable_names() + ",t", parts, constants, true);
+    }
+  } // namespace
+
+  template <int dim>
+  ExpressionSolution<dim>::ExpressionSolution(const Parameters &prm, const FieldLayout<dim> &layout)
+      : ExactSolution<dim>(layout)
+      , velocity(dim)
+      , spin(std::max(1u, layout.n_components(FieldKind::spin)))
+      , pressure(1)
+      , force(dim)
+      , couple(std::max(1u, layout.n_components(FieldKind::spin)))
+  {
+    initialize(velocity, prm.exact_velocity, prm.function_constants);
+    initialize(spin, this->n_spin > 0 ? prm.exact_spin : "", prm.function_constants);
+    initialize(pressure, prm.exact_pressure, prm.function_constants);
+    initialize(force, prm.body_force, prm.function_constants);
+    initialize(couple, this->n_spin > 0 ? prm.body_couple : "", prm.function_constants);
+  }
+
+  template <int dim>
+  void ExpressionSolution<dim>::set_time(const double time)
+  {
+    ExactSolution<dim>::set_time(time);
+    for (auto *f : {&velocity, &spin, &pressure, &force, &couple})
+      f->set_time(time);
+  }
+
+  template <int dim>
+  double ExpressionSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
+  {
+    const auto [kind, row] = this->component(component);
+    const unsigned int index = component - this->layout.first_component(kind);
+    if (kind == FieldKind::velocity)
+      return velocity.value(p, index);
+    if (kind == FieldKind::spin)
+      return spin.value(p, index);
+    if (kind == FieldKind::pressure)
+      return pressure.value(p);
+    return 0.;
+  }
+
+  template <int dim>
+  Tensor<1, dim> ExpressionSolution<dim>::gradient(const Point<dim>  &p,
+                                                   const unsigned int component) const
+  {
+    const auto [kind, row] = this->component(component);
+    const unsigned int index = component - this->layout.first_component(kind);
+    if (kind == FieldKind::velocity)
+      return velocity.gradient(p, index);
+    if (kind == FieldKind::spin)
+      return spin.gradient(p, index);
+    if (kind == FieldKind::pressure)
+      return pressure.gradient(p);
+    return Tensor<1, dim>();
+  }
+
+  template <int dim>
+  Tensor<1, dim> ExpressionSolution<dim>::body_force(const Point<dim> &p) const
+  {
+    Tensor<1, dim> b;
+    for (unsigned int d = 0; d < dim; ++d)
+      b[d] = force.value(p, d);
+    return b;
+  }
+
+  template <int dim>
+  Tensor<1, 3> ExpressionSolution<dim>::body_couple(const Point<dim> &p) const
+  {
+    Tensor<1, 3> l;
+    for (unsigned int s = 0; s < this->n_spin; ++s)
+      l[dim == 2 ? 2 : s] = couple.value(p, s);
+    return l;
+  }
+
   template <int dim>
   std::unique_ptr<ExactSolution<dim>> create_exact_solution(const Parameters       &prm,
                                                             const FieldLayout<dim> &layout)
@@ -381,6 +470,8 @@ namespace micropolar
           return std::make_unique<PoiseuilleSolution<dim>>(prm, layout);
         case ExactSolutionKind::manufactured:
           return std::make_unique<ManufacturedSolution<dim>>(prm, layout);
+        case ExactSolutionKind::expressions:
+          return std::make_unique<ExpressionSolution<dim>>(prm, layout);
         default:
           return nullptr;
       }
@@ -388,6 +479,8 @@ namespace micropolar
 
   template class ExactSolution<2>;
   template class ExactSolution<3>;
+  template class ExpressionSolution<2>;
+  template class ExpressionSolution<3>;
   template class PoiseuilleSolution<2>;
   template class PoiseuilleSolution<3>;
   template class ManufacturedSolution<2>;

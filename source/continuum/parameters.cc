@@ -817,10 +817,27 @@ namespace micropolar
       prm.declare_entry("exact solution",
                         "none",
                         Patterns::Anything(),
-                        "none, poiseuille (model.md 4.1) or manufactured. "
-                        "When set, the body force, body couple and 'exact' "
-                        "boundary values come from it and errors are "
-                        "measured.");
+                        "none, poiseuille (model.md 4.1), manufactured, or expressions "
+                        "(the exact velocity, spin and pressure below, with the loads of "
+                        "subsection loads as their body force and couple). When set, the "
+                        "body force, body couple and 'exact' boundary values come from it "
+                        "and errors are measured.");
+      prm.declare_entry("exact velocity",
+                        "",
+                        Patterns::Anything(),
+                        "With exact solution = expressions: the velocity, dim expressions in "
+                        "x, y, z, t and the function constants, separated by ';'.");
+      prm.declare_entry("exact spin",
+                        "",
+                        Patterns::Anything(),
+                        "With exact solution = expressions: the spin (1 expression in 2D, 3 "
+                        "in 3D; empty: zero).");
+      prm.declare_entry("exact pressure",
+                        "",
+                        Patterns::Anything(),
+                        "With exact solution = expressions: the pressure (empty: zero); it "
+                        "is compared with the discrete one after both are shifted to zero "
+                        "mean.");
       prm.declare_entry("manufactured time profile",
                         "linear",
                         Patterns::Anything(),
@@ -848,7 +865,11 @@ namespace micropolar
                                                prm.get("exact solution"),
                                                {{"none", ExactSolutionKind::none},
                                                     {"poiseuille", ExactSolutionKind::poiseuille},
-                                                    {"manufactured", ExactSolutionKind::manufactured}});
+                                                    {"manufactured", ExactSolutionKind::manufactured},
+                                                    {"expressions", ExactSolutionKind::expressions}});
+    exact_velocity = trim(prm.get("exact velocity"));
+    exact_spin     = trim(prm.get("exact spin"));
+    exact_pressure = trim(prm.get("exact pressure"));
     convergence_cycles = get_count(prm, "verification/", "convergence cycles", 2, 12);
     {
       const std::string profile = prm.get("manufactured time profile");
@@ -975,6 +996,17 @@ namespace micropolar
     check("loads/body force", body_force, dimension);
     check("initial state/velocity", initial_velocity, dimension);
     check("initial state/pressure", initial_pressure, 1);
+    if (exact_solution == ExactSolutionKind::expressions)
+      {
+        require(!exact_velocity.empty(),
+                "verification/exact velocity",
+                "",
+                "the exact velocity with exact solution = expressions");
+        check("verification/exact velocity", exact_velocity, dimension);
+        check("verification/exact pressure", exact_pressure, 1);
+        if (spin)
+          check("verification/exact spin", exact_spin, n_spin);
+      }
     check(
       "angle of repose/acceleration initial velocity", acceleration_initial_velocity, dimension);
     if (spin)

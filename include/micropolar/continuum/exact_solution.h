@@ -4,6 +4,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <deal.II/base/function_parser.h>
+
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 
@@ -100,6 +102,28 @@ namespace micropolar
 
     double density, grain_radius, chi;
     bool   convective, micropolar, transient, sine_in_time;
+  };
+
+  /**
+   * An exact solution given by expressions of the parameter file
+   * (verification/exact velocity, spin, pressure) with the loads of the
+   * scene (loads/body force, body couple) as the force and couple that make
+   * it one: a user's manufactured solution, or a tutorial's (step-56 in
+   * benchmarks/stokes_vs_step56). Gradients by difference quotients.
+   */
+  template <int dim>
+  class ExpressionSolution : public ExactSolution<dim>
+  {
+  public:
+    ExpressionSolution(const Parameters &parameters, const FieldLayout<dim> &layout);
+    double         value(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> gradient(const Point<dim> &p, unsigned int component) const override;
+    Tensor<1, dim> body_force(const Point<dim> &p) const override;
+    Tensor<1, 3>   body_couple(const Point<dim> &p) const override;
+    void           set_time(double time) override;
+
+  private:
+    FunctionParser<dim> velocity, spin, pressure, force, couple;
   };
 
   template <int dim>

@@ -62,7 +62,8 @@ namespace micropolar
   {
     none,
     poiseuille,
-    manufactured
+    manufactured,
+    expressions ///< velocity, spin and pressure given as expressions
   };
 
   /// One pair of periodic boundaries: ids and the direction (0 = x, 1 = y, 2 = z).
@@ -273,6 +274,7 @@ namespace micropolar
     double            poiseuille_force          = 1.;
     bool              manufactured_sine_in_time = false;
     double            poiseuille_half_width     = 1.;
+    std::string       exact_velocity, exact_spin, exact_pressure; // expressions
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);
