@@ -44,7 +44,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 m = d["measures"]
 t = m["setup_time_s"] + m["assembly_time_s"] + m["solve_time_s"]
-print(f"micropolar,{sys.argv[2]},{d['n_dofs']},{t},{m['linear_iterations']}")
+print(f"micropolar,{sys.argv[2]},{int(d['n_dofs'])},{t},{m['linear_iterations']}")
 PY
 done
 cat "$here/stokes_vs_step22.csv"

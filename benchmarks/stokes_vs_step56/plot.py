@@ -23,7 +23,7 @@ for code, marker in [("step-56", "o"), ("micropolar", "s")]:
     left.loglog(n, [p[1] for p in points], marker=marker, label=code)
     right.semilogx(n, [p[2] for p in points], marker=marker, label=code)
     for p in points:
-        left.annotate(f"{p[1]:.2g} s", (p[0], p[1]), textcoords="offset points", xytext=(4, -10),
+        left.annotate(f"{p[1]:.3g} s", (p[0], p[1]), textcoords="offset points", xytext=(4, -10),
                       fontsize=8)
 left.set_xlabel("unknowns")
 left.set_ylabel("setup + assembly + solve [s], one thread")

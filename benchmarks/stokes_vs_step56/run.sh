@@ -55,7 +55,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 m = d["measures"]
 t = m["setup_time_s"] + m["assembly_time_s"] + m["solve_time_s"]
-print(f"micropolar,{sys.argv[2]},{d['n_dofs']},{t},{int(m['linear_iterations'])},"
+print(f"micropolar,{sys.argv[2]},{int(d['n_dofs'])},{t},{int(m['linear_iterations'])},"
       f"{m['velocity_l2_error']},{m['pressure_l2_error']}")
 PY
 done
