@@ -29,9 +29,12 @@ target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side
 # by side, a failure names the case).
-# The particle scenes run on two OpenMP threads: each takes both cores
-# (PROCESSORS 2), since two of them side by side would oversubscribe the
-# machine and OpenMP's barriers then spin.
+# The particle cases run on one OpenMP thread each (MICROPOLAR_TEST_THREADS:
+# their results do not depend on the thread count), so that ctest -j 2 runs
+# two side by side; two-thread runs side by side would oversubscribe the
+# machine, and OpenMP's barriers then spin (a 4x slow-down measured). The
+# regression scenes of the particle module keep their two threads and take
+# both cores (PROCESSORS 2).
 include(GoogleTest)
 foreach(_name kinematics laws parameters verification frictional lubrication time_stepper summary least_squares)
   gtest_discover_tests(test_${_name}
@@ -43,7 +46,7 @@ endforeach()
 gtest_discover_tests(test_particles
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "particles."
-  PROPERTIES TIMEOUT 1800 PROCESSORS 2
+  PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
   DISCOVERY_TIMEOUT 60)
 
 # Regression scenes (tests/regression/README.md): each runs the executable

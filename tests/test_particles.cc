@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -54,6 +55,11 @@ namespace
     read_parameter_file(handler, source_path(prm_file));
     set_entry(handler, "output/directory", "test_output/" + name);
     set_entry(handler, "output/progress", "false");
+    // ctest runs the particle cases on one thread each, side by side (the
+    // results do not depend on the thread count: SdpdScenes.SameResultWithOneAndTwoThreads);
+    // a case that sets the threads itself keeps them
+    if (const char *threads = std::getenv("MICROPOLAR_TEST_THREADS"))
+      set_entry(handler, "particles/threads", threads);
     for (const auto &[path, value] : changes)
       set_entry(handler, path, value);
     ParticleParameters prm;
