@@ -6,7 +6,7 @@ target_link_libraries(micropolar_test_support micropolar_continuum micropolar_co
 target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(micropolar_test_support)
 
-foreach(_name kinematics laws parameters verification frictional mpi_consistency time_stepper)
+foreach(_name kinematics laws parameters verification frictional mpi_consistency)
   add_executable(test_${_name} test_${_name}.cc)
   target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
   deal_ii_setup_target(test_${_name})
@@ -17,11 +17,10 @@ find_package(ZLIB REQUIRED) # to read back the compressed particle snapshots
 target_link_libraries(test_particles micropolar_test_support micropolar_particles micropolar_core GTest::gtest ZLIB::ZLIB)
 deal_ii_setup_target(test_particles)
 
-foreach(_name summary least_squares)
-  add_executable(test_${_name} test_${_name}.cc)
-  target_link_libraries(test_${_name} micropolar_core GTest::gtest GTest::gtest_main)
-  deal_ii_setup_target(test_${_name})
-endforeach()
+# the small pure-C++ tests of core and the time stepper in one executable
+add_executable(test_core test_summary.cc test_least_squares.cc test_time_stepper.cc)
+target_link_libraries(test_core micropolar_continuum micropolar_core GTest::gtest GTest::gtest_main)
+deal_ii_setup_target(test_core)
 
 add_executable(test_lubrication test_lubrication.cc)
 target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::gtest_main)
@@ -33,10 +32,9 @@ set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # their results do not depend on the thread count), so that ctest -j 2 runs
 # two side by side; two-thread runs side by side would oversubscribe the
 # machine, and OpenMP's barriers then spin (a 4x slow-down measured). The
-# regression scenes of the particle module keep their two threads and take
-# both cores (PROCESSORS 2).
+# regression scenes of the particle module set one thread in their files.
 include(GoogleTest)
-foreach(_name kinematics laws parameters verification frictional lubrication time_stepper summary least_squares)
+foreach(_name kinematics laws parameters verification frictional lubrication core)
   gtest_discover_tests(test_${_name}
     WORKING_DIRECTORY ${_work}
     TEST_PREFIX "${_name}."
@@ -63,9 +61,6 @@ foreach(_scene ${_regression_scenes})
                    ${CMAKE_CURRENT_SOURCE_DIR}/regression/expected/${_name}.json
            WORKING_DIRECTORY ${_work})
   set_tests_properties(regression.${_name} PROPERTIES TIMEOUT 900)
-  if(_name MATCHES "^sdpd_")
-    set_tests_properties(regression.${_name} PROPERTIES PROCESSORS 2)
-  endif()
 endforeach()
 
 # The same scene on 1 and 2 MPI ranks.
