@@ -23,3 +23,29 @@ scene() {
   } > "$out/$name.prm"
   "$exe" "$out/$name.prm"
 }
+
+# tutorial_source STEP: the path of deal.II's tutorial STEP.cc of the
+# installed version (libdeal.ii-doc is installed first if it is missing).
+tutorial_source() {
+  local file=/usr/share/doc/libdeal.ii-doc/examples/$1/$1.cc
+  if [ ! -f "$file" ]; then
+    { apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libdeal.ii-doc; } >&2
+  fi
+  echo "$file"
+}
+
+# build_tutorial STEP DIR: builds the (patched) DIR/STEP.cc in DIR/build,
+# Release, with a minimal CMakeLists.txt.
+build_tutorial() {
+  local step=$1 dir=$2
+  cat > "$dir/CMakeLists.txt" <<CMAKE
+cmake_minimum_required(VERSION 3.13.4)
+find_package(deal.II 9.4 REQUIRED)
+deal_ii_initialize_cached_variables()
+project(${step//-/} CXX)
+add_executable($step $step.cc)
+deal_ii_setup_target($step)
+CMAKE
+  cmake -S "$dir" -B "$dir/build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build "$dir/build" -j 2 > /dev/null
+}

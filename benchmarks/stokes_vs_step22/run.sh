@@ -11,10 +11,7 @@ out=$here/results
 rm -rf "$out"
 mkdir -p "$out/step-22"
 
-source_file=/usr/share/doc/libdeal.ii-doc/examples/step-22/step-22.cc
-if [ ! -f "$source_file" ]; then
-  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libdeal.ii-doc
-fi
+source_file=$(tutorial_source step-22)
 sed -e 's|triangulation.refine_global(4 - dim);|triangulation.refine_global(std::atoi(std::getenv("STEP22_REFINEMENTS")));|' \
     -e 's|refinement_cycle < 6;|refinement_cycle < 1;|' \
     -e 's|^        setup_dofs();|        const auto step22_start = std::chrono::steady_clock::now();\n        setup_dofs();|' \
@@ -22,16 +19,7 @@ sed -e 's|triangulation.refine_global(4 - dim);|triangulation.refine_global(std:
     -e 's|^        output_results(refinement_cycle);||' \
     -e '1i #include <chrono>\n#include <cstdlib>' \
     "$source_file" > "$out/step-22/step-22.cc"
-cat > "$out/step-22/CMakeLists.txt" <<'CMAKE'
-cmake_minimum_required(VERSION 3.13.4)
-find_package(deal.II 9.4 REQUIRED)
-deal_ii_initialize_cached_variables()
-project(step22 CXX)
-add_executable(step-22 step-22.cc)
-deal_ii_setup_target(step-22)
-CMAKE
-cmake -S "$out/step-22" -B "$out/step-22/build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$out/step-22/build" -j 2 > /dev/null
+build_tutorial step-22 "$out/step-22"
 
 echo "code,refinements,n_dofs,setup_assembly_solve_s,linear_iterations" > "$here/stokes_vs_step22.csv"
 for r in ${REFINEMENTS:-6 7}; do

@@ -15,10 +15,7 @@ out=$here/results
 rm -rf "$out"
 mkdir -p "$out/step-56"
 
-source_file=/usr/share/doc/libdeal.ii-doc/examples/step-56/step-56.cc
-if [ ! -f "$source_file" ]; then
-  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends libdeal.ii-doc
-fi
+source_file=$(tutorial_source step-56)
 sed -e 's|triangulation.refine_global(6 - dim);|triangulation.refine_global(std::atoi(std::getenv("STEP56_REFINEMENTS")));|' \
     -e 's|refinement_cycle < 3;|refinement_cycle < 1;|' \
     -e 's|^        setup_dofs();|        const auto step56_start = std::chrono::steady_clock::now();\n        setup_dofs();|' \
@@ -26,16 +23,7 @@ sed -e 's|triangulation.refine_global(6 - dim);|triangulation.refine_global(std:
     -e 's|^        output_results(refinement_cycle);||' \
     -e '1i #include <chrono>\n#include <cstdlib>' \
     "$source_file" > "$out/step-56/step-56.cc"
-cat > "$out/step-56/CMakeLists.txt" <<'CMAKE'
-cmake_minimum_required(VERSION 3.13.4)
-find_package(deal.II 9.4 REQUIRED)
-deal_ii_initialize_cached_variables()
-project(step56 CXX)
-add_executable(step-56 step-56.cc)
-deal_ii_setup_target(step-56)
-CMAKE
-cmake -S "$out/step-56" -B "$out/step-56/build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$out/step-56/build" -j 2 > /dev/null
+build_tutorial step-56 "$out/step-56"
 
 # one thread each: deal.II (TBB) and Trilinos alike
 export DEAL_II_NUM_THREADS=1 OMP_NUM_THREADS=1

@@ -1,6 +1,5 @@
 #include <micropolar/continuum/exact_solution.h>
 #include <micropolar/continuum/kinematics.h>
-#include <micropolar/core/parameter_file.h>
 
 #include <array>
 #include <cmath>
@@ -374,80 +373,46 @@ namespace micropolar
 
   // ---------------------------------------------------------------- expressions
 
-  namespace
-  {
-    /// Initializes @p f with the ';'-separated @p text (empty: zero).
-    template <int dim>
-    void initialize(FunctionParser<dim>                 &f,
-                    const std::string                   &text,
-                    const std::map<std::string, double> &constants)
-    {
-      auto parts = split_list(text, ';');
-      if (parts.empty())
-        parts.assign(f.n_components, "0");
-      f.initialize(FunctionParser<dim>::default_variable_names() + ",t", parts, constants, true);
-    }
-  } // namespace
-
   template <int dim>
   ExpressionSolution<dim>::ExpressionSolution(const Parameters &prm, const FieldLayout<dim> &layout)
       : ExactSolution<dim>(layout)
-      , velocity(dim)
-      , spin(std::max(1u, layout.n_components(FieldKind::spin)))
-      , pressure(1)
-      , force(dim)
-      , couple(std::max(1u, layout.n_components(FieldKind::spin)))
+      , solution(this->layout,
+                 prm.exact_velocity,
+                 prm.exact_spin,
+                 prm.function_constants,
+                 prm.exact_pressure)
+      , loads(this->layout, prm.body_force, prm.body_couple, prm.function_constants)
   {
-    initialize(velocity, prm.exact_velocity, prm.function_constants);
-    initialize(spin, this->n_spin > 0 ? prm.exact_spin : "", prm.function_constants);
-    initialize(pressure, prm.exact_pressure, prm.function_constants);
-    initialize(force, prm.body_force, prm.function_constants);
-    initialize(couple, this->n_spin > 0 ? prm.body_couple : "", prm.function_constants);
   }
 
   template <int dim>
   void ExpressionSolution<dim>::set_time(const double time)
   {
     ExactSolution<dim>::set_time(time);
-    for (auto *f : {&velocity, &spin, &pressure, &force, &couple})
-      f->set_time(time);
+    solution.set_time(time);
+    loads.set_time(time);
   }
 
   template <int dim>
   double ExpressionSolution<dim>::value(const Point<dim> &p, const unsigned int component) const
   {
-    const auto [kind, row] = this->component(component);
-    const unsigned int index = component - this->layout.first_component(kind);
-    if (kind == FieldKind::velocity)
-      return velocity.value(p, index);
-    if (kind == FieldKind::spin)
-      return spin.value(p, index);
-    if (kind == FieldKind::pressure)
-      return pressure.value(p);
-    return 0.;
+    return solution.value(p, component);
   }
 
   template <int dim>
   Tensor<1, dim> ExpressionSolution<dim>::gradient(const Point<dim>  &p,
                                                    const unsigned int component) const
   {
-    const auto [kind, row] = this->component(component);
-    const unsigned int index = component - this->layout.first_component(kind);
-    if (kind == FieldKind::velocity)
-      return velocity.gradient(p, index);
-    if (kind == FieldKind::spin)
-      return spin.gradient(p, index);
-    if (kind == FieldKind::pressure)
-      return pressure.gradient(p);
-    return Tensor<1, dim>();
+    return solution.gradient(p, component);
   }
 
   template <int dim>
   Tensor<1, dim> ExpressionSolution<dim>::body_force(const Point<dim> &p) const
   {
-    Tensor<1, dim> b;
+    const unsigned int v = this->layout.first_component(FieldKind::velocity);
+    Tensor<1, dim>     b;
     for (unsigned int d = 0; d < dim; ++d)
-      b[d] = force.value(p, d);
+      b[d] = loads.value(p, v + d);
     return b;
   }
 
@@ -455,8 +420,12 @@ namespace micropolar
   Tensor<1, 3> ExpressionSolution<dim>::body_couple(const Point<dim> &p) const
   {
     Tensor<1, 3> l;
-    for (unsigned int s = 0; s < this->n_spin; ++s)
-      l[dim == 2 ? 2 : s] = couple.value(p, s);
+    if (this->n_spin > 0)
+      {
+        const unsigned int w = this->layout.first_component(FieldKind::spin);
+        for (unsigned int s = 0; s < this->n_spin; ++s)
+          l[dim == 2 ? 2 : s] = loads.value(p, w + s);
+      }
     return l;
   }
 

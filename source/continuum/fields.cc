@@ -2,6 +2,7 @@
 
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
+#include <micropolar/core/parameter_file.h>
 
 #include <stdexcept>
 
@@ -191,6 +192,60 @@ namespace micropolar
     return names;
   }
 
+  template <int dim>
+  FieldExpressions<dim>::FieldExpressions(const FieldLayout<dim>              &layout,
+                                          const std::string                   &velocity,
+                                          const std::string                   &spin,
+                                          const std::map<std::string, double> &constants,
+                                          const std::string                   &pressure)
+      : Function<dim>(layout.n_components())
+      , layout(layout)
+  {
+    const std::string variables = FunctionParser<dim>::default_variable_names() + ",t";
+    for (const auto &[kind, text] :
+         {std::pair<FieldKind, std::string>{FieldKind::velocity, velocity},
+          {FieldKind::spin, spin},
+          {FieldKind::pressure, pressure}})
+      {
+        if (!layout.has(kind))
+          continue;
+        const unsigned int n     = layout.n_components(kind);
+        auto               parts = split_list(text, ';');
+        if (parts.empty())
+          parts.assign(n, "0"); // empty: the zero field
+        auto parser = std::make_unique<FunctionParser<dim>>(n);
+        parser->initialize(variables, parts, constants, true);
+        expressions[kind] = std::move(parser);
+      }
+  }
+
+  template <int dim>
+  void FieldExpressions<dim>::set_time(const double t)
+  {
+    Function<dim>::set_time(t);
+    for (auto &[kind, parser] : expressions)
+      parser->set_time(t);
+  }
+
+  template <int dim>
+  double FieldExpressions<dim>::value(const Point<dim> &p, const unsigned int c) const
+  {
+    const FieldKind kind = layout.kind_of_component(c);
+    const auto      it   = expressions.find(kind);
+    return it == expressions.end() ? 0. : it->second->value(p, c - layout.first_component(kind));
+  }
+
+  template <int dim>
+  Tensor<1, dim> FieldExpressions<dim>::gradient(const Point<dim> &p, const unsigned int c) const
+  {
+    const FieldKind kind = layout.kind_of_component(c);
+    const auto      it   = expressions.find(kind);
+    return it == expressions.end() ? Tensor<1, dim>()
+                                   : it->second->gradient(p, c - layout.first_component(kind));
+  }
+
   template class FieldLayout<2>;
   template class FieldLayout<3>;
+  template class FieldExpressions<2>;
+  template class FieldExpressions<3>;
 } // namespace micropolar

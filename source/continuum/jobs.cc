@@ -1,4 +1,3 @@
-#include <deal.II/base/function_parser.h>
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/utilities.h>
 
@@ -84,16 +83,13 @@ namespace micropolar
     template <int dim>
     Tensor<1, dim> body_force_at_origin(const Parameters &prm)
     {
-      FunctionParser<dim> force(dim);
-      auto                parts = split_list(prm.body_force, ';');
-      if (parts.empty())
-        parts.assign(dim, "0");
-      force.initialize(
-        FunctionParser<dim>::default_variable_names() + ",t", parts, prm.function_constants, true);
-      force.set_time(prm.end_time);
-      Tensor<1, dim> b;
+      const auto            layout = FieldLayout<dim>::incompressible_micropolar(prm);
+      FieldExpressions<dim> loads(layout, prm.body_force, prm.body_couple, prm.function_constants);
+      loads.set_time(prm.end_time);
+      const unsigned int v = layout.first_component(FieldKind::velocity);
+      Tensor<1, dim>     b;
       for (unsigned int d = 0; d < dim; ++d)
-        b[d] = force.value(Point<dim>(), d);
+        b[d] = loads.value(Point<dim>(), v + d);
       return b;
     }
 

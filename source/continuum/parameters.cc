@@ -867,9 +867,9 @@ namespace micropolar
                                                     {"poiseuille", ExactSolutionKind::poiseuille},
                                                     {"manufactured", ExactSolutionKind::manufactured},
                                                     {"expressions", ExactSolutionKind::expressions}});
-    exact_velocity = trim(prm.get("exact velocity"));
-    exact_spin     = trim(prm.get("exact spin"));
-    exact_pressure = trim(prm.get("exact pressure"));
+    exact_velocity     = trim(prm.get("exact velocity"));
+    exact_spin         = trim(prm.get("exact spin"));
+    exact_pressure     = trim(prm.get("exact pressure"));
     convergence_cycles = get_count(prm, "verification/", "convergence cycles", 2, 12);
     {
       const std::string profile = prm.get("manufactured time profile");

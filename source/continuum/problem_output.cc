@@ -283,37 +283,8 @@ namespace micropolar
     exact_solution->set_time(current_time);
     const QGauss<dim> quadrature(fe->degree + 2);
 
-    // the pressure level is free (or pinned at one point): the discrete
-    // pressure is compared after a shift to the mean of the exact one
-    double exact_mean = 0., volume = 0.;
-    {
-      FEValues<dim> fe_values(*fe, quadrature, update_quadrature_points | update_JxW_values);
-      for (const auto &cell : dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            fe_values.reinit(cell);
-            for (unsigned int q = 0; q < quadrature.size(); ++q)
-              {
-                exact_mean += exact_solution->value(fe_values.quadrature_point(q),
-                                                    pressure_component) *
-                              fe_values.JxW(q);
-                volume += fe_values.JxW(q);
-              }
-          }
-      exact_mean = Utilities::MPI::sum(exact_mean, mpi_communicator) /
-                   Utilities::MPI::sum(volume, mpi_communicator);
-    }
-    TrilinosWrappers::MPI::BlockVector shifted(owned_partitioning, mpi_communicator);
-    shifted = solution;
-    const double mean_pressure =
-      VectorTools::compute_mean_value(dof_handler, quadrature, solution, pressure_component);
-    shifted.block(layout.field(FieldKind::pressure).block).add(exact_mean - mean_pressure);
-    TrilinosWrappers::MPI::BlockVector ghosted(
-      owned_partitioning, relevant_partitioning, mpi_communicator);
-    ghosted = shifted;
     TrilinosWrappers::MPI::BlockVector zero(
       owned_partitioning, relevant_partitioning, mpi_communicator);
-
     Vector<double> cellwise(triangulation.n_active_cells());
     auto           norm = [&](const TrilinosWrappers::MPI::BlockVector &u,
                     const unsigned int                        first,
@@ -330,6 +301,22 @@ namespace micropolar
       return std::make_pair(first, first + layout.n_components(kind));
     };
     const auto v = range(FieldKind::velocity), p = range(FieldKind::pressure);
+
+    // the pressure level is free (or pinned at one point): the discrete
+    // pressure is compared after a shift to the mean of the exact one
+    // (deal.II 9.4 integrates exact minus discrete for the 'mean' norm, so
+    // against the zero vector it is the integral of the exact pressure)
+    const double exact_mean =
+      norm(zero, p.first, p.second, VectorTools::mean) / GridTools::volume(triangulation);
+    TrilinosWrappers::MPI::BlockVector shifted(owned_partitioning, mpi_communicator);
+    shifted = solution;
+    const double mean_pressure =
+      VectorTools::compute_mean_value(dof_handler, quadrature, solution, pressure_component);
+    shifted.block(layout.field(FieldKind::pressure).block).add(exact_mean - mean_pressure);
+    TrilinosWrappers::MPI::BlockVector ghosted(
+      owned_partitioning, relevant_partitioning, mpi_communicator);
+    ghosted = shifted;
+
     errors.velocity_l2      = norm(ghosted, v.first, v.second, VectorTools::L2_norm);
     errors.velocity_h1      = norm(ghosted, v.first, v.second, VectorTools::H1_seminorm);
     errors.pressure_l2      = norm(ghosted, p.first, p.second, VectorTools::L2_norm);

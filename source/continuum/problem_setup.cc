@@ -1,4 +1,3 @@
-#include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -18,63 +17,6 @@
 
 namespace micropolar
 {
-  namespace
-  {
-    /**
-     * A function with all components of the scene's fields, built from
-     * parsed expressions for the velocity, the spin and the pressure; a
-     * field without an expression (or an empty one) is zero.
-     */
-    template <int dim>
-    class FieldExpressions : public Function<dim>
-    {
-    public:
-      FieldExpressions(const FieldLayout<dim>              &layout,
-                       const std::string                   &velocity,
-                       const std::string                   &spin,
-                       const std::map<std::string, double> &constants,
-                       const std::string                   &pressure = "")
-          : Function<dim>(layout.n_components())
-          , layout(layout)
-      {
-        const std::string variables = FunctionParser<dim>::default_variable_names() + ",t";
-        for (const auto &[kind, text] :
-             {std::pair<FieldKind, std::string>{FieldKind::velocity, velocity},
-              {FieldKind::spin, spin},
-              {FieldKind::pressure, pressure}})
-          {
-            if (!layout.has(kind))
-              continue;
-            const unsigned int n     = layout.n_components(kind);
-            auto               parts = split_list(text, ';');
-            if (parts.empty())
-              parts.assign(n, "0"); // empty: the zero field
-            auto parser = std::make_unique<FunctionParser<dim>>(n);
-            parser->initialize(variables, parts, constants, true);
-            expressions[kind] = std::move(parser);
-          }
-      }
-
-      void set_time(const double t) override
-      {
-        Function<dim>::set_time(t);
-        for (auto &[kind, parser] : expressions)
-          parser->set_time(t);
-      }
-
-      double value(const Point<dim> &p, const unsigned int c) const override
-      {
-        const FieldKind kind = layout.kind_of_component(c);
-        const auto      it   = expressions.find(kind);
-        return it == expressions.end() ? 0.
-                                       : it->second->value(p, c - layout.first_component(kind));
-      }
-
-    private:
-      const FieldLayout<dim>                                   &layout;
-      std::map<FieldKind, std::unique_ptr<FunctionParser<dim>>> expressions;
-    };
-  } // namespace
 
   template <int dim>
   MicropolarProblem<dim>::MicropolarProblem(const Parameters &parameters, MPI_Comm communicator)

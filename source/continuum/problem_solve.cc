@@ -367,7 +367,6 @@ namespace micropolar
                 return TimeStepper::Attempt{r.converged, r.reason};
               },
               [&](const double t, const double dt, const std::string &reason) {
-                ++stats.step_cuts;
                 pcout << "step " << stepper.steps() + 1 << " at t = " << t << " (dt = " << dt
                       << ") failed: " << reason
                       << "; retrying with dt = " << dt * prm.step_cut_factor << std::endl;
@@ -442,8 +441,9 @@ namespace micropolar
             if (step % 20 == 0)
               write_csv();
           }
-        stats.steps    = stepper.steps();
-        stats.warnings = stepper.warnings();
+        stats.steps     = stepper.steps();
+        stats.step_cuts = stepper.total_cuts();
+        stats.warnings  = stepper.warnings();
         for (const auto &warning : stats.warnings)
           pcout << "warning: " << warning << std::endl;
       }

@@ -1,10 +1,9 @@
 #pragma once
 
 #include <deal.II/base/function.h>
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
-
-#include <deal.II/base/function_parser.h>
 
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
@@ -109,7 +108,8 @@ namespace micropolar
    * (verification/exact velocity, spin, pressure) with the loads of the
    * scene (loads/body force, body couple) as the force and couple that make
    * it one: a user's manufactured solution, or a tutorial's (step-56 in
-   * benchmarks/stokes_vs_step56). Gradients by difference quotients.
+   * benchmarks/stokes_vs_step56). Both are FieldExpressions; gradients by
+   * difference quotients.
    */
   template <int dim>
   class ExpressionSolution : public ExactSolution<dim>
@@ -123,7 +123,7 @@ namespace micropolar
     void           set_time(double time) override;
 
   private:
-    FunctionParser<dim> velocity, spin, pressure, force, couple;
+    FieldExpressions<dim> solution, loads;
   };
 
   template <int dim>

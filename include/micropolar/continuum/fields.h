@@ -1,9 +1,12 @@
 #pragma once
 
+#include <deal.II/base/function.h>
+#include <deal.II/base/function_parser.h>
 #include <deal.II/fe/component_mask.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/numerics/data_component_interpretation.h>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -112,5 +115,34 @@ namespace micropolar
   private:
     std::vector<FieldDeclaration> declared;
     std::vector<unsigned int>     first; // first component of each declared field
+  };
+
+  /**
+   * A function with all components of a scene's fields, from parsed
+   * expressions (';'-separated, in x, y, z, t and the function constants)
+   * for the velocity, the spin and the pressure; a field without an
+   * expression (or with an empty one) is zero, a field the layout does not
+   * have is left out. It serves the loads, the initial state, the
+   * prescribed boundary values and the exact solutions given by
+   * expressions. Gradients by difference quotients (FunctionParser).
+   */
+  template <int dim>
+  class FieldExpressions : public Function<dim>
+  {
+  public:
+    /// @p layout must outlive this function.
+    FieldExpressions(const FieldLayout<dim>              &layout,
+                     const std::string                   &velocity,
+                     const std::string                   &spin,
+                     const std::map<std::string, double> &constants,
+                     const std::string                   &pressure = "");
+
+    void           set_time(double t) override;
+    double         value(const Point<dim> &p, unsigned int c) const override;
+    Tensor<1, dim> gradient(const Point<dim> &p, unsigned int c) const override;
+
+  private:
+    const FieldLayout<dim>                                   &layout;
+    std::map<FieldKind, std::unique_ptr<FunctionParser<dim>>> expressions;
   };
 } // namespace micropolar
