@@ -229,3 +229,18 @@ TEST(ModuleOf, CommentsAndNesting)
   EXPECT_EQ(module_of_text("commented_out", "# set module = particles\n"), "continuum");
   EXPECT_EQ(module_of_text("none", "set dimension = 2\n"), "continuum");
 }
+
+// An exact solution by expressions needs its velocity, with one expression
+// per component.
+TEST(BadInput, ExactSolutionByExpressions)
+{
+  expect_rejected("exact_missing",
+                  "subsection verification\n set exact solution = expressions\nend",
+                  "verification/exact velocity",
+                  "the exact velocity with exact solution = expressions");
+  expect_rejected("exact_components",
+                  "subsection verification\n set exact solution = expressions\n"
+                  " set exact velocity = y\nend",
+                  "verification/exact velocity",
+                  "2 expressions separated by ';'");
+}

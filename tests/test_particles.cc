@@ -654,9 +654,10 @@ namespace
    * phi_h is the solid fraction of the hydrodynamic radius R - 0.4
    * spacings (doc/sdpd.md: the no-slip surface of a body of frozen members
    * lies 0.39 (2D) to 0.43 (3D) spacings inside the members' radius). The
-   * band is the spread of that correction (2 % in 2D, 4 % in 3D) plus the
-   * statistical error of one run's increment eta_r - 1, which is only 8 %
-   * of eta (several %); measured 2.02 (2D) and 2.34 (3D). The earlier band
+   * band is the spread of that correction (it changes phi_h by 2 % in 2D,
+   * 5 % in 3D) plus the statistical error of one run's increment eta_r - 1,
+   * which is only 8 % of eta (not measured separately); measured 2.02 (2D)
+   * and 2.34 (3D). The earlier band
    * (eta_r within 10 % of 1 + 2 phi) admitted any intrinsic viscosity from
    * 0 to 4.
    */

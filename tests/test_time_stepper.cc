@@ -39,7 +39,8 @@ TEST(TimeStepper, VariableStepBdf2IsExactForQuadratics)
     {
       const auto   c  = stepper.coefficients(dt);
       const double t1 = stepper.time() + dt, t0 = stepper.time(), tm = stepper.time() - 0.1;
-      auto         u = [](const double t) { return t * t + 3. * t; };
+      // u(t_{n-1}) = u(0) is not zero, so every coefficient counts
+      auto u = [](const double t) { return t * t + 3. * t + 1.; };
       EXPECT_NEAR((c[0] * u(t1) + c[1] * u(t0) + c[2] * u(tm)) / dt, 2. * t1 + 3., 1e-12)
         << "dt = " << dt;
     }
