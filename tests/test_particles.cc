@@ -587,7 +587,7 @@ TEST(SdpdScenes, SnapshotsForParaView)
   const unsigned int n = 32 * 32; // the box of the scene, spacing 1, no walls
   EXPECT_NE(vtu.find("NumberOfPoints=\"" + std::to_string(n) + "\""), std::string::npos);
   // written by DataOutBase: compressed binary, about 30 bytes per particle
-  // (the hand-written ASCII file took about 100)
+  // (the hand-written ASCII file took 73 for these 1024 particles)
   EXPECT_NE(vtu.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
   EXPECT_LT(vtu.size(), 40u * n);
   // the kind array: 1 for the disk's members, 0 for the fluid
