@@ -1,6 +1,7 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/vector.h>
 
@@ -8,7 +9,10 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -104,12 +108,51 @@ namespace micropolar
         }
     }
 
+    /**
+     * The coarse cells of a subdivided generator, counted from its
+     * repetitions before anything is built (a mesh of 1e10 cells would
+     * exhaust the memory while being checked); 0 for other generators.
+     */
+    double generator_coarse_cells(const Parameters &p, const unsigned int dim)
+    {
+      const auto arguments = split_list(p.generator_arguments, ':');
+      if (arguments.empty())
+        return 0.;
+      double cells = 1.;
+      if (p.generator_name == "subdivided_hyper_rectangle")
+        {
+          const auto repetitions = split_list(arguments[0], ',');
+          if (repetitions.size() != dim)
+            return 0.;
+          for (const auto &r : repetitions)
+            cells *= parse_number(r, "geometry/generator arguments");
+          return cells;
+        }
+      if (p.generator_name == "subdivided_hyper_cube")
+        return std::pow(parse_number(arguments[0], "geometry/generator arguments"), dim);
+      return 0.;
+    }
+
+    /// What the parameter check learns from the coarse mesh.
+    struct CoarseMesh
+    {
+      std::set<types::boundary_id> boundary_ids;
+      double                       n_cells = 0.;
+    };
+
     template <int dim>
-    std::set<types::boundary_id> mesh_boundary_ids(const Parameters &p)
+    CoarseMesh check_coarse_mesh(const Parameters &p)
     {
       Triangulation<dim> tria;
       if (p.mesh_source == "generator")
         {
+          const double cells = generator_coarse_cells(p, dim);
+          require(cells <= p.max_unknowns,
+                  "geometry/generator arguments",
+                  p.generator_arguments,
+                  "repetitions giving at most discretization/max unknowns = " +
+                    std::to_string(p.max_unknowns) + " coarse cells (these give " + to_text(cells) +
+                    ")");
           try
             {
               GridGenerator::generate_from_name_and_arguments(
@@ -163,7 +206,70 @@ namespace micropolar
       require(
         tria.n_active_cells() > 0, "geometry", p.mesh_source, "a mesh with at least one cell");
       const auto ids = tria.get_boundary_ids();
-      return {ids.begin(), ids.end()};
+      CoarseMesh mesh;
+      mesh.boundary_ids = {ids.begin(), ids.end()};
+      mesh.n_cells      = tria.n_active_cells();
+
+      // every face of a periodic boundary must have its partner
+      for (const auto &pair : p.periodic_pairs)
+        {
+          if (mesh.boundary_ids.count(pair.first) == 0 || mesh.boundary_ids.count(pair.second) == 0)
+            continue; // reported by the caller, with the ids of the mesh
+          unsigned int n_first = 0, n_second = 0;
+          for (const auto &face : tria.active_face_iterators())
+            if (face->at_boundary())
+              {
+                n_first += face->boundary_id() == pair.first;
+                n_second += face->boundary_id() == pair.second;
+              }
+          std::vector<GridTools::PeriodicFacePair<typename Triangulation<dim>::cell_iterator>>
+                            matched;
+          const std::string item = std::to_string(pair.first) + ":" + std::to_string(pair.second) +
+                                   ":" + "xyz"[pair.direction];
+          bool ok = n_first == n_second;
+          try
+            {
+              if (ok)
+                GridTools::collect_periodic_faces(
+                  tria, pair.first, pair.second, pair.direction, matched);
+            }
+          catch (...)
+            {
+              ok = false;
+            }
+          require(ok && matched.size() == n_first,
+                  "boundary conditions/periodic",
+                  item,
+                  "two boundaries whose faces match one to one after a translation along the "
+                  "given direction (boundary " +
+                    std::to_string(pair.first) + " has " + std::to_string(n_first) +
+                    " faces, boundary " + std::to_string(pair.second) + " has " +
+                    std::to_string(n_second) + ", " + std::to_string(matched.size()) +
+                    " pairs match along " + "xyz"[pair.direction] + ")");
+        }
+
+      // the profile line must lie in the domain (the coarse cells cover it)
+      for (unsigned int k = 0; k < p.profile_points; ++k)
+        {
+          Point<dim> x;
+          for (unsigned int d = 0; d < dim; ++d)
+            x[d] = p.profile_start[d] +
+                   (p.profile_end[d] - p.profile_start[d]) * k / (p.profile_points - 1.);
+          bool inside = false;
+          for (const auto &cell : tria.active_cell_iterators())
+            if (cell->point_inside(x))
+              {
+                inside = true;
+                break;
+              }
+          std::ostringstream where;
+          where << x;
+          require(inside,
+                  "output/profile",
+                  where.str(),
+                  "points inside the mesh (point " + std::to_string(k) + " of the line is not)");
+        }
+      return mesh;
     }
   } // namespace
 
@@ -195,12 +301,18 @@ namespace micropolar
   {
     prm.enter_subsection("scene");
     scene_name = prm.get("name");
-    job        = select<Job>("scene/job",
+    require(std::none_of(scene_name.begin(),
+                         scene_name.end(),
+                         [](const char c) { return std::iscntrl(static_cast<unsigned char>(c)); }),
+            "scene/name",
+            "(a name with control characters)",
+            "a name without control characters");
+    job  = select<Job>("scene/job",
                       prm.get("job"),
                       {{"run", Job::run},
-                              {"convergence study", Job::convergence_study},
-                              {"angle of repose", Job::angle_of_repose}});
-    spin       = prm.get_bool("spin");
+                        {"convergence study", Job::convergence_study},
+                        {"angle of repose", Job::angle_of_repose}});
+    spin = prm.get_bool("spin");
     prm.leave_subsection();
   }
 
@@ -260,6 +372,12 @@ namespace micropolar
                       Patterns::Anything(),
                       "Polynomial degree k >= 1 of the pressure; velocity and "
                       "spin use k+1 (Taylor-Hood).");
+    prm.declare_entry("max unknowns",
+                      "20000000",
+                      Patterns::Anything(),
+                      "Largest problem accepted: a scene whose finest mesh has more unknowns "
+                      "(estimated at parse time from the coarse mesh and the refinements) is "
+                      "refused (about 1 kB of memory per unknown).");
     prm.leave_subsection();
   }
 
@@ -267,6 +385,7 @@ namespace micropolar
   {
     prm.enter_subsection("discretization");
     pressure_degree = get_count(prm, "discretization/", "pressure degree", 1, 4);
+    max_unknowns    = get_count(prm, "discretization/", "max unknowns", 1, 100000000000UL);
     prm.leave_subsection();
   }
 
@@ -378,6 +497,10 @@ namespace micropolar
                 item,
                 allowed);
         pair.direction = directions.find(parts[2][0]);
+        require(pair.first != pair.second,
+                "boundary conditions/periodic",
+                item,
+                "two different boundary ids (a boundary cannot be its own partner)");
         periodic_pairs.push_back(pair);
       }
     velocity_conditions =
@@ -442,14 +565,16 @@ namespace micropolar
                 "loads/function constants",
                 c,
                 "a list of name=value separated by commas");
-        try
-          {
-            function_constants[trim(c.substr(0, eq))] = std::stod(c.substr(eq + 1));
-          }
-        catch (const std::exception &)
-          {
-            throw InputError("loads/function constants", c, "name=number");
-          }
+        const std::string name = trim(c.substr(0, eq));
+        require(!name.empty() && (std::isalpha(name[0]) || name[0] == '_') &&
+                  std::all_of(name.begin(),
+                              name.end(),
+                              [](const char ch) { return std::isalnum(ch) || ch == '_'; }),
+                "loads/function constants",
+                c,
+                "name=number with a name of letters, digits and '_'");
+        function_constants[name] =
+          parse_number(c.substr(eq + 1), "loads/function constants (" + name + ")");
       }
     prm.leave_subsection();
   }
@@ -498,6 +623,11 @@ namespace micropolar
                         "step before the run stops (0..20).");
       prm.declare_entry(
         "step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
+      prm.declare_entry("max steps",
+                        "1000000",
+                        Patterns::Anything(),
+                        "Most steps a run may take (end time / time step); a scene with more "
+                        "is refused at parse time.");
     }
     prm.leave_subsection();
   }
@@ -513,6 +643,7 @@ namespace micropolar
     end_time        = get_positive(prm, "time stepping/", "end time");
     max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
     step_cut_factor = get_fraction(prm, "time stepping/", "step cut factor");
+    max_steps       = get_count(prm, "time stepping/", "max steps", 1, 1000000000);
     prm.leave_subsection();
   }
 
@@ -608,6 +739,11 @@ namespace micropolar
                         Patterns::Anything(),
                         "Write fields every n steps (0: final state only).");
       prm.declare_entry("progress", "true", Patterns::Bool(), "Print a progress line per step.");
+      prm.declare_entry("max output files",
+                        "100000",
+                        Patterns::Anything(),
+                        "Most files a run may write; a scene that would write more is "
+                        "refused at parse time.");
       prm.declare_entry("profile",
                         "",
                         Patterns::Anything(),
@@ -630,6 +766,7 @@ namespace micropolar
     replace_existing_output = prm.get_bool("replace existing output");
     write_vtu               = prm.get_bool("vtu");
     vtu_interval            = get_count(prm, "output/", "vtu interval", 0, 1000000);
+    max_output_files        = get_count(prm, "output/", "max output files", 1, 100000000);
     progress                = prm.get_bool("progress");
     print_timings           = prm.get_bool("print timings");
     profile_points          = 0;
@@ -646,25 +783,9 @@ namespace micropolar
             const auto coordinates = split_list(parts[k], ',');
             require(coordinates.size() == dimension, "output/profile", profile, allowed);
             for (const auto &c : coordinates)
-              try
-                {
-                  (k == 0 ? profile_start : profile_end).push_back(std::stod(c));
-                }
-              catch (const std::exception &)
-                {
-                  throw InputError("output/profile", profile, allowed);
-                }
+              (k == 0 ? profile_start : profile_end).push_back(parse_number(c, "output/profile"));
           }
-        int n = 0;
-        try
-          {
-            n = std::stoi(parts[2]);
-          }
-        catch (const std::exception &)
-          {
-          }
-        require(n >= 2 && n <= 100000, "output/profile", profile, allowed);
-        profile_points = n;
+        profile_points = parse_count(parts[2], "output/profile (points)", 2, 100000);
       }
     prm.leave_subsection();
   }
@@ -791,10 +912,20 @@ namespace micropolar
               "angle of repose/sweep",
               sweep,
               allowed);
+      require((last - first) / step <= 1000,
+              "angle of repose/sweep",
+              sweep,
+              "at most 1000 angles ((last - first) / step <= 1000)");
       angle_sweep.clear();
-      for (double angle = first; angle <= last + 1e-9 * step; angle += step)
-        angle_sweep.push_back(angle);
-      angle_tolerance   = get_positive(prm, "angle of repose/", "tolerance");
+      for (unsigned int k = 0; first + k * step <= last + 1e-9 * step; ++k)
+        angle_sweep.push_back(first + k * step);
+      angle_tolerance = get_positive(prm, "angle of repose/", "tolerance");
+      // the bisection halves the bracket of one sweep step: at most 40 runs
+      require(angle_tolerance >= step * std::pow(2., -40.),
+              "angle of repose/tolerance",
+              prm.get("tolerance"),
+              "a tolerance of at least sweep step / 2^40 = " + to_text(step * std::pow(2., -40.)) +
+                " deg (at most 40 bisection runs)");
       flowing_threshold = get_positive(prm, "angle of repose/", "flowing threshold");
       acceleration_angle_offset =
         get_positive(prm, "angle of repose/", "acceleration angle offset");
@@ -1020,8 +1151,54 @@ namespace micropolar
 
   void Parameters::check_mesh()
   {
-    const std::set<types::boundary_id> ids =
-      dimension == 2 ? mesh_boundary_ids<2>(*this) : mesh_boundary_ids<3>(*this);
+    const CoarseMesh mesh =
+      dimension == 2 ? check_coarse_mesh<2>(*this) : check_coarse_mesh<3>(*this);
+    const std::set<types::boundary_id> &ids = mesh.boundary_ids;
+
+    // the size of the scene, before anything is built: cells of the finest
+    // mesh, unknowns (Taylor-Hood Q(k+1)-Q(k), spin as the velocity), steps
+    // and files; each is refused above its limit entry
+    {
+      const unsigned int finest =
+        global_refinements + (job == Job::convergence_study ? convergence_cycles - 1 : 0);
+      const double cells          = mesh.n_cells * std::pow(2., double(dimension * finest));
+      const double velocity_nodes = std::pow(pressure_degree + 1., double(dimension));
+      const double unknowns       = cells * ((dimension + n_spin_components()) * velocity_nodes +
+                                       std::pow(double(pressure_degree), double(dimension)));
+      require(unknowns <= max_unknowns,
+              "geometry/global refinements",
+              std::to_string(global_refinements),
+              "a mesh of at most discretization/max unknowns = " + std::to_string(max_unknowns) +
+                " unknowns (this one has about " + to_text(unknowns) + " on " + to_text(cells) +
+                " cells; about 1 kB of memory each: raise 'max unknowns' if the machine has it)");
+    }
+    {
+      auto steps_of = [&](const TimeScheme scheme, const double dt, const double end) {
+        return scheme == TimeScheme::steady ? 1. : std::ceil(end / dt - 1e-9);
+      };
+      const double steps = steps_of(time_scheme, time_step, end_time);
+      require(steps <= max_steps,
+              "time stepping/time step",
+              to_text(time_step),
+              "a step giving at most time stepping/max steps = " + std::to_string(max_steps) +
+                " steps to the end time " + to_text(end_time) + " (this one gives " +
+                to_text(steps) + ")");
+      if (job == Job::angle_of_repose)
+        require(steps_of(acceleration_time_scheme, acceleration_time_step, acceleration_end_time) <=
+                  max_steps,
+                "angle of repose/acceleration time step",
+                to_text(acceleration_time_step),
+                "a step giving at most time stepping/max steps = " + std::to_string(max_steps) +
+                  " steps");
+      const double outputs = !write_vtu ? 1. : (vtu_interval == 0 ? 1. : steps / vtu_interval + 1.);
+      const double files   = outputs * (2. + (profile_points > 0 ? 1. : 0.)) + 4.;
+      require(files <= max_output_files,
+              "output/vtu interval",
+              std::to_string(vtu_interval),
+              "an interval writing at most output/max output files = " +
+                std::to_string(max_output_files) + " files (this one writes about " +
+                to_text(files) + ")");
+    }
     auto exists = [&](const types::boundary_id id, const std::string &where) {
       std::string present;
       for (const auto i : ids)

@@ -1,6 +1,7 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -107,6 +108,36 @@ namespace micropolar
 
   namespace
   {
+    /// InputError unless @p file is a readable regular file (not a folder,
+    /// not a device such as /dev/null).
+    void require_regular_file(const std::filesystem::path &file, const std::string &allowed)
+    {
+      std::error_code error;
+      require(std::filesystem::is_regular_file(file, error) && std::ifstream(file).good(),
+              "parameter file",
+              file.string(),
+              allowed);
+    }
+
+    /// @p line without its comment (deal.II's syntax: from an unescaped '#').
+    std::string strip_comment(const std::string &line)
+    {
+      std::string uncommented;
+      for (std::size_t i = 0; i < line.size(); ++i)
+        {
+          if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '#')
+            {
+              uncommented += '#';
+              ++i;
+              continue;
+            }
+          if (line[i] == '#')
+            break;
+          uncommented += line[i];
+        }
+      return uncommented;
+    }
+
     /// Where a line of an expanded parameter file came from.
     struct LineOrigin
     {
@@ -136,6 +167,18 @@ namespace micropolar
             stripped.size() > 7 && (stripped[7] == ' ' || stripped[7] == '\t');
           if (!is_include)
             {
+              // a file name given relative to the file that names it
+              // ('set mesh file = ...') is made absolute here, where that
+              // file is known: an included scene finds its own mesh
+              const std::string entry = trim(strip_comment(stripped));
+              const auto        eq    = entry.find('=');
+              if (entry.rfind("set", 0) == 0 && eq != std::string::npos &&
+                  trim(entry.substr(3, eq - 3)) == "mesh file")
+                {
+                  const std::string value = trim(entry.substr(eq + 1));
+                  if (!value.empty() && std::filesystem::path(value).is_relative())
+                    line = "set mesh file = " + (file.parent_path() / value).string();
+                }
               text += line + '\n';
               origins.push_back({file.string(), number});
               continue;
@@ -145,10 +188,8 @@ namespace micropolar
                                                    ? std::filesystem::path(name)
                                                    : file.parent_path() / name;
           const std::string           where    = file.string() + ", line " + std::to_string(number);
-          require(std::ifstream(included).good(),
-                  "parameter file",
-                  name,
-                  "an existing, readable file (included from " + where + ")");
+          require_regular_file(included,
+                               "an existing, readable file (included from " + where + ")");
           require(depth < 16,
                   "parameter file",
                   name,
@@ -160,16 +201,54 @@ namespace micropolar
 
   void read_parameter_file(ParameterHandler &prm, const std::string &file_name)
   {
-    {
-      std::ifstream in(file_name);
-      require(
-        static_cast<bool>(in), "parameter file", file_name, "an existing, readable parameter file");
-    }
+    require_regular_file(file_name, "an existing, readable parameter file");
     // 'include' lines are resolved relative to the folder of the file that
     // has them; messages name the file and line of the original text
     std::string             text;
     std::vector<LineOrigin> origins;
     expand_includes(std::filesystem::absolute(file_name), text, origins, 0);
+    {
+      // an empty file (or one of comments only) would run the built-in
+      // defaults: a scene must set something
+      std::istringstream lines(text);
+      std::string        line;
+      bool               has_entry = false;
+      while (!has_entry && std::getline(lines, line))
+        has_entry = !trim(strip_comment(line)).empty();
+      require(has_entry,
+              "parameter file",
+              file_name,
+              "a parameter file with at least one 'set' or 'subsection' line (it is empty or "
+              "holds only comments)");
+    }
+    {
+      // 'subsection' and 'end' must pair up; deal.II's own message names
+      // neither the file nor the line
+      std::istringstream        lines(text);
+      std::string               line;
+      std::vector<unsigned int> open;
+      for (unsigned int n = 0; std::getline(lines, line); ++n)
+        {
+          const std::string t = trim(strip_comment(line));
+          if (t.rfind("subsection", 0) == 0 && (t.size() == 10 || std::isspace(t[10])))
+            open.push_back(n);
+          else if (t == "end")
+            {
+              require(!open.empty(),
+                      "parameter file",
+                      origins[n].file + ", line " + std::to_string(origins[n].line),
+                      "an 'end' that closes a 'subsection' (this one closes none)");
+              open.pop_back();
+            }
+        }
+      if (!open.empty())
+        {
+          const LineOrigin &o = origins[open.back()];
+          throw InputError("parameter file",
+                           o.file + ", line " + std::to_string(o.line),
+                           "a 'subsection' closed by an 'end' (this one is never closed)");
+        }
+    }
     try
       {
         prm.parse_input_from_string(text, "", false);
@@ -190,18 +269,21 @@ namespace micropolar
         for (const char c : text)
           if (!((c == ' ' || c == '\n') && (flat.empty() || flat.back() == ' ')))
             flat += (c == '\n' ? ' ' : c);
-        flat                = trim(flat);
+        flat = trim(flat);
+        // "Line <N> of file <input string>: ..." (9.4 drops the '>' in some
+        // messages) becomes "line M of FILE: ..." of the user's own file
         const auto line_pos = flat.find("Line <");
         if (line_pos != std::string::npos)
           {
             const auto close = flat.find('>', line_pos);
-            const auto colon = flat.find(">:", close + 1);
+            const auto name  = flat.find("input string", close + 1);
+            const auto colon = name == std::string::npos ? name : flat.find(':', name);
             try
               {
                 const unsigned int n = std::stoul(flat.substr(line_pos + 6, close - line_pos - 6));
                 if (n >= 1 && n <= origins.size() && colon != std::string::npos)
                   flat = flat.substr(0, line_pos) + "line " + std::to_string(origins[n - 1].line) +
-                         " of " + origins[n - 1].file + flat.substr(colon + 1);
+                         " of " + origins[n - 1].file + flat.substr(colon);
               }
             catch (const std::exception &)
               {
@@ -216,10 +298,7 @@ namespace micropolar
   }
   std::string module_of(const std::string &file_name)
   {
-    require(static_cast<bool>(std::ifstream(file_name)),
-            "parameter file",
-            file_name,
-            "an existing, readable parameter file");
+    require_regular_file(file_name, "an existing, readable parameter file");
     std::string             text;
     std::vector<LineOrigin> origins;
     expand_includes(std::filesystem::absolute(file_name), text, origins, 0);
@@ -228,21 +307,7 @@ namespace micropolar
     int                depth = 0;
     while (std::getline(lines, line))
       {
-        // deal.II's syntax: a comment runs from an unescaped '#' to the end of the line
-        std::string uncommented;
-        for (std::size_t i = 0; i < line.size(); ++i)
-          {
-            if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '#')
-              {
-                uncommented += '#';
-                ++i;
-                continue;
-              }
-            if (line[i] == '#')
-              break;
-            uncommented += line[i];
-          }
-        const std::string t = trim(uncommented);
+        const std::string t = trim(strip_comment(line));
         if (t.rfind("subsection", 0) == 0)
           ++depth;
         else if (t == "end")

@@ -95,6 +95,11 @@ namespace micropolar::particles
                       "the summed force and torque.");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
+    prm.declare_entry("max particles",
+                      "20000000",
+                      Patterns::Anything(),
+                      "Largest lattice accepted (1..2e9): a scene with more particles is refused "
+                      "at parse time (about 1 kB of memory each).");
     prm.declare_entry("states",
                       "1",
                       Patterns::Anything(),
@@ -145,6 +150,11 @@ namespace micropolar::particles
                       Patterns::Bool(),
                       "false: refuse to write into a non-empty folder.");
     prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    prm.declare_entry("max output files",
+                      "100000",
+                      Patterns::Anything(),
+                      "Most files a run may write (snapshots, profiles, ...); a scene that would "
+                      "write more is refused at parse time.");
     prm.declare_entry("snapshot interval",
                       "0",
                       Patterns::Anything(),
@@ -172,21 +182,28 @@ namespace micropolar::particles
       require(parts.size() == dimension, "particles/box", prm.get("box"), allowed);
       for (unsigned int d = 0; d < dimension; ++d)
         {
-          double length = 0.;
-          try
-            {
-              length = std::stod(parts[d]);
-            }
-          catch (const std::exception &)
-            {
-            }
-          const double cells = length / s.spacing;
+          const double length = parse_number(parts[d], "particles/box");
+          const double cells  = length / s.spacing;
           require(length > 0 && std::abs(cells - std::round(cells)) < 1e-9 * cells,
                   "particles/box",
                   prm.get("box"),
                   allowed);
           s.box_lengths[d] = length;
         }
+    }
+    {
+      // the lattice has prod(L_d / spacing) particles (counted in floating
+      // point: an unsigned product overflows at 2^32)
+      double lattice = 1.;
+      for (unsigned int d = 0; d < dimension; ++d)
+        lattice *= std::round(s.box_lengths[d] / s.spacing);
+      max_particles = get_count(prm, "particles/", "max particles", 1, 2000000000);
+      require(lattice <= max_particles,
+              "particles/box",
+              prm.get("box"),
+              "at most particles/max particles = " + std::to_string(max_particles) +
+                " lattice particles (this box has " + text_of(lattice) +
+                "; raise 'max particles' if the machine has the memory, about 1 kB each)");
     }
     kernel_name    = trim(prm.get("kernel"));
     s.kernel       = Kernel<3>::type_from_name(kernel_name);
@@ -214,8 +231,10 @@ namespace micropolar::particles
                                                                   : EquationOfState::Type::tait;
     s.equation_of_state.sound_speed = get_positive(prm, "particles/", "sound speed");
     s.equation_of_state.exponent    = get_number(prm, "particles/", "tait exponent");
-    require(
-      s.equation_of_state.exponent > 1, "particles/tait exponent", prm.get("tait exponent"), "> 1");
+    require(s.equation_of_state.exponent > 1 && s.equation_of_state.exponent <= 100,
+            "particles/tait exponent",
+            prm.get("tait exponent"),
+            "a number in (1, 100] (7 for water)");
     s.equation_of_state.background_pressure = get_number(prm, "particles/", "background pressure");
     s.shear_rate                            = get_number(prm, "particles/", "shear rate");
     s.body_force                            = get_number(prm, "particles/", "body force");
@@ -244,6 +263,20 @@ namespace micropolar::particles
         for (unsigned int d = 0; d < dimension; ++d)
           inside = inside && body[d] >= 0 && body[d] < s.box_lengths[d];
         require(inside, "particles/rigid bodies", item, allowed);
+        // a body must leave fluid around it: smaller than the box (it would
+        // overlap its own periodic image) and, with walls, clear of them
+        for (unsigned int d = 0; d < dimension; ++d)
+          require(2. * body[3] + 2. * s.spacing <= s.box_lengths[d],
+                  "particles/rigid bodies",
+                  item,
+                  "a radius with a diameter at least two spacings below every box length (" +
+                    text_of(s.box_lengths[d]) + " along " + std::string(1, "xyz"[d]) + ")");
+        require(!s.walls || (body[1] - body[3] >= s.spacing &&
+                             body[1] + body[3] <= s.box_lengths[1] - s.spacing),
+                "particles/rigid bodies",
+                item,
+                "a body clear of the walls at y = 0 and y = " + text_of(s.box_lengths[1]) +
+                  " (by one spacing) with particles/walls = true");
         for (const auto &other : s.bodies) // no two bodies overlap (minimum image)
           {
             double r2 = 0.;
@@ -311,6 +344,16 @@ namespace micropolar::particles
             "sampling/start",
             prm.get("start"),
             "a step before time stepping/steps = " + std::to_string(steps));
+    {
+      // samples are taken at the steps >= start, start + k interval, in 1..steps
+      const unsigned long first = sample_start == 0 ? sample_interval : sample_start;
+      require(first <= steps,
+              "sampling/interval",
+              prm.get("interval"),
+              "an interval that gives at least one sample between sampling/start = " +
+                std::to_string(sample_start) +
+                " and time stepping/steps = " + std::to_string(steps));
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("output");
@@ -318,6 +361,18 @@ namespace micropolar::particles
     replace_existing_output = prm.get_bool("replace existing output");
     progress                = prm.get_bool("progress");
     snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
+    max_output_files        = get_count(prm, "output/", "max output files", 1, 100000000);
+    {
+      const double files =
+        states * ((snapshot_interval > 0 ? double(steps / snapshot_interval) : 0.) +
+                  profile_times.size() + 4);
+      require(files <= max_output_files,
+              "output/snapshot interval",
+              prm.get("snapshot interval"),
+              "an interval that writes at most output/max output files = " +
+                std::to_string(max_output_files) + " files (this scene writes " + text_of(files) +
+                ")");
+    }
     prm.leave_subsection();
   }
 
@@ -328,8 +383,33 @@ namespace micropolar::particles
     ParticleParameters p;
     p.parameter_file = file;
     p.parse(handler);
+    check_initial_state(p);
     OutputDirectory::check(p.output_directory, p.replace_existing_output);
     return p;
+  }
+
+  namespace
+  {
+    template <int dim>
+    void check_initial_state_dim(const ParticleParameters &prm)
+    {
+      SdpdSystem<dim> system(prm.settings);
+      system.initialize_lattice();
+      const double limit = system.force_time_step();
+      require(prm.settings.time_step <= limit,
+              "time stepping/time step",
+              text_of(prm.settings.time_step),
+              "<= " + text_of(limit) +
+                ", the force limit 0.25 sqrt(h m / max |f|) of the initial state");
+    }
+  } // namespace
+
+  void check_initial_state(const ParticleParameters &prm)
+  {
+    if (prm.dimension == 2)
+      check_initial_state_dim<2>(prm);
+    else
+      check_initial_state_dim<3>(prm);
   }
 
   namespace
@@ -548,11 +628,14 @@ namespace micropolar::particles
           }
         else
           {
-            // momentum scale: N m sqrt(kT/m)
-            const double scale = system.n_particles() * std::sqrt(system.particle_mass() *
-                                                                  std::max(s.temperature, 1e-300));
+            // momentum scale: N m sqrt(kT/m); without noise (kT = 0) there
+            // is no thermal scale and only the absolute value is reported
             summary.set_measure("max_momentum", largest_momentum);
-            summary.set_measure("max_momentum_relative", largest_momentum / scale);
+            if (s.temperature > 0.)
+              summary.set_measure(
+                "max_momentum_relative",
+                largest_momentum /
+                  (system.n_particles() * std::sqrt(system.particle_mass() * s.temperature)));
           }
         for (unsigned int b = 0; b < system.n_bodies(); ++b)
           {

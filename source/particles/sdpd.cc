@@ -212,9 +212,12 @@ namespace micropolar::particles
         unsigned int index = 0, stride = 1;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            const double       y = position[dim * i + d] - (d == 1 ? cell_origin_y : 0.);
+            const double y = position[dim * i + d] - (d == 1 ? cell_origin_y : 0.);
+            // a position that is not finite (a run gone unstable) is put in
+            // the first cell; instability() reports it after the step
+            const double       cell = std::isfinite(y) ? std::max(y, 0.) / cell_size[d] : 0.;
             const unsigned int c =
-              std::min(n_cells[d] - 1, static_cast<unsigned int>(std::max(y, 0.) / cell_size[d]));
+              static_cast<unsigned int>(std::min<double>(n_cells[d] - 1, cell));
             index += c * stride;
             stride *= n_cells[d];
           }
@@ -235,9 +238,11 @@ namespace micropolar::particles
     const double        *x = &position[dim * i];
     std::array<int, dim> own{};
     for (unsigned int d = 0; d < dim; ++d)
-      own[d] = std::min<int>(
-        n_cells[d] - 1,
-        static_cast<int>(std::max(x[d] - (d == 1 ? cell_origin_y : 0.), 0.) / cell_size[d]));
+      {
+        const double y    = x[d] - (d == 1 ? cell_origin_y : 0.);
+        const double cell = std::isfinite(y) ? std::max(y, 0.) / cell_size[d] : 0.;
+        own[d]            = static_cast<int>(std::min<double>(n_cells[d] - 1, cell));
+      }
     const double offset = shear_offset();
     const int    nx     = n_cells[0];
 

@@ -106,7 +106,8 @@ namespace micropolar
   /// Subsection "discretization".
   struct DiscretizationParameters
   {
-    unsigned int pressure_degree = 1;
+    unsigned int  pressure_degree = 1;
+    unsigned long max_unknowns    = 20000000; ///< a larger scene is refused at parse time
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);
@@ -179,6 +180,7 @@ namespace micropolar
     double       end_time        = 1.;
     unsigned int max_step_cuts   = 5;
     double       step_cut_factor = 0.5;
+    unsigned int max_steps       = 1000000; ///< a longer run is refused at parse time
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);
@@ -226,7 +228,8 @@ namespace micropolar
     bool                progress                = true;
     bool                print_timings           = true;
     std::vector<double> profile_start, profile_end; // line of the profile output
-    unsigned int        profile_points = 0;         // 0: no profile
+    unsigned int        profile_points   = 0;       // 0: no profile
+    unsigned long       max_output_files = 100000;  // a scene writing more is refused
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

@@ -33,11 +33,20 @@ namespace micropolar::particles
     bool                replace_existing_output = true;
     bool                progress                = true;
     unsigned int        snapshot_interval       = 0; ///< steps between particles_NNNN.vtu, 0: none
+    unsigned long       max_particles           = 20000000; ///< refused above (parse time)
+    unsigned long       max_output_files        = 100000;   ///< refused above (parse time)
     std::string         parameter_file;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
   };
+
+  /**
+   * Builds the initial state of @p parameters and checks the time step
+   * against its force limit (InputError naming time stepping/time step);
+   * read_particle_parameters calls it, so --check finds it too.
+   */
+  void check_initial_state(const ParticleParameters &parameters);
 
   /// Reads and checks a particle parameter file.
   ParticleParameters read_particle_parameters(dealii::ParameterHandler &handler,
