@@ -26,6 +26,7 @@ add_library(micropolar_core
   source/core/input_error.cc
   source/core/summary.cc
   source/core/output_directory.cc
+  source/core/run_control.cc
   source/core/parameter_file.cc
   source/core/least_squares.cc)
 target_include_directories(micropolar_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
@@ -48,6 +49,7 @@ add_library(micropolar_continuum
   source/continuum/problem_setup.cc
   source/continuum/problem_assembly.cc
   source/continuum/problem_solve.cc
+  source/continuum/problem_checkpoint.cc
   source/continuum/problem_output.cc
   source/continuum/problem_measures.cc
   source/continuum/jobs.cc)

@@ -95,3 +95,23 @@ endforeach()
 add_test(NAME bad_input_executable
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:micropolar> ${CMAKE_SOURCE_DIR}
          WORKING_DIRECTORY ${_work})
+
+# Reliability: the cases that ran silently wrong, crashed, hung under MPI or
+# lost a user's files (tests/reliability.sh lists them).
+add_test(NAME reliability_executable
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability.sh $<TARGET_FILE:micropolar> ${CMAKE_SOURCE_DIR} ${MPIEXEC_PROGRAM}
+         WORKING_DIRECTORY ${_work})
+set_tests_properties(reliability_executable PROPERTIES
+  ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+  TIMEOUT 900 PROCESSORS 2)
+
+# Checkpoint and restart: killed with SIGKILL and resumed, a run ends
+# identical to the uninterrupted one, on 1 and 2 ranks.
+foreach(_ranks 1 2)
+  add_test(NAME kill_resume_np${_ranks}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:micropolar> ${CMAKE_SOURCE_DIR} ${_ranks} ${MPIEXEC_PROGRAM}
+           WORKING_DIRECTORY ${_work})
+  set_tests_properties(kill_resume_np${_ranks} PROPERTIES
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1"
+    TIMEOUT 900 PROCESSORS ${_ranks})
+endforeach()

@@ -4,7 +4,7 @@
 //   |new - stored| <= max(absolute, relative * max(|new|, |stored|)),
 // every text entry must be equal (except the parameter file's path), and
 // the status must be the same. Timings, rates and memory (names ending in
-// _s, per_second, _mb) are skipped,
+// _s, per_second, _mb, and their _standard_error) are skipped,
 // and so are the names given after the tolerances.
 //   compare_summary STORED.json NEW.json RELATIVE ABSOLUTE [IGNORED...]
 #include <micropolar/core/summary.h>
@@ -28,6 +28,10 @@ namespace
   /// Measures of the machine, not of the result: timings, rates, memory.
   bool is_timing(const std::string &name)
   {
+    // also their standard errors over the states of a multi-state job
+    const std::string suffix = "_standard_error";
+    if (ends_with(name, suffix))
+      return is_timing(name.substr(0, name.size() - suffix.size()));
     return ends_with(name, "_s") || ends_with(name, "per_second") || ends_with(name, "_mb");
   }
 } // namespace

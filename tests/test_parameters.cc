@@ -4,6 +4,7 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
+#include <micropolar/core/summary.h>
 
 #include <gtest/gtest.h>
 
@@ -177,10 +178,13 @@ TEST(BadInput, BadGeneratorArguments)
 
 TEST(BadInput, ExistingOutputIsKeptWhenAsked)
 {
+  // an earlier run: its files and the manifest that lists them
+  std::filesystem::remove_all("test_output/keep_me");
   std::filesystem::create_directories("test_output/keep_me");
   {
     std::ofstream out("test_output/keep_me/result.txt");
     out << "earlier result\n";
+    std::ofstream("test_output/keep_me/.micropolar-manifest") << "result.txt\n";
   }
   const std::string file = write_scene("keep",
                                        "subsection output\n set directory = test_output/keep_me\n"
@@ -193,18 +197,48 @@ TEST(BadInput, ExistingOutputIsKeptWhenAsked)
   EXPECT_EQ(line, "earlier result");
 }
 
+// A run writes into the staging folder and moves its files in at the end:
+// the files of the earlier run (its manifest) are removed, nothing else.
 TEST(OutputFolder, ReplacingRemovesOnlyEarlierRunOutput)
 {
-  std::filesystem::create_directories("test_output/replace_me");
+  namespace fs             = std::filesystem;
+  const std::string folder = "test_output/replace_me";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
   for (const std::string name :
-       {"solution_0042.vtu", "profile_0042.csv", "summary.json", "notes.txt"})
-    std::ofstream("test_output/replace_me/" + name) << "earlier\n";
-  OutputDirectory::check("test_output/replace_me", true);
-  OutputDirectory::create("test_output/replace_me");
-  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/solution_0042.vtu"));
-  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/profile_0042.csv"));
-  EXPECT_FALSE(std::filesystem::exists("test_output/replace_me/summary.json"));
-  EXPECT_TRUE(std::filesystem::exists("test_output/replace_me/notes.txt"));
+       {"solution_0042.vtu", "profile_0042.csv", "summary.json", "notes.txt", "solutions.xlsx"})
+    std::ofstream(folder + "/" + name) << "earlier\n";
+  std::ofstream(folder + "/.micropolar-manifest")
+    << "profile_0042.csv\nsolution_0042.vtu\nsummary.json\n";
+  OutputDirectory::check(folder, true);
+  const std::string stage = OutputDirectory::begin(folder);
+  // the earlier run is untouched while this one runs
+  EXPECT_TRUE(fs::exists(folder + "/solution_0042.vtu"));
+  write_file_atomically(stage + "/summary.json", "new\n");
+  OutputDirectory::commit(folder);
+  EXPECT_FALSE(fs::exists(folder + "/solution_0042.vtu"));
+  EXPECT_FALSE(fs::exists(folder + "/profile_0042.csv"));
+  EXPECT_EQ(micropolar::testing::read_text(folder + "/summary.json"), "new\n");
+  EXPECT_EQ(micropolar::testing::read_text(folder + "/notes.txt"), "earlier\n");
+  EXPECT_EQ(micropolar::testing::read_text(folder + "/solutions.xlsx"), "earlier\n");
+  EXPECT_EQ(micropolar::testing::read_text(folder + "/.micropolar-manifest"), "summary.json\n");
+  EXPECT_FALSE(fs::exists(stage));
+}
+
+// A file of a name a run writes that no run of this program wrote (no
+// manifest lists it) is the user's: the folder is refused, not overwritten.
+TEST(OutputFolder, UsersFilesOfOutputNamesAreRefused)
+{
+  namespace fs             = std::filesystem;
+  const std::string folder = "test_output/users_summary";
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  std::ofstream(folder + "/summary.json") << "the user's\n";
+  EXPECT_THROW(OutputDirectory::check(folder, true), InputError);
+  EXPECT_TRUE(OutputDirectory::is_output_name("solution_0003.1.vtu"));
+  EXPECT_TRUE(OutputDirectory::is_output_name("state_0002"));
+  EXPECT_FALSE(OutputDirectory::is_output_name("solutions.xlsx"));
+  EXPECT_FALSE(OutputDirectory::is_output_name("profile_picture.png"));
 }
 
 // The module of a file is read with deal.II's comment syntax: a trailing

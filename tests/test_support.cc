@@ -93,6 +93,11 @@ namespace micropolar::testing
     set_entry(handler, "output/print timings", "false");
     for (const auto &[path, value] : changes)
       set_entry(handler, path, value);
+    // each test reads the files of its own run: an earlier run of the test
+    // would be kept in place of a failed one (OutputDirectory)
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      std::filesystem::remove_all("test_output/" + name);
+    MPI_Barrier(communicator);
     const Parameters prm = parse_and_check(handler, source_path(prm_file));
     Summary          summary;
     const int        code = run_continuum_job(prm, handler, communicator, &summary);

@@ -19,6 +19,8 @@ namespace
            "  micropolar FILE.prm                  run the scene of a parameter file\n"
            "  mpirun -np N micropolar FILE.prm     the same, distributed over N ranks\n"
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
+           "  micropolar --resume FILE.prm         continue an interrupted or killed run from\n"
+           "                                       its last checkpoint (same file, same result)\n"
            "  micropolar --print-parameters [particles]\n"
            "                                       every parameter with default and documentation\n"
            "                                       (of continuum scenes, or of particle scenes)\n"
@@ -27,8 +29,9 @@ namespace
            "A file with 'set module = particles' is a particle (SDPD) scene.\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
-           "summary.json. Exit codes: 0 success, 1 internal error, 2 bad input,\n"
-           "3 numerical failure. See doc/user_guide.md.\n";
+           "summary.json. Exit codes: 0 success, 1 internal error (also a file that\n"
+           "cannot be written), 2 bad input, 3 numerical failure, 4 interrupted by\n"
+           "SIGTERM/SIGINT (checkpoint written: --resume continues). See doc/user_guide.md.\n";
   }
 } // namespace
 
@@ -65,11 +68,11 @@ int main(int argc, char **argv)
     }
 
   const bool               check_only = first == "--check";
+  const bool               resume     = first == "--resume";
   std::vector<std::string> files;
-  for (int i = check_only ? 2 : 1; i < argc; ++i)
+  for (int i = check_only || resume ? 2 : 1; i < argc; ++i)
     files.emplace_back(argv[i]);
-  if (files.empty() || (!check_only && files.size() > 1) ||
-      (!check_only && files[0].rfind("--", 0) == 0))
+  if (files.empty() || (!check_only && files.size() > 1) || files[0].rfind("--", 0) == 0)
     {
       if (rank0)
         {
@@ -79,7 +82,9 @@ int main(int argc, char **argv)
       return exit_input_error;
     }
 
-  int code = exit_success;
+  Interruption::install();
+  const bool several_ranks = dealii::Utilities::MPI::n_mpi_processes(comm) > 1;
+  int        code          = exit_success;
   for (const auto &file : files)
     {
       try
@@ -92,7 +97,7 @@ int main(int argc, char **argv)
                   "continuum, particles");
           if (module == "particles")
             {
-              const auto prm = particles::read_particle_parameters(handler, file);
+              const auto prm = particles::read_particle_parameters(handler, file, resume);
               if (check_only)
                 {
                   if (rank0)
@@ -103,7 +108,7 @@ int main(int argc, char **argv)
               code = particles::run_particle_job(prm, handler, comm);
               continue;
             }
-          const Parameters prm = read_and_check(handler, file);
+          const Parameters prm = read_and_check(handler, file, resume);
           if (check_only)
             {
               if (rank0)
@@ -120,9 +125,13 @@ int main(int argc, char **argv)
         }
       catch (const std::exception &e)
         {
-          if (rank0)
-            std::cerr << "micropolar: " << file << ": " << e.what() << std::endl;
+          // an error that may have reached this rank alone (the collective
+          // paths throw on every rank): report it from here and end every
+          // rank, so none waits for this one forever
+          std::cerr << "micropolar: " << file << ": " << e.what() << std::endl;
           code = exit_internal_error;
+          if (several_ranks)
+            MPI_Abort(comm, code);
         }
     }
   return code;

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -19,6 +21,12 @@ namespace micropolar
 {
   namespace
   {
+    /// A trial of a sweep stopped by SIGTERM/SIGINT.
+    struct Interrupted
+    {
+      std::string message;
+    };
+
     double seconds_since(const std::chrono::steady_clock::time_point start)
     {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -93,6 +101,15 @@ namespace micropolar
       return b;
     }
 
+    /// Ends a job stopped by SIGTERM/SIGINT: status "interrupted", exit code 4.
+    int interrupted(Summary &summary, const std::string &message, ConditionalOStream &pcout)
+    {
+      summary.set("status", "interrupted");
+      summary.set("message", message);
+      pcout << "micropolar: " << message << std::endl;
+      return exit_interrupted;
+    }
+
     /**
      * The angle-of-repose job (model.md 4.2): the chute scene is run at the
      * angles of the sweep until the layer first flows, then the bracket is
@@ -140,7 +157,9 @@ namespace micropolar
         problem.make_mesh(0);
         problem.setup_system();
         Trial t;
-        t.stats                = problem.run(directory);
+        t.stats = problem.run(directory);
+        if (t.stats.interrupted)
+          throw Interrupted{t.stats.message};
         t.n_dofs               = problem.n_dofs();
         t.n_cells              = problem.n_cells();
         t.success              = t.stats.success;
@@ -253,17 +272,39 @@ namespace micropolar
       const std::string  dir  = prm.output_directory;
       const bool         spin = prm.spin;
       if (prm.job == Job::angle_of_repose)
-        return angle_of_repose<dim>(prm, comm, summary);
+        try
+          {
+            return angle_of_repose<dim>(prm, comm, summary);
+          }
+        catch (const Interrupted &e)
+          {
+            return interrupted(summary, e.message, pcout);
+          }
       if (prm.job == Job::run)
         {
+          const std::string      checkpoint = dir + "/checkpoint";
           MicropolarProblem<dim> problem(prm, comm);
-          problem.make_mesh(0);
+          // a run killed before its first checkpoint starts from the beginning
+          if (prm.checkpoint.resume && std::filesystem::exists(checkpoint + "/state.bin"))
+            problem.load_mesh(checkpoint);
+          else
+            problem.make_mesh(0);
           problem.setup_system();
           pcout << "scene " << prm.scene_name << ": " << dim << "D, " << problem.n_cells()
                 << " cells, " << problem.n_dofs() << " unknowns" << std::endl;
-          const RunStatistics stats = problem.run(dir);
+          const RunStatistics stats = problem.run(dir, checkpoint);
           summary.set("n_dofs", problem.n_dofs());
           summary.set("n_cells", problem.n_cells());
+          if (stats.interrupted)
+            return interrupted(summary, stats.message, pcout);
+          if (!stats.success && prm.time_scheme == TimeScheme::steady)
+            {
+              // a diverged iterate is no result: report the failure, not its values
+              summary.set("status", "failed");
+              summary.set("message", stats.message);
+              pcout << "micropolar: " << stats.message << std::endl;
+              return exit_numerical_failure;
+            }
           add_statistics(summary, stats, prm.slab_measures);
           if (prm.exact_solution != ExactSolutionKind::none)
             add_errors(summary, problem.compute_errors(), spin);
@@ -294,6 +335,9 @@ namespace micropolar
           problem.setup_system();
           const bool          last  = cycle + 1 == prm.convergence_cycles;
           const RunStatistics stats = problem.run(last ? dir : "");
+          if (stats.interrupted)
+            return interrupted(
+              summary, "cycle " + std::to_string(cycle) + ": " + stats.message, pcout);
           if (!stats.success)
             {
               summary.set("status", "failed");
@@ -338,72 +382,119 @@ namespace micropolar
 
       // rates: the smallest of the pairwise rates over the last three
       // cycles, and the least-squares slope over them
-      auto rates = [&](const std::string &name, double SolutionErrors::*error) {
-        const std::size_t n       = rows.size();
-        double            minimum = std::numeric_limits<double>::infinity();
-        for (std::size_t c = (n >= 3 ? n - 2 : 1); c < n; ++c)
-          minimum = std::min(minimum,
-                             std::log(rows[c - 1].errors.*error / rows[c].errors.*error) /
-                               std::log(rows[c - 1].h / rows[c].h));
-        const std::size_t   first = n >= 3 ? n - 3 : 0;
-        std::vector<double> log_h, log_error;
-        for (std::size_t c = first; c < n; ++c)
-          {
-            log_h.push_back(std::log(rows[c].h));
-            log_error.push_back(std::log(rows[c].errors.*error));
-          }
-        const LeastSquaresFit fit   = fit_line(log_h, log_error);
-        const double          slope = fit.coefficients[1];
-        summary.set_measure(name + "_rate", minimum);
-        summary.set_measure(name + "_rate_fit", slope);
-        // how far the errors are from one power law over these cycles
-        summary.set_measure(name + "_rate_fit_standard_error", fit.standard_error(1));
-        pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
-              << slope << ")" << std::setprecision(6) << std::endl;
-      };
-      rates("velocity_l2", &SolutionErrors::velocity_l2);
-      rates("velocity_h1", &SolutionErrors::velocity_h1);
+      auto rates =
+        [&](const std::string &name, double SolutionErrors::*error, double SolutionErrors::*norm) {
+          const std::size_t n       = rows.size();
+          double            minimum = std::numeric_limits<double>::infinity();
+          for (std::size_t c = (n >= 3 ? n - 2 : 1); c < n; ++c)
+            minimum = std::min(minimum,
+                               std::log(rows[c - 1].errors.*error / rows[c].errors.*error) /
+                                 std::log(rows[c - 1].h / rows[c].h));
+          const std::size_t   first = n >= 3 ? n - 3 : 0;
+          std::vector<double> log_h, log_error;
+          for (std::size_t c = first; c < n; ++c)
+            {
+              log_h.push_back(std::log(rows[c].h));
+              log_error.push_back(std::log(rows[c].errors.*error));
+            }
+          const LeastSquaresFit fit   = fit_line(log_h, log_error);
+          const double          slope = fit.coefficients[1];
+          summary.set_measure(name + "_rate", minimum);
+          summary.set_measure(name + "_rate_fit", slope);
+          // how far the errors are from one power law over these cycles
+          summary.set_measure(name + "_rate_fit_standard_error", fit.standard_error(1));
+          pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
+                << slope << ")" << std::setprecision(6) << std::endl;
+          // errors that do not fall under refinement (a rate below 1/2) are
+          // not in the asymptotic range, unless they are at round-off (an
+          // exactly represented field)
+          const Row   &finest     = rows.back();
+          const double relative   = finest.errors.*error / std::max(finest.errors.*norm, 1e-300);
+          const bool   asymptotic = minimum >= 0.5 || relative < 1e-9;
+          summary.set_measure(name + "_in_asymptotic_range", asymptotic ? 1 : 0);
+          if (!asymptotic)
+            {
+              std::ostringstream w;
+              w << "the " << name << " error does not fall under refinement over the last cycles "
+                << "(smallest rate " << minimum << ", relative error " << relative
+                << " on the finest mesh): the study is not in the asymptotic range; refine "
+                   "further (more cycles) or check the scene";
+              summary.add_warning(w.str());
+              pcout << "warning: " << w.str() << std::endl;
+            }
+        };
+      rates("velocity_l2", &SolutionErrors::velocity_l2, &SolutionErrors::velocity_l2_norm);
+      rates("velocity_h1", &SolutionErrors::velocity_h1, &SolutionErrors::velocity_h1_norm);
       if (spin)
-        rates("spin_l2", &SolutionErrors::spin_l2);
-      rates("pressure_l2", &SolutionErrors::pressure_l2);
+        rates("spin_l2", &SolutionErrors::spin_l2, &SolutionErrors::spin_l2_norm);
+      rates("pressure_l2", &SolutionErrors::pressure_l2, &SolutionErrors::pressure_l2_norm);
       summary.set_measure("cycles", rows.size());
       return exit_success;
     }
   } // namespace
 
-  Parameters read_and_check(ParameterHandler &handler, const std::string &file_name)
+  Parameters
+  read_and_check(ParameterHandler &handler, const std::string &file_name, const bool resume)
   {
     Parameters::declare(handler);
     read_parameter_file(handler, file_name);
-    return parse_and_check(handler, file_name);
+    return parse_and_check(handler, file_name, resume);
   }
 
-  Parameters parse_and_check(ParameterHandler &handler, const std::string &file_name)
+  Parameters
+  parse_and_check(ParameterHandler &handler, const std::string &file_name, const bool resume)
   {
     Parameters prm;
     prm.parameter_file = file_name;
     prm.parse(handler);
+    prm.checkpoint.resume = resume;
+    require(!resume || (prm.job == Job::run && prm.time_scheme != TimeScheme::steady),
+            "scene/job",
+            prm.job == Job::run ? "run (steady)" : "a study",
+            "job = run with time stepping to resume (a steady solve, a convergence study and "
+            "the angle-of-repose job have no checkpoint: run them again)");
     prm.check_mesh();
-    OutputDirectory::check(prm.output_directory, prm.replace_existing_output);
+    OutputDirectory::check(prm.output_directory, prm.replace_existing_output, resume);
     return prm;
   }
 
-  int run_continuum_job(const Parameters       &prm,
+  int run_continuum_job(const Parameters       &parameters,
                         const ParameterHandler &handler,
                         MPI_Comm                comm,
                         Summary                *summary_out)
   {
-    const auto  start = std::chrono::steady_clock::now();
-    const bool  rank0 = Utilities::MPI::this_mpi_process(comm) == 0;
-    const auto &dir   = prm.output_directory;
-    if (rank0)
-      {
-        OutputDirectory::create(dir);
-        std::ostringstream used;
-        handler.print_parameters(used, ParameterHandler::PRM);
-        write_file_atomically(dir + "/parameters_used.prm", used.str());
-      }
-    MPI_Barrier(comm);
+    const auto         start  = std::chrono::steady_clock::now();
+    const bool         rank0  = Utilities::MPI::this_mpi_process(comm) == 0;
+    const std::string &target = parameters.output_directory;
+    const bool         resume = parameters.checkpoint.resume;
+    // the run writes into the staging folder; the output folder keeps the
+    // earlier run until this one has ended (OutputDirectory)
+    Parameters prm       = parameters;
+    prm.output_directory = OutputDirectory::staging(target);
+    const auto &dir      = prm.output_directory;
+    on_rank_zero(comm, [&]() {
+      OutputDirectory::begin(target, resume);
+      // a resumed run must be the run of its checkpoint
+      const std::string record      = parameter_record(handler);
+      const std::string record_file = dir + "/parameters_record.txt";
+      if (resume)
+        {
+          std::ifstream      in(record_file);
+          std::ostringstream saved;
+          saved << in.rdbuf();
+          require_same_parameters(saved.str(),
+                                  record,
+                                  {"output/progress",
+                                   "output/print timings",
+                                   "checkpoint/interval steps",
+                                   "checkpoint/interval seconds"});
+        }
+      else
+        write_file_atomically(record_file, record);
+      std::ostringstream used;
+      handler.print_parameters(used, ParameterHandler::PRM);
+      write_file_atomically(dir + "/parameters_used.prm", used.str());
+    });
 
     Summary summary;
     summary.set("scene", prm.scene_name);
@@ -427,12 +518,25 @@ namespace micropolar
         summary.set("status", "failed");
         summary.set("message", e.what());
         code = exit_internal_error;
-        if (rank0)
+        if (rank0 || Utilities::MPI::n_mpi_processes(comm) > 1)
           std::cerr << "micropolar: " << e.what() << std::endl;
+        if (Utilities::MPI::n_mpi_processes(comm) > 1)
+          {
+            // the error may have reached this rank alone: the others would
+            // wait for it in their next collective call, so end them all;
+            // the output folder keeps the earlier run
+            if (rank0)
+              summary.write(dir + "/summary.json");
+            MPI_Abort(comm, exit_internal_error);
+          }
       }
     summary.set("wall_time_s", seconds_since(start));
-    if (rank0)
+    on_rank_zero(comm, [&]() {
       summary.write(dir + "/summary.json");
+      if (code != exit_interrupted)
+        std::filesystem::remove(dir + "/parameters_record.txt");
+      OutputDirectory::finish(target, code);
+    });
     if (summary_out)
       *summary_out = summary;
     return code;

@@ -1024,6 +1024,7 @@ namespace micropolar
                       "module, with its own entries: micropolar --print-parameters particles).");
     prm.declare_entry(
       "dimension", "2", Patterns::Anything(), "Space dimension: 2 (plane flow, scalar spin) or 3.");
+    CheckpointSettings::declare(prm);
     SceneParameters::declare(prm);
     MaterialParameters::declare(prm);
     DiscretizationParameters::declare(prm);
@@ -1047,6 +1048,7 @@ namespace micropolar
       "continuum",
       "continuum in a continuum scene (particles files are read by the particle module)");
 
+    checkpoint.parse(prm);
     SceneParameters::parse(prm);
     MaterialParameters::parse(prm);
     DiscretizationParameters::parse(prm);

@@ -161,17 +161,29 @@ namespace micropolar
         data_out.build_patches(fe->degree);
 
         DataOutBase::VtkFlags flags;
-        flags.time  = time;
-        flags.cycle = index;
+        flags.time                = time;
+        flags.cycle               = index;
+        flags.print_date_and_time = false; // a resumed run writes the same bytes
         data_out.set_flags(flags);
-        const std::string pvtu = data_out.write_vtu_with_pvtu_record(
-          directory + "/", "solution", index, mpi_communicator, 4);
+        std::string pvtu;
+        try
+          {
+            pvtu = data_out.write_vtu_with_pvtu_record(
+              directory + "/", "solution", index, mpi_communicator, 4);
+          }
+        catch (const std::exception &)
+          {
+            // deal.II's message carries a stack trace: name the files instead
+            throw std::runtime_error("cannot write " + directory + "/solution_" +
+                                     Utilities::int_to_string(index, 4) +
+                                     ".*vtu (disk full, a file size limit, or the folder is gone)");
+          }
         vtu_records.emplace_back(time, pvtu);
         if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
           {
             std::ostringstream pvd;
             DataOutBase::write_pvd_record(pvd, vtu_records);
-            write_file_atomically(directory + "/solution.pvd", pvd.str());
+            write_file_atomically(directory + "/solution.pvd", without_generation_date(pvd.str()));
           }
       }
     if (prm.profile_points > 0)

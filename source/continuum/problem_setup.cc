@@ -52,6 +52,13 @@ namespace micropolar
   void MicropolarProblem<dim>::make_mesh(const unsigned int extra_refinements)
   {
     TimerOutput::Scope scope(timer, "setup");
+    make_coarse_mesh();
+    triangulation.refine_global(prm.global_refinements + extra_refinements);
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::make_coarse_mesh()
+  {
     triangulation.clear();
     if (prm.mesh_source == "generator")
       GridGenerator::generate_from_name_and_arguments(
@@ -73,7 +80,6 @@ namespace micropolar
             triangulation, pair.first, pair.second, pair.direction, pairs);
         triangulation.add_periodicity(pairs);
       }
-    triangulation.refine_global(prm.global_refinements + extra_refinements);
   }
 
   template <int dim>

@@ -9,11 +9,15 @@
 
 #include <micropolar/continuum/problem.h>
 #include <micropolar/continuum/time_stepper.h>
+#include <micropolar/core/binary_io.h>
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -236,11 +240,18 @@ namespace micropolar
           }
         catch (const std::exception &e)
           {
-            // the first lines of the message, without deal.II's stack trace
-            std::string what = e.what();
-            what             = what.substr(0, std::min(what.find("Stacktrace"), std::size_t(400)));
+            // deal.II's "Additional information", without the stack trace
+            std::string what  = e.what();
+            const auto  start = what.find("Additional information:");
+            if (start != std::string::npos)
+              what = what.substr(start + 23);
+            what = what.substr(0, std::min(what.find("Stacktrace"), std::size_t(300)));
             std::replace(what.begin(), what.end(), '\n', ' ');
-            result.reason = "the linear solver failed (" + what + ")";
+            what.erase(std::unique(what.begin(),
+                                   what.end(),
+                                   [](const char a, const char b) { return a == ' ' && b == ' '; }),
+                       what.end());
+            result.reason = "the linear solver failed (" + trim(what) + ")";
             return result;
           }
         ++result.nonlinear_iterations;
@@ -292,10 +303,19 @@ namespace micropolar
   template <int dim>
   RunStatistics MicropolarProblem<dim>::run(const std::string &output_directory)
   {
+    return run(output_directory, "");
+  }
+
+  template <int dim>
+  RunStatistics MicropolarProblem<dim>::run(const std::string &output_directory,
+                                            const std::string &checkpoint_folder)
+  {
     RunStatistics stats;
-    const auto    wall_start = std::chrono::steady_clock::now();
-    auto          elapsed    = [&]() {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    const auto    wall_start   = std::chrono::steady_clock::now();
+    double        earlier_wall = 0.; // of the runs before a resume
+    auto          elapsed      = [&]() {
+      return earlier_wall +
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     };
     const bool write = !output_directory.empty();
     // VTU and the profile are written at the same steps
@@ -338,6 +358,11 @@ namespace micropolar
           {
             stats.success = false;
             stats.message = "steady solve failed: " + r.reason;
+            if (const auto tan_repose = prm.law->repose_angle_tangent())
+              stats.message += "; a layer steeper than the law's angle of repose (" +
+                               to_text(std::atan(*tan_repose) * 180. / numbers::PI) +
+                               " deg) has no steady state: run it in time (time stepping/scheme "
+                               "= bdf1 or bdf2)";
           }
         stats.measures = compute_flow_measures(0., 0., {{0., 0., 0.}});
         csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ','
@@ -346,8 +371,6 @@ namespace micropolar
       }
     else
       {
-        if (write && fields_output)
-          output_results(output_directory, index++, time);
         TimeStepper::Settings control;
         control.second_order = prm.time_scheme == TimeScheme::bdf2;
         control.time_step    = prm.time_step;
@@ -356,6 +379,50 @@ namespace micropolar
         control.max_cuts     = prm.max_step_cuts;
         TimeStepper  stepper(control);
         const double end = prm.end_time;
+
+        // the checkpoint: the vectors and mesh (save_checkpoint) and the
+        // loop's state, bit for bit
+        const bool checkpoints = !checkpoint_folder.empty();
+        auto       loop_state  = [&]() {
+          std::ostringstream out(std::ios::binary);
+          binary::write(out, stepper.state());
+          binary::write(out, stats.nonlinear_iterations);
+          binary::write(out, stats.linear_iterations);
+          binary::write(out, stats.max_linear_iterations);
+          binary::write(out, stats.measures);
+          binary::write(out, stats.slab_acceleration);
+          binary::write(out, index);
+          binary::write(out, vtu_records);
+          binary::write(out, csv.str());
+          binary::write(out, elapsed());
+          return out.str();
+        };
+        if (checkpoints && prm.checkpoint.resume &&
+            std::filesystem::exists(checkpoint_folder + "/state.bin"))
+          {
+            std::istringstream in(load_checkpoint(checkpoint_folder), std::ios::binary);
+            TimeStepper::State state;
+            std::string        rows;
+            binary::read(in, state);
+            binary::read(in, stats.nonlinear_iterations);
+            binary::read(in, stats.linear_iterations);
+            binary::read(in, stats.max_linear_iterations);
+            binary::read(in, stats.measures);
+            binary::read(in, stats.slab_acceleration);
+            binary::read(in, index);
+            binary::read(in, vtu_records);
+            binary::read(in, rows);
+            binary::read(in, earlier_wall);
+            stepper.restore(state);
+            csv.str("");
+            csv << rows;
+            time = stepper.time();
+            pcout << "resuming at step " << stepper.steps() + 1 << ", t = " << time << std::endl;
+          }
+        else if (write && fields_output)
+          output_results(output_directory, index++, time);
+        auto last_checkpoint = std::chrono::steady_clock::now();
+
         while (!stepper.finished())
           {
             StepResult r;
@@ -440,6 +507,32 @@ namespace micropolar
               }
             if (step % 20 == 0)
               write_csv();
+            if (Interruption::requested(mpi_communicator))
+              {
+                if (checkpoints)
+                  {
+                    save_checkpoint(checkpoint_folder, loop_state());
+                    write_csv();
+                  }
+                stats.interrupted = true;
+                stats.message     = Interruption::signal_name() + " after step " +
+                                std::to_string(step) + " (t = " + to_text(time) + ")" +
+                                (checkpoints ? ": checkpoint written; continue with "
+                                               "micropolar --resume"
+                                             : "");
+                break;
+              }
+            if (checkpoints && !stepper.finished())
+              {
+                const bool due = Utilities::MPI::broadcast(
+                  mpi_communicator, prm.checkpoint.due(step, last_checkpoint), 0);
+                if (due)
+                  {
+                    save_checkpoint(checkpoint_folder, loop_state());
+                    write_csv();
+                    last_checkpoint = std::chrono::steady_clock::now();
+                  }
+              }
           }
         stats.steps     = stepper.steps();
         stats.step_cuts = stepper.total_cuts();
@@ -452,7 +545,7 @@ namespace micropolar
     current_time              = time;
     stats.kinetic_energy      = kinetic_energy();
     stats.spin_l2_norm        = spin_norm();
-    if (write && fields_output && stats.success &&
+    if (write && fields_output && stats.success && !stats.interrupted &&
         (prm.time_scheme == TimeScheme::steady || prm.vtu_interval == 0 ||
          stats.steps % prm.vtu_interval != 0))
       output_results(output_directory, index++, time);
@@ -486,4 +579,6 @@ namespace micropolar
   MicropolarProblem<3>::solve_step(double, double, const std::array<double, 3> &);
   template RunStatistics MicropolarProblem<2>::run(const std::string &);
   template RunStatistics MicropolarProblem<3>::run(const std::string &);
+  template RunStatistics MicropolarProblem<2>::run(const std::string &, const std::string &);
+  template RunStatistics MicropolarProblem<3>::run(const std::string &, const std::string &);
 } // namespace micropolar

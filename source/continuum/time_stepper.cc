@@ -90,4 +90,25 @@ namespace micropolar
       }
     return list;
   }
+  TimeStepper::State TimeStepper::state() const
+  {
+    return {current_time,
+            next_dt,
+            previous_dt,
+            step_count,
+            cut_count,
+            steps_at_cut_limit,
+            first_step_at_cut_limit};
+  }
+
+  void TimeStepper::restore(const State &state)
+  {
+    current_time            = state.current_time;
+    next_dt                 = state.next_dt;
+    previous_dt             = state.previous_dt;
+    step_count              = state.step_count;
+    cut_count               = state.cut_count;
+    steps_at_cut_limit      = state.steps_at_cut_limit;
+    first_step_at_cut_limit = state.first_step_at_cut_limit;
+  }
 } // namespace micropolar

@@ -2,9 +2,11 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
+#include <micropolar/core/binary_io.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
+#include <micropolar/core/run_control.h>
 #include <micropolar/particles/particle_job.h>
 
 #include <boost/serialization/map.hpp>
@@ -12,10 +14,12 @@
 #include <boost/serialization/vector.hpp>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace micropolar::particles
@@ -46,6 +50,7 @@ namespace micropolar::particles
   void ParticleParameters::declare(ParameterHandler &prm)
   {
     prm.declare_entry("module", "particles", Patterns::Anything(), "particles: the SDPD module.");
+    CheckpointSettings::declare(prm);
     prm.declare_entry("dimension", "2", Patterns::Anything(), "2 or 3.");
     prm.enter_subsection("scene");
     prm.declare_entry("name", "unnamed", Patterns::Anything(), "Name, reported in summary.json.");
@@ -167,6 +172,7 @@ namespace micropolar::particles
   void ParticleParameters::parse(ParameterHandler &prm)
   {
     dimension = read_module_and_dimension(prm, "particles", "particles in a particle scene");
+    checkpoint.parse(prm);
     prm.enter_subsection("scene");
     scene_name = prm.get("name");
     require(trim(prm.get("job")) == "run", "scene/job", prm.get("job"), "run");
@@ -376,15 +382,17 @@ namespace micropolar::particles
     prm.leave_subsection();
   }
 
-  ParticleParameters read_particle_parameters(ParameterHandler &handler, const std::string &file)
+  ParticleParameters
+  read_particle_parameters(ParameterHandler &handler, const std::string &file, const bool resume)
   {
     ParticleParameters::declare(handler);
     read_parameter_file(handler, file);
     ParticleParameters p;
     p.parameter_file = file;
     p.parse(handler);
+    p.checkpoint.resume = resume;
     check_initial_state(p);
-    OutputDirectory::check(p.output_directory, p.replace_existing_output);
+    OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
     return p;
   }
 
@@ -451,7 +459,8 @@ namespace micropolar::particles
         vectors = {
           {0, dim - 1, "velocity", DataComponentInterpretation::component_is_part_of_vector}};
       DataOutBase::VtkFlags flags;
-      flags.compression_level = DataOutBase::VtkFlags::best_speed;
+      flags.compression_level   = DataOutBase::VtkFlags::best_speed;
+      flags.print_date_and_time = false; // a resumed run writes the same bytes
       std::ostringstream out;
       DataOutBase::write_vtu(patches, names, vectors, flags, out);
       return out.str();
@@ -556,7 +565,35 @@ namespace micropolar::particles
       }
 
       unsigned int samples() const { return average.samples; }
-      double       temperature_ratio_x() const { return last_temperature_ratio; }
+
+      /// The running sums and the rows of samples.csv, bit for bit (checkpoints).
+      void save(std::ostream &out) const
+      {
+        binary::write(out, csv.str());
+        binary::write(out, average);
+        binary::write(out, largest_momentum);
+        binary::write(out, last_temperature_ratio);
+        binary::write(out, body_spin);
+        binary::write(out, mean_velocity);
+        binary::write(out, spin_sum);
+        binary::write(out, spin_count);
+      }
+
+      void load(std::istream &in)
+      {
+        std::string rows;
+        binary::read(in, rows);
+        csv.str("");
+        csv << rows;
+        binary::read(in, average);
+        binary::read(in, largest_momentum);
+        binary::read(in, last_temperature_ratio);
+        binary::read(in, body_spin);
+        binary::read(in, mean_velocity);
+        binary::read(in, spin_sum);
+        binary::read(in, spin_count);
+      }
+      double temperature_ratio_x() const { return last_temperature_ratio; }
 
       void write_samples(const std::string &dir) const
       {
@@ -690,6 +727,9 @@ namespace micropolar::particles
         snapshots.emplace_back(system.time(), name);
       }
 
+      void save(std::ostream &out) const { binary::write(out, snapshots); }
+      void load(std::istream &in) { binary::read(in, snapshots); }
+
       /// particles.pvd and the count in summary.json (if there were any).
       void finish(Summary &summary) const
       {
@@ -697,7 +737,7 @@ namespace micropolar::particles
           return;
         std::ostringstream pvd;
         DataOutBase::write_pvd_record(pvd, snapshots);
-        write_file_atomically(dir + "/particles.pvd", pvd.str());
+        write_file_atomically(dir + "/particles.pvd", without_generation_date(pvd.str()));
         summary.set_measure("snapshots", snapshots.size());
       }
 
@@ -728,38 +768,77 @@ namespace micropolar::particles
      * each, the snapshots, the gap monitor of the bodies, the profiles at
      * given times and the samples; then the files and summary.json.
      */
+    /**
+     * One particle state from the lattice (or from its checkpoint) to the
+     * end, written into @p dir: the steps with the instability check after
+     * each, the snapshots, the gap monitor of the bodies, the profiles at
+     * given times and the samples; checkpoints when due and on SIGTERM or
+     * SIGINT; then the files and the measures of summary.json.
+     */
     template <int dim>
-    int run_dim(const ParticleParameters &prm, Summary &summary)
+    int run_dim(const ParticleParameters &prm, const std::string &dir, Summary &summary)
     {
       const SdpdSettings &s = prm.settings;
       SdpdSystem<dim>     system(s);
       const double        stable = system.stable_time_step(); // checked while parsing
 
-      const auto &dir = prm.output_directory;
-      OutputDirectory::create(dir);
       system.initialize_lattice();
-      const double force_limit = system.force_time_step();
+      const double force_limit = system.force_time_step(); // checked while parsing
       summary.set("n_particles", system.n_particles());
       summary.set_measure("mean_neighbours", system.mean_neighbours());
       if (system.n_bodies() > 0)
         summary.set_measure("solid_fraction", system.solid_fraction());
       summary.set_measure("stable_time_step", stable);
       summary.set_measure("force_time_step", force_limit);
-      if (s.time_step > force_limit)
-        {
-          std::ostringstream m;
-          m << "time stepping/time step = " << s.time_step << " is above the force limit "
-            << force_limit << " (0.25 sqrt(h m / max |f|)) of the initial state";
-          return fail(summary, m.str());
-        }
 
-      const auto          start = std::chrono::steady_clock::now();
+      auto                start = std::chrono::steady_clock::now();
       Sampler<dim>        sampler(system, s);
       SnapshotWriter<dim> snapshots(dir);
       unsigned int        profiles          = 0;
       double              smallest_gap      = std::numeric_limits<double>::infinity();
       unsigned int        overlapping_steps = 0;
-      for (unsigned int step = 1; step <= prm.steps; ++step)
+      double              earlier_wall      = 0.; // of the runs before a resume
+
+      // the checkpoint: the system, the sampler, the snapshots and the
+      // counters of this loop, in one file written atomically
+      namespace fs                 = std::filesystem;
+      const std::string checkpoint = dir + "/checkpoint/state.bin";
+      auto              elapsed    = [&]() {
+        return earlier_wall +
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      };
+      auto save_checkpoint = [&]() {
+        std::ostringstream out(std::ios::binary);
+        system.save(out);
+        sampler.save(out);
+        snapshots.save(out);
+        binary::write(out, profiles);
+        binary::write(out, smallest_gap);
+        binary::write(out, overlapping_steps);
+        binary::write(out, elapsed());
+        fs::create_directories(dir + "/checkpoint");
+        write_file_atomically(checkpoint, out.str());
+        sampler.write_samples(dir); // what a killed run keeps besides the checkpoint
+      };
+      unsigned int first_step = 1;
+      if (prm.checkpoint.resume && fs::exists(checkpoint))
+        {
+          std::ifstream in(checkpoint, std::ios::binary);
+          system.load(in);
+          sampler.load(in);
+          snapshots.load(in);
+          binary::read(in, profiles);
+          binary::read(in, smallest_gap);
+          binary::read(in, overlapping_steps);
+          binary::read(in, earlier_wall);
+          first_step = system.steps() + 1;
+          if (prm.progress)
+            std::cout << "resuming " << dir << " at step " << first_step << std::endl;
+          summary.set_measure("resumed_at_step", first_step);
+        }
+      auto last_checkpoint = std::chrono::steady_clock::now();
+
+      for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
           system.step();
           if (const std::string where = system.instability(); !where.empty())
@@ -782,21 +861,38 @@ namespace micropolar::particles
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
               write_velocity_profile(
                 system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
-          if (step < prm.sample_start || (step - prm.sample_start) % prm.sample_interval != 0)
-            continue;
-          if (!sampler.record(system, step))
+          const bool sample =
+            step >= prm.sample_start && (step - prm.sample_start) % prm.sample_interval == 0;
+          if (sample && !sampler.record(system, step))
             {
               std::ostringstream m;
               m << "the state is not finite at step " << step << " (t = " << system.time()
                 << "): lower time stepping/time step";
               return fail(summary, m.str());
             }
-          if (prm.progress && sampler.samples() % 100 == 0)
+          if (sample && prm.progress && sampler.samples() % 100 == 0)
             std::cout << "step " << step << "  t = " << system.time()
                       << "  T/T0 = " << sampler.temperature_ratio_x() << std::endl;
+          if (Interruption::requested())
+            {
+              save_checkpoint();
+              summary.set("status", "interrupted");
+              summary.set("message",
+                          Interruption::signal_name() + " at step " + std::to_string(step) +
+                            ": checkpoint written; continue with micropolar --resume");
+              summary.set_measure("steps_done", step);
+              std::cerr << "micropolar: " << Interruption::signal_name() << " at step " << step
+                        << ": checkpoint written in " << dir
+                        << "/checkpoint; continue with micropolar --resume" << std::endl;
+              return exit_interrupted;
+            }
+          if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
+            {
+              save_checkpoint();
+              last_checkpoint = std::chrono::steady_clock::now();
+            }
         }
-      const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double wall = elapsed();
       sampler.write_samples(dir);
       snapshots.finish(summary);
       sampler.write_profile(dir, prm.sample_start);
@@ -820,8 +916,21 @@ namespace micropolar::particles
 
   namespace
   {
-    /// One state: run_dim into prm.output_directory, with summary.json.
-    int run_state(const ParticleParameters &prm, const ParameterHandler &handler, Summary &summary)
+    /// The entries a resumed run may change: they do not change its result.
+    const std::set<std::string> free_entries = {"output/progress",
+                                                "particles/threads",
+                                                "checkpoint/interval steps",
+                                                "checkpoint/interval seconds"};
+
+    /**
+     * One state into @p dir (a staging folder): parameters_used.prm first,
+     * then the run, then summary.json. A resumed state checks that its
+     * parameters are those of its checkpoint.
+     */
+    int run_state(const ParticleParameters &prm,
+                  const ParameterHandler   &handler,
+                  const std::string        &dir,
+                  Summary                  &summary)
     {
       const auto start = std::chrono::steady_clock::now();
       summary.set("scene", prm.scene_name);
@@ -835,15 +944,46 @@ namespace micropolar::particles
                   "pair updates, Strang splitting around the Verlet step");
       summary.set("seed", double(prm.settings.seed));
       summary.set("status", "success");
-      const int code = prm.dimension == 2 ? run_dim<2>(prm, summary) : run_dim<3>(prm, summary);
+      std::filesystem::create_directories(dir);
+      const std::string record =
+        parameter_record(handler) + "particles/seed = " + std::to_string(prm.settings.seed) + "\n";
+      const std::string record_file = dir + "/checkpoint/parameters.txt";
+      if (prm.checkpoint.resume && std::filesystem::exists(record_file))
+        {
+          std::ifstream      in(record_file);
+          std::ostringstream saved;
+          saved << in.rdbuf();
+          require_same_parameters(saved.str(), record, free_entries);
+        }
+      else
+        {
+          std::filesystem::create_directories(dir + "/checkpoint");
+          write_file_atomically(record_file, record);
+        }
       std::ostringstream used;
       handler.print_parameters(used, ParameterHandler::PRM);
-      write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
+      write_file_atomically(dir + "/parameters_used.prm", used.str());
+      int code = exit_internal_error;
+      try
+        {
+          code = prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+        }
+      catch (const InputError &)
+        {
+          throw;
+        }
+      catch (const std::exception &e)
+        {
+          summary.set("status", "failed");
+          summary.set("message", e.what());
+          std::cerr << "micropolar: " << e.what() << std::endl;
+        }
       summary.set("wall_time_s",
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      summary.write(prm.output_directory + "/summary.json");
+      summary.write(dir + "/summary.json");
       return code;
     }
+
   } // namespace
 
   int run_particle_job(const ParticleParameters &prm,
@@ -851,79 +991,95 @@ namespace micropolar::particles
                        MPI_Comm                  comm,
                        Summary                  *summary_out)
   {
-    const unsigned int rank  = Utilities::MPI::this_mpi_process(comm);
-    const unsigned int ranks = Utilities::MPI::n_mpi_processes(comm);
-    Summary            summary;
+    const unsigned int rank   = Utilities::MPI::this_mpi_process(comm);
+    const unsigned int ranks  = Utilities::MPI::n_mpi_processes(comm);
+    const std::string &target = prm.output_directory;
+    const bool         resume = prm.checkpoint.resume;
+    std::string        stage;
+    on_rank_zero(comm, [&]() { stage = OutputDirectory::begin(target, resume); });
+    stage = OutputDirectory::staging(target);
+    Summary summary;
     if (prm.states == 1)
       {
-        // one state needs no MPI: rank 0 runs it
+        // one state needs no MPI: rank 0 runs it, the others wait for its code
         int code = 0;
-        if (rank == 0)
-          code = run_state(prm, handler, summary);
-        code = Utilities::MPI::max(code, comm);
+        on_rank_zero(comm, [&]() {
+          code = run_state(prm, handler, stage, summary);
+          OutputDirectory::finish(target, code);
+        });
+        code = Utilities::MPI::broadcast(comm, code, 0);
         if (summary_out)
           *summary_out = summary;
         return code;
       }
 
-    const auto start = std::chrono::steady_clock::now();
-    if (rank == 0)
-      OutputDirectory::create(prm.output_directory);
-    MPI_Barrier(comm);
+    const auto                                 start = std::chrono::steady_clock::now();
     std::vector<std::map<std::string, double>> mine;
     int                                        code = 0;
-    for (unsigned int k = rank; k < prm.states; k += ranks)
+    for (unsigned int k = rank; k < prm.states && code != exit_interrupted; k += ranks)
       {
         ParticleParameters state = prm;
         state.settings.seed      = prm.settings.seed + k;
-        state.output_directory = prm.output_directory + "/state_" + Utilities::int_to_string(k, 4);
-        Summary s;
-        code = std::max(code, run_state(state, handler, s));
+        const std::string dir    = stage + "/state_" + Utilities::int_to_string(k, 4);
+        Summary           s;
+        // a resumed job keeps the states that had ended
+        if (resume && std::filesystem::exists(dir + "/summary.json"))
+          {
+            const Summary done = Summary::read(dir + "/summary.json");
+            if (done.text("status") == "success")
+              {
+                mine.push_back(done.all_measures());
+                continue;
+              }
+          }
+        code = std::max(code, run_state(state, handler, dir, s));
         mine.push_back(s.all_measures());
       }
     code                = Utilities::MPI::max(code, comm);
     const auto gathered = Utilities::MPI::gather(comm, mine, 0);
-    if (rank == 0)
-      {
-        std::vector<std::map<std::string, double>> all;
-        for (const auto &part : gathered)
-          all.insert(all.end(), part.begin(), part.end());
-        summary.set("scene", prm.scene_name);
-        summary.set("parameter_file", prm.parameter_file);
-        summary.set("module", "particles");
-        summary.set("status", code == 0 ? "success" : "failed");
-        summary.set("mpi_ranks", ranks);
-        summary.set_measure("states", all.size());
-        // the mean of every measure over the states and its standard error
-        for (const auto &[name, first] : all.front())
-          {
-            double sum = 0., sum2 = 0.;
-            bool   everywhere = true;
-            for (const auto &m : all)
-              {
-                const auto it = m.find(name);
-                if (it == m.end())
-                  {
-                    everywhere = false;
-                    break;
-                  }
-                sum += it->second, sum2 += it->second * it->second;
-              }
-            if (!everywhere)
-              continue;
-            const double n = all.size(), mean = sum / n;
-            summary.set_measure(name, mean);
-            summary.set_measure(name + "_standard_error",
-                                std::sqrt(std::max(sum2 / n - mean * mean, 0.) / (n - 1.)));
-          }
-        std::ostringstream used;
-        handler.print_parameters(used, ParameterHandler::PRM);
-        write_file_atomically(prm.output_directory + "/parameters_used.prm", used.str());
-        summary.set(
-          "wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        summary.write(prm.output_directory + "/summary.json");
-      }
+    on_rank_zero(comm, [&]() {
+      std::vector<std::map<std::string, double>> all;
+      for (const auto &part : gathered)
+        all.insert(all.end(), part.begin(), part.end());
+      summary.set("scene", prm.scene_name);
+      summary.set("parameter_file", prm.parameter_file);
+      summary.set("module", "particles");
+      summary.set("status",
+                  code == 0                  ? "success"
+                  : code == exit_interrupted ? "interrupted"
+                                             : "failed");
+      summary.set("mpi_ranks", ranks);
+      summary.set_measure("states", all.size());
+      // the mean of every measure over the states and its standard error
+      for (const auto &[name, first] : all.front())
+        {
+          double sum = 0., sum2 = 0.;
+          bool   everywhere = true;
+          for (const auto &m : all)
+            {
+              const auto it = m.find(name);
+              if (it == m.end())
+                {
+                  everywhere = false;
+                  break;
+                }
+              sum += it->second, sum2 += it->second * it->second;
+            }
+          if (!everywhere)
+            continue;
+          const double n = all.size(), mean = sum / n;
+          summary.set_measure(name, mean);
+          summary.set_measure(name + "_standard_error",
+                              std::sqrt(std::max(sum2 / n - mean * mean, 0.) / (n - 1.)));
+        }
+      std::ostringstream used;
+      handler.print_parameters(used, ParameterHandler::PRM);
+      write_file_atomically(stage + "/parameters_used.prm", used.str());
+      summary.set("wall_time_s",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      summary.write(stage + "/summary.json");
+      OutputDirectory::finish(target, code);
+    });
     if (summary_out)
       *summary_out = summary;
     return code;

@@ -1,3 +1,4 @@
+#include <micropolar/core/binary_io.h>
 #include <micropolar/particles/sdpd.h>
 
 #include <algorithm>
@@ -785,6 +786,71 @@ namespace micropolar::particles
     for (unsigned int b = 0; b < bins; ++b)
       sum[b] = count[b] > 0 ? sum[b] / count[b] : 0.;
     return sum;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::save(std::ostream &out) const
+  {
+    using binary::write;
+    write(out, std::uint64_t(n));
+    write(out, step_count);
+    for (const auto *v : {&position,
+                          &velocity,
+                          &force,
+                          &density,
+                          &pressure,
+                          &inverse_density,
+                          &virial,
+                          &centre_offset,
+                          &member_jump})
+      write(out, *v);
+    write(out, lubrication_virial);
+    write(out, last_smallest_gap);
+    write(out, std::uint64_t(bodies.size()));
+    for (const auto &b : bodies)
+      {
+        write(out, b.centre);
+        write(out, b.velocity);
+        write(out, b.angular_momentum);
+        write(out, b.angular_velocity);
+        write(out, b.rotation);
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::load(std::istream &in)
+  {
+    using binary::read;
+    std::uint64_t particles = 0, n_bodies_saved = 0;
+    read(in, particles);
+    if (particles != n)
+      throw std::runtime_error("checkpoint: " + std::to_string(particles) +
+                               " particles, the scene has " + std::to_string(n));
+    read(in, step_count);
+    for (auto *v : {&position,
+                    &velocity,
+                    &force,
+                    &density,
+                    &pressure,
+                    &inverse_density,
+                    &virial,
+                    &centre_offset,
+                    &member_jump})
+      read(in, *v);
+    read(in, lubrication_virial);
+    read(in, last_smallest_gap);
+    read(in, n_bodies_saved);
+    if (n_bodies_saved != bodies.size())
+      throw std::runtime_error("checkpoint: the number of rigid bodies differs from the scene's");
+    for (auto &b : bodies)
+      {
+        read(in, b.centre);
+        read(in, b.velocity);
+        read(in, b.angular_momentum);
+        read(in, b.angular_velocity);
+        read(in, b.rotation);
+      }
+    build_cells();
   }
 
   template class SdpdSystem<2>;

@@ -4,19 +4,11 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <micropolar/continuum/parameters.h>
+#include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
 namespace micropolar
 {
-  /// Exit codes of the micropolar executable.
-  enum ExitCode
-  {
-    exit_success           = 0,
-    exit_internal_error    = 1,
-    exit_input_error       = 2,
-    exit_numerical_failure = 3
-  };
-
   /**
    * Runs the job of a parsed and checked continuum scene: creates the output
    * folder, writes the parameters used, runs (one run or a convergence
@@ -31,8 +23,10 @@ namespace micropolar
    * Parses and checks what @p handler holds (after read_parameter_file, and
    * any changes made through it).
    */
-  Parameters parse_and_check(ParameterHandler &handler, const std::string &file_name);
+  Parameters
+  parse_and_check(ParameterHandler &handler, const std::string &file_name, bool resume = false);
 
   /// Reads, parses and checks a parameter file (all of it, mesh included).
-  Parameters read_and_check(ParameterHandler &handler, const std::string &file_name);
+  Parameters
+  read_and_check(ParameterHandler &handler, const std::string &file_name, bool resume = false);
 } // namespace micropolar

@@ -5,6 +5,7 @@
 
 #include <micropolar/continuum/constitutive_law.h>
 #include <micropolar/core/parameter_file.h>
+#include <micropolar/core/run_control.h>
 
 #include <map>
 #include <memory>
@@ -308,8 +309,9 @@ namespace micropolar
                       AngleOfReposeParameters,
                       VerificationParameters
   {
-    unsigned int dimension = 2;
-    std::string  parameter_file;
+    unsigned int       dimension = 2;
+    std::string        parameter_file;
+    CheckpointSettings checkpoint;
 
     /// Declares every entry with its default, pattern and documentation.
     static void declare(ParameterHandler &prm);

@@ -74,6 +74,7 @@ namespace micropolar
     double       slab_acceleration = 0.; ///< d/dt slab_mean_velocity over the last step
     /// what the user should know of a successful run (TimeStepper::warnings())
     std::vector<std::string> warnings;
+    bool                     interrupted = false; ///< stopped by SIGTERM/SIGINT, checkpoint written
   };
 
   /**
@@ -95,6 +96,10 @@ namespace micropolar
     /// Builds the mesh with the file's refinements plus @p extra_refinements.
     void make_mesh(unsigned int extra_refinements);
 
+    /// The mesh of a checkpoint folder: the coarse mesh, then p4est's
+    /// saved refinement and partition (call setup_system() after it).
+    void load_mesh(const std::string &checkpoint_folder);
+
     /// Distributes degrees of freedom, builds constraints and matrices.
     void setup_system();
 
@@ -104,6 +109,14 @@ namespace micropolar
      * when it is not empty.
      */
     RunStatistics run(const std::string &output_directory);
+
+    /**
+     * The same, with checkpoints into @p checkpoint_folder when
+     * prm.checkpoint says so and on SIGTERM/SIGINT (the run then stops
+     * with RunStatistics::interrupted); with prm.checkpoint.resume it
+     * continues from the checkpoint there (after load_mesh()).
+     */
+    RunStatistics run(const std::string &output_directory, const std::string &checkpoint_folder);
 
     /// Errors against the exact solution at the current time.
     SolutionErrors compute_errors() const;
@@ -122,6 +135,7 @@ namespace micropolar
     };
 
     /// Boundary-value constraints at @p time and, if asked, the homogeneous ones.
+    void make_coarse_mesh();
     void setup_constraints(double time, bool with_homogeneous = true);
     void apply_boundary_values(double time, TrilinosWrappers::MPI::BlockVector &owned);
     void set_initial_state();
@@ -152,6 +166,12 @@ namespace micropolar
     double spin_norm() const;
     void   output_results(const std::string &directory, unsigned int index, double time);
     void   write_profile(const std::string &directory, unsigned int index, double time) const;
+
+    /// Writes the mesh, the three solution vectors and @p state (rank 0)
+    /// into @p folder, replacing the checkpoint there only once complete.
+    void save_checkpoint(const std::string &folder, const std::string &state);
+    /// Reads the vectors of the checkpoint in @p folder; returns its state.
+    std::string load_checkpoint(const std::string &folder);
 
     const Parameters  &prm;
     MPI_Comm           mpi_communicator;

@@ -71,6 +71,16 @@ namespace micropolar
     /// grows back towards the asked step by 1/cut_factor.
     void accept(const Outcome &outcome);
 
+    /// Everything the stepper carries from step to step (for checkpoints).
+    struct State
+    {
+      double       current_time = 0., next_dt = 0., previous_dt = 0.;
+      unsigned int step_count = 0, cut_count = 0, steps_at_cut_limit = 0,
+                   first_step_at_cut_limit = 0;
+    };
+    State state() const;
+    void  restore(const State &state);
+
     /**
      * What the user should know of a run that succeeded: step cuts in at
      * least half as many as the steps taken (the asked step is too large

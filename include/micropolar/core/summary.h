@@ -73,5 +73,9 @@ namespace micropolar
   };
 
   /// Writes @p content to @p file_name through a temporary file and a rename.
+  /// @p text of a VTK/PVD file without deal.II's line of the date and time
+  /// of writing, so that the same results give the same bytes.
+  std::string without_generation_date(const std::string &text);
+
   void write_file_atomically(const std::string &file_name, const std::string &content);
 } // namespace micropolar

@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 #include <micropolar/particles/sdpd.h>
 
@@ -36,6 +37,7 @@ namespace micropolar::particles
     unsigned long       max_particles           = 20000000; ///< refused above (parse time)
     unsigned long       max_output_files        = 100000;   ///< refused above (parse time)
     std::string         parameter_file;
+    CheckpointSettings  checkpoint;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
@@ -50,7 +52,8 @@ namespace micropolar::particles
 
   /// Reads and checks a particle parameter file.
   ParticleParameters read_particle_parameters(dealii::ParameterHandler &handler,
-                                              const std::string        &file_name);
+                                              const std::string        &file_name,
+                                              bool                      resume = false);
 
   /**
    * Runs a particle scene: creates the output folder, writes

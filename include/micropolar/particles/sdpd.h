@@ -7,7 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <istream>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -246,6 +248,15 @@ namespace micropolar::particles
 
     /// The force limit of the current state: 0.25 sqrt(h m / max |f|).
     double force_time_step() const;
+
+    /**
+     * Writes the dynamic state, everything step() carries from one step to
+     * the next (particles, bodies, step count), bit for bit; load() into a
+     * system of the same settings after initialize_lattice() continues it
+     * exactly as if it had not stopped.
+     */
+    void save(std::ostream &out) const;
+    void load(std::istream &in);
 
     // the state, structure of arrays: x[dim * i + d]
     std::vector<double> position, velocity, force, density;
