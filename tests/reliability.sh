@@ -63,6 +63,19 @@ continuum profile_outside "$(sub output profile '5,0 : 5,1 : 41')"; refused prof
 continuum profile_nan "$(sub output profile 'nan,0 : 0.03,1 : 41')"; refused profile_nan "output/profile"
 continuum name_control "$(printf 'subsection scene\n  set name = a\001b\nend')"; refused name_control "scene/name"
 
+particles particle_name_control "$(printf 'subsection scene\n  set name = a\001b\nend')"; refused particle_name_control "scene/name"
+# a name that is not UTF-8 still gives a valid summary.json
+particles name_latin1 "$(printf 'subsection scene\n  set name = caf\351\nend')"
+"$exe" name_latin1.prm > /dev/null 2>&1; code=$?
+if [ $code -eq 0 ] && python3 -c "import json,sys; json.load(open(sys.argv[1]))" out_name_latin1/summary.json; then ok "non-UTF-8 name: valid summary.json"
+else bad "non-UTF-8 name: exit $code"; fi
+
+# a convergence study outside the asymptotic range says so
+printf 'include %s/prm/micropolar_poiseuille.prm\nsubsection output\n  set directory = %s/out_not_asymptotic\n  set progress = false\nend\nsubsection material\n  set grain radius = 1e3\nend\n' "$src" "$work" > not_asymptotic.prm
+"$exe" not_asymptotic.prm > not_asymptotic.log 2>&1; code=$?
+if grep -q "not in the asymptotic range" out_not_asymptotic/summary.json && grep -q "_in_asymptotic_range\": 0" out_not_asymptotic/summary.json; then ok "grain radius 1e3: not in the asymptotic range (exit $code)"
+else bad "grain radius 1e3: exit $code $(grep -A3 warnings out_not_asymptotic/summary.json)"; fi
+
 # parameter files that are not scenes
 mkdir folder
 printf '# only a comment\n\n' > comments.prm

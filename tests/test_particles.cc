@@ -65,6 +65,11 @@ namespace
     ParticleParameters prm;
     prm.parameter_file = prm_file;
     prm.parse(handler);
+    // each case starts from an empty folder (what an earlier test session
+    // left there would be kept in place of a failed run)
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      std::filesystem::remove_all(prm.output_directory);
+    MPI_Barrier(comm);
     Summary   summary;
     const int c = run_particle_job(prm, handler, comm, &summary);
     if (code)

@@ -300,19 +300,13 @@ namespace micropolar
   void SceneParameters::parse(ParameterHandler &prm)
   {
     prm.enter_subsection("scene");
-    scene_name = prm.get("name");
-    require(std::none_of(scene_name.begin(),
-                         scene_name.end(),
-                         [](const char c) { return std::iscntrl(static_cast<unsigned char>(c)); }),
-            "scene/name",
-            "(a name with control characters)",
-            "a name without control characters");
-    job  = select<Job>("scene/job",
+    scene_name = get_name(prm, "scene/", "name");
+    job        = select<Job>("scene/job",
                       prm.get("job"),
                       {{"run", Job::run},
-                        {"convergence study", Job::convergence_study},
-                        {"angle of repose", Job::angle_of_repose}});
-    spin = prm.get_bool("spin");
+                              {"convergence study", Job::convergence_study},
+                              {"angle of repose", Job::angle_of_repose}});
+    spin       = prm.get_bool("spin");
     prm.leave_subsection();
   }
 

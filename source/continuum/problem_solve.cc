@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -327,17 +328,31 @@ namespace micropolar
       csv << ",slab_mean_velocity,slab_acceleration";
     csv << '\n';
     csv.precision(10);
-    auto csv_measures = [&](const FlowMeasures &m, const double slab_acceleration) {
-      csv << ',' << m.external_power << ',' << m.inertial_power << ',' << m.dissipation << ','
-          << m.plastic_dissipation;
-      if (prm.slab_measures)
-        csv << ',' << m.slab_mean_velocity << ',' << slab_acceleration;
-      csv << '\n';
-    };
+    auto csv_measures =
+      [&](std::ostream &out, const FlowMeasures &m, const double slab_acceleration) {
+        out << ',' << m.external_power << ',' << m.inertial_power << ',' << m.dissipation << ','
+            << m.plastic_dissipation;
+        if (prm.slab_measures)
+          out << ',' << m.slab_mean_velocity << ',' << slab_acceleration;
+        out << '\n';
+      };
     const bool rank0     = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
     auto       write_csv = [&]() {
       if (write && rank0)
         write_file_atomically(output_directory + "/statistics.csv", csv.str());
+    };
+    // each step's row is appended (and flushed) as it is made, so a killed
+    // run's statistics.csv is complete to its last step; write_csv()
+    // rewrites the whole file (the start, checkpoints, a resume, the end)
+    auto append_csv = [&](const std::string &row) {
+      if (!(write && rank0))
+        return;
+      std::ofstream out(output_directory + "/statistics.csv", std::ios::app);
+      out << row;
+      out.flush();
+      if (!out)
+        throw std::runtime_error("cannot write " + output_directory +
+                                 "/statistics.csv (disk full, or a file size limit)");
     };
 
     set_initial_state();
@@ -367,7 +382,7 @@ namespace micropolar
         stats.measures = compute_flow_measures(0., 0., {{0., 0., 0.}});
         csv << 1 << ',' << 0. << ',' << 0. << ',' << kinetic_energy() << ','
             << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
-        csv_measures(stats.measures, 0.);
+        csv_measures(csv, stats.measures, 0.);
       }
     else
       {
@@ -421,6 +436,7 @@ namespace micropolar
           }
         else if (write && fields_output)
           output_results(output_directory, index++, time);
+        write_csv(); // the header, or the rows up to the checkpoint
         auto last_checkpoint = std::chrono::steady_clock::now();
 
         while (!stepper.finished())
@@ -484,10 +500,14 @@ namespace micropolar
             stepper.accept(outcome);
             time = stepper.time();
 
-            const double energy = kinetic_energy();
-            csv << step << ',' << time << ',' << outcome.dt << ',' << energy << ','
+            const double       energy = kinetic_energy();
+            std::ostringstream row;
+            row.precision(10);
+            row << step << ',' << time << ',' << outcome.dt << ',' << energy << ','
                 << r.nonlinear_iterations << ',' << r.linear_iterations << ',' << elapsed();
-            csv_measures(stats.measures, stats.slab_acceleration);
+            csv_measures(row, stats.measures, stats.slab_acceleration);
+            csv << row.str();
+            append_csv(row.str());
             if (write && fields_output && prm.vtu_interval > 0 && step % prm.vtu_interval == 0)
               output_results(output_directory, index++, time);
             if (prm.progress)
@@ -505,8 +525,6 @@ namespace micropolar
                         << std::setprecision(6);
                 pcout << std::endl;
               }
-            if (step % 20 == 0)
-              write_csv();
             if (Interruption::requested(mpi_communicator))
               {
                 if (checkpoints)

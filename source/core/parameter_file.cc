@@ -1,6 +1,7 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -84,6 +85,19 @@ namespace micropolar
   {
     require(trim(prm.get("module")) == module, "module", prm.get("module"), what);
     return get_count(prm, "", "dimension", 2, 3);
+  }
+
+  std::string
+  get_name(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry)
+  {
+    const std::string name = prm.get(entry);
+    require(std::none_of(name.begin(),
+                         name.end(),
+                         [](const char c) { return std::iscntrl(static_cast<unsigned char>(c)); }),
+            path + entry,
+            "(a name with control characters)",
+            "a name without control characters");
+    return name;
   }
 
   unsigned long get_count(dealii::ParameterHandler &prm,

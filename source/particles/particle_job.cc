@@ -9,9 +9,11 @@
 #include <micropolar/core/run_control.h>
 #include <micropolar/particles/particle_job.h>
 
+#include <algorithm>
 #include <boost/serialization/map.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -174,7 +176,7 @@ namespace micropolar::particles
     dimension = read_module_and_dimension(prm, "particles", "particles in a particle scene");
     checkpoint.parse(prm);
     prm.enter_subsection("scene");
-    scene_name = prm.get("name");
+    scene_name = get_name(prm, "scene/", "name");
     require(trim(prm.get("job")) == "run", "scene/job", prm.get("job"), "run");
     prm.leave_subsection();
 
@@ -963,6 +965,12 @@ namespace micropolar::particles
       std::ostringstream used;
       handler.print_parameters(used, ParameterHandler::PRM);
       write_file_atomically(dir + "/parameters_used.prm", used.str());
+      {
+        // what a killed run leaves besides its checkpoint and samples
+        Summary running = summary;
+        running.set("status", "running");
+        running.write(dir + "/summary.json");
+      }
       int code = exit_internal_error;
       try
         {

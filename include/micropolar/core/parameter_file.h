@@ -41,6 +41,11 @@ namespace micropolar
                                          const std::string        &module,
                                          const std::string        &what);
 
+  /// The entry as a name: any text without control characters (it goes
+  /// into summary.json and file names); InputError naming it otherwise.
+  std::string
+  get_name(dealii::ParameterHandler &prm, const std::string &path, const std::string &entry);
+
   /// The entry as an integer in [min, max].
   unsigned long get_count(dealii::ParameterHandler &prm,
                           const std::string        &path,
