@@ -42,6 +42,7 @@ add_library(micropolar_continuum
   source/continuum/law_registry.cc
   source/continuum/laws/newtonian_law.cc
   source/continuum/laws/frictional_law.cc
+  source/continuum/laws/collisional_law.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc
   source/continuum/time_stepper.cc

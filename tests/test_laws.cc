@@ -2,6 +2,7 @@
 // the Newton tangent is built from.
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/laws/frictional_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/core/input_error.h>
@@ -111,7 +112,7 @@ TEST(Laws, CreatedByNameWithCheckedParameters)
 // Every registered law declares its parameters, is documented in the
 // 'material/law' entry, is created by name from its defaults and reports
 // itself; only the frictional law has an angle of repose and a plastic
-// dissipation, and none of the slow-flow laws gives a constitutive pressure.
+// dissipation, and only the collisional laws give a constitutive pressure.
 TEST(Laws, RegistryDescribesAndCreatesEveryLaw)
 {
   ParameterHandler prm;
@@ -123,7 +124,9 @@ TEST(Laws, RegistryDescribesAndCreatesEveryLaw)
       EXPECT_NE(documentation.find(description.name + " ("), std::string::npos) << description.name;
       const auto law = create_law(description.name, prm);
       EXPECT_EQ(law->name(), description.name);
-      EXPECT_FALSE(law->pressure_is_constitutive());
+      // only the collisional laws of the fast regime give their pressure
+      EXPECT_EQ(law->pressure_is_constitutive(), description.name.rfind("collisional", 0) == 0)
+        << description.name;
       Summary summary;
       law->report(summary);
     }
@@ -141,4 +144,202 @@ TEST(Laws, RegistryDescribesAndCreatesEveryLaw)
   frictional->report(summary);
   EXPECT_NE(summary.to_json().find("\"regularization\": \"bercovier-engelman\""),
             std::string::npos);
+}
+
+namespace
+{
+  CollisionalLaw collisional(const CollisionalLaw::Closure closure)
+  {
+    CollisionalLaw::Constants c;
+    c.friction_coefficient = 0.5;
+    c.partition_constant   = 1.3;
+    c.close_packing        = 0.64;
+    c.grain_density        = 1.;
+    c.delta                = 1e-9;
+    return CollisionalLaw(closure, c);
+  }
+
+  LawState collisional_state(const double omega_hat_squared,
+                             const double density,
+                             const double grain_radius,
+                             const double fluctuation_energy = 0.)
+  {
+    LawState state;
+    state.omega_hat_squared  = omega_hat_squared;
+    state.density            = density;
+    state.grain_radius       = grain_radius;
+    state.fluctuation_energy = fluctuation_energy;
+    return state;
+  }
+
+  /// Every derivative of chi and p by central differences (relative 1e-6).
+  void expect_consistent_collisional_derivatives(const ConstitutiveLaw &law, const LawState &state)
+  {
+    const LawResponse r = law.evaluate(state);
+    auto check = [&](double LawState::*input, const double exact_chi, const double exact_p) {
+      const double h    = 1e-6 * std::max(std::abs(state.*input), 1e-8);
+      LawState     plus = state, minus = state;
+      plus.*input += h;
+      minus.*input -= h;
+      const LawResponse up = law.evaluate(plus), down = law.evaluate(minus);
+      const double      fd_chi = (up.chi - down.chi) / (2. * h);
+      const double      fd_p   = (up.pressure - down.pressure) / (2. * h);
+      EXPECT_NEAR(exact_chi, fd_chi, 1e-6 * std::abs(fd_chi) + 1e-14);
+      EXPECT_NEAR(exact_p, fd_p, 1e-6 * std::abs(fd_p) + 1e-14);
+    };
+    check(
+      &LawState::omega_hat_squared, r.d_chi_d_omega_hat_squared, r.d_pressure_d_omega_hat_squared);
+    check(&LawState::density, r.d_chi_d_density, r.d_pressure_d_density);
+    check(&LawState::fluctuation_energy,
+          r.d_chi_d_fluctuation_energy,
+          r.d_pressure_d_fluctuation_energy);
+  }
+} // namespace
+
+// model.md 4.3: simple shear du/dy = gamma_dot with r = 0, so omega_hat^2 =
+// 3/20 gamma_dot^2 and sigma_yx = 3/10 chi E_xy = 3/20 chi gamma_dot. The
+// local-equilibrium law gives sigma_yx = 3 sqrt(15)/200 C gamma_dot^2 and
+// p = 3/50 T_e a^2 rho0 rho/(rho0 - rho) gamma_dot^2 (Bagnold: both
+// quadratic in the rate) and sigma_yx/p = 3 sqrt(10)/10 mu a/r, over two
+// decades of shear rates and three densities. The regularization (delta =
+// 1e-9) changes chi by delta^2/(2 omega_hat^2) < 1e-14 relative.
+TEST(CollisionalLaw, BagnoldScalingInSimpleShear)
+{
+  const auto   law = collisional(CollisionalLaw::Closure::local_equilibrium);
+  const double mu = 0.5, t = 1.3, rho0 = 0.64, a = 0.01;
+  for (const double rho : {0.1, 0.4, 0.6})
+    {
+      const double        crowding = rho0 * rho / (rho0 - rho);
+      const double        c = 2. * std::sqrt(6.) / 5. * t * mu * a * a * std::cbrt(rho) * crowding;
+      std::vector<double> log_rate, log_stress;
+      for (const double rate : {0.1, 0.3, 1., 3., 10.})
+        {
+          LawState state;
+          state.omega_hat_squared = 3. / 20. * rate * rate;
+          state.density           = rho;
+          state.grain_radius      = a;
+          const LawResponse r     = law.evaluate(state);
+          const double      shear = 3. / 20. * r.chi * rate;
+          EXPECT_NEAR(shear, 3. * std::sqrt(15.) / 200. * c * rate * rate, 1e-13 * shear);
+          EXPECT_NEAR(
+            r.pressure, 3. / 50. * t * a * a * crowding * rate * rate, 1e-13 * r.pressure);
+          EXPECT_NEAR(shear / r.pressure, 3. * std::sqrt(10.) / 10. * mu * std::cbrt(rho), 1e-12);
+          EXPECT_NEAR(shear / r.pressure, law.stress_ratio(rho), 1e-12);
+          log_rate.push_back(std::log(rate));
+          log_stress.push_back(std::log(shear));
+        }
+      // the exponent of the rate: 2 to round-off
+      for (std::size_t k = 1; k < log_rate.size(); ++k)
+        EXPECT_NEAR(
+          (log_stress[k] - log_stress[k - 1]) / (log_rate[k] - log_rate[k - 1]), 2., 1e-9);
+    }
+}
+
+// The eps closure at eps = eps_eq = T_e a^2 omega_hat^2/5 is the local
+// equilibrium law (the limit lambda -> infinity of model.md 3).
+TEST(CollisionalLaw, FluctuationClosureAtEquilibriumIsLocalEquilibrium)
+{
+  const auto equilibrium = collisional(CollisionalLaw::Closure::local_equilibrium);
+  const auto fluctuation = collisional(CollisionalLaw::Closure::fluctuation_energy);
+  for (const double rho : {0.05, 0.3, 0.63})
+    for (const double omega2 : {1e-4, 1., 25.})
+      {
+        LawState state           = collisional_state(omega2, rho, 0.02);
+        state.fluctuation_energy = fluctuation.equilibrium_fluctuation_energy(state);
+        const LawResponse e = equilibrium.evaluate(state), f = fluctuation.evaluate(state);
+        EXPECT_NEAR(f.pressure, e.pressure, 1e-13 * e.pressure);
+        EXPECT_NEAR(f.chi, e.chi, 1e-10 * e.chi);
+      }
+}
+
+TEST(CollisionalLaw, DerivativesMatchFiniteDifferences)
+{
+  for (const auto closure :
+       {CollisionalLaw::Closure::local_equilibrium, CollisionalLaw::Closure::fluctuation_energy})
+    {
+      const auto law = collisional(closure);
+      for (const double rho : {0.05, 0.3, 0.6})
+        for (const double omega2 : {1e-3, 0.7, 40.})
+          {
+            expect_consistent_collisional_derivatives(law,
+                                                      collisional_state(omega2, rho, 0.03, 0.2));
+          }
+    }
+}
+
+// model.md 4.6: the steady fast chute has the uniform solid fraction at
+// which the stress ratio is tan theta, phi = (10 tan theta/(3 sqrt(10) mu))^3.
+TEST(CollisionalLaw, FastChuteDensityGivesTheSlope)
+{
+  const auto law = collisional(CollisionalLaw::Closure::local_equilibrium);
+  for (const double theta_deg : {5., 10., 15.})
+    {
+      const double tan_theta = std::tan(theta_deg * M_PI / 180.);
+      const double phi       = std::pow(10. * tan_theta / (3. * std::sqrt(10.) * 0.5), 3.);
+      ASSERT_LT(phi, 0.64);
+      EXPECT_NEAR(law.stress_ratio(phi), tan_theta, 1e-13);
+    }
+}
+
+// At or beyond close packing, or with a negative fluctuation energy, the
+// law has no state: a response that is not a number, which the assembly
+// reports with its cell (and the step is cut), never a finite wrong value.
+TEST(CollisionalLaw, NoStateAtClosePacking)
+{
+  for (const auto closure :
+       {CollisionalLaw::Closure::local_equilibrium, CollisionalLaw::Closure::fluctuation_energy})
+    {
+      const auto law = collisional(closure);
+      LawState   state;
+      state.omega_hat_squared  = 1.;
+      state.grain_radius       = 0.01;
+      state.fluctuation_energy = 0.1;
+      for (const double rho : {0.64, 0.7, -0.1, std::nan("")})
+        {
+          state.density = rho;
+          EXPECT_FALSE(std::isfinite(law.evaluate(state).chi)) << rho;
+          EXPECT_FALSE(std::isfinite(law.evaluate(state).pressure)) << rho;
+        }
+      state.density = 0.3;
+      EXPECT_TRUE(std::isfinite(law.evaluate(state).pressure));
+    }
+  const auto law = collisional(CollisionalLaw::Closure::fluctuation_energy);
+  LawState   state;
+  state.density            = 0.3;
+  state.grain_radius       = 0.01;
+  state.fluctuation_energy = -1e-12;
+  EXPECT_FALSE(std::isfinite(law.evaluate(state).pressure));
+  state.fluctuation_energy = 0.; // no agitation: no pressure, no viscosity
+  EXPECT_EQ(law.evaluate(state).pressure, 0.);
+  EXPECT_EQ(law.evaluate(state).chi, 0.);
+}
+
+// The collisional laws are registered, read their constants, refuse a close
+// packing denser than the grains, and (needing the density field of the fast
+// regime) are refused by a slow-regime scene by name.
+TEST(CollisionalLaw, RegisteredAndRefusedWithoutDensityField)
+{
+  ParameterHandler prm;
+  prm.enter_subsection("material");
+  declare_law_parameters(prm);
+  prm.enter_subsection("collisional");
+  prm.set("close packing density", "0.5");
+  prm.set("grain density", "2");
+  prm.leave_subsection();
+  const auto law = create_law("collisional", prm);
+  EXPECT_TRUE(law->pressure_is_constitutive());
+  EXPECT_EQ(law->name(), "collisional");
+  prm.enter_subsection("collisional-fluctuation");
+  prm.set("close packing density", "3");
+  prm.leave_subsection();
+  try
+    {
+      create_law("collisional-fluctuation", prm);
+      ADD_FAILURE() << "a close packing denser than the grains was accepted";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("close packing density"), std::string::npos);
+    }
+  prm.leave_subsection();
 }

@@ -1,4 +1,5 @@
 #include <micropolar/continuum/constitutive_law.h>
+#include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/laws/frictional_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/core/input_error.h>
@@ -9,7 +10,9 @@ namespace micropolar
   {
     // one line per law: the registration of a new law goes here
     static const std::vector<LawDescription> laws = {newtonian_law_description(),
-                                                     frictional_law_description()};
+                                                     frictional_law_description(),
+                                                     collisional_law_description(),
+                                                     collisional_fluctuation_law_description()};
     return laws;
   }
 
