@@ -2,6 +2,7 @@
 // the Newton tangent is built from.
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/continuum/fast_flow_solutions.h>
 #include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/laws/frictional_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
@@ -342,4 +343,84 @@ TEST(CollisionalLaw, RegisteredAndRefusedWithoutDensityField)
       EXPECT_NE(std::string(e.what()).find("close packing density"), std::string::npos);
     }
   prm.leave_subsection();
+}
+
+// model.md 4.4: the dilated layer. The formula and its inverse agree; the
+// base has s = rho/(rho0 - rho) = 1/alpha; the mass is rho0 h0 (Simpson's
+// rule over 0 < y < 1 + 60 alpha, the tail below e^-60); and the pressure
+// of the local-equilibrium law at the layer's density and the imposed shear
+// is in hydrostatic balance, dp/dy = -rho g cos theta (central differences).
+TEST(FastFlowSolutions, DilatedLayerMassAndHydrostaticBalance)
+{
+  // alpha = 0.08: a layer that dilates visibly (the decay length alpha h0 is
+  // 8000 central-difference steps, truncation error 3e-9 relative)
+  const double t = 1.3, a = 0.5, rate = 2., g = 1., h0 = 1., theta = 0.3, rho0 = 0.64;
+  const double alpha = DilatedLayer::alpha(t, a, rate, g, h0, theta);
+  EXPECT_NEAR(alpha, 3. * t * a * a * rate * rate / (50. * g * h0 * std::cos(theta)), 1e-16);
+  const DilatedLayer layer(alpha, rho0, h0);
+  const double       base = layer.density(0.);
+  EXPECT_NEAR(base / (rho0 - base), 1. / alpha, 1e-10 / alpha);
+  for (const double y : {0.1, 0.5, 0.9, 1.0, 1.05})
+    EXPECT_NEAR(layer.height(layer.density(y)), y, 1e-12);
+
+  const unsigned int n   = 20000;
+  const double       top = h0 * (1. + 60. * alpha), dy = top / n;
+  double             mass = 0.;
+  for (unsigned int k = 0; k <= n; ++k)
+    mass += (k == 0 || k == n ? 1. : k % 2 == 1 ? 4. : 2.) * layer.density(k * dy);
+  mass *= dy / 3.;
+  EXPECT_NEAR(mass, rho0 * h0, 1e-9 * rho0 * h0);
+
+  const auto law = collisional(CollisionalLaw::Closure::local_equilibrium);
+  auto       p   = [&](const double y) {
+    return law.evaluate(collisional_state(3. / 20. * rate * rate, layer.density(y), a)).pressure;
+  };
+  for (const double y : {0.2, 0.7, 1.0, 1.2})
+    {
+      const double step = 1e-5, dp = (p(y + step) - p(y - step)) / (2. * step);
+      const double weight = layer.density(y) * g * std::cos(theta);
+      EXPECT_NEAR(dp, -weight, 1e-7 * weight) << y;
+    }
+}
+
+// model.md 4.6: the steady fast chute. The local-equilibrium law at the
+// chute's density and Bagnold shear rate gives its pressure, rho g cos
+// theta (h - y), and the shear stress that carries the weight of the layer
+// above, rho g sin theta (h - y) (the momentum balance along the slope);
+// u' = gamma_dot, and eps_eq is linear in the depth below the surface.
+TEST(FastFlowSolutions, FastChuteSatisfiesTheBalanceLaws)
+{
+  FastChute::Constants c;
+  c.slope_angle          = 10. * M_PI / 180.;
+  c.friction_coefficient = 0.5;
+  c.partition_constant   = 1.3;
+  c.grain_radius         = 0.01;
+  c.close_packing        = 0.64;
+  c.grain_density        = 1.;
+  c.mass_per_area        = 0.3;
+  const FastChute chute(c);
+  EXPECT_NEAR(chute.density() * chute.depth(), c.mass_per_area, 1e-15);
+  const auto   law = collisional(CollisionalLaw::Closure::local_equilibrium);
+  const double h   = chute.depth();
+  for (const double y : {0., 0.2 * h, 0.5 * h, 0.9 * h})
+    {
+      const double      rate = chute.shear_rate(y);
+      const LawResponse r =
+        law.evaluate(collisional_state(3. / 20. * rate * rate, chute.density(), c.grain_radius));
+      const double shear = 3. / 20. * r.chi * rate;
+      const double depth = h - y;
+      EXPECT_NEAR(r.pressure, chute.pressure(y), 1e-12 * chute.pressure(y));
+      EXPECT_NEAR(shear, chute.density() * std::sin(c.slope_angle) * depth, 1e-9 * shear);
+      const double step = 1e-6 * h;
+      EXPECT_NEAR((chute.velocity(y + step) - chute.velocity(y - (y > 0 ? step : 0.))) /
+                    (y > 0 ? 2. * step : step),
+                  rate,
+                  1e-5 * rate);
+      EXPECT_NEAR(chute.fluctuation_energy(y),
+                  law.equilibrium_fluctuation_energy(
+                    collisional_state(3. / 20. * rate * rate, chute.density(), c.grain_radius)),
+                  1e-14);
+    }
+  c.slope_angle = 40. * M_PI / 180.; // would need phi > 1
+  EXPECT_THROW(FastChute{c}, std::domain_error);
 }
