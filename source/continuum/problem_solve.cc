@@ -396,20 +396,28 @@ namespace micropolar
         const double end = prm.end_time;
 
         // the checkpoint: the vectors and mesh (save_checkpoint) and the
-        // loop's state, bit for bit
+        // loop's state, bit for bit, one list of its fields for save (a
+        // Writer) and load (a Reader)
         const bool checkpoints = !checkpoint_folder.empty();
-        auto       loop_state  = [&]() {
+        auto       loop_state =
+          [&](const auto &archive, TimeStepper::State &state, std::string &rows, double &wall) {
+            archive(state,
+                    stats.nonlinear_iterations,
+                    stats.linear_iterations,
+                    stats.max_linear_iterations,
+                    stats.measures,
+                    stats.slab_acceleration,
+                    index,
+                    vtu_records,
+                    rows,
+                    wall);
+          };
+        auto saved_loop_state = [&]() {
           std::ostringstream out(std::ios::binary);
-          binary::write(out, stepper.state());
-          binary::write(out, stats.nonlinear_iterations);
-          binary::write(out, stats.linear_iterations);
-          binary::write(out, stats.max_linear_iterations);
-          binary::write(out, stats.measures);
-          binary::write(out, stats.slab_acceleration);
-          binary::write(out, index);
-          binary::write(out, vtu_records);
-          binary::write(out, csv.str());
-          binary::write(out, elapsed());
+          TimeStepper::State state = stepper.state();
+          std::string        rows  = csv.str();
+          double             wall  = elapsed();
+          loop_state(binary::Writer{out}, state, rows, wall);
           return out.str();
         };
         if (checkpoints && prm.checkpoint.resume &&
@@ -418,16 +426,7 @@ namespace micropolar
             std::istringstream in(load_checkpoint(checkpoint_folder), std::ios::binary);
             TimeStepper::State state;
             std::string        rows;
-            binary::read(in, state);
-            binary::read(in, stats.nonlinear_iterations);
-            binary::read(in, stats.linear_iterations);
-            binary::read(in, stats.max_linear_iterations);
-            binary::read(in, stats.measures);
-            binary::read(in, stats.slab_acceleration);
-            binary::read(in, index);
-            binary::read(in, vtu_records);
-            binary::read(in, rows);
-            binary::read(in, earlier_wall);
+            loop_state(binary::Reader{in}, state, rows, earlier_wall);
             stepper.restore(state);
             csv.str("");
             csv << rows;
@@ -529,7 +528,7 @@ namespace micropolar
               {
                 if (checkpoints)
                   {
-                    save_checkpoint(checkpoint_folder, loop_state());
+                    save_checkpoint(checkpoint_folder, saved_loop_state());
                     write_csv();
                   }
                 stats.interrupted = true;
@@ -546,7 +545,7 @@ namespace micropolar
                   mpi_communicator, prm.checkpoint.due(step, last_checkpoint), 0);
                 if (due)
                   {
-                    save_checkpoint(checkpoint_folder, loop_state());
+                    save_checkpoint(checkpoint_folder, saved_loop_state());
                     write_csv();
                     last_checkpoint = std::chrono::steady_clock::now();
                   }

@@ -571,29 +571,16 @@ namespace micropolar::particles
       /// The running sums and the rows of samples.csv, bit for bit (checkpoints).
       void save(std::ostream &out) const
       {
-        binary::write(out, csv.str());
-        binary::write(out, average);
-        binary::write(out, largest_momentum);
-        binary::write(out, last_temperature_ratio);
-        binary::write(out, body_spin);
-        binary::write(out, mean_velocity);
-        binary::write(out, spin_sum);
-        binary::write(out, spin_count);
+        std::string rows = csv.str();
+        transfer(*this, binary::Writer{out}, rows);
       }
 
       void load(std::istream &in)
       {
         std::string rows;
-        binary::read(in, rows);
+        transfer(*this, binary::Reader{in}, rows);
         csv.str("");
         csv << rows;
-        binary::read(in, average);
-        binary::read(in, largest_momentum);
-        binary::read(in, last_temperature_ratio);
-        binary::read(in, body_spin);
-        binary::read(in, mean_velocity);
-        binary::read(in, spin_sum);
-        binary::read(in, spin_count);
       }
       double temperature_ratio_x() const { return last_temperature_ratio; }
 
@@ -700,6 +687,20 @@ namespace micropolar::particles
       }
 
     private:
+      /// The fields of a checkpoint, one list for save and load.
+      template <typename Self, typename Archive>
+      static void transfer(Self &self, const Archive &archive, std::string &rows)
+      {
+        archive(rows,
+                self.average,
+                self.largest_momentum,
+                self.last_temperature_ratio,
+                self.body_spin,
+                self.mean_velocity,
+                self.spin_sum,
+                self.spin_count);
+      }
+
       static constexpr const char *axes = "xyz";
       const SdpdSettings          &settings;
       std::ostringstream           csv;
@@ -809,15 +810,17 @@ namespace micropolar::particles
         return earlier_wall +
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       };
+      // the loop's own counters, one list for save and load
+      auto counters = [&](const auto &archive, double &wall) {
+        archive(profiles, smallest_gap, overlapping_steps, wall);
+      };
       auto save_checkpoint = [&]() {
         std::ostringstream out(std::ios::binary);
         system.save(out);
         sampler.save(out);
         snapshots.save(out);
-        binary::write(out, profiles);
-        binary::write(out, smallest_gap);
-        binary::write(out, overlapping_steps);
-        binary::write(out, elapsed());
+        double wall = elapsed();
+        counters(binary::Writer{out}, wall);
         fs::create_directories(dir + "/checkpoint");
         write_file_atomically(checkpoint, out.str());
         sampler.write_samples(dir); // what a killed run keeps besides the checkpoint
@@ -829,10 +832,7 @@ namespace micropolar::particles
           system.load(in);
           sampler.load(in);
           snapshots.load(in);
-          binary::read(in, profiles);
-          binary::read(in, smallest_gap);
-          binary::read(in, overlapping_steps);
-          binary::read(in, earlier_wall);
+          counters(binary::Reader{in}, earlier_wall);
           first_step = system.steps() + 1;
           if (prm.progress)
             std::cout << "resuming " << dir << " at step " << first_step << std::endl;

@@ -789,67 +789,43 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  template <typename Self, typename Archive>
+  void SdpdSystem<dim>::transfer_state(Self &self, const Archive &archive)
+  {
+    // the sizes first: a checkpoint of another scene is refused
+    std::uint64_t particles = self.n, n_bodies = self.bodies.size();
+    archive(particles, n_bodies);
+    if (particles != self.n || n_bodies != self.bodies.size())
+      throw std::runtime_error("checkpoint: " + std::to_string(particles) + " particles and " +
+                               std::to_string(n_bodies) + " rigid bodies, the scene has " +
+                               std::to_string(self.n) + " and " +
+                               std::to_string(self.bodies.size()));
+    archive(self.step_count,
+            self.position,
+            self.velocity,
+            self.force,
+            self.density,
+            self.pressure,
+            self.inverse_density,
+            self.virial,
+            self.centre_offset,
+            self.member_jump,
+            self.lubrication_virial,
+            self.last_smallest_gap);
+    for (auto &b : self.bodies)
+      archive(b.centre, b.velocity, b.angular_momentum, b.angular_velocity, b.rotation);
+  }
+
+  template <int dim>
   void SdpdSystem<dim>::save(std::ostream &out) const
   {
-    using binary::write;
-    write(out, std::uint64_t(n));
-    write(out, step_count);
-    for (const auto *v : {&position,
-                          &velocity,
-                          &force,
-                          &density,
-                          &pressure,
-                          &inverse_density,
-                          &virial,
-                          &centre_offset,
-                          &member_jump})
-      write(out, *v);
-    write(out, lubrication_virial);
-    write(out, last_smallest_gap);
-    write(out, std::uint64_t(bodies.size()));
-    for (const auto &b : bodies)
-      {
-        write(out, b.centre);
-        write(out, b.velocity);
-        write(out, b.angular_momentum);
-        write(out, b.angular_velocity);
-        write(out, b.rotation);
-      }
+    transfer_state(*this, binary::Writer{out});
   }
 
   template <int dim>
   void SdpdSystem<dim>::load(std::istream &in)
   {
-    using binary::read;
-    std::uint64_t particles = 0, n_bodies_saved = 0;
-    read(in, particles);
-    if (particles != n)
-      throw std::runtime_error("checkpoint: " + std::to_string(particles) +
-                               " particles, the scene has " + std::to_string(n));
-    read(in, step_count);
-    for (auto *v : {&position,
-                    &velocity,
-                    &force,
-                    &density,
-                    &pressure,
-                    &inverse_density,
-                    &virial,
-                    &centre_offset,
-                    &member_jump})
-      read(in, *v);
-    read(in, lubrication_virial);
-    read(in, last_smallest_gap);
-    read(in, n_bodies_saved);
-    if (n_bodies_saved != bodies.size())
-      throw std::runtime_error("checkpoint: the number of rigid bodies differs from the scene's");
-    for (auto &b : bodies)
-      {
-        read(in, b.centre);
-        read(in, b.velocity);
-        read(in, b.angular_momentum);
-        read(in, b.angular_velocity);
-        read(in, b.rotation);
-      }
+    transfer_state(*this, binary::Reader{in});
     build_cells();
   }
 

@@ -81,4 +81,30 @@ namespace micropolar::binary
     for (auto &v : values)
       read(in, v);
   }
+  /**
+   * The two sides of one list of fields: a checkpoint names its fields once,
+   * in a function called with a Writer to save and with a Reader to load,
+   * so that saving and loading cannot drift apart.
+   */
+  struct Writer
+  {
+    std::ostream &out;
+
+    template <typename... T>
+    void operator()(const T &...values) const
+    {
+      (write(out, values), ...);
+    }
+  };
+
+  struct Reader
+  {
+    std::istream &in;
+
+    template <typename... T>
+    void operator()(T &...values) const
+    {
+      (read(in, values), ...);
+    }
+  };
 } // namespace micropolar::binary

@@ -316,7 +316,10 @@ namespace micropolar::particles
     void                          set_member_velocities(const RigidBody<dim> &body);
     void                          wrap_body(RigidBody<dim> &body);
     void                          lubricate(double dt);
-    void                          kick_bodies(double dt);
+    /// The fields of a checkpoint, one list for save (a Writer) and load (a Reader).
+    template <typename Self, typename Archive>
+    static void transfer_state(Self &self, const Archive &archive);
+    void        kick_bodies(double dt);
 
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;
