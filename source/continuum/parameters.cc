@@ -366,12 +366,13 @@ namespace micropolar
                       Patterns::Anything(),
                       "Polynomial degree k >= 1 of the pressure; velocity and "
                       "spin use k+1 (Taylor-Hood).");
-    prm.declare_entry("max unknowns",
-                      "20000000",
-                      Patterns::Anything(),
-                      "Largest problem accepted: a scene whose finest mesh has more unknowns "
-                      "(estimated at parse time from the coarse mesh and the refinements) is "
-                      "refused (about 1 kB of memory per unknown).");
+    prm.declare_entry(
+      "max unknowns",
+      "4000000",
+      Patterns::Anything(),
+      "Largest problem accepted: a scene whose finest mesh has more unknowns "
+      "(estimated at parse time from the coarse mesh and the refinements) is "
+      "refused (measured: about 5 kB of memory per unknown with the direct solver in 2D).");
     prm.leave_subsection();
   }
 
@@ -1166,7 +1167,8 @@ namespace micropolar
               std::to_string(global_refinements),
               "a mesh of at most discretization/max unknowns = " + std::to_string(max_unknowns) +
                 " unknowns (this one has about " + to_text(unknowns) + " on " + to_text(cells) +
-                " cells; about 1 kB of memory each: raise 'max unknowns' if the machine has it)");
+                " cells; measured about 5 kB of memory each with the direct solver: raise 'max "
+                "unknowns' if the machine has it)");
     }
     {
       auto steps_of = [&](const TimeScheme scheme, const double dt, const double end) {

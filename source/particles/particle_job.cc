@@ -103,10 +103,10 @@ namespace micropolar::particles
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
     prm.declare_entry("max particles",
-                      "20000000",
+                      "10000000",
                       Patterns::Anything(),
                       "Largest lattice accepted (1..2e9): a scene with more particles is refused "
-                      "at parse time (about 1 kB of memory each).");
+                      "at parse time (measured: 0.5 kB of memory each in 2D, 1.5 kB in 3D).");
     prm.declare_entry("states",
                       "1",
                       Patterns::Anything(),
@@ -211,7 +211,8 @@ namespace micropolar::particles
               prm.get("box"),
               "at most particles/max particles = " + std::to_string(max_particles) +
                 " lattice particles (this box has " + text_of(lattice) +
-                "; raise 'max particles' if the machine has the memory, about 1 kB each)");
+                "; raise 'max particles' if the machine has the memory, measured 0.5 kB each "
+                "in 2D, 1.5 kB in 3D)");
     }
     kernel_name    = trim(prm.get("kernel"));
     s.kernel       = Kernel<3>::type_from_name(kernel_name);

@@ -108,7 +108,7 @@ namespace micropolar
   struct DiscretizationParameters
   {
     unsigned int  pressure_degree = 1;
-    unsigned long max_unknowns    = 20000000; ///< a larger scene is refused at parse time
+    unsigned long max_unknowns    = 4000000; ///< a larger scene is refused at parse time
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

@@ -34,7 +34,7 @@ namespace micropolar::particles
     bool                replace_existing_output = true;
     bool                progress                = true;
     unsigned int        snapshot_interval       = 0; ///< steps between particles_NNNN.vtu, 0: none
-    unsigned long       max_particles           = 20000000; ///< refused above (parse time)
+    unsigned long       max_particles           = 10000000; ///< refused above (parse time)
     unsigned long       max_output_files        = 100000;   ///< refused above (parse time)
     std::string         parameter_file;
     CheckpointSettings  checkpoint;
