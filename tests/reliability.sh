@@ -76,6 +76,13 @@ printf 'include %s/prm/micropolar_poiseuille.prm\nsubsection output\n  set direc
 if grep -q "not in the asymptotic range" out_not_asymptotic/summary.json && grep -q "_in_asymptotic_range\": 0" out_not_asymptotic/summary.json; then ok "grain radius 1e3: not in the asymptotic range (exit $code)"
 else bad "grain radius 1e3: exit $code $(grep -A3 warnings out_not_asymptotic/summary.json)"; fi
 
+# ... and one in it does not, also where the exact field vanishes (the
+# Poiseuille pressure, whose error is at round-off)
+printf 'include %s/prm/micropolar_poiseuille.prm\nsubsection output\n  set directory = %s/out_asymptotic\n  set progress = false\nend\nsubsection verification\n  set convergence cycles = 4\nend\n' "$src" "$work" > asymptotic.prm
+"$exe" asymptotic.prm > asymptotic.log 2>&1; code=$?
+if [ $code -eq 0 ] && ! grep -q "asymptotic range" asymptotic.log && ! grep -q '_in_asymptotic_range": 0' out_asymptotic/summary.json; then ok "Poiseuille study: in the asymptotic range, no warning"
+else bad "Poiseuille study warns: exit $code $(grep warning asymptotic.log)"; fi
+
 # parameter files that are not scenes
 mkdir folder
 printf '# only a comment\n\n' > comments.prm

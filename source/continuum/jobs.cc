@@ -406,11 +406,16 @@ namespace micropolar
           pcout << "rate " << name << ": " << std::setprecision(4) << minimum << " (least squares "
                 << slope << ")" << std::setprecision(6) << std::endl;
           // errors that do not fall under refinement (a rate below 1/2) are
-          // not in the asymptotic range, unless they are at round-off (an
-          // exactly represented field)
+          // not in the asymptotic range, unless they are at round-off, 1e-12
+          // relative (an exactly represented field); errors that stall at
+          // the solver tolerances (1e-10 and above) are not
           const Row   &finest     = rows.back();
-          const double relative   = finest.errors.*error / std::max(finest.errors.*norm, 1e-300);
-          const bool   asymptotic = minimum >= 0.5 || relative < 1e-9;
+          // relative to the field's own norm, or to the velocity's where the
+          // exact field vanishes (the pressure of Poiseuille flow)
+          const double scale    = finest.errors.*norm > 0. ? finest.errors.*norm
+                                                           : finest.errors.velocity_l2_norm;
+          const double relative = finest.errors.*error / std::max(scale, 1e-300);
+          const bool   asymptotic = minimum >= 0.5 || relative < 1e-12;
           summary.set_measure(name + "_in_asymptotic_range", asymptotic ? 1 : 0);
           if (!asymptotic)
             {
