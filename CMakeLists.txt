@@ -48,6 +48,8 @@ add_library(micropolar_continuum
   source/continuum/exact_solution.cc
   source/continuum/time_stepper.cc
   source/continuum/fields.cc
+  source/continuum/mesh.cc
+  source/continuum/fluctuation_energy.cc
   source/continuum/problem_setup.cc
   source/continuum/problem_assembly.cc
   source/continuum/problem_solve.cc

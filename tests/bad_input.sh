@@ -45,7 +45,7 @@ expect_failure zero_degree 2 "discretization/pressure degree"
 scene unknown_law $'subsection material\n  set law = bingham\nend'
 expect_failure unknown_law 2 "allowed: newtonian"
 scene collisional_without_density $'subsection material\n  set law = collisional\nend'
-expect_failure collisional_without_density 2 "density field of the fast regime"
+expect_failure collisional_without_density 2 "momentum balance of the fast regime"
 scene unknown_boundary $'subsection boundary conditions\n  set spin = 2: glued\nend'
 expect_failure unknown_boundary 2 "no-spin, prescribed, exact, couple-traction-free"
 scene missing_mesh $'subsection geometry\n  set mesh source = gmsh\n  set mesh file = missing.msh\nend'

@@ -1,6 +1,7 @@
 #include <deal.II/base/numbers.h>
 #include <deal.II/base/utilities.h>
 
+#include <micropolar/continuum/fluctuation_energy.h>
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/continuum/problem.h>
 #include <micropolar/core/input_error.h>
@@ -265,12 +266,66 @@ namespace micropolar
       return exit_success;
     }
 
+    /// A scene of the fluctuation-energy equation in a prescribed flow.
+    template <int dim>
+    int run_fluctuation_energy(const Parameters &prm, MPI_Comm comm, Summary &summary)
+    {
+      ConditionalOStream            pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
+      FluctuationEnergyProblem<dim> problem(prm, comm);
+      problem.make_mesh(0);
+      problem.setup_system();
+      pcout << "scene " << prm.scene_name << ": fluctuation energy, " << dim << "D, "
+            << problem.n_dofs() << " unknowns" << std::endl;
+      const FluctuationEnergyStatistics s = problem.run(prm.output_directory);
+      summary.set("equations", "fluctuation energy");
+      summary.set("n_dofs", problem.n_dofs());
+      summary.set_measure("mesh_size", problem.mesh_size());
+      summary.set_measure("conductivity", prm.conductivity);
+      summary.set_measure("relaxation_rate", prm.relaxation_rate);
+      summary.set_measure("relaxation_rate_times_time_step", prm.relaxation_rate * prm.time_step);
+      summary.set_measure("final_time", s.final_time);
+      summary.set_measure("steps", s.steps);
+      summary.set_measure("step_cuts", s.step_cuts);
+      summary.set_measure("linear_iterations", s.linear_iterations);
+      summary.set_measure("max_linear_iterations_per_step", s.max_linear_iterations);
+      summary.set_measure("minimum_fluctuation_energy", s.minimum_energy);
+      summary.set_measure("mean_fluctuation_energy", s.mean_energy);
+      summary.set_measure("mean_equilibrium_fluctuation_energy", s.mean_equilibrium_energy);
+      summary.set_measure("setup_time_s", s.setup_time);
+      summary.set_measure("assembly_time_s", s.assembly_time);
+      summary.set_measure("solve_time_s", s.solve_time);
+      summary.set_measure("output_time_s", s.output_time);
+      for (const auto &warning : s.warnings)
+        summary.add_warning(warning);
+      if (!prm.exact_energy.empty())
+        {
+          summary.set_measure("fluctuation_energy_l2_error", s.l2_error);
+          summary.set_measure("fluctuation_energy_l2_norm", s.l2_norm);
+          summary.set_measure("fluctuation_energy_l2_relative_error",
+                              s.l2_error / std::max(s.l2_norm, 1e-300));
+          summary.set_measure("max_fluctuation_energy_l2_relative_error", s.max_relative_l2_error);
+          pcout << "fluctuation energy: relative L2 error "
+                << s.l2_error / std::max(s.l2_norm, 1e-300) << " at t = " << s.final_time
+                << std::endl;
+        }
+      if (!s.success)
+        {
+          summary.set("status", "failed");
+          summary.set("message", s.message);
+          pcout << "micropolar: " << s.message << std::endl;
+          return exit_numerical_failure;
+        }
+      return exit_success;
+    }
+
     template <int dim>
     int run_dim(const Parameters &prm, MPI_Comm comm, Summary &summary)
     {
       ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
       const std::string  dir  = prm.output_directory;
       const bool         spin = prm.spin;
+      if (prm.equations == Equations::fluctuation_energy)
+        return run_fluctuation_energy<dim>(prm, comm, summary);
       if (prm.job == Job::angle_of_repose)
         try
           {
@@ -409,12 +464,12 @@ namespace micropolar
           // not in the asymptotic range, unless they are at round-off, 1e-12
           // relative (an exactly represented field); errors that stall at
           // the solver tolerances (1e-10 and above) are not
-          const Row   &finest     = rows.back();
+          const Row &finest = rows.back();
           // relative to the field's own norm, or to the velocity's where the
           // exact field vanishes (the pressure of Poiseuille flow)
-          const double scale    = finest.errors.*norm > 0. ? finest.errors.*norm
-                                                           : finest.errors.velocity_l2_norm;
-          const double relative = finest.errors.*error / std::max(scale, 1e-300);
+          const double scale =
+            finest.errors.*norm > 0. ? finest.errors.*norm : finest.errors.velocity_l2_norm;
+          const double relative   = finest.errors.*error / std::max(scale, 1e-300);
           const bool   asymptotic = minimum >= 0.5 || relative < 1e-12;
           summary.set_measure(name + "_in_asymptotic_range", asymptotic ? 1 : 0);
           if (!asymptotic)
@@ -458,6 +513,10 @@ namespace micropolar
             prm.job == Job::run ? "run (steady)" : "a study",
             "job = run with time stepping to resume (a steady solve, a convergence study and "
             "the angle-of-repose job have no checkpoint: run them again)");
+    require(!resume || prm.equations == Equations::momentum,
+            "scene/equations",
+            "fluctuation energy",
+            "momentum to resume (a fluctuation-energy scene has no checkpoint: run it again)");
     prm.check_mesh();
     OutputDirectory::check(prm.output_directory, prm.replace_existing_output, resume);
     return prm;

@@ -288,6 +288,13 @@ namespace micropolar
                         "verification) or 'angle of repose' (a sweep and a "
                         "bisection on the slope angle, subsection 'angle of "
                         "repose'; frictional law).");
+      prm.declare_entry("equations",
+                        "momentum",
+                        Patterns::Anything(),
+                        "The balance laws solved: 'momentum' (mass, momentum and angular "
+                        "momentum of the slow, incompressible regime) or 'fluctuation energy' "
+                        "(the fluctuation-energy equation alone, in the flow of subsection "
+                        "'fluctuation energy', with law collisional-fluctuation).");
       prm.declare_entry("spin",
                         "true",
                         Patterns::Bool(),
@@ -306,7 +313,107 @@ namespace micropolar
                       {{"run", Job::run},
                               {"convergence study", Job::convergence_study},
                               {"angle of repose", Job::angle_of_repose}});
-    spin       = prm.get_bool("spin");
+    equations  = select<Equations>(
+      "scene/equations",
+      prm.get("equations"),
+      {{"momentum", Equations::momentum}, {"fluctuation energy", Equations::fluctuation_energy}});
+    spin = prm.get_bool("spin");
+    prm.leave_subsection();
+  }
+
+  void FluctuationEnergyParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("fluctuation energy");
+    {
+      prm.declare_entry("conductivity",
+                        "0",
+                        Patterns::Anything(),
+                        "kappa >= 0 of the conduction term div(kappa grad eps).");
+      prm.declare_entry("relaxation rate",
+                        "0",
+                        Patterns::Anything(),
+                        "lambda >= 0 of the relaxation term -rho lambda (eps - eps_eq), "
+                        "eps_eq = T_e a^2 omega_hat^2 / 5; implicit, so any lambda dt is "
+                        "allowed (large lambda dt gives local equilibrium).");
+      prm.declare_entry("degree",
+                        "1",
+                        Patterns::Anything(),
+                        "Degree (1..4) of the continuous Lagrange element of eps.");
+      prm.declare_entry("lumped mass",
+                        "true",
+                        Patterns::Bool(),
+                        "Time-derivative, relaxation and compression terms integrated at the "
+                        "element's Gauss-Lobatto nodes (diagonal): with degree 1 and bdf1 "
+                        "the discrete eps stays >= 0 by construction.");
+      prm.declare_entry("flow velocity",
+                        "",
+                        Patterns::Anything(),
+                        "The prescribed flow (scene/equations = fluctuation energy): dim "
+                        "expressions in x, y, z, t separated by ';' (empty: at rest).");
+      prm.declare_entry("flow spin",
+                        "",
+                        Patterns::Anything(),
+                        "Its spin: 1 expression in 2D, 3 in 3D (empty: zero; give "
+                        "1/2 curl v for a flow with its rotation constrained).");
+      prm.declare_entry("initial value",
+                        "0",
+                        Patterns::Anything(),
+                        "eps at t = 0 (>= 0): an expression in x, y, z.");
+      prm.declare_entry("prescribed value",
+                        "",
+                        Patterns::Anything(),
+                        "Dirichlet conditions 'id: expression' separated by ';' (eps = g; "
+                        "expressions in x, y, z, t).");
+      prm.declare_entry("inflow",
+                        "",
+                        Patterns::Anything(),
+                        "Flux conditions 'id: expression' separated by ';': the conducted "
+                        "energy flux into the material, kappa d eps/dn = q (n the outward "
+                        "normal). Boundaries without a condition are adiabatic.");
+      prm.declare_entry("exact value",
+                        "",
+                        Patterns::Anything(),
+                        "The exact eps(x, y, z, t) to report errors against (empty: none).");
+    }
+    prm.leave_subsection();
+  }
+
+  void FluctuationEnergyParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("fluctuation energy");
+    const std::string path = "fluctuation energy/";
+    conductivity           = get_number(prm, path, "conductivity");
+    require(conductivity >= 0, path + "conductivity", to_text(conductivity), ">= 0");
+    relaxation_rate = get_number(prm, path, "relaxation rate");
+    require(relaxation_rate >= 0, path + "relaxation rate", to_text(relaxation_rate), ">= 0");
+    energy_degree   = get_count(prm, path, "degree", 1, 4);
+    lumped_mass     = prm.get_bool("lumped mass");
+    flow_velocity   = prm.get("flow velocity");
+    flow_spin       = prm.get("flow spin");
+    initial_energy  = prm.get("initial value");
+    exact_energy    = prm.get("exact value");
+    auto conditions = [&](const std::string &entry) {
+      std::map<types::boundary_id, std::string> result;
+      for (const auto &item : split_list(prm.get(entry), ';'))
+        {
+          const auto colon = item.find(':');
+          require(colon != std::string::npos && colon + 1 < item.size(),
+                  path + entry,
+                  item,
+                  "a list of 'boundary id: expression' separated by ';'");
+          const auto id = parse_boundary_id(path + entry, trim(item.substr(0, colon)));
+          require(result.count(id) == 0, path + entry, item, "each boundary id at most once");
+          result[id] = trim(item.substr(colon + 1));
+        }
+      return result;
+    };
+    energy_values = conditions("prescribed value");
+    energy_fluxes = conditions("inflow");
+    for (const auto &[id, q] : energy_fluxes)
+      require(energy_values.count(id) == 0,
+              path + "inflow",
+              std::to_string(id),
+              "boundaries without a prescribed value (one condition per boundary)");
     prm.leave_subsection();
   }
 
@@ -340,15 +447,10 @@ namespace micropolar
   void MaterialParameters::parse(ParameterHandler &prm)
   {
     prm.enter_subsection("material");
-    density      = get_positive(prm, "material/", "density");
-    grain_radius = get_positive(prm, "material/", "grain radius");
-    law_name     = prm.get("law");
-    law          = create_law(law_name, prm);
-    require(!law->pressure_is_constitutive(),
-            "material/law",
-            law_name,
-            "a law with the pressure as the multiplier of incompressibility (the "
-            "density field of the fast regime is not part of this version)");
+    density             = get_positive(prm, "material/", "density");
+    grain_radius        = get_positive(prm, "material/", "grain radius");
+    law_name            = prm.get("law");
+    law                 = create_law(law_name, prm);
     convective_inertia  = prm.get_bool("convective inertia");
     rotational_coupling = get_number(prm, "material/", "rotational coupling factor");
     require(rotational_coupling >= 0,
@@ -1034,6 +1136,7 @@ namespace micropolar
     MeasureParameters::declare(prm);
     AngleOfReposeParameters::declare(prm);
     VerificationParameters::declare(prm);
+    FluctuationEnergyParameters::declare(prm);
   }
 
   void Parameters::parse(ParameterHandler &prm)
@@ -1058,11 +1161,60 @@ namespace micropolar
     MeasureParameters::parse(prm);
     AngleOfReposeParameters::parse(prm);
     VerificationParameters::parse(prm);
+    FluctuationEnergyParameters::parse(prm);
     check_combinations();
   }
 
   void Parameters::check_combinations() const
   {
+    if (equations == Equations::momentum)
+      require(!law->pressure_is_constitutive(),
+              "material/law",
+              law_name,
+              "a law with the pressure as the multiplier of incompressibility with scene/equations "
+              "= momentum (the momentum balance of the fast regime, with its density field, is not "
+              "part of this version; scene/equations = fluctuation energy takes "
+              "collisional-fluctuation)");
+    else
+      {
+        require(law->has_fluctuation_energy(),
+                "material/law",
+                law_name,
+                "collisional-fluctuation with scene/equations = fluctuation energy");
+        require(
+          job == Job::run, "scene/job", "a study", "run with scene/equations = fluctuation energy");
+        require(time_scheme != TimeScheme::steady || relaxation_rate > 0 || !energy_values.empty(),
+                "fluctuation energy/relaxation rate",
+                "0",
+                "> 0, or a prescribed value on some boundary, for a steady solve (otherwise "
+                "nothing fixes the level of eps)");
+        auto check_energy =
+          [&](const std::string &name, const std::string &expression, const unsigned int n) {
+            if (dimension == 2)
+              check_expression<2>("fluctuation energy/" + name, expression, n, function_constants);
+            else
+              check_expression<3>("fluctuation energy/" + name, expression, n, function_constants);
+          };
+        {
+          LawState state;
+          state.density            = density;
+          state.fluctuation_energy = 1.;
+          state.grain_radius       = grain_radius;
+          require(std::isfinite(law->evaluate(state).d_pressure_d_fluctuation_energy),
+                  "material/density",
+                  to_text(density),
+                  "a density below the law's close packing density (the pressure 2 rho0 rho "
+                  "eps / (rho0 - rho) is infinite at and beyond it)");
+        }
+        check_energy("flow velocity", flow_velocity, dimension);
+        check_energy("flow spin", flow_spin, dimension == 2 ? 1 : 3);
+        check_energy("initial value", initial_energy, 1);
+        check_energy("exact value", exact_energy, 1);
+        for (const auto &[id, g] : energy_values)
+          check_energy("prescribed value", g, 1);
+        for (const auto &[id, q] : energy_fluxes)
+          check_energy("inflow", q, 1);
+      }
     require(job != Job::convergence_study || exact_solution != ExactSolutionKind::none,
             "verification/exact solution",
             "none",
@@ -1207,6 +1359,10 @@ namespace micropolar
       exists(id, "boundary conditions/velocity");
     for (const auto &[id, c] : spin_conditions)
       exists(id, "boundary conditions/spin");
+    for (const auto &[id, g] : energy_values)
+      exists(id, "fluctuation energy/prescribed value");
+    for (const auto &[id, q] : energy_fluxes)
+      exists(id, "fluctuation energy/inflow");
     std::set<types::boundary_id> periodic;
     for (const auto &pair : periodic_pairs)
       {

@@ -11,6 +11,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <micropolar/continuum/mesh.h>
 #include <micropolar/continuum/problem.h>
 
 #include <fstream>
@@ -59,27 +60,7 @@ namespace micropolar
   template <int dim>
   void MicropolarProblem<dim>::make_coarse_mesh()
   {
-    triangulation.clear();
-    if (prm.mesh_source == "generator")
-      GridGenerator::generate_from_name_and_arguments(
-        triangulation, prm.generator_name, prm.generator_arguments);
-    else
-      {
-        GridIn<dim> grid_in;
-        grid_in.attach_triangulation(triangulation);
-        std::ifstream in(prm.mesh_file);
-        grid_in.read_msh(in);
-      }
-    if (!prm.periodic_pairs.empty())
-      {
-        std::vector<GridTools::PeriodicFacePair<
-          typename parallel::distributed::Triangulation<dim>::cell_iterator>>
-          pairs;
-        for (const auto &pair : prm.periodic_pairs)
-          GridTools::collect_periodic_faces(
-            triangulation, pair.first, pair.second, pair.direction, pairs);
-        triangulation.add_periodicity(pairs);
-      }
+    micropolar::make_coarse_mesh(prm, triangulation);
   }
 
   template <int dim>

@@ -67,6 +67,13 @@ namespace micropolar
   public:
     virtual ~ConstitutiveLaw() = default;
 
+    /// True for a law whose pressure needs the fluctuation energy field.
+    virtual bool has_fluctuation_energy() const { return false; }
+
+    /// eps_eq, the fluctuation energy of local equilibrium at @p state
+    /// (laws with has_fluctuation_energy() only; 0 for the others).
+    virtual double equilibrium_fluctuation_energy(const LawState &) const { return 0.; }
+
     virtual LawResponse evaluate(const LawState &state) const = 0;
 
     /// True when chi depends on neither omega_hat nor p (one Newton step).

@@ -24,6 +24,14 @@ namespace micropolar
     angle_of_repose    ///< sweep and bisection on the slope angle: the critical angle of a layer
   };
 
+  /// The balance laws a scene solves.
+  enum class Equations
+  {
+    momentum,          ///< mass, momentum and angular momentum (the slow, incompressible regime)
+    fluctuation_energy ///< the fluctuation-energy equation alone, in a prescribed flow (model.md
+                       ///< 3, 4.7)
+  };
+
   enum class TimeScheme
   {
     steady,
@@ -79,8 +87,9 @@ namespace micropolar
   struct SceneParameters
   {
     std::string scene_name;
-    Job         job  = Job::run;
-    bool        spin = true;
+    Job         job       = Job::run;
+    Equations   equations = Equations::momentum;
+    bool        spin      = true;
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);
@@ -287,6 +296,29 @@ namespace micropolar
   };
 
   /**
+   * Subsection "fluctuation energy": the closures and conditions of
+   *   rho D eps/Dt = -p div v + div(kappa grad eps) - rho lambda (eps - eps_eq)
+   * (model.md section 3), and, for scene/equations = fluctuation energy,
+   * the prescribed flow it is solved in. Boundaries without a condition
+   * are adiabatic (no flux).
+   */
+  struct FluctuationEnergyParameters
+  {
+    double       conductivity    = 0.; ///< kappa >= 0
+    double       relaxation_rate = 0.; ///< lambda >= 0
+    unsigned int energy_degree   = 1;  ///< degree of the continuous Lagrange element of eps
+    bool         lumped_mass     = true;
+    std::string  flow_velocity, flow_spin; ///< the prescribed flow (expressions in x, y, z, t)
+    std::string  initial_energy;           ///< eps at t = 0
+    std::string  exact_energy;             ///< exact eps(x, t) (empty: no errors)
+    std::map<types::boundary_id, std::string> energy_values; ///< Dirichlet: eps = g
+    std::map<types::boundary_id, std::string> energy_fluxes; ///< kappa d eps/dn = q (inflow)
+
+    static void declare(ParameterHandler &prm);
+    void        parse(ParameterHandler &prm);
+  };
+
+  /**
    * Every parameter of a continuum scene: one struct per subsection, each
    * declaring and parsing its own entries, and the checks of combinations
    * across subsections. The parameter file uses deal.II's ParameterHandler
@@ -307,7 +339,8 @@ namespace micropolar
                       OutputParameters,
                       MeasureParameters,
                       AngleOfReposeParameters,
-                      VerificationParameters
+                      VerificationParameters,
+                      FluctuationEnergyParameters
   {
     unsigned int       dimension = 2;
     std::string        parameter_file;

@@ -46,7 +46,9 @@ namespace micropolar
     bool        pressure_is_constitutive() const override { return true; }
 
     /// eps_eq = T_e a^2 omega_hat^2 / 5, the fluctuation energy of local equilibrium.
-    double equilibrium_fluctuation_energy(const LawState &state) const;
+    double equilibrium_fluctuation_energy(const LawState &state) const override;
+
+    bool has_fluctuation_energy() const override { return closure == Closure::fluctuation_energy; }
 
     /// sigma_yx / p in simple shear with r = 0: 3 sqrt(10)/10 mu (rho/rho_s)^(1/3) (model.md 4.3).
     double stress_ratio(double density) const;
