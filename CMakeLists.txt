@@ -52,6 +52,7 @@ add_library(micropolar_continuum
   source/continuum/fluctuation_energy.cc
   source/continuum/problem_setup.cc
   source/continuum/problem_assembly.cc
+  source/continuum/problem_assembly_fast.cc
   source/continuum/problem_solve.cc
   source/continuum/problem_checkpoint.cc
   source/continuum/problem_output.cc

@@ -9,15 +9,16 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 passed=0
 
-scene() { # name extra-lines
-  cat > "$work/$1.prm" <<PRM
-include $src/prm/micropolar_poiseuille.prm
+scene_of() { # base-scene name extra-lines
+  cat > "$work/$2.prm" <<PRM
+include $src/prm/$1
 subsection output
-  set directory = $work/out_$1
+  set directory = $work/out_$2
 end
-$2
+$3
 PRM
 }
+scene() { scene_of micropolar_poiseuille.prm "$@"; }
 
 expect_failure() { # name expected-code pattern
   local out code
@@ -46,6 +47,34 @@ scene unknown_law $'subsection material\n  set law = bingham\nend'
 expect_failure unknown_law 2 "allowed: newtonian"
 scene collisional_without_density $'subsection material\n  set law = collisional\nend'
 expect_failure collisional_without_density 2 "momentum balance of the fast regime"
+# the fluctuation-energy scenes (scene/equations = fluctuation energy)
+energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
+energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'
+expect_failure energy_frictional 2 "collisional-fluctuation with scene/equations = fluctuation energy"
+energy_scene energy_dense $'subsection material\n  set density = 0.64\nend'
+expect_failure energy_dense 2 "material/density"
+energy_scene energy_no_level $'subsection fluctuation energy\n  set relaxation rate = 0\n  set prescribed value =\nend'
+expect_failure energy_no_level 2 "nothing fixes the level of eps"
+energy_scene energy_unknown_id $'subsection fluctuation energy\n  set inflow = 7: 1\nend'
+expect_failure energy_unknown_id 2 "fluctuation energy/inflow"
+energy_scene energy_two_conditions $'subsection fluctuation energy\n  set inflow = 2: 1\nend'
+expect_failure energy_two_conditions 2 "one condition per boundary"
+energy_scene energy_negative_kappa $'subsection fluctuation energy\n  set conductivity = -1\nend'
+expect_failure energy_negative_kappa 2 "fluctuation energy/conductivity"
+energy_scene energy_bad_flow $'subsection fluctuation energy\n  set flow velocity = y\nend'
+expect_failure energy_bad_flow 2 "fluctuation energy/flow velocity"
+energy_scene energy_study $'subsection scene\n  set job = convergence study\nend\nsubsection verification\n  set exact solution = poiseuille\nend'
+expect_failure energy_study 2 "scene/job"
+# the fast regime (scene/equations = fast)
+fast_scene() { scene_of fast_simple_shear.prm "$@"; }
+fast_scene fast_frictional $'subsection material\n  set law = frictional\nend'
+expect_failure fast_frictional 2 "collisional (local equilibrium) with scene/equations = fast"
+fast_scene fast_steady $'subsection time stepping\n  set scheme = steady\nend'
+expect_failure fast_steady 2 "the mass of a fast state comes"
+fast_scene fast_fgmres $'subsection linear solver\n  set type = fgmres\nend'
+expect_failure fast_fgmres 2 "direct with scene/equations = fast"
+fast_scene fast_bad_density $'subsection initial state\n  set density = rho_m*(1 + \nend'
+expect_failure fast_bad_density 2 "initial state/density"
 scene unknown_boundary $'subsection boundary conditions\n  set spin = 2: glued\nend'
 expect_failure unknown_boundary 2 "no-spin, prescribed, exact, couple-traction-free"
 scene missing_mesh $'subsection geometry\n  set mesh source = gmsh\n  set mesh file = missing.msh\nend'

@@ -31,7 +31,8 @@ timing="wall_time_s run_time_s particle_steps_per_second peak_memory_mb resumed_
 kill_after_checkpoint() {
   "${launch[@]}" "$1.prm" > "$1.log" 2>&1 &
   local pid=$! waited=0 file=${3:-out_$1/.micropolar-run/checkpoint/state.bin}
-  while [ ! -f "$file" ] && [ $waited -lt 1200 ]; do
+  # up to 10 minutes (a loaded machine is slow), while the run is alive
+  while [ ! -f "$file" ] && [ $waited -lt 6000 ] && kill -0 $pid 2> /dev/null; do
     sleep 0.1; waited=$((waited + 1))
   done
   sleep 0.5

@@ -13,6 +13,7 @@
 
 using micropolar::Summary;
 using micropolar::testing::run_scene;
+using micropolar::testing::str;
 
 namespace
 {
@@ -23,13 +24,6 @@ namespace
   /// eps_eq = 3/100 T_e a^2 gamma^2 of the relaxation and layer scenes.
   constexpr double equilibrium = 3. / 100. * 1. * 0.1 * 0.1 * 10. * 10.;
 
-  std::string str(const double x)
-  {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    return s.str();
-  }
 } // namespace
 
 // Relaxation at rate lambda: BDF2 errors fall as dt^2 (first step BDF1,

@@ -424,3 +424,48 @@ TEST(FastFlowSolutions, FastChuteSatisfiesTheBalanceLaws)
   c.slope_angle = 40. * M_PI / 180.; // would need phi > 1
   EXPECT_THROW(FastChute{c}, std::domain_error);
 }
+
+// The fast regime takes the density from the pressure: density_at_pressure
+// inverts the law's p(rho) for both closures, from dilute to 1e-6 below
+// close packing, and its derivatives match central differences.
+TEST(CollisionalLaw, DensityAtPressureInvertsTheEquationOfState)
+{
+  for (const auto closure :
+       {CollisionalLaw::Closure::local_equilibrium, CollisionalLaw::Closure::fluctuation_energy})
+    {
+      const CollisionalLaw law = collisional(closure);
+      for (const double rho : {0.01, 0.3, 0.6, 0.64 * (1. - 1e-6)})
+        {
+          LawState state    = collisional_state(2.5, rho, 0.1, 0.02);
+          state.pressure    = law.evaluate(state).pressure;
+          const auto result = law.density_at_pressure(state);
+          EXPECT_NEAR(result.density, rho, 1e-12 * rho) << rho;
+          auto density_with = [&](double LawState::*entry, const double h) {
+            LawState shifted = state;
+            shifted.*entry += h;
+            return law.density_at_pressure(shifted).density;
+          };
+          // h = 1e-3 of the entry: truncation h^2/6 = 2e-7 relative; near
+          // close packing a smaller h loses the difference to round-off
+          auto central = [&](double LawState::*entry) {
+            const double h = 1e-3 * std::max(std::abs(state.*entry), 1e-3);
+            return (density_with(entry, h) - density_with(entry, -h)) / (2. * h);
+          };
+          EXPECT_NEAR(result.d_density_d_pressure,
+                      central(&LawState::pressure),
+                      1e-6 * std::abs(result.d_density_d_pressure));
+          if (closure == CollisionalLaw::Closure::local_equilibrium)
+            EXPECT_NEAR(result.d_density_d_omega_hat_squared,
+                        central(&LawState::omega_hat_squared),
+                        1e-6 * std::abs(result.d_density_d_omega_hat_squared));
+          else
+            EXPECT_NEAR(result.d_density_d_fluctuation_energy,
+                        central(&LawState::fluctuation_energy),
+                        1e-6 * std::abs(result.d_density_d_fluctuation_energy));
+        }
+      // a negative pressure has no density
+      LawState state = collisional_state(2.5, 0.3, 0.1, 0.02);
+      state.pressure = -1e-3;
+      EXPECT_TRUE(std::isnan(law.density_at_pressure(state).density));
+    }
+}

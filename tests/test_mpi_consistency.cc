@@ -69,3 +69,18 @@ TEST(MpiConsistency, Manufactured3D)
      {"nonlinear solver/tolerance", "1e-14"}},
     {"velocity_l2_error", "spin_l2_error", "pressure_l2_error", "kinetic_energy"});
 }
+
+TEST(MpiConsistency, FluctuationEnergyBothSolvers)
+{
+  // the conduction layer (prescribed base value) and the Fourier mode in time
+  expect_same_on_one_and_two_ranks("prm/fluctuation_energy_layer.prm",
+                                   "mpi_energy_layer",
+                                   {{"geometry/global refinements", "3"}},
+                                   {"fluctuation_energy_l2_error", "mean_fluctuation_energy"});
+  expect_same_on_one_and_two_ranks("prm/fluctuation_energy_conduction.prm",
+                                   "mpi_energy_conduction",
+                                   {{"linear solver/type", "fgmres"},
+                                    {"linear solver/tolerance", "1e-14"},
+                                    {"time stepping/end time", "0.05"}},
+                                   {"fluctuation_energy_l2_error", "mean_fluctuation_energy"});
+}

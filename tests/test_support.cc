@@ -16,6 +16,14 @@ namespace micropolar::testing
     return std::string(MICROPOLAR_SOURCE_DIR) + "/" + relative;
   }
 
+  std::string str(const double x)
+  {
+    std::ostringstream s;
+    s.precision(17);
+    s << x;
+    return s.str();
+  }
+
   std::string read_text(const std::string &file_name)
   {
     std::ifstream in(file_name);

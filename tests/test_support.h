@@ -26,6 +26,9 @@ namespace micropolar::testing
                     MPI_Comm                                  communicator = MPI_COMM_WORLD,
                     int                                      *exit_code    = nullptr);
 
+  /// @p x with 17 significant digits (a parameter-file value that reads back exactly).
+  std::string str(double x);
+
   /// The whole text of a file (empty if it cannot be read).
   std::string read_text(const std::string &file_name);
 

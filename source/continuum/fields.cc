@@ -35,16 +35,41 @@ namespace micropolar
     declared.push_back(field);
   }
 
+  namespace
+  {
+    /// Velocity Q(k+1), spin Q(k+1) (if the scene has it) in block 0, and
+    /// the pressure Qk in block 1, a multiplier or an unknown of its own.
+    template <int dim>
+    FieldLayout<dim> micropolar_fields(const Parameters &prm, const bool pressure_is_multiplier)
+    {
+      FieldLayout<dim>   layout;
+      const unsigned int k = prm.pressure_degree;
+      layout.declare({FieldKind::velocity, dim, k + 1, 0, false});
+      if (prm.n_spin_components() > 0)
+        layout.declare({FieldKind::spin, prm.n_spin_components(), k + 1, 0, false});
+      layout.declare({FieldKind::pressure, 1, k, 1, pressure_is_multiplier});
+      return layout;
+    }
+  } // namespace
+
   template <int dim>
   FieldLayout<dim> FieldLayout<dim>::incompressible_micropolar(const Parameters &prm)
   {
-    FieldLayout<dim>   layout;
-    const unsigned int k = prm.pressure_degree;
-    layout.declare({FieldKind::velocity, dim, k + 1, 0, false});
-    if (prm.n_spin_components() > 0)
-      layout.declare({FieldKind::spin, prm.n_spin_components(), k + 1, 0, false});
-    layout.declare({FieldKind::pressure, 1, k, 1, true});
-    return layout;
+    return micropolar_fields<dim>(prm, true);
+  }
+
+  template <int dim>
+  FieldLayout<dim> FieldLayout<dim>::fast_micropolar(const Parameters &prm)
+  {
+    // the pressure has an equation of its own (the mass balance): not a multiplier
+    return micropolar_fields<dim>(prm, false);
+  }
+
+  template <int dim>
+  FieldLayout<dim> FieldLayout<dim>::of_scene(const Parameters &prm)
+  {
+    return prm.equations == Equations::fast_flow ? fast_micropolar(prm)
+                                                 : incompressible_micropolar(prm);
   }
 
   template <int dim>

@@ -74,6 +74,14 @@ namespace micropolar
       summary.set_measure("plastic_dissipation", m.plastic_dissipation);
       summary.set_measure("pressure_power", m.pressure_power);
       summary.set_measure("explicit_time_step_limit", m.explicit_time_step);
+      summary.set_measure("mass", m.mass);
+      summary.set_measure("initial_mass", s.initial_mass);
+      summary.set_measure("max_mass_relative_change", s.max_mass_relative_change);
+      summary.set_measure("min_density", m.min_density);
+      summary.set_measure("max_density", m.max_density);
+      summary.set_measure("mean_pressure", m.mean_pressure);
+      summary.set_measure("mean_shear_stress", m.mean_shear_stress);
+      summary.set_measure("mean_shear_rate", m.mean_shear_rate);
       // the discrete power balance external = inertial + dissipation - pressure power
       const double scale = std::max({std::abs(m.external_power), m.dissipation, 1e-300});
       summary.set_measure(

@@ -4,8 +4,16 @@
 #include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/core/input_error.h>
 
+#include <stdexcept>
+
 namespace micropolar
 {
+  DensityResponse ConstitutiveLaw::density_at_pressure(const LawState &) const
+  {
+    throw std::logic_error("the law " + name() +
+                           " has no equation of state: its pressure is a multiplier");
+  }
+
   const std::vector<LawDescription> &registered_laws()
   {
     // one line per law: the registration of a new law goes here

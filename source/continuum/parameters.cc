@@ -292,7 +292,9 @@ namespace micropolar
                         "momentum",
                         Patterns::Anything(),
                         "The balance laws solved: 'momentum' (mass, momentum and angular "
-                        "momentum of the slow, incompressible regime) or 'fluctuation energy' "
+                        "momentum of the slow, incompressible regime), 'fast' (the same balances "
+                        "with a density that varies and the pressure of the law's equation of "
+                        "state: the fast regime, law collisional) or 'fluctuation energy' "
                         "(the fluctuation-energy equation alone, in the flow of subsection "
                         "'fluctuation energy', with law collisional-fluctuation).");
       prm.declare_entry("spin",
@@ -313,11 +315,12 @@ namespace micropolar
                       {{"run", Job::run},
                               {"convergence study", Job::convergence_study},
                               {"angle of repose", Job::angle_of_repose}});
-    equations  = select<Equations>(
-      "scene/equations",
-      prm.get("equations"),
-      {{"momentum", Equations::momentum}, {"fluctuation energy", Equations::fluctuation_energy}});
-    spin = prm.get_bool("spin");
+    equations  = select<Equations>("scene/equations",
+                                  prm.get("equations"),
+                                  {{"momentum", Equations::momentum},
+                                    {"fast", Equations::fast_flow},
+                                    {"fluctuation energy", Equations::fluctuation_energy}});
+    spin       = prm.get_bool("spin");
     prm.leave_subsection();
   }
 
@@ -694,6 +697,12 @@ namespace micropolar
                       Patterns::Anything(),
                       "Initial pressure, one expression (empty: zero). A first Newton "
                       "iterate for pressure-dependent laws (for example hydrostatic).");
+    prm.declare_entry("density",
+                      "",
+                      Patterns::Anything(),
+                      "Initial bulk density of the fast regime (scene/equations = fast), one "
+                      "expression, 0 < rho < close packing (empty: material/density); the "
+                      "initial pressure is then the law's, p(rho, omega_hat) of the initial flow.");
     prm.leave_subsection();
   }
 
@@ -703,6 +712,7 @@ namespace micropolar
     initial_velocity = prm.get("velocity");
     initial_spin     = prm.get("spin");
     initial_pressure = prm.get("pressure");
+    initial_density  = prm.get("density");
     prm.leave_subsection();
   }
 
@@ -1167,7 +1177,38 @@ namespace micropolar
 
   void Parameters::check_combinations() const
   {
-    if (equations == Equations::momentum)
+    if (equations == Equations::fast_flow)
+      {
+        require(law->pressure_is_constitutive() && !law->has_fluctuation_energy(),
+                "material/law",
+                law_name,
+                "collisional (local equilibrium) with scene/equations = fast (the fluctuation-"
+                "energy closure is not coupled to the momentum balance in this version)");
+        require(job == Job::run, "scene/job", "a study", "run with scene/equations = fast");
+        require(time_scheme != TimeScheme::steady,
+                "time stepping/scheme",
+                "steady",
+                "bdf1 or bdf2 with scene/equations = fast (the mass of a fast state comes "
+                "from its initial density: it is reached in time)");
+        require(linear_solver == LinearSolverType::direct,
+                "linear solver/type",
+                "fgmres",
+                "direct with scene/equations = fast");
+        require(nonlinear_method == NonlinearMethod::newton,
+                "nonlinear solver/method",
+                "picard",
+                "newton with scene/equations = fast");
+        require(exact_solution == ExactSolutionKind::none,
+                "verification/exact solution",
+                "an exact solution",
+                "none with scene/equations = fast (the fast scenes measure against model.md "
+                "4.3-4.6 in their summaries)");
+        if (dimension == 2)
+          check_expression<2>("initial state/density", initial_density, 1, function_constants);
+        else
+          check_expression<3>("initial state/density", initial_density, 1, function_constants);
+      }
+    else if (equations == Equations::momentum)
       require(!law->pressure_is_constitutive(),
               "material/law",
               law_name,
@@ -1200,7 +1241,7 @@ namespace micropolar
           state.density            = density;
           state.fluctuation_energy = 1.;
           state.grain_radius       = grain_radius;
-          require(std::isfinite(law->evaluate(state).d_pressure_d_fluctuation_energy),
+          require(std::isfinite(law->evaluate(state).pressure),
                   "material/density",
                   to_text(density),
                   "a density below the law's close packing density (the pressure 2 rho0 rho "
@@ -1373,7 +1414,7 @@ namespace micropolar
       }
     // The pressure level is fixed by the equations only if some boundary is
     // traction-free; otherwise one pressure unknown is pinned.
-    pin_pressure = true;
+    pin_pressure = equations != Equations::fast_flow; // an equation of state fixes the level
     for (const auto id : ids)
       if (periodic.count(id) == 0)
         {

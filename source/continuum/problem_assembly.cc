@@ -318,6 +318,8 @@ namespace micropolar
                                         const double                              dt,
                                         const std::array<double, 3>              &bdf)
   {
+    if (prm.equations == Equations::fast_flow)
+      return assemble_fast(iterate, with_matrix, time, dt, bdf);
     TimerOutput::Scope scope(timer, "assembly");
     FormConstants      k;
     k.direct = prm.linear_solver == LinearSolverType::direct;

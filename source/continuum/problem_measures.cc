@@ -24,11 +24,10 @@ namespace micropolar
                               update_JxW_values);
     const unsigned int n_q = quadrature.size();
 
-    const bool   transient    = prm.time_scheme != TimeScheme::steady && dt > 0;
-    const bool   micropolar   = n_spin > 0;
-    const double a            = prm.grain_radius;
-    const double rho          = prm.density;
-    const double spin_inertia = 0.4 * a * a * rho;
+    const bool   transient   = prm.time_scheme != TimeScheme::steady && dt > 0;
+    const bool   micropolar  = n_spin > 0;
+    const double a           = prm.grain_radius;
+    double       min_density = std::numeric_limits<double>::max(), max_density = 0.;
 
     if (exact_solution)
       exact_solution->set_time(time);
@@ -39,7 +38,9 @@ namespace micropolar
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
-    std::vector<double> sums(7, 0.);
+    // [..., mass]
+    // [..., mass, volume, pressure, shear stress T_xy, shear rate d v_x/dy]
+    std::vector<double> sums(12, 0.);
     double              explicit_step = std::numeric_limits<double>::max();
     double              max_normal = 0., max_speed = 0.;
     const double        velocity_degree = fe->base_element(0).degree;
@@ -68,10 +69,23 @@ namespace micropolar
             LawState law_state;
             law_state.omega_hat_squared =
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
-            law_state.pressure     = p[q];
-            law_state.density      = rho;
-            law_state.grain_radius = a;
-            const double chi       = prm.law->evaluate(law_state).chi;
+            law_state.pressure        = p[q];
+            law_state.grain_radius    = a;
+            const double rho          = density_at(law_state);
+            const double spin_inertia = 0.4 * a * a * rho;
+            law_state.density         = rho;
+            const double chi          = prm.law->evaluate(law_state).chi;
+            min_density               = std::min(min_density, rho);
+            max_density               = std::max(max_density, rho);
+            sums[7] += rho * JxW;
+            sums[8] += JxW;
+            sums[9] += p[q] * JxW;
+            sums[10] +=
+              chi *
+              (0.3 * state.deviatoric_strain_rate[0][1] -
+               0.5 * (micropolar ? prm.rotational_coupling : 0.) * state.relative_spin[2]) *
+              JxW;
+            sums[11] += grad_v[q][0][1] * JxW;
             if (chi > 0)
               explicit_step = std::min(
                 explicit_step,
@@ -114,6 +128,12 @@ namespace micropolar
     m.explicit_time_step  = Utilities::MPI::min(explicit_step, mpi_communicator);
     m.max_normal_velocity = Utilities::MPI::max(max_normal, mpi_communicator);
     m.max_velocity        = Utilities::MPI::max(max_speed, mpi_communicator);
+    m.mass                = sums[7];
+    m.mean_pressure       = sums[9] / sums[8];
+    m.mean_shear_stress   = sums[10] / sums[8];
+    m.mean_shear_rate     = sums[11] / sums[8];
+    m.min_density         = Utilities::MPI::min(min_density, mpi_communicator);
+    m.max_density         = Utilities::MPI::max(max_density, mpi_communicator);
     return m;
   }
 

@@ -27,6 +27,7 @@ namespace micropolar
     struct PointQuantities
     {
       double       omega_hat = 0., chi = 0., shear_stress = 0., stress_ratio = 0.;
+      double       density = 0.; ///< material/density, or the law's in the fast regime
       Tensor<1, 3> relative_spin;
     };
 
@@ -58,10 +59,13 @@ namespace micropolar
       LawState     state;
       state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
       state.pressure          = values[layout.first_component(FieldKind::pressure)];
-      state.density           = prm.density;
       state.grain_radius      = prm.grain_radius;
+      state.density           = prm.equations == Equations::fast_flow
+                                  ? prm.law->density_at_pressure(state).density
+                                  : prm.density;
       PointQuantities result;
       result.omega_hat     = std::sqrt(state.omega_hat_squared);
+      result.density       = state.density;
       result.chi           = prm.law->evaluate(state).chi;
       result.relative_spin = m.relative_spin;
       result.shear_stress =
@@ -347,16 +351,21 @@ namespace micropolar
   template <int dim>
   double MicropolarProblem<dim>::kinetic_energy() const
   {
-    const QGauss<dim>           quadrature(fe->degree + 1);
-    FEValues<dim>               fe_values(*fe, quadrature, update_values | update_JxW_values);
+    const QGauss<dim> quadrature(fe->degree + 1);
+    FEValues<dim> fe_values(*fe, quadrature, update_values | update_gradients | update_JxW_values);
     std::vector<Vector<double>> values(quadrature.size(), Vector<double>(fe->n_components()));
-    const double                spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
-    double                      energy       = 0.;
+    std::vector<std::vector<Tensor<1, dim>>> gradients(
+      quadrature.size(), std::vector<Tensor<1, dim>>(fe->n_components()));
+    const bool   fast         = prm.equations == Equations::fast_flow;
+    const double spin_inertia = 0.4 * prm.grain_radius * prm.grain_radius;
+    double       energy       = 0.;
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
           fe_values.get_function_values(solution, values);
+          if (fast)
+            fe_values.get_function_gradients(solution, gradients);
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
               double             e = 0.;
@@ -365,7 +374,10 @@ namespace micropolar
                 e += values[q][v + d] * values[q][v + d];
               for (unsigned int s = 0; s < n_spin; ++s)
                 e += spin_inertia * values[q][spin_component + s] * values[q][spin_component + s];
-              energy += 0.5 * prm.density * e * fe_values.JxW(q);
+              const double rho =
+                fast ? point_quantities<dim>(prm, layout, values[q], gradients[q]).density
+                     : prm.density;
+              energy += 0.5 * rho * e * fe_values.JxW(q);
             }
         }
     return Utilities::MPI::sum(energy, mpi_communicator);

@@ -25,7 +25,7 @@ namespace micropolar
       , mpi_communicator(communicator)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(communicator) == 0)
       , triangulation(communicator)
-      , layout(FieldLayout<dim>::incompressible_micropolar(parameters))
+      , layout(FieldLayout<dim>::of_scene(parameters))
       , fe(layout.make_finite_element())
       , dof_handler(triangulation)
       , n_spin(layout.n_components(FieldKind::spin))
@@ -247,9 +247,18 @@ namespace micropolar
         VectorTools::interpolate(dof_handler, *initial_values, owned);
       }
     apply_boundary_values(0., owned);
+    if (prm.equations == Equations::fast_flow)
+      set_equation_of_state_pressure(owned);
     solution       = owned;
     old_solution   = owned;
     older_solution = owned;
+  }
+
+  template <int dim>
+  double MicropolarProblem<dim>::density_at(const LawState &state) const
+  {
+    return prm.equations == Equations::fast_flow ? prm.law->density_at_pressure(state).density
+                                                 : prm.density;
   }
 
   template <int dim>

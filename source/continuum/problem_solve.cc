@@ -356,6 +356,7 @@ namespace micropolar
     };
 
     set_initial_state();
+    stats.initial_mass = compute_flow_measures(0., 0., {{0., 0., 0.}}).mass;
     if (prm.time_scheme != TimeScheme::steady)
       stats.measures = compute_flow_measures(0., 0., {{0., 0., 0.}});
     double       time  = 0.;
@@ -473,6 +474,9 @@ namespace micropolar
               stats.slab_acceleration =
                 (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / outcome.dt;
               stats.measures = m;
+              stats.max_mass_relative_change =
+                std::max(stats.max_mass_relative_change,
+                         std::abs(m.mass - stats.initial_mass) / stats.initial_mass);
             }
             if (prm.slab_measures && prm.parallel_flow_tolerance > 0 &&
                 stats.measures.max_normal_velocity >

@@ -53,6 +53,20 @@ namespace micropolar
   };
 
   /**
+   * The density of a law whose pressure is an equation of state, at a given
+   * pressure: the inverse of p(rho, ...) in rho, with its derivatives. The
+   * fast-regime formulation has the pressure as its unknown and the density
+   * from it (model.md 4.7), which keeps 0 <= rho < rho0 for p >= 0.
+   */
+  struct DensityResponse
+  {
+    double density                        = 0.;
+    double d_density_d_pressure           = 0.;
+    double d_density_d_omega_hat_squared  = 0.;
+    double d_density_d_fluctuation_energy = 0.;
+  };
+
+  /**
    * A constitutive law of the Kanatani family: Phi = F(omega_hat), the
    * stresses follow from chi = F'(omega_hat)/(k omega_hat). The slow-flow
    * assembly sees chi and its derivatives with respect to omega_hat^2 and
@@ -66,6 +80,10 @@ namespace micropolar
   {
   public:
     virtual ~ConstitutiveLaw() = default;
+
+    /// The density at state.pressure (laws with pressure_is_constitutive()
+    /// only); the others throw.
+    virtual DensityResponse density_at_pressure(const LawState &state) const;
 
     /// True for a law whose pressure needs the fluctuation energy field.
     virtual bool has_fluctuation_energy() const { return false; }

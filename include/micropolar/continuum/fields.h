@@ -28,7 +28,8 @@ namespace micropolar
     spin,              ///< w, 1 component in 2D (about z), 3 in 3D
     pressure,          ///< p, the multiplier of incompressibility
     density,           ///< rho (the fast regime; not assembled in this version)
-    fluctuation_energy ///< eps (the fast regime; not assembled in this version)
+    fluctuation_energy ///< eps (the fast regime; its own problem, FluctuationEnergyProblem, for
+                       ///< now)
   };
 
   /// The name of @p kind as the output and messages use it.
@@ -68,6 +69,14 @@ namespace micropolar
     /// The fields of the incompressible micropolar scenes: velocity (Q(k+1)),
     /// spin (Q(k+1), if the scene has it) in block 0, pressure (Qk) in block 1.
     static FieldLayout incompressible_micropolar(const Parameters &prm);
+
+    /// The fields of the fast regime: the same, with the pressure the
+    /// unknown of the mass balance (not a multiplier; the density follows
+    /// from it through the law's equation of state).
+    static FieldLayout fast_micropolar(const Parameters &prm);
+
+    /// The layout of a scene's equations (one of the above).
+    static FieldLayout of_scene(const Parameters &prm);
 
     const std::vector<FieldDeclaration> &fields() const { return declared; }
 

@@ -28,6 +28,7 @@ namespace micropolar
   enum class Equations
   {
     momentum,          ///< mass, momentum and angular momentum (the slow, incompressible regime)
+    fast_flow,         ///< the same with a varying density and the law's pressure (model.md 2, 4.7)
     fluctuation_energy ///< the fluctuation-energy equation alone, in a prescribed flow (model.md
                        ///< 3, 4.7)
   };
@@ -175,6 +176,7 @@ namespace micropolar
     std::string initial_velocity;
     std::string initial_spin;
     std::string initial_pressure;
+    std::string initial_density; ///< the fast regime's (empty: material/density)
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

@@ -50,6 +50,12 @@ namespace micropolar
     double explicit_time_step  = 0.;
     double max_normal_velocity = 0.; ///< max |v_y| at the quadrature points
     double max_velocity        = 0.; ///< max |v| at the quadrature points
+    double mass                = 0.; ///< int rho
+    double min_density         = 0.; ///< at the quadrature points
+    double max_density         = 0.;
+    double mean_pressure = 0.; ///< volume means of p, T_xy = chi (3/10 E_xy - c/2 r_z), d v_x/dy
+    double mean_shear_stress = 0.;
+    double mean_shear_rate   = 0.;
   };
 
   /// What a run of the time loop (or the steady solve) did.
@@ -70,8 +76,10 @@ namespace micropolar
     double       solve_time            = 0.;
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
-    FlowMeasures measures;               ///< after the last step
-    double       slab_acceleration = 0.; ///< d/dt slab_mean_velocity over the last step
+    FlowMeasures measures;                ///< after the last step
+    double       initial_mass       = 0.; ///< int rho of the initial state (or of the resumed one)
+    double max_mass_relative_change = 0.; ///< the largest |mass - initial| / initial over the steps
+    double slab_acceleration        = 0.; ///< d/dt slab_mean_velocity over the last step
     /// what the user should know of a successful run (TimeStepper::warnings())
     std::vector<std::string> warnings;
     bool                     interrupted = false; ///< stopped by SIGTERM/SIGINT, checkpoint written
@@ -147,6 +155,23 @@ namespace micropolar
                   double                                    time,
                   double                                    dt,
                   const std::array<double, 3>              &bdf);
+
+    /// The same for the fast regime (scene/equations = fast): pressure from
+    /// the mass balance, density from the law; the tangent by automatic
+    /// differentiation (problem_assembly_fast.cc).
+    void assemble_fast(const TrilinosWrappers::MPI::BlockVector &iterate,
+                       bool                                      with_matrix,
+                       double                                    time,
+                       double                                    dt,
+                       const std::array<double, 3>              &bdf);
+
+    /// Sets the pressure of @p owned to the law's p(rho0(x), omega_hat^2)
+    /// of its flow, rho0 the initial density (the initial state of the fast regime).
+    void set_equation_of_state_pressure(TrilinosWrappers::MPI::BlockVector &owned) const;
+
+    /// The density at a point of the state: material/density, or the law's
+    /// density at the pressure in the fast regime.
+    double density_at(const LawState &state) const;
 
     /// Solves the assembled system for newton_update; returns iterations.
     unsigned int solve_linear_system();

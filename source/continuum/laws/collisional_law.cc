@@ -59,10 +59,12 @@ namespace micropolar
         // chi = C omega_hat, C = 2 sqrt(6)/5 T_e mu a^2 (a/r) rho0 rho/(rho0 - rho)
         const double c = 2. * std::sqrt(6.) / 5. * t * mu * a * a * occupation * crowding;
         response.chi   = c * omega;
-        response.d_chi_d_omega_hat_squared      = c / (2. * omega);
-        response.d_chi_d_density                = response.chi * d_log_both;
+        response.d_chi_d_omega_hat_squared = c / (2. * omega);
+        response.d_chi_d_density           = response.chi * d_log_both;
+        // the pressure of a fluctuation energy floor 1/5 T_e a^2 delta^2 at rest, so that
+        // the density follows from the pressure everywhere (density_at_pressure)
         const double p0                         = 2. / 5. * t * a * a * crowding;
-        response.pressure                       = p0 * state.omega_hat_squared;
+        response.pressure                       = p0 * omega2;
         response.d_pressure_d_omega_hat_squared = p0;
         response.d_pressure_d_density           = response.pressure * d_log_crowding;
       }
@@ -78,6 +80,36 @@ namespace micropolar
         response.d_chi_d_density                 = response.chi * d_log_both;
         response.d_chi_d_fluctuation_energy      = factor * 2. * crowding;
       }
+    return response;
+  }
+
+  DensityResponse CollisionalLaw::density_at_pressure(const LawState &state) const
+  {
+    const double    rho0 = constants.close_packing, p = state.pressure, a = state.grain_radius;
+    DensityResponse response;
+    // p = K rho/(rho0 - rho) for the factor K of the closure
+    double K = 0., d_K_d_omega2 = 0., d_K_d_eps = 0.;
+    if (closure == Closure::local_equilibrium)
+      {
+        d_K_d_omega2 = 2. / 5. * constants.partition_constant * a * a * rho0;
+        K            = d_K_d_omega2 * (state.omega_hat_squared + constants.delta * constants.delta);
+      }
+    else
+      {
+        d_K_d_eps = 2. * rho0;
+        K         = d_K_d_eps * state.fluctuation_energy;
+      }
+    if (!(p >= 0.) || !(K > 0.))
+      {
+        response.density = std::numeric_limits<double>::quiet_NaN();
+        return response;
+      }
+    const double denominator                = (p + K) * (p + K);
+    response.density                        = rho0 * p / (p + K);
+    response.d_density_d_pressure           = rho0 * K / denominator;
+    const double d_rho_d_K                  = -rho0 * p / denominator;
+    response.d_density_d_omega_hat_squared  = d_rho_d_K * d_K_d_omega2;
+    response.d_density_d_fluctuation_energy = d_rho_d_K * d_K_d_eps;
     return response;
   }
 

@@ -48,6 +48,10 @@ namespace micropolar
     /// eps_eq = T_e a^2 omega_hat^2 / 5, the fluctuation energy of local equilibrium.
     double equilibrium_fluctuation_energy(const LawState &state) const override;
 
+    /// rho = rho0 p / (p + K), K = 2/5 T_e a^2 rho0 (omega_hat^2 + delta^2)
+    /// (local equilibrium) or 2 rho0 eps; not a number for p < 0.
+    DensityResponse density_at_pressure(const LawState &state) const override;
+
     bool has_fluctuation_energy() const override { return closure == Closure::fluctuation_energy; }
 
     /// sigma_yx / p in simple shear with r = 0: 3 sqrt(10)/10 mu (rho/rho_s)^(1/3) (model.md 4.3).

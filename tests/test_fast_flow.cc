@@ -1,0 +1,141 @@
+// The fast regime's balances (scene/equations = fast) in simple shear
+// against model.md 4.3: Bagnold's state held to the regularization's
+// size over a decade of shear rates, the mass conserved, a perturbed
+// density relaxing to uniform shear, the automatic-differentiation tangent
+// against a difference quotient, and a density within 1e-6 of close
+// packing that never reaches it.
+#include <micropolar/core/run_control.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+#include <cmath>
+
+using micropolar::Summary;
+using micropolar::testing::run_scene;
+using micropolar::testing::str;
+
+namespace
+{
+  const std::string shear = "prm/fast_simple_shear.prm";
+  // the scene's law and gap: rho0 0.64, T_e 1, a 0.2, mu 0.5, rho_s 1, depth 1, area 1/8
+  constexpr double rho0 = 0.64, partition = 1., a = 0.2, mu = 0.5, area = 0.125;
+
+  struct Bagnold
+  {
+    double pressure, shear_stress, ratio;
+  };
+
+  /// model.md 4.3 at density rho and shear rate gamma.
+  Bagnold bagnold(const double rho, const double gamma)
+  {
+    const double crowding   = rho0 * rho / (rho0 - rho);
+    const double occupation = std::cbrt(rho);
+    const double C = 2. * std::sqrt(6.) / 5. * partition * mu * a * a * occupation * crowding;
+    return {3. / 50. * partition * a * a * crowding * gamma * gamma,
+            3. * std::sqrt(15.) / 200. * C * gamma * gamma,
+            3. * std::sqrt(10.) / 10. * mu * occupation};
+  }
+
+} // namespace
+
+// Uniform shear at rho = 0.3 held for 10 steps: p, sigma_yx and their
+// ratio against 4.3. Error budget: the regularization delta = 1e-6 adds
+// delta^2 / omega_hat^2 = 6.7e-12 / gamma^2 to p; round-off 1e-13.
+TEST(FastFlow, SimpleShearHoldsBagnoldsStateOverADecadeOfRates)
+{
+  for (const double gamma : {1., std::sqrt(10.), 10.})
+    {
+      int           code = -1;
+      const Summary s    = run_scene(
+        shear,
+        "fast_shear_" + str(gamma),
+        {{"initial state/density", "rho_m"},
+            {"loads/function constants", "U=" + str(gamma) + ", rho_m=0.3, pi=3.141592653589793"},
+            {"time stepping/end time", "0.5"}},
+        MPI_COMM_WORLD,
+        &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      const Bagnold exact  = bagnold(0.3, gamma);
+      const double  budget = 6.7e-12 / (gamma * gamma) + 1e-12;
+      EXPECT_NEAR(s.measure("mean_shear_rate"), gamma, 1e-12 * gamma);
+      EXPECT_NEAR(s.measure("mean_pressure"), exact.pressure, 2 * budget * exact.pressure);
+      EXPECT_NEAR(
+        s.measure("mean_shear_stress"), exact.shear_stress, 2 * budget * exact.shear_stress);
+      EXPECT_NEAR(s.measure("mean_shear_stress") / s.measure("mean_pressure"),
+                  exact.ratio,
+                  4 * budget * exact.ratio);
+      EXPECT_NEAR(s.measure("max_density"), 0.3, 1e-12);
+      EXPECT_NEAR(s.measure("min_density"), 0.3, 1e-12);
+      EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+    }
+}
+
+// A density 0.3 (1 + 0.2 cos 2 pi y) in the shear relaxes to uniform shear
+// at the mean density; the mass is conserved by the conservative form of
+// the mass balance to round-off (1e-12 over the run), and p and sigma_yx
+// approach 4.3 at the mean density as the density range shrinks.
+TEST(FastFlow, PerturbedDensityRelaxesToUniformShearWithItsMass)
+{
+  double range[2], pressure_error[2];
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int           code = -1;
+      const Summary s    = run_scene(shear,
+                                  "fast_relax_" + std::to_string(k),
+                                  {{"time stepping/time step", "0.2"},
+                                      {"time stepping/end time", k == 0 ? "6" : "12"},
+                                      {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+      EXPECT_EQ(s.measure("step_cuts"), 0);
+      const double  mean  = s.measure("mass") / area;
+      const Bagnold exact = bagnold(mean, 10.);
+      range[k]            = s.measure("max_density") - s.measure("min_density");
+      pressure_error[k]   = std::abs(s.measure("mean_pressure") / exact.pressure - 1.);
+    }
+  EXPECT_LT(range[0], 0.12); // the initial range is 0.12
+  // measured: 0.038 at t = 6 and 0.024 at t = 12 (a decay rate of 0.077)
+  EXPECT_LT(range[1], 0.8 * range[0]);
+  EXPECT_LT(pressure_error[1], pressure_error[0]);
+}
+
+// The tangent of the fast assembly (automatic differentiation of the cell
+// residual, the law's partial derivatives) against a central difference
+// of the residual, at every Newton iteration.
+TEST(FastFlow, TangentIsTheDerivativeOfTheResidual)
+{
+  int           code = -1;
+  const Summary s =
+    run_scene(shear,
+              "fast_jacobian",
+              {{"time stepping/end time", "0.15"}, {"nonlinear solver/check jacobian", "true"}},
+              MPI_COMM_WORLD,
+              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+}
+
+// rho0 - rho = 1e-6 rho0: C and p are 1e6 times larger; the steps converge
+// (some after a cut: the Newton residual is near round-off there) and the
+// density, rho0 p/(p + K) < rho0 by construction, never reaches rho0.
+TEST(FastFlow, DensityNearClosePackingNeverReachesIt)
+{
+  int           code = -1;
+  const Summary s =
+    run_scene(shear,
+              "fast_dense",
+              {{"initial state/density", "0.64*(1 - 1e-6)"}, {"time stepping/end time", "1"}},
+              MPI_COMM_WORLD,
+              &code);
+  EXPECT_EQ(code, micropolar::exit_success);
+  EXPECT_LT(s.measure("max_density"), rho0);
+  EXPECT_NEAR(s.measure("max_density"), rho0 * (1. - 1e-6), 1e-12);
+  EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+  std::cout << "near close packing: " << s.measure("steps") << " steps, " << s.measure("step_cuts")
+            << " cuts, " << s.measure("nonlinear_iterations") / s.measure("steps")
+            << " Newton iterations per step" << std::endl;
+}
