@@ -120,8 +120,9 @@ TEST(FastFlow, TangentIsTheDerivativeOfTheResidual)
 }
 
 // rho0 - rho = 1e-6 rho0: C and p are 1e6 times larger; the steps converge
-// (some after a cut: the Newton residual is near round-off there) and the
-// density, rho0 p/(p + K) < rho0 by construction, never reaches rho0.
+// (measured: no cut, 1.3 Newton iterations per step with ln p the unknown;
+// 5 cuts with p itself) and the density, rho0 p/(p + K) < rho0 by
+// construction, never reaches rho0.
 TEST(FastFlow, DensityNearClosePackingNeverReachesIt)
 {
   int           code = -1;

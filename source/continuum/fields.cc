@@ -8,6 +8,11 @@
 
 namespace micropolar
 {
+  std::string FieldDeclaration::unknown_name() const
+  {
+    return (logarithmic ? "log_" : "") + field_name(kind);
+  }
+
   std::string field_name(const FieldKind kind)
   {
     switch (kind)
@@ -38,16 +43,17 @@ namespace micropolar
   namespace
   {
     /// Velocity Q(k+1), spin Q(k+1) (if the scene has it) in block 0, and
-    /// the pressure Qk in block 1, a multiplier or an unknown of its own.
+    /// the pressure Qk in block 1, a multiplier or (as its logarithm) an unknown of its own.
     template <int dim>
-    FieldLayout<dim> micropolar_fields(const Parameters &prm, const bool pressure_is_multiplier)
+    FieldLayout<dim> micropolar_fields(const Parameters &prm, const bool incompressible)
     {
       FieldLayout<dim>   layout;
       const unsigned int k = prm.pressure_degree;
       layout.declare({FieldKind::velocity, dim, k + 1, 0, false});
       if (prm.n_spin_components() > 0)
         layout.declare({FieldKind::spin, prm.n_spin_components(), k + 1, 0, false});
-      layout.declare({FieldKind::pressure, 1, k, 1, pressure_is_multiplier});
+      // incompressible: the multiplier; fast: ln p, the unknown of the mass balance
+      layout.declare({FieldKind::pressure, 1, k, 1, incompressible, !incompressible});
       return layout;
     }
   } // namespace
@@ -61,7 +67,8 @@ namespace micropolar
   template <int dim>
   FieldLayout<dim> FieldLayout<dim>::fast_micropolar(const Parameters &prm)
   {
-    // the pressure has an equation of its own (the mass balance): not a multiplier
+    // the pressure has an equation of its own (the mass balance), and is
+    // positive: its logarithm is the unknown
     return micropolar_fields<dim>(prm, false);
   }
 
@@ -189,7 +196,7 @@ namespace micropolar
   {
     std::vector<std::string> names;
     for (const auto &f : declared)
-      names.insert(names.end(), f.n_components, field_name(f.kind));
+      names.insert(names.end(), f.n_components, f.unknown_name());
     return names;
   }
 
@@ -212,8 +219,7 @@ namespace micropolar
     std::vector<std::string> names;
     for (const auto &f : declared)
       for (unsigned int c = 0; c < f.n_components; ++c)
-        names.push_back(f.n_components == 1 ? field_name(f.kind)
-                                            : field_name(f.kind) + "_" + "xyz"[c]);
+        names.push_back(f.n_components == 1 ? f.unknown_name() : f.unknown_name() + "_" + "xyz"[c]);
     return names;
   }
 

@@ -1,6 +1,8 @@
 // The assembly of the fast regime (scene/equations = fast): the balances
 // of model.md section 2 with a density that varies. The unknowns are the
-// velocity, the spin and the pressure; the density follows from the
+// velocity, the spin and the logarithm of the pressure (p > 0 by
+// construction, and an exponentially thinning layer is linear in ln p);
+// the density follows from the
 // pressure by the law's equation of state (model.md 4.7), so that
 // 0 <= rho < rho0 holds wherever p >= 0, and the mass balance
 //   d rho/dt + div(rho v) = 0
@@ -52,7 +54,8 @@ namespace micropolar
       Tensor<2, dim, Number> grad_v;
       Tensor<1, 3, Number>   w;
       Tensor<2, 3, Number>   grad_w;
-      Number                 p = 0.;
+      Number                 log_p = 0.; ///< the unknown: ln p
+      Number                 p     = 0.;
       std::array<Number, 22> features{};
       Number                 omega_hat_squared = 0.;
       Number                 density           = 0.;
@@ -91,7 +94,7 @@ namespace micropolar
           const Tensor<1, dim> dN    = fe_values.shape_grad(j, q);
           if (shape.role == 2)
             {
-              s.p += u[j] * N;
+              s.log_p += u[j] * N;
               continue;
             }
           for (unsigned int k = shape.role == 0 ? 0 : 6; k < (shape.role == 0 ? 9 : 22); ++k)
@@ -109,6 +112,8 @@ namespace micropolar
                 s.grad_w[shape.row][e] += u[j] * dN[e];
             }
         }
+      using std::exp;
+      s.p = exp(s.log_p);
       for (unsigned int k = 0; k < 21; ++k)
         s.omega_hat_squared += s.features[k] * s.features[k];
       s.omega_hat_squared -= s.features[21] * s.features[21];
@@ -374,7 +379,14 @@ namespace micropolar
                 omega_hat_squared(prm.grain_radius, m, n_spin > 0 ? prm.rotational_coupling : 0.);
               state.density      = initial_density.value(fe_values.quadrature_point(q));
               state.grain_radius = prm.grain_radius;
-              owned(dofs[i])     = prm.law->evaluate(state).pressure;
+              const double p     = prm.law->evaluate(state).pressure;
+              AssertThrow(p > 0. && std::isfinite(p),
+                          ExcMessage("the initial density " + density +
+                                     " gives no positive "
+                                     "pressure at a point: initial state/density must be > 0 and "
+                                     "below close packing everywhere (a near-empty region "
+                                     "has a small positive density)"));
+              owned(dofs[i]) = std::log(p);
             }
         }
     owned.compress(VectorOperation::insert);

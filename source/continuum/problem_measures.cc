@@ -69,9 +69,11 @@ namespace micropolar
             LawState law_state;
             law_state.omega_hat_squared =
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
-            law_state.pressure        = p[q];
-            law_state.grain_radius    = a;
-            const double rho          = density_at(law_state);
+            // the fast regime's unknown is ln p
+            const double pressure  = prm.equations == Equations::fast_flow ? std::exp(p[q]) : p[q];
+            law_state.pressure     = pressure;
+            law_state.grain_radius = a;
+            const double rho       = density_at(law_state);
             const double spin_inertia = 0.4 * a * a * rho;
             law_state.density         = rho;
             const double chi          = prm.law->evaluate(law_state).chi;
@@ -79,7 +81,7 @@ namespace micropolar
             max_density               = std::max(max_density, rho);
             sums[7] += rho * JxW;
             sums[8] += JxW;
-            sums[9] += p[q] * JxW;
+            sums[9] += pressure * JxW;
             sums[10] +=
               chi *
               (0.3 * state.deviatoric_strain_rate[0][1] -
@@ -109,7 +111,7 @@ namespace micropolar
                          JxW;
             sums[4] += chi * law_state.omega_hat_squared * JxW;
             sums[5] += prm.law->plastic_dissipation(law_state) * JxW;
-            sums[6] += p[q] * div_v[q] * JxW;
+            sums[6] += pressure * div_v[q] * JxW;
             if (prm.slab_measures && x[1] > prm.slab_level)
               {
                 sums[0] += v[q][0] * JxW;

@@ -59,10 +59,12 @@ namespace micropolar
       LawState     state;
       state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
       state.pressure          = values[layout.first_component(FieldKind::pressure)];
-      state.grain_radius      = prm.grain_radius;
-      state.density           = prm.equations == Equations::fast_flow
-                                  ? prm.law->density_at_pressure(state).density
-                                  : prm.density;
+      if (layout.field(FieldKind::pressure).logarithmic)
+        state.pressure = std::exp(state.pressure); // the fast regime's unknown is ln p
+      state.grain_radius = prm.grain_radius;
+      state.density      = prm.equations == Equations::fast_flow
+                             ? prm.law->density_at_pressure(state).density
+                             : prm.density;
       PointQuantities result;
       result.omega_hat     = std::sqrt(state.omega_hat_squared);
       result.density       = state.density;
@@ -81,6 +83,7 @@ namespace micropolar
       for (unsigned int d = 0; d < n_spin; ++d)
         names.emplace_back(n_spin == 1 ? "relative_spin"
                                        : std::string("relative_spin_") + "xyz"[d]);
+      names.emplace_back("density");
       return names;
     }
 
@@ -112,6 +115,7 @@ namespace micropolar
         for (unsigned int d = 0; d < n_spin; ++d)
           kinds.push_back(n_spin == 1 ? DataComponentInterpretation::component_is_scalar
                                       : DataComponentInterpretation::component_is_part_of_vector);
+        kinds.push_back(DataComponentInterpretation::component_is_scalar); // density
         return kinds;
       }
 
@@ -133,6 +137,7 @@ namespace micropolar
             computed[q](3) = r.stress_ratio;
             for (unsigned int s = 0; s < n_spin; ++s)
               computed[q](4 + s) = r.relative_spin[n_spin == 1 ? 2 : s];
+            computed[q](4 + n_spin) = r.density;
           }
       }
 
@@ -207,7 +212,7 @@ namespace micropolar
       }
     const unsigned int n_points     = prm.profile_points;
     const unsigned int n_components = fe->n_components();
-    const unsigned int n_derived    = 4 + n_spin;
+    const unsigned int n_derived    = 5 + n_spin;
     const unsigned int n_columns    = n_components + n_derived;
     // each rank evaluates the points in its own cells; a point on a
     // partition boundary is averaged over the ranks that found it
@@ -255,8 +260,9 @@ namespace micropolar
             row[n_components + 3] = derived.stress_ratio;
             for (unsigned int s = 0; s < n_spin; ++s)
               row[n_components + 4 + s] = derived.relative_spin[n_spin == 1 ? 2 : s];
-            row[n_columns] = 1.;
-            found[k]       = true;
+            row[n_components + 4 + n_spin] = derived.density;
+            row[n_columns]                 = 1.;
+            found[k]                       = true;
           }
       }
     Utilities::MPI::sum(values, mpi_communicator, values);

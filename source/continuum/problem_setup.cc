@@ -15,6 +15,7 @@
 #include <micropolar/continuum/problem.h>
 
 #include <fstream>
+#include <limits>
 
 namespace micropolar
 {

@@ -48,6 +48,12 @@ namespace micropolar
     unsigned int degree       = 1;
     unsigned int block        = 0;
     bool         multiplier   = false;
+    /// the unknown is the logarithm of the field (the fast regime's
+    /// pressure: positive by construction); named "log_NAME" in the output
+    bool logarithmic = false;
+
+    /// The name of the unknown in the output: the field's, or log_ and it.
+    std::string unknown_name() const;
   };
 
   /**

@@ -15,6 +15,7 @@
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
