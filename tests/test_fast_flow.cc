@@ -140,3 +140,20 @@ TEST(FastFlow, DensityNearClosePackingNeverReachesIt)
             << " cuts, " << s.measure("nonlinear_iterations") / s.measure("steps")
             << " Newton iterations per step" << std::endl;
 }
+
+// The same uniform shear in 3D (periodic in x and z): p and sigma_yx of 4.3.
+TEST(FastFlow, SimpleShearIn3D)
+{
+  int           code = -1;
+  const Summary s    = run_scene("prm/fast_simple_shear_3d.prm",
+                              "fast_shear_3d",
+                              {{"time stepping/end time", "0.1"}, {"output/vtu", "false"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  const Bagnold exact  = bagnold(0.3, 10.);
+  const double  budget = 6.7e-12 / 100. + 1e-12;
+  EXPECT_NEAR(s.measure("mean_pressure"), exact.pressure, 2 * budget * exact.pressure);
+  EXPECT_NEAR(s.measure("mean_shear_stress"), exact.shear_stress, 2 * budget * exact.shear_stress);
+  EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+}

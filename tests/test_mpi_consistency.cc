@@ -84,3 +84,13 @@ TEST(MpiConsistency, FluctuationEnergyBothSolvers)
                                     {"time stepping/end time", "0.05"}},
                                    {"fluctuation_energy_l2_error", "mean_fluctuation_energy"});
 }
+
+TEST(MpiConsistency, FastRegimeSimpleShear)
+{
+  // the fast regime's assembly (automatic differentiation, ghost values of
+  // the iterate) and its mass balance on 2 ranks: the perturbed shear
+  expect_same_on_one_and_two_ranks("prm/fast_simple_shear.prm",
+                                   "mpi_fast_shear",
+                                   {{"time stepping/end time", "1"}, {"output/vtu", "false"}},
+                                   {"mass", "mean_pressure", "mean_shear_stress", "kinetic_energy"});
+}
