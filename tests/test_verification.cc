@@ -221,12 +221,13 @@ TEST(Poiseuille, ProfileMatchesEringenSolution)
     micropolar::testing::read_profile("test_output/poiseuille_profile/profile_0000.csv");
   EXPECT_EQ(profile.header,
             "s,x,y,velocity_x,velocity_y,spin,pressure,omega_hat,chi,shear_stress,stress_ratio,"
-            "relative_spin");
+            "relative_spin,density");
   const std::size_t rows  = profile.rows.size();
   double            max_u = 0., max_du = 0., max_dw = 0., max_dstress = 0.;
   for (const auto &v : profile.rows)
     {
-      ASSERT_EQ(v.size(), 12u);
+      ASSERT_EQ(v.size(), 13u);
+      EXPECT_EQ(v[12], 1.); // material/density
       const double y = v[2];
       const double u =
         K * (h * h - y * y -
