@@ -49,6 +49,7 @@ add_library(micropolar_continuum
   source/continuum/time_stepper.cc
   source/continuum/fields.cc
   source/continuum/mesh.cc
+  source/continuum/vtu_output.cc
   source/continuum/fluctuation_energy.cc
   source/continuum/problem_setup.cc
   source/continuum/problem_assembly.cc

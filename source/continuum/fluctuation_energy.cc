@@ -17,6 +17,7 @@
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/mesh.h>
 #include <micropolar/continuum/time_stepper.h>
+#include <micropolar/continuum/vtu_output.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/summary.h>
 
@@ -167,6 +168,16 @@ namespace micropolar
   }
 
   template <int dim>
+  Tensor<1, dim> FluctuationEnergyProblem<dim>::velocity_at(const Point<dim> &point) const
+  {
+    Tensor<1, dim> v;
+    if (flow_velocity)
+      for (unsigned int i = 0; i < dim; ++i)
+        v[i] = flow_velocity->value(point, i);
+    return v;
+  }
+
+  template <int dim>
   typename FluctuationEnergyProblem<dim>::FlowPoint
   FluctuationEnergyProblem<dim>::flow_at(const Point<dim> &point) const
   {
@@ -285,7 +296,7 @@ namespace micropolar
           fe_gauss.reinit(cell);
           for (unsigned int q = 0; q < gauss.size(); ++q)
             {
-              const Tensor<1, dim> v  = flow_at(fe_gauss.quadrature_point(q)).velocity;
+              const Tensor<1, dim> v  = velocity_at(fe_gauss.quadrature_point(q));
               const double         dx = fe_gauss.JxW(q);
               for (unsigned int i = 0; i < n; ++i)
                 for (unsigned int j = 0; j < n; ++j)
@@ -458,30 +469,7 @@ namespace micropolar
     data_out.add_data_vector(relevant, "fluctuation_energy");
     data_out.add_data_vector(relevant, derived);
     data_out.build_patches(fe.degree);
-    DataOutBase::VtkFlags flags;
-    flags.time                = time;
-    flags.cycle               = index;
-    flags.print_date_and_time = false;
-    data_out.set_flags(flags);
-    std::string pvtu;
-    try
-      {
-        pvtu = data_out.write_vtu_with_pvtu_record(
-          directory + "/", "solution", index, mpi_communicator, 4);
-      }
-    catch (const std::exception &)
-      {
-        throw std::runtime_error("cannot write " + directory + "/solution_" +
-                                 Utilities::int_to_string(index, 4) +
-                                 ".*vtu (disk full, a file size limit, or the folder is gone)");
-      }
-    vtu_records.emplace_back(time, pvtu);
-    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, vtu_records);
-        write_file_atomically(directory + "/solution.pvd", without_generation_date(pvd.str()));
-      }
+    write_solution_vtu(data_out, directory, index, time, mpi_communicator, vtu_records);
     stats.output_time += seconds_since(start);
   }
 
@@ -524,25 +512,31 @@ namespace micropolar
 
     // an accepted state has eps >= 0 at every quadrature point; round-off
     // below zero (1e-12 of the largest value) is not a violation
-    auto check_state = [&](const double time) -> TimeStepper::Attempt {
+    // the minimum of the last state checked (record() takes it, not a second evaluation)
+    double last_minimum = initial_minimum.first;
+    auto   check_state  = [&](const double time) -> TimeStepper::Attempt {
       relevant               = solution;
-      const auto   minimum   = minimum_at_quadrature_points();
+      const auto minimum     = minimum_at_quadrature_points();
+      last_minimum           = minimum.first;
       const double magnitude = std::max(solution.linfty_norm(), 1e-300);
       if (minimum.first >= -1e-12 * magnitude)
         return {true, ""};
       std::ostringstream s;
       s << (std::isinf(minimum.first) ? "a fluctuation energy that is not a number"
-                                      : "a negative fluctuation energy")
+                                         : "a negative fluctuation energy")
         << " (" << minimum.first << ") at " << minimum.second << ", t = " << time;
       return {false, s.str()};
     };
-    auto record = [&](const double time) {
-      stats.minimum_energy = std::min(stats.minimum_energy, minimum_at_quadrature_points().first);
-      const auto sums      = integrals(time);
+    // the measures of an accepted state; sums keeps those of the last one
+    std::array<double, 4> sums{{0., 0., 0., 0.}};
+    bool                  recorded = false;
+    auto                  record   = [&](const double time) {
+      stats.minimum_energy = std::min(stats.minimum_energy, last_minimum);
+      sums                 = integrals(time);
+      recorded             = true;
       if (exact_value && sums[3] > 0.)
         stats.max_relative_l2_error =
           std::max(stats.max_relative_l2_error, std::sqrt(sums[2] / sums[3]));
-      return sums;
     };
 
     if (prm.time_scheme == TimeScheme::steady)
@@ -558,6 +552,7 @@ namespace micropolar
             stats.message = "the steady solve gave " + check.reason;
           }
         stats.steps = 1;
+        record(0.);
       }
     else
       {
@@ -582,19 +577,13 @@ namespace micropolar
                 return check;
               },
               [&](const double t, const double dt, const std::string &reason) {
-                pcout << "step " << stepper.steps() + 1 << " at t = " << t << " (dt = " << dt
-                      << ") failed: " << reason
-                      << "; retrying with dt = " << dt * prm.step_cut_factor << std::endl;
+                pcout << stepper.cut_message(t, dt, reason) << std::endl;
               });
             const unsigned int step = stepper.steps() + 1;
             if (!outcome.accepted)
               {
-                std::ostringstream s;
-                s << "step " << step << " from t = " << stepper.time() << " failed after "
-                  << outcome.cuts << " step cuts (last dt = " << outcome.dt
-                  << "): " << outcome.reason;
                 stats.success = false;
-                stats.message = s.str();
+                stats.message = stepper.failure_message(outcome);
                 solution      = old_solution; // never keep a failed state
                 relevant      = solution;
                 break;
@@ -618,8 +607,12 @@ namespace micropolar
         stats.final_time = stepper.time();
         stats.warnings   = stepper.warnings();
       }
-    relevant                      = solution;
-    const auto sums               = record(stats.final_time);
+    relevant = solution;
+    if (!recorded) // a run whose first step failed: the initial state
+      {
+        last_minimum = minimum_at_quadrature_points().first;
+        record(stats.final_time);
+      }
     stats.mean_energy             = sums[0];
     stats.mean_equilibrium_energy = sums[1];
     stats.l2_error                = std::sqrt(sums[2]);

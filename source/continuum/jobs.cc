@@ -110,6 +110,15 @@ namespace micropolar
       return b;
     }
 
+    /// Ends a job whose run failed numerically: status "failed", exit code 3.
+    int failed(Summary &summary, const std::string &message, ConditionalOStream &pcout)
+    {
+      summary.set("status", "failed");
+      summary.set("message", message);
+      pcout << "micropolar: " << message << std::endl;
+      return exit_numerical_failure;
+    }
+
     /// Ends a job stopped by SIGTERM/SIGINT: status "interrupted", exit code 4.
     int interrupted(Summary &summary, const std::string &message, ConditionalOStream &pcout)
     {
@@ -200,12 +209,7 @@ namespace micropolar
         pcout << ")" << std::endl;
         return t;
       };
-      auto fail = [&](const std::string &message) {
-        summary.set("status", "failed");
-        summary.set("message", message);
-        pcout << "micropolar: " << message << std::endl;
-        return exit_numerical_failure;
-      };
+      auto fail       = [&](const std::string &message) { return failed(summary, message, pcout); };
       auto angle_text = [](const double angle) {
         std::ostringstream s;
         s << angle << " deg";
@@ -317,12 +321,7 @@ namespace micropolar
                 << std::endl;
         }
       if (!s.success)
-        {
-          summary.set("status", "failed");
-          summary.set("message", s.message);
-          pcout << "micropolar: " << s.message << std::endl;
-          return exit_numerical_failure;
-        }
+        return failed(summary, s.message, pcout);
       return exit_success;
     }
 
@@ -360,24 +359,14 @@ namespace micropolar
           summary.set("n_cells", problem.n_cells());
           if (stats.interrupted)
             return interrupted(summary, stats.message, pcout);
+          // a diverged iterate is no result: report the failure, not its values
           if (!stats.success && prm.time_scheme == TimeScheme::steady)
-            {
-              // a diverged iterate is no result: report the failure, not its values
-              summary.set("status", "failed");
-              summary.set("message", stats.message);
-              pcout << "micropolar: " << stats.message << std::endl;
-              return exit_numerical_failure;
-            }
+            return failed(summary, stats.message, pcout);
           add_statistics(summary, stats, prm.slab_measures);
           if (prm.exact_solution != ExactSolutionKind::none)
             add_errors(summary, problem.compute_errors(), spin);
           if (!stats.success)
-            {
-              summary.set("status", "failed");
-              summary.set("message", stats.message);
-              pcout << "micropolar: " << stats.message << std::endl;
-              return exit_numerical_failure;
-            }
+            return failed(summary, stats.message, pcout);
           return exit_success;
         }
 
@@ -402,12 +391,7 @@ namespace micropolar
             return interrupted(
               summary, "cycle " + std::to_string(cycle) + ": " + stats.message, pcout);
           if (!stats.success)
-            {
-              summary.set("status", "failed");
-              summary.set("message", "cycle " + std::to_string(cycle) + ": " + stats.message);
-              pcout << "micropolar: cycle " << cycle << ": " << stats.message << std::endl;
-              return exit_numerical_failure;
-            }
+            return failed(summary, "cycle " + std::to_string(cycle) + ": " + stats.message, pcout);
           const SolutionErrors e = problem.compute_errors();
           const Row row{problem.mesh_size(), double(problem.n_dofs()), seconds_since(start), e};
           rows.push_back(row);

@@ -342,7 +342,6 @@ namespace micropolar
       *fe, support, update_values | update_gradients | update_quadrature_points);
     const unsigned int                   n = fe->n_dofs_per_cell();
     std::vector<types::global_dof_index> dofs(n);
-    const unsigned int                   velocity = layout.first_component(FieldKind::velocity);
     std::vector<Vector<double>>          values(support.size(), Vector<double>(fe->n_components()));
     std::vector<std::vector<Tensor<1, dim>>> gradients(
       support.size(), std::vector<Tensor<1, dim>>(fe->n_components()));
@@ -359,22 +358,8 @@ namespace micropolar
               if (component.first != pressure_component || !locally_owned_dofs.is_element(dofs[i]))
                 continue;
               const unsigned int q = fe->system_to_base_index(i).second;
-              Tensor<2, 3>       L, G;
-              Tensor<1, 3>       w;
-              for (unsigned int r = 0; r < dim; ++r)
-                for (unsigned int e = 0; e < dim; ++e)
-                  L[r][e] = gradients[q][velocity + r][e];
-              for (unsigned int c = 0; c < n_spin; ++c)
-                {
-                  const unsigned int row = dim == 2 ? 2 : c;
-                  w[row]                 = values[q][spin_component + c];
-                  for (unsigned int e = 0; e < dim; ++e)
-                    G[row][e] = gradients[q][spin_component + c][e];
-                }
-              RateMeasures m = rate_measures(L, w, G);
-              if (n_spin == 0)
-                m.relative_spin = Tensor<1, 3>();
-              LawState state;
+              const RateMeasures m = internal::point_rate_measures(layout, values[q], gradients[q]);
+              LawState           state;
               state.omega_hat_squared =
                 omega_hat_squared(prm.grain_radius, m, n_spin > 0 ? prm.rotational_coupling : 0.);
               state.density      = initial_density.value(fe_values.quadrature_point(q));

@@ -69,11 +69,10 @@ namespace micropolar
             LawState law_state;
             law_state.omega_hat_squared =
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
-            // the fast regime's unknown is ln p
-            const double pressure  = prm.equations == Equations::fast_flow ? std::exp(p[q]) : p[q];
-            law_state.pressure     = pressure;
-            law_state.grain_radius = a;
-            const double rho       = density_at(law_state);
+            const double pressure     = internal::pressure_of_unknown(layout, p[q]);
+            law_state.pressure        = pressure;
+            law_state.grain_radius    = a;
+            const double rho          = internal::density_at(prm, law_state);
             const double spin_inertia = 0.4 * a * a * rho;
             law_state.density         = rho;
             const double chi          = prm.law->evaluate(law_state).chi;

@@ -9,7 +9,10 @@
 
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
+#include <micropolar/continuum/vtu_output.h>
 #include <micropolar/core/summary.h>
+
+#include "quadrature_fields.h"
 
 #include <sstream>
 
@@ -37,34 +40,15 @@ namespace micropolar
                                      const Vector<double>              &values,
                                      const std::vector<Tensor<1, dim>> &gradients)
     {
-      Tensor<2, 3>       L, G;
-      Tensor<1, 3>       w;
-      const unsigned int v      = layout.first_component(FieldKind::velocity);
-      const unsigned int n_spin = layout.n_components(FieldKind::spin);
-      for (unsigned int i = 0; i < dim; ++i)
-        for (unsigned int j = 0; j < dim; ++j)
-          L[i][j] = gradients[v + i][j];
-      for (unsigned int s = 0; s < n_spin; ++s)
-        {
-          const unsigned int row = n_spin == 1 ? 2 : s;
-          const unsigned int c   = layout.first_component(FieldKind::spin) + s;
-          w[row]                 = values[c];
-          for (unsigned int j = 0; j < dim; ++j)
-            G[row][j] = gradients[c][j];
-        }
-      RateMeasures m = rate_measures(L, w, G);
-      if (n_spin == 0)
-        m.relative_spin = Tensor<1, 3>();
-      const double coupling = n_spin > 0 ? prm.rotational_coupling : 0.;
-      LawState     state;
+      const RateMeasures m        = internal::point_rate_measures(layout, values, gradients);
+      const unsigned int n_spin   = layout.n_components(FieldKind::spin);
+      const double       coupling = n_spin > 0 ? prm.rotational_coupling : 0.;
+      LawState           state;
       state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
-      state.pressure          = values[layout.first_component(FieldKind::pressure)];
-      if (layout.field(FieldKind::pressure).logarithmic)
-        state.pressure = std::exp(state.pressure); // the fast regime's unknown is ln p
+      state.pressure =
+        internal::pressure_of_unknown(layout, values[layout.first_component(FieldKind::pressure)]);
       state.grain_radius = prm.grain_radius;
-      state.density      = prm.equations == Equations::fast_flow
-                             ? prm.law->density_at_pressure(state).density
-                             : prm.density;
+      state.density      = internal::density_at(prm, state);
       PointQuantities result;
       result.omega_hat     = std::sqrt(state.omega_hat_squared);
       result.density       = state.density;
@@ -169,31 +153,7 @@ namespace micropolar
         data_out.add_data_vector(subdomain, "subdomain");
         data_out.build_patches(fe->degree);
 
-        DataOutBase::VtkFlags flags;
-        flags.time                = time;
-        flags.cycle               = index;
-        flags.print_date_and_time = false; // a resumed run writes the same bytes
-        data_out.set_flags(flags);
-        std::string pvtu;
-        try
-          {
-            pvtu = data_out.write_vtu_with_pvtu_record(
-              directory + "/", "solution", index, mpi_communicator, 4);
-          }
-        catch (const std::exception &)
-          {
-            // deal.II's message carries a stack trace: name the files instead
-            throw std::runtime_error("cannot write " + directory + "/solution_" +
-                                     Utilities::int_to_string(index, 4) +
-                                     ".*vtu (disk full, a file size limit, or the folder is gone)");
-          }
-        vtu_records.emplace_back(time, pvtu);
-        if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-          {
-            std::ostringstream pvd;
-            DataOutBase::write_pvd_record(pvd, vtu_records);
-            write_file_atomically(directory + "/solution.pvd", without_generation_date(pvd.str()));
-          }
+        write_solution_vtu(data_out, directory, index, time, mpi_communicator, vtu_records);
       }
     if (prm.profile_points > 0)
       write_profile(directory, index, time);

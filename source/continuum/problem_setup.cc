@@ -256,13 +256,6 @@ namespace micropolar
   }
 
   template <int dim>
-  double MicropolarProblem<dim>::density_at(const LawState &state) const
-  {
-    return prm.equations == Equations::fast_flow ? prm.law->density_at_pressure(state).density
-                                                 : prm.density;
-  }
-
-  template <int dim>
   types::global_dof_index MicropolarProblem<dim>::n_dofs() const
   {
     return dof_handler.n_dofs();

@@ -450,19 +450,13 @@ namespace micropolar
                 return TimeStepper::Attempt{r.converged, r.reason};
               },
               [&](const double t, const double dt, const std::string &reason) {
-                pcout << "step " << stepper.steps() + 1 << " at t = " << t << " (dt = " << dt
-                      << ") failed: " << reason
-                      << "; retrying with dt = " << dt * prm.step_cut_factor << std::endl;
+                pcout << stepper.cut_message(t, dt, reason) << std::endl;
               });
             const unsigned int step = stepper.steps() + 1;
             if (!outcome.accepted)
               {
-                std::ostringstream s;
-                s << "step " << step << " from t = " << stepper.time() << " failed after "
-                  << outcome.cuts << " step cuts (last dt = " << outcome.dt
-                  << "): " << outcome.reason;
                 stats.success = false;
-                stats.message = s.str();
+                stats.message = stepper.failure_message(outcome);
                 solution      = old_solution; // never keep a failed state
                 break;
               }

@@ -7,7 +7,10 @@
 #include <deal.II/lac/trilinos_parallel_block_vector.h>
 
 #include <micropolar/continuum/fields.h>
+#include <micropolar/continuum/kinematics.h>
+#include <micropolar/continuum/parameters.h>
 
+#include <cmath>
 #include <vector>
 
 namespace micropolar
@@ -100,6 +103,53 @@ namespace micropolar
           for (unsigned int s = 0; s < layout.n_components(FieldKind::spin); ++s)
             l[dim == 2 ? 2 : s] = load_values[w + s];
         }
+    }
+
+    /**
+     * The rate measures at a point from the values and gradients of all the
+     * components there (the spin relative to the flow is zero in a scene
+     * without spin).
+     */
+    template <int dim>
+    inline RateMeasures point_rate_measures(const FieldLayout<dim>            &layout,
+                                            const Vector<double>              &values,
+                                            const std::vector<Tensor<1, dim>> &gradients)
+    {
+      Tensor<2, 3>       L, G;
+      Tensor<1, 3>       w;
+      const unsigned int v      = layout.first_component(FieldKind::velocity);
+      const unsigned int n_spin = layout.n_components(FieldKind::spin);
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int j = 0; j < dim; ++j)
+          L[i][j] = gradients[v + i][j];
+      for (unsigned int s = 0; s < n_spin; ++s)
+        {
+          const unsigned int row = n_spin == 1 ? 2 : s;
+          const unsigned int c   = layout.first_component(FieldKind::spin) + s;
+          w[row]                 = values[c];
+          for (unsigned int j = 0; j < dim; ++j)
+            G[row][j] = gradients[c][j];
+        }
+      RateMeasures m = rate_measures(L, w, G);
+      if (n_spin == 0)
+        m.relative_spin = Tensor<1, 3>();
+      return m;
+    }
+
+    /// The pressure from the unknown of the pressure field: itself, or
+    /// exp of it where the unknown is ln p (the fast regime).
+    template <int dim>
+    inline double pressure_of_unknown(const FieldLayout<dim> &layout, const double unknown)
+    {
+      return layout.field(FieldKind::pressure).logarithmic ? std::exp(unknown) : unknown;
+    }
+
+    /// The density at a state: material/density, or the law's at the
+    /// pressure in the fast regime.
+    inline double density_at(const Parameters &prm, const LawState &state)
+    {
+      return prm.equations == Equations::fast_flow ? prm.law->density_at_pressure(state).density
+                                                   : prm.density;
     }
 
     /**

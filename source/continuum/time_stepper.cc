@@ -111,4 +111,20 @@ namespace micropolar
     steps_at_cut_limit      = state.steps_at_cut_limit;
     first_step_at_cut_limit = state.first_step_at_cut_limit;
   }
+  std::string
+  TimeStepper::cut_message(const double time, const double dt, const std::string &reason) const
+  {
+    std::ostringstream s;
+    s << "step " << step_count + 1 << " at t = " << time << " (dt = " << dt
+      << ") failed: " << reason << "; retrying with dt = " << dt * settings.cut_factor;
+    return s.str();
+  }
+
+  std::string TimeStepper::failure_message(const Outcome &outcome) const
+  {
+    std::ostringstream s;
+    s << "step " << step_count + 1 << " from t = " << current_time << " failed after "
+      << outcome.cuts << " step cuts (last dt = " << outcome.dt << "): " << outcome.reason;
+    return s.str();
+  }
 } // namespace micropolar

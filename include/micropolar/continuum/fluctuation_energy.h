@@ -88,6 +88,9 @@ namespace micropolar
     };
     FlowPoint flow_at(const Point<dim> &point) const;
 
+    /// The velocity of the flow alone (no difference quotients).
+    Tensor<1, dim> velocity_at(const Point<dim> &point) const;
+
   private:
     void setup_constraints(double time);
     /// The linear system of a step of size @p dt to @p time (bdf all zero: steady).

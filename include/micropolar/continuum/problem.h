@@ -170,10 +170,6 @@ namespace micropolar
     /// of its flow, rho0 the initial density (the initial state of the fast regime).
     void set_equation_of_state_pressure(TrilinosWrappers::MPI::BlockVector &owned) const;
 
-    /// The density at a point of the state: material/density, or the law's
-    /// density at the pressure in the fast regime.
-    double density_at(const LawState &state) const;
-
     /// Solves the assembled system for newton_update; returns iterations.
     unsigned int solve_linear_system();
 

@@ -71,6 +71,14 @@ namespace micropolar
     /// grows back towards the asked step by 1/cut_factor.
     void accept(const Outcome &outcome);
 
+    /// What an on_cut report prints: "step N at t = T (dt = DT) failed:
+    /// REASON; retrying with dt = DT * cut factor".
+    std::string cut_message(double time, double dt, const std::string &reason) const;
+
+    /// The message of a step that was not accepted: "step N from t = T
+    /// failed after C step cuts (last dt = DT): REASON".
+    std::string failure_message(const Outcome &outcome) const;
+
     /// Everything the stepper carries from step to step (for checkpoints).
     struct State
     {
