@@ -58,6 +58,7 @@ add_library(micropolar_continuum
   source/continuum/problem_checkpoint.cc
   source/continuum/problem_output.cc
   source/continuum/problem_measures.cc
+  source/continuum/problem_fast_state.cc
   source/continuum/jobs.cc)
 target_include_directories(micropolar_continuum PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_continuum micropolar_core)

@@ -75,6 +75,18 @@ fast_scene fast_fgmres $'subsection linear solver\n  set type = fgmres\nend'
 expect_failure fast_fgmres 2 "direct with scene/equations = fast"
 fast_scene fast_bad_density $'subsection initial state\n  set density = rho_m*(1 + \nend'
 expect_failure fast_bad_density 2 "initial state/density"
+fast_scene fast_bad_slip $'subsection boundary conditions\n  set velocity = 2: free-slide\nend'
+expect_failure fast_bad_slip 2 "free-slip"
+fast_scene fast_bad_component $'subsection boundary conditions\n  set imposed velocity component = w\n  set imposed velocity = 1\nend'
+expect_failure fast_bad_component 2 "boundary conditions/imposed velocity component"
+fast_scene fast_component_without_value $'subsection boundary conditions\n  set imposed velocity component = x\nend'
+expect_failure fast_component_without_value 2 "one expression exactly when the imposed velocity component"
+fast_scene fast_layer_without_shear $'subsection verification\n  set fast state = dilated layer\nend'
+expect_failure fast_layer_without_shear 2 "imposed velocity component = x and an imposed"
+fast_scene fast_bad_band $'subsection verification\n  set fast state = chute\n  set fast state band = 0.5, 0.2\nend'
+expect_failure fast_bad_band 2 "verification/fast state band"
+scene slow_imposed $'subsection boundary conditions\n  set imposed spin = 1\nend'
+expect_failure slow_imposed 2 "unless scene/equations = fast"
 scene unknown_boundary $'subsection boundary conditions\n  set spin = 2: glued\nend'
 expect_failure unknown_boundary 2 "no-spin, prescribed, exact, couple-traction-free"
 scene missing_mesh $'subsection geometry\n  set mesh source = gmsh\n  set mesh file = missing.msh\nend'

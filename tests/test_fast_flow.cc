@@ -157,3 +157,45 @@ TEST(FastFlow, SimpleShearIn3D)
   EXPECT_NEAR(s.measure("mean_shear_stress"), exact.shear_stress, 2 * budget * exact.shear_stress);
   EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
 }
+
+// model.md 4.4, reached in time (prm/dilatation.prm): a layer denser than
+// the answer dilates under the imposed uniform shear to the hydrostatic
+// profile of the formula under the lid. The density's unknown is ln p in
+// Q1, so its L2 error falls as h^2 (theory); measured 3.5e-4 and 8.9e-5 on
+// 15 and 30 cells at t = 600 (dt 2), where the slow settling mode (decay
+// time 58) is below 2e-5. The mass is conserved to round-off (1e-10 is the
+// issue's bound), every step is accepted without a cut, and the base
+// density is the formula's rho0 / (1 + alpha e^-u0).
+TEST(FastFlow, DilatationReachesTheHydrostaticProfileOfTheFormula)
+{
+  double density_error[2], pressure_error[2];
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      const unsigned int cells = 15 << k;
+      int                code  = -1;
+      const Summary      s =
+        run_scene("prm/dilatation.prm",
+                  "dilatation_" + std::to_string(cells),
+                  {{"geometry/generator arguments",
+                    "1," + std::to_string(cells) + " : 0,0 : " + str(3. / cells) + ",3 : true"},
+                   {"time stepping/time step", "2"},
+                   {"time stepping/end time", "600"},
+                   {"output/vtu", "false"}},
+                  MPI_COMM_WORLD,
+                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
+      EXPECT_EQ(s.measure("step_cuts"), 0);
+      EXPECT_GT(s.measure("min_density"), 0.);
+      EXPECT_LT(s.measure("max_density"), rho0);
+      density_error[k]  = s.measure("fast_state_density_error");
+      pressure_error[k] = s.measure("fast_state_pressure_error");
+    }
+  const double density_rate  = std::log2(density_error[0] / density_error[1]);
+  const double pressure_rate = std::log2(pressure_error[0] / pressure_error[1]);
+  EXPECT_GT(density_rate, 1.8) << density_error[0] << " " << density_error[1];
+  EXPECT_LT(density_rate, 2.3);
+  EXPECT_GT(pressure_rate, 1.8) << pressure_error[0] << " " << pressure_error[1];
+  // the error budget on 30 cells: the measured 8.9e-5 and 2e-5 of transient
+  EXPECT_LT(density_error[1], 1.2e-4);
+}

@@ -383,6 +383,33 @@ TEST(FastFlowSolutions, DilatedLayerMassAndHydrostaticBalance)
     }
 }
 
+// The dilated layer under a lid at L (the fixed tall domain of
+// prm/dilatation.prm): the mass under the lid is rho0 h0 (Simpson's rule,
+// 20000 intervals: error 1e-12 relative), y(rho(y)) = y, the hydrostatic
+// balance holds as without a lid, and as L grows the profile tends to the
+// unbounded one (the shift of c is alpha e^u0 - 1 ~ exp(-(L/h0 - 1)/alpha)).
+TEST(FastFlowSolutions, DilatedLayerUnderALidHoldsItsMass)
+{
+  const double       alpha = 0.5, rho0 = 0.64, h0 = 1., lid = 3.;
+  const DilatedLayer layer(alpha, rho0, h0, lid);
+  const unsigned int n    = 20000;
+  const double       dy   = lid / n;
+  double             mass = 0.;
+  for (unsigned int k = 0; k <= n; ++k)
+    mass += (k == 0 || k == n ? 1. : k % 2 == 1 ? 4. : 2.) * layer.density(k * dy);
+  mass *= dy / 3.;
+  EXPECT_NEAR(mass, rho0 * h0, 1e-10 * rho0 * h0);
+  for (const double y : {0., 0.4, 1.3, 2.9})
+    EXPECT_NEAR(layer.height(layer.density(y)), y, 1e-12);
+  // the lid holds the weight of no layer above it: s(0) - s(L) = 1/alpha
+  const auto s = [&](const double y) { return layer.density(y) / (rho0 - layer.density(y)); };
+  EXPECT_NEAR(s(0.) - s(lid), 1. / alpha, 1e-10 / alpha);
+  const DilatedLayer unbounded(alpha, rho0, h0), far(alpha, rho0, h0, 40.);
+  EXPECT_GT(std::abs(layer.density(0.5) - unbounded.density(0.5)), 1e-3);
+  EXPECT_NEAR(far.density(0.5), unbounded.density(0.5), 1e-14);
+  EXPECT_THROW(DilatedLayer(alpha, rho0, h0, 0.9 * h0), std::domain_error);
+}
+
 // model.md 4.6: the steady fast chute. The local-equilibrium law at the
 // chute's density and Bagnold shear rate gives its pressure, rho g cos
 // theta (h - y), and the shear stress that carries the weight of the layer

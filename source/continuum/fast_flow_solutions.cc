@@ -7,13 +7,21 @@ namespace micropolar
 {
   DilatedLayer::DilatedLayer(const double alpha,
                              const double close_packing,
-                             const double initial_depth)
+                             const double initial_depth,
+                             const double lid_height)
       : alpha_value(alpha)
       , close_packing(close_packing)
       , initial_depth(initial_depth)
   {
     if (!(alpha > 0. && close_packing > 0. && initial_depth > 0.))
       throw std::domain_error("DilatedLayer: alpha, rho0 and h0 must be > 0");
+    if (!(lid_height > initial_depth))
+      throw std::domain_error("DilatedLayer: the lid must be above the dense depth h0");
+    // the mass int_0^L rho dy = rho0 alpha h0 (s(0) - s(L)) = rho0 h0
+    base_log      = std::isinf(lid_height)
+                      ? 0.
+                      : -std::log1p(-std::exp(-(lid_height / initial_depth - 1.) / alpha));
+    height_offset = alpha * base_log + std::exp(base_log);
   }
 
   double DilatedLayer::alpha(const double partition_constant,
@@ -30,18 +38,19 @@ namespace micropolar
   double DilatedLayer::height(const double density) const
   {
     const double s = density / (close_packing - density);
-    return initial_depth * (1. - alpha_value * std::log(alpha_value * s) - alpha_value * s);
+    return initial_depth *
+           (height_offset - alpha_value * std::log(alpha_value * s) - alpha_value * s);
   }
 
   double DilatedLayer::density(const double y) const
   {
-    // g(u) = 1 - alpha u - e^u - y/h0 is decreasing and concave, g(0) <= 0
-    // for y >= 0: Newton's method from u = 0 decreases monotonically to the root
+    // g(u) = c - alpha u - e^u - y/h0 is decreasing and concave, g(u0) <= 0
+    // for y >= 0: Newton's method from u0 decreases monotonically to the root
     const double target = y / initial_depth;
-    double       u      = 0.;
+    double       u      = base_log;
     for (unsigned int k = 0; k < 200; ++k)
       {
-        const double g  = 1. - alpha_value * u - std::exp(u) - target;
+        const double g  = height_offset - alpha_value * u - std::exp(u) - target;
         const double dg = -alpha_value - std::exp(u);
         const double du = -g / dg;
         u += du;

@@ -82,6 +82,18 @@ namespace micropolar
       summary.set_measure("mean_pressure", m.mean_pressure);
       summary.set_measure("mean_shear_stress", m.mean_shear_stress);
       summary.set_measure("mean_shear_rate", m.mean_shear_rate);
+      if (s.fast_state.measured)
+        {
+          const FastStateErrors &e = s.fast_state;
+          summary.set_measure("fast_state_density_error", e.density_error);
+          summary.set_measure("fast_state_pressure_error", e.pressure_error);
+          summary.set_measure("fast_state_shear_rate_error", e.shear_rate_error);
+          summary.set_measure("fast_state_exact_density", e.exact_density);
+          summary.set_measure("fast_state_exact_depth", e.exact_depth);
+          summary.set_measure("fast_state_lid_pressure", e.lid_pressure);
+          summary.set_measure("fast_state_band_from", e.band_from);
+          summary.set_measure("fast_state_band_to", e.band_to);
+        }
       // the discrete power balance external = inertial + dissipation - pressure power
       const double scale = std::max({std::abs(m.external_power), m.dissipation, 1e-300});
       summary.set_measure(

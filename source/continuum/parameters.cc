@@ -554,8 +554,10 @@ namespace micropolar
                         "",
                         Patterns::Anything(),
                         "Velocity conditions 'id: type' separated by commas; "
-                        "type no-slip, prescribed, exact or traction-free. "
-                        "Boundaries not named are traction-free.");
+                        "type no-slip, prescribed, exact, traction-free or free-slip "
+                        "(zero normal velocity and no tangential traction, on a plane "
+                        "boundary normal to x, y or z). Boundaries not named are "
+                        "traction-free.");
       prm.declare_entry("spin",
                         "",
                         Patterns::Anything(),
@@ -573,6 +575,22 @@ namespace micropolar
                         Patterns::Anything(),
                         "Spin on 'prescribed' boundaries: 1 expression in "
                         "2D, 3 in 3D.");
+      prm.declare_entry("imposed velocity component",
+                        "none",
+                        Patterns::Anything(),
+                        "A velocity component imposed at every node of the domain, not "
+                        "only on boundaries: none, x, y or z (the uniform shear of the "
+                        "dilatation test, model.md 4.4; scene/equations = fast only).");
+      prm.declare_entry("imposed velocity",
+                        "",
+                        Patterns::Anything(),
+                        "With an imposed velocity component: its value, 1 expression in x, "
+                        "y, z, t.");
+      prm.declare_entry("imposed spin",
+                        "",
+                        Patterns::Anything(),
+                        "The spin imposed at every node of the domain (empty: none), 1 "
+                        "expression in 2D, 3 in 3D (scene/equations = fast only).");
     }
     prm.leave_subsection();
   }
@@ -609,7 +627,8 @@ namespace micropolar
                                           {{"no-slip", VelocityCondition::no_slip},
                                            {"prescribed", VelocityCondition::prescribed},
                                            {"exact", VelocityCondition::exact},
-                                           {"traction-free", VelocityCondition::traction_free}});
+                                           {"traction-free", VelocityCondition::traction_free},
+                                           {"free-slip", VelocityCondition::free_slip}});
     spin_conditions = parse_conditions<SpinCondition>(
       "boundary conditions/spin",
       prm.get("spin"),
@@ -623,6 +642,25 @@ namespace micropolar
             "empty when scene/spin = false");
     prescribed_velocity = prm.get("prescribed velocity");
     prescribed_spin     = prm.get("prescribed spin");
+    {
+      const std::string component = trim(prm.get("imposed velocity component"));
+      imposed_velocity_component  = select<int>(
+        "boundary conditions/imposed velocity component",
+        component,
+        dimension == 3
+           ? std::vector<std::pair<std::string, int>>{{"none", -1}, {"x", 0}, {"y", 1}, {"z", 2}}
+           : std::vector<std::pair<std::string, int>>{{"none", -1}, {"x", 0}, {"y", 1}});
+      imposed_velocity = trim(prm.get("imposed velocity"));
+      imposed_spin     = trim(prm.get("imposed spin"));
+      require((imposed_velocity_component >= 0) == !imposed_velocity.empty(),
+              "boundary conditions/imposed velocity",
+              imposed_velocity,
+              "one expression exactly when the imposed velocity component is not none");
+      require(spin || imposed_spin.empty(),
+              "boundary conditions/imposed spin",
+              imposed_spin,
+              "empty when scene/spin = false");
+    }
     prm.leave_subsection();
     for (const auto &pair : periodic_pairs)
       for (const auto id : {pair.first, pair.second})
@@ -1092,6 +1130,22 @@ namespace micropolar
                         "1",
                         Patterns::Anything(),
                         "Half width h of the channel -h < y < h (> 0).");
+      prm.declare_entry("fast state",
+                        "none",
+                        Patterns::Anything(),
+                        "The exact state a fast scene (scene/equations = fast) is measured "
+                        "against at its end time: none, chute (the steady fast chute of "
+                        "model.md 4.6, with the scene's mass per base area and the slope of "
+                        "its body force) or dilated layer (the thermally dilated layer of "
+                        "model.md 4.4 under a lid at the top of the domain, with the imposed "
+                        "shear rate). The summary gets the relative L2 errors of density, "
+                        "pressure and shear rate over the band below.");
+      prm.declare_entry("fast state band",
+                        "",
+                        Patterns::Anything(),
+                        "'from, to': the band from < y < to where the fast state's errors "
+                        "are measured (empty: the whole domain); a chute excludes its "
+                        "basal spin layer this way.");
     }
     prm.leave_subsection();
   }
@@ -1119,6 +1173,30 @@ namespace micropolar
     }
     poiseuille_force      = get_positive(prm, "verification/", "poiseuille force");
     poiseuille_half_width = get_positive(prm, "verification/", "poiseuille half width");
+    fast_state            = select<FastStateKind>("verification/fast state",
+                                       prm.get("fast state"),
+                                       {{"none", FastStateKind::none},
+                                                   {"chute", FastStateKind::chute},
+                                                   {"dilated layer", FastStateKind::dilated_layer}});
+    {
+      const std::string band  = trim(prm.get("fast state band"));
+      const auto        parts = split_list(band, ',');
+      require(parts.empty() || parts.size() == 2,
+              "verification/fast state band",
+              band,
+              "empty or two numbers 'from, to' with from < to");
+      fast_state_from = -std::numeric_limits<double>::infinity();
+      fast_state_to   = std::numeric_limits<double>::infinity();
+      if (parts.size() == 2)
+        {
+          fast_state_from = parse_number(parts[0], "verification/fast state band");
+          fast_state_to   = parse_number(parts[1], "verification/fast state band");
+          require(fast_state_from < fast_state_to,
+                  "verification/fast state band",
+                  band,
+                  "two numbers 'from, to' with from < to");
+        }
+    }
     prm.leave_subsection();
   }
 
@@ -1177,6 +1255,17 @@ namespace micropolar
 
   void Parameters::check_combinations() const
   {
+    if (equations != Equations::fast_flow)
+      {
+        require(imposed_velocity_component < 0 && imposed_spin.empty(),
+                "boundary conditions/imposed velocity component",
+                imposed_velocity_component < 0 ? "none, with an imposed spin" : "a component",
+                "none and an empty imposed spin unless scene/equations = fast");
+        require(fast_state == FastStateKind::none,
+                "verification/fast state",
+                "a fast state",
+                "none unless scene/equations = fast");
+      }
     if (equations == Equations::fast_flow)
       {
         require(law->pressure_is_constitutive() && !law->has_fluctuation_energy(),
@@ -1207,6 +1296,31 @@ namespace micropolar
           check_expression<2>("initial state/density", initial_density, 1, function_constants);
         else
           check_expression<3>("initial state/density", initial_density, 1, function_constants);
+        const unsigned int spin_components = dimension == 3 ? 3 : 1;
+        if (dimension == 2)
+          {
+            check_expression<2>(
+              "boundary conditions/imposed velocity", imposed_velocity, 1, function_constants);
+            check_expression<2>("boundary conditions/imposed spin",
+                                imposed_spin,
+                                spin_components,
+                                function_constants);
+          }
+        else
+          {
+            check_expression<3>(
+              "boundary conditions/imposed velocity", imposed_velocity, 1, function_constants);
+            check_expression<3>("boundary conditions/imposed spin",
+                                imposed_spin,
+                                spin_components,
+                                function_constants);
+          }
+        require(fast_state != FastStateKind::dilated_layer ||
+                  (imposed_velocity_component == 0 && !imposed_spin.empty()),
+                "verification/fast state",
+                "dilated layer",
+                "a scene with boundary conditions/imposed velocity component = x and an imposed "
+                "spin (the uniform shear of model.md 4.4)");
       }
     else if (equations == Equations::momentum)
       require(!law->pressure_is_constitutive(),

@@ -1,3 +1,4 @@
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -19,6 +20,52 @@
 
 namespace micropolar
 {
+  namespace
+  {
+    /**
+     * The axis normal to the boundary @p id: the coordinate that every
+     * vertex of each of its faces shares (a free-slip wall is a plane, or
+     * a staircase of faces, normal to x, y or z); throws naming the
+     * boundary otherwise. Collective.
+     */
+    template <int dim>
+    unsigned int normal_axis(const Triangulation<dim> &triangulation,
+                             const types::boundary_id  id,
+                             const MPI_Comm            communicator)
+    {
+      std::vector<double> spread(dim, 0.);
+      double              faces = 0.;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
+              {
+                faces += 1.;
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    double low = std::numeric_limits<double>::max(), high = -low;
+                    for (const unsigned int v : cell->face(f)->vertex_indices())
+                      {
+                        low  = std::min(low, cell->face(f)->vertex(v)[d]);
+                        high = std::max(high, cell->face(f)->vertex(v)[d]);
+                      }
+                    spread[d] = std::max(spread[d], (high - low) / cell->diameter());
+                  }
+              }
+      Utilities::MPI::max(spread, communicator, spread);
+      faces = Utilities::MPI::sum(faces, communicator);
+      for (unsigned int d = 0; d < dim; ++d)
+        if (faces > 0. && spread[d] < 1e-10)
+          return d;
+      AssertThrow(false,
+                  ExcMessage("boundary conditions/velocity: free-slip on boundary id " +
+                             std::to_string(id) +
+                             (faces > 0. ? " needs a boundary made of faces normal to x, y" +
+                                             std::string(dim == 3 ? " or z" : "")
+                                         : " names a boundary the mesh does not have")));
+      return 0;
+    }
+  } // namespace
 
   template <int dim>
   MicropolarProblem<dim>::MicropolarProblem(const Parameters &parameters, MPI_Comm communicator)
@@ -95,7 +142,15 @@ namespace micropolar
           return *prescribed_values;
         };
         for (const auto &[id, condition] : prm.velocity_conditions)
-          if (condition != VelocityCondition::traction_free)
+          if (condition == VelocityCondition::free_slip)
+            {
+              std::vector<bool> normal(fe->n_components(), false);
+              normal[layout.first_component(FieldKind::velocity) +
+                     normal_axis(triangulation, id, mpi_communicator)] = true;
+              VectorTools::interpolate_boundary_values(
+                dof_handler, id, zero, c, ComponentMask(normal));
+            }
+          else if (condition != VelocityCondition::traction_free)
             VectorTools::interpolate_boundary_values(
               dof_handler,
               id,
@@ -114,8 +169,55 @@ namespace micropolar
         if (pinned_pressure_dof != numbers::invalid_dof_index &&
             locally_relevant_dofs.is_element(pinned_pressure_dof))
           c.add_line(pinned_pressure_dof);
+        impose_in_domain(c, homogeneous, time);
         c.close();
       }
+  }
+
+  template <int dim>
+  void MicropolarProblem<dim>::impose_in_domain(AffineConstraints<double> &c,
+                                                const bool                 homogeneous,
+                                                const double               time) const
+  {
+    // boundary conditions/imposed velocity component and imposed spin: the
+    // value at every node that no boundary, periodicity or hanging node
+    // already constrains
+    const int component = prm.imposed_velocity_component;
+    if (component < 0 && prm.imposed_spin.empty())
+      return;
+    const std::string   names = FunctionParser<dim>::default_variable_names() + ",t";
+    FunctionParser<dim> velocity(1), spin(dim == 3 ? 3 : 1);
+    if (component >= 0)
+      velocity.initialize(names, prm.imposed_velocity, prm.function_constants, true);
+    if (!prm.imposed_spin.empty())
+      spin.initialize(names, prm.imposed_spin, prm.function_constants, true);
+    velocity.set_time(time);
+    spin.set_time(time);
+    const unsigned int             velocity_component = layout.first_component(FieldKind::velocity);
+    const std::vector<Point<dim>> &unit_points        = fe->get_unit_support_points();
+    std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        {
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+            {
+              const unsigned int k        = fe->system_to_component_index(i).first;
+              const bool imposed_velocity = component >= 0 && k == velocity_component + component;
+              const bool imposed_spin     = !prm.imposed_spin.empty() && n_spin > 0 &&
+                                        k >= spin_component && k < spin_component + n_spin;
+              if ((!imposed_velocity && !imposed_spin) || c.is_constrained(dofs[i]) ||
+                  !locally_relevant_dofs.is_element(dofs[i]))
+                continue;
+              const Point<dim> x =
+                StaticMappingQ1<dim>::mapping.transform_unit_to_real_cell(cell, unit_points[i]);
+              c.add_line(dofs[i]);
+              if (!homogeneous)
+                c.set_inhomogeneity(dofs[i],
+                                    imposed_velocity ? velocity.value(x)
+                                                     : spin.value(x, k - spin_component));
+            }
+        }
   }
 
   template <int dim>

@@ -267,8 +267,25 @@ namespace micropolar
             return result;
           }
 
+        // a step in ln p (the fast regime's unknown) of more than
+        // max_log_pressure_step multiplies the pressure by more than e^2 in
+        // one iteration; the step is shortened to it (a damped Newton step
+        // on a logarithmic unknown), before the line search
+        double alpha   = 1.;
+        bool   limited = false;
+        if (layout.field(FieldKind::pressure).logarithmic)
+          {
+            constexpr double max_log_pressure_step = 2.;
+            const double     largest =
+              newton_update.block(layout.block_of_each_component()[pressure_component])
+                .linfty_norm();
+            if (largest > max_log_pressure_step)
+              {
+                alpha   = max_log_pressure_step / largest;
+                limited = true;
+              }
+          }
         // backtracking line search on the residual norm
-        double                             alpha = 1.;
         TrilinosWrappers::MPI::BlockVector trial(owned_partitioning, mpi_communicator);
         trial = iterate;
         trial.add(alpha, newton_update);
@@ -287,7 +304,8 @@ namespace micropolar
         iterate  = trial;
         solution = iterate;
 
-        if (single_solve || update_norm <= prm.nonlinear_tolerance * iterate.l2_norm())
+        if (single_solve ||
+            (!limited && update_norm <= prm.nonlinear_tolerance * iterate.l2_norm()))
           {
             result.converged = true;
             return result;
@@ -560,6 +578,8 @@ namespace micropolar
     current_time              = time;
     stats.kinetic_energy      = kinetic_energy();
     stats.spin_l2_norm        = spin_norm();
+    if (prm.fast_state != FastStateKind::none)
+      stats.fast_state = compute_fast_state_errors(stats.initial_mass);
     if (write && fields_output && stats.success && !stats.interrupted &&
         (prm.time_scheme == TimeScheme::steady || prm.vtu_interval == 0 ||
          stats.steps % prm.vtu_interval != 0))

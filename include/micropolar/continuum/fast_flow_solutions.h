@@ -1,5 +1,7 @@
 #pragma once
 
+#include <limits>
+
 namespace micropolar
 {
   /**
@@ -11,11 +13,20 @@ namespace micropolar
    *   alpha = 3 T_e a^2 gamma_dot^2 / (50 g h0 cos theta),
    * so s = 1/alpha at the base and rho decays as exp(-y/(alpha h0)) far
    * above it. The verification target of the dilatation scene.
+   *
+   * Under a lid at y = L > h0 (the fixed tall domain of the dilatation
+   * scene) the same hydrostatic balance holds with the mass int_0^L rho dy
+   * = rho0 h0: y/h0 = c - alpha ln(alpha s) - alpha s with c = alpha u0 +
+   * e^u0, e^u0 = 1 / (1 - exp(-(L/h0 - 1)/alpha)) (c = 1 as L -> infinity).
    */
   class DilatedLayer
   {
   public:
-    DilatedLayer(double alpha, double close_packing, double initial_depth);
+    /// @p lid_height L (> h0), infinity for the unbounded layer.
+    DilatedLayer(double alpha,
+                 double close_packing,
+                 double initial_depth,
+                 double lid_height = std::numeric_limits<double>::infinity());
 
     /// alpha of the formula from the scene's constants.
     static double alpha(double partition_constant,
@@ -33,6 +44,8 @@ namespace micropolar
 
   private:
     double alpha_value, close_packing, initial_depth;
+    double base_log;      ///< u0 = ln(alpha s(0))
+    double height_offset; ///< c = alpha u0 + e^u0
   };
 
   /**

@@ -57,7 +57,8 @@ namespace micropolar
     no_slip,
     prescribed,
     exact,
-    traction_free
+    traction_free,
+    free_slip ///< zero normal velocity, no tangential traction (a plane normal to an axis)
   };
 
   enum class SpinCondition
@@ -74,6 +75,14 @@ namespace micropolar
     poiseuille,
     manufactured,
     expressions ///< velocity, spin and pressure given as expressions
+  };
+
+  /// The exact fast-regime state a fast scene is measured against (model.md 4.4, 4.6).
+  enum class FastStateKind
+  {
+    none,
+    chute,        ///< the steady fast chute of model.md 4.6
+    dilated_layer ///< the thermally dilated layer of model.md 4.4 (under a lid)
   };
 
   /// One pair of periodic boundaries: ids and the direction (0 = x, 1 = y, 2 = z).
@@ -149,7 +158,13 @@ namespace micropolar
     std::map<types::boundary_id, SpinCondition>     spin_conditions;
     std::string                                     prescribed_velocity;
     std::string                                     prescribed_spin;
-    bool pin_pressure = false; // derived: no boundary lets the pressure level float
+    /// a velocity component imposed in the whole domain (-1: none), its
+    /// expression, and an imposed spin (empty: none): the kinematics of
+    /// the seed's dilatation test (model.md 4.4)
+    int         imposed_velocity_component = -1;
+    std::string imposed_velocity;
+    std::string imposed_spin;
+    bool        pin_pressure = false; // derived: no boundary lets the pressure level float
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);
@@ -290,6 +305,9 @@ namespace micropolar
     bool              manufactured_sine_in_time = false;
     double            poiseuille_half_width     = 1.;
     std::string       exact_velocity, exact_spin, exact_pressure; // expressions
+    FastStateKind     fast_state = FastStateKind::none;
+    /// the band fast_state_from < y < fast_state_to where the fast state's errors are measured
+    double fast_state_from = 0., fast_state_to = 0.;
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

@@ -59,6 +59,24 @@ namespace micropolar
     double mean_shear_rate   = 0.;
   };
 
+  /**
+   * The errors of a fast-regime solution against the exact fast state of
+   * its scene (verification/fast state), relative L2 norms over the band
+   * from < y < to of the density, the pressure and the shear rate d v_x/dy,
+   * with the exact state's own figures.
+   */
+  struct FastStateErrors
+  {
+    bool   measured         = false;
+    double density_error    = 0.;
+    double pressure_error   = 0.;
+    double shear_rate_error = 0.;
+    double exact_density    = 0.; ///< chute: the uniform density; layer: at the base
+    double exact_depth      = 0.; ///< chute: h = M / rho; layer: h0 = M / rho0
+    double lid_pressure     = 0.; ///< the mean pressure on the top row of quadrature points
+    double band_from = 0., band_to = 0.;
+  };
+
   /// What a run of the time loop (or the steady solve) did.
   struct RunStatistics
   {
@@ -84,6 +102,7 @@ namespace micropolar
     /// what the user should know of a successful run (TimeStepper::warnings())
     std::vector<std::string> warnings;
     bool                     interrupted = false; ///< stopped by SIGTERM/SIGINT, checkpoint written
+    FastStateErrors          fast_state;          ///< against verification/fast state, if set
   };
 
   /**
@@ -146,6 +165,8 @@ namespace micropolar
     /// Boundary-value constraints at @p time and, if asked, the homogeneous ones.
     void make_coarse_mesh();
     void setup_constraints(double time, bool with_homogeneous = true);
+    /// Adds the imposed velocity component and spin of the whole domain to @p c.
+    void impose_in_domain(AffineConstraints<double> &c, bool homogeneous, double time) const;
     void apply_boundary_values(double time, TrilinosWrappers::MPI::BlockVector &owned);
     void set_initial_state();
 
@@ -183,6 +204,10 @@ namespace micropolar
 
     /// Measures of the current solution after a step to @p time of size @p dt.
     FlowMeasures compute_flow_measures(double time, double dt, const std::array<double, 3> &bdf);
+
+    /// Errors of the current solution against the scene's exact fast state
+    /// (problem_fast_state.cc); @p initial_mass fixes the state's mass.
+    FastStateErrors compute_fast_state_errors(double initial_mass) const;
 
     double kinetic_energy() const;
     double spin_norm() const;

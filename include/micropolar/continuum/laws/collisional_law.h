@@ -59,6 +59,9 @@ namespace micropolar
 
     void report(Summary &summary) const override;
 
+    /// The constants of the law (the exact fast states are built from them).
+    const Constants &law_constants() const { return constants; }
+
   private:
     Closure   closure;
     Constants constants;
