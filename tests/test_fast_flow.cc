@@ -41,7 +41,10 @@ namespace
 } // namespace
 
 // Uniform shear at rho = 0.3 held for 10 steps: p, sigma_yx and their
-// ratio against 4.3. Error budget: the regularization delta = 1e-6 adds
+// ratio against 4.3, both as the volume means of the law at the solved
+// state and as the force on the moving wall (the reaction of its
+// velocity unknowns in the assembled residual: a wrong chi or p in the
+// assembly changes it). Error budget: the regularization delta = 1e-6 adds
 // delta^2 / omega_hat^2 = 6.7e-12 / gamma^2 to p; round-off 1e-13.
 TEST(FastFlow, SimpleShearHoldsBagnoldsStateOverADecadeOfRates)
 {
@@ -66,6 +69,12 @@ TEST(FastFlow, SimpleShearHoldsBagnoldsStateOverADecadeOfRates)
       EXPECT_NEAR(s.measure("mean_shear_stress") / s.measure("mean_pressure"),
                   exact.ratio,
                   4 * budget * exact.ratio);
+      // the force on the moving wall, from the residual of the momentum
+      // balance (the assembly's chi and p, not the law's at the solved state)
+      EXPECT_NEAR(
+        s.measure("wall_force_x_3") / area, exact.shear_stress, 2 * budget * exact.shear_stress);
+      EXPECT_NEAR(s.measure("wall_force_y_3") / area, -exact.pressure, 2 * budget * exact.pressure);
+      EXPECT_NEAR(s.measure("wall_force_x_2"), -s.measure("wall_force_x_3"), 1e-13);
       EXPECT_NEAR(s.measure("max_density"), 0.3, 1e-12);
       EXPECT_NEAR(s.measure("min_density"), 0.3, 1e-12);
       EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);

@@ -82,6 +82,11 @@ namespace micropolar
       summary.set_measure("mean_pressure", m.mean_pressure);
       summary.set_measure("mean_shear_stress", m.mean_shear_stress);
       summary.set_measure("mean_shear_rate", m.mean_shear_rate);
+      for (const auto &[id, force] : s.wall_forces)
+        for (unsigned int d = 0; d < 3; ++d)
+          if (d < 2 || force[2] != 0.)
+            summary.set_measure("wall_force_" + std::string(1, "xyz"[d]) + "_" + std::to_string(id),
+                                force[d]);
       if (s.fast_state.measured)
         {
           const FastStateErrors &e = s.fast_state;

@@ -182,7 +182,10 @@ namespace micropolar
 
     std::vector<types::global_dof_index> dofs(n);
     Vector<double>                       local(n), local_old(n), local_older(n), cell_rhs(n);
-    FullMatrix<double>                   cell_matrix(n, n);
+    std::map<types::boundary_id, Tensor<1, dim>> forces;
+    for (const auto &[id, wall_dofs] : wall_velocity_dofs)
+      forces[id] = Tensor<1, dim>();
+    FullMatrix<double> cell_matrix(n, n);
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
@@ -304,6 +307,15 @@ namespace micropolar
           }
         ad.register_residual_vector(residual);
         ad.compute_residual(cell_rhs);
+        // the reaction on the walls: the residual of a constrained velocity
+        // unknown is what the wall's traction must balance, and the wall's
+        // shape functions sum to one on it, so the sum of these residuals
+        // over the wall is the force the material exerts on it
+        if (cell->at_boundary())
+          for (auto &[id, wall_dofs] : wall_velocity_dofs)
+            for (unsigned int i = 0; i < n; ++i)
+              if (shape_role[i].role == 0 && wall_dofs.is_element(dofs[i]))
+                forces[id][shape_role[i].row] += cell_rhs[i];
         cell_rhs *= -1.;
         if (!admissible)
           cell_rhs = std::numeric_limits<double>::quiet_NaN();
@@ -317,6 +329,8 @@ namespace micropolar
     system_rhs.compress(VectorOperation::add);
     if (with_matrix)
       monolithic_matrix.compress(VectorOperation::add);
+    for (auto &[id, force] : forces)
+      wall_forces[id] = Utilities::MPI::sum(force, mpi_communicator);
   }
 
   template <int dim>

@@ -281,6 +281,13 @@ namespace micropolar
         setup_constraints(0.);
       }
 
+    wall_velocity_dofs.clear();
+    if (prm.equations == Equations::fast_flow)
+      for (const auto &[id, condition] : prm.velocity_conditions)
+        if (condition != VelocityCondition::traction_free)
+          wall_velocity_dofs[id] =
+            DoFTools::extract_boundary_dofs(dof_handler, layout.mask(FieldKind::velocity), {id});
+
     Table<2, DoFTools::Coupling> coupling(fe->n_components(), fe->n_components());
     for (unsigned int c = 0; c < fe->n_components(); ++c)
       for (unsigned int d = 0; d < fe->n_components(); ++d)

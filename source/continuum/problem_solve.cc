@@ -578,6 +578,9 @@ namespace micropolar
     current_time              = time;
     stats.kinetic_energy      = kinetic_energy();
     stats.spin_l2_norm        = spin_norm();
+    for (const auto &[id, force] : wall_forces)
+      for (unsigned int d = 0; d < dim; ++d)
+        stats.wall_forces[id][d] = force[d];
     if (prm.fast_state != FastStateKind::none)
       stats.fast_state = compute_fast_state_errors(stats.initial_mass);
     if (write && fields_output && stats.success && !stats.interrupted &&

@@ -103,6 +103,10 @@ namespace micropolar
     std::vector<std::string> warnings;
     bool                     interrupted = false; ///< stopped by SIGTERM/SIGINT, checkpoint written
     FastStateErrors          fast_state;          ///< against verification/fast state, if set
+    /// the fast regime: the force per unit of out-of-plane length (2D) on
+    /// each wall with a velocity condition, from the residual of the last
+    /// Newton iterate (the reaction of the constrained velocity unknowns)
+    std::map<unsigned int, std::array<double, 3>> wall_forces;
   };
 
   /**
@@ -255,5 +259,9 @@ namespace micropolar
     std::string non_finite_location; // first cell with a NaN in the last assembly
     double      jacobian_difference = 0.;
     std::vector<std::pair<double, std::string>> vtu_records;
+    /// the velocity unknowns on each wall with a velocity condition (fast regime)
+    std::map<types::boundary_id, IndexSet> wall_velocity_dofs;
+    /// the reaction force on each of these walls at the last assembly
+    std::map<types::boundary_id, Tensor<1, dim>> wall_forces;
   };
 } // namespace micropolar
