@@ -85,6 +85,8 @@ fast_scene fast_layer_without_shear $'subsection verification\n  set fast state 
 expect_failure fast_layer_without_shear 2 "imposed velocity component = x and an imposed"
 fast_scene fast_bad_band $'subsection verification\n  set fast state = chute\n  set fast state band = 0.5, 0.2\nend'
 expect_failure fast_bad_band 2 "verification/fast state band"
+scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
+expect_failure chute_too_steep 2 "no steady fast state exists"
 scene slow_imposed $'subsection boundary conditions\n  set imposed spin = 1\nend'
 expect_failure slow_imposed 2 "unless scene/equations = fast"
 scene unknown_boundary $'subsection boundary conditions\n  set spin = 2: glued\nend'

@@ -208,3 +208,41 @@ TEST(FastFlow, DilatationReachesTheHydrostaticProfileOfTheFormula)
   // the error budget on 30 cells: the measured 8.9e-5 and 2e-5 of transient
   EXPECT_LT(density_error[1], 1.2e-4);
 }
+
+// model.md 4.6 in time (prm/chute_fast.prm), a finding: started from the
+// exact steady chute, the layer leaves it. At fixed pressure the law's
+// stress ratio falls as the shear rate rises (rate weakening), and the
+// uniform state is unstable: the base compacts, the top thins. The
+// departure of the largest density (at the base) grows, measured 0.0471
+// at t = 30 and 0.1325 at t = 60 on 16 cells, 0.0473 and 0.1334 on 32 (a
+// growth rate of 0.034 per unit time), and is a property of the model,
+// not of the mesh: the two agree within 10 % of it (measured 0.7 %). The mass is conserved to
+// round-off throughout and no step is cut.
+TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
+{
+  const double rho = std::pow(10. * std::tan(18. * M_PI / 180.) / (3. * std::sqrt(10.) * mu), 3);
+  double       departure[2][2];
+  for (unsigned int k = 0; k < 2; ++k)
+    for (unsigned int e = 0; e < 2; ++e)
+      {
+        const unsigned int cells = 16 << k;
+        int                code  = -1;
+        const Summary      s =
+          run_scene("prm/chute_fast.prm",
+                    "chute_fast_" + std::to_string(cells) + "_" + std::to_string(e),
+                    {{"geometry/generator arguments",
+                      "1," + std::to_string(cells) + " : 0,0 : " + str(1. / cells) + ",1 : true"},
+                     {"time stepping/end time", e == 0 ? "30" : "60"},
+                     {"output/vtu", "false"}},
+                    MPI_COMM_WORLD,
+                    &code);
+        ASSERT_EQ(code, micropolar::exit_success);
+        EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
+        EXPECT_EQ(s.measure("step_cuts"), 0);
+        EXPECT_NEAR(s.measure("fast_state_exact_density"), rho, 1e-12);
+        departure[k][e] = s.measure("max_density") - rho;
+      }
+  for (unsigned int k = 0; k < 2; ++k)
+    EXPECT_GT(departure[k][1], 2. * departure[k][0]) << departure[k][0] << " " << departure[k][1];
+  EXPECT_NEAR(departure[0][1], departure[1][1], 0.1 * departure[1][1]);
+}

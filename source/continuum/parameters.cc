@@ -5,6 +5,8 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/vector.h>
 
+#include <micropolar/continuum/fast_flow_solutions.h>
+#include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/parameters.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
@@ -1253,6 +1255,55 @@ namespace micropolar
     check_combinations();
   }
 
+  void Parameters::check_fast_chute_exists() const
+  {
+    // the body force at the origin: b = g (sin theta, -cos theta)
+    const auto parts = split_list(body_force, ';');
+    require(parts.size() == dimension,
+            "loads/body force",
+            body_force,
+            "dim expressions, the gravity of the chute (verification/fast state = chute)");
+    std::vector<double> b(dimension);
+    for (unsigned int d = 0; d < dimension; ++d)
+      {
+        FunctionParser<3> f(1);
+        f.initialize("x,y,z,t", parts[d], function_constants, true);
+        b[d] = f.value(Point<3>());
+      }
+    const double slope       = std::atan2(b[0], -b[1]);
+    const auto  *collisional = dynamic_cast<const CollisionalLaw *>(law.get());
+    require(collisional != nullptr && b[1] < 0.,
+            "verification/fast state",
+            "chute",
+            "a collisional law and a body force with b_y < 0 (the base at the bottom)");
+    const CollisionalLaw::Constants &c = collisional->law_constants();
+    FastChute::Constants             chute;
+    chute.slope_angle          = slope;
+    chute.gravity              = std::hypot(b[0], b[1]);
+    chute.friction_coefficient = c.friction_coefficient;
+    chute.partition_constant   = c.partition_constant;
+    chute.grain_radius         = grain_radius;
+    chute.grain_density        = c.grain_density;
+    chute.close_packing        = c.close_packing;
+    try
+      {
+        const FastChute exists(chute);
+      }
+    catch (const std::domain_error &)
+      {
+        const double ratio = 10. * std::tan(slope) / (3. * std::sqrt(10.) * c.friction_coefficient);
+        const double limit = std::atan(3. * std::sqrt(10.) / 10. * c.friction_coefficient *
+                                       std::cbrt(c.close_packing / c.grain_density)) *
+                             180. / numbers::PI;
+        std::ostringstream why;
+        why << "a slope with a steady fast chute: at theta = " << slope * 180. / numbers::PI
+            << " deg the steady state of model.md 4.6 needs the density "
+            << ratio * ratio * ratio * c.grain_density << " >= close packing " << c.close_packing
+            << ", so no steady fast state exists (slopes below " << limit << " deg have one)";
+        throw InputError("verification/fast state", "chute", why.str());
+      }
+  }
+
   void Parameters::check_combinations() const
   {
     if (equations != Equations::fast_flow)
@@ -1315,6 +1366,8 @@ namespace micropolar
                                 spin_components,
                                 function_constants);
           }
+        if (fast_state == FastStateKind::chute)
+          check_fast_chute_exists();
         require(fast_state != FastStateKind::dilated_layer ||
                   (imposed_velocity_component == 0 && !imposed_spin.empty()),
                 "verification/fast state",

@@ -380,6 +380,9 @@ namespace micropolar
   private:
     /// The checks that involve more than one subsection.
     void check_combinations() const;
+    /// verification/fast state = chute: throws InputError if the slope needs a
+    /// density at or beyond close packing (no steady fast chute exists).
+    void check_fast_chute_exists() const;
   };
 
 } // namespace micropolar
