@@ -246,3 +246,60 @@ TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
     EXPECT_GT(departure[k][1], 2. * departure[k][0]) << departure[k][0] << " " << departure[k][1];
   EXPECT_NEAR(departure[0][1], departure[1][1], 0.1 * departure[1][1]);
 }
+
+// The fluctuation-energy closure coupled to the fast balances
+// (prm/fast_simple_shear_fluctuation.prm: velocity, spin, ln p and ln eps
+// in one Newton iteration). In uniform shear eps relaxes at the rate
+// lambda, eps(t) = eps_eq + (e0 - eps_eq) exp(-lambda t), the density stays
+// uniform and p = 2 rho0 rho eps/(rho0 - rho) follows eps exactly; the
+// only error is BDF2's, of order (lambda dt)^2 (measured: p to 4.3e-6 at
+// dt 0.01, t = 2). The force on the moving wall is the law's sigma_yx =
+// 3/20 gamma chi, chi = sqrt(6) mu (a/r) p/omega_hat, at that p.
+TEST(FastFlow, FluctuationEnergyRelaxesAtItsRateInTheCoupledBalances)
+{
+  const double gamma = 10., rho = 0.3, lambda = 2., t = 2.;
+  const double equilibrium = 3. / 100. * partition * a * a * gamma * gamma;
+  const double eps         = equilibrium * (1. + std::exp(-lambda * t)); // e0 = 2 eps_eq
+  const double p           = 2. * rho0 * rho * eps / (rho0 - rho);
+  const double omega_hat   = std::sqrt(3. / 20. * gamma * gamma + 1e-12);
+  const double sigma       = 3. / 20. * gamma * std::sqrt(6.) * mu * std::cbrt(rho) * p / omega_hat;
+  double       pressure_error[2], force_error[2];
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int           code = -1;
+      const Summary s =
+        run_scene("prm/fast_simple_shear_fluctuation.prm",
+                  "fast_fluctuation_" + std::to_string(k),
+                  {{"time stepping/time step", k == 0 ? "0.02" : "0.01"}, {"output/vtu", "false"}},
+                  MPI_COMM_WORLD,
+                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+      EXPECT_EQ(s.measure("step_cuts"), 0);
+      EXPECT_NEAR(s.measure("max_density"), rho, 1e-12);
+      EXPECT_NEAR(s.measure("min_density"), rho, 1e-12);
+      pressure_error[k] = std::abs(s.measure("mean_pressure") / p - 1.);
+      force_error[k]    = std::abs(s.measure("wall_force_x_3") / area / sigma - 1.);
+    }
+  EXPECT_GT(std::log2(pressure_error[0] / pressure_error[1]), 1.8)
+    << pressure_error[0] << " " << pressure_error[1];
+  EXPECT_LT(pressure_error[1], 1e-5);
+  // sigma is linear in p at fixed shear: the same relative error
+  EXPECT_NEAR(force_error[1], pressure_error[1], 1e-9);
+}
+
+// The tangent with the fluctuation energy a field of the Newton iteration:
+// the law's derivatives in eps (of rho and chi) and the energy balance's.
+TEST(FastFlow, TangentWithTheFluctuationEnergy)
+{
+  int           code = -1;
+  const Summary s    = run_scene("prm/fast_simple_shear_fluctuation.prm",
+                              "fast_fluctuation_jacobian",
+                              {{"initial state/density", "rho_m*(1 + 0.2*cos(2*pi*y))"},
+                                  {"time stepping/end time", "0.03"},
+                                  {"nonlinear solver/check jacobian", "true"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+}

@@ -1,5 +1,6 @@
 #include <deal.II/fe/fe_q.h>
 
+#include <micropolar/continuum/constitutive_law.h>
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 #include <micropolar/core/parameter_file.h>
@@ -68,8 +69,12 @@ namespace micropolar
   FieldLayout<dim> FieldLayout<dim>::fast_micropolar(const Parameters &prm)
   {
     // the pressure has an equation of its own (the mass balance), and is
-    // positive: its logarithm is the unknown
-    return micropolar_fields<dim>(prm, false);
+    // positive: its logarithm is the unknown; so is the fluctuation energy
+    // of the law that carries it (the energy balance), in block 2
+    FieldLayout<dim> layout = micropolar_fields<dim>(prm, false);
+    if (prm.law && prm.law->has_fluctuation_energy())
+      layout.declare({FieldKind::fluctuation_energy, 1, prm.energy_degree, 2, false, true});
+    return layout;
   }
 
   template <int dim>

@@ -1319,11 +1319,33 @@ namespace micropolar
       }
     if (equations == Equations::fast_flow)
       {
-        require(law->pressure_is_constitutive() && !law->has_fluctuation_energy(),
+        require(law->pressure_is_constitutive(),
                 "material/law",
                 law_name,
-                "collisional (local equilibrium) with scene/equations = fast (the fluctuation-"
-                "energy closure is not coupled to the momentum balance in this version)");
+                "collisional or collisional-fluctuation with scene/equations = fast");
+        if (law->has_fluctuation_energy())
+          {
+            require(!trim(initial_energy).empty(),
+                    "fluctuation energy/initial value",
+                    initial_energy,
+                    "an expression > 0 everywhere with scene/equations = fast and the law "
+                    "collisional-fluctuation (its unknown is ln eps)");
+            if (dimension == 2)
+              check_expression<2>(
+                "fluctuation energy/initial value", initial_energy, 1, function_constants);
+            else
+              check_expression<3>(
+                "fluctuation energy/initial value", initial_energy, 1, function_constants);
+            require(energy_values.empty() && energy_fluxes.empty(),
+                    "fluctuation energy/prescribed value",
+                    "a boundary condition",
+                    "none (adiabatic walls) with scene/equations = fast in this version");
+            require(fast_state == FastStateKind::none,
+                    "verification/fast state",
+                    "a fast state",
+                    "none with the law collisional-fluctuation (the exact states are those of "
+                    "local equilibrium)");
+          }
         require(job == Job::run, "scene/job", "a study", "run with scene/equations = fast");
         require(time_scheme != TimeScheme::steady,
                 "time stepping/scheme",

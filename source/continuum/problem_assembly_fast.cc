@@ -54,8 +54,11 @@ namespace micropolar
       Tensor<2, dim, Number> grad_v;
       Tensor<1, 3, Number>   w;
       Tensor<2, 3, Number>   grad_w;
-      Number                 log_p = 0.; ///< the unknown: ln p
-      Number                 p     = 0.;
+      Number                 log_p   = 0.; ///< the unknown: ln p
+      Number                 p       = 0.;
+      Number                 log_eps = 0.; ///< the unknown of the fluctuation energy: ln eps
+      Number                 eps     = 0.;
+      Tensor<1, dim, Number> grad_log_eps;
       std::array<Number, 22> features{};
       Number                 omega_hat_squared = 0.;
       Number                 density           = 0.;
@@ -65,7 +68,7 @@ namespace micropolar
     /// What each shape function is at one quadrature point.
     struct ShapeAtPoint
     {
-      int                 role = 0; // 0 velocity, 1 spin, 2 pressure
+      int                 role = 0; // 0 velocity, 1 spin, 2 pressure, 3 fluctuation energy
       unsigned int        row  = 0; // its row in the 3D form of its field
       DissipationFeatures features{};
     };
@@ -97,6 +100,13 @@ namespace micropolar
               s.log_p += u[j] * N;
               continue;
             }
+          if (shape.role == 3)
+            {
+              s.log_eps += u[j] * N;
+              for (unsigned int e = 0; e < dim; ++e)
+                s.grad_log_eps[e] += u[j] * dN[e];
+              continue;
+            }
           for (unsigned int k = shape.role == 0 ? 0 : 6; k < (shape.role == 0 ? 9 : 22); ++k)
             s.features[k] += u[j] * shape.features[k];
           if (shape.role == 0)
@@ -114,6 +124,8 @@ namespace micropolar
         }
       using std::exp;
       s.p = exp(s.log_p);
+      if (law.has_fluctuation_energy())
+        s.eps = exp(s.log_eps);
       for (unsigned int k = 0; k < 21; ++k)
         s.omega_hat_squared += s.features[k] * s.features[k];
       s.omega_hat_squared -= s.features[21] * s.features[21];
@@ -122,17 +134,21 @@ namespace micropolar
       state.omega_hat_squared    = value_of(s.omega_hat_squared);
       state.pressure             = value_of(s.p);
       state.grain_radius         = a;
+      state.fluctuation_energy   = value_of(s.eps);
       const DensityResponse rho  = law.density_at_pressure(state);
       state.density              = rho.density;
       const LawResponse response = law.evaluate(state);
       admissible = admissible && std::isfinite(rho.density) && std::isfinite(response.chi);
       const Number d_omega    = s.omega_hat_squared - state.omega_hat_squared;
       const Number d_pressure = s.p - state.pressure;
+      const Number d_energy   = s.eps - state.fluctuation_energy;
       s.density               = rho.density + rho.d_density_d_pressure * d_pressure +
-                  rho.d_density_d_omega_hat_squared * d_omega;
+                  rho.d_density_d_omega_hat_squared * d_omega +
+                  rho.d_density_d_fluctuation_energy * d_energy;
       s.chi = response.chi + response.d_chi_d_omega_hat_squared * d_omega +
               response.d_chi_d_pressure * d_pressure +
-              response.d_chi_d_density * (s.density - rho.density);
+              response.d_chi_d_density * (s.density - rho.density) +
+              response.d_chi_d_fluctuation_energy * d_energy;
       return s;
     }
   } // namespace
@@ -155,14 +171,25 @@ namespace micropolar
                             quadrature,
                             update_values | update_gradients | update_quadrature_points |
                               update_JxW_values);
-    const unsigned int n          = fe->n_dofs_per_cell();
-    const unsigned int n_q        = quadrature.size();
-    const bool         micropolar = n_spin > 0;
-    const double       a          = prm.grain_radius;
-    const double       coupling   = micropolar ? prm.rotational_coupling : 0.;
-    const double       inv_dt     = 1. / dt;
-    const double       inertia    = 0.4 * a * a; // spin inertia per unit mass
-    const unsigned int velocity   = layout.first_component(FieldKind::velocity);
+    const unsigned int n            = fe->n_dofs_per_cell();
+    const unsigned int n_q          = quadrature.size();
+    const bool         micropolar   = n_spin > 0;
+    const double       a            = prm.grain_radius;
+    const double       coupling     = micropolar ? prm.rotational_coupling : 0.;
+    const double       inv_dt       = 1. / dt;
+    const double       inertia      = 0.4 * a * a; // spin inertia per unit mass
+    const unsigned int velocity     = layout.first_component(FieldKind::velocity);
+    const bool         with_energy  = layout.has(FieldKind::fluctuation_energy);
+    const double       conductivity = prm.conductivity, relaxation = prm.relaxation_rate;
+    // eps_eq = T_e a^2 omega_hat^2 / 5 is linear in omega_hat^2
+    double equilibrium_factor = 0.;
+    if (with_energy)
+      {
+        LawState unit;
+        unit.omega_hat_squared = 1.;
+        unit.grain_radius      = a;
+        equilibrium_factor     = prm.law->equilibrium_fluctuation_energy(unit);
+      }
 
     body_force->set_time(time);
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
@@ -173,7 +200,10 @@ namespace micropolar
       {
         const unsigned int c = fe->system_to_component_index(i).first;
         const FieldKind    f = layout.kind_of_component(c);
-        shape_role[i].role   = f == FieldKind::velocity ? 0 : f == FieldKind::spin ? 1 : 2;
+        shape_role[i].role   = f == FieldKind::velocity   ? 0
+                               : f == FieldKind::spin     ? 1
+                               : f == FieldKind::pressure ? 2
+                                                          : 3;
         shape_role[i].row    = f == FieldKind::velocity ? c - velocity
                                : f == FieldKind::spin   ? (dim == 2 ? 2 : c - spin_component)
                                                         : 0;
@@ -205,7 +235,7 @@ namespace micropolar
           for (unsigned int i = 0; i < n; ++i)
             {
               ShapeAtPoint &shape = shapes[q][i];
-              if (shape.role == 2)
+              if (shape.role >= 2)
                 continue;
               Tensor<2, 3>         gradient;
               Tensor<1, 3>         value;
@@ -271,12 +301,41 @@ namespace micropolar
                 }
             const ADNumber density_rate =
               (bdf[0] * s.density + bdf[1] * s1.density + bdf[2] * s2.density) * inv_dt;
+            // the fluctuation-energy balance (model.md section 3) at this point:
+            // rho D eps/Dt + p div v + rho lambda (eps - eps_eq) and the
+            // conductive flux kappa grad eps = kappa eps grad ln eps
+            ADNumber                 energy_source = 0.;
+            Tensor<1, dim, ADNumber> energy_flux;
+            if (with_energy)
+              {
+                ADNumber divergence = 0., advection = 0.;
+                for (unsigned int e = 0; e < dim; ++e)
+                  {
+                    divergence += s.grad_v[e][e];
+                    advection += s.v[e] * s.grad_log_eps[e];
+                  }
+                energy_source =
+                  s.density * ((bdf[0] * s.eps + bdf[1] * s1.eps + bdf[2] * s2.eps) * inv_dt +
+                               s.eps * advection +
+                               relaxation * (s.eps - equilibrium_factor * s.omega_hat_squared)) +
+                  s.p * divergence;
+                for (unsigned int e = 0; e < dim; ++e)
+                  energy_flux[e] = conductivity * s.eps * s.grad_log_eps[e];
+              }
 
             for (unsigned int i = 0; i < n; ++i)
               {
                 const ShapeAtPoint  &shape = shapes[q][i];
                 const double         N     = fe_values.shape_value(i, q);
                 const Tensor<1, dim> dN    = fe_values.shape_grad(i, q);
+                if (shape.role == 3)
+                  {
+                    ADNumber conduction = 0.;
+                    for (unsigned int e = 0; e < dim; ++e)
+                      conduction += energy_flux[e] * dN[e];
+                    residual[i] += (energy_source * N + conduction) * JxW;
+                    continue;
+                  }
                 if (shape.role == 2)
                   {
                     ADNumber flux = 0.;
@@ -343,9 +402,44 @@ namespace micropolar
     uniform.precision(17);
     uniform << prm.density;
     const std::string   density = prm.initial_density.empty() ? uniform.str() : prm.initial_density;
-    FunctionParser<dim> initial_density(1);
+    FunctionParser<dim> initial_density(1), initial_energy(1);
     initial_density.initialize(
       FunctionParser<dim>::default_variable_names() + ",t", density, prm.function_constants, true);
+    const bool with_energy = layout.has(FieldKind::fluctuation_energy);
+    if (with_energy)
+      initial_energy.initialize(FunctionParser<dim>::default_variable_names() + ",t",
+                                prm.initial_energy,
+                                prm.function_constants,
+                                true);
+    // ln eps at the support points of its element (eps > 0 required)
+    if (with_energy)
+      {
+        const unsigned int energy_component = layout.first_component(FieldKind::fluctuation_energy);
+        const Quadrature<dim> energy_support(
+          fe->base_element(fe->component_to_base_index(energy_component).first)
+            .get_unit_support_points());
+        FEValues<dim> energy_values(*fe, energy_support, update_quadrature_points);
+        std::vector<types::global_dof_index> dofs(fe->n_dofs_per_cell());
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              energy_values.reinit(cell);
+              cell->get_dof_indices(dofs);
+              for (unsigned int i = 0; i < dofs.size(); ++i)
+                {
+                  if (fe->system_to_component_index(i).first != energy_component ||
+                      !locally_owned_dofs.is_element(dofs[i]))
+                    continue;
+                  const double eps = initial_energy.value(
+                    energy_values.quadrature_point(fe->system_to_base_index(i).second));
+                  AssertThrow(eps > 0. && std::isfinite(eps),
+                              ExcMessage("fluctuation energy/initial value " + prm.initial_energy +
+                                         " is not > 0 at a point: the fast regime's unknown is "
+                                         "ln eps"));
+                  owned(dofs[i]) = std::log(eps);
+                }
+            }
+      }
     TrilinosWrappers::MPI::BlockVector relevant(
       owned_partitioning, relevant_partitioning, mpi_communicator);
     relevant = owned;
@@ -378,7 +472,9 @@ namespace micropolar
                 omega_hat_squared(prm.grain_radius, m, n_spin > 0 ? prm.rotational_coupling : 0.);
               state.density      = initial_density.value(fe_values.quadrature_point(q));
               state.grain_radius = prm.grain_radius;
-              const double p     = prm.law->evaluate(state).pressure;
+              if (with_energy)
+                state.fluctuation_energy = initial_energy.value(fe_values.quadrature_point(q));
+              const double p = prm.law->evaluate(state).pressure;
               AssertThrow(p > 0. && std::isfinite(p),
                           ExcMessage("the initial density " + density +
                                      " gives no positive "

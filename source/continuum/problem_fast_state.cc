@@ -128,9 +128,10 @@ namespace micropolar
                 rate_measures(
                   embed_velocity_gradient(fields.grad_v[q]), fields.w[q], fields.grad_w[q]),
                 n_spin > 0 ? prm.rotational_coupling : 0.);
-              state.pressure     = internal::pressure_of_unknown(layout, fields.p[q]);
-              state.grain_radius = prm.grain_radius;
-              const double rho   = internal::density_at(prm, state);
+              state.pressure           = internal::pressure_of_unknown(layout, fields.p[q]);
+              state.grain_radius       = prm.grain_radius;
+              state.fluctuation_energy = fields.eps[q];
+              const double rho         = internal::density_at(prm, state);
               double       exact_rho, exact_p, exact_rate;
               if (chute)
                 {

@@ -34,7 +34,7 @@ namespace micropolar
     body_force->set_time(time);
 
     internal::QuadratureFields<dim> fields(n_q);
-    const auto &[v, v_old, v_older, grad_v, p, div_v, w, w_old, w_older, grad_w] = fields;
+    const auto &[v, v_old, v_older, grad_v, p, eps, div_v, w, w_old, w_older, grad_w] = fields;
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
@@ -69,15 +69,16 @@ namespace micropolar
             LawState law_state;
             law_state.omega_hat_squared =
               omega_hat_squared(a, state, micropolar ? prm.rotational_coupling : 0.);
-            const double pressure     = internal::pressure_of_unknown(layout, p[q]);
-            law_state.pressure        = pressure;
-            law_state.grain_radius    = a;
-            const double rho          = internal::density_at(prm, law_state);
-            const double spin_inertia = 0.4 * a * a * rho;
-            law_state.density         = rho;
-            const double chi          = prm.law->evaluate(law_state).chi;
-            min_density               = std::min(min_density, rho);
-            max_density               = std::max(max_density, rho);
+            const double pressure        = internal::pressure_of_unknown(layout, p[q]);
+            law_state.pressure           = pressure;
+            law_state.grain_radius       = a;
+            law_state.fluctuation_energy = eps[q];
+            const double rho             = internal::density_at(prm, law_state);
+            const double spin_inertia    = 0.4 * a * a * rho;
+            law_state.density            = rho;
+            const double chi             = prm.law->evaluate(law_state).chi;
+            min_density                  = std::min(min_density, rho);
+            max_density                  = std::max(max_density, rho);
             sums[7] += rho * JxW;
             sums[8] += JxW;
             sums[9] += pressure * JxW;

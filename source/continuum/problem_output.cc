@@ -47,8 +47,9 @@ namespace micropolar
       state.omega_hat_squared = omega_hat_squared(prm.grain_radius, m, coupling);
       state.pressure =
         internal::pressure_of_unknown(layout, values[layout.first_component(FieldKind::pressure)]);
-      state.grain_radius = prm.grain_radius;
-      state.density      = internal::density_at(prm, state);
+      state.grain_radius       = prm.grain_radius;
+      state.fluctuation_energy = internal::fluctuation_energy_of(layout, values);
+      state.density            = internal::density_at(prm, state);
       PointQuantities result;
       result.omega_hat     = std::sqrt(state.omega_hat_squared);
       result.density       = state.density;

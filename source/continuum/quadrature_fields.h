@@ -144,6 +144,17 @@ namespace micropolar
       return layout.field(FieldKind::pressure).logarithmic ? std::exp(unknown) : unknown;
     }
 
+    /// The fluctuation energy of the fast regime's field at a point from
+    /// all component values (exp of its unknown ln eps); 0 without it.
+    template <int dim>
+    inline double fluctuation_energy_of(const FieldLayout<dim> &layout,
+                                        const Vector<double>   &values)
+    {
+      return layout.has(FieldKind::fluctuation_energy)
+               ? std::exp(values[layout.first_component(FieldKind::fluctuation_energy)])
+               : 0.;
+    }
+
     /// The density at a state: material/density, or the law's at the
     /// pressure in the fast regime.
     inline double density_at(const Parameters &prm, const LawState &state)
@@ -168,6 +179,7 @@ namespace micropolar
           , v_older(n_q)
           , grad_v(n_q)
           , p(n_q)
+          , eps(n_q)
           , div_v(n_q)
           , w(n_q)
           , w_old(n_q)
@@ -191,6 +203,16 @@ namespace micropolar
         fe_values[velocity].get_function_gradients(current, grad_v);
         fe_values[velocity].get_function_divergences(current, div_v);
         fe_values[pressure].get_function_values(current, p);
+        if (layout.has(FieldKind::fluctuation_energy))
+          {
+            const FEValuesExtractors::Scalar energy(
+              layout.first_component(FieldKind::fluctuation_energy));
+            fe_values[energy].get_function_values(current, eps);
+            for (double &e : eps)
+              e = std::exp(e);
+          }
+        else
+          std::fill(eps.begin(), eps.end(), 0.);
         if (transient)
           {
             fe_values[velocity].get_function_values(old, v_old);
@@ -209,7 +231,7 @@ namespace micropolar
 
       std::vector<Tensor<1, dim>> v, v_old, v_older;
       std::vector<Tensor<2, dim>> grad_v;
-      std::vector<double>         p, div_v;
+      std::vector<double>         p, eps, div_v; // eps: the fluctuation energy (0 without it)
       std::vector<Tensor<1, 3>>   w, w_old, w_older;
       std::vector<Tensor<2, 3>>   grad_w;
     };
