@@ -94,3 +94,32 @@ TEST(MpiConsistency, FastRegimeSimpleShear)
                                    {{"time stepping/end time", "1"}, {"output/vtu", "false"}},
                                    {"mass", "mean_pressure", "mean_shear_stress", "kinetic_energy"});
 }
+
+TEST(MpiConsistency, FastRegimeDilatationAndWallForces)
+{
+  // the imposed kinematics on ghost cells, the free-slip axis found on
+  // every rank and the fast-state
+  // errors on 2 ranks: the dilatation on 30 cells split along the column
+  expect_same_on_one_and_two_ranks("prm/dilatation.prm",
+                                   "mpi_dilatation",
+                                   {{"geometry/generator arguments", "1,30 : 0,0 : 0.1,3 : true"},
+                                    {"time stepping/time step", "0.5"},
+                                    {"time stepping/end time", "10"},
+                                    {"output/vtu", "false"}},
+                                   {"mass",
+                                    "mean_pressure",
+                                    "fast_state_pressure_error",
+                                    "fast_state_density_error",
+                                    "fast_state_lid_pressure"});
+}
+
+TEST(MpiConsistency, FastRegimeWithFluctuationEnergy)
+{
+  // ln eps a field of the fast balances on 2 ranks
+  expect_same_on_one_and_two_ranks("prm/fast_simple_shear_fluctuation.prm",
+                                   "mpi_fast_fluctuation",
+                                   {{"initial state/density", "rho_m*(1 + 0.2*cos(2*pi*y))"},
+                                    {"time stepping/end time", "0.2"},
+                                    {"output/vtu", "false"}},
+                                   {"mass", "mean_pressure", "wall_force_x_3", "kinetic_energy"});
+}
