@@ -303,3 +303,55 @@ TEST(FastFlow, TangentWithTheFluctuationEnergy)
   ASSERT_EQ(code, micropolar::exit_success);
   EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
 }
+
+// The stiff limit lambda dt = 1e8 in the coupled balances: the implicit
+// relaxation gives local equilibrium in the first step, with no step cut and
+// no time-step restriction from lambda; the pressure is then the
+// local-equilibrium law's of model.md 4.3 (to the regularization's 1e-12
+// and the 1e-8 left of the initial excess after one step).
+TEST(FastFlow, StiffRelaxationGivesLocalEquilibriumInTheCoupledBalances)
+{
+  int           code = -1;
+  const Summary s    = run_scene("prm/fast_simple_shear_fluctuation.prm",
+                              "fast_fluctuation_stiff",
+                              {{"fluctuation energy/relaxation rate", "1e10"},
+                                  {"time stepping/end time", "0.05"},
+                                  {"output/vtu", "false"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  EXPECT_EQ(s.measure("step_cuts"), 0);
+  const Bagnold exact = bagnold(0.3, 10.);
+  EXPECT_NEAR(s.measure("mean_pressure"), exact.pressure, 1e-8 * exact.pressure);
+  EXPECT_NEAR(s.measure("wall_force_x_3") / area, exact.shear_stress, 1e-8 * exact.shear_stress);
+  EXPECT_LT(s.measure("nonlinear_iterations") / s.measure("steps"), 6.);
+}
+
+// The dilatation in 3D (prm/dilatation_3d.prm: a column of hexahedra,
+// periodic in x and z, the imposed spin (0, 0, -gamma/2)) is the plane
+// one: at t = 20 its density and pressure errors and its wall force are
+// those of the 2D scene on the same 15 cells to 1e-8 (the Newton
+// tolerance's), and the mass is conserved.
+TEST(FastFlow, DilatationIn3DIsThePlaneDilatation)
+{
+  const std::map<std::string, std::string> common = {
+    {"time stepping/time step", "2"}, {"time stepping/end time", "20"}, {"output/vtu", "false"}};
+  auto plane = common, solid = common;
+  plane["geometry/generator arguments"] = "1,15 : 0,0 : 0.2,3 : true";
+  plane["output/profile"]               = "0.1,0.1 : 0.1,2.9 : 15";
+  int           code[2]                 = {-1, -1};
+  const Summary two =
+    run_scene("prm/dilatation.prm", "dilatation_plane", plane, MPI_COMM_WORLD, &code[0]);
+  const Summary three =
+    run_scene("prm/dilatation_3d.prm", "dilatation_3d", solid, MPI_COMM_WORLD, &code[1]);
+  ASSERT_EQ(code[0], micropolar::exit_success);
+  ASSERT_EQ(code[1], micropolar::exit_success);
+  for (const std::string name :
+       {"fast_state_density_error", "fast_state_pressure_error", "mean_pressure"})
+    EXPECT_NEAR(three.measure(name), two.measure(name), 1e-8 * two.measure(name)) << name;
+  // forces per unit area: the 3D wall is 0.2 wide in z
+  EXPECT_NEAR(three.measure("wall_force_y_3") / 0.2,
+              two.measure("wall_force_y_3"),
+              1e-8 * std::abs(two.measure("wall_force_y_3")));
+  EXPECT_LT(three.measure("max_mass_relative_change"), 1e-10);
+}
