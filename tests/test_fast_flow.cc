@@ -11,6 +11,7 @@
 #include "test_support.h"
 
 #include <cmath>
+#include <map>
 
 using micropolar::Summary;
 using micropolar::testing::run_scene;
@@ -38,6 +39,18 @@ namespace
             3. * std::sqrt(10.) / 10. * mu * occupation};
   }
 
+  /// Runs @p prm_file with the Jacobian check at every Newton iteration:
+  /// the assembled tangent against a central difference of the residual.
+  void expect_exact_tangent(const std::string                 &prm_file,
+                            const std::string                 &name,
+                            std::map<std::string, std::string> changes)
+  {
+    changes["nonlinear solver/check jacobian"] = "true";
+    int           code                         = -1;
+    const Summary s = run_scene(prm_file, name, changes, MPI_COMM_WORLD, &code);
+    ASSERT_EQ(code, micropolar::exit_success);
+    EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+  }
 } // namespace
 
 // Uniform shear at rho = 0.3 held for 10 steps: p, sigma_yx and their
@@ -117,15 +130,7 @@ TEST(FastFlow, PerturbedDensityRelaxesToUniformShearWithItsMass)
 // of the residual, at every Newton iteration.
 TEST(FastFlow, TangentIsTheDerivativeOfTheResidual)
 {
-  int           code = -1;
-  const Summary s =
-    run_scene(shear,
-              "fast_jacobian",
-              {{"time stepping/end time", "0.15"}, {"nonlinear solver/check jacobian", "true"}},
-              MPI_COMM_WORLD,
-              &code);
-  ASSERT_EQ(code, micropolar::exit_success);
-  EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+  expect_exact_tangent(shear, "fast_jacobian", {{"time stepping/end time", "0.15"}});
 }
 
 // rho0 - rho = 1e-6 rho0: C and p are 1e6 times larger; the steps converge
@@ -292,16 +297,10 @@ TEST(FastFlow, FluctuationEnergyRelaxesAtItsRateInTheCoupledBalances)
 // the law's derivatives in eps (of rho and chi) and the energy balance's.
 TEST(FastFlow, TangentWithTheFluctuationEnergy)
 {
-  int           code = -1;
-  const Summary s    = run_scene("prm/fast_simple_shear_fluctuation.prm",
-                              "fast_fluctuation_jacobian",
-                              {{"initial state/density", "rho_m*(1 + 0.2*cos(2*pi*y))"},
-                                  {"time stepping/end time", "0.03"},
-                                  {"nonlinear solver/check jacobian", "true"}},
-                              MPI_COMM_WORLD,
-                              &code);
-  ASSERT_EQ(code, micropolar::exit_success);
-  EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+  expect_exact_tangent(
+    "prm/fast_simple_shear_fluctuation.prm",
+    "fast_fluctuation_jacobian",
+    {{"initial state/density", "rho_m*(1 + 0.2*cos(2*pi*y))"}, {"time stepping/end time", "0.03"}});
 }
 
 // The stiff limit lambda dt = 1e8 in the coupled balances: the implicit
