@@ -86,6 +86,36 @@ TEST(TimeStepper, CutsRegrowthAndEndTime)
   EXPECT_TRUE(easy.warnings().empty());
 }
 
+// A run whose steps shrink without end (each step converging only at a
+// eighth of the last) stops once the next try would be below 1e-10
+// of the time step, with a reason that says so, instead of stalling.
+TEST(TimeStepper, StalledRunStopsAtTheStepFloor)
+{
+  auto s     = settings(false);
+  s.max_cuts = 5;
+  TimeStepper stepper(s);
+  double      allowed   = 0.1;
+  const auto  shrinking = [&](double, const double dt, const std::array<double, 3> &) {
+    return TimeStepper::Attempt{dt <= allowed, "shrinking"};
+  };
+  TimeStepper::Outcome outcome;
+  unsigned int         steps = 0;
+  while (true)
+    {
+      allowed /= 8.;
+      outcome = stepper.advance(shrinking);
+      if (!outcome.accepted)
+        break;
+      stepper.accept(outcome);
+      ASSERT_LT(++steps, 100u);
+    }
+  EXPECT_NE(outcome.reason.find("below 1e-10 of the time step (the run has stalled)"),
+            std::string::npos)
+    << outcome.reason;
+  EXPECT_GE(outcome.dt * s.cut_factor, 0.);
+  EXPECT_LT(outcome.dt, 1e-9 * s.time_step);
+}
+
 // Warnings: cuts in at least half of the steps, and a step that needed
 // every allowed cut, are reported; occasional cuts are not.
 TEST(TimeStepper, WarningsForHeavyCutting)

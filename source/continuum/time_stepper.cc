@@ -46,6 +46,13 @@ namespace micropolar
         outcome.reason = a.reason;
         if (outcome.cuts == settings.max_cuts)
           break;
+        // a step below this floor is a stalled run, not a result: stop
+        if (dt * settings.cut_factor < minimum_step_fraction * settings.time_step)
+          {
+            outcome.reason +=
+              "; the next try would be below 1e-10 of the time step (the run has stalled)";
+            break;
+          }
         ++outcome.cuts;
         ++cut_count;
         if (on_cut)

@@ -20,6 +20,10 @@ namespace micropolar
   class TimeStepper
   {
   public:
+    /// No step is tried below this fraction of Settings::time_step: a run
+    /// whose steps shrink to it has stalled, and the step fails instead.
+    static constexpr double minimum_step_fraction = 1e-10;
+
     struct Settings
     {
       bool         second_order = false; ///< BDF2 from the second step on
