@@ -68,7 +68,7 @@ expect_failure energy_study 2 "scene/job"
 # the fast regime (scene/equations = fast)
 fast_scene() { scene_of fast_simple_shear.prm "$@"; }
 fast_scene fast_frictional $'subsection material\n  set law = frictional\nend'
-expect_failure fast_frictional 2 "collisional (local equilibrium) with scene/equations = fast"
+expect_failure fast_frictional 2 "collisional or collisional-fluctuation with scene/equations = fast"
 fast_scene fast_steady $'subsection time stepping\n  set scheme = steady\nend'
 expect_failure fast_steady 2 "the mass of a fast state comes"
 fast_scene fast_fgmres $'subsection linear solver\n  set type = fgmres\nend'
