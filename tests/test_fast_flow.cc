@@ -39,6 +39,14 @@ namespace
             3. * std::sqrt(10.) / 10. * mu * occupation};
   }
 
+  /// The generator arguments of a periodic 2D column of @p cells square
+  /// cells of total @p height (one cell across).
+  std::string column_of_cells(const unsigned int cells, const double height)
+  {
+    return "1," + std::to_string(cells) + " : 0,0 : " + str(height / cells) + "," + str(height) +
+           " : true";
+  }
+
   /// Runs @p prm_file with the Jacobian check at every Newton iteration:
   /// the assembled tangent against a central difference of the residual.
   void expect_exact_tangent(const std::string                 &prm_file,
@@ -187,16 +195,14 @@ TEST(FastFlow, DilatationReachesTheHydrostaticProfileOfTheFormula)
     {
       const unsigned int cells = 15 << k;
       int                code  = -1;
-      const Summary      s =
-        run_scene("prm/dilatation.prm",
-                  "dilatation_" + std::to_string(cells),
-                  {{"geometry/generator arguments",
-                    "1," + std::to_string(cells) + " : 0,0 : " + str(3. / cells) + ",3 : true"},
-                   {"time stepping/time step", "2"},
-                   {"time stepping/end time", "600"},
-                   {"output/vtu", "false"}},
-                  MPI_COMM_WORLD,
-                  &code);
+      const Summary      s     = run_scene("prm/dilatation.prm",
+                                  "dilatation_" + std::to_string(cells),
+                                  {{"geometry/generator arguments", column_of_cells(cells, 3.)},
+                                            {"time stepping/time step", "2"},
+                                            {"time stepping/end time", "600"},
+                                            {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
       ASSERT_EQ(code, micropolar::exit_success);
       EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
       EXPECT_EQ(s.measure("step_cuts"), 0);
@@ -232,15 +238,13 @@ TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
       {
         const unsigned int cells = 16 << k;
         int                code  = -1;
-        const Summary      s =
-          run_scene("prm/chute_fast.prm",
-                    "chute_fast_" + std::to_string(cells) + "_" + std::to_string(e),
-                    {{"geometry/generator arguments",
-                      "1," + std::to_string(cells) + " : 0,0 : " + str(1. / cells) + ",1 : true"},
-                     {"time stepping/end time", e == 0 ? "30" : "60"},
-                     {"output/vtu", "false"}},
-                    MPI_COMM_WORLD,
-                    &code);
+        const Summary      s     = run_scene("prm/chute_fast.prm",
+                                    "chute_fast_" + std::to_string(cells) + "_" + std::to_string(e),
+                                    {{"geometry/generator arguments", column_of_cells(cells, 1.)},
+                                              {"time stepping/end time", e == 0 ? "30" : "60"},
+                                              {"output/vtu", "false"}},
+                                    MPI_COMM_WORLD,
+                                    &code);
         ASSERT_EQ(code, micropolar::exit_success);
         EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
         EXPECT_EQ(s.measure("step_cuts"), 0);
@@ -336,7 +340,7 @@ TEST(FastFlow, DilatationIn3DIsThePlaneDilatation)
   const std::map<std::string, std::string> common = {
     {"time stepping/time step", "2"}, {"time stepping/end time", "20"}, {"output/vtu", "false"}};
   auto plane = common, solid = common;
-  plane["geometry/generator arguments"] = "1,15 : 0,0 : 0.2,3 : true";
+  plane["geometry/generator arguments"] = column_of_cells(15, 3.);
   plane["output/profile"]               = "0.1,0.1 : 0.1,2.9 : 15";
   int           code[2]                 = {-1, -1};
   const Summary two =

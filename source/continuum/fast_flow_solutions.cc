@@ -61,6 +61,24 @@ namespace micropolar
     return close_packing * s / (1. + s);
   }
 
+  FastChute::Constants FastChute::of_law(const CollisionalLaw::Constants &law,
+                                         const double                     grain_radius,
+                                         const double                     slope_angle,
+                                         const double                     gravity,
+                                         const double                     mass_per_area)
+  {
+    Constants c;
+    c.slope_angle          = slope_angle;
+    c.gravity              = gravity;
+    c.friction_coefficient = law.friction_coefficient;
+    c.partition_constant   = law.partition_constant;
+    c.grain_radius         = grain_radius;
+    c.grain_density        = law.grain_density;
+    c.close_packing        = law.close_packing;
+    c.mass_per_area        = mass_per_area;
+    return c;
+  }
+
   FastChute::FastChute(const Constants &c)
       : constants(c)
   {

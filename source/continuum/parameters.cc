@@ -1277,14 +1277,9 @@ namespace micropolar
             "chute",
             "a collisional law and a body force with b_y < 0 (the base at the bottom)");
     const CollisionalLaw::Constants &c = collisional->law_constants();
-    FastChute::Constants             chute;
-    chute.slope_angle          = slope;
-    chute.gravity              = std::hypot(b[0], b[1]);
-    chute.friction_coefficient = c.friction_coefficient;
-    chute.partition_constant   = c.partition_constant;
-    chute.grain_radius         = grain_radius;
-    chute.grain_density        = c.grain_density;
-    chute.close_packing        = c.close_packing;
+    // the density of the steady chute does not depend on its mass
+    const FastChute::Constants chute =
+      FastChute::of_law(c, grain_radius, slope, std::hypot(b[0], b[1]), 1.);
     try
       {
         const FastChute exists(chute);

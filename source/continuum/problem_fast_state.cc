@@ -69,9 +69,10 @@ namespace micropolar
                  band_to                      = std::min(prm.fast_state_to, high);
 
     // the mean shear rate d v_x/dy: the imposed one of the dilated layer
+    // (the chute's is its own and needs no mean)
     double shear_rate_sum = 0.;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && prm.fast_state == FastStateKind::dilated_layer)
         {
           fe_values.reinit(cell);
           fields.reinit(fe_values, solution, old_solution, older_solution, layout, false);
@@ -85,18 +86,10 @@ namespace micropolar
     double                        hydrostatic_scale = 0.; // p = hydrostatic_scale * s in the layer
     if (prm.fast_state == FastStateKind::chute)
       {
-        FastChute::Constants c;
-        c.slope_angle          = slope;
-        c.gravity              = gravity;
-        c.friction_coefficient = constants.friction_coefficient;
-        c.partition_constant   = constants.partition_constant;
-        c.grain_radius         = prm.grain_radius;
-        c.grain_density        = constants.grain_density;
-        c.close_packing        = constants.close_packing;
-        c.mass_per_area        = mass_per_area;
-        chute                  = std::make_unique<FastChute>(c);
-        result.exact_density   = chute->density();
-        result.exact_depth     = chute->depth();
+        chute = std::make_unique<FastChute>(
+          FastChute::of_law(constants, prm.grain_radius, slope, gravity, mass_per_area));
+        result.exact_density = chute->density();
+        result.exact_depth   = chute->depth();
       }
     else
       {

@@ -49,8 +49,10 @@ namespace micropolar
         // a step below this floor is a stalled run, not a result: stop
         if (dt * settings.cut_factor < minimum_step_fraction * settings.time_step)
           {
-            outcome.reason +=
-              "; the next try would be below 1e-10 of the time step (the run has stalled)";
+            std::ostringstream why;
+            why << "; the next try would be below " << minimum_step_fraction
+                << " of the time step (the run has stalled)";
+            outcome.reason += why.str();
             break;
           }
         ++outcome.cuts;

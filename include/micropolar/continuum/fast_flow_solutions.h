@@ -1,5 +1,7 @@
 #pragma once
 
+#include <micropolar/continuum/laws/collisional_law.h>
+
 #include <limits>
 
 namespace micropolar
@@ -71,6 +73,15 @@ namespace micropolar
       double close_packing        = 0.64;
       double mass_per_area        = 1.; ///< M = int rho dy
     };
+
+    /// The constants of the chute of the collisional law @p law, grains of
+    /// radius @p grain_radius, on a slope @p slope_angle (radians) under
+    /// gravity @p gravity, with the mass @p mass_per_area per base area.
+    static Constants of_law(const CollisionalLaw::Constants &law,
+                            double                           grain_radius,
+                            double                           slope_angle,
+                            double                           gravity,
+                            double                           mass_per_area);
 
     /// Throws std::domain_error if the slope needs a density at or beyond close packing.
     explicit FastChute(const Constants &constants);
