@@ -87,6 +87,8 @@ fast_scene fast_bad_band $'subsection verification\n  set fast state = chute\n  
 expect_failure fast_bad_band 2 "verification/fast state band"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
+scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'
+expect_failure free_slip_not_plane 2 "boundary conditions/velocity: free-slip on boundary id 0 needs a boundary made of faces normal to x, y"
 scene slow_imposed $'subsection boundary conditions\n  set imposed spin = 1\nend'
 expect_failure slow_imposed 2 "unless scene/equations = fast"
 scene unknown_boundary $'subsection boundary conditions\n  set spin = 2: glued\nend'

@@ -586,6 +586,16 @@ namespace micropolar
       {
         code = prm.dimension == 2 ? run_dim<2>(prm, comm, summary) : run_dim<3>(prm, comm, summary);
       }
+    catch (const InputError &e)
+      {
+        // found only once the mesh exists (a free-slip wall that is not a
+        // plane): raised on every rank, reported as the input error it is
+        summary.set("status", "failed");
+        summary.set("message", e.what());
+        code = exit_input_error;
+        if (rank0)
+          std::cerr << "micropolar: " << prm.parameter_file << ": " << e.what() << std::endl;
+      }
     catch (const std::exception &e)
       {
         summary.set("status", "failed");

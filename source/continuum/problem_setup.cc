@@ -14,6 +14,7 @@
 
 #include <micropolar/continuum/mesh.h>
 #include <micropolar/continuum/problem.h>
+#include <micropolar/core/input_error.h>
 
 #include <fstream>
 #include <limits>
@@ -57,13 +58,13 @@ namespace micropolar
       for (unsigned int d = 0; d < dim; ++d)
         if (faces > 0. && spread[d] < 1e-10)
           return d;
-      AssertThrow(false,
-                  ExcMessage("boundary conditions/velocity: free-slip on boundary id " +
-                             std::to_string(id) +
-                             (faces > 0. ? " needs a boundary made of faces normal to x, y" +
-                                             std::string(dim == 3 ? " or z" : "")
-                                         : " names a boundary the mesh does not have")));
-      return 0;
+      // every rank reaches this (the counts are reduced): an input error
+      throw InputError::with_message(
+        "boundary conditions/velocity",
+        "boundary conditions/velocity: free-slip on boundary id " + std::to_string(id) +
+          (faces > 0. ? " needs a boundary made of faces normal to x, y" +
+                          std::string(dim == 3 ? " or z" : "")
+                      : " names a boundary the mesh does not have"));
     }
   } // namespace
 

@@ -194,6 +194,19 @@ namespace micropolar
 
   void OutputDirectory::finish(const std::string &target, const int code)
   {
+    // an input error found after the run began (by the mesh or the setup)
+    // produced no result: nothing of it is published
+    if (code == exit_input_error)
+      {
+        // a resumed run's checkpoint stays where --resume finds it
+        if (std::filesystem::exists(checkpoint(target)))
+          return;
+        std::filesystem::remove_all(staging(target));
+        // the folder begin() made for it, if nothing else is in it
+        if (std::filesystem::is_directory(target) && std::filesystem::is_empty(target))
+          std::filesystem::remove(target);
+        return;
+      }
     if (code == exit_success || (code != exit_interrupted && !has_earlier_run(target)))
       commit(target);
     else if (code != exit_interrupted)

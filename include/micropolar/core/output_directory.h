@@ -58,7 +58,10 @@ namespace micropolar
      * The end of a run with exit code @p code: commits its output on
      * success, and on failure only if @p target holds no earlier run (which
      * is kept otherwise, and the message says where the failed run is); an
-     * interrupted run stays in the staging folder for --resume.
+     * interrupted run stays in the staging folder for --resume; an input
+     * error found after begin() (by the mesh or the setup) leaves nothing:
+     * its staging folder is removed (unless it holds a checkpoint), and @p
+     * target too if that leaves it empty.
      */
     static void finish(const std::string &target, int code);
 
