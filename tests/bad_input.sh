@@ -71,8 +71,6 @@ fast_scene fast_frictional $'subsection material\n  set law = frictional\nend'
 expect_failure fast_frictional 2 "collisional or collisional-fluctuation with scene/equations = fast"
 fast_scene fast_steady $'subsection time stepping\n  set scheme = steady\nend'
 expect_failure fast_steady 2 "the mass of a fast state comes"
-fast_scene fast_fgmres $'subsection linear solver\n  set type = fgmres\nend'
-expect_failure fast_fgmres 2 "direct with scene/equations = fast"
 fast_scene fast_bad_density $'subsection initial state\n  set density = rho_m*(1 + \nend'
 expect_failure fast_bad_density 2 "initial state/density"
 fast_scene fast_bad_slip $'subsection boundary conditions\n  set velocity = 2: free-slide\nend'

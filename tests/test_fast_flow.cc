@@ -358,3 +358,42 @@ TEST(FastFlow, DilatationIn3DIsThePlaneDilatation)
               1e-8 * std::abs(two.measure("wall_force_y_3")));
   EXPECT_LT(three.measure("max_mass_relative_change"), 1e-10);
 }
+
+// The fast regime's iterative path (linear solver/type = fgmres: the block
+// preconditioner of the velocity-spin, ln p and ln eps blocks) solves the
+// same Newton steps as the direct solver: with the fluctuation energy a
+// field and a perturbed density (all three blocks coupled), the same
+// number of Newton iterations and the same state. Budget: Newton stops at
+// 1e-10 and FGMRES at 1e-10 of the residual, so the two states agree to
+// about 1e-10 relative; 1e-8 is asserted.
+TEST(FastFlow, IterativeSolverTakesTheDirectSolversSteps)
+{
+  std::map<std::string, double> result[2];
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int           code = -1;
+      const Summary s    = run_scene("prm/fast_simple_shear_fluctuation.prm",
+                                  std::string("fast_solver_") + (k == 0 ? "direct" : "fgmres"),
+                                  {{"initial state/density", "rho_m*(1 + 0.2*cos(2*pi*y))"},
+                                      {"time stepping/end time", "0.2"},
+                                      {"linear solver/type", k == 0 ? "direct" : "fgmres"},
+                                      {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      for (const char *name : {"nonlinear_iterations",
+                               "max_density",
+                               "min_density",
+                               "mean_pressure",
+                               "wall_force_x_3",
+                               "linear_iterations"})
+        result[k][name] = s.measure(name);
+    }
+  EXPECT_EQ(result[1]["nonlinear_iterations"], result[0]["nonlinear_iterations"]);
+  for (const char *name : {"max_density", "min_density", "mean_pressure", "wall_force_x_3"})
+    EXPECT_NEAR(result[1][name], result[0][name], 1e-8 * std::abs(result[0][name])) << name;
+  // it iterates: more linear iterations than Newton iterations
+  EXPECT_GT(result[1]["linear_iterations"], result[1]["nonlinear_iterations"]);
+  std::cout << "fgmres: " << result[1]["linear_iterations"] / result[1]["nonlinear_iterations"]
+            << " linear iterations per Newton iteration" << std::endl;
+}

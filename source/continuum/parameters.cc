@@ -1347,10 +1347,6 @@ namespace micropolar
                 "steady",
                 "bdf1 or bdf2 with scene/equations = fast (the mass of a fast state comes "
                 "from its initial density: it is reached in time)");
-        require(linear_solver == LinearSolverType::direct,
-                "linear solver/type",
-                "fgmres",
-                "direct with scene/equations = fast");
         require(nonlinear_method == NonlinearMethod::newton,
                 "nonlinear solver/method",
                 "picard",

@@ -330,7 +330,7 @@ namespace micropolar
         else
           {
             block_matrix         = 0.;
-            pressure_mass_matrix = 0.;
+            preconditioner_matrix = 0.;
           }
       }
     system_rhs = 0.;
@@ -450,7 +450,7 @@ namespace micropolar
               {
                 zero_constraints.distribute_local_to_global(cell_matrix, dof_indices, block_matrix);
                 zero_constraints.distribute_local_to_global(
-                  cell_mass, dof_indices, pressure_mass_matrix);
+                  cell_mass, dof_indices, preconditioner_matrix);
               }
           }
       }
@@ -463,7 +463,7 @@ namespace micropolar
         else
           {
             block_matrix.compress(VectorOperation::add);
-            pressure_mass_matrix.compress(VectorOperation::add);
+            preconditioner_matrix.compress(VectorOperation::add);
           }
       }
   }

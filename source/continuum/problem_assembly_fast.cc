@@ -9,11 +9,19 @@
 // is the equation of the pressure, tested in its conservative form
 //   int q (c0 rho + c1 rho_n + c2 rho_n-1)/dt - int rho v . grad q = 0
 // (the boundary flux vanishes on walls with v.n = 0 and periodic faces),
-// which conserves the mass int rho exactly for q = 1. The Newton tangent
-// is the derivative of the cell residual by forward automatic
-// differentiation (Sacado through deal.II); the law's response enters
+// which conserves the mass int rho exactly for q = 1.
+//
+// Every term of the residual is a flux at the quadrature point times the
+// value or the gradient of the test function, and the fluxes depend on the
+// point's state only: the values and gradients of the fields (the point
+// state U, 15 numbers in 2D and 32 in 3D). The Newton tangent is therefore
+// the point Jacobian dF/dU, taken by forward automatic differentiation
+// (Sacado, with U as the independent variables), contracted with the shape
+// functions: K_ij = sum_q JxW S_i^T (dF/dU) S_j. The law's response enters
 // through its value and partial derivatives, so the derivatives are the
-// law's own.
+// law's own; differentiating at the point instead of the cell makes the
+// cost of the tangent grow as n^2 instead of n^3 in the n unknowns of a
+// cell.
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/differentiation/ad.h>
 #include <deal.II/fe/fe_values.h>
@@ -31,22 +39,84 @@ namespace micropolar
 {
   namespace
   {
-    using ADHelper =
-      Differentiation::AD::ResidualLinearization<Differentiation::AD::NumberTypes::sacado_dfad,
-                                                 double>;
-    using ADNumber = typename ADHelper::ad_type;
+    /**
+     * Where each field's value and gradient sit in the point state U: one
+     * block of 1 + dim entries (value, then the gradient) per velocity
+     * component, per spin row (the z row only in 2D), for ln p and for
+     * ln eps.
+     */
+    template <int dim>
+    struct PointLayout
+    {
+      static constexpr unsigned int width       = 1 + dim;
+      static constexpr unsigned int n_spin_rows = dim == 2 ? 1 : 3;
+      static constexpr unsigned int pressure    = dim + n_spin_rows;
+      static constexpr unsigned int energy      = pressure + 1;
+      static constexpr unsigned int n_blocks    = energy + 1;
+      static constexpr unsigned int size        = n_blocks * width;
+      /// the spin row of the 3D form of block b
+      static constexpr unsigned int spin_row(const unsigned int b)
+      {
+        return dim == 2 ? 2 : b - dim;
+      }
+    };
+
+    template <int dim>
+    using PointNumber = Sacado::Fad::SFad<double, PointLayout<dim>::size>;
 
     inline double value_of(const double x)
     {
       return x;
     }
-    inline double value_of(const ADNumber &x)
+    template <int n>
+    inline double value_of(const Sacado::Fad::SFad<double, n> &x)
     {
       return x.val();
     }
 
-    /// The fields at one quadrature point from the cell's dof values
-    /// (Number: double for the history, ADNumber for the iterate).
+    /**
+     * The dissipation features as a linear map of the point state: the
+     * nonzero entries (column of U, weight) of each feature k, built once
+     * from dissipation_features() of unit velocity gradients, spins and
+     * spin gradients.
+     */
+    template <int dim>
+    struct FeatureMap
+    {
+      std::array<std::vector<std::pair<unsigned int, double>>, 22> entries;
+
+      FeatureMap(const double a, const double coupling, const bool micropolar)
+      {
+        using L = PointLayout<dim>;
+        for (unsigned int b = 0; b < L::pressure; ++b)
+          {
+            if (b >= dim && !micropolar)
+              continue;
+            for (unsigned int k = 0; k < L::width; ++k)
+              {
+                Tensor<2, 3> velocity_gradient, spin_gradient;
+                Tensor<1, 3> spin;
+                if (b < dim)
+                  {
+                    if (k == 0)
+                      continue; // the velocity itself does no work
+                    velocity_gradient[b][k - 1] = 1.;
+                  }
+                else if (k == 0)
+                  spin[L::spin_row(b)] = 1.;
+                else
+                  spin_gradient[L::spin_row(b)][k - 1] = 1.;
+                const DissipationFeatures f = dissipation_features(
+                  a, rate_measures(velocity_gradient, spin, spin_gradient), coupling);
+                for (unsigned int i = 0; i < f.size(); ++i)
+                  if (f[i] != 0.)
+                    entries[i].emplace_back(b * L::width + k, f[i]);
+              }
+          }
+      }
+    };
+
+    /// The fields and the law's response at one quadrature point.
     template <int dim, typename Number>
     struct FastPoint
     {
@@ -54,10 +124,8 @@ namespace micropolar
       Tensor<2, dim, Number> grad_v;
       Tensor<1, 3, Number>   w;
       Tensor<2, 3, Number>   grad_w;
-      Number                 log_p   = 0.; ///< the unknown: ln p
-      Number                 p       = 0.;
-      Number                 log_eps = 0.; ///< the unknown of the fluctuation energy: ln eps
-      Number                 eps     = 0.;
+      Number                 p   = 0.;
+      Number                 eps = 0.; ///< fluctuation energy (from its unknown ln eps)
       Tensor<1, dim, Number> grad_log_eps;
       std::array<Number, 22> features{};
       Number                 omega_hat_squared = 0.;
@@ -65,67 +133,44 @@ namespace micropolar
       Number                 chi               = 0.;
     };
 
-    /// What each shape function is at one quadrature point.
-    struct ShapeAtPoint
-    {
-      int                 role = 0; // 0 velocity, 1 spin, 2 pressure, 3 fluctuation energy
-      unsigned int        row  = 0; // its row in the 3D form of its field
-      DissipationFeatures features{};
-    };
-
     /**
-     * The state at a point from the local dof values @p u: fields, the
-     * dissipation features (linear in the fields), omega_hat^2, the density
-     * of the law at the pressure and chi, each carried with its derivatives
-     * when Number is an AD type: a response r(x) of the law with partials
-     * r_k enters as r + sum_k r_k (x_k - value(x_k)).
+     * The state at a point from the point state U: fields, the dissipation
+     * features, omega_hat^2, the density of the law at the pressure and
+     * chi, each carried with its derivatives when Number is an AD type: a
+     * response r(x) of the law with partials r_k enters as
+     * r + sum_k r_k (x_k - value(x_k)).
      */
     template <int dim, typename Number>
-    FastPoint<dim, Number> fast_point(const FEValues<dim>             &fe_values,
-                                      const unsigned int               q,
-                                      const std::vector<ShapeAtPoint> &shapes,
-                                      const std::vector<Number>       &u,
-                                      const ConstitutiveLaw           &law,
-                                      const double                     a,
-                                      bool                            &admissible)
+    FastPoint<dim, Number> fast_point(const std::array<Number, PointLayout<dim>::size> &U,
+                                      const FeatureMap<dim>                            &map,
+                                      const ConstitutiveLaw                            &law,
+                                      const double                                      a,
+                                      bool                                             &admissible)
     {
+      using L = PointLayout<dim>;
       FastPoint<dim, Number> s;
-      for (unsigned int j = 0; j < u.size(); ++j)
+      for (unsigned int d = 0; d < dim; ++d)
         {
-          const ShapeAtPoint  &shape = shapes[j];
-          const double         N     = fe_values.shape_value(j, q);
-          const Tensor<1, dim> dN    = fe_values.shape_grad(j, q);
-          if (shape.role == 2)
-            {
-              s.log_p += u[j] * N;
-              continue;
-            }
-          if (shape.role == 3)
-            {
-              s.log_eps += u[j] * N;
-              for (unsigned int e = 0; e < dim; ++e)
-                s.grad_log_eps[e] += u[j] * dN[e];
-              continue;
-            }
-          for (unsigned int k = shape.role == 0 ? 0 : 6; k < (shape.role == 0 ? 9 : 22); ++k)
-            s.features[k] += u[j] * shape.features[k];
-          if (shape.role == 0)
-            {
-              s.v[shape.row] += u[j] * N;
-              for (unsigned int e = 0; e < dim; ++e)
-                s.grad_v[shape.row][e] += u[j] * dN[e];
-            }
-          else
-            {
-              s.w[shape.row] += u[j] * N;
-              for (unsigned int e = 0; e < dim; ++e)
-                s.grad_w[shape.row][e] += u[j] * dN[e];
-            }
+          s.v[d] = U[d * L::width];
+          for (unsigned int e = 0; e < dim; ++e)
+            s.grad_v[d][e] = U[d * L::width + 1 + e];
         }
+      for (unsigned int b = dim; b < L::pressure; ++b)
+        {
+          s.w[L::spin_row(b)] = U[b * L::width];
+          for (unsigned int e = 0; e < dim; ++e)
+            s.grad_w[L::spin_row(b)][e] = U[b * L::width + 1 + e];
+        }
+      for (unsigned int e = 0; e < dim; ++e)
+        s.grad_log_eps[e] = U[L::energy * L::width + 1 + e];
+      for (unsigned int k = 0; k < 22; ++k)
+        for (const auto &[column, weight] : map.entries[k])
+          s.features[k] += weight * U[column];
+
       using std::exp;
-      s.p = exp(s.log_p);
+      s.p = exp(U[L::pressure * L::width]);
       if (law.has_fluctuation_energy())
-        s.eps = exp(s.log_eps);
+        s.eps = exp(U[L::energy * L::width]);
       for (unsigned int k = 0; k < 21; ++k)
         s.omega_hat_squared += s.features[k] * s.features[k];
       s.omega_hat_squared -= s.features[21] * s.features[21];
@@ -151,6 +196,105 @@ namespace micropolar
               response.d_chi_d_fluctuation_energy * d_energy;
       return s;
     }
+
+    /// What the fluxes at a point need besides the states.
+    struct FluxConstants
+    {
+      std::array<double, 3> bdf{};
+      double                inv_dt             = 0.;
+      double                spin_inertia       = 0.; ///< 2/5 a^2, per unit mass
+      bool                  convective         = false;
+      bool                  micropolar         = false;
+      bool                  with_energy        = false;
+      double                conductivity       = 0.;
+      double                relaxation         = 0.;
+      double                equilibrium_factor = 0.; ///< eps_eq / omega_hat^2
+    };
+
+    /**
+     * The fluxes F conjugate to the point state: the residual of a shape
+     * function whose point state is S is sum_m F_m S_m.
+     *  - velocity value: rho (Dv/Dt - b); velocity gradient: chi times the
+     *    dissipation form's derivative minus p I;
+     *  - spin value: 2/5 a^2 rho Dw/Dt - rho l plus its dissipation part;
+     *    spin gradient: the couple stress (the dissipation part);
+     *  - ln p value: d rho/dt; ln p gradient: -rho v (the mass flux);
+     *  - ln eps value: rho D eps/Dt + p div v + rho lambda (eps - eps_eq);
+     *    ln eps gradient: the conductive flux kappa grad eps.
+     */
+    template <int dim, typename Number>
+    std::array<Number, PointLayout<dim>::size> point_fluxes(const FastPoint<dim, Number> &s,
+                                                            const FastPoint<dim, double> &s1,
+                                                            const FastPoint<dim, double> &s2,
+                                                            const Tensor<1, dim>         &b,
+                                                            const Tensor<1, 3>           &l,
+                                                            const FeatureMap<dim>        &map,
+                                                            const FluxConstants          &k)
+    {
+      using L = PointLayout<dim>;
+      std::array<Number, L::size> F;
+      for (auto &f : F)
+        f = 0.;
+      // chi times the derivative of omega_hat^2 / 2 by each entry of U
+      for (unsigned int i = 0; i < 22; ++i)
+        {
+          const Number chi_f = (i == 21 ? -1. : 1.) * s.chi * s.features[i];
+          for (const auto &[column, weight] : map.entries[i])
+            F[column] += weight * chi_f;
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          Number momentum =
+            (k.bdf[0] * s.v[d] + k.bdf[1] * s1.v[d] + k.bdf[2] * s2.v[d]) * k.inv_dt - b[d];
+          if (k.convective)
+            for (unsigned int e = 0; e < dim; ++e)
+              momentum += s.grad_v[d][e] * s.v[e];
+          F[d * L::width] += s.density * momentum;
+          F[d * L::width + 1 + d] -= s.p;
+        }
+      if (k.micropolar)
+        for (unsigned int block = dim; block < L::pressure; ++block)
+          {
+            const unsigned int r       = L::spin_row(block);
+            Number             angular = k.spin_inertia *
+                               (k.bdf[0] * s.w[r] + k.bdf[1] * s1.w[r] + k.bdf[2] * s2.w[r]) *
+                               k.inv_dt -
+                             l[r];
+            if (k.convective)
+              for (unsigned int e = 0; e < dim; ++e)
+                angular += k.spin_inertia * s.grad_w[r][e] * s.v[e];
+            F[block * L::width] += s.density * angular;
+          }
+      F[L::pressure * L::width] =
+        (k.bdf[0] * s.density + k.bdf[1] * s1.density + k.bdf[2] * s2.density) * k.inv_dt;
+      for (unsigned int e = 0; e < dim; ++e)
+        F[L::pressure * L::width + 1 + e] = -s.density * s.v[e];
+      if (k.with_energy)
+        {
+          Number divergence = 0., advection = 0.;
+          for (unsigned int e = 0; e < dim; ++e)
+            {
+              divergence += s.grad_v[e][e];
+              advection += s.v[e] * s.grad_log_eps[e];
+            }
+          F[L::energy * L::width] =
+            s.density * ((k.bdf[0] * s.eps + k.bdf[1] * s1.eps + k.bdf[2] * s2.eps) * k.inv_dt +
+                         s.eps * advection +
+                         k.relaxation * (s.eps - k.equilibrium_factor * s.omega_hat_squared)) +
+            s.p * divergence;
+          for (unsigned int e = 0; e < dim; ++e)
+            F[L::energy * L::width + 1 + e] = k.conductivity * s.eps * s.grad_log_eps[e];
+        }
+      return F;
+    }
+
+    /// The point state of a shape function: its block and its value and gradient.
+    template <int dim>
+    struct ShapeAtPoint
+    {
+      unsigned int                                block = 0;
+      std::array<double, PointLayout<dim>::width> state{};
+    };
   } // namespace
 
   template <int dim>
@@ -161,8 +305,18 @@ namespace micropolar
                                              const std::array<double, 3>              &bdf)
   {
     TimerOutput::Scope scope(timer, "assembly");
+    using L           = PointLayout<dim>;
+    const bool direct = prm.linear_solver == LinearSolverType::direct;
     if (with_matrix)
-      monolithic_matrix = 0.;
+      {
+        if (direct)
+          monolithic_matrix = 0.;
+        else
+          {
+            block_matrix          = 0.;
+            preconditioner_matrix = 0.;
+          }
+      }
     system_rhs = 0.;
     non_finite_location.clear();
 
@@ -171,51 +325,63 @@ namespace micropolar
                             quadrature,
                             update_values | update_gradients | update_quadrature_points |
                               update_JxW_values);
-    const unsigned int n            = fe->n_dofs_per_cell();
-    const unsigned int n_q          = quadrature.size();
-    const bool         micropolar   = n_spin > 0;
-    const double       a            = prm.grain_radius;
-    const double       coupling     = micropolar ? prm.rotational_coupling : 0.;
-    const double       inv_dt       = 1. / dt;
-    const double       inertia      = 0.4 * a * a; // spin inertia per unit mass
-    const unsigned int velocity     = layout.first_component(FieldKind::velocity);
-    const bool         with_energy  = layout.has(FieldKind::fluctuation_energy);
-    const double       conductivity = prm.conductivity, relaxation = prm.relaxation_rate;
+    const unsigned int n               = fe->n_dofs_per_cell();
+    const unsigned int n_q             = quadrature.size();
+    const bool         micropolar      = n_spin > 0;
+    const double       a               = prm.grain_radius;
+    const double       coupling        = micropolar ? prm.rotational_coupling : 0.;
+    const unsigned int velocity        = layout.first_component(FieldKind::velocity);
+    const double       velocity_degree = layout.field(FieldKind::velocity).degree;
+
+    FluxConstants k;
+    k.bdf          = bdf;
+    k.inv_dt       = 1. / dt;
+    k.spin_inertia = 0.4 * a * a;
+    k.convective   = prm.convective_inertia;
+    k.micropolar   = micropolar;
+    k.with_energy  = layout.has(FieldKind::fluctuation_energy);
+    k.conductivity = prm.conductivity;
+    k.relaxation   = prm.relaxation_rate;
     // eps_eq = T_e a^2 omega_hat^2 / 5 is linear in omega_hat^2
-    double equilibrium_factor = 0.;
-    if (with_energy)
+    if (k.with_energy)
       {
         LawState unit;
         unit.omega_hat_squared = 1.;
         unit.grain_radius      = a;
-        equilibrium_factor     = prm.law->equilibrium_fluctuation_energy(unit);
+        k.equilibrium_factor   = prm.law->equilibrium_fluctuation_energy(unit);
       }
+    const FeatureMap<dim> map(a, coupling, micropolar);
 
     body_force->set_time(time);
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
-    // the role and row of every shape function (the 2D spin is the z row)
-    std::vector<ShapeAtPoint> shape_role(n);
+    // the block of every shape function in the point state
+    std::vector<unsigned int> shape_block(n), velocity_row(n, numbers::invalid_unsigned_int);
     for (unsigned int i = 0; i < n; ++i)
       {
         const unsigned int c = fe->system_to_component_index(i).first;
         const FieldKind    f = layout.kind_of_component(c);
-        shape_role[i].role   = f == FieldKind::velocity   ? 0
-                               : f == FieldKind::spin     ? 1
-                               : f == FieldKind::pressure ? 2
-                                                          : 3;
-        shape_role[i].row    = f == FieldKind::velocity ? c - velocity
-                               : f == FieldKind::spin   ? (dim == 2 ? 2 : c - spin_component)
-                                                        : 0;
+        shape_block[i]       = f == FieldKind::velocity   ? c - velocity
+                               : f == FieldKind::spin     ? dim + (c - spin_component)
+                               : f == FieldKind::pressure ? L::pressure
+                                                          : L::energy;
+        if (f == FieldKind::velocity)
+          velocity_row[i] = c - velocity;
       }
-    std::vector<std::vector<ShapeAtPoint>> shapes(n_q, shape_role);
+    std::vector<ShapeAtPoint<dim>> shapes(n);
+    for (unsigned int i = 0; i < n; ++i)
+      shapes[i].block = shape_block[i];
 
     std::vector<types::global_dof_index> dofs(n);
     Vector<double>                       local(n), local_old(n), local_older(n), cell_rhs(n);
     std::map<types::boundary_id, Tensor<1, dim>> forces;
     for (const auto &[id, wall_dofs] : wall_velocity_dofs)
       forces[id] = Tensor<1, dim>();
-    FullMatrix<double> cell_matrix(n, n);
+    FullMatrix<double> cell_matrix(n, n), cell_mass(n, n);
+    // the point Jacobian and its product with one shape function
+    std::vector<std::array<double, L::size>> jacobian(L::size);
+    std::array<double, L::size>              column;
+    std::vector<std::array<double, 22>>      shape_features(n);
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
@@ -230,131 +396,132 @@ namespace micropolar
             local_older[j] = older_solution(dofs[j]);
           }
         body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
-        // the dissipation features of every shape function at every point
-        for (unsigned int q = 0; q < n_q; ++q)
-          for (unsigned int i = 0; i < n; ++i)
-            {
-              ShapeAtPoint &shape = shapes[q][i];
-              if (shape.role >= 2)
-                continue;
-              Tensor<2, 3>         gradient;
-              Tensor<1, 3>         value;
-              const Tensor<1, dim> dN = fe_values.shape_grad(i, q);
-              for (unsigned int e = 0; e < dim; ++e)
-                gradient[shape.row][e] = dN[e];
-              if (shape.role == 0)
-                shape.features =
-                  dissipation_features(a, rate_measures(gradient, value, Tensor<2, 3>()), coupling);
-              else
-                {
-                  value[shape.row] = fe_values.shape_value(i, q);
-                  shape.features   = dissipation_features(
-                    a, rate_measures(Tensor<2, 3>(), value, gradient), coupling);
-                }
-            }
-
-        ADHelper ad(n, n);
-        ad.register_dof_values(std::vector<double>(local.begin(), local.end()));
-        const std::vector<ADNumber> &u = ad.get_sensitive_dof_values();
-        std::vector<ADNumber>        residual(n, ADNumber(0.));
-        const std::vector<double>    u_old(local_old.begin(), local_old.end());
-        const std::vector<double>    u_older(local_older.begin(), local_older.end());
-        bool                         admissible = true;
+        const double cell_size = cell->minimum_vertex_distance() / velocity_degree;
+        cell_rhs               = 0.;
+        cell_matrix            = 0.;
+        cell_mass              = 0.;
+        bool admissible        = true;
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
-            const double JxW = fe_values.JxW(q);
-            const auto   s =
-              fast_point<dim, ADNumber>(fe_values, q, shapes[q], u, *prm.law, a, admissible);
-            const auto s1 =
-              fast_point<dim, double>(fe_values, q, shapes[q], u_old, *prm.law, a, admissible);
-            const auto s2 =
-              fast_point<dim, double>(fe_values, q, shapes[q], u_older, *prm.law, a, admissible);
+            const double                JxW = fe_values.JxW(q);
+            std::array<double, L::size> U{}, U_old{}, U_older{};
+            for (unsigned int j = 0; j < n; ++j)
+              {
+                ShapeAtPoint<dim> &shape = shapes[j];
+                shape.state[0]           = fe_values.shape_value(j, q);
+                const Tensor<1, dim> dN  = fe_values.shape_grad(j, q);
+                for (unsigned int e = 0; e < dim; ++e)
+                  shape.state[1 + e] = dN[e];
+                const unsigned int first = shape.block * L::width;
+                for (unsigned int m = 0; m < L::width; ++m)
+                  {
+                    U[first + m] += local[j] * shape.state[m];
+                    U_old[first + m] += local_old[j] * shape.state[m];
+                    U_older[first + m] += local_older[j] * shape.state[m];
+                  }
+              }
+            std::array<PointNumber<dim>, L::size> U_ad;
+            for (unsigned int m = 0; m < L::size; ++m)
+              U_ad[m] = PointNumber<dim>(L::size, m, U[m]);
+            const auto s  = fast_point<dim>(U_ad, map, *prm.law, a, admissible);
+            const auto s1 = fast_point<dim>(U_old, map, *prm.law, a, admissible);
+            const auto s2 = fast_point<dim>(U_older, map, *prm.law, a, admissible);
 
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
             internal::loads_at<dim, ExactSolution<dim>>(
               nullptr, fe_values.quadrature_point(q), load_values[q], layout, b, l);
-
-            // rho (Dv/Dt - b) and 2/5 a^2 rho Dw/Dt - rho l
-            Tensor<1, dim, ADNumber> momentum;
-            Tensor<1, 3, ADNumber>   angular;
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                momentum[d] =
-                  (bdf[0] * s.v[d] + bdf[1] * s1.v[d] + bdf[2] * s2.v[d]) * inv_dt - b[d];
-                if (prm.convective_inertia)
-                  for (unsigned int e = 0; e < dim; ++e)
-                    momentum[d] += s.grad_v[d][e] * s.v[e];
-                momentum[d] *= s.density;
-              }
-            if (micropolar)
-              for (unsigned int d = 0; d < 3; ++d)
-                {
-                  angular[d] =
-                    inertia * (bdf[0] * s.w[d] + bdf[1] * s1.w[d] + bdf[2] * s2.w[d]) * inv_dt -
-                    l[d];
-                  if (prm.convective_inertia)
-                    for (unsigned int e = 0; e < dim; ++e)
-                      angular[d] += inertia * s.grad_w[d][e] * s.v[e];
-                  angular[d] *= s.density;
-                }
-            const ADNumber density_rate =
-              (bdf[0] * s.density + bdf[1] * s1.density + bdf[2] * s2.density) * inv_dt;
-            // the fluctuation-energy balance (model.md section 3) at this point:
-            // rho D eps/Dt + p div v + rho lambda (eps - eps_eq) and the
-            // conductive flux kappa grad eps = kappa eps grad ln eps
-            ADNumber                 energy_source = 0.;
-            Tensor<1, dim, ADNumber> energy_flux;
-            if (with_energy)
-              {
-                ADNumber divergence = 0., advection = 0.;
-                for (unsigned int e = 0; e < dim; ++e)
-                  {
-                    divergence += s.grad_v[e][e];
-                    advection += s.v[e] * s.grad_log_eps[e];
-                  }
-                energy_source =
-                  s.density * ((bdf[0] * s.eps + bdf[1] * s1.eps + bdf[2] * s2.eps) * inv_dt +
-                               s.eps * advection +
-                               relaxation * (s.eps - equilibrium_factor * s.omega_hat_squared)) +
-                  s.p * divergence;
-                for (unsigned int e = 0; e < dim; ++e)
-                  energy_flux[e] = conductivity * s.eps * s.grad_log_eps[e];
-              }
+            const auto F = point_fluxes<dim>(s, s1, s2, b, l, map, k);
 
             for (unsigned int i = 0; i < n; ++i)
               {
-                const ShapeAtPoint  &shape = shapes[q][i];
-                const double         N     = fe_values.shape_value(i, q);
-                const Tensor<1, dim> dN    = fe_values.shape_grad(i, q);
-                if (shape.role == 3)
+                const unsigned int first = shapes[i].block * L::width;
+                double             value = 0.;
+                for (unsigned int m = 0; m < L::width; ++m)
+                  value += F[first + m].val() * shapes[i].state[m];
+                cell_rhs(i) += value * JxW;
+              }
+            if (!with_matrix)
+              continue;
+            for (unsigned int m = 0; m < L::size; ++m)
+              for (unsigned int c = 0; c < L::size; ++c)
+                jacobian[m][c] = F[m].fastAccessDx(c);
+            for (unsigned int j = 0; j < n; ++j)
+              {
+                const unsigned int first = shapes[j].block * L::width;
+                for (unsigned int m = 0; m < L::size; ++m)
                   {
-                    ADNumber conduction = 0.;
-                    for (unsigned int e = 0; e < dim; ++e)
-                      conduction += energy_flux[e] * dN[e];
-                    residual[i] += (energy_source * N + conduction) * JxW;
-                    continue;
+                    double sum = 0.;
+                    for (unsigned int c = 0; c < L::width; ++c)
+                      sum += jacobian[m][first + c] * shapes[j].state[c];
+                    column[m] = sum * JxW;
                   }
-                if (shape.role == 2)
+                for (unsigned int i = 0; i < n; ++i)
                   {
-                    ADNumber flux = 0.;
-                    for (unsigned int e = 0; e < dim; ++e)
-                      flux += s.v[e] * dN[e];
-                    residual[i] += (density_rate * N - s.density * flux) * JxW;
-                    continue;
+                    const unsigned int row_first = shapes[i].block * L::width;
+                    double             value     = 0.;
+                    for (unsigned int c = 0; c < L::width; ++c)
+                      value += shapes[i].state[c] * column[row_first + c];
+                    cell_matrix(i, j) += value;
                   }
-                // chi times the dissipation form of the state with the shape function
-                ADNumber form = 0.;
-                for (unsigned int k = shape.role == 0 ? 0 : 6; k < (shape.role == 0 ? 9 : 21); ++k)
-                  form += s.features[k] * shape.features[k];
-                if (shape.role == 1)
-                  form -= s.features[21] * shape.features[21];
-                if (shape.role == 0)
-                  residual[i] +=
-                    (momentum[shape.row] * N + s.chi * form - s.p * dN[shape.row]) * JxW;
-                else
-                  residual[i] += (angular[shape.row] * N + s.chi * form) * JxW;
+              }
+            if (!direct)
+              {
+                // the Schur complement of the pressure, C - B' A^-1 B^T: its
+                // own block C (assembled below: the storage c0/dt d rho/d ln p
+                // and the advection of the density) plus rho p / eta times
+                // the mass matrix, with eta the dissipation (chi/5, as in
+                // the slow regime) or, where it is small, the inertia on the
+                // scale of the cell (Cahouet-Chabard) limiting A^-1
+                const double viscosity = std::max(
+                  0.2 * s.chi.val() + s.density.val() * bdf[0] * k.inv_dt * cell_size * cell_size,
+                  std::numeric_limits<double>::min());
+                const double weight = s.density.val() * s.p.val() / viscosity * JxW;
+                for (unsigned int i = 0; i < n; ++i)
+                  if (shapes[i].block == L::pressure)
+                    for (unsigned int j = 0; j < n; ++j)
+                      if (shapes[j].block == L::pressure)
+                        cell_mass(i, j) += weight * shapes[i].state[0] * shapes[j].state[0];
+                // the Picard form of the velocity-spin block, for its AMG:
+                // the inertia and chi times the dissipation form, with the
+                // law's response frozen (symmetric, positive definite; the
+                // Newton terms of chi and rho are not)
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    std::array<double, 22> &f = shape_features[i];
+                    f.fill(0.);
+                    if (shapes[i].block >= L::pressure)
+                      continue;
+                    const unsigned int first = shapes[i].block * L::width;
+                    for (unsigned int c = 0; c < 22; ++c)
+                      for (const auto &[column, weight] : map.entries[c])
+                        if (column >= first && column < first + L::width)
+                          f[c] += weight * shapes[i].state[column - first];
+                  }
+                const double chi  = s.chi.val() * JxW;
+                const double mass = s.density.val() * bdf[0] * k.inv_dt * JxW;
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    const unsigned int block = shapes[i].block;
+                    if (block >= L::pressure)
+                      continue;
+                    const std::array<double, 22> &fi = shape_features[i];
+                    const double inertia             = mass * (block < dim ? 1. : k.spin_inertia);
+                    for (unsigned int j = 0; j < n; ++j)
+                      {
+                        if (shapes[j].block >= L::pressure)
+                          continue;
+                        const std::array<double, 22> &fj   = shape_features[j];
+                        double                        form = -fi[21] * fj[21];
+                        for (unsigned int c = 0; c < 21; ++c)
+                          form += fi[c] * fj[c];
+                        double value = chi * form;
+                        if (shapes[j].block == block)
+                          value += inertia * shapes[i].state[0] * shapes[j].state[0];
+                        cell_mass(i, j) += value;
+                      }
+                  }
               }
           }
         if (!admissible && non_finite_location.empty())
@@ -364,8 +531,12 @@ namespace micropolar
                   << "): a pressure below zero or a density at or beyond close packing";
             non_finite_location = where.str();
           }
-        ad.register_residual_vector(residual);
-        ad.compute_residual(cell_rhs);
+        if (with_matrix && !direct)
+          for (unsigned int i = 0; i < n; ++i)
+            if (shape_block[i] == L::pressure)
+              for (unsigned int j = 0; j < n; ++j)
+                if (shape_block[j] == L::pressure)
+                  cell_mass(i, j) += cell_matrix(i, j);
         // the reaction on the walls: the residual of a constrained velocity
         // unknown is what the wall's traction must balance, and the wall's
         // shape functions sum to one on it, so the sum of these residuals
@@ -373,21 +544,34 @@ namespace micropolar
         if (cell->at_boundary())
           for (auto &[id, wall_dofs] : wall_velocity_dofs)
             for (unsigned int i = 0; i < n; ++i)
-              if (shape_role[i].role == 0 && wall_dofs.is_element(dofs[i]))
-                forces[id][shape_role[i].row] += cell_rhs[i];
+              if (velocity_row[i] != numbers::invalid_unsigned_int && wall_dofs.is_element(dofs[i]))
+                forces[id][velocity_row[i]] += cell_rhs[i];
         cell_rhs *= -1.;
         if (!admissible)
           cell_rhs = std::numeric_limits<double>::quiet_NaN();
         zero_constraints.distribute_local_to_global(cell_rhs, dofs, system_rhs);
         if (with_matrix)
           {
-            ad.compute_linearization(cell_matrix);
-            zero_constraints.distribute_local_to_global(cell_matrix, dofs, monolithic_matrix);
+            if (direct)
+              zero_constraints.distribute_local_to_global(cell_matrix, dofs, monolithic_matrix);
+            else
+              {
+                zero_constraints.distribute_local_to_global(cell_matrix, dofs, block_matrix);
+                zero_constraints.distribute_local_to_global(cell_mass, dofs, preconditioner_matrix);
+              }
           }
       }
     system_rhs.compress(VectorOperation::add);
     if (with_matrix)
-      monolithic_matrix.compress(VectorOperation::add);
+      {
+        if (direct)
+          monolithic_matrix.compress(VectorOperation::add);
+        else
+          {
+            block_matrix.compress(VectorOperation::add);
+            preconditioner_matrix.compress(VectorOperation::add);
+          }
+      }
     for (auto &[id, force] : forces)
       wall_forces[id] = Utilities::MPI::sum(force, mpi_communicator);
   }

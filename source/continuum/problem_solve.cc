@@ -76,6 +76,61 @@ namespace micropolar
     };
 
     /**
+     * Block upper-triangular preconditioner of the fast regime's system
+     * [A B^T E^T; B' C G^T; E' G' D] (velocity-spin, ln p, ln eps): the
+     * balance of ln eps by one ILU sweep of D, the pressure by its Schur
+     * complement S = C - B' A^-1 B^T, approximated by C plus a weighted
+     * mass matrix (rho p/eta, positive) and applied by one ILU sweep, and
+     * the velocity-spin block by one AMG cycle on the residual the other
+     * two leave. Used inside FGMRES.
+     */
+    class FastBlockPreconditioner : public Subscriptor
+    {
+    public:
+      FastBlockPreconditioner(const TrilinosWrappers::BlockSparseMatrix &system,
+                              const TrilinosWrappers::PreconditionAMG   &velocity_amg,
+                              const TrilinosWrappers::PreconditionILU   &schur_ilu,
+                              const TrilinosWrappers::PreconditionILU   *energy_ilu)
+          : system(system)
+          , velocity_amg(velocity_amg)
+          , schur_ilu(schur_ilu)
+          , energy_ilu(energy_ilu)
+      {
+      }
+
+      void vmult(TrilinosWrappers::MPI::BlockVector       &dst,
+                 const TrilinosWrappers::MPI::BlockVector &src) const
+      {
+        const bool with_energy = energy_ilu != nullptr;
+        if (with_energy)
+          energy_ilu->vmult(dst.block(2), src.block(2));
+        TrilinosWrappers::MPI::Vector pressure_rhs(src.block(1));
+        if (with_energy)
+          {
+            TrilinosWrappers::MPI::Vector coupled(src.block(1));
+            system.block(1, 2).vmult(coupled, dst.block(2));
+            pressure_rhs -= coupled;
+          }
+        schur_ilu.vmult(dst.block(1), pressure_rhs);
+        TrilinosWrappers::MPI::Vector rhs(src.block(0)), coupled(src.block(0));
+        system.block(0, 1).vmult(coupled, dst.block(1));
+        rhs -= coupled;
+        if (with_energy)
+          {
+            system.block(0, 2).vmult(coupled, dst.block(2));
+            rhs -= coupled;
+          }
+        velocity_amg.vmult(dst.block(0), rhs);
+      }
+
+    private:
+      const TrilinosWrappers::BlockSparseMatrix &system;
+      const TrilinosWrappers::PreconditionAMG   &velocity_amg;
+      const TrilinosWrappers::PreconditionILU   &schur_ilu;
+      const TrilinosWrappers::PreconditionILU   *energy_ilu;
+    };
+
+    /**
      * Copies the owned entries between the block vector of the iterative
      * path and the monolithic vector of the direct solver (same global
      * numbering).
@@ -108,8 +163,12 @@ namespace micropolar
       }
     else
       {
+        // the constant modes of the velocity-spin block, the one AMG sees
+        ComponentMask first_block = layout.mask(FieldKind::velocity);
+        if (layout.has(FieldKind::spin))
+          first_block = first_block | layout.mask(FieldKind::spin);
         std::vector<std::vector<bool>> constant_modes;
-        DoFTools::extract_constant_modes(dof_handler, layout.non_multiplier_mask(), constant_modes);
+        DoFTools::extract_constant_modes(dof_handler, first_block, constant_modes);
         const unsigned int n_local = owned_partitioning[0].n_elements();
         for (auto &mode : constant_modes)
           mode.resize(n_local);
@@ -121,20 +180,42 @@ namespace micropolar
         amg_data.aggregation_threshold = 0.02;
         amg_data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
         amg_data.constant_modes = constant_modes;
+        // the fast regime's AMG sees the Picard form of the block (the
+        // law's response frozen): the Newton terms of the law, whose stress
+        // at fixed pressure does not grow with the rate, made AMG on the
+        // block itself 5 times slower (1725 against 362 FGMRES iterations in
+        // the first step of benchmarks/fast_flow/couette_2d.prm on 16 x 16
+        // cells)
         TrilinosWrappers::PreconditionAMG velocity_amg;
-        velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
-        TrilinosWrappers::PreconditionJacobi mass_jacobi;
-        mass_jacobi.initialize(pressure_mass_matrix.block(1, 1));
-
-        const BlockSchurPreconditioner preconditioner(
-          block_matrix, pressure_mass_matrix.block(1, 1), velocity_amg, mass_jacobi);
+        velocity_amg.initialize(prm.equations == Equations::fast_flow
+                                  ? preconditioner_matrix.block(0, 0)
+                                  : block_matrix.block(0, 0),
+                                amg_data);
         SolverControl control(
           prm.max_linear_iterations, prm.linear_tolerance * system_rhs.l2_norm(), false, false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
           control,
           SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(prm.krylov_restart));
         newton_update = 0.;
-        solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+        if (prm.equations == Equations::fast_flow)
+          {
+            TrilinosWrappers::PreconditionILU energy_ilu, schur_ilu;
+            schur_ilu.initialize(preconditioner_matrix.block(1, 1));
+            const bool with_energy = layout.has(FieldKind::fluctuation_energy);
+            if (with_energy)
+              energy_ilu.initialize(block_matrix.block(2, 2));
+            const FastBlockPreconditioner preconditioner(
+              block_matrix, velocity_amg, schur_ilu, with_energy ? &energy_ilu : nullptr);
+            solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+          }
+        else
+          {
+            TrilinosWrappers::PreconditionJacobi mass_jacobi;
+            mass_jacobi.initialize(preconditioner_matrix.block(1, 1));
+            const BlockSchurPreconditioner preconditioner(
+              block_matrix, preconditioner_matrix.block(1, 1), velocity_amg, mass_jacobi);
+            solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+          }
         iterations = control.last_step();
       }
     zero_constraints.distribute(newton_update);

@@ -243,9 +243,12 @@ namespace micropolar
 
     AffineConstraints<double> zero_constraints, boundary_value_constraints;
 
-    TrilinosWrappers::BlockSparseMatrix block_matrix;         // fgmres
-    TrilinosWrappers::SparseMatrix      monolithic_matrix;    // direct
-    TrilinosWrappers::BlockSparseMatrix pressure_mass_matrix; // Schur approximation
+    TrilinosWrappers::BlockSparseMatrix block_matrix;      // fgmres
+    TrilinosWrappers::SparseMatrix      monolithic_matrix; // direct
+    /// what the iterative solver's preconditioner approximates blocks by: the
+    /// pressure Schur complement and, in the fast regime, the Picard form of
+    /// the velocity-spin block (symmetric, for its AMG)
+    TrilinosWrappers::BlockSparseMatrix preconditioner_matrix;
 
     TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
     TrilinosWrappers::MPI::BlockVector system_rhs, newton_update;
