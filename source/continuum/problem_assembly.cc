@@ -329,7 +329,7 @@ namespace micropolar
           monolithic_matrix = 0.;
         else
           {
-            block_matrix         = 0.;
+            block_matrix          = 0.;
             preconditioner_matrix = 0.;
           }
       }

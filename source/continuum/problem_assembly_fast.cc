@@ -381,7 +381,6 @@ namespace micropolar
     // the point Jacobian and its product with one shape function
     std::vector<std::array<double, L::size>> jacobian(L::size);
     std::array<double, L::size>              column;
-    std::vector<std::array<double, 22>>      shape_features(n);
 
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
@@ -483,45 +482,6 @@ namespace micropolar
                     for (unsigned int j = 0; j < n; ++j)
                       if (shapes[j].block == L::pressure)
                         cell_mass(i, j) += weight * shapes[i].state[0] * shapes[j].state[0];
-                // the Picard form of the velocity-spin block, for its AMG:
-                // the inertia and chi times the dissipation form, with the
-                // law's response frozen (symmetric, positive definite; the
-                // Newton terms of chi and rho are not)
-                for (unsigned int i = 0; i < n; ++i)
-                  {
-                    std::array<double, 22> &f = shape_features[i];
-                    f.fill(0.);
-                    if (shapes[i].block >= L::pressure)
-                      continue;
-                    const unsigned int first = shapes[i].block * L::width;
-                    for (unsigned int c = 0; c < 22; ++c)
-                      for (const auto &[column, weight] : map.entries[c])
-                        if (column >= first && column < first + L::width)
-                          f[c] += weight * shapes[i].state[column - first];
-                  }
-                const double chi  = s.chi.val() * JxW;
-                const double mass = s.density.val() * bdf[0] * k.inv_dt * JxW;
-                for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const unsigned int block = shapes[i].block;
-                    if (block >= L::pressure)
-                      continue;
-                    const std::array<double, 22> &fi = shape_features[i];
-                    const double inertia             = mass * (block < dim ? 1. : k.spin_inertia);
-                    for (unsigned int j = 0; j < n; ++j)
-                      {
-                        if (shapes[j].block >= L::pressure)
-                          continue;
-                        const std::array<double, 22> &fj   = shape_features[j];
-                        double                        form = -fi[21] * fj[21];
-                        for (unsigned int c = 0; c < 21; ++c)
-                          form += fi[c] * fj[c];
-                        double value = chi * form;
-                        if (shapes[j].block == block)
-                          value += inertia * shapes[i].state[0] * shapes[j].state[0];
-                        cell_mass(i, j) += value;
-                      }
-                  }
               }
           }
         if (!admissible && non_finite_location.empty())

@@ -318,16 +318,9 @@ namespace micropolar
           Table<2, DoFTools::Coupling> mass_coupling(fe->n_components(), fe->n_components());
           for (unsigned int c = 0; c < fe->n_components(); ++c)
             for (unsigned int d = 0; d < fe->n_components(); ++d)
-              {
-                // the Schur approximation and, in the fast regime, the
-                // Picard velocity-spin block
-                const bool first_block = layout.block_of_each_component()[c] == 0 &&
-                                         layout.block_of_each_component()[d] == 0;
-                mass_coupling[c][d] = (c == pressure_component && d == pressure_component) ||
-                                          (first_block && prm.equations == Equations::fast_flow)
-                                        ? DoFTools::always
-                                        : DoFTools::none;
-              }
+              mass_coupling[c][d] = (c == pressure_component && d == pressure_component)
+                                      ? DoFTools::always
+                                      : DoFTools::none; // the Schur approximation
           BlockDynamicSparsityPattern dsp(relevant_partitioning);
           DoFTools::make_sparsity_pattern(dof_handler, mass_coupling, dsp, zero_constraints, false);
           SparsityTools::distribute_sparsity_pattern(

@@ -180,17 +180,9 @@ namespace micropolar
         amg_data.aggregation_threshold = 0.02;
         amg_data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
         amg_data.constant_modes = constant_modes;
-        // the fast regime's AMG sees the Picard form of the block (the
-        // law's response frozen): the Newton terms of the law, whose stress
-        // at fixed pressure does not grow with the rate, made AMG on the
-        // block itself 5 times slower (1725 against 362 FGMRES iterations in
-        // the first step of benchmarks/fast_flow/couette_2d.prm on 16 x 16
-        // cells)
         TrilinosWrappers::PreconditionAMG velocity_amg;
-        velocity_amg.initialize(prm.equations == Equations::fast_flow
-                                  ? preconditioner_matrix.block(0, 0)
-                                  : block_matrix.block(0, 0),
-                                amg_data);
+        velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
+
         SolverControl control(
           prm.max_linear_iterations, prm.linear_tolerance * system_rhs.l2_norm(), false, false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(

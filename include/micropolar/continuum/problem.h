@@ -245,9 +245,8 @@ namespace micropolar
 
     TrilinosWrappers::BlockSparseMatrix block_matrix;      // fgmres
     TrilinosWrappers::SparseMatrix      monolithic_matrix; // direct
-    /// what the iterative solver's preconditioner approximates blocks by: the
-    /// pressure Schur complement and, in the fast regime, the Picard form of
-    /// the velocity-spin block (symmetric, for its AMG)
+    /// the matrix of the iterative solver's approximation of the pressure
+    /// Schur complement
     TrilinosWrappers::BlockSparseMatrix preconditioner_matrix;
 
     TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
