@@ -73,6 +73,10 @@ fast_scene fast_steady $'subsection time stepping\n  set scheme = steady\nend'
 expect_failure fast_steady 2 "the mass of a fast state comes"
 fast_scene fast_bad_density $'subsection initial state\n  set density = rho_m*(1 + \nend'
 expect_failure fast_bad_density 2 "initial state/density"
+scene_of fast_conduction.prm fast_negative_wall_energy $'subsection fluctuation energy\n  set prescribed value = 2: -e0\nend'
+expect_failure fast_negative_wall_energy 2 "fluctuation energy/prescribed value"
+scene_of fast_conduction.prm fast_bad_inflow $'subsection fluctuation energy\n  set inflow = 3: q*(\nend'
+expect_failure fast_bad_inflow 2 "fluctuation energy/inflow"
 fast_scene fast_bad_slip $'subsection boundary conditions\n  set velocity = 2: free-slide\nend'
 expect_failure fast_bad_slip 2 "free-slip"
 fast_scene fast_bad_component $'subsection boundary conditions\n  set imposed velocity component = w\n  set imposed velocity = 1\nend'

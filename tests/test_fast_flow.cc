@@ -22,14 +22,15 @@ namespace
   const std::string shear = "prm/fast_simple_shear.prm";
   // the scene's law and gap: rho0 0.64, T_e 1, a 0.2, mu 0.5, rho_s 1, depth 1, area 1/8
   constexpr double rho0 = 0.64, partition = 1., a = 0.2, mu = 0.5, area = 0.125;
+  constexpr double micropolar_scene_radius = a;
 
   struct Bagnold
   {
     double pressure, shear_stress, ratio;
   };
 
-  /// model.md 4.3 at density rho and shear rate gamma.
-  Bagnold bagnold(const double rho, const double gamma)
+  /// model.md 4.3 at density rho and shear rate gamma, for grains of radius @p a.
+  Bagnold bagnold(const double rho, const double gamma, const double a = micropolar_scene_radius)
   {
     const double crowding   = rho0 * rho / (rho0 - rho);
     const double occupation = std::cbrt(rho);
@@ -396,4 +397,88 @@ TEST(FastFlow, IterativeSolverTakesTheDirectSolversSteps)
   EXPECT_GT(result[1]["linear_iterations"], result[1]["nonlinear_iterations"]);
   std::cout << "fgmres: " << result[1]["linear_iterations"] / result[1]["nonlinear_iterations"]
             << " linear iterations per Newton iteration" << std::endl;
+}
+
+// The grain size against the layer, a/h from 1e-3 to 0.3 (the issue's
+// extreme range; chi scales as a^3 and p as a^2): the uniform shear holds
+// Bagnold's state to the regularization's budget at every a, and a
+// perturbed density relaxes with every step converging (no cut), the mass
+// conserved and 0 < rho < rho0. Measured: 2.35, 2.95, 3.0 and 3.15 Newton
+// iterations per step at a/h = 1e-3, 1e-2, 0.1 and 0.3.
+TEST(FastFlow, GrainSizeFromAThousandthToAThirdOfTheLayer)
+{
+  for (const double radius : {1e-3, 1e-2, 0.1, 0.3})
+    {
+      const std::string name = "fast_radius_" + str(radius);
+      int               code = -1;
+      const Summary     s    = run_scene(shear,
+                                  name + "_uniform",
+                                  {{"initial state/density", "rho_m"},
+                                          {"material/grain radius", str(radius)},
+                                          {"time stepping/end time", "0.25"},
+                                          {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success) << radius;
+      const Bagnold exact  = bagnold(0.3, 10., radius);
+      const double  budget = 6.7e-12 / 100. + 1e-12;
+      EXPECT_NEAR(s.measure("mean_pressure"), exact.pressure, 2 * budget * exact.pressure)
+        << radius;
+      // the wall force is a sum of residual terms of which the inertia's,
+      // rho U/dt = 60 per unit area, are the largest: their round-off,
+      // 60 x 1e-16, is an absolute floor that matters where sigma_yx ~ a^3
+      // is small (1e-6 at a = 1e-3)
+      const double round_off = 60. * 1e-16;
+      EXPECT_NEAR(s.measure("wall_force_x_3") / area,
+                  exact.shear_stress,
+                  2 * budget * exact.shear_stress + round_off)
+        << radius;
+
+      const Summary p = run_scene(shear,
+                                  name + "_perturbed",
+                                  {{"material/grain radius", str(radius)},
+                                   {"time stepping/end time", "1"},
+                                   {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success) << radius;
+      EXPECT_EQ(p.measure("step_cuts"), 0) << radius;
+      EXPECT_LT(p.measure("max_mass_relative_change"), 1e-12) << radius;
+      EXPECT_GT(p.measure("min_density"), 0.) << radius;
+      EXPECT_LT(p.measure("max_density"), rho0) << radius;
+      std::cout << "a/h = " << radius << ": "
+                << p.measure("nonlinear_iterations") / p.measure("steps")
+                << " Newton iterations per step" << std::endl;
+    }
+}
+
+// The fluctuation energy's wall conditions in the fast balances
+// (prm/fast_conduction.prm): a layer at rest between a wall held at eps =
+// e0 (a Dirichlet condition on ln eps) and a wall through which the flux q
+// enters (the boundary term of the energy balance) reaches the conduction
+// profile e0 + q y / kappa. ln eps is Q1, so the L2 error falls as h^2
+// (measured 5.80e-5, 1.46e-5 and 3.75e-6 on 2 x 16, 4 x 32 and 8 x 64
+// cells); the layer is frictionally locked at rest, so the density moves by
+// the creep only (measured 2e-6), and the mass is conserved.
+TEST(FastFlow, FluctuationEnergyConductsFromAHeldWallToAHeatedOne)
+{
+  double error[2];
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int           code = -1;
+      const Summary s =
+        run_scene("prm/fast_conduction.prm",
+                  "fast_conduction_" + std::to_string(k),
+                  {{"geometry/global refinements", std::to_string(k + 1)}, {"output/vtu", "false"}},
+                  MPI_COMM_WORLD,
+                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_EQ(s.measure("step_cuts"), 0);
+      EXPECT_LT(s.measure("max_mass_relative_change"), 1e-12);
+      EXPECT_NEAR(s.measure("min_density"), 0.3, 1e-5);
+      EXPECT_NEAR(s.measure("max_density"), 0.3, 1e-5);
+      error[k] = s.measure("fluctuation_energy_error");
+    }
+  EXPECT_GT(std::log2(error[0] / error[1]), 1.8) << error[0] << " " << error[1];
+  EXPECT_LT(error[1], 2e-5);
 }

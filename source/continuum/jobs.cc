@@ -82,6 +82,8 @@ namespace micropolar
       summary.set_measure("mean_pressure", m.mean_pressure);
       summary.set_measure("mean_shear_stress", m.mean_shear_stress);
       summary.set_measure("mean_shear_rate", m.mean_shear_rate);
+      if (m.fluctuation_energy_error >= 0.)
+        summary.set_measure("fluctuation_energy_error", m.fluctuation_energy_error);
       for (const auto &[id, force] : s.wall_forces)
         for (unsigned int d = 0; d < 3; ++d)
           if (d < 2 || force[2] != 0.)

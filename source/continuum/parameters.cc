@@ -1325,16 +1325,19 @@ namespace micropolar
                     initial_energy,
                     "an expression > 0 everywhere with scene/equations = fast and the law "
                     "collisional-fluctuation (its unknown is ln eps)");
-            if (dimension == 2)
-              check_expression<2>(
-                "fluctuation energy/initial value", initial_energy, 1, function_constants);
-            else
-              check_expression<3>(
-                "fluctuation energy/initial value", initial_energy, 1, function_constants);
-            require(energy_values.empty() && energy_fluxes.empty(),
-                    "fluctuation energy/prescribed value",
-                    "a boundary condition",
-                    "none (adiabatic walls) with scene/equations = fast in this version");
+            std::vector<std::pair<std::string, std::string>> energy_expressions = {
+              {"initial value", initial_energy}, {"exact value", exact_energy}};
+            for (const auto &[id, g] : energy_values)
+              energy_expressions.emplace_back("prescribed value", g);
+            for (const auto &[id, q] : energy_fluxes)
+              energy_expressions.emplace_back("inflow", q);
+            for (const auto &[name, expression] : energy_expressions)
+              if (dimension == 2)
+                check_expression<2>(
+                  "fluctuation energy/" + name, expression, 1, function_constants);
+              else
+                check_expression<3>(
+                  "fluctuation energy/" + name, expression, 1, function_constants);
             require(fast_state == FastStateKind::none,
                     "verification/fast state",
                     "a fast state",

@@ -22,6 +22,7 @@
 // law's own; differentiating at the point instead of the cell makes the
 // cost of the tangent grow as n^2 instead of n^3 in the n unknowns of a
 // cell.
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/differentiation/ad.h>
 #include <deal.II/fe/fe_values.h>
@@ -352,6 +353,24 @@ namespace micropolar
       }
     const FeatureMap<dim> map(a, coupling, micropolar);
 
+    // fluctuation energy/inflow: the conducted flux q = kappa d eps/dn into
+    // the material on its walls, the boundary term -int q psi of the
+    // energy balance (q is given, so it adds nothing to the tangent)
+    const QGauss<dim - 1> face_quadrature(fe->degree + 1);
+    FEFaceValues<dim>     face_values(
+      *fe, face_quadrature, update_values | update_quadrature_points | update_JxW_values);
+    std::map<types::boundary_id, std::unique_ptr<FunctionParser<dim>>> inflow;
+    if (k.with_energy)
+      for (const auto &[id, expression] : prm.energy_fluxes)
+        {
+          inflow[id] = std::make_unique<FunctionParser<dim>>(1);
+          inflow[id]->initialize(FunctionParser<dim>::default_variable_names() + ",t",
+                                 expression,
+                                 prm.function_constants,
+                                 true);
+          inflow[id]->set_time(time);
+        }
+
     body_force->set_time(time);
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
@@ -484,6 +503,21 @@ namespace micropolar
                         cell_mass(i, j) += weight * shapes[i].state[0] * shapes[j].state[0];
               }
           }
+        if (!inflow.empty() && cell->at_boundary())
+          for (const auto &face : cell->face_iterators())
+            {
+              if (!face->at_boundary() || inflow.count(face->boundary_id()) == 0)
+                continue;
+              face_values.reinit(cell, face);
+              const FunctionParser<dim> &q = *inflow[face->boundary_id()];
+              for (unsigned int p = 0; p < face_quadrature.size(); ++p)
+                {
+                  const double flux = q.value(face_values.quadrature_point(p));
+                  for (unsigned int i = 0; i < n; ++i)
+                    if (shape_block[i] == L::energy)
+                      cell_rhs(i) -= flux * face_values.shape_value(i, p) * face_values.JxW(p);
+                }
+            }
         if (!admissible && non_finite_location.empty())
           {
             std::ostringstream where;

@@ -1,3 +1,4 @@
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 
@@ -40,10 +41,21 @@ namespace micropolar
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
     // [..., mass]
     // [..., mass, volume, pressure, shear stress T_xy, shear rate d v_x/dy]
-    std::vector<double> sums(12, 0.);
-    double              explicit_step = std::numeric_limits<double>::max();
-    double              max_normal = 0., max_speed = 0.;
-    const double        velocity_degree = fe->base_element(0).degree;
+    // [..., eps error^2, exact eps^2] against fluctuation energy/exact value
+    std::vector<double>                  sums(14, 0.);
+    std::unique_ptr<FunctionParser<dim>> exact_energy;
+    if (!prm.exact_energy.empty() && layout.has(FieldKind::fluctuation_energy))
+      {
+        exact_energy = std::make_unique<FunctionParser<dim>>(1);
+        exact_energy->initialize(FunctionParser<dim>::default_variable_names() + ",t",
+                                 prm.exact_energy,
+                                 prm.function_constants,
+                                 true);
+        exact_energy->set_time(time);
+      }
+    double       explicit_step = std::numeric_limits<double>::max();
+    double       max_normal = 0., max_speed = 0.;
+    const double velocity_degree = fe->base_element(0).degree;
     for (const auto &cell : dof_handler.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -88,6 +100,12 @@ namespace micropolar
                0.5 * (micropolar ? prm.rotational_coupling : 0.) * state.relative_spin[2]) *
               JxW;
             sums[11] += grad_v[q][0][1] * JxW;
+            if (exact_energy)
+              {
+                const double exact = exact_energy->value(x);
+                sums[12] += (eps[q] - exact) * (eps[q] - exact) * JxW;
+                sums[13] += exact * exact * JxW;
+              }
             if (chi > 0)
               explicit_step = std::min(
                 explicit_step,
@@ -136,6 +154,8 @@ namespace micropolar
     m.mean_shear_rate     = sums[11] / sums[8];
     m.min_density         = Utilities::MPI::min(min_density, mpi_communicator);
     m.max_density         = Utilities::MPI::max(max_density, mpi_communicator);
+    if (exact_energy)
+      m.fluctuation_energy_error = std::sqrt(sums[12] / std::max(sums[13], 1e-300));
     return m;
   }
 

@@ -112,6 +112,52 @@ namespace micropolar
     micropolar::make_coarse_mesh(prm, triangulation);
   }
 
+  namespace
+  {
+    /**
+     * ln g for the component of ln eps, from the expression g of a
+     * prescribed fluctuation energy (fluctuation energy/prescribed value);
+     * g <= 0 at a boundary point is an input error naming the entry.
+     */
+    template <int dim>
+    class LogarithmOfValue : public Function<dim>
+    {
+    public:
+      LogarithmOfValue(const unsigned int                   n_components,
+                       const unsigned int                   component,
+                       const std::string                   &expression,
+                       const std::map<std::string, double> &constants,
+                       const double                         time)
+          : Function<dim>(n_components)
+          , component(component)
+          , expression(expression)
+          , parsed(1)
+      {
+        parsed.initialize(
+          FunctionParser<dim>::default_variable_names() + ",t", expression, constants, true);
+        parsed.set_time(time);
+      }
+
+      double value(const Point<dim> &x, const unsigned int c) const override
+      {
+        if (c != component)
+          return 0.;
+        const double g = parsed.value(x);
+        require(g > 0. && std::isfinite(g),
+                "fluctuation energy/prescribed value",
+                expression,
+                "an expression > 0 on its boundary with scene/equations = fast (the unknown "
+                "is ln eps)");
+        return std::log(g);
+      }
+
+    private:
+      const unsigned int  component;
+      const std::string   expression;
+      FunctionParser<dim> parsed;
+    };
+  } // namespace
+
   template <int dim>
   void MicropolarProblem<dim>::setup_constraints(const double time, const bool with_homogeneous)
   {
@@ -167,6 +213,24 @@ namespace micropolar
               function_for(condition == SpinCondition::no_spin, condition == SpinCondition::exact),
               c,
               spin_mask);
+        if (layout.has(FieldKind::fluctuation_energy))
+          for (const auto &[id, expression] : prm.energy_values)
+            {
+              // fluctuation energy/prescribed value: eps = g > 0 on the
+              // wall, imposed on the unknown ln eps
+              const LogarithmOfValue<dim> log_value(
+                fe->n_components(),
+                layout.first_component(FieldKind::fluctuation_energy),
+                expression,
+                prm.function_constants,
+                time);
+              VectorTools::interpolate_boundary_values(
+                dof_handler,
+                id,
+                homogeneous ? static_cast<const Function<dim> &>(zero) : log_value,
+                c,
+                layout.mask(FieldKind::fluctuation_energy));
+            }
         if (pinned_pressure_dof != numbers::invalid_dof_index &&
             locally_relevant_dofs.is_element(pinned_pressure_dof))
           c.add_line(pinned_pressure_dof);
@@ -359,7 +423,11 @@ namespace micropolar
       }
     apply_boundary_values(0., owned);
     if (prm.equations == Equations::fast_flow)
-      set_equation_of_state_pressure(owned);
+      {
+        set_equation_of_state_pressure(owned);
+        // a prescribed fluctuation energy holds on its wall from the start
+        boundary_value_constraints.distribute(owned);
+      }
     solution       = owned;
     old_solution   = owned;
     older_solution = owned;

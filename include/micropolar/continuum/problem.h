@@ -57,6 +57,9 @@ namespace micropolar
     double mean_pressure = 0.; ///< volume means of p, T_xy = chi (3/10 E_xy - c/2 r_z), d v_x/dy
     double mean_shear_stress = 0.;
     double mean_shear_rate   = 0.;
+    /// relative L2 error of eps against fluctuation energy/exact value (fast
+    /// regime; negative without one)
+    double fluctuation_energy_error = -1.;
   };
 
   /**
