@@ -89,10 +89,11 @@ TEST(MpiConsistency, FastRegimeSimpleShear)
 {
   // the fast regime's assembly (automatic differentiation, ghost values of
   // the iterate) and its mass balance on 2 ranks: the perturbed shear
-  expect_same_on_one_and_two_ranks("prm/fast_simple_shear.prm",
-                                   "mpi_fast_shear",
-                                   {{"time stepping/end time", "1"}, {"output/vtu", "false"}},
-                                   {"mass", "mean_pressure", "mean_shear_stress", "kinetic_energy"});
+  expect_same_on_one_and_two_ranks(
+    "prm/fast_simple_shear.prm",
+    "mpi_fast_shear",
+    {{"time stepping/end time", "1"}, {"output/vtu", "false"}},
+    {"mass", "mean_pressure", "mean_shear_stress", "kinetic_energy"});
 }
 
 TEST(MpiConsistency, FastRegimeDilatationAndWallForces)
@@ -122,4 +123,17 @@ TEST(MpiConsistency, FastRegimeWithFluctuationEnergy)
                                     {"time stepping/end time", "0.2"},
                                     {"output/vtu", "false"}},
                                    {"mass", "mean_pressure", "wall_force_x_3", "kinetic_energy"});
+}
+
+TEST(MpiConsistency, FastChuteIn3D)
+{
+  // the 3D fast chute (hexahedra, periodic in x and z, the basal no-slip
+  // and the frictionless lid) split along its column on 2 ranks
+  expect_same_on_one_and_two_ranks(
+    "prm/chute_fast_3d.prm",
+    "mpi_chute_fast_3d",
+    {{"geometry/generator arguments", "1,16,1 : 0,0,0 : 0.0625,1,0.0625 : true"},
+     {"time stepping/end time", "5"},
+     {"output/vtu", "false"}},
+    {"mass", "mean_pressure", "fast_state_pressure_error", "kinetic_energy"});
 }

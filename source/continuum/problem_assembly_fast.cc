@@ -631,8 +631,14 @@ namespace micropolar
     std::vector<Vector<double>>          values(support.size(), Vector<double>(fe->n_components()));
     std::vector<std::vector<Tensor<1, dim>>> gradients(
       support.size(), std::vector<Tensor<1, dim>>(fe->n_components()));
+    // omega_hat^2 of the initial flow at each owned pressure support point,
+    // averaged over the cells that share it (its gradient jumps between
+    // cells): every such cell is owned or a ghost of the dof's owner, so
+    // the initial state does not depend on the partition into ranks
+    std::map<types::global_dof_index, std::pair<Point<dim>, std::pair<double, unsigned int>>>
+      omega_at_dof;
     for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (!cell->is_artificial())
         {
           fe_values.reinit(cell);
           fe_values.get_function_values(relevant, values);
@@ -645,23 +651,31 @@ namespace micropolar
                 continue;
               const unsigned int q = fe->system_to_base_index(i).second;
               const RateMeasures m = internal::point_rate_measures(layout, values[q], gradients[q]);
-              LawState           state;
-              state.omega_hat_squared =
+              auto              &entry = omega_at_dof[dofs[i]];
+              entry.first              = fe_values.quadrature_point(q);
+              entry.second.first +=
                 omega_hat_squared(prm.grain_radius, m, n_spin > 0 ? prm.rotational_coupling : 0.);
-              state.density      = initial_density.value(fe_values.quadrature_point(q));
-              state.grain_radius = prm.grain_radius;
-              if (with_energy)
-                state.fluctuation_energy = initial_energy.value(fe_values.quadrature_point(q));
-              const double p = prm.law->evaluate(state).pressure;
-              AssertThrow(p > 0. && std::isfinite(p),
-                          ExcMessage("the initial density " + density +
-                                     " gives no positive "
-                                     "pressure at a point: initial state/density must be > 0 and "
-                                     "below close packing everywhere (a near-empty region "
-                                     "has a small positive density)"));
-              owned(dofs[i]) = std::log(p);
+              entry.second.second += 1;
             }
         }
+    for (const auto &[dof, entry] : omega_at_dof)
+      {
+        const Point<dim> &x = entry.first;
+        LawState          state;
+        state.omega_hat_squared = entry.second.first / entry.second.second;
+        state.density           = initial_density.value(x);
+        state.grain_radius      = prm.grain_radius;
+        if (with_energy)
+          state.fluctuation_energy = initial_energy.value(x);
+        const double p = prm.law->evaluate(state).pressure;
+        AssertThrow(p > 0. && std::isfinite(p),
+                    ExcMessage("the initial density " + density +
+                               " gives no positive "
+                               "pressure at a point: initial state/density must be > 0 and "
+                               "below close packing everywhere (a near-empty region "
+                               "has a small positive density)"));
+        owned(dof) = std::log(p);
+      }
     owned.compress(VectorOperation::insert);
   }
 
