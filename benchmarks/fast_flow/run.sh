@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The fast regime's nonlinear and linear iterations against mesh size on a
 # two-dimensional flow (couette_2d.prm: Couette flow of the collisional
-# law from a density perturbed along both axes, 2 steps of dt 0.01):
+# law from a density perturbed along both axes):
 #  - direct solver (MUMPS), 4 x 4 cells refined 3 to 6 times (1.4e4 to
-#    8.6e5 unknowns): Newton iterations per step, assembly and solve time;
+#    8.6e5 unknowns), 3 steps of dt 0.01: Newton iterations per step,
+#    assembly and solve time;
 #  - FGMRES with the block preconditioner, refined 2 to 4 times, at dt 0.01
-#    and 0.001: linear iterations per Newton iteration.
+#    and 0.001, 2 steps: linear iterations per Newton iteration.
 # Writes newton.csv beside this script and newton.png (plot.py), also
 # copied to doc/figures.
 source "$(dirname "$0")/../common.sh"
