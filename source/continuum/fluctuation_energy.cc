@@ -13,6 +13,7 @@
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <micropolar/continuum/expression_field.h>
 #include <micropolar/continuum/fluctuation_energy.h>
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/mesh.h>
@@ -30,23 +31,6 @@ namespace micropolar
 {
   namespace
   {
-    /// An expression field (null when @p expression is empty: the zero field).
-    /// Gradients by fourth-order differences with step 1e-4 (exact to
-    /// round-off, about 1e-12, for the polynomial flows of the scenes).
-    template <int dim>
-    std::unique_ptr<FunctionParser<dim>> make_field(const std::string &expression,
-                                                    const unsigned int n_components,
-                                                    const std::map<std::string, double> &constants)
-    {
-      const auto parts = split_list(expression, ';');
-      if (parts.empty())
-        return nullptr;
-      auto f = std::make_unique<FunctionParser<dim>>(n_components, 0., 1e-4);
-      f->initialize(FunctionParser<dim>::default_variable_names() + ",t", parts, constants, true);
-      f->set_formula(AutoDerivativeFunction<dim>::FourthOrder);
-      return f;
-    }
-
     /// The law's pressure factor P = dp/d eps and eps_eq at a point of the flow.
     struct Closure
     {
@@ -127,14 +111,14 @@ namespace micropolar
       , dof_handler(triangulation)
   {
     const auto &c = prm.function_constants;
-    flow_velocity = make_field<dim>(prm.flow_velocity, dim, c);
-    flow_spin     = make_field<dim>(prm.flow_spin, dim == 2 ? 1 : 3, c);
-    initial_value = make_field<dim>(prm.initial_energy, 1, c);
-    exact_value   = make_field<dim>(prm.exact_energy, 1, c);
+    flow_velocity = make_expression_field<dim>(prm.flow_velocity, dim, c);
+    flow_spin     = make_expression_field<dim>(prm.flow_spin, dim == 2 ? 1 : 3, c);
+    initial_value = make_expression_field<dim>(prm.initial_energy, 1, c);
+    exact_value   = make_expression_field<dim>(prm.exact_energy, 1, c);
     for (const auto &[id, g] : prm.energy_values)
-      prescribed[id] = make_field<dim>(g, 1, c);
+      prescribed[id] = make_expression_field<dim>(g, 1, c);
     for (const auto &[id, q] : prm.energy_fluxes)
-      inflow[id] = make_field<dim>(q, 1, c);
+      inflow[id] = make_expression_field<dim>(q, 1, c);
   }
 
   template <int dim>

@@ -358,15 +358,9 @@ namespace micropolar
     k.rho          = prm.density;
     k.spin_inertia = 0.4 * k.a * k.a * k.rho;
     k.inv_dt       = k.transient ? 1. / dt : 0.;
-    // Schur complement B A^-1 B^T on gradient fields: the deviatoric
-    // operator -div(3/10 chi E) maps grad phi to -chi/5 grad lap phi, so
-    // S^-1 ~ (chi/5) M_p^-1 where dissipation dominates. Where inertia
-    // dominates (chi -> 0, as at p = 0 in the frictional law) A ~ rho c0/dt
-    // M and S^-1 ~ (rho c0/dt) L_p^-1, which on the scale of the cell is
-    // rho c0 h^2/dt M_p^-1 (Cahouet-Chabard). The weight of the pressure
-    // mass matrix is the inverse of the sum, finite wherever the step is.
-    const double viscosity_factor = 0.2;
-    const double velocity_degree  = layout.field(FieldKind::velocity).degree;
+    // the weight of the pressure mass matrix in the Schur approximation is
+    // the inverse of internal::schur_viscosity
+    const double velocity_degree = layout.field(FieldKind::velocity).degree;
 
     if (exact_solution)
       exact_solution->set_time(time);
@@ -396,12 +390,11 @@ namespace micropolar
         if (!cell->is_locally_owned())
           continue;
         fe_values.reinit(cell);
-        const double cell_size = cell->minimum_vertex_distance() / velocity_degree;
-        const double inertial_viscosity =
-          k.transient ? k.rho * bdf[0] * k.inv_dt * cell_size * cell_size : 0.;
-        cell_matrix = 0.;
-        cell_mass   = 0.;
-        cell_rhs    = 0.;
+        const double cell_size    = cell->minimum_vertex_distance() / velocity_degree;
+        const double inertia_rate = k.transient ? k.rho * bdf[0] * k.inv_dt : 0.;
+        cell_matrix               = 0.;
+        cell_mass                 = 0.;
+        cell_rhs                  = 0.;
 
         fields.reinit(fe_values, iterate, old_solution, older_solution, layout, k.transient);
         if (!exact_solution)
@@ -426,8 +419,7 @@ namespace micropolar
                           fields.grad_v[q],
                           fields.grad_w[q],
                           bdf,
-                          std::max(viscosity_factor * s.law.chi + inertial_viscosity,
-                                   std::numeric_limits<double>::min()),
+                          internal::schur_viscosity(s.law.chi, inertia_rate, cell_size),
                           JxW,
                           cell_matrix,
                           cell_mass);

@@ -29,6 +29,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <micropolar/continuum/expression_field.h>
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
 
@@ -362,34 +363,33 @@ namespace micropolar
     std::map<types::boundary_id, std::unique_ptr<FunctionParser<dim>>> inflow;
     if (k.with_energy)
       for (const auto &[id, expression] : prm.energy_fluxes)
-        {
-          inflow[id] = std::make_unique<FunctionParser<dim>>(1);
-          inflow[id]->initialize(FunctionParser<dim>::default_variable_names() + ",t",
-                                 expression,
-                                 prm.function_constants,
-                                 true);
-          inflow[id]->set_time(time);
-        }
+        if (auto q = make_expression_field<dim>(expression, 1, prm.function_constants))
+          {
+            q->set_time(time);
+            inflow[id] = std::move(q);
+          }
 
     body_force->set_time(time);
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
 
-    // the block of every shape function in the point state
-    std::vector<unsigned int> shape_block(n), velocity_row(n, numbers::invalid_unsigned_int);
+    // the block of every shape function in the point state (a velocity's
+    // block is its component, the row of a wall force), and which shape
+    // functions are those of ln p and of ln eps
+    std::vector<ShapeAtPoint<dim>> shapes(n);
+    std::vector<unsigned int>      pressure_shapes, energy_shapes;
     for (unsigned int i = 0; i < n; ++i)
       {
         const unsigned int c = fe->system_to_component_index(i).first;
         const FieldKind    f = layout.kind_of_component(c);
-        shape_block[i]       = f == FieldKind::velocity   ? c - velocity
+        shapes[i].block      = f == FieldKind::velocity   ? c - velocity
                                : f == FieldKind::spin     ? dim + (c - spin_component)
                                : f == FieldKind::pressure ? L::pressure
                                                           : L::energy;
-        if (f == FieldKind::velocity)
-          velocity_row[i] = c - velocity;
+        if (f == FieldKind::pressure)
+          pressure_shapes.push_back(i);
+        else if (f == FieldKind::fluctuation_energy)
+          energy_shapes.push_back(i);
       }
-    std::vector<ShapeAtPoint<dim>> shapes(n);
-    for (unsigned int i = 0; i < n; ++i)
-      shapes[i].block = shape_block[i];
 
     std::vector<types::global_dof_index> dofs(n);
     Vector<double>                       local(n), local_old(n), local_older(n), cell_rhs(n);
@@ -489,18 +489,13 @@ namespace micropolar
                 // the Schur complement of the pressure, C - B' A^-1 B^T: its
                 // own block C (assembled below: the storage c0/dt d rho/d ln p
                 // and the advection of the density) plus rho p / eta times
-                // the mass matrix, with eta the dissipation (chi/5, as in
-                // the slow regime) or, where it is small, the inertia on the
-                // scale of the cell (Cahouet-Chabard) limiting A^-1
-                const double viscosity = std::max(
-                  0.2 * s.chi.val() + s.density.val() * bdf[0] * k.inv_dt * cell_size * cell_size,
-                  std::numeric_limits<double>::min());
+                // the mass matrix, eta the slow regime's Schur viscosity
+                const double viscosity = internal::schur_viscosity(
+                  s.chi.val(), s.density.val() * bdf[0] * k.inv_dt, cell_size);
                 const double weight = s.density.val() * s.p.val() / viscosity * JxW;
-                for (unsigned int i = 0; i < n; ++i)
-                  if (shapes[i].block == L::pressure)
-                    for (unsigned int j = 0; j < n; ++j)
-                      if (shapes[j].block == L::pressure)
-                        cell_mass(i, j) += weight * shapes[i].state[0] * shapes[j].state[0];
+                for (const unsigned int i : pressure_shapes)
+                  for (const unsigned int j : pressure_shapes)
+                    cell_mass(i, j) += weight * shapes[i].state[0] * shapes[j].state[0];
               }
           }
         if (!inflow.empty() && cell->at_boundary())
@@ -513,9 +508,8 @@ namespace micropolar
               for (unsigned int p = 0; p < face_quadrature.size(); ++p)
                 {
                   const double flux = q.value(face_values.quadrature_point(p));
-                  for (unsigned int i = 0; i < n; ++i)
-                    if (shape_block[i] == L::energy)
-                      cell_rhs(i) -= flux * face_values.shape_value(i, p) * face_values.JxW(p);
+                  for (const unsigned int i : energy_shapes)
+                    cell_rhs(i) -= flux * face_values.shape_value(i, p) * face_values.JxW(p);
                 }
             }
         if (!admissible && non_finite_location.empty())
@@ -526,11 +520,9 @@ namespace micropolar
             non_finite_location = where.str();
           }
         if (with_matrix && !direct)
-          for (unsigned int i = 0; i < n; ++i)
-            if (shape_block[i] == L::pressure)
-              for (unsigned int j = 0; j < n; ++j)
-                if (shape_block[j] == L::pressure)
-                  cell_mass(i, j) += cell_matrix(i, j);
+          for (const unsigned int i : pressure_shapes)
+            for (const unsigned int j : pressure_shapes)
+              cell_mass(i, j) += cell_matrix(i, j);
         // the reaction on the walls: the residual of a constrained velocity
         // unknown is what the wall's traction must balance, and the wall's
         // shape functions sum to one on it, so the sum of these residuals
@@ -538,8 +530,8 @@ namespace micropolar
         if (cell->at_boundary())
           for (auto &[id, wall_dofs] : wall_velocity_dofs)
             for (unsigned int i = 0; i < n; ++i)
-              if (velocity_row[i] != numbers::invalid_unsigned_int && wall_dofs.is_element(dofs[i]))
-                forces[id][velocity_row[i]] += cell_rhs[i];
+              if (shapes[i].block < dim && wall_dofs.is_element(dofs[i]))
+                forces[id][shapes[i].block] += cell_rhs[i];
         cell_rhs *= -1.;
         if (!admissible)
           cell_rhs = std::numeric_limits<double>::quiet_NaN();

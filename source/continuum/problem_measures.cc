@@ -1,7 +1,7 @@
-#include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 
+#include <micropolar/continuum/expression_field.h>
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/problem.h>
 
@@ -44,15 +44,10 @@ namespace micropolar
     // [..., eps error^2, exact eps^2] against fluctuation energy/exact value
     std::vector<double>                  sums(14, 0.);
     std::unique_ptr<FunctionParser<dim>> exact_energy;
-    if (!prm.exact_energy.empty() && layout.has(FieldKind::fluctuation_energy))
-      {
-        exact_energy = std::make_unique<FunctionParser<dim>>(1);
-        exact_energy->initialize(FunctionParser<dim>::default_variable_names() + ",t",
-                                 prm.exact_energy,
-                                 prm.function_constants,
-                                 true);
-        exact_energy->set_time(time);
-      }
+    if (layout.has(FieldKind::fluctuation_energy))
+      exact_energy = make_expression_field<dim>(prm.exact_energy, 1, prm.function_constants);
+    if (exact_energy)
+      exact_energy->set_time(time);
     double       explicit_step = std::numeric_limits<double>::max();
     double       max_normal = 0., max_speed = 0.;
     const double velocity_degree = fe->base_element(0).degree;

@@ -12,6 +12,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <micropolar/continuum/expression_field.h>
 #include <micropolar/continuum/mesh.h>
 #include <micropolar/continuum/problem.h>
 #include <micropolar/core/input_error.h>
@@ -131,18 +132,17 @@ namespace micropolar
           : Function<dim>(n_components)
           , component(component)
           , expression(expression)
-          , parsed(1)
+          , parsed(make_expression_field<dim>(expression, 1, constants))
       {
-        parsed.initialize(
-          FunctionParser<dim>::default_variable_names() + ",t", expression, constants, true);
-        parsed.set_time(time);
+        if (parsed)
+          parsed->set_time(time);
       }
 
       double value(const Point<dim> &x, const unsigned int c) const override
       {
         if (c != component)
           return 0.;
-        const double g = parsed.value(x);
+        const double g = parsed ? parsed->value(x) : 0.;
         require(g > 0. && std::isfinite(g),
                 "fluctuation energy/prescribed value",
                 expression,
@@ -152,9 +152,9 @@ namespace micropolar
       }
 
     private:
-      const unsigned int  component;
-      const std::string   expression;
-      FunctionParser<dim> parsed;
+      const unsigned int                   component;
+      const std::string                    expression;
+      std::unique_ptr<FunctionParser<dim>> parsed;
     };
   } // namespace
 
@@ -218,18 +218,20 @@ namespace micropolar
             {
               // fluctuation energy/prescribed value: eps = g > 0 on the
               // wall, imposed on the unknown ln eps
-              const LogarithmOfValue<dim> log_value(
-                fe->n_components(),
-                layout.first_component(FieldKind::fluctuation_energy),
-                expression,
-                prm.function_constants,
-                time);
-              VectorTools::interpolate_boundary_values(
-                dof_handler,
-                id,
-                homogeneous ? static_cast<const Function<dim> &>(zero) : log_value,
-                c,
-                layout.mask(FieldKind::fluctuation_energy));
+              const ComponentMask energy_mask = layout.mask(FieldKind::fluctuation_energy);
+              if (homogeneous)
+                VectorTools::interpolate_boundary_values(dof_handler, id, zero, c, energy_mask);
+              else
+                VectorTools::interpolate_boundary_values(
+                  dof_handler,
+                  id,
+                  LogarithmOfValue<dim>(fe->n_components(),
+                                        layout.first_component(FieldKind::fluctuation_energy),
+                                        expression,
+                                        prm.function_constants,
+                                        time),
+                  c,
+                  energy_mask);
             }
         if (pinned_pressure_dof != numbers::invalid_dof_index &&
             locally_relevant_dofs.is_element(pinned_pressure_dof))

@@ -10,7 +10,9 @@
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/parameters.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace micropolar
@@ -62,6 +64,24 @@ namespace micropolar
                 (*gradients)[q] = g[q];
             }
         }
+    }
+
+    /**
+     * The viscosity that scales the pressure Schur complement's mass-matrix
+     * approximation, in both regimes: B A^-1 B^T on gradient fields. The
+     * deviatoric operator -div(3/10 chi E) maps grad phi to -chi/5 grad lap
+     * phi, so S^-1 ~ (chi/5) M_p^-1 where dissipation dominates. Where
+     * inertia dominates (chi -> 0, as at p = 0 in the frictional law) A ~
+     * rho c0/dt M and S^-1 ~ (rho c0/dt) L_p^-1, which on the scale of the
+     * cell h is rho c0 h^2/dt M_p^-1 (Cahouet-Chabard). The sum, finite
+     * wherever the step is; @p inertia_rate is rho c0/dt (0 for a steady
+     * solve).
+     */
+    inline double
+    schur_viscosity(const double chi, const double inertia_rate, const double cell_size)
+    {
+      return std::max(0.2 * chi + inertia_rate * cell_size * cell_size,
+                      std::numeric_limits<double>::min());
     }
 
     template <int dim>
