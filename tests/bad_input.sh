@@ -87,6 +87,8 @@ fast_scene fast_layer_without_shear $'subsection verification\n  set fast state 
 expect_failure fast_layer_without_shear 2 "imposed velocity component = x and an imposed"
 fast_scene fast_bad_band $'subsection verification\n  set fast state = chute\n  set fast state band = 0.5, 0.2\nend'
 expect_failure fast_bad_band 2 "verification/fast state band"
+scene_of fast_simple_shear_fluctuation.prm fast_fluctuation_layer $'subsection verification\n  set fast state = dilated layer\nend'
+expect_failure fast_fluctuation_layer 2 "the dilated layer of model.md 4.4 is a state of local equilibrium"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'

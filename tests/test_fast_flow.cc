@@ -257,6 +257,59 @@ TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
   EXPECT_NEAR(departure[0][1], departure[1][1], 0.1 * departure[1][1]);
 }
 
+// The same chute with the fluctuation-energy closure
+// (prm/chute_fast_fluctuation.prm: kappa = 0.1, lambda = 2, the walls
+// carrying the flux of the linear eps of 4.6). The exact state is that of
+// local equilibrium with eps = eps_eq = 3/100 T_e a^2 gamma_dot^2: at t = 60
+// eps matches it within 1 % over the band while the density has left it by
+// 0.25 % (a wrong eps_eq, or the walls' flux left out, is off by tens of per
+// cent). The state is unstable too, but slower than in local equilibrium:
+// the departure of the largest density grows from t = 120 to t = 240 by a
+// factor measured as 2.04 on 16 and 2.12 on 32 cells (a rate of 0.006 per
+// unit time, against 0.034), and the two meshes agree within 10 % (measured
+// 1.6 %). Mass to round-off, no step cut.
+TEST(FastFlow, FluctuationEnergyChuteIsUnstableTooButSlower)
+{
+  const double rho = std::pow(10. * std::tan(18. * M_PI / 180.) / (3. * std::sqrt(10.) * mu), 3);
+  double       departure[2][2];
+  for (unsigned int k = 0; k < 2; ++k)
+    for (unsigned int e = 0; e < 2; ++e)
+      {
+        const unsigned int cells = 16 << k;
+        int                code  = -1;
+        const Summary      s =
+          run_scene("prm/chute_fast_fluctuation.prm",
+                    "chute_fast_fluctuation_" + std::to_string(cells) + "_" + std::to_string(e),
+                    {{"geometry/generator arguments", column_of_cells(cells, 1.)},
+                     {"time stepping/end time", e == 0 ? "120" : "240"},
+                     {"output/vtu", "false"}},
+                    MPI_COMM_WORLD,
+                    &code);
+        ASSERT_EQ(code, micropolar::exit_success);
+        EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
+        EXPECT_EQ(s.measure("step_cuts"), 0);
+        EXPECT_NEAR(s.measure("fast_state_exact_density"), rho, 1e-12);
+        departure[k][e] = s.measure("max_density") - rho;
+      }
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      EXPECT_GT(departure[k][0], 0.);
+      EXPECT_GT(departure[k][1], 1.5 * departure[k][0])
+        << departure[k][0] << " " << departure[k][1];
+    }
+  EXPECT_NEAR(departure[0][1], departure[1][1], 0.1 * departure[1][1]);
+
+  int           code = -1;
+  const Summary s    = run_scene("prm/chute_fast_fluctuation.prm",
+                              "chute_fast_fluctuation_early",
+                              {{"time stepping/end time", "60"}, {"output/vtu", "false"}},
+                              MPI_COMM_WORLD,
+                              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  EXPECT_LT(s.measure("fast_state_fluctuation_energy_error"), 1e-2);
+  EXPECT_LT(s.measure("fast_state_density_error"), 5e-3);
+}
+
 // The fluctuation-energy closure coupled to the fast balances
 // (prm/fast_simple_shear_fluctuation.prm: velocity, spin, ln p and ln eps
 // in one Newton iteration). In uniform shear eps relaxes at the rate

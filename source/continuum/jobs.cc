@@ -95,6 +95,8 @@ namespace micropolar
           summary.set_measure("fast_state_density_error", e.density_error);
           summary.set_measure("fast_state_pressure_error", e.pressure_error);
           summary.set_measure("fast_state_shear_rate_error", e.shear_rate_error);
+          if (e.fluctuation_energy_error >= 0.)
+            summary.set_measure("fast_state_fluctuation_energy_error", e.fluctuation_energy_error);
           summary.set_measure("fast_state_exact_density", e.exact_density);
           summary.set_measure("fast_state_exact_depth", e.exact_depth);
           summary.set_measure("fast_state_lid_pressure", e.lid_pressure);

@@ -1141,7 +1141,9 @@ namespace micropolar
                         "its body force) or dilated layer (the thermally dilated layer of "
                         "model.md 4.4 under a lid at the top of the domain, with the imposed "
                         "shear rate). The summary gets the relative L2 errors of density, "
-                        "pressure and shear rate over the band below.");
+                        "pressure and shear rate over the band below (with the law "
+                        "collisional-fluctuation, of eps against eps_eq too; the dilated layer "
+                        "needs the law collisional).");
       prm.declare_entry("fast state band",
                         "",
                         Patterns::Anything(),
@@ -1338,11 +1340,12 @@ namespace micropolar
               else
                 check_expression<3>(
                   "fluctuation energy/" + name, expression, 1, function_constants);
-            require(fast_state == FastStateKind::none,
+            require(fast_state != FastStateKind::dilated_layer,
                     "verification/fast state",
-                    "a fast state",
-                    "none with the law collisional-fluctuation (the exact states are those of "
-                    "local equilibrium)");
+                    "dilated layer",
+                    "none or chute with the law collisional-fluctuation (the dilated layer of "
+                    "model.md 4.4 is a state of local equilibrium; the chute of 4.6 is a state "
+                    "of both closures, with eps = eps_eq)");
           }
         require(job == Job::run, "scene/job", "a study", "run with scene/equations = fast");
         require(time_scheme != TimeScheme::steady,

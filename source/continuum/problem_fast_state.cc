@@ -103,7 +103,9 @@ namespace micropolar
       }
 
     // relative L2 errors over the band
-    std::vector<double> sums(6, 0.); // [rho error^2, rho^2, p error^2, p^2, rate error^2, rate^2]
+    // [rho error^2, rho^2, p error^2, p^2, rate error^2, rate^2, eps error^2, eps^2]
+    std::vector<double> sums(8, 0.);
+    const bool          with_fluctuation_energy = law->has_fluctuation_energy();
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -146,6 +148,15 @@ namespace micropolar
               sums[3] += exact_p * exact_p * JxW;
               sums[4] += (rate - exact_rate) * (rate - exact_rate) * JxW;
               sums[5] += exact_rate * exact_rate * JxW;
+              if (with_fluctuation_energy)
+                {
+                  // eps_eq = T_e a^2 omega_hat^2 / 5 with omega_hat^2 = 3/20 gamma_dot^2 (R = 0)
+                  const double exact_eps = 3. / 100. * constants.partition_constant *
+                                           prm.grain_radius * prm.grain_radius * exact_rate *
+                                           exact_rate;
+                  sums[6] += (fields.eps[q] - exact_eps) * (fields.eps[q] - exact_eps) * JxW;
+                  sums[7] += exact_eps * exact_eps * JxW;
+                }
             }
         }
     Utilities::MPI::sum(sums, mpi_communicator, sums);
@@ -177,9 +188,11 @@ namespace micropolar
     result.density_error    = std::sqrt(sums[0] / sums[1]);
     result.pressure_error   = std::sqrt(sums[2] / sums[3]);
     result.shear_rate_error = std::sqrt(sums[4] / sums[5]);
-    result.lid_pressure     = lid[1] > 0. ? lid[0] / lid[1] : 0.;
-    result.band_from        = band_from;
-    result.band_to          = band_to;
+    if (with_fluctuation_energy)
+      result.fluctuation_energy_error = std::sqrt(sums[6] / sums[7]);
+    result.lid_pressure = lid[1] > 0. ? lid[0] / lid[1] : 0.;
+    result.band_from    = band_from;
+    result.band_to      = band_to;
     return result;
   }
 

@@ -65,8 +65,9 @@ namespace micropolar
   /**
    * The errors of a fast-regime solution against the exact fast state of
    * its scene (verification/fast state), relative L2 norms over the band
-   * from < y < to of the density, the pressure and the shear rate d v_x/dy,
-   * with the exact state's own figures.
+   * from < y < to of the density, the pressure and the shear rate d v_x/dy
+   * (and of the fluctuation energy, for the chute of the law
+   * collisional-fluctuation), with the exact state's own figures.
    */
   struct FastStateErrors
   {
@@ -74,9 +75,12 @@ namespace micropolar
     double density_error    = 0.;
     double pressure_error   = 0.;
     double shear_rate_error = 0.;
-    double exact_density    = 0.; ///< chute: the uniform density; layer: at the base
-    double exact_depth      = 0.; ///< chute: h = M / rho; layer: h0 = M / rho0
-    double lid_pressure     = 0.; ///< the mean pressure on the top row of quadrature points
+    /// the chute of the law collisional-fluctuation: eps against eps_eq = 3/100 T_e a^2 gamma_dot^2
+    /// of the exact state (negative: not measured)
+    double fluctuation_energy_error = -1.;
+    double exact_density            = 0.; ///< chute: the uniform density; layer: at the base
+    double exact_depth              = 0.; ///< chute: h = M / rho; layer: h0 = M / rho0
+    double lid_pressure             = 0.; ///< the mean pressure on the top row of quadrature points
     double band_from = 0., band_to = 0.;
   };
 
