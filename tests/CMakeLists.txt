@@ -25,6 +25,9 @@ deal_ii_setup_target(test_core)
 add_executable(test_lubrication test_lubrication.cc)
 target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::gtest_main)
 
+add_executable(test_contacts test_contacts.cc)
+target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
+
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side
 # by side, a failure names the case).
@@ -34,7 +37,7 @@ set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # machine, and OpenMP's barriers then spin (a 4x slow-down measured). The
 # regression scenes of the particle module set one thread in their files.
 include(GoogleTest)
-foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow lubrication core)
+foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow lubrication contacts core)
   gtest_discover_tests(test_${_name}
     WORKING_DIRECTORY ${_work}
     TEST_PREFIX "${_name}."

@@ -1,0 +1,162 @@
+#pragma once
+
+#include <micropolar/particles/contact.h>
+
+#include <array>
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace micropolar::particles
+{
+  /**
+   * Everything a dry granular state needs: box and boundaries, the contact
+   * law, gravity, integration. The same for 2D (disks, mass per unit
+   * thickness rho_s pi R^2, inertia m R^2 / 2) and 3D (spheres, rho_s 4/3
+   * pi R^3, 2/5 m R^2).
+   */
+  struct GrainSettings
+  {
+    std::array<double, 3> box_lengths{{10., 10., 10.}};
+    /// y periodic (with Lees-Edwards images when the shear rate is not 0);
+    /// false: flat walls at y = 0 and y = L_y as the walls below say
+    bool         periodic_y  = true;
+    double       shear_rate  = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    bool         bottom_wall = false, top_wall = false; ///< flat frictional walls (y not periodic)
+    double       top_wall_velocity = 0.;                ///< x velocity of the top wall
+    Vector3      gravity{};                             ///< acceleration (any inclination)
+    ContactLaw   law;
+    double       grain_density = 1.;  ///< rho_s
+    double       skin          = 0.2; ///< neighbour-list skin over the largest diameter
+    double       time_step     = 1e-4;
+    unsigned int threads       = 1;
+  };
+
+  /// One contact pair of the neighbour list and its tangential history.
+  struct GrainPair
+  {
+    unsigned int   i = 0, j = 0;
+    ContactHistory history;
+    bool           touching = false;
+  };
+
+  /**
+   * Dry grains: disks (2D) or spheres (3D) with translational and rotational
+   * degrees of freedom that interact only by the contact law (contact.h),
+   * with flat frictional walls, frozen grains (a rough base: they keep their
+   * velocity and take no force), gravity and periodic or Lees-Edwards
+   * boundaries. Pairs come from a Verlet list with a skin (rebuilt when a
+   * grain has moved half the skin since the last build), which also keeps
+   * the tangential histories; each pair's force is computed once and the
+   * grains sum their pairs' forces in a fixed order, so results do not
+   * depend on the number of threads. Integrated by velocity Verlet with the
+   * damping at the half-step velocity, as LAMMPS's fix nve/sphere does.
+   */
+  template <int dim>
+  class GranularSystem
+  {
+  public:
+    explicit GranularSystem(const GrainSettings &settings);
+
+    /// Adds a grain; returns its index. A frozen grain keeps @p velocity.
+    unsigned int add_grain(const std::array<double, dim> &position,
+                           double                         radius,
+                           const std::array<double, dim> &velocity = {},
+                           const Vector3                 &spin     = {},
+                           bool                           frozen   = false);
+
+    /// Computes the first forces; call after the grains are added.
+    void initialize();
+
+    /// Advances one time step.
+    void step();
+
+    std::uint64_t steps() const { return step_count; }
+    double        time() const { return step_count * settings.time_step; }
+    unsigned int  n_grains() const { return radius.size(); }
+    unsigned int  n_moving() const { return moving; }
+
+    /// Kinetic energy (translation + rotation) of the moving grains.
+    double kinetic_energy() const;
+    /// Elastic energy stored in the normal springs of the contacts (linear:
+    /// k_n delta^2 / 2, Hertz: 2/5 k_n sqrt(R_eff) delta^(5/2)) and in the
+    /// tangential springs (k_t xi^2 / 2, linear law).
+    double elastic_energy() const;
+    /// Potential energy in gravity, -m g . x summed over the moving grains.
+    double gravitational_energy() const;
+
+    /// The largest overlap over the diameter (of the smaller grain) now.
+    double largest_overlap() const { return last_largest_overlap; }
+    /// Contacts now (grain-grain and grain-wall).
+    unsigned int n_contacts() const { return last_contacts; }
+    /// Sliding contacts now.
+    unsigned int n_sliding() const { return last_sliding; }
+    /// Neighbour-list builds so far.
+    unsigned int n_builds() const { return builds; }
+
+    /**
+     * The stress tensor sigma = -(1/V) [sum m v' (x) v' + sum r_ij (x) f_ij]
+     * (Cauchy, negative in compression), v' the velocity relative to the
+     * Lees-Edwards profile, over the box volume; @p kinetic_only leaves out
+     * the contact part.
+     */
+    std::array<std::array<double, dim>, dim> stress(bool kinetic_only = false) const;
+
+    /// Solid area (2D) or volume (3D) of the moving grains over the box's.
+    double solid_fraction() const;
+
+    /// Empty if the state is sound; else where it is not (step, grain and
+    /// position): a value that is not finite, or an overlap beyond half the
+    /// smaller diameter.
+    std::string instability() const;
+
+    /// The total force that the walls exert (bottom, top), from the last step.
+    const std::array<Vector3, 2> &wall_forces() const { return last_wall_force; }
+
+    /// Bit-for-bit state (grains, histories, step count) for checkpoints.
+    void save(std::ostream &out) const;
+    void load(std::istream &in);
+
+    // the state, per grain: position and velocity dim each, spin 3
+    std::vector<double>  position, velocity;
+    std::vector<Vector3> spin;
+    std::vector<double>  radius, mass, inverse_inertia;
+    std::vector<char>    frozen;
+
+    const GrainSettings &get_settings() const { return settings; }
+    /// Lees-Edwards offset of the top image now.
+    double shear_offset() const;
+
+  private:
+    void build_neighbour_list();
+    /// pair_force and the incident lists of the pairs as listed.
+    void index_pairs();
+    bool list_is_stale() const;
+    void compute_forces();
+    void wrap(unsigned int i);
+    /// r_ij and v_ij (x_i - x_j, minimum image, Lees-Edwards).
+    void separation(unsigned int i, unsigned int j, Vector3 &r, Vector3 &v) const;
+
+    GrainSettings                 settings;
+    std::uint64_t                 step_count     = 0;
+    unsigned int                  moving         = 0;
+    double                        largest_radius = 0.;
+    std::vector<double>           force;  // dim per grain
+    std::vector<Vector3>          torque; // 3 per grain
+    std::vector<GrainPair>        pairs;
+    std::vector<ContactForce>     pair_force;
+    std::vector<unsigned int>     incident_start, incident; // CSR: pair index * 2 + (j side)
+    std::vector<ContactHistory>   wall_history[2];
+    std::vector<char>             wall_touching[2];
+    std::vector<Vector3>          wall_force[2]; // on each grain, from the last step
+    std::vector<double>           displacement;  // dim per grain, since the last build
+    double                        built_offset         = 0.;
+    unsigned int                  builds               = 0;
+    double                        last_largest_overlap = 0.;
+    unsigned int                  last_contacts = 0, last_sliding = 0;
+    std::array<Vector3, 2>        last_wall_force{};
+    std::array<double, dim * dim> contact_virial{};
+  };
+} // namespace micropolar::particles

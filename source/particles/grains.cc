@@ -1,0 +1,691 @@
+#include <micropolar/core/binary_io.h>
+#include <micropolar/particles/grains.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+namespace micropolar::particles
+{
+  template <int dim>
+  GranularSystem<dim>::GranularSystem(const GrainSettings &settings)
+      : settings(settings)
+  {
+    if (settings.shear_rate != 0. && !settings.periodic_y)
+      throw std::invalid_argument("grains: Lees-Edwards shear needs a periodic y");
+  }
+
+  template <int dim>
+  unsigned int GranularSystem<dim>::add_grain(const std::array<double, dim> &x,
+                                              const double                   r,
+                                              const std::array<double, dim> &v,
+                                              const Vector3                 &w,
+                                              const bool                     is_frozen)
+  {
+    const unsigned int index = radius.size();
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        position.push_back(x[d]);
+        velocity.push_back(v[d]);
+        displacement.push_back(0.);
+        force.push_back(0.);
+      }
+    spin.push_back(w);
+    torque.push_back({});
+    radius.push_back(r);
+    const double m = dim == 2 ? settings.grain_density * M_PI * r * r
+                              : settings.grain_density * 4. / 3. * M_PI * r * r * r;
+    mass.push_back(m);
+    inverse_inertia.push_back(1. / ((dim == 2 ? 0.5 : 0.4) * m * r * r));
+    frozen.push_back(is_frozen);
+    if (!is_frozen)
+      ++moving;
+    largest_radius = std::max(largest_radius, r);
+    for (unsigned int w = 0; w < 2; ++w)
+      {
+        wall_history[w].emplace_back();
+        wall_touching[w].push_back(0);
+        wall_force[w].emplace_back();
+      }
+    wrap(index);
+    return index;
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::shear_offset() const
+  {
+    if (settings.shear_rate == 0.)
+      return 0.;
+    const double L = settings.box_lengths[0];
+    const double s = settings.shear_rate * settings.box_lengths[1] * time();
+    return s - L * std::floor(s / L);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::wrap(const unsigned int i)
+  {
+    double *x = &position[dim * i];
+    double *v = &velocity[dim * i];
+    if (settings.periodic_y)
+      {
+        const double Ly = settings.box_lengths[1];
+        if (x[1] >= Ly || x[1] < 0.)
+          {
+            const double images = std::floor(x[1] / Ly);
+            x[1] -= images * Ly;
+            x[0] -= images * shear_offset();
+            v[0] -= images * settings.shear_rate * Ly;
+          }
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      if (d != 1 || settings.periodic_y)
+        {
+          const double L = settings.box_lengths[d];
+          x[d] -= L * std::floor(x[d] / L);
+          if (x[d] >= L) // round-off at the upper face
+            x[d] = 0.;
+        }
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::separation(const unsigned int i,
+                                       const unsigned int j,
+                                       Vector3           &r,
+                                       Vector3           &v) const
+  {
+    r = {};
+    v = {};
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        r[d] = position[dim * i + d] - position[dim * j + d];
+        v[d] = velocity[dim * i + d] - velocity[dim * j + d];
+      }
+    if (settings.periodic_y)
+      {
+        const double Ly = settings.box_lengths[1];
+        if (r[1] > 0.5 * Ly)
+          {
+            r[1] -= Ly;
+            r[0] -= shear_offset();
+            v[0] -= settings.shear_rate * Ly;
+          }
+        else if (r[1] < -0.5 * Ly)
+          {
+            r[1] += Ly;
+            r[0] += shear_offset();
+            v[0] += settings.shear_rate * Ly;
+          }
+      }
+    for (unsigned int d = 0; d < dim; ++d)
+      if (d != 1)
+        r[d] -= settings.box_lengths[d] * std::round(r[d] / settings.box_lengths[d]);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::build_neighbour_list()
+  {
+    const unsigned int n      = n_grains();
+    const double       cutoff = 2. * largest_radius * (1. + settings.skin);
+    // cells of at least the cut-off along each axis
+    std::array<unsigned int, dim> cells{};
+    std::array<double, dim>       size{};
+    unsigned int                  total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        cells[d] = std::max(1u, static_cast<unsigned int>(settings.box_lengths[d] / cutoff));
+        size[d]  = settings.box_lengths[d] / cells[d];
+        total *= cells[d];
+      }
+    auto cell_of = [&](const unsigned int i, std::array<int, dim> &c) {
+      unsigned int index = 0, stride = 1;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const double x = position[dim * i + d];
+          const double k = std::isfinite(x) ? std::max(x, 0.) / size[d] : 0.;
+          c[d]           = static_cast<int>(std::min<double>(cells[d] - 1, k));
+          index += c[d] * stride;
+          stride *= cells[d];
+        }
+      return index;
+    };
+    std::vector<unsigned int> start(total + 1, 0), members(n), of(n);
+    std::array<int, dim>      c;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        of[i] = cell_of(i, c);
+        ++start[of[i] + 1];
+      }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    {
+      std::vector<unsigned int> fill(start.begin(), start.end() - 1);
+      for (unsigned int i = 0; i < n; ++i)
+        members[fill[of[i]]++] = i;
+    }
+
+    // the candidate partners j > i of every i, sorted; across a sliding
+    // (Lees-Edwards) y boundary the whole row of the image is searched
+    std::vector<std::vector<unsigned int>> partners(n);
+    const double                           reach2 = cutoff * cutoff;
+#pragma omp parallel for num_threads(settings.threads) schedule(dynamic, 64) private(c)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        cell_of(i, c);
+        std::vector<unsigned int> &mine = partners[i];
+        std::array<int, 3>         lo{}, hi{};
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lo[d] = c[d] - 1;
+            hi[d] = c[d] + 1;
+            if (cells[d] < 3) // a short axis: every cell once
+              lo[d] = 0, hi[d] = cells[d] - 1;
+          }
+        if (settings.shear_rate != 0. && cells[1] < 3) // every row is an image row
+          lo[0] = 0, hi[0] = cells[0] - 1;
+        auto visit = [&](const unsigned int cell) {
+          for (unsigned int k = start[cell]; k < start[cell + 1]; ++k)
+            {
+              const unsigned int j = members[k];
+              if (j <= i || (frozen[i] && frozen[j]))
+                continue;
+              Vector3 r, v;
+              separation(i, j, r, v);
+              if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < reach2)
+                mine.push_back(j);
+            }
+        };
+        for (int z = (dim == 3 ? lo[2] : 0); z <= (dim == 3 ? hi[2] : 0); ++z)
+          for (int y = lo[1]; y <= hi[1]; ++y)
+            {
+              const bool across = y < 0 || y >= int(cells[1]);
+              if (across && !settings.periodic_y)
+                continue;
+              const int yy = (y + cells[1]) % cells[1];
+              const int zz = dim == 3 ? (z + cells[dim - 1]) % cells[dim - 1] : 0;
+              if (across && settings.shear_rate != 0.)
+                {
+                  for (unsigned int x = 0; x < cells[0]; ++x)
+                    visit(x + cells[0] * (yy + cells[1] * zz));
+                }
+              else
+                for (int x = lo[0]; x <= hi[0]; ++x)
+                  {
+                    const int xx = (x + cells[0]) % cells[0];
+                    visit(xx + cells[0] * (yy + cells[1] * zz));
+                  }
+            }
+        std::sort(mine.begin(), mine.end());
+        mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+      }
+
+    // the new list, sorted by (i, j), keeping the histories of pairs that were listed
+    std::vector<GrainPair> fresh;
+    fresh.reserve(pairs.size() + n);
+    std::size_t old = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      for (const unsigned int j : partners[i])
+        {
+          GrainPair p;
+          p.i = i;
+          p.j = j;
+          while (old < pairs.size() &&
+                 (pairs[old].i < i || (pairs[old].i == i && pairs[old].j < j)))
+            ++old;
+          if (old < pairs.size() && pairs[old].i == i && pairs[old].j == j)
+            {
+              p.history  = pairs[old].history;
+              p.touching = pairs[old].touching;
+            }
+          fresh.push_back(p);
+        }
+    pairs.swap(fresh);
+    index_pairs();
+    std::fill(displacement.begin(), displacement.end(), 0.);
+    built_offset = shear_offset();
+    ++builds;
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::index_pairs()
+  {
+    pair_force.assign(pairs.size(), ContactForce{});
+    // the pairs of every grain, in the list's order (2 k for i's side, 2 k + 1 for j's)
+    incident_start.assign(n_grains() + 1, 0);
+    for (const auto &p : pairs)
+      ++incident_start[p.i + 1], ++incident_start[p.j + 1];
+    std::partial_sum(incident_start.begin(), incident_start.end(), incident_start.begin());
+    incident.resize(2 * pairs.size());
+    std::vector<unsigned int> fill(incident_start.begin(), incident_start.end() - 1);
+    for (unsigned int k = 0; k < pairs.size(); ++k)
+      {
+        incident[fill[pairs[k].i]++] = 2 * k;
+        incident[fill[pairs[k].j]++] = 2 * k + 1;
+      }
+  }
+
+  template <int dim>
+  bool GranularSystem<dim>::list_is_stale() const
+  {
+    double largest = 0.;
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      {
+        double s = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          s += displacement[dim * i + d] * displacement[dim * i + d];
+        largest = std::max(largest, s);
+      }
+    // two grains approach by at most twice the largest displacement; across
+    // the sliding boundary the images moved by the change of the offset too
+    double shift = 0.;
+    if (settings.shear_rate != 0.)
+      {
+        const double L = settings.box_lengths[0];
+        shift          = std::abs(shear_offset() - built_offset);
+        shift          = std::min(shift, L - shift);
+      }
+    return 2. * std::sqrt(largest) + shift > 2. * largest_radius * settings.skin;
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::initialize()
+  {
+    build_neighbour_list();
+    compute_forces();
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::compute_forces()
+  {
+    const double       dt = settings.time_step;
+    const unsigned int n  = n_grains();
+    // pair forces, each once
+    double       largest  = 0.;
+    unsigned int touching = 0, sliding = 0;
+#pragma omp parallel for num_threads(settings.threads) schedule(static) \
+  reduction(max : largest) reduction(+ : touching, sliding)
+    for (unsigned int k = 0; k < pairs.size(); ++k)
+      {
+        GrainPair &p = pairs[k];
+        Vector3    r, v;
+        separation(p.i, p.j, r, v);
+        const double reach = radius[p.i] + radius[p.j];
+        const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+        if (d2 >= reach * reach)
+          {
+            p.touching    = false;
+            p.history     = ContactHistory{};
+            pair_force[k] = ContactForce{};
+            continue;
+          }
+        Vector3 vi{}, vj{};
+        for (unsigned int d = 0; d < dim; ++d)
+          vi[d] = v[d]; // relative velocity carried by i (j at rest in the frame)
+        const double reduced = frozen[p.i]   ? mass[p.j]
+                               : frozen[p.j] ? mass[p.i]
+                                             : mass[p.i] * mass[p.j] / (mass[p.i] + mass[p.j]);
+        pair_force[k]        = contact_force(settings.law,
+                                      r,
+                                      radius[p.i],
+                                      radius[p.j],
+                                      vi,
+                                      vj,
+                                      spin[p.i],
+                                      spin[p.j],
+                                      reduced,
+                                      dt,
+                                      p.history);
+        p.touching           = true;
+        ++touching;
+        if (pair_force[k].sliding)
+          ++sliding;
+        largest =
+          std::max(largest, (reach - std::sqrt(d2)) / (2. * std::min(radius[p.i], radius[p.j])));
+      }
+
+    // grains sum their pairs, walls and gravity
+    std::array<double, dim * dim> virial{};
+    std::array<Vector3, 2>        walls{};
+    for (unsigned int k = 0; k < pairs.size(); ++k)
+      if (pairs[k].touching)
+        {
+          Vector3 r, v;
+          separation(pairs[k].i, pairs[k].j, r, v);
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              virial[a * dim + b] += r[a] * pair_force[k].force[b];
+        }
+    const bool   wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
+                                        settings.top_wall && !settings.periodic_y};
+    const double Ly                  = settings.box_lengths[1];
+    double       wall_largest        = 0.;
+    unsigned int wall_touching_count = 0, wall_sliding = 0;
+#pragma omp parallel for num_threads(settings.threads) schedule(static)                \
+  reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        double  *f = &force[dim * i];
+        Vector3 &t = torque[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          f[d] = 0.;
+        t = {};
+        if (frozen[i])
+          continue;
+        for (unsigned int e = incident_start[i]; e < incident_start[i + 1]; ++e)
+          {
+            const unsigned int  k    = incident[e] / 2;
+            const bool          is_j = incident[e] % 2;
+            const ContactForce &c    = pair_force[k];
+            const double        sign = is_j ? -1. : 1.;
+            for (unsigned int d = 0; d < dim; ++d)
+              f[d] += sign * c.force[d];
+            const Vector3 &tau = is_j ? c.torque_j : c.torque_i;
+            for (unsigned int d = 0; d < 3; ++d)
+              t[d] += tau[d];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          f[d] += mass[i] * settings.gravity[d];
+        // flat walls: a wall is a grain of infinite mass and radius
+        for (unsigned int w = 0; w < 2; ++w)
+          {
+            if (!wall_on[w])
+              continue;
+            const double y   = position[dim * i + 1];
+            const double gap = w == 0 ? y : Ly - y;
+            if (gap >= radius[i])
+              {
+                wall_touching[w][i] = 0;
+                wall_force[w][i]    = {};
+                wall_history[w][i]  = ContactHistory{};
+                continue;
+              }
+            Vector3 r{}, vi{}, vw{}, none{};
+            r[1] = w == 0 ? gap : -gap;
+            for (unsigned int d = 0; d < dim; ++d)
+              vi[d] = velocity[dim * i + d];
+            if (w == 1)
+              vw[0] = settings.top_wall_velocity;
+            const ContactForce c = contact_force(settings.law,
+                                                 r,
+                                                 radius[i],
+                                                 std::numeric_limits<double>::infinity(),
+                                                 vi,
+                                                 vw,
+                                                 spin[i],
+                                                 none,
+                                                 mass[i],
+                                                 dt,
+                                                 wall_history[w][i]);
+            wall_touching[w][i]  = 1;
+            ++wall_touching_count;
+            if (c.sliding)
+              ++wall_sliding;
+            wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
+            for (unsigned int d = 0; d < dim; ++d)
+              f[d] += c.force[d];
+            for (unsigned int d = 0; d < 3; ++d)
+              t[d] += c.torque_i[d];
+            wall_force[w][i] = c.force; // on the grain
+          }
+      }
+    // the walls' totals in a fixed order (the reaction of the grains' wall forces)
+    for (unsigned int w = 0; w < 2; ++w)
+      if (wall_on[w])
+        for (unsigned int i = 0; i < n; ++i)
+          if (wall_touching[w][i])
+            for (unsigned int d = 0; d < 3; ++d)
+              walls[w][d] += wall_force[w][i][d];
+    last_largest_overlap = std::max(largest, wall_largest);
+    last_contacts        = touching + wall_touching_count;
+    last_sliding         = sliding + wall_sliding;
+    last_wall_force      = walls;
+    contact_virial       = virial;
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::step()
+  {
+    const double       dt = settings.time_step, half = 0.5 * dt;
+    const unsigned int n = n_grains();
+#pragma omp parallel for num_threads(settings.threads) schedule(static)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        if (!frozen[i])
+          {
+            const double a = half / mass[i];
+            for (unsigned int d = 0; d < dim; ++d)
+              velocity[dim * i + d] += a * force[dim * i + d];
+            const double b = half * inverse_inertia[i];
+            for (unsigned int d = 0; d < 3; ++d)
+              spin[i][d] += b * torque[i][d];
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            position[dim * i + d] += dt * velocity[dim * i + d];
+            displacement[dim * i + d] += dt * velocity[dim * i + d];
+          }
+      }
+    ++step_count;
+    for (unsigned int i = 0; i < n; ++i)
+      wrap(i);
+    if (list_is_stale())
+      build_neighbour_list();
+    compute_forces();
+#pragma omp parallel for num_threads(settings.threads) schedule(static)
+    for (unsigned int i = 0; i < n; ++i)
+      if (!frozen[i])
+        {
+          const double a = half / mass[i];
+          for (unsigned int d = 0; d < dim; ++d)
+            velocity[dim * i + d] += a * force[dim * i + d];
+          const double b = half * inverse_inertia[i];
+          for (unsigned int d = 0; d < 3; ++d)
+            spin[i][d] += b * torque[i][d];
+        }
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::kinetic_energy() const
+  {
+    double e = 0.;
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      if (!frozen[i])
+        {
+          for (unsigned int d = 0; d < dim; ++d)
+            e += 0.5 * mass[i] * velocity[dim * i + d] * velocity[dim * i + d];
+          for (unsigned int d = 0; d < 3; ++d)
+            e += 0.5 * spin[i][d] * spin[i][d] / inverse_inertia[i];
+        }
+    return e;
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::elastic_energy() const
+  {
+    const ContactLaw &law = settings.law;
+    auto              spring =
+      [&](const double overlap, const double effective_radius, const ContactHistory &h) {
+        const double xi2 = h.displacement[0] * h.displacement[0] +
+                           h.displacement[1] * h.displacement[1] +
+                           h.displacement[2] * h.displacement[2];
+        if (law.type == ContactLaw::Type::linear)
+          return 0.5 * law.normal_stiffness * overlap * overlap +
+                 0.5 * law.tangential_stiffness * xi2;
+        const double root = std::sqrt(overlap * effective_radius);
+        return 0.4 * law.normal_stiffness * root * overlap * overlap +
+               0.5 * law.tangential_stiffness * root * xi2;
+      };
+    double e = 0.;
+    for (const auto &p : pairs)
+      {
+        Vector3 r, v;
+        separation(p.i, p.j, r, v);
+        const double overlap =
+          radius[p.i] + radius[p.j] - std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        if (overlap > 0.)
+          e += spring(overlap, radius[p.i] * radius[p.j] / (radius[p.i] + radius[p.j]), p.history);
+      }
+    for (unsigned int w = 0; w < 2; ++w)
+      for (unsigned int i = 0; i < n_grains(); ++i)
+        if (wall_touching[w][i])
+          {
+            const double y       = position[dim * i + 1];
+            const double overlap = radius[i] - (w == 0 ? y : settings.box_lengths[1] - y);
+            if (overlap > 0.)
+              e += spring(overlap, radius[i], wall_history[w][i]);
+          }
+    return e;
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::gravitational_energy() const
+  {
+    double e = 0.;
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      if (!frozen[i])
+        for (unsigned int d = 0; d < dim; ++d)
+          e -= mass[i] * settings.gravity[d] * position[dim * i + d];
+    return e;
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim>
+  GranularSystem<dim>::stress(const bool kinetic_only) const
+  {
+    std::array<std::array<double, dim>, dim> s{};
+    double                                   volume = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= settings.box_lengths[d];
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      if (!frozen[i])
+        {
+          std::array<double, dim> u;
+          for (unsigned int d = 0; d < dim; ++d)
+            u[d] = velocity[dim * i + d];
+          u[0] -= settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1]);
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              s[a][b] -= mass[i] * u[a] * u[b] / volume;
+        }
+    if (!kinetic_only)
+      for (unsigned int a = 0; a < dim; ++a)
+        for (unsigned int b = 0; b < dim; ++b)
+          s[a][b] -= contact_virial[a * dim + b] / volume;
+    return s;
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::solid_fraction() const
+  {
+    double solid = 0., volume = 1.;
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      if (!frozen[i])
+        solid += dim == 2 ? M_PI * radius[i] * radius[i] : 4. / 3. * M_PI * std::pow(radius[i], 3);
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= settings.box_lengths[d];
+    return solid / volume;
+  }
+
+  template <int dim>
+  std::string GranularSystem<dim>::instability() const
+  {
+    for (unsigned int i = 0; i < n_grains(); ++i)
+      {
+        bool finite = std::isfinite(spin[i][2]);
+        for (unsigned int d = 0; d < dim; ++d)
+          finite = finite && std::isfinite(position[dim * i + d]) &&
+                   std::isfinite(velocity[dim * i + d]) && std::isfinite(force[dim * i + d]);
+        if (!finite)
+          {
+            std::ostringstream m;
+            m << "grain " << i << " has a value that is not finite (position";
+            for (unsigned int d = 0; d < dim; ++d)
+              m << (d ? ", " : " ") << position[dim * i + d];
+            m << ")";
+            return m.str();
+          }
+      }
+    if (last_largest_overlap > 0.5)
+      {
+        // name the grain of the deepest overlap
+        double       worst = 0.;
+        unsigned int who   = 0;
+        for (unsigned int k = 0; k < pairs.size(); ++k)
+          if (pairs[k].touching)
+            {
+              Vector3 r, v;
+              separation(pairs[k].i, pairs[k].j, r, v);
+              const double o = (radius[pairs[k].i] + radius[pairs[k].j] -
+                                std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2])) /
+                               (2. * std::min(radius[pairs[k].i], radius[pairs[k].j]));
+              if (o > worst)
+                worst = o, who = pairs[k].i;
+            }
+        std::ostringstream m;
+        m << "the contact force blew up: grain " << who << " at (";
+        for (unsigned int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << position[dim * who + d];
+        m << ") overlaps by " << last_largest_overlap
+          << " of the diameter (beyond 0.5: the contacts are too soft or the time step too large)";
+        return m.str();
+      }
+    return "";
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::save(std::ostream &out) const
+  {
+    binary::Writer archive{out};
+    archive(
+      step_count, position, velocity, spin, force, torque, displacement, built_offset, builds);
+    std::vector<std::array<unsigned int, 2>> keys;
+    std::vector<ContactHistory>              histories;
+    std::vector<char>                        touching;
+    for (const auto &p : pairs)
+      {
+        keys.push_back({{p.i, p.j}});
+        histories.push_back(p.history);
+        touching.push_back(p.touching);
+      }
+    archive(keys,
+            histories,
+            touching,
+            wall_history[0],
+            wall_history[1],
+            wall_touching[0],
+            wall_touching[1]);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::load(std::istream &in)
+  {
+    binary::Reader archive{in};
+    archive(
+      step_count, position, velocity, spin, force, torque, displacement, built_offset, builds);
+    std::vector<std::array<unsigned int, 2>> keys;
+    std::vector<ContactHistory>              histories;
+    std::vector<char>                        touching;
+    archive(keys,
+            histories,
+            touching,
+            wall_history[0],
+            wall_history[1],
+            wall_touching[0],
+            wall_touching[1]);
+    pairs.clear();
+    for (std::size_t k = 0; k < keys.size(); ++k)
+      {
+        GrainPair p;
+        p.i        = keys[k][0];
+        p.j        = keys[k][1];
+        p.history  = histories[k];
+        p.touching = touching[k];
+        pairs.push_back(p);
+      }
+    index_pairs();
+  }
+
+  template class GranularSystem<2>;
+  template class GranularSystem<3>;
+} // namespace micropolar::particles
