@@ -72,6 +72,8 @@ add_library(micropolar_particles
   source/particles/rigid_body.cc
   source/particles/contact.cc
   source/particles/grains.cc
+  source/particles/grain_job.cc
+  source/particles/run_support.cc
   source/particles/particle_job.cc)
 target_include_directories(micropolar_particles PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_particles micropolar_core OpenMP::OpenMP_CXX)

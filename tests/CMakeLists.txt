@@ -25,6 +25,10 @@ deal_ii_setup_target(test_core)
 add_executable(test_lubrication test_lubrication.cc)
 target_link_libraries(test_lubrication micropolar_particles GTest::gtest GTest::gtest_main)
 
+add_executable(test_grains test_grains.cc)
+target_link_libraries(test_grains micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
+deal_ii_setup_target(test_grains)
+
 add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
@@ -47,6 +51,11 @@ endforeach()
 gtest_discover_tests(test_particles
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "particles."
+  PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_grains
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "grains."
   PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
   DISCOVERY_TIMEOUT 60)
 

@@ -89,6 +89,17 @@ fast_scene fast_bad_band $'subsection verification\n  set fast state = chute\n  
 expect_failure fast_bad_band 2 "verification/fast state band"
 scene_of fast_simple_shear_fluctuation.prm fast_fluctuation_layer $'subsection verification\n  set fast state = dilated layer\nend'
 expect_failure fast_fluctuation_layer 2 "the dilated layer of model.md 4.4 is a state of local equilibrium"
+# the dry-grain scenes (set module = grains)
+scene_of grains_shear.prm grains_big_step $'subsection time stepping\n  set time step = 1e-3\nend'
+expect_failure grains_big_step 2 "time stepping/time step.*steps per contact"
+scene_of grains_shear.prm grains_dense_start $'subsection grains\n  set initial solid fraction = 0.7\nend'
+expect_failure grains_dense_start 2 "grains/initial solid fraction"
+scene_of grains_shear.prm grains_bad_law $'subsection contact\n  set law = hooke\nend'
+expect_failure grains_bad_law 2 "contact/law.*linear, hertz"
+scene_of grains_shear.prm grains_rate_and_number $'subsection shear\n  set shear rate = 1\nend'
+expect_failure grains_rate_and_number 2 "shear/shear rate"
+scene_of grains_shear.prm grains_overdamped $'subsection contact\n  set normal damping = 1e4\nend'
+expect_failure grains_overdamped 2 "contact/normal damping"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'

@@ -24,7 +24,7 @@ failures=0
 passed=0
 ok() { echo "ok   $1"; passed=$((passed + 1)); }
 bad() { echo "FAIL $1"; failures=$((failures + 1)); }
-timing="wall_time_s run_time_s particle_steps_per_second peak_memory_mb resumed_at_step setup_time_s assembly_time_s solve_time_s output_time_s"
+timing="wall_time_s run_time_s particle_steps_per_second grain_steps_per_second peak_memory_mb resumed_at_step setup_time_s assembly_time_s solve_time_s output_time_s"
 
 # kill NAME SIGNAL [CHECKPOINT]: starts NAME.prm, waits for its first
 # checkpoint file, sends SIGNAL
@@ -91,6 +91,17 @@ kill_after_checkpoint suspension KILL
 "${launch[@]}" --resume suspension.prm > resume_suspension.log 2>&1; code=$?
 if [ $code -ne 0 ]; then bad "suspension: resume exit $code: $(tail -3 resume_suspension.log)"
 else same_results suspension samples.csv profile.csv particles_0003.vtu particles.pvd; fi
+
+# --- grains: the 2D shear of 200 disks, 200000 steps, a checkpoint every 20000
+for name in grains full_grains; do
+  printf 'include %s/prm/grains_shear.prm\nsubsection output\n  set directory = out_%s\n  set progress = false\n  set snapshot interval = 50000\nend\nsubsection grains\n  set count = 200\n  set threads = 1\nend\nsubsection checkpoint\n  set interval steps = 20000\nend\n' \
+    "$src" "$name" > "$name.prm"
+done
+"${launch[@]}" full_grains.prm > full_grains.log 2>&1 || bad "grains: uninterrupted run failed"
+kill_after_checkpoint grains KILL
+"${launch[@]}" --resume grains.prm > resume_grains.log 2>&1; code=$?
+if [ $code -ne 0 ]; then bad "grains: resume exit $code: $(tail -3 resume_grains.log)"
+else same_results grains samples.csv profile.csv particles_0003.vtu particles.pvd; fi
 
 # several states (spread over the ranks): the states that had ended are
 # kept, the others continue from their checkpoints

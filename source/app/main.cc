@@ -4,6 +4,7 @@
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
+#include <micropolar/particles/grain_job.h>
 #include <micropolar/particles/particle_job.h>
 
 #include <iostream>
@@ -21,12 +22,13 @@ namespace
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
            "  micropolar --resume FILE.prm         continue an interrupted or killed run from\n"
            "                                       its last checkpoint (same file, same result)\n"
-           "  micropolar --print-parameters [particles]\n"
+           "  micropolar --print-parameters [particles|grains]\n"
            "                                       every parameter with default and documentation\n"
-           "                                       (of continuum scenes, or of particle scenes)\n"
+           "                                       (of continuum, SDPD or dry-grain scenes)\n"
            "  micropolar --help                    this text\n"
            "\n"
-           "A file with 'set module = particles' is a particle (SDPD) scene.\n"
+           "A file with 'set module = particles' is a particle (SDPD) scene, one with\n"
+           "'set module = grains' a dry-grain (DEM) scene.\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
            "summary.json. Exit codes: 0 success, 1 internal error (also a file that\n"
@@ -60,6 +62,8 @@ int main(int argc, char **argv)
       dealii::ParameterHandler handler;
       if (argc > 2 && std::string(argv[2]) == "particles")
         particles::ParticleParameters::declare(handler);
+      else if (argc > 2 && std::string(argv[2]) == "grains")
+        particles::GrainParameters::declare(handler);
       else
         Parameters::declare(handler);
       if (rank0)
@@ -91,10 +95,22 @@ int main(int argc, char **argv)
         {
           dealii::ParameterHandler handler;
           const std::string        module = module_of(file);
-          require(module == "continuum" || module == "particles",
+          require(module == "continuum" || module == "particles" || module == "grains",
                   "module",
                   module,
-                  "continuum, particles");
+                  "continuum, particles, grains");
+          if (module == "grains")
+            {
+              const auto prm = particles::read_grain_parameters(handler, file, resume);
+              if (check_only)
+                {
+                  if (rank0)
+                    std::cout << file << ": ok" << std::endl;
+                  continue;
+                }
+              code = particles::run_grain_job(prm, handler, comm);
+              continue;
+            }
           if (module == "particles")
             {
               const auto prm = particles::read_particle_parameters(handler, file, resume);

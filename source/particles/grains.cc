@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace micropolar::particles
 {
@@ -55,13 +56,9 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  double GranularSystem<dim>::shear_offset() const
+  double GranularSystem<dim>::normal_pressure() const
   {
-    if (settings.shear_rate == 0.)
-      return 0.;
-    const double L = settings.box_lengths[0];
-    const double s = settings.shear_rate * settings.box_lengths[1] * time();
-    return s - L * std::floor(s / L);
+    return -stress()[1][1];
   }
 
   template <int dim>
@@ -467,6 +464,31 @@ namespace micropolar::particles
           }
       }
     ++step_count;
+    if (settings.shear_rate != 0.)
+      {
+        const double L = settings.box_lengths[0];
+        offset += settings.shear_rate * settings.box_lengths[1] * dt;
+        offset -= L * std::floor(offset / L);
+      }
+    if (settings.target_pressure > 0.)
+      {
+        // the box height follows the normal stress of the last step, at most
+        // 1e-3 of itself per step
+        const double change =
+          std::clamp(dt * settings.barostat_rate * (normal_pressure() - settings.target_pressure) /
+                       settings.target_pressure,
+                     -1e-3,
+                     1e-3);
+        const double factor = 1. + change;
+        settings.box_lengths[1] *= factor;
+        for (unsigned int i = 0; i < n; ++i)
+          if (!frozen[i])
+            {
+              const double y = position[dim * i + 1];
+              position[dim * i + 1] *= factor;
+              displacement[dim * i + 1] += position[dim * i + 1] - y;
+            }
+      }
     for (unsigned int i = 0; i < n; ++i)
       wrap(i);
     if (list_is_stale())
@@ -634,56 +656,64 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::save(std::ostream &out) const
+  template <typename Self, typename Archive>
+  void GranularSystem<dim>::transfer_state(Self &self, const Archive &archive)
   {
-    binary::Writer archive{out};
-    archive(
-      step_count, position, velocity, spin, force, torque, displacement, built_offset, builds);
+    // the pairs as their keys, histories and flags
     std::vector<std::array<unsigned int, 2>> keys;
     std::vector<ContactHistory>              histories;
     std::vector<char>                        touching;
-    for (const auto &p : pairs)
+    for (const auto &p : self.pairs)
       {
         keys.push_back({{p.i, p.j}});
         histories.push_back(p.history);
         touching.push_back(p.touching);
       }
-    archive(keys,
+    archive(self.step_count,
+            self.offset,
+            self.settings.box_lengths,
+            self.position,
+            self.velocity,
+            self.spin,
+            self.force,
+            self.torque,
+            self.displacement,
+            self.built_offset,
+            self.builds,
+            self.contact_virial,
+            keys,
             histories,
             touching,
-            wall_history[0],
-            wall_history[1],
-            wall_touching[0],
-            wall_touching[1]);
+            self.wall_history[0],
+            self.wall_history[1],
+            self.wall_touching[0],
+            self.wall_touching[1]);
+    if constexpr (!std::is_const_v<Self>)
+      {
+        self.pairs.clear();
+        for (std::size_t k = 0; k < keys.size(); ++k)
+          {
+            GrainPair p;
+            p.i        = keys[k][0];
+            p.j        = keys[k][1];
+            p.history  = histories[k];
+            p.touching = touching[k];
+            self.pairs.push_back(p);
+          }
+        self.index_pairs();
+      }
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::save(std::ostream &out) const
+  {
+    transfer_state(*this, binary::Writer{out});
   }
 
   template <int dim>
   void GranularSystem<dim>::load(std::istream &in)
   {
-    binary::Reader archive{in};
-    archive(
-      step_count, position, velocity, spin, force, torque, displacement, built_offset, builds);
-    std::vector<std::array<unsigned int, 2>> keys;
-    std::vector<ContactHistory>              histories;
-    std::vector<char>                        touching;
-    archive(keys,
-            histories,
-            touching,
-            wall_history[0],
-            wall_history[1],
-            wall_touching[0],
-            wall_touching[1]);
-    pairs.clear();
-    for (std::size_t k = 0; k < keys.size(); ++k)
-      {
-        GrainPair p;
-        p.i        = keys[k][0];
-        p.j        = keys[k][1];
-        p.history  = histories[k];
-        p.touching = touching[k];
-        pairs.push_back(p);
-      }
-    index_pairs();
+    transfer_state(*this, binary::Reader{in});
   }
 
   template class GranularSystem<2>;

@@ -8,6 +8,7 @@
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
 #include <micropolar/particles/particle_job.h>
+#include <micropolar/particles/run_support.h>
 
 #include <algorithm>
 #include <boost/serialization/map.hpp>
@@ -434,48 +435,21 @@ namespace micropolar::particles
     template <int dim>
     std::string snapshot_vtu(const SdpdSystem<dim> &system)
     {
-      const unsigned int                      n = system.n_all_particles();
-      std::vector<DataOutBase::Patch<0, dim>> patches(n);
+      const unsigned int                  n    = system.n_all_particles();
+      std::vector<run_support::PointData> data = {{"density", std::vector<double>(n)},
+                                                  {"body", std::vector<double>(n)},
+                                                  {"kind", std::vector<double>(n)}};
       for (unsigned int i = 0; i < n; ++i)
         {
-          auto &patch = patches[i];
-          for (unsigned int d = 0; d < dim; ++d)
-            patch.vertices[0][d] = system.position[dim * i + d];
-          patch.patch_index = i;
-          patch.data.reinit(dim + 3, 1);
-          for (unsigned int d = 0; d < dim; ++d)
-            patch.data(d, 0) = system.velocity[dim * i + d];
           // walls carry no density of their own
-          patch.data(dim, 0) =
+          data[0].values[i] =
             i < system.n_particles() ? system.particle_mass() * system.density[i] : 0.;
-          patch.data(dim + 1, 0) = system.body_of_particle(i);
-          patch.data(dim + 2, 0) = i >= system.n_particles()         ? 2
-                                   : system.body_of_particle(i) >= 0 ? 1
-                                                                     : 0;
+          data[1].values[i] = system.body_of_particle(i);
+          data[2].values[i] = i >= system.n_particles()         ? 2
+                              : system.body_of_particle(i) >= 0 ? 1
+                                                                : 0;
         }
-      std::vector<std::string> names(dim, "velocity");
-      names.insert(names.end(), {"density", "body", "kind"});
-      const std::vector<std::tuple<unsigned int,
-                                   unsigned int,
-                                   std::string,
-                                   DataComponentInterpretation::DataComponentInterpretation>>
-        vectors = {
-          {0, dim - 1, "velocity", DataComponentInterpretation::component_is_part_of_vector}};
-      DataOutBase::VtkFlags flags;
-      flags.compression_level   = DataOutBase::VtkFlags::best_speed;
-      flags.print_date_and_time = false; // a resumed run writes the same bytes
-      std::ostringstream out;
-      DataOutBase::write_vtu(patches, names, vectors, flags, out);
-      return out.str();
-    }
-
-    /// Fails the run: status and message in summary.json, the message on stderr.
-    int fail(Summary &summary, const std::string &message)
-    {
-      summary.set("status", "failed");
-      summary.set("message", message);
-      std::cerr << "micropolar: " << message << std::endl;
-      return 3;
+      return run_support::points_vtu<dim>(system.position, system.velocity, data, n);
     }
 
     /**
@@ -713,43 +687,6 @@ namespace micropolar::particles
       std::vector<double>          mean_velocity, spin_sum, spin_count;
     };
 
-    /// The particle snapshots of a run (particles_NNNN.vtu) and their PVD record.
-    template <int dim>
-    class SnapshotWriter
-    {
-    public:
-      explicit SnapshotWriter(const std::string &dir)
-          : dir(dir)
-      {
-      }
-
-      void write(const SdpdSystem<dim> &system)
-      {
-        const std::string name =
-          "particles_" + Utilities::int_to_string(snapshots.size(), 4) + ".vtu";
-        write_file_atomically(dir + "/" + name, snapshot_vtu(system));
-        snapshots.emplace_back(system.time(), name);
-      }
-
-      void save(std::ostream &out) const { binary::write(out, snapshots); }
-      void load(std::istream &in) { binary::read(in, snapshots); }
-
-      /// particles.pvd and the count in summary.json (if there were any).
-      void finish(Summary &summary) const
-      {
-        if (snapshots.empty())
-          return;
-        std::ostringstream pvd;
-        DataOutBase::write_pvd_record(pvd, snapshots);
-        write_file_atomically(dir + "/particles.pvd", without_generation_date(pvd.str()));
-        summary.set_measure("snapshots", snapshots.size());
-      }
-
-    private:
-      const std::string                           dir;
-      std::vector<std::pair<double, std::string>> snapshots; // time, file
-    };
-
     /// The instantaneous velocity profile across y at a given time (profile_NNNN.csv).
     template <int dim>
     void write_velocity_profile(const SdpdSystem<dim> &system,
@@ -795,13 +732,13 @@ namespace micropolar::particles
       summary.set_measure("stable_time_step", stable);
       summary.set_measure("force_time_step", force_limit);
 
-      auto                start = std::chrono::steady_clock::now();
-      Sampler<dim>        sampler(system, s);
-      SnapshotWriter<dim> snapshots(dir);
-      unsigned int        profiles          = 0;
-      double              smallest_gap      = std::numeric_limits<double>::infinity();
-      unsigned int        overlapping_steps = 0;
-      double              earlier_wall      = 0.; // of the runs before a resume
+      auto                   start = std::chrono::steady_clock::now();
+      Sampler<dim>           sampler(system, s);
+      run_support::Snapshots snapshots(dir);
+      unsigned int           profiles          = 0;
+      double                 smallest_gap      = std::numeric_limits<double>::infinity();
+      unsigned int           overlapping_steps = 0;
+      double                 earlier_wall      = 0.; // of the runs before a resume
 
       // the checkpoint: the system, the sampler, the snapshots and the
       // counters of this loop, in one file written atomically
@@ -850,10 +787,10 @@ namespace micropolar::particles
               m << "the state went unstable at step " << step << " (t = " << system.time()
                 << "): " << where << "; lower time stepping/time step = " << s.time_step;
               sampler.write_samples(dir);
-              return fail(summary, m.str());
+              return run_support::fail(summary, m.str());
             }
           if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
-            snapshots.write(system);
+            snapshots.write(system.time(), snapshot_vtu(system));
           if (system.n_bodies() > 1)
             {
               smallest_gap = std::min(smallest_gap, system.smallest_gap());
@@ -871,7 +808,7 @@ namespace micropolar::particles
               std::ostringstream m;
               m << "the state is not finite at step " << step << " (t = " << system.time()
                 << "): lower time stepping/time step";
-              return fail(summary, m.str());
+              return run_support::fail(summary, m.str());
             }
           if (sample && prm.progress && sampler.samples() % 100 == 0)
             std::cout << "step " << step << "  t = " << system.time()
@@ -947,25 +884,12 @@ namespace micropolar::particles
                   "pair updates, Strang splitting around the Verlet step");
       summary.set("seed", double(prm.settings.seed));
       summary.set("status", "success");
-      std::filesystem::create_directories(dir);
-      const std::string record =
-        parameter_record(handler) + "particles/seed = " + std::to_string(prm.settings.seed) + "\n";
-      const std::string record_file = dir + "/checkpoint/parameters.txt";
-      if (prm.checkpoint.resume && std::filesystem::exists(record_file))
-        {
-          std::ifstream      in(record_file);
-          std::ostringstream saved;
-          saved << in.rdbuf();
-          require_same_parameters(saved.str(), record, free_entries);
-        }
-      else
-        {
-          std::filesystem::create_directories(dir + "/checkpoint");
-          write_file_atomically(record_file, record);
-        }
-      std::ostringstream used;
-      handler.print_parameters(used, ParameterHandler::PRM);
-      write_file_atomically(dir + "/parameters_used.prm", used.str());
+      run_support::record_parameters(handler,
+                                     dir,
+                                     prm.checkpoint.resume,
+                                     free_entries,
+                                     "particles/seed = " + std::to_string(prm.settings.seed) +
+                                       "\n");
       {
         // what a killed run leaves besides its checkpoint and samples
         Summary running = summary;

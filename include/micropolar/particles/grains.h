@@ -22,16 +22,21 @@ namespace micropolar::particles
     std::array<double, 3> box_lengths{{10., 10., 10.}};
     /// y periodic (with Lees-Edwards images when the shear rate is not 0);
     /// false: flat walls at y = 0 and y = L_y as the walls below say
-    bool         periodic_y  = true;
-    double       shear_rate  = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
-    bool         bottom_wall = false, top_wall = false; ///< flat frictional walls (y not periodic)
-    double       top_wall_velocity = 0.;                ///< x velocity of the top wall
-    Vector3      gravity{};                             ///< acceleration (any inclination)
-    ContactLaw   law;
-    double       grain_density = 1.;  ///< rho_s
-    double       skin          = 0.2; ///< neighbour-list skin over the largest diameter
-    double       time_step     = 1e-4;
-    unsigned int threads       = 1;
+    bool       periodic_y  = true;
+    double     shear_rate  = 0.; ///< Lees-Edwards: v_x = shear_rate (y - L_y/2)
+    bool       bottom_wall = false, top_wall = false; ///< flat frictional walls (y not periodic)
+    double     top_wall_velocity = 0.;                ///< x velocity of the top wall
+    Vector3    gravity{};                             ///< acceleration (any inclination)
+    ContactLaw law;
+    double     grain_density = 1.; ///< rho_s
+    /// the barostat (periodic y): the box height follows the normal stress,
+    /// dL_y/dt = L_y rate (P_yy - p) / p, the grains' y positions rescaled
+    /// with it (Berendsen-type); 0: a box of fixed height
+    double       target_pressure = 0.;
+    double       barostat_rate   = 0.;  ///< 1/tau of the barostat
+    double       skin            = 0.2; ///< neighbour-list skin over the largest diameter
+    double       time_step       = 1e-4;
+    unsigned int threads         = 1;
   };
 
   /// One contact pair of the neighbour list and its tangential history.
@@ -126,11 +131,19 @@ namespace micropolar::particles
     std::vector<char>    frozen;
 
     const GrainSettings &get_settings() const { return settings; }
-    /// Lees-Edwards offset of the top image now.
-    double shear_offset() const;
+    /// Lees-Edwards offset of the top image now (the integral of
+    /// shear_rate L_y dt, modulo L_x).
+    double shear_offset() const { return offset; }
+    /// The box lengths now (the height changes under the barostat).
+    const std::array<double, 3> &box() const { return settings.box_lengths; }
+    /// P_yy = -sigma_yy of the last step (kinetic and contact parts).
+    double normal_pressure() const;
 
   private:
     void build_neighbour_list();
+    /// The fields of a checkpoint, one list for save (a Writer) and load (a Reader).
+    template <typename Self, typename Archive>
+    static void transfer_state(Self &self, const Archive &archive);
     /// pair_force and the incident lists of the pairs as listed.
     void index_pairs();
     bool list_is_stale() const;
@@ -141,6 +154,7 @@ namespace micropolar::particles
 
     GrainSettings                 settings;
     std::uint64_t                 step_count     = 0;
+    double                        offset         = 0.; // Lees-Edwards
     unsigned int                  moving         = 0;
     double                        largest_radius = 0.;
     std::vector<double>           force;  // dim per grain

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/core/run_control.h>
+#include <micropolar/core/summary.h>
+#include <micropolar/particles/grains.h>
+
+#include <string>
+
+namespace micropolar::particles
+{
+  /**
+   * A dry-grain scene (set module = grains) as its parameter file states
+   * it: the grains (count, size distribution, material density, initial
+   * random placement), the contact law, the simple shear (Lees-Edwards at
+   * a shear rate or an inertial number, optionally at an imposed normal
+   * stress through the barostat), time stepping, sampling and output.
+   * Declared, read and checked in one place; a bad value raises InputError
+   * naming the entry and the allowed values before anything runs.
+   */
+  struct GrainParameters
+  {
+    unsigned int       dimension = 2;
+    std::string        scene_name;
+    GrainSettings      settings;
+    unsigned int       count                  = 400;
+    double             diameter               = 1.;  ///< mean diameter d
+    double             polydispersity         = 0.2; ///< diameters uniform in d (1 +- p/2)
+    double             initial_solid_fraction = 0.3;
+    std::uint64_t      seed                   = 1;
+    double             inertial_number = 0.; ///< I = gamma_dot d / sqrt(p / rho_s), 0: not set
+    double             minimum_steps_per_contact = 50.;
+    unsigned int       steps                     = 10000;
+    unsigned int       sample_start              = 5000;
+    unsigned int       sample_interval           = 10;
+    unsigned int       blocks                    = 10; ///< block averages for the standard errors
+    std::string        output_directory;
+    bool               replace_existing_output = true;
+    bool               progress                = true;
+    unsigned int       snapshot_interval       = 0;
+    std::string        parameter_file;
+    CheckpointSettings checkpoint;
+
+    static void declare(dealii::ParameterHandler &prm);
+    void        parse(dealii::ParameterHandler &prm);
+  };
+
+  /// Reads and checks a grain parameter file (and its output folder).
+  GrainParameters read_grain_parameters(dealii::ParameterHandler &handler,
+                                        const std::string        &file_name,
+                                        bool                      resume = false);
+
+  /**
+   * Runs a grain scene on rank 0 of @p communicator: places the grains,
+   * shears them, samples the stress, solid fraction, spin, granular
+   * temperature and contacts; writes samples.csv, profile.csv, snapshots
+   * (particles_NNNN.vtu, particles.pvd), parameters_used.prm and
+   * summary.json (block-averaged means with standard errors). Returns 0,
+   * or 3 if the state blew up (the message names step, grain and position),
+   * or 4 if interrupted (checkpoint written: --resume continues).
+   */
+  int run_grain_job(const GrainParameters          &parameters,
+                    const dealii::ParameterHandler &handler,
+                    MPI_Comm                        communicator = MPI_COMM_SELF,
+                    Summary                        *summary      = nullptr);
+} // namespace micropolar::particles

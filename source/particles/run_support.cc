@@ -1,0 +1,127 @@
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/utilities.h>
+
+#include <micropolar/core/binary_io.h>
+#include <micropolar/core/run_control.h>
+#include <micropolar/particles/run_support.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace micropolar::particles::run_support
+{
+  using namespace dealii;
+
+  int fail(Summary &summary, const std::string &message)
+  {
+    summary.set("status", "failed");
+    summary.set("message", message);
+    std::cerr << "micropolar: " << message << std::endl;
+    return exit_numerical_failure;
+  }
+
+  void record_parameters(const ParameterHandler      &handler,
+                         const std::string           &dir,
+                         const bool                   resume,
+                         const std::set<std::string> &free,
+                         const std::string           &extra)
+  {
+    std::filesystem::create_directories(dir);
+    const std::string record      = parameter_record(handler) + extra;
+    const std::string record_file = dir + "/checkpoint/parameters.txt";
+    if (resume && std::filesystem::exists(record_file))
+      {
+        std::ifstream      in(record_file);
+        std::ostringstream saved;
+        saved << in.rdbuf();
+        require_same_parameters(saved.str(), record, free);
+      }
+    else
+      {
+        std::filesystem::create_directories(dir + "/checkpoint");
+        write_file_atomically(record_file, record);
+      }
+    std::ostringstream used;
+    handler.print_parameters(used, ParameterHandler::PRM);
+    write_file_atomically(dir + "/parameters_used.prm", used.str());
+  }
+
+  template <int dim>
+  std::string points_vtu(const std::vector<double>    &positions,
+                         const std::vector<double>    &velocity,
+                         const std::vector<PointData> &data,
+                         const unsigned int            n)
+  {
+    std::vector<DataOutBase::Patch<0, dim>> patches(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        auto &patch = patches[i];
+        for (unsigned int d = 0; d < dim; ++d)
+          patch.vertices[0][d] = positions[dim * i + d];
+        patch.patch_index = i;
+        patch.data.reinit(dim + data.size(), 1);
+        for (unsigned int d = 0; d < dim; ++d)
+          patch.data(d, 0) = velocity[dim * i + d];
+        for (unsigned int k = 0; k < data.size(); ++k)
+          patch.data(dim + k, 0) = data[k].values[i];
+      }
+    std::vector<std::string> names(dim, "velocity");
+    for (const auto &column : data)
+      names.push_back(column.name);
+    const std::vector<std::tuple<unsigned int,
+                                 unsigned int,
+                                 std::string,
+                                 DataComponentInterpretation::DataComponentInterpretation>>
+      vectors = {
+        {0, dim - 1, "velocity", DataComponentInterpretation::component_is_part_of_vector}};
+    DataOutBase::VtkFlags flags;
+    flags.compression_level   = DataOutBase::VtkFlags::best_speed;
+    flags.print_date_and_time = false; // a resumed run writes the same bytes
+    std::ostringstream out;
+    DataOutBase::write_vtu(patches, names, vectors, flags, out);
+    return out.str();
+  }
+
+  template std::string points_vtu<2>(const std::vector<double> &,
+                                     const std::vector<double> &,
+                                     const std::vector<PointData> &,
+                                     unsigned int);
+  template std::string points_vtu<3>(const std::vector<double> &,
+                                     const std::vector<double> &,
+                                     const std::vector<PointData> &,
+                                     unsigned int);
+
+  Snapshots::Snapshots(const std::string &dir)
+      : dir(dir)
+  {
+  }
+
+  void Snapshots::write(const double time, const std::string &vtu)
+  {
+    const std::string name = "particles_" + Utilities::int_to_string(list.size(), 4) + ".vtu";
+    write_file_atomically(dir + "/" + name, vtu);
+    list.emplace_back(time, name);
+  }
+
+  void Snapshots::save(std::ostream &out) const
+  {
+    binary::write(out, list);
+  }
+
+  void Snapshots::load(std::istream &in)
+  {
+    binary::read(in, list);
+  }
+
+  void Snapshots::finish(Summary &summary) const
+  {
+    if (list.empty())
+      return;
+    std::ostringstream pvd;
+    DataOutBase::write_pvd_record(pvd, list);
+    write_file_atomically(dir + "/particles.pvd", without_generation_date(pvd.str()));
+    summary.set_measure("snapshots", list.size());
+  }
+} // namespace micropolar::particles::run_support
