@@ -100,6 +100,12 @@ scene_of grains_shear.prm grains_rate_and_number $'subsection shear\n  set shear
 expect_failure grains_rate_and_number 2 "shear/shear rate"
 scene_of grains_shear.prm grains_overdamped $'subsection contact\n  set normal damping = 1e4\nend'
 expect_failure grains_overdamped 2 "contact/normal damping"
+scene_of grains_chute.prm grains_chute_pressure $'subsection shear\n  set pressure = 1\nend'
+expect_failure grains_chute_pressure 2 "shear/pressure.*0 with scene/job = chute"
+scene_of grains_chute.prm grains_base_coverage $'subsection chute\n  set base coverage = 0.8\nend'
+expect_failure grains_base_coverage 2 "chute/base coverage"
+scene_of grains_chute.prm grains_steep $'subsection chute\n  set angle = 75\nend'
+expect_failure grains_steep 2 "chute/angle"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'

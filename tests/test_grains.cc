@@ -129,3 +129,65 @@ TEST(GrainShear, ABlownUpContactStopsTheRunWithExit3)
   EXPECT_NE(message.find("the grains went unstable at step "), std::string::npos) << message;
   EXPECT_NE(message.find("the contact force blew up: grain "), std::string::npos) << message;
 }
+
+namespace
+{
+  /// The 2D chute of 400 disks (prm/grains_chute.prm with a 2D box) at @p angle.
+  std::map<std::string, std::string> small_chute(const double angle)
+  {
+    return {{"dimension", "2"},
+            {"grains/count", "400"},
+            {"grains/grain density", micropolar::testing::str(4. / M_PI)}, // m = 1 at d = 1
+            {"grains/initial solid fraction", "0.4"},
+            {"chute/angle", micropolar::testing::str(angle)},
+            {"chute/length", "40"},
+            {"chute/base coverage", "0.7"},
+            {"time stepping/steps", "300000"},
+            {"sampling/start", "150000"}};
+  }
+} // namespace
+
+// Below the angle of repose (12 deg) the layer stops, and a layer at rest
+// is an exact test of the force bookkeeping: the base carries the layer's
+// weight, so its force ratio F_x / -F_y is tan theta (to 1e-3; measured
+// 1e-4), and sigma_yy in every bulk slab is the weight of the grains above
+// (g cos theta times their mass per unit area, both averaged over the
+// slab's planes: to 2e-3, measured 4e-4), from the contact forces split
+// along their branch vectors.
+TEST(GrainChute, ALayerBelowTheAngleOfReposeStopsOnItsBase)
+{
+  int           code = -1;
+  const Summary s =
+    run_grains("prm/grains_chute.prm", "grains_chute_stop", small_chute(12.), &code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("state"), "stopped");
+  EXPECT_NEAR(s.measure("base_force_ratio") / s.measure("tan_theta"), 1., 1e-3);
+  EXPECT_LT(s.measure("bulk_lithostatic_deviation"), 2e-3);
+  EXPECT_GT(s.measure("bulk_solid_fraction"), 0.7);
+}
+
+// Above it (22 deg) the layer flows. Whatever its state, the layer obeys
+// M dV/dt = M g sin theta - F_x: the fitted acceleration of the mean
+// velocity equals the one the measured base force leaves, to 2e-3 g
+// (measured 2e-4 g; leaving out the frozen grains' force, or the flat
+// wall's, changes it by about g sin theta = 0.37 g). The y balance holds on
+// average (sigma_yy the weight above within 5 %: the window average's
+// noise, measured 1.5 %); the mean spin follows half the vorticity in the
+// bulk (within 20 %).
+TEST(GrainChute, AFlowingLayerObeysItsMomentumBalance)
+{
+  int           code = -1;
+  const Summary s =
+    run_grains("prm/grains_chute.prm", "grains_chute_flow", small_chute(22.), &code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_NE(s.text("state"), "stopped");
+  EXPECT_GT(s.measure("mean_velocity"), 0.5);
+  EXPECT_NEAR(s.measure("acceleration"), s.measure("acceleration_from_base_force"), 2e-3);
+  EXPECT_LT(s.measure("bulk_lithostatic_deviation"), 0.05);
+  EXPECT_NEAR(s.measure("bulk_spin_over_half_vorticity"), 1., 0.2);
+  std::cout << "22 deg: state " << s.text("state") << ", mean velocity "
+            << s.measure("mean_velocity") << ", acceleration " << s.measure("acceleration")
+            << " (from the base force " << s.measure("acceleration_from_base_force")
+            << "), base force ratio " << s.measure("base_force_ratio") << " against tan theta "
+            << s.measure("tan_theta") << std::endl;
+}

@@ -62,7 +62,9 @@ namespace micropolar::particles
     prm.declare_entry("job",
                       "shear",
                       Patterns::Anything(),
-                      "shear: simple shear of a periodic packing (Lees-Edwards).");
+                      "shear: simple shear of a periodic packing (Lees-Edwards); chute: a layer "
+                      "on a rough base of frozen grains under inclined gravity, periodic along "
+                      "x (and z), with a free surface.");
     prm.leave_subsection();
 
     prm.enter_subsection("grains");
@@ -143,6 +145,26 @@ namespace micropolar::particles
                       "1/tau (> 0) of the barostat dL_y/dt = L_y (P_yy - p) / (p tau).");
     prm.leave_subsection();
 
+    prm.enter_subsection("chute");
+    prm.declare_entry("angle",
+                      "24",
+                      Patterns::Anything(),
+                      "The slope theta in degrees (0 <= theta < 60): gravity g (sin theta, "
+                      "-cos theta) in the x-y plane.");
+    prm.declare_entry("gravity", "1", Patterns::Anything(), "g (> 0).");
+    prm.declare_entry("length", "10", Patterns::Anything(), "L_x, periodic (> 0).");
+    prm.declare_entry("width", "10", Patterns::Anything(), "L_z, periodic (> 0; 3D).");
+    prm.declare_entry("base diameter",
+                      "1",
+                      Patterns::Anything(),
+                      "The diameter of the frozen grains of the rough base (> 0).");
+    prm.declare_entry("base coverage",
+                      "0.6",
+                      Patterns::Anything(),
+                      "The fraction of the base covered by its grains: of the area (3D, at "
+                      "most 0.5) or of the length (2D, at most 0.7), placed at random.");
+    prm.leave_subsection();
+
     prm.enter_subsection("time stepping");
     prm.declare_entry("time step", "1e-4", Patterns::Anything(), "dt (> 0).");
     prm.declare_entry("steps", "10000", Patterns::Anything(), "Number of steps (1..1e9).");
@@ -178,7 +200,11 @@ namespace micropolar::particles
     checkpoint.parse(prm);
     prm.enter_subsection("scene");
     scene_name = get_name(prm, "scene/", "name");
-    require(trim(prm.get("job")) == "shear", "scene/job", prm.get("job"), "shear");
+    {
+      const std::string name = trim(prm.get("job"));
+      require(name == "shear" || name == "chute", "scene/job", name, "shear, chute");
+      job = name == "shear" ? Job::shear : Job::chute;
+    }
     prm.leave_subsection();
 
     auto &s = settings;
@@ -263,6 +289,33 @@ namespace micropolar::particles
       }
     prm.leave_subsection();
 
+    prm.enter_subsection("chute");
+    angle = get_number(prm, "chute/", "angle");
+    require(angle >= 0. && angle < 60., "chute/angle", prm.get("angle"), "degrees in [0, 60)");
+    const double gravity = get_positive(prm, "chute/", "gravity");
+    const double length  = get_positive(prm, "chute/", "length");
+    const double width   = get_positive(prm, "chute/", "width");
+    base_diameter        = get_positive(prm, "chute/", "base diameter");
+    base_coverage        = get_number(prm, "chute/", "base coverage");
+    const double most    = dimension == 2 ? 0.7 : 0.5;
+    require(base_coverage > 0. && base_coverage <= most,
+            "chute/base coverage",
+            prm.get("base coverage"),
+            "a fraction in (0, " + text_of(most) + "] (random placement jams above)");
+    prm.leave_subsection();
+    if (job == Job::chute)
+      {
+        require(s.shear_rate == 0. && s.target_pressure == 0.,
+                s.shear_rate != 0. ? "shear/shear rate" : "shear/pressure",
+                s.shear_rate != 0. ? text_of(s.shear_rate) : text_of(s.target_pressure),
+                "0 with scene/job = chute (gravity drives the chute)");
+        s.periodic_y  = false;
+        s.bottom_wall = true;
+        s.gravity     = {
+              {gravity * std::sin(angle * M_PI / 180.), -gravity * std::cos(angle * M_PI / 180.), 0.}};
+        base_top = base_diameter;
+      }
+
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
@@ -293,12 +346,29 @@ namespace micropolar::particles
       const double L     = std::pow(solid / initial_solid_fraction, 1. / dimension);
       for (unsigned int d = 0; d < 3; ++d)
         s.box_lengths[d] = L;
+      if (job == Job::chute)
+        {
+          // periodic x (and z); the grains start in y between the base and
+          // the height that gives the initial solid fraction
+          s.box_lengths[0]  = length;
+          s.box_lengths[2]  = width;
+          const double area = dimension == 2 ? length : length * width;
+          s.box_lengths[1]  = base_top + solid / (initial_solid_fraction * area) + diameter;
+        }
       const double reach = 3. * diameter * (1. + 0.5 * polydispersity) * (1. + s.skin);
-      require(L >= reach,
-              "grains/count",
-              std::to_string(count),
-              "enough grains for a box of at least three neighbour-list reaches (" +
-                text_of(reach) + "; this box is " + text_of(L) + ")");
+      if (job == Job::shear)
+        require(L >= reach,
+                "grains/count",
+                std::to_string(count),
+                "enough grains for a box of at least three neighbour-list reaches (" +
+                  text_of(reach) + "; this box is " + text_of(L) + ")");
+      else
+        for (unsigned int d = 0; d < dimension; ++d)
+          if (d != 1)
+            require(s.box_lengths[d] >= reach,
+                    d == 0 ? "chute/length" : "chute/width",
+                    text_of(s.box_lengths[d]),
+                    "at least three neighbour-list reaches (" + text_of(reach) + ")");
     }
 
     prm.enter_subsection("sampling");
@@ -344,67 +414,88 @@ namespace micropolar::particles
   namespace
   {
     /**
-     * Places @p prm.count grains at random without overlap (random
-     * sequential placement, largest first) in the box, at rest relative to
-     * the shear profile; InputError naming the initial solid fraction if
-     * a grain finds no place.
+     * Random sequential placement: puts grains of @p diameters (largest
+     * first) one by one at random points of the box (in y only between
+     * @p low and @p high, with the axes in @p flat_axis held at @p low: a
+     * layer) where they overlap no grain placed before, periodic images
+     * included along x, z (and y if @p periodic_y). Returns the positions;
+     * InputError naming @p parameter (with @p value) if a grain finds no
+     * place in 100000 tries.
      */
     template <int dim>
-    void place_grains(const GrainParameters &prm, GranularSystem<dim> &system)
+    std::vector<std::array<double, dim>> random_placement(std::vector<double>          diameters,
+                                                          const std::array<double, 3> &L,
+                                                          const double                 low,
+                                                          const double                 high,
+                                                          const bool                   periodic_y,
+                                                          const bool                   layer,
+                                                          std::mt19937_64             &random,
+                                                          const std::string           &parameter,
+                                                          const double                 value)
     {
-      std::mt19937_64                        random(prm.seed);
       std::uniform_real_distribution<double> unit(0., 1.);
-      std::vector<double>                    diameters(prm.count);
-      for (auto &d : diameters)
-        d = prm.diameter * (1. + prm.polydispersity * (unit(random) - 0.5));
-      std::sort(diameters.begin(), diameters.end(), std::greater<>());
-      const auto &L = prm.settings.box_lengths;
       // a grid of cells of the largest diameter for the overlap checks
-      const double                  cell = diameters.front();
+      const double                  cell = *std::max_element(diameters.begin(), diameters.end());
       std::array<unsigned int, dim> cells;
+      std::array<double, dim>       origin{}, extent;
       unsigned int                  total = 1;
       for (unsigned int d = 0; d < dim; ++d)
-        total *= (cells[d] = std::max(1u, static_cast<unsigned int>(L[d] / cell)));
+        {
+          origin[d] = d == 1 ? low : 0.;
+          extent[d] = d == 1 ? std::max(high - low, cell) : L[d];
+          total *= (cells[d] = std::max(1u, static_cast<unsigned int>(extent[d] / cell)));
+        }
       std::vector<std::vector<unsigned int>> grid(total);
       std::vector<std::array<double, dim>>   placed;
       auto index_of = [&](const std::array<double, dim> &x, std::array<int, dim> &c) {
         unsigned int index = 0, stride = 1;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            c[d] = std::min<int>(cells[d] - 1, static_cast<int>(x[d] / L[d] * cells[d]));
+            const double t = (x[d] - origin[d]) / extent[d];
+            c[d]           = std::clamp(static_cast<int>(t * cells[d]), 0, int(cells[d]) - 1);
             index += c[d] * stride;
             stride *= cells[d];
           }
         return index;
       };
-      for (unsigned int k = 0; k < prm.count; ++k)
+      for (unsigned int k = 0; k < diameters.size(); ++k)
         {
           bool found = false;
           for (unsigned int attempt = 0; attempt < 100000 && !found; ++attempt)
             {
               std::array<double, dim> x;
               for (unsigned int d = 0; d < dim; ++d)
-                x[d] = unit(random) * L[d];
+                x[d] = d != 1  ? unit(random) * L[d]
+                       : layer ? low
+                               : low + unit(random) * (high - low);
               std::array<int, dim> c;
               index_of(x, c);
               bool free = true;
               for (unsigned int n = 0; n < std::pow(3, dim) && free; ++n)
                 {
                   unsigned int index = 0, stride = 1, rest = n;
+                  bool         outside = false;
                   for (unsigned int d = 0; d < dim; ++d)
                     {
-                      const int cd = (c[d] + int(rest % 3) - 1 + int(cells[d])) % int(cells[d]);
+                      int cd = c[d] + int(rest % 3) - 1;
                       rest /= 3;
+                      const bool wraps = d != 1 || periodic_y;
+                      if (!wraps && (cd < 0 || cd >= int(cells[d])))
+                        outside = true;
+                      cd = (cd + int(cells[d])) % int(cells[d]);
                       index += cd * stride;
                       stride *= cells[d];
                     }
+                  if (outside)
+                    continue;
                   for (const unsigned int j : grid[index])
                     {
                       double r2 = 0.;
                       for (unsigned int d = 0; d < dim; ++d)
                         {
                           double r = x[d] - placed[j][d];
-                          r -= L[d] * std::round(r / L[d]);
+                          if (d != 1 || periodic_y)
+                            r -= L[d] * std::round(r / L[d]);
                           r2 += r * r;
                         }
                       const double reach = 0.5 * (diameters[k] + diameters[j]);
@@ -420,16 +511,99 @@ namespace micropolar::particles
               found = true;
               grid[index_of(x, c)].push_back(placed.size());
               placed.push_back(x);
-              std::array<double, dim> v{};
-              v[0] = prm.settings.shear_rate * (x[1] - 0.5 * L[1]);
-              system.add_grain(x, 0.5 * diameters[k], v);
             }
           require(found,
-                  "grains/initial solid fraction",
-                  text_of(prm.initial_solid_fraction),
-                  "a lower solid fraction: grain " + std::to_string(k) +
+                  parameter,
+                  text_of(value),
+                  "a lower value: grain " + std::to_string(k) +
                     " found no place after 100000 random tries");
         }
+      return placed;
+    }
+
+    /// @p n diameters uniform in d (1 +- p/2), largest first.
+    std::vector<double> random_diameters(const GrainParameters &prm,
+                                         const unsigned int     n,
+                                         const double           mean,
+                                         std::mt19937_64       &random)
+    {
+      std::uniform_real_distribution<double> unit(0., 1.);
+      std::vector<double>                    diameters(n);
+      for (auto &d : diameters)
+        d = mean * (1. + prm.polydispersity * (unit(random) - 0.5));
+      std::sort(diameters.begin(), diameters.end(), std::greater<>());
+      return diameters;
+    }
+
+    /// The grains of the simple shear: at random in the periodic box, with
+    /// the velocity of the shear profile.
+    template <int dim>
+    void place_grains(const GrainParameters &prm, GranularSystem<dim> &system)
+    {
+      std::mt19937_64 random(prm.seed);
+      const auto      diameters = random_diameters(prm, prm.count, prm.diameter, random);
+      const auto     &L         = prm.settings.box_lengths;
+      const auto      x         = random_placement<dim>(diameters,
+                                           L,
+                                           0.,
+                                           L[1],
+                                           true,
+                                           false,
+                                           random,
+                                           "grains/initial solid fraction",
+                                           prm.initial_solid_fraction);
+      for (unsigned int k = 0; k < x.size(); ++k)
+        {
+          std::array<double, dim> v{};
+          v[0] = prm.settings.shear_rate * (x[k][1] - 0.5 * L[1]);
+          system.add_grain(x[k], 0.5 * diameters[k], v);
+        }
+      system.initialize();
+    }
+
+    /**
+     * The grains of the chute: a rough base of frozen grains (diameter
+     * chute/base diameter, placed at random in a layer on the flat wall,
+     * touching it, to the coverage chute/base coverage), and above it the
+     * flowing grains at random, at rest.
+     */
+    template <int dim>
+    void place_chute(const GrainParameters &prm, GranularSystem<dim> &system)
+    {
+      std::mt19937_64 random(prm.seed);
+      const auto     &L    = prm.settings.box_lengths;
+      const double    base = prm.base_diameter;
+      double          area = 1.;
+      for (unsigned int d = 0; d < dim; ++d)
+        if (d != 1)
+          area *= L[d];
+      const unsigned int n_base = std::max(
+        1L, std::lround(prm.base_coverage * area / (dim == 2 ? base : M_PI * base * base / 4.)));
+      const std::vector<double> base_diameters(n_base, base);
+      const auto                b = random_placement<dim>(base_diameters,
+                                           L,
+                                           0.5 * base,
+                                           0.5 * base,
+                                           false,
+                                           true,
+                                           random,
+                                           "chute/base coverage",
+                                           prm.base_coverage);
+      for (const auto &x : b)
+        system.add_grain(x, 0.5 * base, {}, {}, true);
+      const auto   diameters = random_diameters(prm, prm.count, prm.diameter, random);
+      const double margin    = 0.5 * diameters.front();
+      const auto   x         = random_placement<dim>(diameters,
+                                           L,
+                                           prm.base_top + margin,
+                                           L[1] - margin,
+                                           false,
+                                           false,
+                                           random,
+                                           "grains/initial solid fraction",
+                                           prm.initial_solid_fraction);
+      for (unsigned int k = 0; k < x.size(); ++k)
+        system.add_grain(x[k], 0.5 * diameters[k]);
       system.initialize();
     }
 
@@ -448,55 +622,6 @@ namespace micropolar::particles
           data[2].values[i] = system.frozen[i];
         }
       return run_support::points_vtu<dim>(system.position, system.velocity, data, n);
-    }
-
-    /// The measures of one sample, in the order of samples.csv's columns.
-    constexpr unsigned int n_series               = 12;
-    const char            *series_names[n_series] = {"box_height",
-                                                     "solid_fraction",
-                                                     "normal_pressure",
-                                                     "shear_stress",
-                                                     "first_normal_stress_difference",
-                                                     "second_normal_stress_difference",
-                                                     "mean_spin",
-                                                     "granular_temperature",
-                                                     "coordination_number",
-                                                     "sliding_fraction",
-                                                     "largest_overlap",
-                                                     "kinetic_pressure"};
-
-    template <int dim>
-    std::array<double, n_series> sample_of(const GranularSystem<dim> &system)
-    {
-      std::array<double, n_series> m{};
-      const auto                   sigma   = system.stress();
-      const auto                   kinetic = system.stress(true);
-      m[0]                                 = system.box()[1];
-      m[1]                                 = system.solid_fraction();
-      m[2]                                 = -sigma[1][1];
-      m[3]                                 = sigma[0][1];
-      m[4]                                 = sigma[0][0] - sigma[1][1];
-      m[5]                                 = dim == 3 ? sigma[1][1] - sigma[dim - 1][dim - 1] : 0.;
-      double spin = 0., temperature = 0., moving = 0.;
-      for (unsigned int i = 0; i < system.n_grains(); ++i)
-        if (!system.frozen[i])
-          {
-            spin += system.spin[i][2];
-            moving += 1.;
-          }
-      // T = tr(kinetic stress) / (dim n): the mean of m v'^2 per component
-      for (unsigned int d = 0; d < dim; ++d)
-        temperature -= kinetic[d][d];
-      double volume = 1.;
-      for (unsigned int d = 0; d < dim; ++d)
-        volume *= system.box()[d];
-      m[6]  = spin / moving;
-      m[7]  = temperature * volume / (dim * moving);
-      m[8]  = 2. * system.n_contacts() / moving;
-      m[9]  = system.n_contacts() > 0 ? double(system.n_sliding()) / system.n_contacts() : 0.;
-      m[10] = system.largest_overlap();
-      m[11] = -kinetic[1][1];
-      return m;
     }
 
     /**
@@ -523,13 +648,580 @@ namespace micropolar::particles
       return {mean, std::sqrt(square / (blocks * (blocks - 1.)))};
     }
 
+    /**
+     * The samples of a run as series of named scalars: the rows of
+     * samples.csv, and block averages with standard errors into the summary.
+     */
+    class SampleSeries
+    {
+    public:
+      explicit SampleSeries(std::vector<std::string> names)
+          : names(std::move(names))
+          , values(this->names.size())
+      {
+        csv << "step,time";
+        for (const auto &name : this->names)
+          csv << ',' << name;
+        csv << '\n';
+        csv.precision(10);
+      }
+
+      void add(const unsigned long step, const double time, const std::vector<double> &sample)
+      {
+        times.push_back(time);
+        csv << step << ',' << time;
+        for (unsigned int k = 0; k < names.size(); ++k)
+          {
+            values[k].push_back(sample[k]);
+            csv << ',' << sample[k];
+          }
+        csv << '\n';
+      }
+
+      std::size_t                size() const { return values[0].size(); }
+      const std::vector<double> &operator[](const unsigned int k) const { return values[k]; }
+
+      /// The block average of @p scale times the ratio of two series' block means.
+      std::pair<double, double> ratio(const unsigned int numerator,
+                                      const unsigned int denominator,
+                                      const unsigned int blocks,
+                                      const double       scale = 1.) const
+      {
+        const std::size_t   length = size() / blocks;
+        std::vector<double> ratios;
+        for (unsigned int b = 0; b < blocks; ++b)
+          {
+            double top = 0., bottom = 0.;
+            for (std::size_t k = 0; k < length; ++k)
+              {
+                top += values[numerator][b * length + k];
+                bottom += values[denominator][b * length + k];
+              }
+            ratios.push_back(scale * top / bottom);
+          }
+        return block_average(ratios, blocks);
+      }
+
+      /// The least-squares slope of series @p k against time.
+      double slope(const unsigned int k) const
+      {
+        const double n  = size();
+        double       tm = 0., vm = 0., tv = 0., tt = 0.;
+        for (std::size_t j = 0; j < size(); ++j)
+          tm += times[j] / n, vm += values[k][j] / n;
+        for (std::size_t j = 0; j < size(); ++j)
+          {
+            tv += (times[j] - tm) * (values[k][j] - vm);
+            tt += (times[j] - tm) * (times[j] - tm);
+          }
+        return tt > 0. ? tv / tt : 0.;
+      }
+
+      /// The time from the first to the last sample.
+      double duration() const { return times.empty() ? 0. : times.back() - times.front(); }
+
+      /// The mean of series @p k over block @p b of @p blocks.
+      double block_mean(const unsigned int k, const unsigned int b, const unsigned int blocks) const
+      {
+        const std::size_t length = size() / blocks;
+        double            sum    = 0.;
+        for (std::size_t j = 0; j < length; ++j)
+          sum += values[k][b * length + j];
+        return sum / length;
+      }
+
+      /// Every series' block mean and standard error into @p summary.
+      void report(Summary &summary, const unsigned int blocks) const
+      {
+        for (unsigned int k = 0; k < names.size(); ++k)
+          {
+            const auto [mean, error] = block_average(values[k], blocks);
+            summary.set_measure(names[k], mean);
+            summary.set_measure(names[k] + "_standard_error", error);
+          }
+      }
+
+      void write(const std::string &dir) const
+      {
+        write_file_atomically(dir + "/samples.csv", csv.str());
+      }
+
+      void save(std::ostream &out) const
+      {
+        const std::string rows = csv.str();
+        binary::Writer{out}(values, times, rows);
+      }
+
+      void load(std::istream &in)
+      {
+        std::string rows;
+        binary::Reader{in}(values, times, rows);
+        csv.str("");
+        csv << rows;
+      }
+
+    private:
+      std::vector<std::string>         names;
+      std::vector<std::vector<double>> values;
+      std::vector<double>              times;
+      std::ostringstream               csv;
+    };
+
+    /**
+     * Profiles across y in slabs of equal thickness from y = 0 up to
+     * @p height (the box height if @p relative: it moves with the barostat):
+     * solid fraction (a grain counts in the slab of its centre), x velocity,
+     * spin, and the stresses sigma_xy and sigma_yy: their kinetic part
+     * relative to the slab's mean velocity, their contact part split
+     * between the slabs that each branch vector crosses in proportion to
+     * the length inside (the line integral of model.md 6 with a kernel that
+     * is one in the slab). sigma_xy is the flux of x momentum across planes
+     * normal to y (r_y f_x). Sums over the samples, written as averages.
+     */
     template <int dim>
+    class SlabProfile
+    {
+    public:
+      SlabProfile(const unsigned int slabs, const double height, const bool relative)
+          : slabs(slabs)
+          , height(height)
+          , relative(relative)
+          , sums(slabs, std::array<double, n_columns>{})
+      {
+      }
+
+      void record(const GranularSystem<dim> &system)
+      {
+        const double top   = relative ? system.box()[1] : height;
+        const double width = top / slabs;
+        double       area  = 1.; // of a slab's face
+        for (unsigned int d = 0; d < dim; ++d)
+          if (d != 1)
+            area *= system.box()[d];
+        const double volume  = width * area;
+        auto         slab_of = [&](const double y) {
+          return std::min<unsigned int>(slabs - 1,
+                                        static_cast<unsigned int>(std::max(y, 0.) / width));
+        };
+        std::vector<std::array<double, 3>> mean(slabs, {{0., 0., 0.}}); // m, m v_x, m v_y
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (!system.frozen[i])
+            {
+              const unsigned int k = slab_of(system.position[dim * i + 1]);
+              mean[k][0] += system.mass[i];
+              mean[k][1] += system.mass[i] * system.velocity[dim * i];
+              mean[k][2] += system.mass[i] * system.velocity[dim * i + 1];
+            }
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (!system.frozen[i])
+            {
+              const unsigned int k  = slab_of(system.position[dim * i + 1]);
+              auto              &c  = sums[k];
+              const double       m  = system.mass[i];
+              const double       ux = system.velocity[dim * i] - mean[k][1] / mean[k][0];
+              const double       uy = system.velocity[dim * i + 1] - mean[k][2] / mean[k][0];
+              c[0] += m / system.get_settings().grain_density / volume; // solid fraction
+              c[1] += system.velocity[dim * i];
+              c[2] += system.spin[i][2];
+              c[3] += 1.;
+              c[4] -= m * ux * uy / volume; // kinetic sigma_xy
+              c[5] -= m * uy * uy / volume; // kinetic sigma_yy
+            }
+        // the mass above a plane, averaged over the planes of each slab: a
+        // grain counts with the part of the slab below its centre
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (!system.frozen[i])
+            {
+              const double y = system.position[dim * i + 1];
+              for (unsigned int k = 0; k < slabs && k * width < y; ++k)
+                sums[k][8] += system.mass[i] * std::min((y - k * width) / width, 1.) / area;
+            }
+        system.for_each_contact(
+          [&](unsigned int, const unsigned int j, const Vector3 &r, const Vector3 &f) {
+            const double yj = system.position[dim * j + 1], yi = yj + r[1];
+            const double lo = std::min(yi, yj), hi = std::max(yi, yj);
+            auto         add = [&](const unsigned int k, const double share) {
+              sums[k][6] -= share * r[1] * f[0] / volume; // contact sigma_xy (r_y f_x)
+              sums[k][7] -= share * r[1] * f[1] / volume; // contact sigma_yy
+            };
+            if (hi - lo < 1e-12 * width)
+              {
+                add(slab_of(0.5 * (lo + hi)), 1.);
+                return;
+              }
+            const unsigned int first = slab_of(lo), last = slab_of(hi);
+            for (unsigned int k = first; k <= last; ++k)
+              {
+                // the first and last slabs also take what lies below 0 and above the top
+                const double from = k == first ? lo : k * width;
+                const double to   = k == last ? hi : (k + 1) * width;
+                add(k, (to - from) / (hi - lo));
+              }
+          });
+        ++samples;
+      }
+
+      /// The window averages of one slab.
+      struct Row
+      {
+        double y, solid_fraction, velocity_x, spin_z, sigma_xy, sigma_yy, grains;
+        double mass_above; ///< per unit area, over the slab's planes
+      };
+
+      /// The slabs' averages; @p mean_height the mean box height if relative.
+      std::vector<Row> rows(const double mean_height) const
+      {
+        std::vector<Row> result;
+        const double     width = (relative ? mean_height : height) / slabs;
+        const double     n     = std::max(samples, 1u);
+        for (unsigned int k = 0; k < slabs; ++k)
+          {
+            const auto &c = sums[k];
+            Row         row;
+            row.y              = (k + 0.5) * width;
+            row.solid_fraction = c[0] / n;
+            row.velocity_x     = c[3] > 0. ? c[1] / c[3] : 0.;
+            row.spin_z         = c[3] > 0. ? c[2] / c[3] : 0.;
+            row.sigma_xy       = (c[4] + c[6]) / n;
+            row.sigma_yy       = (c[5] + c[7]) / n;
+            row.grains         = c[3] / n;
+            row.mass_above     = c[8] / n;
+            result.push_back(row);
+          }
+        return result;
+      }
+
+      void write(const std::string &dir, const double mean_height, const std::string &comment) const
+      {
+        const auto         r = rows(mean_height);
+        std::ostringstream out;
+        out << "# " << comment << "; window averages over " << samples << " samples\n"
+            << "y,solid_fraction,velocity_x,spin_z,half_vorticity_z,sigma_xy,sigma_yy,"
+               "stress_ratio,mass_above,grains\n";
+        out.precision(10);
+        for (unsigned int k = 0; k < r.size(); ++k)
+          {
+            const unsigned int lo = k == 0 ? 0 : k - 1, hi = k + 1 == r.size() ? k : k + 1;
+            const double       half_vorticity =
+              -0.5 * (r[hi].velocity_x - r[lo].velocity_x) / (r[hi].y - r[lo].y);
+            out << r[k].y << ',' << r[k].solid_fraction << ',' << r[k].velocity_x << ','
+                << r[k].spin_z << ',' << half_vorticity << ',' << r[k].sigma_xy << ','
+                << r[k].sigma_yy << ','
+                << (r[k].sigma_yy < 0. ? r[k].sigma_xy / -r[k].sigma_yy : 0.) << ','
+                << r[k].mass_above << ',' << r[k].grains << '\n';
+          }
+        write_file_atomically(dir + "/profile.csv", out.str());
+      }
+
+      void save(std::ostream &out) const { binary::Writer{out}(sums, samples); }
+      void load(std::istream &in) { binary::Reader{in}(sums, samples); }
+
+    private:
+      static constexpr unsigned int              n_columns = 9;
+      const unsigned int                         slabs;
+      const double                               height;
+      const bool                                 relative;
+      std::vector<std::array<double, n_columns>> sums;
+      unsigned int                               samples = 0;
+    };
+
+    /// The simple shear's measures: stress, solid fraction, spin, temperature, contacts.
+    template <int dim>
+    class ShearSampler
+    {
+    public:
+      ShearSampler(const GrainParameters &prm, const GranularSystem<dim> &)
+          : prm(prm)
+          , series(series_names())
+          , profile(
+              std::max(1L, std::lround(0.5 * prm.settings.box_lengths[1] / prm.diameter)), 1., true)
+      {
+      }
+
+      /// The columns; N2 = sigma_yy - sigma_zz in 3D only.
+      static std::vector<std::string> series_names()
+      {
+        std::vector<std::string> names = {"box_height",
+                                          "solid_fraction",
+                                          "normal_pressure",
+                                          "shear_stress",
+                                          "first_normal_stress_difference",
+                                          "mean_spin",
+                                          "granular_temperature",
+                                          "coordination_number",
+                                          "sliding_fraction",
+                                          "largest_overlap",
+                                          "kinetic_pressure"};
+        if (dim == 3)
+          names.push_back("second_normal_stress_difference");
+        return names;
+      }
+
+      void record(const GranularSystem<dim> &system)
+      {
+        const auto sigma = system.stress(), kinetic = system.stress(true);
+        double     spin = 0., temperature = 0., moving = 0., volume = 1.;
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (!system.frozen[i])
+            {
+              spin += system.spin[i][2];
+              moving += 1.;
+            }
+        // T = tr(kinetic stress) / (dim n): the mean of m v'^2 per component
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            temperature -= kinetic[d][d];
+            volume *= system.box()[d];
+          }
+        std::vector<double> sample = {
+          system.box()[1],
+          system.solid_fraction(),
+          -sigma[1][1],
+          sigma[0][1],
+          sigma[0][0] - sigma[1][1],
+          spin / moving,
+          temperature * volume / (dim * moving),
+          2. * system.n_contacts() / moving,
+          system.n_contacts() > 0 ? double(system.n_sliding()) / system.n_contacts() : 0.,
+          system.largest_overlap(),
+          -kinetic[1][1]};
+        if (dim == 3)
+          sample.push_back(sigma[1][1] - sigma[dim - 1][dim - 1]);
+        series.add(system.steps(), system.time(), sample);
+        profile.record(system);
+      }
+
+      std::string progress() const
+      {
+        std::ostringstream m;
+        const std::size_t  k = series.size() - 1;
+        m << "phi = " << series[1][k] << "  mu = " << series[3][k] / series[2][k]
+          << "  P_yy = " << series[2][k];
+        return m.str();
+      }
+
+      void finish(const std::string &dir, Summary &summary) const
+      {
+        series.write(dir);
+        series.report(summary, prm.blocks);
+        const double rate = prm.settings.shear_rate;
+        const auto   mu   = series.ratio(3, 2, prm.blocks);
+        summary.set_measure("stress_ratio", mu.first);
+        summary.set_measure("stress_ratio_standard_error", mu.second);
+        // I = gamma_dot d / sqrt(P_yy / rho_s) from the block means of P_yy
+        std::vector<double> inertial;
+        for (unsigned int b = 0; b < prm.blocks; ++b)
+          inertial.push_back(
+            rate * prm.diameter /
+            std::sqrt(series.block_mean(2, b, prm.blocks) / prm.settings.grain_density));
+        const auto i = block_average(inertial, prm.blocks);
+        summary.set_measure("inertial_number", i.first);
+        summary.set_measure("inertial_number_standard_error", i.second);
+        if (rate != 0.)
+          {
+            // the mean spin over half the vorticity of v_x = rate y, -rate/2
+            const auto w = block_average(series[5], prm.blocks);
+            summary.set_measure("spin_over_half_vorticity", w.first / (-0.5 * rate));
+            summary.set_measure("spin_over_half_vorticity_standard_error",
+                                w.second / (0.5 * std::abs(rate)));
+          }
+        const double p = summary.measure("normal_pressure");
+        summary.set_measure("stiffness_level",
+                            prm.settings.law.normal_stiffness / (p * prm.diameter));
+        profile.write(dir,
+                      summary.measure("box_height"),
+                      "simple shear; y from the bottom of the box, mean height " +
+                        text_of(summary.measure("box_height")));
+      }
+
+      void save(std::ostream &out) const
+      {
+        series.save(out);
+        profile.save(out);
+      }
+      void load(std::istream &in)
+      {
+        series.load(in);
+        profile.load(in);
+      }
+
+    private:
+      const GrainParameters &prm;
+      SampleSeries           series;
+      SlabProfile<dim>       profile;
+    };
+
+    /**
+     * The chute's measures: the time series of the mean velocity, the
+     * kinetic energy, the base force and its ratio F_x / -F_y (tan theta in
+     * a steady state: the base carries the layer), the flow height (twice
+     * the centre of mass above the base); the depth profiles; whether the
+     * layer stopped or flows steadily.
+     */
+    template <int dim>
+    class ChuteSampler
+    {
+    public:
+      ChuteSampler(const GrainParameters &prm, const GranularSystem<dim> &system)
+          : prm(prm)
+          , series({"mean_velocity",
+                    "kinetic_energy_per_grain",
+                    "base_force_x",
+                    "base_force_y",
+                    "flow_height",
+                    "coordination_number",
+                    "largest_overlap"})
+          , profile(
+              std::max(1L, std::lround(system.box()[1] / prm.diameter)), system.box()[1], false)
+      {
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (!system.frozen[i])
+            moving_mass += system.mass[i];
+      }
+
+      void record(const GranularSystem<dim> &system)
+      {
+        double  velocity = 0., moving = 0., height = 0.;
+        Vector3 base{};
+        for (unsigned int i = 0; i < system.n_grains(); ++i)
+          if (system.frozen[i])
+            for (unsigned int d = 0; d < dim; ++d)
+              base[d] += system.force_on(i)[d];
+          else
+            {
+              velocity += system.velocity[dim * i];
+              height += system.position[dim * i + 1];
+              moving += 1.;
+            }
+        // the flat wall under the base: the grains' reaction on it
+        for (unsigned int d = 0; d < dim; ++d)
+          base[d] -= system.wall_forces()[0][d];
+        series.add(system.steps(),
+                   system.time(),
+                   {velocity / moving,
+                    system.kinetic_energy() / moving,
+                    base[0],
+                    base[1],
+                    2. * (height / moving - prm.base_top),
+                    2. * system.n_contacts() / moving,
+                    system.largest_overlap()});
+        profile.record(system);
+      }
+
+      std::string progress() const
+      {
+        std::ostringstream m;
+        const std::size_t  k = series.size() - 1;
+        m << "mean velocity = " << series[0][k]
+          << "  base force ratio = " << series[2][k] / -series[3][k];
+        return m.str();
+      }
+
+      void finish(const std::string &dir, Summary &summary) const
+      {
+        series.write(dir);
+        series.report(summary, prm.blocks);
+        const double tan_theta = std::tan(prm.angle * M_PI / 180.);
+        const auto   ratio     = series.ratio(2, 3, prm.blocks, -1.);
+        summary.set_measure("base_force_ratio", ratio.first);
+        summary.set_measure("base_force_ratio_standard_error", ratio.second);
+        summary.set_measure("tan_theta", tan_theta);
+        // the momentum balance of the layer along the slope, M dV/dt = M g
+        // sin theta - F_x: the fitted acceleration of the mean velocity
+        // against the one the base force leaves
+        const double g            = std::hypot(prm.settings.gravity[0], prm.settings.gravity[1]);
+        const double acceleration = series.slope(0);
+        const double mean_force   = summary.measure("base_force_x");
+        summary.set_measure("acceleration", acceleration);
+        summary.set_measure("acceleration_from_base_force",
+                            g * std::sin(prm.angle * M_PI / 180.) - mean_force / moving_mass);
+        // the state: stopped (the last block's mean velocity below 1e-3
+        // sqrt(g d)); steady (the mean velocity changes by less than 5 %
+        // over the sampling window at the fitted acceleration); else
+        // accelerating or decelerating
+        const double last     = series.block_mean(0, prm.blocks - 1, prm.blocks);
+        const double before   = series.block_mean(0, prm.blocks - 2, prm.blocks);
+        const double velocity = summary.measure("mean_velocity");
+        const bool   stopped  = std::abs(last) < 1e-3 * std::sqrt(g * prm.diameter);
+        summary.set("state",
+                    stopped ? "stopped"
+                    : std::abs(acceleration) * series.duration() < 0.05 * std::abs(velocity)
+                      ? "steady"
+                    : acceleration > 0. ? "accelerating"
+                                        : "decelerating");
+        summary.set_measure("mean_velocity_last_block", last);
+        summary.set_measure("mean_velocity_block_before", before);
+
+        // the bulk: slabs between 0.2 and 0.8 of the flow height above the base
+        const double flow_height = summary.measure("flow_height");
+        const auto   rows        = profile.rows(0.);
+        const double g_normal    = g * std::cos(prm.angle * M_PI / 180.);
+        double       solid = 0., xy = 0., yy = 0., spin = 0., vorticity = 0., lithostatic = 0.;
+        unsigned int count = 0;
+        for (unsigned int k = 1; k + 1 < rows.size(); ++k)
+          {
+            const double y = rows[k].y - prm.base_top;
+            if (y < 0.2 * flow_height || y > 0.8 * flow_height)
+              continue;
+            solid += rows[k].solid_fraction;
+            xy += rows[k].sigma_xy;
+            yy += rows[k].sigma_yy;
+            spin += rows[k].spin_z;
+            vorticity += -0.5 * (rows[k + 1].velocity_x - rows[k - 1].velocity_x) /
+                         (rows[k + 1].y - rows[k - 1].y);
+            // -sigma_yy against the weight of the grains above, g cos theta
+            // times their mass per unit area (both averaged over the slab's planes)
+            lithostatic = std::max(
+              lithostatic, std::abs(-rows[k].sigma_yy / (g_normal * rows[k].mass_above) - 1.));
+            ++count;
+          }
+        if (count > 0)
+          {
+            summary.set_measure("bulk_solid_fraction", solid / count);
+            summary.set_measure("bulk_stress_ratio", -xy / yy);
+            if (!stopped)
+              summary.set_measure("bulk_spin_over_half_vorticity", spin / vorticity);
+            summary.set_measure("bulk_lithostatic_deviation", lithostatic);
+          }
+        profile.write(
+          dir, 0., "chute at " + text_of(prm.angle) + " deg; y from the flat wall under the base");
+      }
+
+      void save(std::ostream &out) const
+      {
+        series.save(out);
+        profile.save(out);
+      }
+      void load(std::istream &in)
+      {
+        series.load(in);
+        profile.load(in);
+      }
+
+    private:
+      const GrainParameters &prm;
+      SampleSeries           series;
+      SlabProfile<dim>       profile;
+      double                 moving_mass = 0.;
+    };
+
+    /**
+     * One grain run from the placement (or its checkpoint) to the end,
+     * written into @p dir: the steps with the blow-up check after each,
+     * the snapshots, the samples; checkpoints when due and on SIGTERM or
+     * SIGINT; then the files and the measures of summary.json.
+     */
+    template <int dim, template <int> class Sampler>
     int run_dim(const GrainParameters &prm, const std::string &dir, Summary &summary)
     {
       const GrainSettings &s = prm.settings;
       GranularSystem<dim>  system(s);
-      place_grains(prm, system);
+      if (prm.job == GrainParameters::Job::chute)
+        place_chute(prm, system);
+      else
+        place_grains(prm, system);
       summary.set("n_grains", system.n_grains());
+      summary.set_measure("moving_grains", system.n_moving());
       const double t_c       = shortest_contact_time(prm);
       const double mean_pair = 0.5 * grain_mass(prm, prm.diameter);
       summary.set_measure("contact_time", s.law.contact_time(mean_pair));
@@ -538,24 +1230,9 @@ namespace micropolar::particles
       summary.set_measure("shear_rate", s.shear_rate);
       summary.set_measure("initial_solid_fraction", system.solid_fraction());
 
-      std::vector<std::vector<double>> series(n_series);
-      std::ostringstream               csv;
-      csv << "step,time";
-      for (const char *name : series_names)
-        csv << ',' << name;
-      csv << '\n';
-      csv.precision(10);
+      Sampler<dim>           sampler(prm, system);
       run_support::Snapshots snapshots(dir);
-      double                 largest_overlap = 0.;
-      // the slab profile across y (in y / L_y: L_y moves with the barostat;
-      // slabs of two diameters of the initial, loose box):
-      // per slab the summed solid volume, x velocity, spin and grain count
-      const unsigned int  slabs = std::max(1L, std::lround(0.5 * s.box_lengths[1] / prm.diameter));
-      std::vector<double> slab_solid(slabs, 0.), slab_velocity(slabs, 0.), slab_spin(slabs, 0.),
-        slab_count(slabs, 0.);
-      double slab_volume  = 0.; // summed over the samples
-      double earlier_wall = 0.;
-
+      double                 largest_overlap = 0., earlier_wall = 0.;
       namespace fs                 = std::filesystem;
       const std::string checkpoint = dir + "/checkpoint/state.bin";
       const auto        start      = std::chrono::steady_clock::now();
@@ -567,20 +1244,11 @@ namespace micropolar::particles
         std::ostringstream out(std::ios::binary);
         system.save(out);
         snapshots.save(out);
-        std::string rows = csv.str();
-        double      wall = elapsed();
-        binary::Writer{out}(series,
-                            rows,
-                            largest_overlap,
-                            wall,
-                            slab_solid,
-                            slab_velocity,
-                            slab_spin,
-                            slab_count,
-                            slab_volume);
+        sampler.save(out);
+        double wall = elapsed();
+        binary::Writer{out}(largest_overlap, wall);
         fs::create_directories(dir + "/checkpoint");
         write_file_atomically(checkpoint, out.str());
-        write_file_atomically(dir + "/samples.csv", rows);
       };
       unsigned int first_step = 1;
       if (prm.checkpoint.resume && fs::exists(checkpoint))
@@ -588,25 +1256,15 @@ namespace micropolar::particles
           std::ifstream in(checkpoint, std::ios::binary);
           system.load(in);
           snapshots.load(in);
-          std::string rows;
-          binary::Reader{in}(series,
-                             rows,
-                             largest_overlap,
-                             earlier_wall,
-                             slab_solid,
-                             slab_velocity,
-                             slab_spin,
-                             slab_count,
-                             slab_volume);
-          csv.str("");
-          csv << rows;
+          sampler.load(in);
+          binary::Reader{in}(largest_overlap, earlier_wall);
           first_step = system.steps() + 1;
           summary.set_measure("resumed_at_step", first_step);
           if (prm.progress)
             std::cout << "resuming " << dir << " at step " << first_step << std::endl;
         }
-      auto last_checkpoint = std::chrono::steady_clock::now();
-
+      auto         last_checkpoint = std::chrono::steady_clock::now();
+      unsigned int samples         = 0;
       for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
           system.step();
@@ -617,43 +1275,16 @@ namespace micropolar::particles
               m << "the grains went unstable at step " << step << " (t = " << system.time()
                 << "): " << where << "; stiffen contact/normal stiffness or lower time "
                 << "stepping/time step = " << s.time_step;
-              write_file_atomically(dir + "/samples.csv", csv.str());
               return run_support::fail(summary, m.str());
             }
           if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
             snapshots.write(system.time(), snapshot_vtu(system));
           if (step >= prm.sample_start && (step - prm.sample_start) % prm.sample_interval == 0)
             {
-              const auto m = sample_of(system);
-              {
-                const double height = system.box()[1];
-                double       volume = height / slabs;
-                for (unsigned int d = 0; d < dim; ++d)
-                  if (d != 1)
-                    volume *= system.box()[d];
-                slab_volume += volume;
-                for (unsigned int i = 0; i < system.n_grains(); ++i)
-                  if (!system.frozen[i])
-                    {
-                      const double       y = std::max(system.position[dim * i + 1] / height, 0.);
-                      const unsigned int k =
-                        std::min<unsigned int>(slabs - 1, static_cast<unsigned int>(y * slabs));
-                      slab_solid[k] += grain_volume(dim, 2. * system.radius[i]);
-                      slab_velocity[k] += system.velocity[dim * i];
-                      slab_spin[k] += system.spin[i][2];
-                      slab_count[k] += 1.;
-                    }
-              }
-              csv << step << ',' << system.time();
-              for (unsigned int k = 0; k < n_series; ++k)
-                {
-                  series[k].push_back(m[k]);
-                  csv << ',' << m[k];
-                }
-              csv << '\n';
-              if (prm.progress && series[0].size() % 100 == 0)
-                std::cout << "step " << step << "  t = " << system.time() << "  phi = " << m[1]
-                          << "  mu = " << m[3] / m[2] << "  P_yy = " << m[2] << std::endl;
+              sampler.record(system);
+              if (prm.progress && ++samples % 100 == 0)
+                std::cout << "step " << step << "  t = " << system.time() << "  "
+                          << sampler.progress() << std::endl;
             }
           if (Interruption::requested())
             {
@@ -674,77 +1305,9 @@ namespace micropolar::particles
             }
         }
       const double wall = elapsed();
-      write_file_atomically(dir + "/samples.csv", csv.str());
       snapshots.finish(summary);
-
-      // block averages with standard errors
-      for (unsigned int k = 0; k < n_series; ++k)
-        {
-          if (dim == 2 && k == 5)
-            continue;
-          const auto [mean, error] = block_average(series[k], prm.blocks);
-          summary.set_measure(series_names[k], mean);
-          summary.set_measure(std::string(series_names[k]) + "_standard_error", error);
-        }
-      {
-        // ratios from block means: mu_eff = sigma_xy / P_yy, I, spin / (-gamma_dot / 2)
-        const std::size_t   length = series[2].size() / prm.blocks;
-        std::vector<double> mu, inertial, spin;
-        for (unsigned int b = 0; b < prm.blocks; ++b)
-          {
-            double p = 0., tau = 0., w = 0.;
-            for (std::size_t k = 0; k < length; ++k)
-              {
-                p += series[2][b * length + k] / length;
-                tau += series[3][b * length + k] / length;
-                w += series[6][b * length + k] / length;
-              }
-            mu.push_back(tau / p);
-            inertial.push_back(s.shear_rate * prm.diameter / std::sqrt(p / s.grain_density));
-            spin.push_back(s.shear_rate != 0. ? w / (-0.5 * s.shear_rate) : 0.);
-          }
-        const auto m = block_average(mu, prm.blocks);
-        summary.set_measure("stress_ratio", m.first);
-        summary.set_measure("stress_ratio_standard_error", m.second);
-        const auto i = block_average(inertial, prm.blocks);
-        summary.set_measure("inertial_number", i.first);
-        summary.set_measure("inertial_number_standard_error", i.second);
-        if (s.shear_rate != 0.)
-          {
-            const auto w = block_average(spin, prm.blocks);
-            summary.set_measure("spin_over_half_vorticity", w.first);
-            summary.set_measure("spin_over_half_vorticity_standard_error", w.second);
-          }
-        const double p = summary.measure("normal_pressure");
-        summary.set_measure("stiffness_level", s.law.normal_stiffness / (p * prm.diameter));
-      }
-      {
-        // profile.csv: the window-averaged slab profile; the solid fraction
-        // counts a grain in the slab of its centre
-        std::ostringstream profile;
-        profile
-          << "# averaged over " << series[0].size() << " samples from step " << prm.sample_start
-          << "; y in units of the box height, mean height " << summary.measure("box_height") << "\n"
-          << "y_over_height,solid_fraction,velocity_x,spin_z,half_vorticity_z,grain_samples\n";
-        profile.precision(10);
-        const double height = summary.measure("box_height"), dy = 1. / slabs;
-        auto         mean = [&](const std::vector<double> &sum, const unsigned int j) {
-          return slab_count[j] > 0. ? sum[j] / slab_count[j] : 0.;
-        };
-        for (unsigned int k = 0; k < slabs; ++k)
-          {
-            const unsigned int lo = k == 0 ? 0 : k - 1, hi = k + 1 == slabs ? k : k + 1;
-            const double       half_vorticity = -0.5 *
-                                          (mean(slab_velocity, hi) - mean(slab_velocity, lo)) /
-                                          ((hi - lo) * dy * height);
-            profile << (k + 0.5) * dy << ',' << slab_solid[k] / slab_volume << ','
-                    << mean(slab_velocity, k) << ',' << mean(slab_spin, k) << ',' << half_vorticity
-                    << ',' << slab_count[k] << '\n';
-          }
-        write_file_atomically(dir + "/profile.csv", profile.str());
-      }
+      sampler.finish(dir, summary);
       summary.set_measure("largest_overlap_over_run", largest_overlap);
-      summary.set_measure("samples", series[0].size());
       summary.set_measure("blocks", prm.blocks);
       summary.set_measure("steps", prm.steps);
       summary.set_measure("time_step", s.time_step);
@@ -752,6 +1315,13 @@ namespace micropolar::particles
       summary.set_measure("run_time_s", wall);
       summary.set_measure("grain_steps_per_second", system.n_grains() * double(prm.steps) / wall);
       return exit_success;
+    }
+
+    template <int dim>
+    int run_job(const GrainParameters &prm, const std::string &dir, Summary &summary)
+    {
+      return prm.job == GrainParameters::Job::chute ? run_dim<dim, ChuteSampler>(prm, dir, summary)
+                                                    : run_dim<dim, ShearSampler>(prm, dir, summary);
     }
 
     /// The entries a resumed run may change: they do not change its result.
@@ -784,7 +1354,7 @@ namespace micropolar::particles
       run_support::record_parameters(handler, dir, resume, free_entries);
       try
         {
-          code = prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+          code = prm.dimension == 2 ? run_job<2>(prm, dir, summary) : run_job<3>(prm, dir, summary);
         }
       catch (const InputError &)
         {

@@ -367,8 +367,6 @@ namespace micropolar::particles
         for (unsigned int d = 0; d < dim; ++d)
           f[d] = 0.;
         t = {};
-        if (frozen[i])
-          continue;
         for (unsigned int e = incident_start[i]; e < incident_start[i + 1]; ++e)
           {
             const unsigned int  k    = incident[e] / 2;
@@ -381,6 +379,10 @@ namespace micropolar::particles
             for (unsigned int d = 0; d < 3; ++d)
               t[d] += tau[d];
           }
+        // a frozen grain keeps its velocity: its force is the one the
+        // others exert on it (the base force of a chute), without gravity
+        if (frozen[i])
+          continue;
         for (unsigned int d = 0; d < dim; ++d)
           f[d] += mass[i] * settings.gravity[d];
         // flat walls: a wall is a grain of infinite mass and radius

@@ -16,31 +16,42 @@ namespace micropolar::particles
    * it: the grains (count, size distribution, material density, initial
    * random placement), the contact law, the simple shear (Lees-Edwards at
    * a shear rate or an inertial number, optionally at an imposed normal
-   * stress through the barostat), time stepping, sampling and output.
+   * stress through the barostat) or the chute (slope, rough base), time
+   * stepping, sampling and output.
    * Declared, read and checked in one place; a bad value raises InputError
    * naming the entry and the allowed values before anything runs.
    */
   struct GrainParameters
   {
-    unsigned int       dimension = 2;
-    std::string        scene_name;
-    GrainSettings      settings;
-    unsigned int       count                  = 400;
-    double             diameter               = 1.;  ///< mean diameter d
-    double             polydispersity         = 0.2; ///< diameters uniform in d (1 +- p/2)
-    double             initial_solid_fraction = 0.3;
-    std::uint64_t      seed                   = 1;
-    double             inertial_number = 0.; ///< I = gamma_dot d / sqrt(p / rho_s), 0: not set
-    double             minimum_steps_per_contact = 50.;
-    unsigned int       steps                     = 10000;
-    unsigned int       sample_start              = 5000;
-    unsigned int       sample_interval           = 10;
-    unsigned int       blocks                    = 10; ///< block averages for the standard errors
-    std::string        output_directory;
-    bool               replace_existing_output = true;
-    bool               progress                = true;
-    unsigned int       snapshot_interval       = 0;
-    std::string        parameter_file;
+    /// What the scene does.
+    enum class Job
+    {
+      shear, ///< simple shear of a periodic packing (Lees-Edwards, optional barostat)
+      chute  ///< a layer on a rough base under inclined gravity, free surface
+    };
+    Job job = Job::shear;
+    /// the chute: slope (degrees), rough base of frozen grains
+    double        angle = 24., base_diameter = 1., base_coverage = 0.6;
+    double        base_top = 0.; ///< the top of the base layer (its grains touch the wall at y = 0)
+    unsigned int  dimension = 2;
+    std::string   scene_name;
+    GrainSettings settings;
+    unsigned int  count                     = 400;
+    double        diameter                  = 1.;  ///< mean diameter d
+    double        polydispersity            = 0.2; ///< diameters uniform in d (1 +- p/2)
+    double        initial_solid_fraction    = 0.3;
+    std::uint64_t seed                      = 1;
+    double        inertial_number           = 0.; ///< I = gamma_dot d / sqrt(p / rho_s), 0: not set
+    double        minimum_steps_per_contact = 50.;
+    unsigned int  steps                     = 10000;
+    unsigned int  sample_start              = 5000;
+    unsigned int  sample_interval           = 10;
+    unsigned int  blocks                    = 10; ///< block averages for the standard errors
+    std::string   output_directory;
+    bool          replace_existing_output = true;
+    bool          progress                = true;
+    unsigned int  snapshot_interval       = 0;
+    std::string   parameter_file;
     CheckpointSettings checkpoint;
 
     static void declare(dealii::ParameterHandler &prm);

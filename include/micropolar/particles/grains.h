@@ -120,6 +120,27 @@ namespace micropolar::particles
     /// The total force that the walls exert (bottom, top), from the last step.
     const std::array<Vector3, 2> &wall_forces() const { return last_wall_force; }
 
+    /**
+     * Calls f(i, j, r_ij, f_ij) for every grain pair in contact after the
+     * last step, r_ij = x_i - x_j (minimum image) and f_ij the force on i
+     * from j, in the list's order.
+     */
+    template <typename Function>
+    void for_each_contact(Function &&f) const
+    {
+      for (unsigned int k = 0; k < pairs.size(); ++k)
+        if (pairs[k].touching)
+          {
+            Vector3 r, v;
+            separation(pairs[k].i, pairs[k].j, r, v);
+            f(pairs[k].i, pairs[k].j, r, pair_force[k].force);
+          }
+    }
+
+    /// The force on grain @p i from the last step (on a frozen grain: the
+    /// contacts' alone).
+    const double *force_on(const unsigned int i) const { return &force[dim * i]; }
+
     /// Bit-for-bit state (grains, histories, step count) for checkpoints.
     void save(std::ostream &out) const;
     void load(std::istream &in);
