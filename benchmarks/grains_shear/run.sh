@@ -9,7 +9,9 @@
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
-rm -rf "$out"
+# DIMENSIONS="3" reruns only the 3D cases and keeps the others
+dimensions=${DIMENSIONS:-2 3}
+[ -z "${DIMENSIONS:-}" ] && rm -rf "$out"
 mkdir -p "$out"
 run() { # dim I stiffness
   local dim=$1 I=$2 k=$3 base=grains_shear.prm
@@ -46,7 +48,7 @@ end
 PRM
   "$exe" "$out/$name.prm" > /dev/null
 }
-for dim in 2 3; do
+for dim in $dimensions; do
   for I in 0.02 0.05 0.1 0.2 0.4; do run $dim $I 10000; done
   run $dim 0.1 100000
 done

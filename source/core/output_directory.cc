@@ -61,7 +61,7 @@ namespace micropolar
     static const std::regex pattern(
       "solution(_[0-9]+(\\.[0-9]+)?\\.(vtu|pvtu)|\\.pvd)|profile(_[0-9]+)?\\.csv|"
       "particles(_[0-9]+\\.vtu|\\.pvd)|statistics\\.csv|samples\\.csv|summary\\.json|"
-      "parameters_used\\.prm|state_[0-9]+");
+      "parameters_used\\.prm|state_[0-9]+|initial_state\\.data");
     return std::regex_match(name, pattern);
   }
 

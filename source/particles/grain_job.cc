@@ -86,6 +86,13 @@ namespace micropolar::particles
                       "The solid fraction of the random initial placement, which sets the "
                       "cubic box (0 < phi <= 0.5 in 2D, 0.3 in 3D: random sequential "
                       "placement jams above); the barostat then compacts the packing.");
+    prm.declare_entry("initial packing",
+                      "random",
+                      Patterns::Anything(),
+                      "random (random sequential placement at the initial solid fraction) or "
+                      "lattice (scene/job = chute only: a simple cubic, or square, lattice of "
+                      "spacing 1.001 times the largest diameter, filled layer by layer above "
+                      "the base: a dense start).");
     prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the placement (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over grains (1..256).");
     prm.declare_entry("skin",
@@ -159,7 +166,7 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "The diameter of the frozen grains of the rough base (> 0).");
     prm.declare_entry("base coverage",
-                      "0.6",
+                      "0.5",
                       Patterns::Anything(),
                       "The fraction of the base covered by its grains: of the area (3D, at "
                       "most 0.5) or of the length (2D, at most 0.7), placed at random.");
@@ -186,6 +193,13 @@ namespace micropolar::particles
                       Patterns::Bool(),
                       "false: refuse to write into a non-empty folder.");
     prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    prm.declare_entry("initial state file",
+                      "false",
+                      Patterns::Bool(),
+                      "true: write the grains as placed into initial_state.data, a LAMMPS "
+                      "data file (atom_style sphere: id, type 1 moving or 2 frozen, diameter, "
+                      "density, position), so that another code can start from the same "
+                      "grains.");
     prm.declare_entry("snapshot interval",
                       "0",
                       Patterns::Anything(),
@@ -224,6 +238,14 @@ namespace micropolar::particles
             prm.get("initial solid fraction"),
             "a number in (0, " + text_of(densest) +
               "] (random sequential placement; the barostat compacts the packing)");
+    {
+      const std::string packing = trim(prm.get("initial packing"));
+      require(packing == "random" || packing == "lattice",
+              "grains/initial packing",
+              packing,
+              "random, lattice");
+      lattice = packing == "lattice";
+    }
     seed      = get_count(prm, "grains/", "seed", 0, 9223372036854775807UL);
     s.threads = get_count(prm, "grains/", "threads", 1, 256);
     s.skin    = get_number(prm, "grains/", "skin");
@@ -298,11 +320,15 @@ namespace micropolar::particles
     base_diameter        = get_positive(prm, "chute/", "base diameter");
     base_coverage        = get_number(prm, "chute/", "base coverage");
     const double most    = dimension == 2 ? 0.7 : 0.5;
-    require(base_coverage > 0. && base_coverage <= most,
+    require(job != Job::chute || (base_coverage > 0. && base_coverage <= most),
             "chute/base coverage",
             prm.get("base coverage"),
             "a fraction in (0, " + text_of(most) + "] (random placement jams above)");
     prm.leave_subsection();
+    require(!lattice || job == Job::chute,
+            "grains/initial packing",
+            "lattice",
+            "random with scene/job = shear (the lattice is a dense start for the chute)");
     if (job == Job::chute)
       {
         require(s.shear_rate == 0. && s.target_pressure == 0.,
@@ -354,6 +380,20 @@ namespace micropolar::particles
           s.box_lengths[2]  = width;
           const double area = dimension == 2 ? length : length * width;
           s.box_lengths[1]  = base_top + solid / (initial_solid_fraction * area) + diameter;
+          if (lattice)
+            {
+              const double spacing   = lattice_spacing();
+              unsigned int per_layer = 1;
+              for (unsigned int d = 0; d < dimension; ++d)
+                if (d != 1)
+                  per_layer *= static_cast<unsigned int>(s.box_lengths[d] / spacing);
+              require(per_layer > 0,
+                      "chute/length",
+                      text_of(length),
+                      "at least one lattice spacing (" + text_of(spacing) + ")");
+              const unsigned int layers = (count + per_layer - 1) / per_layer;
+              s.box_lengths[1]          = base_top + layers * spacing + diameter;
+            }
         }
       const double reach = 3. * diameter * (1. + 0.5 * polydispersity) * (1. + s.skin);
       if (job == Job::shear)
@@ -391,6 +431,7 @@ namespace micropolar::particles
     replace_existing_output = prm.get_bool("replace existing output");
     progress                = prm.get_bool("progress");
     snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
+    initial_state_file      = prm.get_bool("initial state file");
     require(snapshot_interval == 0 || steps / snapshot_interval <= 100000,
             "output/snapshot interval",
             prm.get("snapshot interval"),
@@ -591,9 +632,30 @@ namespace micropolar::particles
                                            prm.base_coverage);
       for (const auto &x : b)
         system.add_grain(x, 0.5 * base, {}, {}, true);
-      const auto   diameters = random_diameters(prm, prm.count, prm.diameter, random);
-      const double margin    = 0.5 * diameters.front();
-      const auto   x         = random_placement<dim>(diameters,
+      const auto diameters = random_diameters(prm, prm.count, prm.diameter, random);
+      if (prm.lattice)
+        {
+          // layer by layer on the lattice above the base
+          const double                  spacing = prm.lattice_spacing();
+          std::array<unsigned int, dim> n{};
+          for (unsigned int d = 0; d < dim; ++d)
+            n[d] = d == 1 ? 1 : static_cast<unsigned int>(L[d] / spacing);
+          const unsigned int per_layer = dim == 2 ? n[0] : n[0] * n[dim - 1];
+          for (unsigned int k = 0; k < prm.count; ++k)
+            {
+              std::array<double, dim> x;
+              const unsigned int      layer = k / per_layer, place = k % per_layer;
+              x[0] = (place % n[0] + 0.5) * L[0] / n[0];
+              x[1] = prm.base_top + (layer + 0.5) * spacing;
+              if constexpr (dim == 3)
+                x[2] = (place / n[0] + 0.5) * L[2] / n[2];
+              system.add_grain(x, 0.5 * diameters[k]);
+            }
+          system.initialize();
+          return;
+        }
+      const double margin = 0.5 * diameters.front();
+      const auto   x      = random_placement<dim>(diameters,
                                            L,
                                            prm.base_top + margin,
                                            L[1] - margin,
@@ -605,6 +667,34 @@ namespace micropolar::particles
       for (unsigned int k = 0; k < x.size(); ++k)
         system.add_grain(x[k], 0.5 * diameters[k]);
       system.initialize();
+    }
+
+    /**
+     * The grains as a LAMMPS data file (atom_style sphere): atom id, type
+     * (1 moving, 2 frozen), diameter, density, position; the box of the
+     * system (y from 0 to its height: the chute's base wall is at 0).
+     */
+    template <int dim>
+    void write_lammps_data(const GranularSystem<dim> &system, const std::string &file)
+    {
+      const auto        &L = system.box();
+      std::ostringstream out;
+      out.precision(17);
+      out << "micropolar grains as placed (" << dim << "D)\n\n"
+          << system.n_grains() << " atoms\n2 atom types\n\n"
+          << "0 " << L[0] << " xlo xhi\n0 " << L[1] << " ylo yhi\n"
+          << (dim == 3 ? "0 " + text_of(L[2]) : std::string("-0.5 0.5")) << " zlo zhi\n\n"
+          << "Atoms # sphere\n\n";
+      for (unsigned int i = 0; i < system.n_grains(); ++i)
+        {
+          const double d      = 2. * system.radius[i];
+          const double volume = grain_volume(dim, d);
+          out << i + 1 << ' ' << (system.frozen[i] ? 2 : 1) << ' ' << d << ' '
+              << system.mass[i] / volume << ' ' << system.position[dim * i] << ' '
+              << system.position[dim * i + 1] << ' '
+              << (dim == 3 ? system.position[dim * i + 2] : 0.) << '\n';
+        }
+      write_file_atomically(file, out.str());
     }
 
     /// The grains as VTK points: velocity, diameter, spin, frozen.
@@ -1136,19 +1226,21 @@ namespace micropolar::particles
         summary.set_measure("acceleration_from_base_force",
                             g * std::sin(prm.angle * M_PI / 180.) - mean_force / moving_mass);
         // the state: stopped (the last block's mean velocity below 1e-3
-        // sqrt(g d)); steady (the mean velocity changes by less than 5 %
-        // over the sampling window at the fitted acceleration); else
+        // sqrt(g d)); steady (at the acceleration the base force leaves,
+        // the mean velocity changes by less than 5 % over the sampling
+        // window: the time-averaged force is a steadier estimate of the mean
+        // acceleration than the slope of the fluctuating velocity); else
         // accelerating or decelerating
         const double last     = series.block_mean(0, prm.blocks - 1, prm.blocks);
         const double before   = series.block_mean(0, prm.blocks - 2, prm.blocks);
         const double velocity = summary.measure("mean_velocity");
+        const double balance  = summary.measure("acceleration_from_base_force");
         const bool   stopped  = std::abs(last) < 1e-3 * std::sqrt(g * prm.diameter);
         summary.set("state",
-                    stopped ? "stopped"
-                    : std::abs(acceleration) * series.duration() < 0.05 * std::abs(velocity)
-                      ? "steady"
-                    : acceleration > 0. ? "accelerating"
-                                        : "decelerating");
+                    stopped                                                             ? "stopped"
+                    : std::abs(balance) * series.duration() < 0.05 * std::abs(velocity) ? "steady"
+                    : balance > 0. ? "accelerating"
+                                   : "decelerating");
         summary.set_measure("mean_velocity_last_block", last);
         summary.set_measure("mean_velocity_block_before", before);
 
@@ -1222,6 +1314,8 @@ namespace micropolar::particles
         place_grains(prm, system);
       summary.set("n_grains", system.n_grains());
       summary.set_measure("moving_grains", system.n_moving());
+      if (prm.initial_state_file && system.steps() == 0)
+        write_lammps_data(system, dir + "/initial_state.data");
       const double t_c       = shortest_contact_time(prm);
       const double mean_pair = 0.5 * grain_mass(prm, prm.diameter);
       summary.set_measure("contact_time", s.law.contact_time(mean_pair));
@@ -1314,6 +1408,7 @@ namespace micropolar::particles
       summary.set_measure("neighbour_list_builds", system.n_builds());
       summary.set_measure("run_time_s", wall);
       summary.set_measure("grain_steps_per_second", system.n_grains() * double(prm.steps) / wall);
+      summary.set_measure("peak_memory_mb", run_support::peak_memory_mb());
       return exit_success;
     }
 

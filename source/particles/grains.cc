@@ -81,6 +81,8 @@ namespace micropolar::particles
       if (d != 1 || settings.periodic_y)
         {
           const double L = settings.box_lengths[d];
+          if (x[d] >= 0. && x[d] < L)
+            continue;
           x[d] -= L * std::floor(x[d] / L);
           if (x[d] >= L) // round-off at the upper face
             x[d] = 0.;
@@ -100,25 +102,38 @@ namespace micropolar::particles
         r[d] = position[dim * i + d] - position[dim * j + d];
         v[d] = velocity[dim * i + d] - velocity[dim * j + d];
       }
+    bool sliding_image = false;
     if (settings.periodic_y)
       {
         const double Ly = settings.box_lengths[1];
         if (r[1] > 0.5 * Ly)
           {
             r[1] -= Ly;
-            r[0] -= shear_offset();
+            r[0] -= offset;
             v[0] -= settings.shear_rate * Ly;
+            sliding_image = true;
           }
         else if (r[1] < -0.5 * Ly)
           {
             r[1] += Ly;
-            r[0] += shear_offset();
+            r[0] += offset;
             v[0] += settings.shear_rate * Ly;
+            sliding_image = true;
           }
       }
+    // the minimum image along x and z: grains are inside the box, so one
+    // period at most, except along x across the sliding boundary
     for (unsigned int d = 0; d < dim; ++d)
       if (d != 1)
-        r[d] -= settings.box_lengths[d] * std::round(r[d] / settings.box_lengths[d]);
+        {
+          const double L = settings.box_lengths[d];
+          if (d == 0 && sliding_image)
+            r[d] -= L * std::round(r[d] / L);
+          else if (r[d] > 0.5 * L)
+            r[d] -= L;
+          else if (r[d] < -0.5 * L)
+            r[d] += L;
+        }
   }
 
   template <int dim>
@@ -248,6 +263,7 @@ namespace micropolar::particles
   void GranularSystem<dim>::index_pairs()
   {
     pair_force.assign(pairs.size(), ContactForce{});
+    pair_branch.assign(pairs.size(), Vector3{});
     // the pairs of every grain, in the list's order (2 k for i's side, 2 k + 1 for j's)
     incident_start.assign(n_grains() + 1, 0);
     for (const auto &p : pairs)
@@ -311,9 +327,12 @@ namespace micropolar::particles
         const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         if (d2 >= reach * reach)
           {
-            p.touching    = false;
-            p.history     = ContactHistory{};
-            pair_force[k] = ContactForce{};
+            if (p.touching) // the contact ended: its spring and force go
+              {
+                p.touching    = false;
+                p.history     = ContactHistory{};
+                pair_force[k] = ContactForce{};
+              }
             continue;
           }
         Vector3 vi{}, vj{};
@@ -333,6 +352,7 @@ namespace micropolar::particles
                                       reduced,
                                       dt,
                                       p.history);
+        pair_branch[k]       = r;
         p.touching           = true;
         ++touching;
         if (pair_force[k].sliding)
@@ -346,13 +366,9 @@ namespace micropolar::particles
     std::array<Vector3, 2>        walls{};
     for (unsigned int k = 0; k < pairs.size(); ++k)
       if (pairs[k].touching)
-        {
-          Vector3 r, v;
-          separation(pairs[k].i, pairs[k].j, r, v);
-          for (unsigned int a = 0; a < dim; ++a)
-            for (unsigned int b = 0; b < dim; ++b)
-              virial[a * dim + b] += r[a] * pair_force[k].force[b];
-        }
+        for (unsigned int a = 0; a < dim; ++a)
+          for (unsigned int b = 0; b < dim; ++b)
+            virial[a * dim + b] += pair_branch[k][a] * pair_force[k].force[b];
     const bool   wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
                                         settings.top_wall && !settings.periodic_y};
     const double Ly                  = settings.box_lengths[1];

@@ -31,17 +31,6 @@ namespace micropolar::particles
 
   namespace
   {
-    /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
-    double peak_memory_mb()
-    {
-      std::ifstream status("/proc/self/status");
-      std::string   line;
-      while (std::getline(status, line))
-        if (line.rfind("VmHWM:", 0) == 0)
-          return std::stod(line.substr(6)) / 1024.;
-      return 0.;
-    }
-
     std::string text_of(const double x)
     {
       std::ostringstream s;
@@ -847,7 +836,7 @@ namespace micropolar::particles
       summary.set_measure("steps", prm.steps);
       summary.set_measure("time_step", s.time_step);
       summary.set_measure("run_time_s", wall);
-      summary.set_measure("peak_memory_mb", peak_memory_mb());
+      summary.set_measure("peak_memory_mb", run_support::peak_memory_mb());
       summary.set_measure("particle_steps_per_second",
                           system.n_particles() * double(prm.steps) / wall);
       return 0;

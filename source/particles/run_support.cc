@@ -14,6 +14,16 @@ namespace micropolar::particles::run_support
 {
   using namespace dealii;
 
+  double peak_memory_mb()
+  {
+    std::ifstream status("/proc/self/status");
+    std::string   line;
+    while (std::getline(status, line))
+      if (line.rfind("VmHWM:", 0) == 0)
+        return std::stod(line.substr(6)) / 1024.;
+    return 0.;
+  }
+
   int fail(Summary &summary, const std::string &message)
   {
     summary.set("status", "failed");

@@ -182,6 +182,7 @@ namespace micropolar::particles
     std::vector<Vector3>          torque; // 3 per grain
     std::vector<GrainPair>        pairs;
     std::vector<ContactForce>     pair_force;
+    std::vector<Vector3>          pair_branch;              // r_ij of the touching pairs, last step
     std::vector<unsigned int>     incident_start, incident; // CSR: pair index * 2 + (j side)
     std::vector<ContactHistory>   wall_history[2];
     std::vector<char>             wall_touching[2];

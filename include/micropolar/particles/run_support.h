@@ -19,6 +19,9 @@ namespace micropolar::particles
    */
   namespace run_support
   {
+    /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
+    double peak_memory_mb();
+
     /// Fails the run: status and message in summary.json, the message on
     /// stderr; returns exit_numerical_failure.
     int fail(Summary &summary, const std::string &message);

@@ -1,0 +1,118 @@
+"""Runs the grain chute of run.sh in micropolar and in LAMMPS; writes throughput.csv."""
+import csv
+import json
+import math
+import os
+import re
+import resource
+import subprocess
+import sys
+
+exe, top, out, here = sys.argv[1:5]
+steps = 5000
+angle = 24.0
+rows = []
+
+
+def peak_rss_mb(command, log):
+    """Runs command in a child (its own python) and returns its peak RSS in MB."""
+    probe = (
+        "import resource, subprocess, sys\n"
+        "with open(sys.argv[1], 'w') as log:\n"
+        "    code = subprocess.call(sys.argv[2:], stdout=log, stderr=subprocess.STDOUT)\n"
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.)\n"
+        "sys.exit(code)\n")
+    result = subprocess.run([sys.executable, "-c", probe, log] + command,
+                            capture_output=True, text=True, check=True)
+    return float(result.stdout.strip())
+
+
+for side in (10, 32, 100):
+    count = side * side * 20
+    length = side * 1.001
+    for threads in ((1, 2) if side != 100 else (1, 2)):
+        name = "micropolar_n%d_t%d" % (count, threads)
+        directory = os.path.join(out, name)
+        prm = os.path.join(out, name + ".prm")
+        with open(prm, "w") as f:
+            f.write(f"""include {top}/prm/grains_chute.prm
+subsection grains
+  set count = {count}
+  set polydispersity = 0
+  set initial packing = lattice
+  set threads = {threads}
+end
+subsection contact
+  set tangential stiffness =
+  set tangential damping =
+end
+subsection chute
+  set angle = {angle}
+  set length = {length}
+  set width = {length}
+end
+subsection time stepping
+  set steps = {steps}
+end
+subsection sampling
+  set start = {steps // 2}
+  set interval = 50
+  set blocks = 2
+end
+subsection output
+  set directory = {directory}
+  set snapshot interval = 0
+  set progress = false
+  set initial state file = {'true' if threads == 1 else 'false'}
+end
+""")
+        memory = peak_rss_mb([exe, prm], os.path.join(out, name + ".log"))
+        s = json.load(open(os.path.join(directory, "summary.json")))
+        m = s["measures"]
+        atoms = s["n_grains"]
+        rows.append(["micropolar", count, atoms, threads, steps, m["run_time_s"],
+                     atoms * steps / m["run_time_s"], memory, m["neighbour_list_builds"]])
+        print(rows[-1], flush=True)
+
+    # LAMMPS on the same placement, one core
+    data = os.path.join(out, "micropolar_n%d_t1" % count, "initial_state.data")
+    lammps = os.path.join(out, "lammps_n%d.in" % count)
+    with open(lammps, "w") as f:
+        f.write(f"""units lj
+atom_style sphere
+dimension 3
+boundary p fm p
+newton off
+comm_modify vel yes
+read_data {data}
+group flow type 1
+group base type 2
+pair_style gran/hooke/history 2e5 NULL 50 NULL 0.5 1
+pair_coeff * *
+neighbor 0.2 bin
+neigh_modify delay 0 every 1 check yes exclude type 2 2
+timestep 1e-4
+fix integrate flow nve/sphere
+fix weight flow gravity 1.0 vector {math.sin(math.radians(angle))} {-math.cos(math.radians(angle))} 0
+fix floor flow wall/gran hooke/history 2e5 NULL 50 NULL 0.5 1 yplane 0 NULL
+thermo 1000
+run {steps}
+""")
+    log = os.path.join(out, "lammps_n%d.log" % count)
+    memory = peak_rss_mb(["lmp", "-in", lammps, "-log", "none", "-echo", "none"], log)
+    text = open(log).read()
+    loop = re.search(r"Loop time of ([0-9.eE+-]+) on 1 procs for (\d+) steps with (\d+) atoms", text)
+    builds = re.search(r"Neighbor list builds = (\d+)", text)
+    seconds, atoms = float(loop.group(1)), int(loop.group(3))
+    rows.append(["lammps", count, atoms, 1, steps, seconds, atoms * steps / seconds, memory,
+                 int(builds.group(1)) if builds else -1])
+    print(rows[-1], flush=True)
+
+with open(os.path.join(here, "throughput.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["code", "grains", "atoms", "threads", "steps", "seconds", "atom_steps_per_second",
+                "peak_memory_mb", "neighbour_list_builds"])
+    w.writerows(rows)
+subprocess.run([sys.executable, os.path.join(here, "plot.py"), here], check=True)
+subprocess.run(["cp", os.path.join(here, "throughput.png"),
+                os.path.join(top, "doc", "figures", "grains_vs_lammps.png")], check=True)
