@@ -90,19 +90,12 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::separation(const unsigned int i,
-                                       const unsigned int j,
-                                       Vector3           &r,
-                                       Vector3           &v) const
+  int GranularSystem<dim>::branch(const unsigned int i, const unsigned int j, Vector3 &r) const
   {
-    r = {};
-    v = {};
+    r[2] = 0.;
     for (unsigned int d = 0; d < dim; ++d)
-      {
-        r[d] = position[dim * i + d] - position[dim * j + d];
-        v[d] = velocity[dim * i + d] - velocity[dim * j + d];
-      }
-    bool sliding_image = false;
+      r[d] = position[dim * i + d] - position[dim * j + d];
+    int image = 0; // the Lees-Edwards image of j: +1 above, -1 below
     if (settings.periodic_y)
       {
         const double Ly = settings.box_lengths[1];
@@ -110,15 +103,13 @@ namespace micropolar::particles
           {
             r[1] -= Ly;
             r[0] -= offset;
-            v[0] -= settings.shear_rate * Ly;
-            sliding_image = true;
+            image = 1;
           }
         else if (r[1] < -0.5 * Ly)
           {
             r[1] += Ly;
             r[0] += offset;
-            v[0] += settings.shear_rate * Ly;
-            sliding_image = true;
+            image = -1;
           }
       }
     // the minimum image along x and z: grains are inside the box, so one
@@ -127,13 +118,27 @@ namespace micropolar::particles
       if (d != 1)
         {
           const double L = settings.box_lengths[d];
-          if (d == 0 && sliding_image)
+          if (d == 0 && image != 0)
             r[d] -= L * std::round(r[d] / L);
           else if (r[d] > 0.5 * L)
             r[d] -= L;
           else if (r[d] < -0.5 * L)
             r[d] += L;
         }
+    return image;
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::separation(const unsigned int i,
+                                       const unsigned int j,
+                                       Vector3           &r,
+                                       Vector3           &v) const
+  {
+    const int image = branch(i, j, r);
+    v               = {};
+    for (unsigned int d = 0; d < dim; ++d)
+      v[d] = velocity[dim * i + d] - velocity[dim * j + d];
+    v[0] -= image * settings.shear_rate * settings.box_lengths[1];
   }
 
   template <int dim>
@@ -320,9 +325,9 @@ namespace micropolar::particles
   reduction(max : largest) reduction(+ : touching, sliding)
     for (unsigned int k = 0; k < pairs.size(); ++k)
       {
-        GrainPair &p = pairs[k];
-        Vector3    r, v;
-        separation(p.i, p.j, r, v);
+        GrainPair   &p = pairs[k];
+        Vector3      r;
+        const int    image = branch(p.i, p.j, r);
         const double reach = radius[p.i] + radius[p.j];
         const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         if (d2 >= reach * reach)
@@ -335,9 +340,11 @@ namespace micropolar::particles
               }
             continue;
           }
+        // the relative velocity carried by i (j at rest in the frame)
         Vector3 vi{}, vj{};
         for (unsigned int d = 0; d < dim; ++d)
-          vi[d] = v[d]; // relative velocity carried by i (j at rest in the frame)
+          vi[d] = velocity[dim * p.i + d] - velocity[dim * p.j + d];
+        vi[0] -= image * settings.shear_rate * settings.box_lengths[1];
         const double reduced = frozen[p.i]   ? mass[p.j]
                                : frozen[p.j] ? mass[p.i]
                                              : mass[p.i] * mass[p.j] / (mass[p.i] + mass[p.j]);

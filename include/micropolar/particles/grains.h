@@ -170,6 +170,9 @@ namespace micropolar::particles
     bool list_is_stale() const;
     void compute_forces();
     void wrap(unsigned int i);
+    /// r_ij = x_i - x_j (minimum image, Lees-Edwards); returns the image of
+    /// j across the sliding boundary (+1 above, -1 below, 0).
+    int branch(unsigned int i, unsigned int j, Vector3 &r) const;
     /// r_ij and v_ij (x_i - x_j, minimum image, Lees-Edwards).
     void separation(unsigned int i, unsigned int j, Vector3 &r, Vector3 &v) const;
 
