@@ -345,9 +345,10 @@ TEST(Contacts, SkinAndThreadsDoNotChangeTheTrajectory)
   for (const unsigned int dim : {2u, 3u})
     {
       GrainSettings wide = sheared_grains(dim), two = sheared_grains(dim);
-      wide.skin            = 1.;
-      two.threads          = 2;
-      const unsigned int n = dim == 2 ? 12 : 6;
+      wide.skin              = 1.;
+      two.threads            = 2;
+      two.parallel_threshold = 0; // two threads even on these few grains
+      const unsigned int n   = dim == 2 ? 12 : 6;
       const auto         builds =
         dim == 2
                   ? check(lattice_of_grains<2>(sheared_grains(2), n), lattice_of_grains<2>(wide, n), 2000)

@@ -1015,16 +1015,50 @@ namespace micropolar::particles
       unsigned int                               samples = 0;
     };
 
-    /// The simple shear's measures: stress, solid fraction, spin, temperature, contacts.
+    /// What every grain sampler holds: its time series and its slab profile, and their checkpoint.
     template <int dim>
-    class ShearSampler
+    class SeriesAndProfile
     {
     public:
+      SeriesAndProfile(std::vector<std::string> names, SlabProfile<dim> profile)
+          : series(std::move(names))
+          , profile(std::move(profile))
+      {
+      }
+
+      void save(std::ostream &out) const
+      {
+        series.save(out);
+        profile.save(out);
+      }
+
+      void load(std::istream &in)
+      {
+        series.load(in);
+        profile.load(in);
+      }
+
+    protected:
+      SampleSeries     series;
+      SlabProfile<dim> profile;
+    };
+
+    /// The simple shear's measures: stress, solid fraction, spin, temperature, contacts.
+    template <int dim>
+    class ShearSampler : public SeriesAndProfile<dim>
+    {
+      using SeriesAndProfile<dim>::series;
+      using SeriesAndProfile<dim>::profile;
+
+    public:
       ShearSampler(const GrainParameters &prm, const GranularSystem<dim> &)
-          : prm(prm)
-          , series(series_names())
-          , profile(
-              std::max(1L, std::lround(0.5 * prm.settings.box_lengths[1] / prm.diameter)), 1., true)
+          : SeriesAndProfile<dim>(
+              series_names(),
+              SlabProfile<dim>(
+                std::max(1L, std::lround(0.5 * prm.settings.box_lengths[1] / prm.diameter)),
+                1.,
+                true))
+          , prm(prm)
       {
       }
 
@@ -1124,21 +1158,8 @@ namespace micropolar::particles
                         text_of(summary.measure("box_height")));
       }
 
-      void save(std::ostream &out) const
-      {
-        series.save(out);
-        profile.save(out);
-      }
-      void load(std::istream &in)
-      {
-        series.load(in);
-        profile.load(in);
-      }
-
     private:
       const GrainParameters &prm;
-      SampleSeries           series;
-      SlabProfile<dim>       profile;
     };
 
     /**
@@ -1149,20 +1170,24 @@ namespace micropolar::particles
      * layer stopped or flows steadily.
      */
     template <int dim>
-    class ChuteSampler
+    class ChuteSampler : public SeriesAndProfile<dim>
     {
+      using SeriesAndProfile<dim>::series;
+      using SeriesAndProfile<dim>::profile;
+
     public:
       ChuteSampler(const GrainParameters &prm, const GranularSystem<dim> &system)
-          : prm(prm)
-          , series({"mean_velocity",
-                    "kinetic_energy_per_grain",
-                    "base_force_x",
-                    "base_force_y",
-                    "flow_height",
-                    "coordination_number",
-                    "largest_overlap"})
-          , profile(
-              std::max(1L, std::lround(system.box()[1] / prm.diameter)), system.box()[1], false)
+          : SeriesAndProfile<dim>(
+              {"mean_velocity",
+               "kinetic_energy_per_grain",
+               "base_force_x",
+               "base_force_y",
+               "flow_height",
+               "coordination_number",
+               "largest_overlap"},
+              SlabProfile<dim>(
+                std::max(1L, std::lround(system.box()[1] / prm.diameter)), system.box()[1], false))
+          , prm(prm)
       {
         for (unsigned int i = 0; i < system.n_grains(); ++i)
           if (!system.frozen[i])
@@ -1279,21 +1304,8 @@ namespace micropolar::particles
           dir, 0., "chute at " + text_of(prm.angle) + " deg; y from the flat wall under the base");
       }
 
-      void save(std::ostream &out) const
-      {
-        series.save(out);
-        profile.save(out);
-      }
-      void load(std::istream &in)
-      {
-        series.load(in);
-        profile.load(in);
-      }
-
     private:
       const GrainParameters &prm;
-      SampleSeries           series;
-      SlabProfile<dim>       profile;
       double                 moving_mass = 0.;
     };
 

@@ -186,7 +186,7 @@ namespace micropolar::particles
     // (Lees-Edwards) y boundary the whole row of the image is searched
     std::vector<std::vector<unsigned int>> partners(n);
     const double                           reach2 = cutoff * cutoff;
-#pragma omp parallel for num_threads(settings.threads) schedule(dynamic, 64) private(c)
+#pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 64) private(c)
     for (unsigned int i = 0; i < n; ++i)
       {
         cell_of(i, c);
@@ -321,7 +321,7 @@ namespace micropolar::particles
     // pair forces, each once
     double       largest  = 0.;
     unsigned int touching = 0, sliding = 0;
-#pragma omp parallel for num_threads(settings.threads) schedule(static) \
+#pragma omp parallel for num_threads(threads_now()) schedule(static) \
   reduction(max : largest) reduction(+ : touching, sliding)
     for (unsigned int k = 0; k < pairs.size(); ++k)
       {
@@ -381,7 +381,7 @@ namespace micropolar::particles
     const double Ly                  = settings.box_lengths[1];
     double       wall_largest        = 0.;
     unsigned int wall_touching_count = 0, wall_sliding = 0;
-#pragma omp parallel for num_threads(settings.threads) schedule(static)                \
+#pragma omp parallel for num_threads(threads_now()) schedule(static)                \
   reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding)
     for (unsigned int i = 0; i < n; ++i)
       {
@@ -470,7 +470,7 @@ namespace micropolar::particles
   {
     const double       dt = settings.time_step, half = 0.5 * dt;
     const unsigned int n = n_grains();
-#pragma omp parallel for num_threads(settings.threads) schedule(static)
+#pragma omp parallel for num_threads(threads_now()) schedule(static)
     for (unsigned int i = 0; i < n; ++i)
       {
         if (!frozen[i])
@@ -519,7 +519,7 @@ namespace micropolar::particles
     if (list_is_stale())
       build_neighbour_list();
     compute_forces();
-#pragma omp parallel for num_threads(settings.threads) schedule(static)
+#pragma omp parallel for num_threads(threads_now()) schedule(static)
     for (unsigned int i = 0; i < n; ++i)
       if (!frozen[i])
         {

@@ -37,6 +37,10 @@ namespace micropolar::particles
     double       skin            = 0.2; ///< neighbour-list skin over the largest diameter
     double       time_step       = 1e-4;
     unsigned int threads         = 1;
+    /// below this many grains the loops run on one thread (the barriers of
+    /// four parallel loops a step cost more than the work: 2 threads were
+    /// 2.8 times slower than one on 2064 grains, benchmarks/grains_vs_lammps)
+    unsigned int parallel_threshold = 8192;
   };
 
   /// One contact pair of the neighbour list and its tangential history.
@@ -161,6 +165,11 @@ namespace micropolar::particles
     double normal_pressure() const;
 
   private:
+    /// The threads of the loops: settings.threads, or 1 below the parallel threshold.
+    unsigned int threads_now() const
+    {
+      return n_grains() >= settings.parallel_threshold ? settings.threads : 1;
+    }
     void build_neighbour_list();
     /// The fields of a checkpoint, one list for save (a Writer) and load (a Reader).
     template <typename Self, typename Archive>
