@@ -84,9 +84,11 @@ namespace
 // 4.97e-3, e_n = 0.883; an elastic one; a strongly damped one), in 2D and
 // 3D, at 1000 steps per contact. The error budget: velocity Verlet is of
 // second order in the elastic part and evaluates the damping at the
-// half-step velocity (first order in gamma_n dt); at t_c/dt = 1000 both are
-// below 1e-4 (measured: below 3e-5), the crossing interpolation adds
-// O((dt/t_c)^2).
+// half-step velocity (first order in gamma_n dt, which grows with the
+// damping: gamma_n t_c = 2 ln(1/e_n)); the crossing interpolation adds
+// O((dt/t_c)^2). Measured relative errors of t_c and e_n: 6.3e-5 and
+// 2.3e-5 for model.md 7's law, 4e-7 and 1e-9 undamped, 3.4e-4 and 7.7e-4
+// for gamma_n = 200 (e_n = 0.49).
 TEST(Contacts, HeadOnCollisionHasTheContactTimeAndRestitutionOfTheLinearLaw)
 {
   const double laws[3][2] = {{2e5, 50.}, {1e4, 0.}, {1e5, 200.}};
