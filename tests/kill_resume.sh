@@ -81,27 +81,32 @@ out=$("${launch[@]}" --resume term_changed.prm 2>&1); code=$?
 if [ $code -eq 2 ] && grep -q "material/density" <<<"$out" && [ -d out_term/.micropolar-run/checkpoint ]; then ok "chute resume with a changed density refused: $(grep -m1 density <<<"$out")"
 else bad "chute changed parameter: exit $code $out"; fi
 
+# killed_and_resumed NAME BASE SETTINGS FILES...: NAME.prm (BASE.prm with
+# an output folder and SETTINGS) and full_NAME.prm run; NAME is killed with
+# SIGKILL after a checkpoint, resumed, and its FILES and summary compared
+# with the uninterrupted run's
+killed_and_resumed() {
+  local name=$1 base=$2 settings=$3; shift 3
+  for run in "$name" "full_$name"; do
+    printf 'include %s/prm/%s.prm\nsubsection output\n  set directory = out_%s\n  set progress = false\nend\n%b' \
+      "$src" "$base" "$run" "$settings" > "$run.prm"
+  done
+  "${launch[@]}" "full_$name.prm" > "full_$name.log" 2>&1 || bad "$name: uninterrupted run failed"
+  kill_after_checkpoint "$name" KILL
+  "${launch[@]}" --resume "$name.prm" > "resume_$name.log" 2>&1; local code=$?
+  if [ $code -ne 0 ]; then bad "$name: resume exit $code: $(tail -3 "resume_$name.log")"
+  else same_results "$name" "$@"; fi
+}
+
 # --- particles: a suspension (rigid disks, lubrication), 4000 steps, a checkpoint every 1500
-for name in suspension full_suspension; do
-  printf 'include %s/prm/sdpd_suspension.prm\nsubsection output\n  set directory = out_%s\n  set progress = false\n  set snapshot interval = 1000\nend\nsubsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 4000\nend\nsubsection sampling\n  set start = 1000\nend\nsubsection checkpoint\n  set interval steps = 1500\nend\n' \
-    "$src" "$name" > "$name.prm"
-done
-"${launch[@]}" full_suspension.prm > full_suspension.log 2>&1 || bad "suspension: uninterrupted run failed"
-kill_after_checkpoint suspension KILL
-"${launch[@]}" --resume suspension.prm > resume_suspension.log 2>&1; code=$?
-if [ $code -ne 0 ]; then bad "suspension: resume exit $code: $(tail -3 resume_suspension.log)"
-else same_results suspension samples.csv profile.csv particles_0003.vtu particles.pvd; fi
+killed_and_resumed suspension sdpd_suspension \
+  'subsection output\n  set snapshot interval = 1000\nend\nsubsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 4000\nend\nsubsection sampling\n  set start = 1000\nend\nsubsection checkpoint\n  set interval steps = 1500\nend\n' \
+  samples.csv profile.csv particles_0003.vtu particles.pvd
 
 # --- grains: the 2D shear of 200 disks, 200000 steps, a checkpoint every 20000
-for name in grains full_grains; do
-  printf 'include %s/prm/grains_shear.prm\nsubsection output\n  set directory = out_%s\n  set progress = false\n  set snapshot interval = 50000\nend\nsubsection grains\n  set count = 200\n  set threads = 1\nend\nsubsection checkpoint\n  set interval steps = 20000\nend\n' \
-    "$src" "$name" > "$name.prm"
-done
-"${launch[@]}" full_grains.prm > full_grains.log 2>&1 || bad "grains: uninterrupted run failed"
-kill_after_checkpoint grains KILL
-"${launch[@]}" --resume grains.prm > resume_grains.log 2>&1; code=$?
-if [ $code -ne 0 ]; then bad "grains: resume exit $code: $(tail -3 resume_grains.log)"
-else same_results grains samples.csv profile.csv particles_0003.vtu particles.pvd; fi
+killed_and_resumed grains grains_shear \
+  'subsection output\n  set snapshot interval = 50000\nend\nsubsection grains\n  set count = 200\n  set threads = 1\nend\nsubsection checkpoint\n  set interval steps = 20000\nend\n' \
+  samples.csv profile.csv particles_0003.vtu particles.pvd
 
 # several states (spread over the ranks): the states that had ended are
 # kept, the others continue from their checkpoints

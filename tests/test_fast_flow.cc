@@ -10,6 +10,7 @@
 
 #include "test_support.h"
 
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -230,28 +231,45 @@ TEST(FastFlow, DilatationReachesTheHydrostaticProfileOfTheFormula)
 // growth rate of 0.034 per unit time), and is a property of the model,
 // not of the mesh: the two agree within 10 % of it (measured 0.7 %). The mass is conserved to
 // round-off throughout and no step is cut.
+namespace
+{
+  /**
+   * The departure of the largest density from the exact chute state of
+   * 4.6 (18 deg) of the chute scene @p prm_file on 16 and 32 cells at the
+   * two end times @p ends, each run with its mass conserved to 1e-10, no
+   * step cut and the exact density of the law.
+   */
+  std::array<std::array<double, 2>, 2> chute_departures(const std::string &prm_file,
+                                                        const std::string &name,
+                                                        const char *const (&ends)[2])
+  {
+    const double rho = std::pow(10. * std::tan(18. * M_PI / 180.) / (3. * std::sqrt(10.) * mu), 3);
+    std::array<std::array<double, 2>, 2> departure{};
+    for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int e = 0; e < 2; ++e)
+        {
+          const unsigned int cells = 16 << k;
+          int                code  = -1;
+          const Summary      s     = run_scene(prm_file,
+                                      name + "_" + std::to_string(cells) + "_" + std::to_string(e),
+                                      {{"geometry/generator arguments", column_of_cells(cells, 1.)},
+                                                {"time stepping/end time", ends[e]},
+                                                {"output/vtu", "false"}},
+                                      MPI_COMM_WORLD,
+                                      &code);
+          EXPECT_EQ(code, micropolar::exit_success);
+          EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
+          EXPECT_EQ(s.measure("step_cuts"), 0);
+          EXPECT_NEAR(s.measure("fast_state_exact_density"), rho, 1e-12);
+          departure[k][e] = s.measure("max_density") - rho;
+        }
+    return departure;
+  }
+} // namespace
+
 TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
 {
-  const double rho = std::pow(10. * std::tan(18. * M_PI / 180.) / (3. * std::sqrt(10.) * mu), 3);
-  double       departure[2][2];
-  for (unsigned int k = 0; k < 2; ++k)
-    for (unsigned int e = 0; e < 2; ++e)
-      {
-        const unsigned int cells = 16 << k;
-        int                code  = -1;
-        const Summary      s     = run_scene("prm/chute_fast.prm",
-                                    "chute_fast_" + std::to_string(cells) + "_" + std::to_string(e),
-                                    {{"geometry/generator arguments", column_of_cells(cells, 1.)},
-                                              {"time stepping/end time", e == 0 ? "30" : "60"},
-                                              {"output/vtu", "false"}},
-                                    MPI_COMM_WORLD,
-                                    &code);
-        ASSERT_EQ(code, micropolar::exit_success);
-        EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
-        EXPECT_EQ(s.measure("step_cuts"), 0);
-        EXPECT_NEAR(s.measure("fast_state_exact_density"), rho, 1e-12);
-        departure[k][e] = s.measure("max_density") - rho;
-      }
+  const auto departure = chute_departures("prm/chute_fast.prm", "chute_fast", {"30", "60"});
   for (unsigned int k = 0; k < 2; ++k)
     EXPECT_GT(departure[k][1], 2. * departure[k][0]) << departure[k][0] << " " << departure[k][1];
   EXPECT_NEAR(departure[0][1], departure[1][1], 0.1 * departure[1][1]);
@@ -270,27 +288,8 @@ TEST(FastFlow, SteadyFastChuteIsAnUnstableStateOfTheModel)
 // 1.6 %). Mass to round-off, no step cut.
 TEST(FastFlow, FluctuationEnergyChuteIsUnstableTooButSlower)
 {
-  const double rho = std::pow(10. * std::tan(18. * M_PI / 180.) / (3. * std::sqrt(10.) * mu), 3);
-  double       departure[2][2];
-  for (unsigned int k = 0; k < 2; ++k)
-    for (unsigned int e = 0; e < 2; ++e)
-      {
-        const unsigned int cells = 16 << k;
-        int                code  = -1;
-        const Summary      s =
-          run_scene("prm/chute_fast_fluctuation.prm",
-                    "chute_fast_fluctuation_" + std::to_string(cells) + "_" + std::to_string(e),
-                    {{"geometry/generator arguments", column_of_cells(cells, 1.)},
-                     {"time stepping/end time", e == 0 ? "120" : "240"},
-                     {"output/vtu", "false"}},
-                    MPI_COMM_WORLD,
-                    &code);
-        ASSERT_EQ(code, micropolar::exit_success);
-        EXPECT_LT(s.measure("max_mass_relative_change"), 1e-10);
-        EXPECT_EQ(s.measure("step_cuts"), 0);
-        EXPECT_NEAR(s.measure("fast_state_exact_density"), rho, 1e-12);
-        departure[k][e] = s.measure("max_density") - rho;
-      }
+  const auto departure =
+    chute_departures("prm/chute_fast_fluctuation.prm", "chute_fast_fluctuation", {"120", "240"});
   for (unsigned int k = 0; k < 2; ++k)
     {
       EXPECT_GT(departure[k][0], 0.);

@@ -25,13 +25,6 @@ namespace micropolar::particles
 
   namespace
   {
-    std::string text_of(const double x)
-    {
-      std::ostringstream s;
-      s << x;
-      return s.str();
-    }
-
     /// The volume (3D) or area (2D) of a grain of diameter @p d.
     double grain_volume(const unsigned int dim, const double d)
     {
@@ -236,7 +229,7 @@ namespace micropolar::particles
     require(initial_solid_fraction > 0. && initial_solid_fraction <= densest,
             "grains/initial solid fraction",
             prm.get("initial solid fraction"),
-            "a number in (0, " + text_of(densest) +
+            "a number in (0, " + to_text(densest) +
               "] (random sequential placement; the barostat compacts the packing)");
     {
       const std::string packing = trim(prm.get("initial packing"));
@@ -323,7 +316,7 @@ namespace micropolar::particles
     require(job != Job::chute || (base_coverage > 0. && base_coverage <= most),
             "chute/base coverage",
             prm.get("base coverage"),
-            "a fraction in (0, " + text_of(most) + "] (random placement jams above)");
+            "a fraction in (0, " + to_text(most) + "] (random placement jams above)");
     prm.leave_subsection();
     require(!lattice || job == Job::chute,
             "grains/initial packing",
@@ -333,7 +326,7 @@ namespace micropolar::particles
       {
         require(s.shear_rate == 0. && s.target_pressure == 0.,
                 s.shear_rate != 0. ? "shear/shear rate" : "shear/pressure",
-                s.shear_rate != 0. ? text_of(s.shear_rate) : text_of(s.target_pressure),
+                s.shear_rate != 0. ? to_text(s.shear_rate) : to_text(s.target_pressure),
                 "0 with scene/job = chute (gravity drives the chute)");
         s.periodic_y  = false;
         s.bottom_wall = true;
@@ -349,14 +342,14 @@ namespace micropolar::particles
       const double t_c = shortest_contact_time(*this);
       require(std::isfinite(t_c),
               "contact/normal damping",
-              text_of(s.law.normal_damping),
+              to_text(s.law.normal_damping),
               "a damping below 2 sqrt(k_n / m_eff) (this one is overdamped: no contact time)");
       require(t_c / s.time_step >= minimum_steps_per_contact,
               "time stepping/time step",
-              text_of(s.time_step),
-              "<= " + text_of(t_c / minimum_steps_per_contact) +
-                ": the contact time of two of the smallest grains, " + text_of(t_c) +
-                ", over contact/steps per contact = " + text_of(minimum_steps_per_contact));
+              to_text(s.time_step),
+              "<= " + to_text(t_c / minimum_steps_per_contact) +
+                ": the contact time of two of the smallest grains, " + to_text(t_c) +
+                ", over contact/steps per contact = " + to_text(minimum_steps_per_contact));
     }
     prm.leave_subsection();
 
@@ -389,8 +382,8 @@ namespace micropolar::particles
                   per_layer *= static_cast<unsigned int>(s.box_lengths[d] / spacing);
               require(per_layer > 0,
                       "chute/length",
-                      text_of(length),
-                      "at least one lattice spacing (" + text_of(spacing) + ")");
+                      to_text(length),
+                      "at least one lattice spacing (" + to_text(spacing) + ")");
               const unsigned int layers = (count + per_layer - 1) / per_layer;
               s.box_lengths[1]          = base_top + layers * spacing + diameter;
             }
@@ -401,14 +394,14 @@ namespace micropolar::particles
                 "grains/count",
                 std::to_string(count),
                 "enough grains for a box of at least three neighbour-list reaches (" +
-                  text_of(reach) + "; this box is " + text_of(L) + ")");
+                  to_text(reach) + "; this box is " + to_text(L) + ")");
       else
         for (unsigned int d = 0; d < dimension; ++d)
           if (d != 1)
             require(s.box_lengths[d] >= reach,
                     d == 0 ? "chute/length" : "chute/width",
-                    text_of(s.box_lengths[d]),
-                    "at least three neighbour-list reaches (" + text_of(reach) + ")");
+                    to_text(s.box_lengths[d]),
+                    "at least three neighbour-list reaches (" + to_text(reach) + ")");
     }
 
     prm.enter_subsection("sampling");
@@ -555,7 +548,7 @@ namespace micropolar::particles
             }
           require(found,
                   parameter,
-                  text_of(value),
+                  to_text(value),
                   "a lower value: grain " + std::to_string(k) +
                     " found no place after 100000 random tries");
         }
@@ -683,7 +676,7 @@ namespace micropolar::particles
       out << "micropolar grains as placed (" << dim << "D)\n\n"
           << system.n_grains() << " atoms\n2 atom types\n\n"
           << "0 " << L[0] << " xlo xhi\n0 " << L[1] << " ylo yhi\n"
-          << (dim == 3 ? "0 " + text_of(L[2]) : std::string("-0.5 0.5")) << " zlo zhi\n\n"
+          << (dim == 3 ? "0 " + to_text(L[2]) : std::string("-0.5 0.5")) << " zlo zhi\n\n"
           << "Atoms # sphere\n\n";
       for (unsigned int i = 0; i < system.n_grains(); ++i)
         {
@@ -1155,7 +1148,7 @@ namespace micropolar::particles
         profile.write(dir,
                       summary.measure("box_height"),
                       "simple shear; y from the bottom of the box, mean height " +
-                        text_of(summary.measure("box_height")));
+                        to_text(summary.measure("box_height")));
       }
 
     private:
@@ -1301,7 +1294,7 @@ namespace micropolar::particles
             summary.set_measure("bulk_lithostatic_deviation", lithostatic);
           }
         profile.write(
-          dir, 0., "chute at " + text_of(prm.angle) + " deg; y from the flat wall under the base");
+          dir, 0., "chute at " + to_text(prm.angle) + " deg; y from the flat wall under the base");
       }
 
     private:
@@ -1395,14 +1388,7 @@ namespace micropolar::particles
           if (Interruption::requested())
             {
               save_checkpoint();
-              summary.set("status", "interrupted");
-              summary.set("message",
-                          Interruption::signal_name() + " at step " + std::to_string(step) +
-                            ": checkpoint written; continue with micropolar --resume");
-              std::cerr << "micropolar: " << Interruption::signal_name() << " at step " << step
-                        << ": checkpoint written in " << dir
-                        << "/checkpoint; continue with micropolar --resume" << std::endl;
-              return exit_interrupted;
+              return run_support::interrupted(summary, step, dir);
             }
           if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
             {

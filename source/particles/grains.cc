@@ -48,7 +48,6 @@ namespace micropolar::particles
     for (unsigned int w = 0; w < 2; ++w)
       {
         wall_history[w].emplace_back();
-        wall_touching[w].push_back(0);
         wall_force[w].emplace_back();
       }
     wrap(index);
@@ -252,8 +251,7 @@ namespace micropolar::particles
             ++old;
           if (old < pairs.size() && pairs[old].i == i && pairs[old].j == j)
             {
-              p.history  = pairs[old].history;
-              p.touching = pairs[old].touching;
+              p.history = pairs[old].history;
             }
           fresh.push_back(p);
         }
@@ -332,9 +330,8 @@ namespace micropolar::particles
         const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
         if (d2 >= reach * reach)
           {
-            if (p.touching) // the contact ended: its spring and force go
+            if (p.history.active) // the contact ended: its spring and force go
               {
-                p.touching    = false;
                 p.history     = ContactHistory{};
                 pair_force[k] = ContactForce{};
               }
@@ -360,7 +357,6 @@ namespace micropolar::particles
                                       dt,
                                       p.history);
         pair_branch[k]       = r;
-        p.touching           = true;
         ++touching;
         if (pair_force[k].sliding)
           ++sliding;
@@ -372,7 +368,7 @@ namespace micropolar::particles
     std::array<double, dim * dim> virial{};
     std::array<Vector3, 2>        walls{};
     for (unsigned int k = 0; k < pairs.size(); ++k)
-      if (pairs[k].touching)
+      if (pairs[k].history.active)
         for (unsigned int a = 0; a < dim; ++a)
           for (unsigned int b = 0; b < dim; ++b)
             virial[a * dim + b] += pair_branch[k][a] * pair_force[k].force[b];
@@ -417,9 +413,8 @@ namespace micropolar::particles
             const double gap = w == 0 ? y : Ly - y;
             if (gap >= radius[i])
               {
-                wall_touching[w][i] = 0;
-                wall_force[w][i]    = {};
-                wall_history[w][i]  = ContactHistory{};
+                wall_force[w][i]   = {};
+                wall_history[w][i] = ContactHistory{};
                 continue;
               }
             Vector3 r{}, vi{}, vw{}, none{};
@@ -439,7 +434,6 @@ namespace micropolar::particles
                                                  mass[i],
                                                  dt,
                                                  wall_history[w][i]);
-            wall_touching[w][i]  = 1;
             ++wall_touching_count;
             if (c.sliding)
               ++wall_sliding;
@@ -455,7 +449,7 @@ namespace micropolar::particles
     for (unsigned int w = 0; w < 2; ++w)
       if (wall_on[w])
         for (unsigned int i = 0; i < n; ++i)
-          if (wall_touching[w][i])
+          if (wall_history[w][i].active)
             for (unsigned int d = 0; d < 3; ++d)
               walls[w][d] += wall_force[w][i][d];
     last_largest_overlap = std::max(largest, wall_largest);
@@ -468,26 +462,16 @@ namespace micropolar::particles
   template <int dim>
   void GranularSystem<dim>::step()
   {
-    const double       dt = settings.time_step, half = 0.5 * dt;
-    const unsigned int n = n_grains();
+    const double       dt = settings.time_step;
+    const unsigned int n  = n_grains();
+    kick();
 #pragma omp parallel for num_threads(threads_now()) schedule(static)
     for (unsigned int i = 0; i < n; ++i)
-      {
-        if (!frozen[i])
-          {
-            const double a = half / mass[i];
-            for (unsigned int d = 0; d < dim; ++d)
-              velocity[dim * i + d] += a * force[dim * i + d];
-            const double b = half * inverse_inertia[i];
-            for (unsigned int d = 0; d < 3; ++d)
-              spin[i][d] += b * torque[i][d];
-          }
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            position[dim * i + d] += dt * velocity[dim * i + d];
-            displacement[dim * i + d] += dt * velocity[dim * i + d];
-          }
-      }
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          position[dim * i + d] += dt * velocity[dim * i + d];
+          displacement[dim * i + d] += dt * velocity[dim * i + d];
+        }
     ++step_count;
     if (settings.shear_rate != 0.)
       {
@@ -519,6 +503,14 @@ namespace micropolar::particles
     if (list_is_stale())
       build_neighbour_list();
     compute_forces();
+    kick();
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::kick()
+  {
+    const double       half = 0.5 * settings.time_step;
+    const unsigned int n    = n_grains();
 #pragma omp parallel for num_threads(threads_now()) schedule(static)
     for (unsigned int i = 0; i < n; ++i)
       if (!frozen[i])
@@ -575,7 +567,7 @@ namespace micropolar::particles
       }
     for (unsigned int w = 0; w < 2; ++w)
       for (unsigned int i = 0; i < n_grains(); ++i)
-        if (wall_touching[w][i])
+        if (wall_history[w][i].active)
           {
             const double y       = position[dim * i + 1];
             const double overlap = radius[i] - (w == 0 ? y : settings.box_lengths[1] - y);
@@ -659,7 +651,7 @@ namespace micropolar::particles
         double       worst = 0.;
         unsigned int who   = 0;
         for (unsigned int k = 0; k < pairs.size(); ++k)
-          if (pairs[k].touching)
+          if (pairs[k].history.active)
             {
               Vector3 r, v;
               separation(pairs[k].i, pairs[k].j, r, v);
@@ -687,12 +679,10 @@ namespace micropolar::particles
     // the pairs as their keys, histories and flags
     std::vector<std::array<unsigned int, 2>> keys;
     std::vector<ContactHistory>              histories;
-    std::vector<char>                        touching;
     for (const auto &p : self.pairs)
       {
         keys.push_back({{p.i, p.j}});
         histories.push_back(p.history);
-        touching.push_back(p.touching);
       }
     archive(self.step_count,
             self.offset,
@@ -708,21 +698,17 @@ namespace micropolar::particles
             self.contact_virial,
             keys,
             histories,
-            touching,
             self.wall_history[0],
-            self.wall_history[1],
-            self.wall_touching[0],
-            self.wall_touching[1]);
+            self.wall_history[1]);
     if constexpr (!std::is_const_v<Self>)
       {
         self.pairs.clear();
         for (std::size_t k = 0; k < keys.size(); ++k)
           {
             GrainPair p;
-            p.i        = keys[k][0];
-            p.j        = keys[k][1];
-            p.history  = histories[k];
-            p.touching = touching[k];
+            p.i       = keys[k][0];
+            p.j       = keys[k][1];
+            p.history = histories[k];
             self.pairs.push_back(p);
           }
         self.index_pairs();

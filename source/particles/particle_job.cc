@@ -805,15 +805,7 @@ namespace micropolar::particles
           if (Interruption::requested())
             {
               save_checkpoint();
-              summary.set("status", "interrupted");
-              summary.set("message",
-                          Interruption::signal_name() + " at step " + std::to_string(step) +
-                            ": checkpoint written; continue with micropolar --resume");
-              summary.set_measure("steps_done", step);
-              std::cerr << "micropolar: " << Interruption::signal_name() << " at step " << step
-                        << ": checkpoint written in " << dir
-                        << "/checkpoint; continue with micropolar --resume" << std::endl;
-              return exit_interrupted;
+              return run_support::interrupted(summary, step, dir);
             }
           if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
             {

@@ -32,6 +32,19 @@ namespace micropolar::particles::run_support
     return exit_numerical_failure;
   }
 
+  int interrupted(Summary &summary, const unsigned long step, const std::string &dir)
+  {
+    summary.set("status", "interrupted");
+    summary.set("message",
+                Interruption::signal_name() + " at step " + std::to_string(step) +
+                  ": checkpoint written; continue with micropolar --resume");
+    summary.set_measure("steps_done", step);
+    std::cerr << "micropolar: " << Interruption::signal_name() << " at step " << step
+              << ": checkpoint written in " << dir
+              << "/checkpoint; continue with micropolar --resume" << std::endl;
+    return exit_interrupted;
+  }
+
   void record_parameters(const ParameterHandler      &handler,
                          const std::string           &dir,
                          const bool                   resume,

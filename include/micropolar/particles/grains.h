@@ -48,7 +48,6 @@ namespace micropolar::particles
   {
     unsigned int   i = 0, j = 0;
     ContactHistory history;
-    bool           touching = false;
   };
 
   /**
@@ -133,7 +132,7 @@ namespace micropolar::particles
     void for_each_contact(Function &&f) const
     {
       for (unsigned int k = 0; k < pairs.size(); ++k)
-        if (pairs[k].touching)
+        if (pairs[k].history.active)
           {
             Vector3 r, v;
             separation(pairs[k].i, pairs[k].j, r, v);
@@ -178,6 +177,8 @@ namespace micropolar::particles
     void index_pairs();
     bool list_is_stale() const;
     void compute_forces();
+    /// Half a step of the velocities and spins under the forces and torques.
+    void kick();
     void wrap(unsigned int i);
     /// r_ij = x_i - x_j (minimum image, Lees-Edwards); returns the image of
     /// j across the sliding boundary (+1 above, -1 below, 0).
@@ -197,7 +198,6 @@ namespace micropolar::particles
     std::vector<Vector3>          pair_branch;              // r_ij of the touching pairs, last step
     std::vector<unsigned int>     incident_start, incident; // CSR: pair index * 2 + (j side)
     std::vector<ContactHistory>   wall_history[2];
-    std::vector<char>             wall_touching[2];
     std::vector<Vector3>          wall_force[2]; // on each grain, from the last step
     std::vector<double>           displacement;  // dim per grain, since the last build
     double                        built_offset         = 0.;

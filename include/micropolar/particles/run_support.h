@@ -27,6 +27,13 @@ namespace micropolar::particles
     int fail(Summary &summary, const std::string &message);
 
     /**
+     * The end of a run stopped by SIGTERM or SIGINT after @p step, its
+     * checkpoint written in @p dir: status, message and steps_done in the
+     * summary, the message on stderr; returns exit_interrupted.
+     */
+    int interrupted(Summary &summary, unsigned long step, const std::string &dir);
+
+    /**
      * The parameters of a run in @p dir: a new run records them (in
      * dir/checkpoint/parameters.txt, with @p extra appended); a resumed one
      * refuses (InputError naming the entry) parameters other than the
