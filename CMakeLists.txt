@@ -71,6 +71,7 @@ add_library(micropolar_particles
   source/particles/sdpd.cc
   source/particles/rigid_body.cc
   source/particles/contact.cc
+  source/particles/contact_parameters.cc
   source/particles/grains.cc
   source/particles/grain_job.cc
   source/particles/run_support.cc

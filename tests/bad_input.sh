@@ -106,6 +106,15 @@ scene_of grains_chute.prm grains_base_coverage $'subsection chute\n  set base co
 expect_failure grains_base_coverage 2 "chute/base coverage"
 scene_of grains_chute.prm grains_steep $'subsection chute\n  set angle = 75\nend'
 expect_failure grains_steep 2 "chute/angle"
+# the suspension with frictional contacts (set module = particles)
+scene_of sdpd_suspension_frictional.prm suspension_big_step $'subsection contact\n  set steps per contact = 20\nend'
+expect_failure suspension_big_step 2 "time stepping/time step.*two of the smallest rigid bodies.*contact/steps per contact"
+scene_of sdpd_suspension_frictional.prm suspension_unplaceable $'subsection particles\n  set box = 13, 13, 13\n  set rigid body fraction = 0.55\nend'
+expect_failure suspension_unplaceable 2 "particles/rigid body fraction.*could not place"
+scene_of sdpd_suspension_frictional.prm suspension_list_and_fraction $'subsection particles\n  set rigid bodies = 9, 9, 9, 3\nend'
+expect_failure suspension_list_and_fraction 2 "particles/rigid bodies.*empty with particles/rigid body fraction"
+scene_of sdpd_suspension_frictional.prm suspension_crowded $'subsection particles\n  set rigid body fraction = 0.6\nend'
+expect_failure suspension_crowded 2 "particles/rigid body fraction.*\\[0, 0.55\\]"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'

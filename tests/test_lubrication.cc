@@ -266,3 +266,56 @@ TEST(Lubrication, TangentialSlidingDecaysWithRigidBodyInverseMass)
   const double surface_b = bodies[1].velocity[0] + bodies[1].angular_velocity[2] * arm;
   EXPECT_NEAR((surface_a - surface_b) / std::exp(-c * k * steps * dt), 1., 2e-3);
 }
+
+// The random placement of a suspension's bodies: the count that fills the
+// fraction, no two surfaces closer than the clearance (minimum image),
+// every centre in the box (and clear of walls), the same placement for the
+// same seed and another for another seed, up to the largest fraction the
+// parameter file accepts (0.55, spheres: 28 in an 18^3 box; 0.3 with
+// walls, where 0.55 does not fit); a placement
+// that cannot exist (two disks of radius 4, fraction 1, in a 10 x 10 periodic box need
+// 8.1 between centres, the box has at most 7.07) is refused.
+TEST(BodyPlacement, FillsTheFractionWithoutOverlaps)
+{
+  for (const unsigned int dim : {2u, 3u})
+    for (const bool walls : {false, true})
+      for (const double fraction : {0.1, 0.3, 0.55})
+        {
+          if (walls && fraction > 0.5)
+            continue; // walls leave less room: 28 spheres do not fit between them
+          const std::array<double, 3> box{{18., 18., dim == 3 ? 18. : 0.}};
+          const auto   bodies = random_body_placement(dim, box, 3., fraction, 0.1, walls, 7);
+          const double volume = dim == 2 ? 18. * 18. : 18. * 18. * 18.;
+          const double body   = dim == 2 ? M_PI * 9. : 4. / 3. * M_PI * 27.;
+          EXPECT_EQ(bodies.size(), std::lround(fraction * volume / body));
+          for (std::size_t i = 0; i < bodies.size(); ++i)
+            {
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  EXPECT_GE(bodies[i][d], 0.);
+                  EXPECT_LT(bodies[i][d], box[d]);
+                }
+              if (walls)
+                {
+                  EXPECT_GE(bodies[i][1], 3.1 - 1e-12);
+                  EXPECT_LE(bodies[i][1], 18. - 3.1 + 1e-12);
+                }
+              for (std::size_t j = i + 1; j < bodies.size(); ++j)
+                {
+                  double r2 = 0.;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    {
+                      double r = bodies[i][d] - bodies[j][d];
+                      if (!(walls && d == 1))
+                        r -= box[d] * std::round(r / box[d]);
+                      r2 += r * r;
+                    }
+                  EXPECT_GE(std::sqrt(r2), 6.1) << dim << "D, fraction " << fraction;
+                }
+            }
+          EXPECT_EQ(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 7));
+          EXPECT_NE(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 8));
+        }
+  EXPECT_THROW(random_body_placement(2, {{10., 10., 0.}}, 4., 1., 0.1, false, 1),
+               std::runtime_error);
+}

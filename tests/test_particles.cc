@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <zlib.h>
 
@@ -731,4 +732,167 @@ TEST(SdpdScenes, DenseSuspensionWithLubrication)
   ASSERT_EQ(code, 0);
   EXPECT_GT(without.measure("overlapping_steps"), 100.);
   EXPECT_LT(without.measure("smallest_gap"), 0.);
+}
+
+namespace
+{
+  /**
+   * Two disks of radius 4 in a 30 x 30 periodic SDPD box in Lees-Edwards
+   * shear (gamma_dot 0.2) without noise and without lubrication: the
+   * upper disk starts 14 behind the lower one, their centres 4 apart
+   * across the flow, so it overtakes it and the two collide. @p contacts
+   * switches the contact law (k_n @p stiffness, gamma_n 5, mu_p 0.5).
+   */
+  SdpdSettings colliding_disks(const bool contacts, const double stiffness = 2e4)
+  {
+    SdpdSettings s;
+    s.box_lengths                      = {{30., 30., 0.}};
+    s.kernel                           = KernelType::lucy;
+    s.cutoff_ratio                     = 3.;
+    s.viscosity                        = 5.;
+    s.temperature                      = 0.;
+    s.shear_rate                       = 0.2;
+    s.central_viscous_force            = true;
+    s.time_step                        = 0.005;
+    s.bodies                           = {{{8.5, 17.5, 0., 4.}}, {{22.5, 13.5, 0., 4.}}};
+    s.body_contacts                    = contacts;
+    s.contact_law.normal_stiffness     = stiffness;
+    s.contact_law.tangential_stiffness = stiffness / 3.;
+    s.contact_law.normal_damping       = 5.;
+    s.contact_law.tangential_damping   = 2.5;
+    s.contact_law.friction             = 0.5;
+    return s;
+  }
+
+  /// The smallest gap and the largest contact overlap (over a diameter)
+  /// of the colliding disks over @p steps, the steps in contact, and the
+  /// speed of approach (v_0 - v_1) . n of the step before the first contact.
+  std::array<double, 4> collide(SdpdSystem<2> &system, const unsigned int steps)
+  {
+    std::array<double, 4> result{{std::numeric_limits<double>::infinity(), 0., 0., 0.}};
+    double                approach = 0.;
+    for (unsigned int step = 0; step < steps; ++step)
+      {
+        system.step();
+        EXPECT_TRUE(system.instability().empty()) << system.instability();
+        result[0] = std::min(result[0], system.smallest_gap());
+        result[1] = std::max(result[1], system.largest_overlap());
+        if (system.n_contacts() > 0 && result[2] == 0.)
+          result[3] = approach;
+        result[2] += system.n_contacts();
+        // the disks never cross y = 0 or L_y here: the minimum image in x only
+        const auto &a = system.body(0), &b = system.body(1);
+        double      r[2] = {a.centre[0] - b.centre[0], a.centre[1] - b.centre[1]};
+        r[0] -= 30. * std::round(r[0] / 30.);
+        const double distance = std::hypot(r[0], r[1]);
+        approach =
+          -((a.velocity[0] - b.velocity[0]) * r[0] + (a.velocity[1] - b.velocity[1]) * r[1]) /
+          distance;
+      }
+    return result;
+  }
+} // namespace
+
+// Frictional contacts between suspended bodies (model.md 7): two sheared
+// disks that meet. Without contacts (and without lubrication) the fluid
+// alone does not keep them apart (measured: a gap of -0.375, 5 % of a
+// diameter). With contacts they touch, and the deepest overlap is that of
+// a damped linear impact at the measured speed of approach, (v / omega)
+// exp(-zeta / sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)): measured
+// 9.48e-4 d against 9.33e-4 at k_n = 2e4, 4.95e-4 against 4.96e-4 at 8e4
+// (11 and 22 steps per contact). The budget of 10 % is the fluid's force
+// during the contact and the step; halving the contact force once made
+// both 45 to 51 % too deep. A checkpoint taken in contact continues bit
+// for bit (the spring's history is in it). A contact far too soft for its
+// load (k_n = 0.01 at gamma_dot = 2) is stopped when the overlap passes a
+// tenth of the diameter, naming both bodies; one far too stiff for the
+// step (k_n = 1e11) throws the bodies apart and is stopped by the speed
+// check before any value overflows.
+TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
+{
+  SdpdSystem<2> without(colliding_disks(false));
+  without.initialize_lattice();
+  const auto free = collide(without, 3000);
+  EXPECT_LT(free[0], -0.2) << "the fluid alone kept the disks apart: the test shows nothing";
+
+  SdpdSystem<2> with(colliding_disks(true));
+  with.initialize_lattice();
+  const auto touching = collide(with, 3000);
+  EXPECT_GT(touching[2], 50.) << "steps in contact";
+  EXPECT_GT(touching[1], 0.);
+  EXPECT_LT(touching[1], 2e-3);
+  EXPECT_GT(touching[0], -2e-3 * 8.);
+  SdpdSystem<2> stiffer(colliding_disks(true, 8e4));
+  stiffer.initialize_lattice();
+  const auto stiff_touching = collide(stiffer, 3000);
+  // the deepest overlap of a damped linear impact at speed v: (v / omega)
+  // exp(-zeta / sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)), omega =
+  // sqrt(k_n / m_eff), zeta = gamma_n / (2 omega); the ratio of two
+  // stiffnesses does not depend on v (the same approach before contact)
+  auto peak = [&](const double stiffness) {
+    const double m_eff = 0.5 * with.body(0).mass, omega = std::sqrt(stiffness / m_eff);
+    const double zeta = 5. / (2. * omega), root = std::sqrt(1. - zeta * zeta);
+    return std::exp(-zeta / root * std::atan(root / zeta)) / omega;
+  };
+  const double ratio = touching[1] / stiff_touching[1], predicted = peak(2e4) / peak(8e4);
+  EXPECT_NEAR(ratio, predicted, 0.1 * predicted) << touching[1] << " and " << stiff_touching[1];
+  std::cout << "deepest overlap / d: " << touching[1] << " at k_n = 2e4, " << stiff_touching[1]
+            << " at 8e4 (ratio " << ratio << ", impact " << predicted << "); approach speed "
+            << touching[3] << "; without contacts the gap reaches " << free[0] << std::endl;
+  // and each against the impact at the measured speed of approach
+  EXPECT_GT(touching[3], 0.);
+  for (const auto &[run, stiffness] : {std::pair{touching, 2e4}, std::pair{stiff_touching, 8e4}})
+    {
+      const double deepest = run[3] * peak(stiffness) / 8.; // over the diameter
+      EXPECT_NEAR(run[1], deepest, 0.1 * deepest) << "k_n = " << stiffness;
+    }
+
+  // a checkpoint in contact
+  SdpdSystem<2> first(colliding_disks(true));
+  first.initialize_lattice();
+  unsigned int in_contact = 0;
+  for (unsigned int step = 0; step < 3000 && in_contact < 20; ++step)
+    {
+      first.step();
+      if (first.n_contacts() > 0)
+        ++in_contact;
+    }
+  ASSERT_EQ(in_contact, 20u);
+  std::stringstream checkpoint;
+  first.save(checkpoint);
+  SdpdSystem<2> second(colliding_disks(true));
+  second.initialize_lattice();
+  second.load(checkpoint);
+  for (unsigned int step = 0; step < 200; ++step)
+    first.step(), second.step();
+  EXPECT_EQ(first.position, second.position);
+  EXPECT_EQ(first.velocity, second.velocity);
+  EXPECT_EQ(first.body(0).angular_momentum, second.body(0).angular_momentum);
+
+  // too soft for the load: the overlap check
+  SdpdSettings fast = colliding_disks(true, 1e-2);
+  fast.shear_rate   = 2.;
+  SdpdSystem<2> soft(fast);
+  soft.initialize_lattice();
+  std::string caught;
+  for (unsigned int step = 0; step < 3000 && caught.empty(); ++step)
+    {
+      soft.step();
+      caught = soft.instability();
+    }
+  EXPECT_NE(caught.find("rigid bodies 0 and 1"), std::string::npos) << caught;
+  EXPECT_NE(caught.find("contact/normal stiffness"), std::string::npos) << caught;
+
+  // too stiff for the step: the speed check
+  SdpdSystem<2> stiffest(colliding_disks(true, 1e11));
+  stiffest.initialize_lattice();
+  caught.clear();
+  for (unsigned int step = 0; step < 3000 && caught.empty(); ++step)
+    {
+      stiffest.step();
+      caught = stiffest.instability();
+    }
+  EXPECT_NE(caught.find("kernel cut-offs per step"), std::string::npos) << caught;
+  for (const double v : stiffest.velocity)
+    ASSERT_TRUE(std::isfinite(v));
 }

@@ -7,6 +7,7 @@
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
+#include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/grain_job.h>
 #include <micropolar/particles/run_support.h>
 
@@ -95,32 +96,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("contact");
-    prm.declare_entry("law", "linear", Patterns::Anything(), "linear (Hooke) or hertz (Mindlin).");
-    prm.declare_entry("normal stiffness", "2e5", Patterns::Anything(), "k_n (> 0).");
-    prm.declare_entry("normal damping",
-                      "50",
-                      Patterns::Anything(),
-                      "gamma_n (>= 0): the damping force gamma_n m_eff v_n (LAMMPS's gamma_n); "
-                      "summary.json reports the restitution e_n it gives.");
-    prm.declare_entry("tangential stiffness",
-                      "",
-                      Patterns::Anything(),
-                      "k_t (>= 0); empty: 2/7 k_n (3D) or 1/3 k_n (2D), which give the "
-                      "tangential oscillation of a contact the normal one's period.");
-    prm.declare_entry("tangential damping",
-                      "",
-                      Patterns::Anything(),
-                      "gamma_t (>= 0); empty: gamma_n / 2 (LAMMPS's default).");
-    prm.declare_entry("friction", "0.5", Patterns::Anything(), "mu_p (>= 0), Coulomb's cap.");
-    prm.declare_entry("rolling friction",
-                      "0",
-                      Patterns::Anything(),
-                      "mu_r (>= 0): a rolling torque up to mu_r R_eff |f_n| (0: none).");
-    prm.declare_entry("steps per contact",
-                      "50",
-                      Patterns::Anything(),
-                      "The least t_c / dt accepted (>= 10), t_c the contact time of two of "
-                      "the smallest grains.");
+    ContactParameters::declare(prm, false);
     prm.leave_subsection();
 
     prm.enter_subsection("shear");
@@ -247,40 +223,11 @@ namespace micropolar::particles
 
     prm.enter_subsection("contact");
     {
-      const std::string law = trim(prm.get("law"));
-      require(law == "linear" || law == "hertz", "contact/law", law, "linear, hertz");
-      s.law.type = law == "linear" ? ContactLaw::Type::linear : ContactLaw::Type::hertz;
+      ContactParameters contact;
+      contact.parse(prm, dimension, false);
+      s.law                     = contact.law;
+      minimum_steps_per_contact = contact.minimum_steps_per_contact;
     }
-    s.law.normal_stiffness = get_positive(prm, "contact/", "normal stiffness");
-    s.law.normal_damping   = get_number(prm, "contact/", "normal damping");
-    require(
-      s.law.normal_damping >= 0., "contact/normal damping", prm.get("normal damping"), ">= 0");
-    s.law.tangential_stiffness = trim(prm.get("tangential stiffness")).empty()
-                                   ? s.law.normal_stiffness * (dimension == 3 ? 2. / 7. : 1. / 3.)
-                                   : get_number(prm, "contact/", "tangential stiffness");
-    require(s.law.tangential_stiffness >= 0.,
-            "contact/tangential stiffness",
-            prm.get("tangential stiffness"),
-            ">= 0 (or empty)");
-    s.law.tangential_damping = trim(prm.get("tangential damping")).empty()
-                                 ? 0.5 * s.law.normal_damping
-                                 : get_number(prm, "contact/", "tangential damping");
-    require(s.law.tangential_damping >= 0.,
-            "contact/tangential damping",
-            prm.get("tangential damping"),
-            ">= 0 (or empty)");
-    s.law.friction = get_number(prm, "contact/", "friction");
-    require(s.law.friction >= 0., "contact/friction", prm.get("friction"), ">= 0");
-    s.law.rolling_friction = get_number(prm, "contact/", "rolling friction");
-    require(s.law.rolling_friction >= 0.,
-            "contact/rolling friction",
-            prm.get("rolling friction"),
-            ">= 0");
-    minimum_steps_per_contact = get_number(prm, "contact/", "steps per contact");
-    require(minimum_steps_per_contact >= 10.,
-            "contact/steps per contact",
-            prm.get("steps per contact"),
-            "a number >= 10");
     prm.leave_subsection();
 
     prm.enter_subsection("shear");
@@ -339,17 +286,12 @@ namespace micropolar::particles
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
     {
-      const double t_c = shortest_contact_time(*this);
-      require(std::isfinite(t_c),
-              "contact/normal damping",
-              to_text(s.law.normal_damping),
-              "a damping below 2 sqrt(k_n / m_eff) (this one is overdamped: no contact time)");
-      require(t_c / s.time_step >= minimum_steps_per_contact,
-              "time stepping/time step",
-              to_text(s.time_step),
-              "<= " + to_text(t_c / minimum_steps_per_contact) +
-                ": the contact time of two of the smallest grains, " + to_text(t_c) +
-                ", over contact/steps per contact = " + to_text(minimum_steps_per_contact));
+      ContactParameters contact;
+      contact.law                       = s.law;
+      contact.minimum_steps_per_contact = minimum_steps_per_contact;
+      const double smallest             = diameter * (1. - 0.5 * polydispersity);
+      contact.check_time_step(
+        s.time_step, 0.5 * grain_mass(*this, smallest), "two of the smallest grains");
     }
     prm.leave_subsection();
 
@@ -708,30 +650,6 @@ namespace micropolar::particles
     }
 
     /**
-     * The mean of @p values and its standard error from @p blocks block
-     * means (the block length should exceed the correlation time: the
-     * errors of a too short run are too small; state the blocks).
-     */
-    std::pair<double, double> block_average(const std::vector<double> &values,
-                                            const unsigned int         blocks)
-    {
-      const std::size_t   length = values.size() / blocks;
-      std::vector<double> means(blocks, 0.);
-      for (unsigned int b = 0; b < blocks; ++b)
-        {
-          for (std::size_t k = 0; k < length; ++k)
-            means[b] += values[b * length + k];
-          means[b] /= length;
-        }
-      double mean = 0., square = 0.;
-      for (const double m : means)
-        mean += m / blocks;
-      for (const double m : means)
-        square += (m - mean) * (m - mean);
-      return {mean, std::sqrt(square / (blocks * (blocks - 1.)))};
-    }
-
-    /**
      * The samples of a run as series of named scalars: the rows of
      * samples.csv, and block averages with standard errors into the summary.
      */
@@ -782,7 +700,7 @@ namespace micropolar::particles
               }
             ratios.push_back(scale * top / bottom);
           }
-        return block_average(ratios, blocks);
+        return run_support::block_average(ratios, blocks);
       }
 
       /// The least-squares slope of series @p k against time.
@@ -818,7 +736,7 @@ namespace micropolar::particles
       {
         for (unsigned int k = 0; k < names.size(); ++k)
           {
-            const auto [mean, error] = block_average(values[k], blocks);
+            const auto [mean, error] = run_support::block_average(values[k], blocks);
             summary.set_measure(names[k], mean);
             summary.set_measure(names[k] + "_standard_error", error);
           }
@@ -1131,13 +1049,13 @@ namespace micropolar::particles
           inertial.push_back(
             rate * prm.diameter /
             std::sqrt(series.block_mean(2, b, prm.blocks) / prm.settings.grain_density));
-        const auto i = block_average(inertial, prm.blocks);
+        const auto i = run_support::block_average(inertial, prm.blocks);
         summary.set_measure("inertial_number", i.first);
         summary.set_measure("inertial_number_standard_error", i.second);
         if (rate != 0.)
           {
             // the mean spin over half the vorticity of v_x = rate y, -rate/2
-            const auto w = block_average(series[5], prm.blocks);
+            const auto w = run_support::block_average(series[5], prm.blocks);
             summary.set_measure("spin_over_half_vorticity", w.first / (-0.5 * rate));
             summary.set_measure("spin_over_half_vorticity_standard_error",
                                 w.second / (0.5 * std::abs(rate)));

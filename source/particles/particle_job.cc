@@ -7,6 +7,7 @@
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
+#include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/particle_job.h>
 #include <micropolar/particles/run_support.h>
 
@@ -90,7 +91,21 @@ namespace micropolar::particles
                       "Rigid disks (2D: 'x, y, radius; ...') or spheres (3D: 'x, y, z, radius; "
                       "...'): the lattice particles inside each move as one rigid body under "
                       "the summed force and torque.");
-    prm.declare_entry("seed", "1", Patterns::Anything(), "Seed of the noise (0..2^63).");
+    prm.declare_entry("rigid body fraction",
+                      "0",
+                      Patterns::Anything(),
+                      "0: the bodies are those of 'rigid bodies'; in (0, 0.55]: instead, equal "
+                      "bodies of 'rigid body radius' filling this fraction of the box, placed "
+                      "at random from the seed (each state its own placement) with surfaces "
+                      "at least a tenth of a spacing apart.");
+    prm.declare_entry("rigid body radius",
+                      "3",
+                      Patterns::Anything(),
+                      "Radius of the randomly placed bodies (> spacing).");
+    prm.declare_entry("seed",
+                      "1",
+                      Patterns::Anything(),
+                      "Seed of the noise and of a random body placement (0..2^63).");
     prm.declare_entry("threads", "1", Patterns::Anything(), "Threads over particles (1..256).");
     prm.declare_entry("max particles",
                       "10000000",
@@ -120,6 +135,10 @@ namespace micropolar::particles
                       "0.01",
                       Patterns::Anything(),
                       "h_min (> 0): the resistance is held at its value at this gap.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("contact");
+    ContactParameters::declare(prm, true);
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -159,6 +178,27 @@ namespace micropolar::particles
                       "velocity, density, body, kind: 0 fluid, 1 body, 2 wall) listed in "
                       "particles.pvd for ParaView; 0: none.");
     prm.leave_subsection();
+  }
+
+  std::vector<std::array<double, 4>>
+  ParticleParameters::place_bodies(const std::string &text, const std::uint64_t seed) const
+  {
+    try
+      {
+        return random_body_placement(dimension,
+                                     settings.box_lengths,
+                                     body_radius,
+                                     body_fraction,
+                                     0.1 * settings.spacing,
+                                     settings.walls,
+                                     seed);
+      }
+    catch (const std::runtime_error &e)
+      {
+        throw InputError("particles/rigid body fraction",
+                         text,
+                         std::string("a fraction the bodies can be placed at (") + e.what() + ")");
+      }
   }
 
   void ParticleParameters::parse(ParameterHandler &prm)
@@ -248,7 +288,36 @@ namespace micropolar::particles
       s.central_viscous_force = viscous == "central";
     }
     s.bodies.clear();
-    for (const auto &item : split_list(prm.get("rigid bodies"), ';'))
+    body_fraction = get_number(prm, "particles/", "rigid body fraction");
+    require(body_fraction >= 0. && body_fraction <= 0.55,
+            "particles/rigid body fraction",
+            prm.get("rigid body fraction"),
+            "a fraction in [0, 0.55] (0: the list of particles/rigid bodies)");
+    require(body_fraction == 0. || split_list(prm.get("rigid bodies"), ';').empty(),
+            "particles/rigid bodies",
+            prm.get("rigid bodies"),
+            "empty with particles/rigid body fraction > 0 (the bodies are placed at random)");
+    body_radius                         = get_positive(prm, "particles/", "rigid body radius");
+    std::vector<std::string> body_items = split_list(prm.get("rigid bodies"), ';');
+    if (body_fraction > 0.)
+      {
+        require(body_radius > s.spacing,
+                "particles/rigid body radius",
+                prm.get("rigid body radius"),
+                "a radius > particles/lattice spacing = " + text_of(s.spacing));
+        const auto placed =
+          place_bodies(prm.get("rigid body fraction"),
+                       get_count(prm, "particles/", "seed", 0, 9223372036854775807UL));
+        body_items.clear();
+        for (const auto &b : placed)
+          {
+            std::string item;
+            for (unsigned int d = 0; d < dimension; ++d)
+              item += text_of(b[d]) + ", ";
+            body_items.push_back(item + text_of(b[3]));
+          }
+      }
+    for (const auto &item : body_items)
       {
         const auto        parts = split_list(item, ',');
         const std::string allowed =
@@ -312,9 +381,35 @@ namespace micropolar::particles
             "a gap > lubrication/minimum gap = " + text_of(s.lubrication.minimum_gap));
     prm.leave_subsection();
 
+    prm.enter_subsection("contact");
+    {
+      ContactParameters contact;
+      contact.parse(prm, dimension, true);
+      s.body_contacts           = contact.enabled;
+      s.contact_law             = contact.law;
+      minimum_steps_per_contact = contact.minimum_steps_per_contact;
+    }
+    prm.leave_subsection();
+
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
+    if (s.body_contacts && s.bodies.size() > 1)
+      {
+        // the two smallest bodies, of the fluid's density: their lattice
+        // mass differs from this by the lattice's count of members
+        double smallest = s.bodies.front()[3];
+        for (const auto &b : s.bodies)
+          smallest = std::min(smallest, b[3]);
+        const double volume =
+          dimension == 2 ? M_PI * smallest * smallest : 4. / 3. * M_PI * std::pow(smallest, 3);
+        ContactParameters contact;
+        contact.law                       = s.contact_law;
+        contact.minimum_steps_per_contact = minimum_steps_per_contact;
+        contact.check_time_step(s.time_step,
+                                0.5 * s.equation_of_state.reference_density * volume,
+                                "two of the smallest rigid bodies");
+      }
     {
       const double stable = stable_time_step(s, dimension);
       require(s.time_step <= stable,
@@ -527,6 +622,25 @@ namespace micropolar::particles
           }
         csv << '\n';
         last_temperature_ratio = T[0];
+        if (settings.shear_rate != 0.)
+          {
+            // the stress series of the block errors: -P_yx / gamma_dot (all,
+            // contact, lubrication), N1, N2 (3D)
+            const auto   C = system.contact_pressure(), L = system.lubrication_pressure();
+            const double rate = settings.shear_rate;
+            stress_series[0].push_back(-P[1][0] / rate);
+            stress_series[1].push_back(-C[1][0] / rate);
+            stress_series[2].push_back(-L[1][0] / rate);
+            stress_series[3].push_back(-(P[0][0] - P[1][1]));
+            stress_series[4].push_back(dim == 3 ? -(P[1][1] - P[dim - 1][dim - 1]) : 0.);
+            stress_series[5].push_back(-(C[0][0] - C[1][1]));
+            stress_series[6].push_back(dim == 3 ? -(C[1][1] - C[dim - 1][dim - 1]) : 0.);
+            stress_series[7].push_back(
+              system.n_bodies() > 0 ? 2. * system.n_contacts() / system.n_bodies() : 0.);
+            stress_series[8].push_back(system.n_contacts() > 0
+                                         ? double(system.n_sliding_contacts()) / system.n_contacts()
+                                         : 0.);
+          }
         return true;
       }
 
@@ -615,6 +729,38 @@ namespace micropolar::particles
               summary.set_measure(
                 "second_normal_stress_difference",
                 -(average.pressure_tensor[1][1] - average.pressure_tensor[dim - 1][dim - 1]));
+            // the standard errors of one run from 8 block means of the
+            // samples, and the parts the contacts and the lubrication carry
+            constexpr unsigned int blocks = 8;
+            if (stress_series[0].size() >= 2 * blocks)
+              {
+                auto error = [&](const unsigned int k) {
+                  return run_support::block_average(stress_series[k], blocks).second;
+                };
+                summary.set_measure("shear_viscosity_ratio_block_error", error(0) / s.viscosity);
+                summary.set_measure("first_normal_stress_difference_block_error", error(3));
+                if (dim == 3)
+                  summary.set_measure("second_normal_stress_difference_block_error", error(4));
+              }
+            if (system.n_bodies() > 1)
+              {
+                auto mean = [&](const unsigned int k) {
+                  double sum = 0.;
+                  for (const double x : stress_series[k])
+                    sum += x;
+                  return stress_series[k].empty() ? 0. : sum / stress_series[k].size();
+                };
+                summary.set_measure("lubrication_viscosity_ratio", mean(2) / s.viscosity);
+                if (s.body_contacts)
+                  {
+                    summary.set_measure("contact_viscosity_ratio", mean(1) / s.viscosity);
+                    summary.set_measure("contact_first_normal_stress_difference", mean(5));
+                    if (dim == 3)
+                      summary.set_measure("contact_second_normal_stress_difference", mean(6));
+                    summary.set_measure("contacts_per_body", mean(7));
+                    summary.set_measure("sliding_contact_fraction", mean(8));
+                  }
+              }
           }
         else
           {
@@ -662,18 +808,20 @@ namespace micropolar::particles
                 self.body_spin,
                 self.mean_velocity,
                 self.spin_sum,
-                self.spin_count);
+                self.spin_count,
+                self.stress_series);
       }
 
-      static constexpr const char *axes = "xyz";
-      const SdpdSettings          &settings;
-      std::ostringstream           csv;
-      SdpdAverages<dim>            average;
-      double                       largest_momentum       = 0.;
-      double                       last_temperature_ratio = 0.;
-      std::vector<Vector3>         body_spin;
-      const unsigned int           bins;
-      std::vector<double>          mean_velocity, spin_sum, spin_count;
+      static constexpr const char     *axes = "xyz";
+      const SdpdSettings              &settings;
+      std::ostringstream               csv;
+      SdpdAverages<dim>                average;
+      double                           largest_momentum       = 0.;
+      double                           last_temperature_ratio = 0.;
+      std::vector<Vector3>             body_spin;
+      const unsigned int               bins;
+      std::vector<double>              mean_velocity, spin_sum, spin_count;
+      std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(9);
     };
 
     /// The instantaneous velocity profile across y at a given time (profile_NNNN.csv).
@@ -727,6 +875,7 @@ namespace micropolar::particles
       unsigned int           profiles          = 0;
       double                 smallest_gap      = std::numeric_limits<double>::infinity();
       unsigned int           overlapping_steps = 0;
+      double                 largest_overlap   = 0.; // over the smaller diameter, contacts on
       double                 earlier_wall      = 0.; // of the runs before a resume
 
       // the checkpoint: the system, the sampler, the snapshots and the
@@ -739,7 +888,7 @@ namespace micropolar::particles
       };
       // the loop's own counters, one list for save and load
       auto counters = [&](const auto &archive, double &wall) {
-        archive(profiles, smallest_gap, overlapping_steps, wall);
+        archive(profiles, smallest_gap, overlapping_steps, largest_overlap, wall);
       };
       auto save_checkpoint = [&]() {
         std::ostringstream out(std::ios::binary);
@@ -785,6 +934,7 @@ namespace micropolar::particles
               smallest_gap = std::min(smallest_gap, system.smallest_gap());
               if (system.smallest_gap() < 0.)
                 ++overlapping_steps;
+              largest_overlap = std::max(largest_overlap, system.largest_overlap());
             }
           for (const double t : prm.profile_times)
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
@@ -822,6 +972,8 @@ namespace micropolar::particles
         {
           summary.set_measure("smallest_gap", smallest_gap);
           summary.set_measure("overlapping_steps", overlapping_steps);
+          if (s.body_contacts)
+            summary.set_measure("largest_overlap_over_run", largest_overlap);
         }
       summary.set_measure("mean_neighbours_end", system.mean_neighbours());
       summary.set_measure("profiles", profiles);
@@ -934,7 +1086,9 @@ namespace micropolar::particles
       {
         ParticleParameters state = prm;
         state.settings.seed      = prm.settings.seed + k;
-        const std::string dir    = stage + "/state_" + Utilities::int_to_string(k, 4);
+        if (prm.body_fraction > 0.) // each state its own placement
+          state.settings.bodies = prm.place_bodies(text_of(prm.body_fraction), state.settings.seed);
+        const std::string dir = stage + "/state_" + Utilities::int_to_string(k, 4);
         Summary           s;
         // a resumed job keeps the states that had ended
         if (resume && std::filesystem::exists(dir + "/summary.json"))

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
+#include <string>
 
 namespace micropolar::particles
 {
@@ -309,6 +311,78 @@ namespace micropolar::particles
               virial[p * dim + q] += r[p] * total[q] / dt;
         }
     return smallest;
+  }
+
+  std::vector<std::array<double, 4>> random_body_placement(const unsigned int           dim,
+                                                           const std::array<double, 3> &box,
+                                                           const double                 radius,
+                                                           const double                 fraction,
+                                                           const double                 clearance,
+                                                           const bool                   walls,
+                                                           const std::uint64_t          seed)
+  {
+    double volume = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= box[d];
+    const double body_volume =
+      dim == 2 ? M_PI * radius * radius : 4. / 3. * M_PI * radius * radius * radius;
+    const unsigned int                 count = std::lround(fraction * volume / body_volume);
+    std::mt19937_64                    generator(seed);
+    std::uniform_real_distribution<>   uniform(0., 1.);
+    std::vector<std::array<double, 4>> bodies(count);
+    const double                       lowest = walls ? radius + clearance : 0.,
+                 highest                      = walls ? box[1] - lowest : box[1];
+    for (auto &b : bodies)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          b[d] =
+            d == 1 ? lowest + (highest - lowest) * uniform(generator) : box[d] * uniform(generator);
+        b[3] = radius;
+      }
+    const double reach = 2. * radius + clearance;
+    auto         put   = [&](std::array<double, 4> &b) {
+      for (unsigned int d = 0; d < dim; ++d)
+        if (d == 1 && walls)
+          b[d] = std::clamp(b[d], lowest, highest);
+        else
+          b[d] -= box[d] * std::floor(b[d] / box[d]);
+    };
+    for (unsigned int sweep = 0; sweep < 20000; ++sweep)
+      {
+        bool separated = true;
+        for (unsigned int i = 0; i < count; ++i)
+          for (unsigned int j = i + 1; j < count; ++j)
+            {
+              double r[3] = {}, r2 = 0.;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  r[d] = bodies[i][d] - bodies[j][d];
+                  if (!(d == 1 && walls))
+                    r[d] -= box[d] * std::round(r[d] / box[d]);
+                  r2 += r[d] * r[d];
+                }
+              if (r2 >= reach * reach)
+                continue;
+              separated             = false;
+              const double distance = std::sqrt(r2);
+              // apart to a little beyond the reach, so the deficits do not shrink
+              // geometrically into round-off
+              const double push = 0.5 * (1.001 * reach - distance) / std::max(distance, 1e-12);
+              const double along_x[3] = {1., 0., 0.}; // coincident centres: apart along x
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const double step = distance > 1e-12 ? push * r[d] : 0.5 * reach * along_x[d];
+                  bodies[i][d] += step;
+                  bodies[j][d] -= step;
+                }
+              put(bodies[i]);
+              put(bodies[j]);
+            }
+        if (separated)
+          return bodies;
+      }
+    throw std::runtime_error("could not place " + std::to_string(count) + " bodies of radius " +
+                             std::to_string(radius) + " without overlaps in 20000 sweeps");
   }
 
   template struct RigidBody<2>;

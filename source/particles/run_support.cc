@@ -5,6 +5,7 @@
 #include <micropolar/core/run_control.h>
 #include <micropolar/particles/run_support.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,25 @@
 namespace micropolar::particles::run_support
 {
   using namespace dealii;
+
+  std::pair<double, double> block_average(const std::vector<double> &values,
+                                          const unsigned int         blocks)
+  {
+    const std::size_t   length = values.size() / blocks;
+    std::vector<double> means(blocks, 0.);
+    for (unsigned int b = 0; b < blocks; ++b)
+      {
+        for (std::size_t k = 0; k < length; ++k)
+          means[b] += values[b * length + k];
+        means[b] /= length;
+      }
+    double mean = 0., square = 0.;
+    for (const double m : means)
+      mean += m / blocks;
+    for (const double m : means)
+      square += (m - mean) * (m - mean);
+    return {mean, std::sqrt(square / (blocks * (blocks - 1.)))};
+  }
 
   double peak_memory_mb()
   {

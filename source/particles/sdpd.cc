@@ -165,9 +165,13 @@ namespace micropolar::particles
         bodies.push_back(body);
       }
     step_count = 0;
+    contact_histories.assign(bodies.size() * bodies.size(), ContactHistory{});
+    body_contact_force.assign(bodies.size(), Vector3{});
+    body_contact_torque.assign(bodies.size(), Vector3{});
     build_cells();
     compute_density();
     compute_forces();
+    compute_body_contacts();
   }
 
   template <int dim>
@@ -527,10 +531,110 @@ namespace micropolar::particles
     build_cells();
     compute_density();
     compute_forces();
+    compute_body_contacts();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
     kick_bodies(0.5 * dt);
     lubricate(0.5 * dt);
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_body_contacts()
+  {
+    contact_virial  = {};
+    current_overlap = 0.;
+    contact_count = sliding_count = 0;
+    if (!settings.body_contacts || bodies.size() < 2)
+      return;
+    const unsigned int n_b = bodies.size();
+    for (unsigned int a = 0; a < n_b; ++a)
+      body_contact_force[a] = body_contact_torque[a] = Vector3{};
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    // every pair once, in a fixed order (a few hundred bodies at most)
+    for (unsigned int a = 0; a < n_b; ++a)
+      for (unsigned int b = a + 1; b < n_b; ++b)
+        {
+          const auto &A = bodies[a], &B = bodies[b];
+          double      r[dim], v[dim];
+          internal::separation<dim>(A.centre.data(),
+                                    B.centre.data(),
+                                    A.velocity.data(),
+                                    B.velocity.data(),
+                                    settings.box_lengths,
+                                    offset,
+                                    jump,
+                                    r,
+                                    v,
+                                    !settings.walls);
+          double d2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            d2 += r[d] * r[d];
+          const double    reach   = A.radius + B.radius;
+          ContactHistory &history = contact_histories[a * n_b + b];
+          if (d2 >= reach * reach)
+            {
+              history = ContactHistory{}; // no contact: the spring goes
+              continue;
+            }
+          // the relative velocity (with the Lees-Edwards jump) carried by a
+          Vector3 separation{}, velocity_a{}, velocity_b{};
+          for (unsigned int d = 0; d < dim; ++d)
+            separation[d] = r[d], velocity_a[d] = v[d];
+          const double       reduced = A.mass * B.mass / (A.mass + B.mass);
+          const ContactForce f       = contact_force(settings.contact_law,
+                                               separation,
+                                               A.radius,
+                                               B.radius,
+                                               velocity_a,
+                                               velocity_b,
+                                               A.angular_velocity,
+                                               B.angular_velocity,
+                                               reduced,
+                                               settings.time_step,
+                                               history);
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              body_contact_force[a][d] += f.force[d];
+              body_contact_force[b][d] -= f.force[d];
+              body_contact_torque[a][d] += f.torque_i[d];
+              body_contact_torque[b][d] += f.torque_j[d];
+            }
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              contact_virial[p * dim + q] += r[p] * f.force[q];
+          ++contact_count;
+          if (f.sliding)
+            ++sliding_count;
+          const double overlap = (reach - std::sqrt(d2)) / (2. * std::min(A.radius, B.radius));
+          if (overlap > current_overlap)
+            current_overlap = overlap, overlap_pair = {{a, b}};
+        }
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim> SdpdSystem<dim>::contact_pressure() const
+  {
+    return box_average(contact_virial);
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim> SdpdSystem<dim>::lubrication_pressure() const
+  {
+    return box_average(lubrication_virial);
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim>
+  SdpdSystem<dim>::box_average(const std::array<double, dim * dim> &sum) const
+  {
+    double volume = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      volume *= settings.box_lengths[d];
+    std::array<std::array<double, dim>, dim> P{};
+    for (unsigned int p = 0; p < dim; ++p)
+      for (unsigned int q = 0; q < dim; ++q)
+        P[p][q] = sum[p * dim + q] / volume;
+    return P;
   }
 
   template <int dim>
@@ -597,6 +701,12 @@ namespace micropolar::particles
             torque[1] += rz * f[0] - r[0] * f[2];
             torque[2] += r[0] * f[1] - r[1] * f[0];
           }
+        if (settings.body_contacts)
+          {
+            const std::size_t b = &body - bodies.data();
+            for (unsigned int d = 0; d < 3; ++d)
+              total[d] += body_contact_force[b][d], torque[d] += body_contact_torque[b][d];
+          }
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
         for (unsigned int d = 0; d < 3; ++d)
@@ -651,7 +761,7 @@ namespace micropolar::particles
     if (!kinetic_only)
       for (unsigned int p = 0; p < dim; ++p)
         for (unsigned int q = 0; q < dim; ++q)
-          P[p][q] += lubrication_virial[p * dim + q];
+          P[p][q] += lubrication_virial[p * dim + q] + contact_virial[p * dim + q];
     for (const auto &body : bodies)
       {
         double u[dim];
@@ -758,6 +868,21 @@ namespace micropolar::particles
           }
       }
     const double moved = fastest * settings.time_step / kernel.cutoff();
+    if (current_overlap > maximum_overlap)
+      {
+        // a contact force that blew up: the bodies are interpenetrating
+        std::ostringstream m;
+        m << "rigid bodies " << overlap_pair[0] << " and " << overlap_pair[1] << " at (";
+        for (unsigned int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << bodies[overlap_pair[0]].centre[d];
+        m << ") and (";
+        for (unsigned int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << bodies[overlap_pair[1]].centre[d];
+        m << ") overlap by " << current_overlap << " of the smaller diameter (at most "
+          << maximum_overlap
+          << " allowed): the contact force blew up; stiffen contact/normal stiffness";
+        return m.str();
+      }
     if (std::isfinite(moved) && moved <= 1.)
       return "";
     std::ostringstream m;
@@ -811,7 +936,15 @@ namespace micropolar::particles
             self.centre_offset,
             self.member_jump,
             self.lubrication_virial,
-            self.last_smallest_gap);
+            self.last_smallest_gap,
+            self.contact_histories,
+            self.body_contact_force,
+            self.body_contact_torque,
+            self.contact_virial,
+            self.current_overlap,
+            self.overlap_pair,
+            self.contact_count,
+            self.sliding_count);
     for (auto &b : self.bodies)
       archive(b.centre, b.velocity, b.angular_momentum, b.angular_velocity, b.rotation);
   }

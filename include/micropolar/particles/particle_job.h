@@ -38,9 +38,18 @@ namespace micropolar::particles
     unsigned long       max_output_files        = 100000;   ///< refused above (parse time)
     std::string         parameter_file;
     CheckpointSettings  checkpoint;
+    double              body_fraction             = 0.; ///< > 0: bodies placed at random
+    double              body_radius               = 3.;
+    double              minimum_steps_per_contact = 50.;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
+
+    /// The random placement of body_fraction (given as @p text for the
+    /// message) from @p seed; InputError naming particles/rigid body
+    /// fraction if the bodies cannot be separated.
+    std::vector<std::array<double, 4>> place_bodies(const std::string &text,
+                                                    std::uint64_t      seed) const;
   };
 
   /**

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace micropolar::particles
@@ -110,4 +111,26 @@ namespace micropolar::particles
                            bool                           walls,
                            double                         dt,
                            std::array<double, dim * dim> &virial);
+} // namespace micropolar::particles
+
+namespace micropolar::particles
+{
+  /**
+   * A random placement of equal bodies (disks in 2D, spheres in 3D) of
+   * @p radius filling the fraction @p fraction of the box @p box (count =
+   * round(fraction V / V_body)): centres uniform at random from @p seed,
+   * then overlaps removed by pushing every overlapping pair apart (minimum
+   * image) until all surfaces are at least @p clearance apart; with
+   * @p walls, centres stay at least radius + @p clearance from y = 0 and
+   * y = L_y. Returns (x, y, z, radius) per body, z = 0 in 2D; throws
+   * std::runtime_error if 20000 sweeps do not separate them (the fraction
+   * is too close to the packing limit).
+   */
+  std::vector<std::array<double, 4>> random_body_placement(unsigned int                 dim,
+                                                           const std::array<double, 3> &box,
+                                                           double                       radius,
+                                                           double                       fraction,
+                                                           double                       clearance,
+                                                           bool                         walls,
+                                                           std::uint64_t                seed);
 } // namespace micropolar::particles

@@ -19,6 +19,14 @@ namespace micropolar::particles
    */
   namespace run_support
   {
+    /**
+     * The mean of @p values and its standard error from @p blocks block
+     * means (the block length should exceed the correlation time: the
+     * errors of a too short run are too small; state the blocks). Values
+     * beyond the last whole block are left out.
+     */
+    std::pair<double, double> block_average(const std::vector<double> &values, unsigned int blocks);
+
     /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
     double peak_memory_mb();
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <micropolar/particles/contact.h>
 #include <micropolar/particles/kernel.h>
 #include <micropolar/particles/random.h>
 #include <micropolar/particles/rigid_body.h>
@@ -136,6 +137,10 @@ namespace micropolar::particles
     std::vector<std::array<double, 4>> bodies;
     /// the lubrication correction between nearby bodies
     LubricationSettings lubrication;
+    /// frictional contacts between the bodies (their contact radius is the
+    /// solid radius): off unless @p body_contacts
+    bool       body_contacts = false;
+    ContactLaw contact_law;
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
@@ -207,6 +212,20 @@ namespace micropolar::particles
     /// without two bodies).
     double smallest_gap() const { return last_smallest_gap; }
 
+    /// The largest overlap of two bodies in contact now, over the sum of
+    /// their radii (0 without contacts).
+    double largest_overlap() const { return current_overlap; }
+
+    /// Body pairs in contact now, and those sliding (at Coulomb's cap).
+    unsigned int n_contacts() const { return contact_count; }
+    unsigned int n_sliding_contacts() const { return sliding_count; }
+
+    /// The contact part of the pressure tensor, (1/V) sum r_ab (x) F_ab.
+    std::array<std::array<double, dim>, dim> contact_pressure() const;
+
+    /// The lubrication part of the pressure tensor (of the last step).
+    std::array<std::array<double, dim>, dim> lubrication_pressure() const;
+
     unsigned int n_bodies() const { return bodies.size(); }
 
     /// Fluid, body and wall particles (the length of the state arrays / dim).
@@ -242,8 +261,9 @@ namespace micropolar::particles
     double stable_time_step() const;
 
     /// Empty if the state is sound; else where it is not: a non-finite
-    /// velocity, or a particle whose speed relative to the imposed flow
-    /// carries it more than a kernel cut-off in one step.
+    /// velocity, a particle whose speed relative to the imposed flow
+    /// carries it more than a kernel cut-off in one step, or two bodies in
+    /// contact that overlap by more than a tenth of the smaller diameter.
     std::string instability() const;
 
     /// The force limit of the current state: 0.25 sqrt(h m / max |f|).
@@ -320,6 +340,23 @@ namespace micropolar::particles
     template <typename Self, typename Archive>
     static void transfer_state(Self &self, const Archive &archive);
     void        kick_bodies(double dt);
+    /// The contact forces and torques of the bodies at the current
+    /// positions (velocities of the half step), advancing the histories
+    /// over a step.
+    void compute_body_contacts();
+
+    // the contacts of the bodies: the history of pair (a, b), a < b, at
+    // a * n_bodies + b; the force and torque on each body; the virial
+    std::vector<ContactHistory>   contact_histories;
+    std::vector<Vector3>          body_contact_force, body_contact_torque;
+    std::array<double, dim * dim> contact_virial{};
+    double                        current_overlap = 0.;
+    std::array<unsigned int, 2>   overlap_pair{}; // the bodies of current_overlap
+    /// the overlap (over the smaller diameter) beyond which instability() reports a blow-up
+    static constexpr double maximum_overlap = 0.1;
+    std::array<std::array<double, dim>, dim>
+                 box_average(const std::array<double, dim * dim> &sum) const;
+    unsigned int contact_count = 0, sliding_count = 0;
 
     std::vector<double> pressure; // p_i / d_i^2
     std::vector<double> inverse_density;
