@@ -104,6 +104,10 @@ scene_of grains_chute.prm grains_chute_pressure $'subsection shear\n  set pressu
 expect_failure grains_chute_pressure 2 "shear/pressure.*0 with scene/job = chute"
 scene_of grains_chute.prm grains_base_coverage $'subsection chute\n  set base coverage = 0.8\nend'
 expect_failure grains_base_coverage 2 "chute/base coverage"
+scene_of grains_chute.prm grains_bad_base $'subsection chute\n  set base = flat\nend'
+expect_failure grains_bad_base 2 "chute/base.*layer, settled"
+scene_of grains_chute.prm grains_thick_base $'subsection chute\n  set base = settled\n  set base thickness = 8\nend'
+expect_failure grains_thick_base 2 "chute/base thickness.*\\[1, 5\\]"
 scene_of grains_chute.prm grains_steep $'subsection chute\n  set angle = 75\nend'
 expect_failure grains_steep 2 "chute/angle"
 # the suspension with frictional contacts (set module = particles)

@@ -16,6 +16,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 using namespace micropolar;
 using namespace micropolar::particles;
@@ -164,6 +166,53 @@ TEST(GrainChute, ALayerBelowTheAngleOfReposeStopsOnItsBase)
   EXPECT_NEAR(s.measure("base_force_ratio") / s.measure("tan_theta"), 1., 1e-3);
   EXPECT_LT(s.measure("bulk_lithostatic_deviation"), 2e-3);
   EXPECT_GT(s.measure("bulk_solid_fraction"), 0.7);
+}
+
+// The base cut from a settled packing (chute/base = settled, 2 base
+// diameters): every frozen grain has its centre below the cut (read back
+// from the LAMMPS data file of the initial state), the cut holds a random
+// packing's worth of disks (40 x 2 at a mean solid fraction between 0.6
+// and 0.85, the layer on the flat wall being looser than the bulk: 61 to
+// 87; measured 72), it is rough (the frozen centres spread over more than
+// one diameter in height: measured 0.45 to 1.95), and it holds a layer at
+// 12 deg like the random
+// layer does: stopped, the base force ratio tan theta to 1e-3.
+TEST(GrainChute, ASettledBaseIsRoughAndHoldsALayer)
+{
+  auto changes                         = small_chute(12.);
+  changes["chute/base"]                = "settled";
+  changes["chute/base thickness"]      = "2";
+  changes["output/initial state file"] = "true";
+  int           code                   = -1;
+  const Summary s = run_grains("prm/grains_chute.prm", "grains_chute_settled", changes, &code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("state"), "stopped");
+  EXPECT_NEAR(s.measure("base_force_ratio") / s.measure("tan_theta"), 1., 1e-3);
+  const double frozen = s.measure("base_grains");
+  EXPECT_GE(frozen, 61.);
+  EXPECT_LE(frozen, 87.);
+  EXPECT_LT(s.measure("base_settling_time"), 100.) << "the base did not settle";
+  std::ifstream data("test_output/grains_chute_settled/initial_state.data");
+  ASSERT_TRUE(data) << "no initial_state.data";
+  std::string line;
+  while (std::getline(data, line) && line.rfind("Atoms", 0) != 0)
+    ;
+  double       lowest = 1e9, highest = -1e9;
+  unsigned int read = 0;
+  while (std::getline(data, line))
+    {
+      std::istringstream row(line);
+      unsigned int       id, type;
+      double             diameter, density, x, y;
+      if (!(row >> id >> type >> diameter >> density >> x >> y) || type != 2)
+        continue;
+      ++read;
+      lowest  = std::min(lowest, y);
+      highest = std::max(highest, y);
+    }
+  EXPECT_EQ(read, frozen);
+  EXPECT_LT(highest, 2.);
+  EXPECT_GT(highest - lowest, 1.);
 }
 
 // Above it (22 deg) the layer flows. Whatever its state, the layer obeys

@@ -138,7 +138,21 @@ namespace micropolar::particles
                       "0.5",
                       Patterns::Anything(),
                       "The fraction of the base covered by its grains: of the area (3D, at "
-                      "most 0.5) or of the length (2D, at most 0.7), placed at random.");
+                      "most 0.5) or of the length (2D, at most 0.7), placed at random "
+                      "(chute/base = layer).");
+    prm.declare_entry("base",
+                      "layer",
+                      Patterns::Anything(),
+                      "layer: one layer of frozen grains on the flat wall, placed at random to "
+                      "the base coverage; settled: grains of the base diameter (with the "
+                      "polydispersity of the flowing ones) settled under gravity normal to the "
+                      "wall, those with their centre below the base thickness frozen (cut "
+                      "from a settled packing, as chute DEM does).");
+    prm.declare_entry("base thickness",
+                      "2",
+                      Patterns::Anything(),
+                      "chute/base = settled: the height of the cut in base diameters (1..5); "
+                      "the base's top is taken at (thickness + 1/2) base diameters.");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -264,6 +278,16 @@ namespace micropolar::particles
             "chute/base coverage",
             prm.get("base coverage"),
             "a fraction in (0, " + to_text(most) + "] (random placement jams above)");
+    {
+      const std::string base = trim(prm.get("base"));
+      require(base == "layer" || base == "settled", "chute/base", base, "layer, settled");
+      settled_base = base == "settled";
+    }
+    base_thickness = get_number(prm, "chute/", "base thickness");
+    require(base_thickness >= 1. && base_thickness <= 5.,
+            "chute/base thickness",
+            prm.get("base thickness"),
+            "a number of base diameters in [1, 5]");
     prm.leave_subsection();
     require(!lattice || job == Job::chute,
             "grains/initial packing",
@@ -279,7 +303,7 @@ namespace micropolar::particles
         s.bottom_wall = true;
         s.gravity     = {
               {gravity * std::sin(angle * M_PI / 180.), -gravity * std::cos(angle * M_PI / 180.), 0.}};
-        base_top = base_diameter;
+        base_top = settled_base ? (base_thickness + 0.5) * base_diameter : base_diameter;
       }
 
     prm.enter_subsection("time stepping");
@@ -543,8 +567,74 @@ namespace micropolar::particles
      * touching it, to the coverage chute/base coverage), and above it the
      * flowing grains at random, at rest.
      */
+    /**
+     * The base cut from a settled packing (chute/base = settled): grains of
+     * the base diameter, enough for a layer of (thickness + 1) diameters at
+     * a solid fraction of 0.64, placed at random at 0.3 above the flat wall
+     * and settled under gravity of the chute's magnitude normal to the wall,
+     * with a rolling friction of at least 0.2, until their kinetic energy
+     * is below 1e-6 m g d per grain (at least 5, at most 100 time units
+     * sqrt(d/g)); returns the centres and radii of
+     * those whose centre is below the thickness, and the settling time.
+     */
     template <int dim>
-    void place_chute(const GrainParameters &prm, GranularSystem<dim> &system)
+    std::pair<std::vector<std::pair<std::array<double, dim>, double>>, double>
+    settled_base(const GrainParameters &prm, std::mt19937_64 &random)
+    {
+      GrainSettings s = prm.settings;
+      const double  g = std::hypot(s.gravity[0], s.gravity[1]);
+      s.gravity       = {{0., -g, 0.}};
+      // rolling resistance while settling: spheres on the flat wall would
+      // otherwise roll on for ever (no dissipation without slip)
+      s.law.rolling_friction = std::max(s.law.rolling_friction, 0.2);
+      const double d         = prm.base_diameter;
+      double       area      = 1.;
+      for (unsigned int k = 0; k < dim; ++k)
+        if (k != 1)
+          area *= s.box_lengths[k];
+      const double       volume = grain_volume(dim, d);
+      const unsigned int count  = std::ceil(0.64 * area * (prm.base_thickness + 1.) * d / volume);
+      s.box_lengths[1]          = count * volume / (0.3 * area) + d;
+      GrainParameters settling  = prm;
+      settling.diameter         = d;
+      const auto          diameters = random_diameters(settling, count, d, random);
+      const auto          x         = random_placement<dim>(diameters,
+                                           s.box_lengths,
+                                           0.5 * d,
+                                           s.box_lengths[1] - 0.5 * d,
+                                           false,
+                                           false,
+                                           random,
+                                           "chute/base thickness",
+                                           prm.base_thickness);
+      GranularSystem<dim> system(s);
+      for (unsigned int k = 0; k < x.size(); ++k)
+        system.add_grain(x[k], 0.5 * diameters[k]);
+      system.initialize();
+      const double mass = prm.settings.grain_density * volume, unit = std::sqrt(d / g);
+      while (system.time() < 100. * unit)
+        {
+          for (unsigned int k = 0; k < 1000; ++k)
+            system.step();
+          if (const std::string where = system.instability(); !where.empty())
+            throw std::runtime_error("the settling of the base went unstable: " + where);
+          if (system.time() >= 5. * unit && system.kinetic_energy() < 1e-6 * count * mass * g * d)
+            break;
+        }
+      std::vector<std::pair<std::array<double, dim>, double>> base;
+      for (unsigned int i = 0; i < system.n_grains(); ++i)
+        if (system.position[dim * i + 1] < prm.base_thickness * d)
+          {
+            std::array<double, dim> c;
+            for (unsigned int k = 0; k < dim; ++k)
+              c[k] = system.position[dim * i + k];
+            base.emplace_back(c, system.radius[i]);
+          }
+      return {base, system.time()};
+    }
+
+    template <int dim>
+    double place_chute(const GrainParameters &prm, GranularSystem<dim> &system)
     {
       std::mt19937_64 random(prm.seed);
       const auto     &L    = prm.settings.box_lengths;
@@ -553,20 +643,32 @@ namespace micropolar::particles
       for (unsigned int d = 0; d < dim; ++d)
         if (d != 1)
           area *= L[d];
-      const unsigned int n_base = std::max(
-        1L, std::lround(prm.base_coverage * area / (dim == 2 ? base : M_PI * base * base / 4.)));
-      const std::vector<double> base_diameters(n_base, base);
-      const auto                b = random_placement<dim>(base_diameters,
-                                           L,
-                                           0.5 * base,
-                                           0.5 * base,
-                                           false,
-                                           true,
-                                           random,
-                                           "chute/base coverage",
-                                           prm.base_coverage);
-      for (const auto &x : b)
-        system.add_grain(x, 0.5 * base, {}, {}, true);
+      double settling_time = 0.;
+      if (prm.settled_base)
+        {
+          const auto [grains, time] = settled_base<dim>(prm, random);
+          for (const auto &[x, r] : grains)
+            system.add_grain(x, r, {}, {}, true);
+          settling_time = time;
+        }
+      else
+        {
+          const unsigned int n_base = std::max(
+            1L,
+            std::lround(prm.base_coverage * area / (dim == 2 ? base : M_PI * base * base / 4.)));
+          const std::vector<double> base_diameters(n_base, base);
+          const auto                b = random_placement<dim>(base_diameters,
+                                               L,
+                                               0.5 * base,
+                                               0.5 * base,
+                                               false,
+                                               true,
+                                               random,
+                                               "chute/base coverage",
+                                               prm.base_coverage);
+          for (const auto &x : b)
+            system.add_grain(x, 0.5 * base, {}, {}, true);
+        }
       const auto diameters = random_diameters(prm, prm.count, prm.diameter, random);
       if (prm.lattice)
         {
@@ -587,7 +689,7 @@ namespace micropolar::particles
               system.add_grain(x, 0.5 * diameters[k]);
             }
           system.initialize();
-          return;
+          return settling_time;
         }
       const double margin = 0.5 * diameters.front();
       const auto   x      = random_placement<dim>(diameters,
@@ -602,6 +704,7 @@ namespace micropolar::particles
       for (unsigned int k = 0; k < x.size(); ++k)
         system.add_grain(x[k], 0.5 * diameters[k]);
       system.initialize();
+      return settling_time;
     }
 
     /**
@@ -1232,7 +1335,14 @@ namespace micropolar::particles
       const GrainSettings &s = prm.settings;
       GranularSystem<dim>  system(s);
       if (prm.job == GrainParameters::Job::chute)
-        place_chute(prm, system);
+        {
+          const double settling = place_chute(prm, system);
+          if (prm.settled_base)
+            {
+              summary.set_measure("base_settling_time", settling);
+              summary.set_measure("base_grains", system.n_grains() - system.n_moving());
+            }
+        }
       else
         place_grains(prm, system);
       summary.set("n_grains", system.n_grains());

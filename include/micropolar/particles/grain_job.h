@@ -32,8 +32,10 @@ namespace micropolar::particles
     Job job = Job::shear;
     /// the chute: slope (degrees), rough base of frozen grains
     double angle = 24., base_diameter = 1., base_coverage = 0.6;
-    double base_top = 0.;    ///< the top of the base layer (its grains touch the wall at y = 0)
-    bool   lattice  = false; ///< a dense start on a lattice (chute) instead of random placement
+    double base_top       = 0.; ///< the top of the base layer (its grains touch the wall at y = 0)
+    bool   settled_base   = false; ///< the base cut from a settled packing (else one random layer)
+    double base_thickness = 2.;    ///< of the settled base's cut, in base diameters
+    bool   lattice = false; ///< a dense start on a lattice (chute) instead of random placement
     bool   initial_state_file = false; ///< write initial_state.data (LAMMPS data format)
     /// The spacing of the lattice start: 1.001 times the largest diameter.
     double        lattice_spacing() const { return 1.001 * diameter * (1. + 0.5 * polydispersity); }
