@@ -21,7 +21,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 # One library per layer: core knows nothing of the others, continuum and
-# particles know core only.
+# particles know core only, coupling knows the particles.
 add_library(micropolar_core
   source/core/input_error.cc
   source/core/summary.cc
@@ -81,6 +81,16 @@ target_link_libraries(micropolar_particles micropolar_core OpenMP::OpenMP_CXX)
 # the pair loops are the hot path of particle scenes
 target_compile_options(micropolar_particles PRIVATE $<$<CONFIG:Release>:-O3>)
 deal_ii_setup_target(micropolar_particles)
+
+# The homogenization interface: particle states to continuum fields; it
+# knows the particle module (and, for calibration, the continuum).
+add_library(micropolar_coupling
+  source/coupling/coarse_graining.cc
+  source/coupling/particle_snapshots.cc)
+target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(micropolar_coupling micropolar_particles micropolar_core)
+target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)
+deal_ii_setup_target(micropolar_coupling)
 
 add_executable(micropolar source/app/main.cc)
 target_link_libraries(micropolar micropolar_continuum micropolar_particles micropolar_core)

@@ -29,6 +29,10 @@ add_executable(test_grains test_grains.cc)
 target_link_libraries(test_grains micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
 deal_ii_setup_target(test_grains)
 
+add_executable(test_coupling test_coupling.cc)
+target_link_libraries(test_coupling micropolar_coupling micropolar_particles GTest::gtest GTest::gtest_main)
+deal_ii_setup_target(test_coupling)
+
 add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
@@ -41,7 +45,7 @@ set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # machine, and OpenMP's barriers then spin (a 4x slow-down measured). The
 # regression scenes of the particle module set one thread in their files.
 include(GoogleTest)
-foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow lubrication contacts core)
+foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow lubrication contacts coupling core)
   gtest_discover_tests(test_${_name}
     WORKING_DIRECTORY ${_work}
     TEST_PREFIX "${_name}."

@@ -1,0 +1,294 @@
+// The homogenization interface's coarse-graining (model.md 6) against
+// exact answers: the kernel and its line integral, the mass and momentum
+// of a random state integrated over the box, a lattice's density, a
+// sheared lattice across the Lees-Edwards boundary, and a packing of
+// grains at rest under gravity, whose coarse-grained normal stress is the
+// weight of the grains above.
+#include <micropolar/coupling/coarse_graining.h>
+#include <micropolar/coupling/particle_snapshots.h>
+#include <micropolar/particles/grains.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+using namespace micropolar;
+using namespace micropolar::coupling;
+using dealii::Point;
+using dealii::Tensor;
+
+namespace
+{
+  /// A uniform grid of n[0] x n[1] (x n[2]) points over the box, cell centred.
+  template <int dim>
+  std::vector<Point<dim>> grid(const std::array<double, dim>   &box,
+                               const std::array<unsigned, dim> &n)
+  {
+    std::vector<Point<dim>>   points;
+    std::array<unsigned, dim> k{};
+    while (true)
+      {
+        Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          p[d] = (k[d] + 0.5) * box[d] / n[d];
+        points.push_back(p);
+        unsigned int d = 0;
+        while (d < dim && ++k[d] == n[d])
+          k[d++] = 0;
+        if (d == dim)
+          break;
+      }
+    return points;
+  }
+
+  /// Random particles in a periodic box: positions, velocities, masses.
+  template <int dim>
+  ParticleSnapshot<dim> random_state(const unsigned int n, const std::array<double, dim> &box)
+  {
+    std::mt19937_64                  random(5);
+    std::uniform_real_distribution<> unit(0., 1.);
+    ParticleSnapshot<dim>            s;
+    s.box = box;
+    s.periodic.fill(true);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        Point<dim>     x;
+        Tensor<1, dim> v;
+        for (unsigned int d = 0; d < dim; ++d)
+          x[d] = box[d] * unit(random), v[d] = 2. * unit(random) - 1.;
+        s.position.push_back(x);
+        s.velocity.push_back(v);
+        s.mass.push_back(0.5 + unit(random));
+      }
+    return s;
+  }
+
+  /// The relative errors of the box integrals of density and momentum on an n-point grid per
+  /// length.
+  template <int dim>
+  std::array<double, 2>
+  integral_errors(const ParticleSnapshot<dim> &s, const double width, const unsigned n)
+  {
+    std::array<unsigned, dim> count;
+    double                    cell = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      count[d] = std::lround(n * s.box[d]), cell *= s.box[d] / count[d];
+    const auto     points = grid<dim>(s.box, count);
+    const auto     fields = CoarseGraining<dim>(width).evaluate(s, points);
+    double         mass = 0., exact_mass = 0.;
+    Tensor<1, dim> momentum, exact_momentum;
+    for (const auto &f : fields)
+      mass += f.density * cell, momentum += f.momentum * cell;
+    for (std::size_t i = 0; i < s.mass.size(); ++i)
+      exact_mass += s.mass[i], exact_momentum += s.mass[i] * s.velocity[i];
+    return {{std::abs(mass / exact_mass - 1.),
+             (momentum - exact_momentum).norm() / exact_momentum.norm()}};
+  }
+} // namespace
+
+// Lucy's kernel integrates to one (radial midpoint rule, 1e5 intervals:
+// error 1e-10); the line kernel of a segment equals the midpoint rule of
+// int_0^1 phi(|a - s r|) ds with 1e5 points to 1e-8 relative, for segments
+// inside, across and outside the support, and reduces to the kernel for a
+// zero-length segment.
+TEST(CoarseGraining, KernelAndLineKernel)
+{
+  for (const double w : {0.7, 2.})
+    {
+      const CoarseGraining<2> k2(w);
+      const CoarseGraining<3> k3(w);
+      const unsigned int      n  = 100000;
+      double                  i2 = 0., i3 = 0.;
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          const double r = (k + 0.5) * w / n;
+          i2 += k2.kernel(r) * 2. * M_PI * r * w / n;
+          i3 += k3.kernel(r) * 4. * M_PI * r * r * w / n;
+        }
+      EXPECT_NEAR(i2, 1., 1e-9);
+      EXPECT_NEAR(i3, 1., 1e-9);
+      std::mt19937_64                  random(3);
+      std::uniform_real_distribution<> unit(-1., 1.);
+      for (unsigned int trial = 0; trial < 50; ++trial)
+        {
+          Tensor<1, 3> a, r;
+          for (unsigned int d = 0; d < 3; ++d)
+            a[d] = 1.5 * w * unit(random), r[d] = 2. * w * unit(random);
+          double reference = 0.;
+          for (unsigned int k = 0; k < n; ++k)
+            reference += k3.kernel((a - (k + 0.5) / n * r).norm()) / n;
+          EXPECT_NEAR(k3.line_kernel(a, r), reference, 1e-8 * k3.kernel(0.) + 1e-8 * reference);
+        }
+      Tensor<1, 2> a;
+      a[0] = 0.3 * w;
+      EXPECT_DOUBLE_EQ(k2.line_kernel(a, Tensor<1, 2>()), k2.kernel(0.3 * w));
+    }
+}
+
+// The density and momentum of 300 random particles (2D) and 400 (3D)
+// integrate over the periodic box to the total mass and momentum: the
+// integral of each particle's kernel is one, so what is left is the grid's
+// quadrature error, which falls at the fourth order of the spacing (the
+// kernel's third derivative jumps at r = 0 and r = w). Bound at 8 points
+// per length (w = 1): 1e-4; at 16, a sixth of that. Measured below.
+TEST(CoarseGraining, MassAndMomentumIntegrateOverTheBox)
+{
+  const auto s2      = random_state<2>(300, {{10., 8.}});
+  const auto s3      = random_state<3>(400, {{6., 5., 4.}});
+  const auto coarse2 = integral_errors(s2, 1., 8), fine2 = integral_errors(s2, 1., 16);
+  const auto coarse3 = integral_errors(s3, 1., 8), fine3 = integral_errors(s3, 1., 16);
+  std::cout << "2D: mass " << coarse2[0] << " -> " << fine2[0] << ", momentum " << coarse2[1]
+            << " -> " << fine2[1] << "; 3D: mass " << coarse3[0] << " -> " << fine3[0]
+            << ", momentum " << coarse3[1] << " -> " << fine3[1] << std::endl;
+  for (const auto &[coarse, fine] : {std::pair{coarse2, fine2}, std::pair{coarse3, fine3}})
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        EXPECT_LT(coarse[k], 1e-4);
+        EXPECT_LT(fine[k], coarse[k] / 6.);
+      }
+}
+
+namespace
+{
+  /// A square (2D) lattice of spacing 1 and unit masses in an n x n
+  /// periodic box, moving with v_x = rate (y - n/2), sheared by
+  /// Lees-Edwards images at the given offset.
+  ParticleSnapshot<2> sheared_lattice(const unsigned int n, const double rate, const double offset)
+  {
+    ParticleSnapshot<2> s;
+    s.box = {{double(n), double(n)}};
+    s.periodic.fill(true);
+    s.shear_offset  = offset;
+    s.velocity_jump = rate * n;
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < n; ++j)
+        {
+          s.position.emplace_back(i + 0.5, j + 0.5);
+          Tensor<1, 2> v;
+          v[0] = rate * (j + 0.5 - 0.5 * n);
+          s.velocity.push_back(v);
+          s.mass.push_back(1.);
+        }
+    return s;
+  }
+} // namespace
+
+// A lattice gives its density: m / a^2 = 1 at every point, to the lattice
+// sum's error, which falls as the kernel covers more sites: bounds 2 % at
+// w = 2a and 0.3 % at w = 3a (measured 1.4 % and 0.21 %), on and between
+// sites. Sheared (v_x = rate (y - L/2)) with Lees-Edwards images at an
+// offset that is no multiple of the spacing, the coarse-grained velocity
+// is the linear profile at every point, across the sliding boundary too,
+// to the same relative error of rate L (measured 8.9e-4 and 9.9e-5 of
+// rate = 0.2, L = 12): without the images' velocity jump it would be off
+// by rate L / 2 near y = 0 and y = L.
+TEST(CoarseGraining, LatticeGivesItsDensityAndShearProfile)
+{
+  for (const double w : {2., 3.})
+    {
+      const auto s      = sheared_lattice(12, 0.2, 3.7);
+      const auto points = grid<2>(s.box, {{48, 48}});
+      const auto fields = CoarseGraining<2>(w).evaluate(s, points);
+      double     worst = 0., worst_velocity = 0.;
+      for (std::size_t p = 0; p < points.size(); ++p)
+        {
+          worst = std::max(worst, std::abs(fields[p].density - 1.));
+          worst_velocity =
+            std::max(worst_velocity, std::abs(fields[p].velocity[0] - 0.2 * (points[p][1] - 6.)));
+        }
+      std::cout << "w = " << w << ": density within " << worst << ", velocity within "
+                << worst_velocity << std::endl;
+      EXPECT_LT(worst, w == 2. ? 0.02 : 0.003);
+      EXPECT_LT(worst_velocity, 0.2 * 12 * (w == 2. ? 0.02 : 0.003));
+    }
+}
+
+// A packing at rest under gravity (model.md 6): 300 disks (diameters 0.9
+// to 1.1 d) settled on a flat wall in a periodic box 20 d wide, the law
+// of the grain scenes with a rolling friction that lets them stop.
+// Static equilibrium makes the x-averaged balance d sigma_yy / dy = rho g
+// exact for the coarse-grained fields (the line-integral contact stress),
+// so sigma_yy(y) = -g int_y^top rho dy' at every height more than w + 1.1
+// d above the wall (the wall's forces are external), for w = 0.5 d, 1 d
+// and 2 d. Bound 1e-3 of the weight at the base: the budget is the
+// packing's residual vibration (kinetic energy 2e-9 m g d per grain, but
+// the contact springs' accelerations omega v are a few 1e-2 g) and the
+// quadrature of the weight above (rows 0.02 d apart); measured 2.2e-4 to
+// 2.3e-4. The contact stress with the line integral's direction reversed
+// (a bug found so) was off by 0.16 to 0.27 of the weight, each contact
+// counted twice by 0.84 to 0.91. The bulk density (4 to 10 d
+// above the wall) does not depend on w over this plateau: within 2 %
+// (measured 0.798 to 0.800).
+TEST(CoarseGraining, PackingAtRestIsLithostatic)
+{
+  particles::GrainSettings settings;
+  settings.box_lengths          = {{20., 40., 1.}};
+  settings.periodic_y           = false;
+  settings.bottom_wall          = true;
+  settings.gravity              = {{0., -1., 0.}};
+  settings.grain_density        = 4. / M_PI;
+  settings.law.rolling_friction = 0.2;
+  particles::GranularSystem<2>     system(settings);
+  std::mt19937_64                  random(11);
+  std::uniform_real_distribution<> unit(0., 1.);
+  // on a loose lattice, 1.2 apart, with random diameters
+  for (unsigned int k = 0; k < 300; ++k)
+    system.add_grain({{(k % 16 + 0.5) * 1.25, 0.6 + (k / 16) * 1.2}},
+                     0.5 * (0.9 + 0.2 * unit(random)));
+  system.initialize();
+  double kinetic = 1.;
+  while (system.time() < 60. && (system.time() < 10. || kinetic > 1e-10))
+    {
+      for (unsigned int k = 0; k < 1000; ++k)
+        system.step();
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
+      kinetic = system.kinetic_energy() / 300.;
+    }
+  std::cout << "settled at t = " << system.time() << ", kinetic energy per grain " << kinetic
+            << std::endl;
+  const auto snapshot = snapshot_of(system);
+  double     weight = 0., top = 0.;
+  for (unsigned int i = 0; i < system.n_grains(); ++i)
+    weight += system.mass[i] / 20., top = std::max(top, system.position[2 * i + 1] + 0.55);
+  std::vector<double> bulk_densities;
+  for (const double w : {0.5, 1., 2.})
+    {
+      // a grid of nx x ny points, 16 per w across, rows 0.02 d apart from
+      // y = 0 to where the kernels of the top grains end
+      const unsigned int    nx = std::lround(16 * 20. / w), ny = std::lround((top + w) / 0.02) + 1;
+      std::vector<Point<2>> points;
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          points.emplace_back((i + 0.5) * 20. / nx, (j + 0.5) * 0.02);
+      const auto          fields = CoarseGraining<2>(w).evaluate(snapshot, points);
+      std::vector<double> density(ny, 0.), stress(ny, 0.);
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          {
+            density[j] += fields[j * nx + i].density / nx;
+            stress[j] += fields[j * nx + i].stress()[1][1] / nx;
+          }
+      // the weight above each row: the midpoint rule from the top down
+      std::vector<double> above(ny, 0.);
+      for (int j = ny - 2; j >= 0; --j)
+        above[j] = above[j + 1] + 0.5 * (density[j] + density[j + 1]) * 0.02;
+      double worst = 0.;
+      for (unsigned int j = 0; j < ny; ++j)
+        if ((j + 0.5) * 0.02 > w + 1.1)
+          worst = std::max(worst, std::abs(stress[j] + above[j]) / weight);
+      double       bulk = 0.;
+      unsigned int rows = 0;
+      for (unsigned int j = 0; j < ny; ++j)
+        if ((j + 0.5) * 0.02 > 4. && (j + 0.5) * 0.02 < 10.)
+          bulk += density[j], ++rows;
+      bulk /= rows;
+      std::cout << "w = " << w << ": sigma_yy + weight above within " << worst
+                << " of the base's weight; bulk density " << bulk << std::endl;
+      EXPECT_LT(worst, 1e-3) << "w = " << w;
+      bulk_densities.push_back(bulk);
+    }
+  for (const double rho : bulk_densities)
+    EXPECT_NEAR(rho / bulk_densities[1], 1., 0.02);
+}
