@@ -268,14 +268,21 @@ namespace micropolar::coupling
       {
         auto       &f = fields[p];
         const auto &x = points[p];
-        particles.for_each_near(x, [&](const unsigned int i) {
-          int          image;
-          const auto   d = minimum_image(s, x, s.position[i], image);
-          const double w = kernel(d.norm());
-          if (w == 0.)
-            return;
-          Tensor<1, dim> v = s.velocity[i];
-          v[0] += image * s.velocity_jump;
+        // g(i, phi, v_i) for the particles whose kernel reaches x, v_i with
+        // the Lees-Edwards jump of the image
+        auto each_particle = [&](auto &&g) {
+          particles.for_each_near(x, [&](const unsigned int i) {
+            int          image;
+            const auto   d = minimum_image(s, x, s.position[i], image);
+            const double w = kernel(d.norm());
+            if (w == 0.)
+              return;
+            Tensor<1, dim> v = s.velocity[i];
+            v[0] += image * s.velocity_jump;
+            g(i, w, v);
+          });
+        };
+        each_particle([&](const unsigned int i, const double w, const Tensor<1, dim> &v) {
           f.density += s.mass[i] * w;
           f.momentum += s.mass[i] * w * v;
           if (!s.angular_momentum.empty())
@@ -284,17 +291,10 @@ namespace micropolar::coupling
         if (f.density > 0.)
           f.velocity = f.momentum / f.density;
         double fluctuation = 0.;
-        particles.for_each_near(x, [&](const unsigned int i) {
-          int          image;
-          const auto   d = minimum_image(s, x, s.position[i], image);
-          const double w = kernel(d.norm());
-          if (w == 0.)
-            return;
-          Tensor<1, dim> v = s.velocity[i];
-          v[0] += image * s.velocity_jump;
-          v -= f.velocity;
-          f.kinetic_stress -= s.mass[i] * w * outer_product(v, v);
-          fluctuation += s.mass[i] * w * (v * v);
+        each_particle([&](const unsigned int i, const double w, const Tensor<1, dim> &v) {
+          const Tensor<1, dim> u = v - f.velocity;
+          f.kinetic_stress -= s.mass[i] * w * outer_product(u, u);
+          fluctuation += s.mass[i] * w * (u * u);
         });
         if (f.density > 0.)
           f.granular_temperature = fluctuation / (dim * f.density);
