@@ -292,3 +292,65 @@ TEST(CoarseGraining, PackingAtRestIsLithostatic)
   for (const double rho : bulk_densities)
     EXPECT_NEAR(rho / bulk_densities[1], 1., 0.02);
 }
+
+// The coarse-grained contact stress integrates over the box to the
+// system's contact virial -(1/V) sum f_ij (x) r_ij exactly (each contact's
+// psi integrates to one), its antisymmetric part included (the grain
+// system's stress() is the transpose, -(1/V) sum r (x) f): 144 disks of a periodic box in
+// Lees-Edwards shear (gamma_dot = 0.5, solid fraction 0.55, contacts across the sliding boundary
+// included), at w = 1 d on a grid of 16 points per d. Bound 1e-4 of the largest component: the grid
+// quadrature of each kernel, as for the mass (4th order); measured below.
+TEST(CoarseGraining, ShearedContactStressIntegratesToTheVirial)
+{
+  particles::GrainSettings settings;
+  settings.box_lengths   = {{12., 12., 1.}};
+  settings.shear_rate    = 0.5;
+  settings.grain_density = 4. / M_PI;
+  particles::GranularSystem<2>     system(settings);
+  std::mt19937_64                  random(2);
+  std::uniform_real_distribution<> unit(-1., 1.);
+  for (unsigned int k = 0; k < 144; ++k)
+    {
+      const double y = (k / 12 + 0.5) * 1.;
+      system.add_grain({{(k % 12 + 0.5) + 0.02 * unit(random), y}},
+                       0.5 * (0.93 + 0.03 * unit(random)),
+                       {{0.5 * (y - 6.) + 0.3 * unit(random), 0.3 * unit(random)}});
+    }
+  system.initialize();
+  unsigned int crossing = 0;
+  for (unsigned int step = 0;
+       step < 40000 && (step < 20000 || crossing == 0 || system.n_contacts() < 6);
+       ++step)
+    {
+      system.step();
+      crossing = 0;
+      system.for_each_contact(
+        [&](
+          unsigned int i, unsigned int j, const particles::Vector3 &, const particles::Vector3 &) {
+          if (std::abs(system.position[2 * i + 1] - system.position[2 * j + 1]) > 6.)
+            ++crossing;
+        });
+    }
+  ASSERT_TRUE(system.instability().empty());
+  EXPECT_GT(system.n_contacts(), 5u);
+  EXPECT_GT(crossing, 0u) << "no contact across the sliding boundary";
+  const auto   snapshot = snapshot_of(system);
+  const auto   points   = grid<2>(snapshot.box, {{224, 224}});
+  const auto   fields   = CoarseGraining<2>(1.).evaluate(snapshot, points);
+  Tensor<2, 2> integral;
+  for (const auto &f : fields)
+    integral += f.contact_stress / double(points.size()); // the box average
+  const auto total = system.stress(), kinetic = system.stress(true);
+  double     largest = 0., worst = 0.;
+  for (unsigned int a = 0; a < 2; ++a)
+    for (unsigned int b = 0; b < 2; ++b)
+      largest = std::max(largest, std::abs(total[a][b] - kinetic[a][b]));
+  for (unsigned int a = 0; a < 2; ++a)
+    for (unsigned int b = 0; b < 2; ++b)
+      // GranularSystem::stress is -(1/V) sum r (x) f, the transpose of f (x) r
+      worst = std::max(worst, std::abs(integral[b][a] - (total[a][b] - kinetic[a][b])) / largest);
+  std::cout << system.n_contacts() << " contacts, " << crossing
+            << " across the boundary; box average "
+            << "of the contact stress within " << worst << " of the virial" << std::endl;
+  EXPECT_LT(worst, 1e-4);
+}

@@ -259,7 +259,15 @@ namespace micropolar::coupling
       {
         const auto &c = s.contacts[k];
         middle[k]     = s.position[c.i] - 0.5 * c.branch;
-        half          = std::max(half, 0.5 * c.branch.norm());
+        // into the box across y with the Lees-Edwards shift, so that its
+        // cell is the one near which its kernel reaches
+        if (dim > 1 && s.periodic[1])
+          {
+            const double image = std::floor(middle[k][1] / s.box[1]);
+            middle[k][1] -= image * s.box[1];
+            middle[k][0] -= image * s.shear_offset;
+          }
+        half = std::max(half, 0.5 * c.branch.norm());
       }
     CellGrid<dim> contacts(s, support + half);
     contacts.bin(middle);
