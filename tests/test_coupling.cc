@@ -296,10 +296,14 @@ TEST(CoarseGraining, PackingAtRestIsLithostatic)
 // The coarse-grained contact stress integrates over the box to the
 // system's contact virial -(1/V) sum f_ij (x) r_ij exactly (each contact's
 // psi integrates to one), its antisymmetric part included (the grain
-// system's stress() is the transpose, -(1/V) sum r (x) f): 144 disks of a periodic box in
-// Lees-Edwards shear (gamma_dot = 0.5, solid fraction 0.55, contacts across the sliding boundary
-// included), at w = 1 d on a grid of 16 points per d. Bound 1e-4 of the largest component: the grid
-// quadrature of each kernel, as for the mass (4th order); measured below.
+// system's stress() is the transpose, -(1/V) sum r (x) f): 144 disks of a
+// periodic box in Lees-Edwards shear (gamma_dot = 0.5, solid fraction
+// 0.68, a contact across the sliding boundary included), at w = 1 d on a
+// grid of 16 points per d. Bound 1e-4 of the largest component: the grid
+// quadrature of each kernel, as for the mass (4th order); measured 5.8e-9
+// (6 contacts, one across the boundary). Binning that contact's middle
+// without the Lees-Edwards shift (a bug this test found) missed part of
+// its kernel: off by 0.22.
 TEST(CoarseGraining, ShearedContactStressIntegratesToTheVirial)
 {
   particles::GrainSettings settings;
