@@ -38,7 +38,13 @@ namespace micropolar::coupling
     double                              velocity_jump = 0.; ///< its x velocity jump
   };
 
-  /// The continuum fields at one point (Cauchy stresses, negative in compression).
+  /**
+   * The continuum fields at one point. Cauchy stresses, negative in
+   * compression, with the divergence over the second index: d sigma_ab /
+   * dx_b + rho b_a = 0 at rest (particles::GranularSystem::stress() is the
+   * transpose: their means agree, the instantaneous antisymmetric parts
+   * are opposite).
+   */
   template <int dim>
   struct CoarseGrainedFields
   {
