@@ -86,7 +86,8 @@ deal_ii_setup_target(micropolar_particles)
 # knows the particle module (and, for calibration, the continuum).
 add_library(micropolar_coupling
   source/coupling/coarse_graining.cc
-  source/coupling/particle_snapshots.cc)
+  source/coupling/particle_snapshots.cc
+  source/coupling/mesh_points.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_coupling micropolar_particles micropolar_core)
 target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)

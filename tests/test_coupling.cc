@@ -4,7 +4,12 @@
 // sheared lattice across the Lees-Edwards boundary, and a packing of
 // grains at rest under gravity, whose coarse-grained normal stress is the
 // weight of the grains above.
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+
 #include <micropolar/coupling/coarse_graining.h>
+#include <micropolar/coupling/mesh_points.h>
 #include <micropolar/coupling/particle_snapshots.h>
 #include <micropolar/particles/grains.h>
 
@@ -357,4 +362,31 @@ TEST(CoarseGraining, ShearedContactStressIntegratesToTheVirial)
             << " across the boundary; box average "
             << "of the contact stress within " << worst << " of the virial" << std::endl;
   EXPECT_LT(worst, 1e-4);
+}
+
+// A particle field on a continuum mesh: the density of 300 random
+// particles coarse-grained at the Gauss points of a deal.II mesh of the
+// periodic box (a refined rectangle, its cells distorted at random) and
+// integrated with the mesh's JxW is the total mass, to the quadrature's
+// error (bound 1e-4 at 40 x 32 cells of 4 x 4 points with w = 1; measured
+// 3.1e-8). The mesh is where a continuum solution lives, so the field can
+// be compared with it point by point.
+TEST(CoarseGraining, FieldOnTheQuadraturePointsOfAMesh)
+{
+  const auto               s = random_state<2>(300, {{10., 8.}});
+  dealii::Triangulation<2> mesh;
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+    mesh, {40, 32}, Point<2>(0., 0.), Point<2>(10., 8.));
+  dealii::GridTools::distort_random(0.2, mesh, true, 4);
+  const auto where  = mesh_points(mesh, dealii::QGauss<2>(4));
+  const auto fields = CoarseGraining<2>(1.).evaluate(s, where.points);
+  double     mass = 0., exact = 0., volume = 0.;
+  for (std::size_t q = 0; q < where.points.size(); ++q)
+    mass += fields[q].density * where.weights[q], volume += where.weights[q];
+  for (const double m : s.mass)
+    exact += m;
+  std::cout << where.points.size() << " points, mesh volume " << volume << ", mass error "
+            << mass / exact - 1. << std::endl;
+  EXPECT_NEAR(volume, 80., 1e-9);
+  EXPECT_NEAR(mass / exact, 1., 1e-4);
 }
