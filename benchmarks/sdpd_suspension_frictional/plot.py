@@ -34,7 +34,9 @@ axes[0].plot(grid, [boyer(p) for p in grid], "k:", label="Boyer et al. 2011")
 axes[0].plot(grid, [1 + 2.5 * p for p in grid], color="grey", lw=0.8, label="Einstein")
 styles = {"frictional": ("o-", "tab:red", "contacts, mu_p = 0.5"),
           "frictionless": ("s--", "tab:blue", "contacts, mu_p = 0"),
-          "lubrication_only": ("^:", "tab:green", "lubrication only")}
+          "lubrication_only": ("^:", "tab:green", "lubrication only"),
+          "stiffer": ("D", "black", "contacts, mu_p = 0.5, 4 k_n"),
+          "stiffest": ("*", "black", "contacts, mu_p = 0.5, 16 k_n")}
 for case, (fmt, colour, label) in styles.items():
     sel = sorted((r for r in rows if r["case"] == case), key=lambda r: float(r["solid_fraction"]))
     if not sel:

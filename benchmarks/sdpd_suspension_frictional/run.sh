@@ -3,18 +3,19 @@
 # suspension of prm/sdpd_suspension_frictional.prm against the solid
 # fraction: spheres of radius 3 spacings at nominal fractions 0.1 to 0.5
 # with frictional contacts (mu_p = 0.5), with frictionless contacts
-# (mu_p = 0) at 0.3 to 0.5, and without contacts (lubrication only, the
-# model before contacts) at 0.3 and 0.4. Each run is the scene's (strain
+# (mu_p = 0) at 0.3 to 0.5, without contacts (lubrication only, the
+# model before contacts) at 0.3 and 0.4, and at 0.4 with 4 and 16 times
+# the contact stiffness. Each run is the scene's (strain
 # 15, sampled from strain 3, errors from 8 block means); one placement
 # per fraction (seed 1). Writes rheology.csv beside this script and
-# rheology.png (plot.py), also copied to doc/figures. About 35 minutes on
+# rheology.png (plot.py), also copied to doc/figures. About 65 minutes on
 # 2 cores.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
-rm -rf "$out"
+[ -z "${ONLY_CSV:-}" ] && rm -rf "$out"
 mkdir -p "$out"
-run() { # label fraction friction contacts
+run() { # label fraction friction contacts [extra prm lines]
   local name="$1_phi$2"
   cat > "$out/$name.prm" <<PRM
 include $top/prm/sdpd_suspension_frictional.prm
@@ -29,12 +30,22 @@ subsection output
   set directory = $out/$name
   set progress = false
 end
+${5:-}
 PRM
   "$exe" "$out/$name.prm" > "$out/$name.log" || echo "$name failed (see $out/$name.log)"
 }
-for phi in 0.1 0.2 0.3 0.4 0.5; do run frictional $phi 0.5 true; done
-for phi in 0.3 0.4 0.5; do run frictionless $phi 0 true; done
-for phi in 0.3 0.4; do run lubrication_only $phi 0.5 false; done
+# ONLY_CSV=1 rebuilds the CSV and the figure from the results in place
+if [ -z "${ONLY_CSV:-}" ]; then
+  for phi in 0.1 0.2 0.3 0.4 0.5; do run frictional $phi 0.5 true; done
+  for phi in 0.3 0.4 0.5; do run frictionless $phi 0 true; done
+  for phi in 0.3 0.4; do run lubrication_only $phi 0.5 false; done
+  # 4 and 16 times the stiffness at 0.4 (the step divided and the damping
+  # multiplied by the square root of the factor: the same restitution, 12
+  # steps per contact): the rheology must not depend on k_n once it is
+  # stiff enough
+  run stiffer 0.4 0.5 true $'subsection contact\n  set normal stiffness = 4e4\n  set normal damping = 20\nend\nsubsection time stepping\n  set time step = 0.01\n  set steps = 15000\nend\nsubsection sampling\n  set start = 3000\n  set interval = 10\nend'
+  run stiffest 0.4 0.5 true $'subsection contact\n  set normal stiffness = 1.6e5\n  set normal damping = 40\nend\nsubsection time stepping\n  set time step = 0.005\n  set steps = 30000\nend\nsubsection sampling\n  set start = 6000\n  set interval = 20\nend'
+fi
 "$python" - "$out" "$here" <<'PY'
 import csv, glob, json, os, sys
 results, here = sys.argv[1], sys.argv[2]
