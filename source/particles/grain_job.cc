@@ -236,12 +236,8 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("contact");
-    {
-      ContactParameters contact;
-      contact.parse(prm, dimension, false);
-      s.law                     = contact.law;
-      minimum_steps_per_contact = contact.minimum_steps_per_contact;
-    }
+    contact.parse(prm, dimension, false);
+    s.law = contact.law;
     prm.leave_subsection();
 
     prm.enter_subsection("shear");
@@ -309,14 +305,9 @@ namespace micropolar::particles
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
-    {
-      ContactParameters contact;
-      contact.law                       = s.law;
-      contact.minimum_steps_per_contact = minimum_steps_per_contact;
-      const double smallest             = diameter * (1. - 0.5 * polydispersity);
-      contact.check_time_step(
-        s.time_step, 0.5 * grain_mass(*this, smallest), "two of the smallest grains");
-    }
+    contact.check_time_step(s.time_step,
+                            0.5 * grain_mass(*this, diameter * (1. - 0.5 * polydispersity)),
+                            "two of the smallest grains");
     prm.leave_subsection();
 
     // the cubic box of the initial placement

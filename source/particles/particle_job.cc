@@ -382,13 +382,9 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("contact");
-    {
-      ContactParameters contact;
-      contact.parse(prm, dimension, true);
-      s.body_contacts           = contact.enabled;
-      s.contact_law             = contact.law;
-      minimum_steps_per_contact = contact.minimum_steps_per_contact;
-    }
+    contact.parse(prm, dimension, true);
+    s.body_contacts = contact.enabled;
+    s.contact_law   = contact.law;
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -403,9 +399,6 @@ namespace micropolar::particles
           smallest = std::min(smallest, b[3]);
         const double volume =
           dimension == 2 ? M_PI * smallest * smallest : 4. / 3. * M_PI * std::pow(smallest, 3);
-        ContactParameters contact;
-        contact.law                       = s.contact_law;
-        contact.minimum_steps_per_contact = minimum_steps_per_contact;
         contact.check_time_step(s.time_step,
                                 0.5 * s.equation_of_state.reference_density * volume,
                                 "two of the smallest rigid bodies");

@@ -5,6 +5,7 @@
 
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
+#include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/grains.h>
 
 #include <string>
@@ -42,22 +43,22 @@ namespace micropolar::particles
     unsigned int  dimension = 2;
     std::string   scene_name;
     GrainSettings settings;
-    unsigned int  count                     = 400;
-    double        diameter                  = 1.;  ///< mean diameter d
-    double        polydispersity            = 0.2; ///< diameters uniform in d (1 +- p/2)
-    double        initial_solid_fraction    = 0.3;
-    std::uint64_t seed                      = 1;
-    double        inertial_number           = 0.; ///< I = gamma_dot d / sqrt(p / rho_s), 0: not set
-    double        minimum_steps_per_contact = 50.;
-    unsigned int  steps                     = 10000;
-    unsigned int  sample_start              = 5000;
-    unsigned int  sample_interval           = 10;
-    unsigned int  blocks                    = 10; ///< block averages for the standard errors
-    std::string   output_directory;
-    bool          replace_existing_output = true;
-    bool          progress                = true;
-    unsigned int  snapshot_interval       = 0;
-    std::string   parameter_file;
+    unsigned int  count                  = 400;
+    double        diameter               = 1.;  ///< mean diameter d
+    double        polydispersity         = 0.2; ///< diameters uniform in d (1 +- p/2)
+    double        initial_solid_fraction = 0.3;
+    std::uint64_t seed                   = 1;
+    double        inertial_number        = 0.; ///< I = gamma_dot d / sqrt(p / rho_s), 0: not set
+    ContactParameters  contact; ///< the contact subsection (its law is also settings.law)
+    unsigned int       steps           = 10000;
+    unsigned int       sample_start    = 5000;
+    unsigned int       sample_interval = 10;
+    unsigned int       blocks          = 10; ///< block averages for the standard errors
+    std::string        output_directory;
+    bool               replace_existing_output = true;
+    bool               progress                = true;
+    unsigned int       snapshot_interval       = 0;
+    std::string        parameter_file;
     CheckpointSettings checkpoint;
 
     static void declare(dealii::ParameterHandler &prm);

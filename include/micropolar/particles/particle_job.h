@@ -5,6 +5,7 @@
 
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
+#include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/sdpd.h>
 
 #include <string>
@@ -38,9 +39,9 @@ namespace micropolar::particles
     unsigned long       max_output_files        = 100000;   ///< refused above (parse time)
     std::string         parameter_file;
     CheckpointSettings  checkpoint;
-    double              body_fraction             = 0.; ///< > 0: bodies placed at random
-    double              body_radius               = 3.;
-    double              minimum_steps_per_contact = 50.;
+    double              body_fraction = 0.; ///< > 0: bodies placed at random
+    double              body_radius   = 3.;
+    ContactParameters   contact; ///< the contact subsection (its law is also settings.contact_law)
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
