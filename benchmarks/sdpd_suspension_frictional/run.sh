@@ -8,8 +8,8 @@
 # the contact stiffness. Each run is the scene's (strain
 # 15, sampled from strain 3, errors from 8 block means); one placement
 # per fraction (seed 1). Writes rheology.csv beside this script and
-# rheology.png (plot.py), also copied to doc/figures. About 65 minutes on
-# 2 cores.
+# rheology.png (plot.py), also copied to doc/figures. Its runs took 96
+# minutes here on 2 cores, beside other work (wall_time_s in the CSV).
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
