@@ -43,6 +43,7 @@ add_library(micropolar_continuum
   source/continuum/laws/newtonian_law.cc
   source/continuum/laws/frictional_law.cc
   source/continuum/laws/collisional_law.cc
+  source/continuum/laws/inertial_law.cc
   source/continuum/fast_flow_solutions.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc

@@ -6,7 +6,7 @@ target_link_libraries(micropolar_test_support micropolar_continuum micropolar_co
 target_compile_definitions(micropolar_test_support PUBLIC MICROPOLAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(micropolar_test_support)
 
-foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow mpi_consistency)
+foreach(_name kinematics laws parameters verification frictional inertial fluctuation_energy fast_flow mpi_consistency)
   add_executable(test_${_name} test_${_name}.cc)
   target_link_libraries(test_${_name} micropolar_test_support micropolar_continuum micropolar_core GTest::gtest)
   deal_ii_setup_target(test_${_name})
@@ -45,7 +45,7 @@ set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # machine, and OpenMP's barriers then spin (a 4x slow-down measured). The
 # regression scenes of the particle module set one thread in their files.
 include(GoogleTest)
-foreach(_name kinematics laws parameters verification frictional fluctuation_energy fast_flow lubrication contacts coupling core)
+foreach(_name kinematics laws parameters verification frictional inertial fluctuation_energy fast_flow lubrication contacts coupling core)
   gtest_discover_tests(test_${_name}
     WORKING_DIRECTORY ${_work}
     TEST_PREFIX "${_name}."

@@ -47,6 +47,15 @@ scene unknown_law $'subsection material\n  set law = bingham\nend'
 expect_failure unknown_law 2 "allowed: newtonian"
 scene collisional_without_density $'subsection material\n  set law = collisional\nend'
 expect_failure collisional_without_density 2 "momentum balance of the fast regime"
+# the mu(I) law (material/law = inertial) and the pressure level of a Couette cell
+scene_of inertial_couette.prm inertial_friction_order $'subsection material\n  subsection inertial\n    set limiting friction = 0.3\n  end\nend'
+expect_failure inertial_friction_order 2 "material/inertial/limiting friction"
+scene_of inertial_couette.prm inertial_dilatancy_order $'subsection material\n  subsection inertial\n    set solid fraction at unit inertial number = 0.7\n  end\nend'
+expect_failure inertial_dilatancy_order 2 "material/inertial/solid fraction at unit inertial number"
+scene_of inertial_couette.prm inertial_unknown_dilatancy $'subsection material\n  subsection inertial\n    set dilatancy = exponential\n  end\nend'
+expect_failure inertial_unknown_dilatancy 2 "allowed: none, linear"
+scene_of chute_inertial.prm pressure_level_with_surface $'subsection boundary conditions\n  set pressure level = 2\nend'
+expect_failure pressure_level_with_surface 2 "boundary conditions/pressure level"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

@@ -1,6 +1,7 @@
 #include <micropolar/continuum/constitutive_law.h>
 #include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/laws/frictional_law.h>
+#include <micropolar/continuum/laws/inertial_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/core/input_error.h>
 
@@ -19,6 +20,7 @@ namespace micropolar
     // one line per law: the registration of a new law goes here
     static const std::vector<LawDescription> laws = {newtonian_law_description(),
                                                      frictional_law_description(),
+                                                     inertial_law_description(),
                                                      collisional_law_description(),
                                                      collisional_fluctuation_law_description()};
     return laws;

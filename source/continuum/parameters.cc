@@ -588,6 +588,13 @@ namespace micropolar
                         Patterns::Anything(),
                         "With an imposed velocity component: its value, 1 expression in x, "
                         "y, z, t.");
+      prm.declare_entry("pressure level",
+                        "0",
+                        Patterns::Anything(),
+                        "The pressure at the point where it is pinned (the smallest support "
+                        "point) when no boundary is traction-free; for example the confining "
+                        "pressure of a Couette cell, whose pressure is uniform. Must be 0 "
+                        "when a traction-free boundary fixes the level.");
       prm.declare_entry("imposed spin",
                         "",
                         Patterns::Anything(),
@@ -654,6 +661,7 @@ namespace micropolar
            : std::vector<std::pair<std::string, int>>{{"none", -1}, {"x", 0}, {"y", 1}});
       imposed_velocity = trim(prm.get("imposed velocity"));
       imposed_spin     = trim(prm.get("imposed spin"));
+      pressure_level   = get_number(prm, "boundary conditions/", "pressure level");
       require((imposed_velocity_component >= 0) == !imposed_velocity.empty(),
               "boundary conditions/imposed velocity",
               imposed_velocity,
@@ -1608,6 +1616,11 @@ namespace micropolar
           if (it == velocity_conditions.end() || it->second == VelocityCondition::traction_free)
             pin_pressure = false;
         }
+    require(pin_pressure || pressure_level == 0.,
+            "boundary conditions/pressure level",
+            to_text(pressure_level),
+            "0: a traction-free boundary (or the equation of state of scene/equations = fast) "
+            "fixes the pressure level of this scene");
   }
 
 } // namespace micropolar

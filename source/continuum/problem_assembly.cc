@@ -61,6 +61,14 @@ namespace micropolar
       Tensor<1, dim>      momentum; ///< rho (dv/dt + (grad v) v - b)
       Tensor<1, 3>        angular;  ///< 2/5 a^2 rho (dw/dt + (grad w) v) - rho l
       bool                chi_varies = false;
+      /// the bulk density at the point (the law's, if it is dilatant) and
+      /// the spin inertia 2/5 a^2 rho
+      double rho = 0., spin_inertia = 0.;
+      /// a dilatant law in a Newton step: the loads above over rho enter
+      /// the tangent with the derivatives of rho
+      bool           density_varies = false;
+      Tensor<1, dim> momentum_per_density;
+      Tensor<1, 3>   angular_per_density;
     };
 
     /// The per-shape-function data at one quadrature point.
@@ -110,22 +118,32 @@ namespace micropolar
       law_state.density           = k.rho;
       law_state.grain_radius      = k.a;
       s.law                       = law.evaluate(law_state);
+      const bool dilatant         = law.is_dilatant();
+      s.rho                       = dilatant ? s.law.density : k.rho;
+      s.spin_inertia              = 0.4 * k.a * k.a * s.rho;
 
-      s.momentum = -k.rho * b;
-      s.angular  = -k.rho * l;
+      // the loads per unit density: inertia minus the body force (and couple)
+      Tensor<1, dim> momentum = -b;
+      Tensor<1, 3>   angular  = -l;
       if (k.transient)
         {
-          s.momentum +=
-            k.rho * k.inv_dt * (bdf[0] * f.v[q] + bdf[1] * f.v_old[q] + bdf[2] * f.v_older[q]);
-          s.angular += k.spin_inertia * k.inv_dt *
-                       (bdf[0] * f.w[q] + bdf[1] * f.w_old[q] + bdf[2] * f.w_older[q]);
+          momentum += k.inv_dt * (bdf[0] * f.v[q] + bdf[1] * f.v_old[q] + bdf[2] * f.v_older[q]);
+          angular += 0.4 * k.a * k.a * k.inv_dt *
+                     (bdf[0] * f.w[q] + bdf[1] * f.w_old[q] + bdf[2] * f.w_older[q]);
         }
       if (k.convective)
         {
-          s.momentum += k.rho * (f.grad_v[q] * f.v[q]);
-          s.angular += k.spin_inertia * (f.grad_w[q] * embed(f.v[q]));
+          momentum += f.grad_v[q] * f.v[q];
+          angular += 0.4 * k.a * k.a * (f.grad_w[q] * embed(f.v[q]));
         }
-      s.features = dissipation_features(k.a, state, k.coupling);
+      s.momentum = s.rho * momentum;
+      s.angular  = s.rho * angular;
+      s.density_varies =
+        newton && dilatant &&
+        (s.law.d_density_d_omega_hat_squared != 0. || s.law.d_density_d_pressure != 0.);
+      s.momentum_per_density = momentum;
+      s.angular_per_density  = angular;
+      s.features             = dissipation_features(k.a, state, k.coupling);
       s.chi_varies =
         newton && (s.law.d_chi_d_omega_hat_squared != 0. || s.law.d_chi_d_pressure != 0.);
       return s;
@@ -234,8 +252,8 @@ namespace micropolar
                      FullMatrix<double>              &cell_mass)
     {
       const unsigned int n                = role.size();
-      const double       mass_factor      = k.transient ? k.rho * k.inv_dt * bdf[0] : 0.;
-      const double       spin_mass_factor = k.transient ? k.spin_inertia * k.inv_dt * bdf[0] : 0.;
+      const double       mass_factor      = k.transient ? s.rho * k.inv_dt * bdf[0] : 0.;
+      const double       spin_mass_factor = k.transient ? s.spin_inertia * k.inv_dt * bdf[0] : 0.;
       for (unsigned int i = 0; i < n; ++i)
         {
           if (role[i] == Role::pressure)
@@ -252,6 +270,12 @@ namespace micropolar
             }
           const bool   i_velocity = role[i] == Role::velocity;
           const double Ni         = d.value[i];
+          // a dilatant law: the load of row i per unit density, times the
+          // derivative of rho in the direction of shape function j
+          const double load_per_density =
+            s.density_varies
+              ? (i_velocity ? s.momentum_per_density[row[i]] : s.angular_per_density[row[i]]) * Ni
+              : 0.;
           for (unsigned int j = 0; j < n; ++j)
             {
               if (role[j] == Role::pressure)
@@ -259,6 +283,8 @@ namespace micropolar
                   double value = -d.pressure_value[j] * d.divergence[i];
                   if (s.chi_varies)
                     value += s.law.d_chi_d_pressure * d.pressure_value[j] * d.form_with_state[i];
+                  if (s.density_varies)
+                    value += load_per_density * s.law.d_density_d_pressure * d.pressure_value[j];
                   cell_matrix(i, j) += value * JxW;
                   continue;
                 }
@@ -286,24 +312,27 @@ namespace micropolar
               if (s.chi_varies)
                 value += 2. * s.law.d_chi_d_omega_hat_squared * d.form_with_state[j] *
                          d.form_with_state[i];
+              if (s.density_varies)
+                value += load_per_density * 2. * s.law.d_density_d_omega_hat_squared *
+                         d.form_with_state[j];
               const bool same = role[i] == role[j] && row[i] == row[j];
               if (i_velocity)
                 {
                   if (same)
                     value +=
-                      (mass_factor * d.value[j] + (k.convective ? k.rho * d.advective[j] : 0.)) *
+                      (mass_factor * d.value[j] + (k.convective ? s.rho * d.advective[j] : 0.)) *
                       Ni;
                   if (k.convective && k.newton && j_velocity)
-                    value += k.rho * grad_v[row[i]][row[j]] * d.value[j] * Ni;
+                    value += s.rho * grad_v[row[i]][row[j]] * d.value[j] * Ni;
                 }
               else
                 {
                   if (same)
                     value += (spin_mass_factor * d.value[j] +
-                              (k.convective ? k.spin_inertia * d.advective[j] : 0.)) *
+                              (k.convective ? s.spin_inertia * d.advective[j] : 0.)) *
                              Ni;
                   if (k.convective && k.newton && j_velocity)
-                    value += k.spin_inertia * grad_w[row[i]][row[j]] * d.value[j] * Ni;
+                    value += s.spin_inertia * grad_w[row[i]][row[j]] * d.value[j] * Ni;
                 }
               cell_matrix(i, j) += value * JxW;
             }

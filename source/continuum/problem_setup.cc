@@ -235,7 +235,11 @@ namespace micropolar
             }
         if (pinned_pressure_dof != numbers::invalid_dof_index &&
             locally_relevant_dofs.is_element(pinned_pressure_dof))
-          c.add_line(pinned_pressure_dof);
+          {
+            c.add_line(pinned_pressure_dof);
+            if (!homogeneous)
+              c.set_inhomogeneity(pinned_pressure_dof, prm.pressure_level); // slow flow: p itself
+          }
         impose_in_domain(c, homogeneous, time);
         c.close();
       }

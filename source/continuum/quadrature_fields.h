@@ -179,8 +179,9 @@ namespace micropolar
     /// pressure in the fast regime.
     inline double density_at(const Parameters &prm, const LawState &state)
     {
-      return prm.equations == Equations::fast_flow ? prm.law->density_at_pressure(state).density
-                                                   : prm.density;
+      if (prm.equations == Equations::fast_flow)
+        return prm.law->density_at_pressure(state).density;
+      return prm.law->is_dilatant() ? prm.law->evaluate(state).density : prm.density;
     }
 
     /**

@@ -50,6 +50,13 @@ namespace micropolar
     double d_pressure_d_omega_hat_squared  = 0.;
     double d_pressure_d_density            = 0.;
     double d_pressure_d_fluctuation_energy = 0.;
+
+    /// The bulk density of a dilatant law (is_dilatant()), rho(omega_hat^2,
+    /// p), with its derivatives; the others leave these zero and the
+    /// material density holds.
+    double density                       = 0.;
+    double d_density_d_omega_hat_squared = 0.;
+    double d_density_d_pressure          = 0.;
   };
 
   /**
@@ -84,6 +91,11 @@ namespace micropolar
     /// The density at state.pressure (laws with pressure_is_constitutive()
     /// only); the others throw.
     virtual DensityResponse density_at_pressure(const LawState &state) const;
+
+    /// True for a law whose bulk density depends on the rate and the
+    /// pressure (LawResponse::density); the incompressible assembly then
+    /// uses it in the body force and inertia.
+    virtual bool is_dilatant() const { return false; }
 
     /// True for a law whose pressure needs the fluctuation energy field.
     virtual bool has_fluctuation_energy() const { return false; }

@@ -164,7 +164,8 @@ namespace micropolar
     int         imposed_velocity_component = -1;
     std::string imposed_velocity;
     std::string imposed_spin;
-    bool        pin_pressure = false; // derived: no boundary lets the pressure level float
+    bool        pin_pressure   = false; // derived: no boundary lets the pressure level float
+    double      pressure_level = 0.;    ///< the value of the pinned pressure unknown
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

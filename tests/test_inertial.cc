@@ -1,0 +1,254 @@
+// The mu(I) law of dry grains in Kanatani's structure (material/law =
+// inertial, model.md 3b): its stress ratio in simple shear against
+// mu_s + (mu_2 - mu_s)/(1 + I_0/I) through the solver's own kinematics, its
+// derivatives (the Newton tangent) against finite differences, a Couette
+// cell solved by the continuum at three inertial numbers, and the steady
+// chute against the exact Bagnold profile of uniform I, with the error set
+// by the couple-stress length a/h (second order in the velocity).
+#include <deal.II/base/tensor.h>
+
+#include <micropolar/continuum/kinematics.h>
+#include <micropolar/continuum/laws/inertial_law.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+#include <cmath>
+
+using namespace micropolar;
+using micropolar::testing::column;
+using micropolar::testing::last_profile;
+using micropolar::testing::read_profile;
+using micropolar::testing::run_scene;
+using micropolar::testing::str;
+
+namespace
+{
+  InertialLaw::Constants glass_beads(const double delta)
+  {
+    InertialLaw::Constants k;
+    k.static_friction                        = 0.38;
+    k.limiting_friction                      = 0.64;
+    k.reference_inertial_number              = 0.28;
+    k.grain_density                          = 2.5;
+    k.dilatancy                              = true;
+    k.solid_fraction_at_rest                 = 0.6;
+    k.solid_fraction_at_unit_inertial_number = 0.3;
+    k.delta                                  = delta;
+    return k;
+  }
+
+  /// The law's state in simple shear du/dy = rate with the spin at half the
+  /// vorticity (R = 0), through the kinematics the assembly uses.
+  LawState simple_shear(const double rate, const double pressure, const double a)
+  {
+    Tensor<2, 3> grad_v;
+    grad_v[0][1] = rate;
+    Tensor<1, 3> spin;
+    spin[2]              = -0.5 * rate;
+    const RateMeasures m = rate_measures(grad_v, spin, Tensor<2, 3>());
+    LawState           state;
+    state.omega_hat_squared = omega_hat_squared(a, m);
+    state.pressure          = pressure;
+    state.grain_radius      = a;
+    return state;
+  }
+
+  // the steady chute of prm/chute_inertial.prm: uniform I at tan theta
+  constexpr double theta = 24. * M_PI / 180.;
+  double           chute_inertial_number()
+  {
+    const double t = std::tan(theta);
+    return 0.28 * (t - 0.38) / (0.64 - t);
+  }
+
+  std::string chute_constants(const double d)
+  {
+    return "g=1, theta_deg=24, pi=3.141592653589793, d=" + str(d) +
+           ", mus=0.38, mu2=0.64, I0=0.28, phimax=0.6, phimin=0.3, rhos=1";
+  }
+} // namespace
+
+// The shear stress of the law, chi (3/10 E_xy - 1/2 r_z) with r = 0, over p
+// is mu_eff(I) at I = 2a gamma_dot / sqrt(p / rho_s): this checks the two
+// factors of model.md 3b (m = sqrt(10)/3 mu_eff, gamma_dot = sqrt(20/3)
+// omega_hat) against the kinematics. Error budget: delta = 1e-9 shifts
+// omega_hat by delta^2 / (2 omega_hat^2) < 1e-12 relative here.
+TEST(InertialLaw, StressRatioOfSimpleShearIsMuOfI)
+{
+  const InertialLaw law(glass_beads(1e-9));
+  const double      a = 0.05, p = 2., rho_s = 2.5;
+  for (const double I : {1e-3, 1e-2, 0.1, 0.5, 1., 10.})
+    {
+      const double   rate  = I * std::sqrt(p / rho_s) / (2. * a);
+      const LawState state = simple_shear(rate, p, a);
+      EXPECT_NEAR(law.inertial_number(state), I, 1e-9 * I);
+      const double shear_stress = law.evaluate(state).chi * 0.3 * 0.5 * rate;
+      EXPECT_NEAR(shear_stress / p, law.stress_ratio(I), 1e-9) << "I = " << I;
+      EXPECT_NEAR(law.evaluate(state).density, rho_s * law.solid_fraction(I), 1e-9) << I;
+    }
+  EXPECT_NEAR(law.stress_ratio(0.), 0.38, 1e-15);
+  EXPECT_NEAR(law.stress_ratio(0.28), 0.5 * (0.38 + 0.64), 1e-15);
+  EXPECT_NEAR(law.stress_ratio(1e12), 0.64, 1e-10);
+  EXPECT_EQ(*law.repose_angle_tangent(), 0.38);
+  // no tension: chi and its derivatives vanish at p <= 0, the density is rho_s phi_min
+  const LawResponse tension = law.evaluate(simple_shear(1., -1., a));
+  EXPECT_EQ(tension.chi, 0.);
+  EXPECT_EQ(tension.d_chi_d_pressure, 0.);
+  EXPECT_NEAR(tension.density, rho_s * 0.3, 1e-15);
+}
+
+// The derivatives the Newton tangent uses, against central differences,
+// at rates and pressures spanning slow (I = 1e-3), dense and collisional
+// (I > 1: phi = phi_min, no density derivative) states. Budget: central
+// differences with relative step 1e-4 are exact to about 1e-8 relative
+// (truncation) and 1e-7 (round-off of rho ~ 1 over a step of 1e-11).
+TEST(InertialLaw, DerivativesMatchFiniteDifferences)
+{
+  const InertialLaw law(glass_beads(1e-3));
+  const double      a = 0.05;
+  for (const double rate : {1e-3, 0.05, 1., 20.})
+    for (const double p : {0.01, 1., 50.})
+      {
+        const LawState    state = simple_shear(rate, p, a);
+        const LawResponse r     = law.evaluate(state);
+        const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
+        LawState          up = state, down = state;
+        up.omega_hat_squared += hs;
+        down.omega_hat_squared -= hs;
+        const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
+        up = down = state;
+        up.pressure += hp;
+        down.pressure -= hp;
+        const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
+        const auto        near = [](const double fd, const double exact, const char *what) {
+          EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12) << what;
+        };
+        SCOPED_TRACE("rate " + str(rate) + ", p " + str(p));
+        near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
+        near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
+        if (law.inertial_number(state) < 0.99 || law.inertial_number(state) > 1.01)
+          {
+            near((rs_up.density - rs_down.density) / (2. * hs),
+                 r.d_density_d_omega_hat_squared,
+                 "drho/ds");
+            near((rp_up.density - rp_down.density) / (2. * hp), r.d_density_d_pressure, "drho/dp");
+          }
+      }
+}
+
+// prm/inertial_couette.prm solved by the continuum (Newton from a curved
+// profile without spin) at lid speeds giving I = 0.01, 0.1 and 0.5: the
+// volume means of shear stress and pressure give mu_eff(I), the mass gives
+// rho_s phi(I). Budget: delta = 1e-4 against omega_hat^2 = 0.15 U^2 shifts
+// the stress ratio by at most delta^2 / (0.3 U^2) = 3.3e-6 relative at
+// U = 0.1; the uniform state is exact in the discrete spaces.
+TEST(InertialCouette, StressRatioAndSolidFractionAtThreeInertialNumbers)
+{
+  const InertialLaw law(glass_beads(1e-4));
+  for (const double U : {0.1, 1., 5.})
+    {
+      const double  I    = 2. * 0.05 * U; // p0 = rho_s = 1
+      int           code = -1;
+      const Summary s    = run_scene("prm/inertial_couette.prm",
+                                  "inertial_couette_" + str(U),
+                                  {{"loads/function constants", "U=" + str(U) + ", p0=1"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      const double ratio = s.measure("mean_shear_stress") / s.measure("mean_pressure");
+      EXPECT_NEAR(s.measure("mean_pressure"), 1., 1e-12);
+      EXPECT_NEAR(s.measure("mean_shear_rate"), U, 1e-10 * U);
+      EXPECT_NEAR(ratio, law.stress_ratio(I), 1e-5 * law.stress_ratio(I)) << "I = " << I;
+      // the cell's area is 0.125
+      EXPECT_NEAR(s.measure("mass") / 0.125, 1. * law.solid_fraction(I), 1e-6) << "I = " << I;
+      EXPECT_LE(s.measure("nonlinear_iterations"), 12.);
+    }
+}
+
+// The Newton tangent of the whole weak form with the dilatant density
+// (body force and inertia depend on I through rho_s phi(I)): the assembled
+// Jacobian against a central difference of the residual, on the Couette
+// cell and in the first steps of the chute from rest.
+TEST(InertialLaw, AssembledTangentIsExact)
+{
+  for (const auto &[file, changes] :
+       std::vector<std::pair<std::string, std::map<std::string, std::string>>>{
+         {"prm/inertial_couette.prm", {}},
+         {"prm/chute_inertial.prm",
+          {{"time stepping/end time", "1"}, {"output/vtu", "false"}, {"output/profile", ""}}}})
+    {
+      auto with_check                               = changes;
+      with_check["nonlinear solver/check jacobian"] = "true";
+      int           code                            = -1;
+      const Summary s                               = run_scene(file,
+                                  "inertial_jacobian_" + std::to_string(file.size()),
+                                  with_check,
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success) << file;
+      EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6) << file;
+    }
+}
+
+// prm/chute_inertial.prm from rest to the steady state: the stress ratio is
+// tan theta and the density rho_s phi(I_theta) in the bulk; the velocity
+// and spin errors against the exact profile of the a/h -> 0 limit fall as
+// (a/h)^2 and a/h when the grains shrink (measured: 1.10e-3 and 2.83e-4 for
+// the velocity at a = 0.01 and 0.005, 32 cells) and do not depend on the
+// mesh (16 and 64 cells within 15 %): the couple-stress length sets them.
+TEST(InertialChute, ApproachesBagnoldAsTheGrainsShrink)
+{
+  const double              I = chute_inertial_number(), phi = 0.6 - 0.3 * I;
+  std::map<double, Summary> runs;
+  for (const double a : {0.01, 0.005})
+    {
+      int code = -1;
+      runs.emplace(a,
+                   run_scene("prm/chute_inertial.prm",
+                             "chute_inertial_" + str(a),
+                             {{"material/grain radius", str(a)},
+                              {"loads/function constants", chute_constants(2. * a)},
+                              {"output/vtu", "false"}},
+                             MPI_COMM_WORLD,
+                             &code));
+      ASSERT_EQ(code, micropolar::exit_success);
+      const auto profile = read_profile(last_profile("test_output/chute_inertial_" + str(a)));
+      const auto y       = column(profile, "y");
+      const auto ratio   = column(profile, "stress_ratio");
+      const auto density = column(profile, "density");
+      for (unsigned int k = 0; k < y.size(); ++k)
+        if (y[k] > 0.1 && y[k] < 0.9)
+          {
+            EXPECT_NEAR(ratio[k], std::tan(theta), 2e-3) << "y = " << y[k];
+            EXPECT_NEAR(density[k], phi, 1e-3) << "y = " << y[k];
+          }
+    }
+  const double velocity_coarse = runs.at(0.01).measure("velocity_l2_relative_error");
+  const double velocity_fine   = runs.at(0.005).measure("velocity_l2_relative_error");
+  const double spin_coarse     = runs.at(0.01).measure("spin_l2_relative_error");
+  const double spin_fine       = runs.at(0.005).measure("spin_l2_relative_error");
+  EXPECT_LT(velocity_coarse, 2e-3);
+  EXPECT_GT(velocity_coarse / velocity_fine, 3.);
+  EXPECT_LT(velocity_coarse / velocity_fine, 5.5);
+  EXPECT_GT(spin_coarse / spin_fine, 1.6);
+  EXPECT_LT(spin_coarse / spin_fine, 2.5);
+
+  for (const unsigned int cells : {16u, 64u})
+    {
+      int           code = -1;
+      const Summary s =
+        run_scene("prm/chute_inertial.prm",
+                  "chute_inertial_cells_" + std::to_string(cells),
+                  {{"geometry/generator arguments",
+                    "1," + std::to_string(cells) + " : 0,0 : " + str(1. / cells) + ",1 : true"},
+                   {"output/vtu", "false"},
+                   {"output/profile", ""}},
+                  MPI_COMM_WORLD,
+                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_NEAR(s.measure("velocity_l2_relative_error"), velocity_coarse, 0.15 * velocity_coarse)
+        << cells << " cells";
+    }
+}
