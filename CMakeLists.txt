@@ -88,14 +88,15 @@ deal_ii_setup_target(micropolar_particles)
 add_library(micropolar_coupling
   source/coupling/coarse_graining.cc
   source/coupling/particle_snapshots.cc
-  source/coupling/mesh_points.cc)
+  source/coupling/mesh_points.cc
+  source/coupling/calibration_job.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(micropolar_coupling micropolar_particles micropolar_core)
+target_link_libraries(micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)
 target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)
 deal_ii_setup_target(micropolar_coupling)
 
 add_executable(micropolar source/app/main.cc)
-target_link_libraries(micropolar micropolar_continuum micropolar_particles micropolar_core)
+target_link_libraries(micropolar micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)
 deal_ii_setup_target(micropolar)
 
 option(MICROPOLAR_BUILD_TESTS "Build the test suite" ON)

@@ -33,6 +33,10 @@ add_executable(test_coupling test_coupling.cc)
 target_link_libraries(test_coupling micropolar_coupling micropolar_particles GTest::gtest GTest::gtest_main)
 deal_ii_setup_target(test_coupling)
 
+add_executable(test_calibration test_calibration.cc)
+target_link_libraries(test_calibration micropolar_test_support micropolar_coupling micropolar_particles micropolar_continuum micropolar_core GTest::gtest)
+deal_ii_setup_target(test_calibration)
+
 add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
@@ -60,6 +64,11 @@ gtest_discover_tests(test_particles
 gtest_discover_tests(test_grains
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "grains."
+  PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_calibration
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "calibration."
   PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
   DISCOVERY_TIMEOUT 60)
 

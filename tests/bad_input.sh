@@ -56,6 +56,30 @@ scene_of inertial_couette.prm inertial_unknown_dilatancy $'subsection material\n
 expect_failure inertial_unknown_dilatancy 2 "allowed: none, linear"
 scene_of chute_inertial.prm pressure_level_with_surface $'subsection boundary conditions\n  set pressure level = 2\nend'
 expect_failure pressure_level_with_surface 2 "boundary conditions/pressure level"
+# the calibration job (set module = calibration)
+calibration() { # name extra-lines
+  cat > "$work/$1.prm" <<PRM
+include $src/prm/calibrate_grains.prm
+subsection calibration
+  set particle scene  = $src/prm/grains_shear.prm
+  set continuum scene = $src/prm/inertial_couette.prm
+end
+subsection output
+  set directory = $work/out_$1
+end
+$2
+PRM
+}
+calibration calibration_missing_scene $'subsection calibration\n  set particle scene = nowhere.prm\nend'
+expect_failure calibration_missing_scene 2 "calibration/particle scene.*an existing file"
+calibration calibration_closure $'subsection calibration\n  set closure = mu(J)\nend'
+expect_failure calibration_closure 2 "calibration/closure.*allowed: mu(I)"
+calibration calibration_few_states $'subsection calibration\n  set inertial numbers = 0.1, 0.2, 0.4\nend'
+expect_failure calibration_few_states 2 "calibration/inertial numbers.*4 to 100"
+calibration calibration_chute_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/grains_chute.prm\nend'
+expect_failure calibration_chute_scene 2 "calibration/particle scene.*scene/job = shear"
+calibration calibration_free_surface $'subsection calibration\n  set continuum scene = '"$src"$'/prm/chute_inertial.prm\nend'
+expect_failure calibration_free_surface 2 "calibration/continuum scene.*boundary conditions/pressure level"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

@@ -21,7 +21,6 @@
 
 using namespace micropolar;
 using namespace micropolar::particles;
-using micropolar::testing::set_entry;
 using micropolar::testing::source_path;
 
 namespace

@@ -151,11 +151,12 @@ TEST(InertialCouette, StressRatioAndSolidFractionAtThreeInertialNumbers)
     {
       const double  I    = 2. * 0.05 * U; // p0 = rho_s = 1
       int           code = -1;
-      const Summary s    = run_scene("prm/inertial_couette.prm",
-                                  "inertial_couette_" + str(U),
-                                  {{"loads/function constants", "U=" + str(U) + ", p0=1"}},
-                                  MPI_COMM_WORLD,
-                                  &code);
+      const Summary s =
+        run_scene("prm/inertial_couette.prm",
+                  "inertial_couette_" + str(U),
+                  {{"loads/function constants", "shear_rate=" + str(U) + ", pressure=1"}},
+                  MPI_COMM_WORLD,
+                  &code);
       ASSERT_EQ(code, micropolar::exit_success);
       const double ratio = s.measure("mean_shear_stress") / s.measure("mean_pressure");
       EXPECT_NEAR(s.measure("mean_pressure"), 1., 1e-12);

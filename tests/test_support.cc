@@ -76,16 +76,6 @@ namespace micropolar::testing
     return last;
   }
 
-  void
-  set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value)
-  {
-    const auto parts = split_list(path, '/');
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-      handler.enter_subsection(parts[i]);
-    handler.set(parts.back(), value);
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
-      handler.leave_subsection();
-  }
 
   Summary run_scene(const std::string                        &prm_file,
                     const std::string                        &name,

@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <micropolar/continuum/jobs.h>
+#include <micropolar/core/parameter_file.h>
 #include <micropolar/core/summary.h>
 
 #include <map>
@@ -46,7 +47,4 @@ namespace micropolar::testing
   /// The profile_NNNN.csv of @p folder with the largest NNNN.
   std::string last_profile(const std::string &folder);
 
-  /// Sets "a/b/entry" = value in @p handler.
-  void
-  set_entry(dealii::ParameterHandler &handler, const std::string &path, const std::string &value);
 } // namespace micropolar::testing

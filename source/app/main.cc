@@ -4,6 +4,7 @@
 #include <micropolar/continuum/jobs.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
+#include <micropolar/coupling/calibration_job.h>
 #include <micropolar/particles/grain_job.h>
 #include <micropolar/particles/particle_job.h>
 
@@ -22,13 +23,15 @@ namespace
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
            "  micropolar --resume FILE.prm         continue an interrupted or killed run from\n"
            "                                       its last checkpoint (same file, same result)\n"
-           "  micropolar --print-parameters [particles|grains]\n"
+           "  micropolar --print-parameters [particles|grains|calibration]\n"
            "                                       every parameter with default and documentation\n"
-           "                                       (of continuum, SDPD or dry-grain scenes)\n"
+           "                                       (of continuum, SDPD, dry-grain or calibration "
+           "files)\n"
            "  micropolar --help                    this text\n"
            "\n"
            "A file with 'set module = particles' is a particle (SDPD) scene, one with\n"
-           "'set module = grains' a dry-grain (DEM) scene.\n"
+           "'set module = grains' a dry-grain (DEM) scene, one with 'set module =\n"
+           "calibration' a particle-to-continuum calibration job (doc/coupling.md).\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
            "summary.json. Exit codes: 0 success, 1 internal error (also a file that\n"
@@ -64,6 +67,8 @@ int main(int argc, char **argv)
         particles::ParticleParameters::declare(handler);
       else if (argc > 2 && std::string(argv[2]) == "grains")
         particles::GrainParameters::declare(handler);
+      else if (argc > 2 && std::string(argv[2]) == "calibration")
+        coupling::CalibrationParameters::declare(handler);
       else
         Parameters::declare(handler);
       if (rank0)
@@ -95,10 +100,24 @@ int main(int argc, char **argv)
         {
           dealii::ParameterHandler handler;
           const std::string        module = module_of(file);
-          require(module == "continuum" || module == "particles" || module == "grains",
+          require(module == "continuum" || module == "particles" || module == "grains" ||
+                    module == "calibration",
                   "module",
                   module,
-                  "continuum, particles, grains");
+                  "continuum, particles, grains, calibration");
+          if (module == "calibration")
+            {
+              const auto prm = coupling::read_calibration_parameters(handler, file, resume);
+              if (check_only)
+                {
+                  if (rank0)
+                    std::cout << file << ": ok" << std::endl;
+                  continue;
+                }
+              // the states spread over the ranks, one grain run per rank at a time
+              code = coupling::run_calibration_job(prm, comm);
+              continue;
+            }
           if (module == "grains")
             {
               const auto prm = particles::read_grain_parameters(handler, file, resume);

@@ -80,6 +80,7 @@ namespace micropolar
       summary.set_measure("min_density", m.min_density);
       summary.set_measure("max_density", m.max_density);
       summary.set_measure("mean_pressure", m.mean_pressure);
+      summary.set_measure("mean_density", m.mean_density);
       summary.set_measure("mean_shear_stress", m.mean_shear_stress);
       summary.set_measure("mean_shear_rate", m.mean_shear_rate);
       if (m.fluctuation_energy_error >= 0.)

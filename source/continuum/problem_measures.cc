@@ -145,6 +145,7 @@ namespace micropolar
     m.max_velocity        = Utilities::MPI::max(max_speed, mpi_communicator);
     m.mass                = sums[7];
     m.mean_pressure       = sums[9] / sums[8];
+    m.mean_density        = sums[7] / sums[8];
     m.mean_shear_stress   = sums[10] / sums[8];
     m.mean_shear_rate     = sums[11] / sums[8];
     m.min_density         = Utilities::MPI::min(min_density, mpi_communicator);

@@ -335,4 +335,14 @@ namespace micropolar
       }
     return module;
   }
+
+  void set_entry(dealii::ParameterHandler &prm, const std::string &path, const std::string &value)
+  {
+    const auto parts = split_list(path, '/');
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      prm.enter_subsection(parts[i]);
+    prm.set(parts.back(), value);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      prm.leave_subsection();
+  }
 } // namespace micropolar

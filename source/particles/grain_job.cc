@@ -776,11 +776,11 @@ namespace micropolar::particles
       std::size_t                size() const { return values[0].size(); }
       const std::vector<double> &operator[](const unsigned int k) const { return values[k]; }
 
-      /// The block average of @p scale times the ratio of two series' block means.
-      std::pair<double, double> ratio(const unsigned int numerator,
-                                      const unsigned int denominator,
-                                      const unsigned int blocks,
-                                      const double       scale = 1.) const
+      /// @p scale times the ratio of two series' means over each of @p blocks blocks.
+      std::vector<double> block_ratios(const unsigned int numerator,
+                                       const unsigned int denominator,
+                                       const unsigned int blocks,
+                                       const double       scale = 1.) const
       {
         const std::size_t   length = size() / blocks;
         std::vector<double> ratios;
@@ -794,7 +794,17 @@ namespace micropolar::particles
               }
             ratios.push_back(scale * top / bottom);
           }
-        return run_support::block_average(ratios, blocks);
+        return ratios;
+      }
+
+      /// The block average of @p scale times the ratio of two series' block means.
+      std::pair<double, double> ratio(const unsigned int numerator,
+                                      const unsigned int denominator,
+                                      const unsigned int blocks,
+                                      const double       scale = 1.) const
+      {
+        return run_support::block_average(block_ratios(numerator, denominator, blocks, scale),
+                                          blocks);
       }
 
       /// The least-squares slope of series @p k against time.
@@ -1137,6 +1147,26 @@ namespace micropolar::particles
         const auto   mu   = series.ratio(3, 2, prm.blocks);
         summary.set_measure("stress_ratio", mu.first);
         summary.set_measure("stress_ratio_standard_error", mu.second);
+        // steadiness: the difference of the means over the second and the
+        // first half of the sampled window (blocks/2 blocks each) in their
+        // combined standard errors (the calibration job's criterion)
+        {
+          const unsigned int half  = prm.blocks / 2;
+          const auto         drift = [&](const std::vector<double> &block_values) {
+            const std::vector<double> first(block_values.begin(), block_values.begin() + half),
+              second(block_values.begin() + half, block_values.begin() + 2 * half);
+            const auto   a     = run_support::block_average(first, half);
+            const auto   b     = run_support::block_average(second, half);
+            const double error = std::sqrt(a.second * a.second + b.second * b.second);
+            return error > 0. ? (b.first - a.first) / error : 0.;
+          };
+          std::vector<double> solid;
+          for (unsigned int b = 0; b < 2 * half; ++b)
+            solid.push_back(series.block_mean(1, b, 2 * half));
+          summary.set_measure("stress_ratio_drift_in_standard_errors",
+                              drift(series.block_ratios(3, 2, 2 * half)));
+          summary.set_measure("solid_fraction_drift_in_standard_errors", drift(solid));
+        }
         // I = gamma_dot d / sqrt(P_yy / rho_s) from the block means of P_yy
         std::vector<double> inertial;
         for (unsigned int b = 0; b < prm.blocks; ++b)

@@ -52,6 +52,7 @@ namespace micropolar
     double max_normal_velocity = 0.; ///< max |v_y| at the quadrature points
     double max_velocity        = 0.; ///< max |v| at the quadrature points
     double mass                = 0.; ///< int rho
+    double mean_density        = 0.; ///< int rho / volume
     double min_density         = 0.; ///< at the quadrature points
     double max_density         = 0.;
     double mean_pressure = 0.; ///< volume means of p, T_xy = chi (3/10 E_xy - c/2 r_z), d v_x/dy

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <vector>
 
 namespace micropolar
@@ -32,6 +33,30 @@ namespace micropolar
   LeastSquaresFit fit_least_squares(const std::vector<std::vector<double>> &design,
                                     const std::vector<double>              &y,
                                     const std::vector<double>              &standard_errors = {});
+
+  /**
+   * A model y = f(c, x) of coefficients c: returns f and writes df/dc_k
+   * into @p gradient (sized like c).
+   */
+  using NonlinearModel =
+    std::function<double(const std::vector<double> &c, double x, std::vector<double> &gradient)>;
+
+  /**
+   * Nonlinear least squares by Levenberg-Marquardt (Eigen): minimizes
+   * sum_i ((y_i - f(c, x_i)) / sigma_i)^2 from @p initial, the weights as in
+   * fit_least_squares. The covariance is that of the model linearized at
+   * the minimum, (J^T W J)^-1 (times s^2 without standard errors).
+   * Throws std::runtime_error if it does not converge in
+   * @p max_iterations or meets a value that is not finite, and
+   * std::invalid_argument for sizes that do not match or fewer data than
+   * coefficients.
+   */
+  LeastSquaresFit fit_nonlinear_least_squares(const NonlinearModel      &model,
+                                              const std::vector<double> &initial,
+                                              const std::vector<double> &x,
+                                              const std::vector<double> &y,
+                                              const std::vector<double> &standard_errors = {},
+                                              unsigned int               max_iterations  = 500);
 
   /// The straight line y = c0 + c1 x through the points (x, y).
   LeastSquaresFit fit_line(const std::vector<double> &x,

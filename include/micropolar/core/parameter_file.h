@@ -61,6 +61,9 @@ namespace micropolar
    */
   void read_parameter_file(dealii::ParameterHandler &prm, const std::string &file_name);
 
+  /// Sets the entry of @p path ("subsection/.../entry") to @p value in @p prm.
+  void set_entry(dealii::ParameterHandler &prm, const std::string &path, const std::string &value);
+
   /**
    * The module a parameter file runs: the value of its top-level
    * 'set module = ...' (includes followed), "continuum" if it has none.

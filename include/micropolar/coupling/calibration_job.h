@@ -1,0 +1,61 @@
+#pragma once
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/core/summary.h>
+
+#include <string>
+#include <vector>
+
+namespace micropolar::coupling
+{
+  /**
+   * A particle-to-continuum calibration job (set module = calibration): a
+   * grain scene of simple shear at imposed pressure run at a list of
+   * inertial numbers, each to a detected steady state; the fit of the
+   * closure (mu(I) and a linear phi(I), model.md 3b) with its
+   * uncertainties; calibrated.prm, the law ready to be included by a
+   * continuum scene; and the continuum Couette cell run with that law on
+   * every state, compared with the particles. Declared, read and checked in
+   * one place; a bad value raises InputError naming the entry.
+   */
+  struct CalibrationParameters
+  {
+    std::string         parameter_file;  ///< this file
+    std::string         particle_scene;  ///< the grain shear scene (path as resolved)
+    std::string         continuum_scene; ///< the Couette cell of the inertial law
+    std::string         closure = "mu(I)";
+    std::vector<double> inertial_numbers;
+    std::uint64_t       seed = 1;
+    /// a state is steady when the means of stress ratio and solid fraction
+    /// over the two halves of its sampled window differ by at most this
+    /// many combined standard errors
+    double       steady_criterion = 3.;
+    unsigned int max_extensions = 2; ///< doublings of a state's run before it is declared unsteady
+    std::string  output_directory;
+    bool         replace_existing_output = true;
+    bool         progress                = true;
+    bool         resume                  = false;
+
+    static void declare(dealii::ParameterHandler &prm);
+    void        parse(dealii::ParameterHandler &prm);
+  };
+
+  /// Reads and checks a calibration file (its particle and continuum scenes too).
+  CalibrationParameters read_calibration_parameters(dealii::ParameterHandler &handler,
+                                                    const std::string        &file_name,
+                                                    bool                      resume = false);
+
+  /**
+   * Runs the calibration: the states spread over the ranks of
+   * @p communicator (one grain run per rank at a time, MPI_COMM_SELF), each
+   * state's result kept in state_NN.json (with --resume, states already
+   * done are read back, not run again); the fit, calibrated.prm,
+   * calibration.csv and summary.json on rank 0. Returns an ExitCode: 3 if
+   * a state does not reach a steady state or the closure does not fit.
+   */
+  int run_calibration_job(const CalibrationParameters &parameters,
+                          MPI_Comm                     communicator,
+                          Summary                     *summary = nullptr);
+} // namespace micropolar::coupling

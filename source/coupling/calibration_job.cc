@@ -1,0 +1,728 @@
+#include <deal.II/base/mpi.h>
+
+#include <micropolar/continuum/jobs.h>
+#include <micropolar/continuum/laws/inertial_law.h>
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/least_squares.h>
+#include <micropolar/core/parameter_file.h>
+#include <micropolar/core/run_control.h>
+#include <micropolar/coupling/calibration_job.h>
+#include <micropolar/particles/grain_job.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace micropolar::coupling
+{
+  using dealii::ParameterHandler;
+  using dealii::Patterns::Anything;
+  using dealii::Patterns::Bool;
+
+  namespace
+  {
+    /// The path of @p name relative to the folder of @p file (absolute names as they are).
+    std::string beside(const std::string &file, const std::string &name)
+    {
+      const std::filesystem::path path(name);
+      if (path.is_absolute())
+        return name;
+      return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
+    }
+
+    /// The file names a calibration writes into its output folder.
+    bool holds_a_calibration(const std::string &dir)
+    {
+      for (const char *name :
+           {"calibrated.prm", "calibration.csv", "summary.json", "state_00.json"})
+        if (std::filesystem::exists(dir + "/" + name))
+          return true;
+      return false;
+    }
+
+    std::string state_name(const unsigned int k)
+    {
+      std::ostringstream name;
+      name << "state_" << std::setw(2) << std::setfill('0') << k;
+      return name.str();
+    }
+
+    std::string number(const double x)
+    {
+      std::ostringstream out;
+      out << std::setprecision(17) << x;
+      return out.str();
+    }
+
+    std::string rounded(const double x, const int digits = 4)
+    {
+      std::ostringstream out;
+      out << std::setprecision(digits) << x;
+      return out.str();
+    }
+
+    /**
+     * The grain scene of state @p k at extension @p extension (its run
+     * length doubled that many times): the particle file with the state's
+     * inertial number, seed and output folder set in @p handler.
+     */
+    particles::GrainParameters grain_state(const CalibrationParameters &prm,
+                                           const unsigned int           k,
+                                           const unsigned int           extension,
+                                           ParameterHandler            &handler)
+    {
+      particles::GrainParameters::declare(handler);
+      read_parameter_file(handler, prm.particle_scene);
+      // the same strain as the file's at its own inertial number (the
+      // shear rate is I sqrt(p / rho_s) / d): steps, sampling start and
+      // interval scaled by I_file / I, then doubled per extension
+      handler.enter_subsection("shear");
+      const double file_inertial_number = std::stod(handler.get("inertial number"));
+      handler.leave_subsection();
+      const double scale =
+        (file_inertial_number > 0. ? file_inertial_number / prm.inertial_numbers[k] : 1.) *
+        double(1ul << extension);
+      const auto scaled =
+        [&](const std::string &subsection, const std::string &entry, const double factor) {
+          handler.enter_subsection(subsection);
+          const double value = std::stod(handler.get(entry));
+          handler.set(entry, std::to_string(std::max(1l, std::lround(value * factor))));
+          handler.leave_subsection();
+        };
+      scaled("time stepping", "steps", scale);
+      scaled("sampling", "start", scale);
+      scaled("sampling", "interval", scale / double(1ul << extension));
+      handler.enter_subsection("output");
+      const bool snapshots = std::stod(handler.get("snapshot interval")) > 0.;
+      handler.leave_subsection();
+      if (snapshots)
+        scaled("output", "snapshot interval", scale);
+      set_entry(handler, "shear/inertial number", number(prm.inertial_numbers[k]));
+      set_entry(handler, "grains/seed", std::to_string(prm.seed));
+      set_entry(handler, "output/directory", prm.output_directory + "/" + state_name(k));
+      set_entry(handler, "output/replace existing output", "true");
+      set_entry(handler, "output/progress", "false");
+      particles::GrainParameters p;
+      p.parameter_file = prm.particle_scene;
+      p.parse(handler);
+      return p;
+    }
+
+    /// What one state gives: the particle measures and how they were reached.
+    struct StateResult
+    {
+      double        inertial_number = 0., inertial_number_error = 0.;
+      double        stress_ratio = 0., stress_ratio_error = 0.;
+      double        solid_fraction = 0., solid_fraction_error = 0.;
+      double        pressure = 0., shear_rate = 0., diameter = 0., grain_density = 0.;
+      double        stress_ratio_drift = 0., solid_fraction_drift = 0.;
+      double        wall_time  = 0.;
+      unsigned int  extensions = 0, dimension = 2;
+      unsigned long steps  = 0;
+      bool          steady = false;
+    };
+
+    Summary to_summary(const StateResult &r, const double nominal, const std::uint64_t seed)
+    {
+      Summary s;
+      s.set("status", "success");
+      s.set_measure("nominal_inertial_number", nominal);
+      s.set_measure("seed", seed);
+      s.set_measure("inertial_number", r.inertial_number);
+      s.set_measure("inertial_number_standard_error", r.inertial_number_error);
+      s.set_measure("stress_ratio", r.stress_ratio);
+      s.set_measure("stress_ratio_standard_error", r.stress_ratio_error);
+      s.set_measure("solid_fraction", r.solid_fraction);
+      s.set_measure("solid_fraction_standard_error", r.solid_fraction_error);
+      s.set_measure("normal_pressure", r.pressure);
+      s.set_measure("shear_rate", r.shear_rate);
+      s.set_measure("diameter", r.diameter);
+      s.set_measure("grain_density", r.grain_density);
+      s.set_measure("stress_ratio_drift_in_standard_errors", r.stress_ratio_drift);
+      s.set_measure("solid_fraction_drift_in_standard_errors", r.solid_fraction_drift);
+      s.set_measure("wall_time_s", r.wall_time);
+      s.set_measure("extensions", r.extensions);
+      s.set_measure("dimension", r.dimension);
+      s.set_measure("steps", r.steps);
+      s.set_measure("steady", r.steady ? 1. : 0.);
+      return s;
+    }
+
+    /// The measures a grain shear summary and a state file share, into @p r.
+    void read_shared_measures(const Summary &s, StateResult &r)
+    {
+      r.inertial_number       = s.measure("inertial_number");
+      r.inertial_number_error = s.measure("inertial_number_standard_error");
+      r.stress_ratio          = s.measure("stress_ratio");
+      r.stress_ratio_error    = s.measure("stress_ratio_standard_error");
+      r.solid_fraction        = s.measure("solid_fraction");
+      r.solid_fraction_error  = s.measure("solid_fraction_standard_error");
+      r.pressure              = s.measure("normal_pressure");
+      r.shear_rate            = s.measure("shear_rate");
+      r.stress_ratio_drift    = s.measure("stress_ratio_drift_in_standard_errors");
+      r.solid_fraction_drift  = s.measure("solid_fraction_drift_in_standard_errors");
+    }
+
+    StateResult from_summary(const Summary &s)
+    {
+      StateResult r;
+      read_shared_measures(s, r);
+      r.diameter      = s.measure("diameter");
+      r.grain_density = s.measure("grain_density");
+      r.wall_time     = s.measure("wall_time_s");
+      r.extensions    = s.measure("extensions");
+      r.dimension     = s.measure("dimension");
+      r.steps         = s.measure("steps");
+      r.steady        = s.measure("steady") > 0.5;
+      return r;
+    }
+
+    /**
+     * Runs state @p k to a steady state: the particle scene as it is, then
+     * with its run doubled up to max_extensions times while the halves of
+     * the sampled window differ by more than the criterion. Returns the
+     * grain job's exit code (0 also for a state that never became steady:
+     * its result says so).
+     */
+    int run_state(const CalibrationParameters &prm, const unsigned int k, StateResult &result)
+    {
+      const auto start = std::chrono::steady_clock::now();
+      for (unsigned int extension = 0; extension <= prm.max_extensions; ++extension)
+        {
+          ParameterHandler                 handler;
+          const particles::GrainParameters grain = grain_state(prm, k, extension, handler);
+          Summary                          s;
+          const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
+          if (code != exit_success)
+            return code;
+          read_shared_measures(s, result);
+          result.diameter      = grain.diameter;
+          result.grain_density = grain.settings.grain_density;
+          result.extensions    = extension;
+          result.dimension     = grain.dimension;
+          result.steps         = grain.steps;
+          result.steady        = std::abs(result.stress_ratio_drift) <= prm.steady_criterion &&
+                          std::abs(result.solid_fraction_drift) <= prm.steady_criterion;
+          if (prm.progress)
+            std::cout << "calibration: " << state_name(k) << " I = " << prm.inertial_numbers[k]
+                      << ": mu = " << rounded(result.stress_ratio) << " +- "
+                      << rounded(result.stress_ratio_error, 2)
+                      << ", phi = " << rounded(result.solid_fraction) << " +- "
+                      << rounded(result.solid_fraction_error, 2) << ", drifts "
+                      << rounded(result.stress_ratio_drift, 2) << " and "
+                      << rounded(result.solid_fraction_drift, 2) << " standard errors"
+                      << (result.steady ? " (steady)" : " (not steady)") << std::endl;
+          if (result.steady)
+            break;
+        }
+      result.wall_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return exit_success;
+    }
+
+    /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) = phi_max - (phi_max -
+    /// phi_min) I.
+    struct Closure
+    {
+      LeastSquaresFit friction, dilatancy;
+      double          mu_s() const { return friction.coefficients[0]; }
+      double          mu_2() const { return friction.coefficients[1]; }
+      double          I_0() const { return friction.coefficients[2]; }
+      double          phi_max() const { return dilatancy.coefficients[0]; }
+      double phi_min() const { return dilatancy.coefficients[0] + dilatancy.coefficients[1]; }
+      double phi_min_error() const
+      {
+        const auto &c = dilatancy.covariance;
+        return std::sqrt(c[0][0] + 2. * c[0][1] + c[1][1]);
+      }
+      double mu(const double I) const { return mu_s() + (mu_2() - mu_s()) * I / (I + I_0()); }
+      double phi(const double I) const { return phi_max() + dilatancy.coefficients[1] * I; }
+    };
+
+    double mu_of_i(const std::vector<double> &c, const double I, std::vector<double> &gradient)
+    {
+      const double f = I / (I + c[2]);
+      gradient       = {1. - f, f, -(c[1] - c[0]) * I / ((I + c[2]) * (I + c[2]))};
+      return c[0] + (c[1] - c[0]) * f;
+    }
+
+    Closure fit_closure(const std::vector<StateResult> &states)
+    {
+      std::vector<double> I, mu, mu_error, phi, phi_error;
+      for (const auto &s : states)
+        {
+          I.push_back(s.inertial_number);
+          mu.push_back(s.stress_ratio);
+          mu_error.push_back(s.stress_ratio_error);
+          phi.push_back(s.solid_fraction);
+          phi_error.push_back(s.solid_fraction_error);
+        }
+      const double low      = *std::min_element(mu.begin(), mu.end());
+      const double high     = *std::max_element(mu.begin(), mu.end());
+      double       log_mean = 0.;
+      for (const double i : I)
+        log_mean += std::log(i) / I.size();
+      Closure c;
+      c.friction = fit_nonlinear_least_squares(
+        mu_of_i, {low - 0.02, high + 0.1, std::exp(log_mean)}, I, mu, mu_error);
+      c.dilatancy = fit_line(I, phi, phi_error);
+      return c;
+    }
+
+    /// The scene's function constants with shear_rate and pressure set (replaced or added).
+    std::string
+    cell_constants(ParameterHandler &handler, const double shear_rate, const double pressure)
+    {
+      handler.enter_subsection("loads");
+      const std::string constants = handler.get("function constants");
+      handler.leave_subsection();
+      std::string result = "shear_rate=" + number(shear_rate) + ", pressure=" + number(pressure);
+      for (const auto &item : split_list(constants, ','))
+        {
+          const std::string name = trim(item.substr(0, item.find('=')));
+          if (name != "shear_rate" && name != "pressure")
+            result += ", " + item;
+        }
+      return result;
+    }
+
+    /// The law section of calibrated.prm and of the continuum runs.
+    std::vector<std::pair<std::string, std::string>> law_entries(const Closure     &c,
+                                                                 const StateResult &any)
+    {
+      return {{"material/law", "inertial"},
+              {"material/grain radius", number(0.5 * any.diameter)},
+              {"material/inertial/static friction", number(c.mu_s())},
+              {"material/inertial/limiting friction", number(c.mu_2())},
+              {"material/inertial/reference inertial number", number(c.I_0())},
+              {"material/inertial/grain density", number(any.grain_density)},
+              {"material/inertial/dilatancy", "linear"},
+              {"material/inertial/solid fraction at rest", number(c.phi_max())},
+              {"material/inertial/solid fraction at unit inertial number", number(c.phi_min())}};
+    }
+
+    std::string calibrated_prm(const CalibrationParameters    &prm,
+                               const Closure                  &c,
+                               const std::vector<StateResult> &states)
+    {
+      std::ostringstream out;
+      const auto         chi2 = [](const LeastSquaresFit &f) {
+        return f.degrees_of_freedom > 0 ? f.residual_norm * f.residual_norm / f.degrees_of_freedom
+                                                : 0.;
+      };
+      out << "# The mu(I) law calibrated from simple shear of grains (micropolar, set module =\n"
+          << "# calibration; model.md 3b). Include it in a continuum scene:\n"
+          << "#   include calibrated.prm\n"
+          << "# Provenance:\n"
+          << "#   calibration file: " << prm.parameter_file << "\n"
+          << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
+          << ", seed " << prm.seed << ")\n"
+          << "#   states (I measured, mu_eff, phi, steps, doublings, drifts in standard errors):\n";
+      for (unsigned int k = 0; k < states.size(); ++k)
+        {
+          const auto &s = states[k];
+          out << "#     I = " << rounded(s.inertial_number) << " +- "
+              << rounded(s.inertial_number_error, 2) << "  mu = " << rounded(s.stress_ratio)
+              << " +- " << rounded(s.stress_ratio_error, 2)
+              << "  phi = " << rounded(s.solid_fraction) << " +- "
+              << rounded(s.solid_fraction_error, 2) << "  steps " << s.steps << "  doublings "
+              << s.extensions << "  drifts " << rounded(s.stress_ratio_drift, 2) << ", "
+              << rounded(s.solid_fraction_drift, 2) << "\n";
+        }
+      out << "# Fit (weighted by the standard errors; uncertainties from the covariance):\n"
+          << "#   mu_s    = " << rounded(c.mu_s()) << " +- "
+          << rounded(c.friction.standard_error(0), 2) << "\n"
+          << "#   mu_2    = " << rounded(c.mu_2()) << " +- "
+          << rounded(c.friction.standard_error(1), 2) << "\n"
+          << "#   I_0     = " << rounded(c.I_0()) << " +- "
+          << rounded(c.friction.standard_error(2), 2) << "   (chi^2 per degree of freedom "
+          << rounded(chi2(c.friction), 3) << ")\n"
+          << "#   phi_max = " << rounded(c.phi_max()) << " +- "
+          << rounded(c.dilatancy.standard_error(0), 2) << "\n"
+          << "#   phi_min = " << rounded(c.phi_min()) << " +- " << rounded(c.phi_min_error(), 2)
+          << "   (chi^2 per degree of freedom " << rounded(chi2(c.dilatancy), 3) << ")\n"
+          << "subsection material\n"
+          << "  set law          = inertial\n"
+          << "  set grain radius = " << number(0.5 * states[0].diameter) << "\n"
+          << "  subsection inertial\n"
+          << "    set static friction                        = " << number(c.mu_s()) << "\n"
+          << "    set limiting friction                      = " << number(c.mu_2()) << "\n"
+          << "    set reference inertial number              = " << number(c.I_0()) << "\n"
+          << "    set grain density                          = " << number(states[0].grain_density)
+          << "\n"
+          << "    set dilatancy                              = linear\n"
+          << "    set solid fraction at rest                 = " << number(c.phi_max()) << "\n"
+          << "    set solid fraction at unit inertial number = " << number(c.phi_min()) << "\n"
+          << "  end\n"
+          << "end\n";
+      return out.str();
+    }
+
+    /// The continuum Couette cell of the calibrated law at the state's inertial number and
+    /// pressure.
+    Summary continuum_state(const CalibrationParameters &prm,
+                            const Closure               &c,
+                            const StateResult           &state,
+                            const unsigned int           k,
+                            int                         &code)
+    {
+      ParameterHandler handler;
+      Parameters::declare(handler);
+      read_parameter_file(handler, prm.continuum_scene);
+      for (const auto &[path, value] : law_entries(c, state))
+        set_entry(handler, path, value);
+      // the state's measured inertial number at its measured pressure
+      const double shear_rate =
+        state.inertial_number * std::sqrt(state.pressure / state.grain_density) / state.diameter;
+      set_entry(
+        handler, "loads/function constants", cell_constants(handler, shear_rate, state.pressure));
+      set_entry(handler, "boundary conditions/pressure level", number(state.pressure));
+      set_entry(handler,
+                "output/directory",
+                prm.output_directory + "/continuum_" + state_name(k).substr(6));
+      set_entry(handler, "output/replace existing output", "true");
+      set_entry(handler, "output/progress", "false");
+      set_entry(handler, "output/print timings", "false");
+      const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
+      Summary          s;
+      code = run_continuum_job(continuum, handler, MPI_COMM_SELF, &s);
+      return s;
+    }
+  } // namespace
+
+  void CalibrationParameters::declare(ParameterHandler &prm)
+  {
+    prm.declare_entry("module", "calibration", Anything(), "calibration: a calibration job.");
+    prm.enter_subsection("calibration");
+    prm.declare_entry("particle scene",
+                      "",
+                      Anything(),
+                      "The grain scene (set module = grains, scene/job = shear at an inertial "
+                      "number and a pressure) whose states are run; relative to this file.");
+    prm.declare_entry("continuum scene",
+                      "",
+                      Anything(),
+                      "The continuum Couette cell run with the calibrated law on every state "
+                      "(relative to this file): its lid's prescribed velocity and its initial "
+                      "pressure use the function constants shear_rate and pressure, which the "
+                      "job sets, and its pressure level is set to the state's pressure "
+                      "(prm/inertial_couette.prm is one).");
+    prm.declare_entry("closure",
+                      "mu(I)",
+                      Anything(),
+                      "The closure form fitted: mu(I) (the stress ratio mu_s + (mu_2 - mu_s)/(1 "
+                      "+ I_0/I) and the solid fraction phi_max - (phi_max - phi_min) I of "
+                      "model.md 3b, the continuum law 'inertial').");
+    prm.declare_entry("inertial numbers",
+                      "0.02, 0.05, 0.1, 0.2, 0.4",
+                      Anything(),
+                      "The states: inertial numbers I = gamma_dot d / sqrt(p / rho_s), at least "
+                      "4, each in (0, 1], distinct.");
+    prm.declare_entry("seed", "1", Anything(), "The seed of every state's placement.");
+    prm.declare_entry("steady criterion",
+                      "3",
+                      Anything(),
+                      "A state is steady when the means of stress ratio and solid fraction over "
+                      "the halves of its sampled window differ by at most this many combined "
+                      "standard errors (> 0).");
+    prm.declare_entry("max extensions",
+                      "2",
+                      Anything(),
+                      "How many times a state that is not steady is run again with its steps "
+                      "and sampling start doubled (0..5); a state still not steady stops the "
+                      "job with exit code 3.");
+    prm.leave_subsection();
+    prm.enter_subsection("output");
+    prm.declare_entry("directory", "output/calibration", Anything(), "Folder for all output.");
+    prm.declare_entry("replace existing output",
+                      "true",
+                      Bool(),
+                      "Replace an earlier calibration in the folder (false: refuse to run).");
+    prm.declare_entry("progress", "true", Bool(), "Print a line per state.");
+    prm.leave_subsection();
+  }
+
+  void CalibrationParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("calibration");
+    const auto file_entry = [&](const std::string &entry) {
+      const std::string name = trim(prm.get(entry));
+      require(!name.empty(), "calibration/" + entry, name, "the name of a parameter file");
+      const std::string path = beside(parameter_file, name);
+      require(std::filesystem::is_regular_file(path),
+              "calibration/" + entry,
+              name,
+              "an existing file (relative to " + parameter_file + "; looked for " + path + ")");
+      return path;
+    };
+    particle_scene  = file_entry("particle scene");
+    continuum_scene = file_entry("continuum scene");
+    closure         = trim(prm.get("closure"));
+    require(closure == "mu(I)", "calibration/closure", closure, "mu(I)");
+    inertial_numbers.clear();
+    const std::string list = prm.get("inertial numbers");
+    for (const auto &item : split_list(list, ','))
+      {
+        const double I = parse_number(item, "calibration/inertial numbers");
+        require(I > 0. && I <= 1., "calibration/inertial numbers", item, "numbers in (0, 1]");
+        for (const double other : inertial_numbers)
+          require(other != I, "calibration/inertial numbers", list, "distinct numbers");
+        inertial_numbers.push_back(I);
+      }
+    require(inertial_numbers.size() >= 4 && inertial_numbers.size() <= 100,
+            "calibration/inertial numbers",
+            list,
+            "4 to 100 inertial numbers (3 constants of mu(I) and a degree of freedom)");
+    seed             = get_count(prm, "calibration/", "seed", 0, 9223372036854775807ul);
+    steady_criterion = get_positive(prm, "calibration/", "steady criterion");
+    max_extensions   = get_count(prm, "calibration/", "max extensions", 0, 5);
+    prm.leave_subsection();
+    prm.enter_subsection("output");
+    output_directory        = trim(prm.get("directory"));
+    replace_existing_output = prm.get_bool("replace existing output");
+    progress                = prm.get_bool("progress");
+    prm.leave_subsection();
+    require(!output_directory.empty(), "output/directory", output_directory, "a folder name");
+  }
+
+  CalibrationParameters read_calibration_parameters(ParameterHandler  &handler,
+                                                    const std::string &file_name,
+                                                    const bool         resume)
+  {
+    CalibrationParameters::declare(handler);
+    read_parameter_file(handler, file_name);
+    CalibrationParameters p;
+    p.parameter_file = file_name;
+    p.parse(handler);
+    p.resume = resume;
+    require(resume || p.replace_existing_output || !holds_a_calibration(p.output_directory),
+            "output/directory",
+            p.output_directory,
+            "a folder without an earlier calibration (it holds one: set output/replace "
+            "existing output = true, or continue it with --resume)");
+    require(!resume || std::filesystem::is_directory(p.output_directory),
+            "output/directory",
+            p.output_directory,
+            "the folder of the calibration to resume (it does not exist)");
+    // the particle scene as every state runs it: a grain shear at an
+    // inertial number, with blocks to split into halves
+    {
+      ParameterHandler           as_it_is;
+      particles::GrainParameters file;
+      particles::GrainParameters::declare(as_it_is);
+      read_parameter_file(as_it_is, p.particle_scene);
+      file.parameter_file = p.particle_scene;
+      file.parse(as_it_is);
+      require(file.job == particles::GrainParameters::Job::shear && file.inertial_number > 0.,
+              "calibration/particle scene",
+              p.particle_scene,
+              "a grain scene with scene/job = shear at an inertial number and a pressure");
+      ParameterHandler                 grains;
+      const particles::GrainParameters g = grain_state(p, 0, 0, grains);
+      require(g.blocks >= 4,
+              "calibration/particle scene",
+              p.particle_scene,
+              "a scene with sampling/blocks >= 4 (the halves of the window need two blocks "
+              "each)");
+    }
+    // the continuum scene with a placeholder law of the same form
+    {
+      ParameterHandler continuum;
+      Parameters::declare(continuum);
+      read_parameter_file(continuum, p.continuum_scene);
+      set_entry(continuum, "material/law", "inertial");
+      set_entry(continuum, "loads/function constants", cell_constants(continuum, 1., 1.));
+      const std::string allowed = "a continuum cell of simple shear whose pressure level is set "
+                                  "(no traction-free boundary), as prm/inertial_couette.prm";
+      try
+        {
+          set_entry(continuum, "boundary conditions/pressure level", "1");
+          parse_and_check(continuum, p.continuum_scene);
+        }
+      catch (const InputError &e)
+        {
+          throw InputError("calibration/continuum scene",
+                           p.continuum_scene,
+                           allowed + " (the scene with the state's entries set: " + e.what() + ")");
+        }
+    }
+    return p;
+  }
+
+  int run_calibration_job(const CalibrationParameters &prm, MPI_Comm comm, Summary *summary_out)
+  {
+    const auto         start = std::chrono::steady_clock::now();
+    const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(comm);
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int n     = prm.inertial_numbers.size();
+    const std::string &dir   = prm.output_directory;
+    if (rank == 0)
+      std::filesystem::create_directories(dir);
+    MPI_Barrier(comm);
+
+    // the states, round robin over the ranks; a state done before (its
+    // state_NN.json, with --resume) is read back
+    int code = exit_success;
+    for (unsigned int k = rank; k < n && code == exit_success; k += ranks)
+      {
+        const std::string file = dir + "/" + state_name(k) + ".json";
+        if (prm.resume && std::filesystem::exists(file))
+          {
+            const Summary done = Summary::read(file);
+            if (done.measure("nominal_inertial_number") == prm.inertial_numbers[k] &&
+                done.measure("seed") == double(prm.seed))
+              {
+                if (prm.progress)
+                  std::cout << "calibration: " << state_name(k)
+                            << " I = " << prm.inertial_numbers[k] << ": done before, read back"
+                            << std::endl;
+                continue;
+              }
+          }
+        StateResult result;
+        code = run_state(prm, k, result);
+        if (code == exit_success)
+          to_summary(result, prm.inertial_numbers[k], prm.seed).write(file);
+      }
+    code = dealii::Utilities::MPI::max(code, comm);
+    if (code != exit_success)
+      return code;
+
+    Summary summary;
+    summary.set("scene", "calibration");
+    summary.set("parameter_file", prm.parameter_file);
+    summary.set("particle_scene", prm.particle_scene);
+    summary.set("continuum_scene", prm.continuum_scene);
+    summary.set("closure", prm.closure);
+    summary.set("mpi_ranks", ranks);
+    if (rank == 0)
+      {
+        std::vector<StateResult> states;
+        double                   particle_time = 0.;
+        for (unsigned int k = 0; k < n; ++k)
+          {
+            states.push_back(from_summary(Summary::read(dir + "/" + state_name(k) + ".json")));
+            particle_time += states.back().wall_time;
+          }
+        summary.set_measure("particle_run_time_s", particle_time);
+        try
+          {
+            for (unsigned int k = 0; k < n; ++k)
+              if (!states[k].steady)
+                throw std::runtime_error(
+                  state_name(k) + " (I = " + rounded(prm.inertial_numbers[k]) +
+                  ") is not steady after " + std::to_string(prm.max_extensions) +
+                  " doublings of its run: the halves of its window differ by " +
+                  rounded(states[k].stress_ratio_drift, 2) + " (stress ratio) and " +
+                  rounded(states[k].solid_fraction_drift, 2) +
+                  " (solid fraction) standard "
+                  "errors, beyond calibration/steady criterion = " +
+                  rounded(prm.steady_criterion));
+            const Closure c = fit_closure(states);
+            if (!(c.I_0() > 0.) || !(c.mu_2() > c.mu_s()) || !(c.mu_s() > 0.) ||
+                !(c.phi_min() > 0.) || !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()))
+              throw std::runtime_error(
+                "the fit gives constants outside the law's range (mu_s = " + rounded(c.mu_s()) +
+                ", mu_2 = " + rounded(c.mu_2()) + ", I_0 = " + rounded(c.I_0()) +
+                ", phi_max = " + rounded(c.phi_max()) + ", phi_min = " + rounded(c.phi_min()) +
+                "): mu(I) does not describe these states");
+            write_file_atomically(dir + "/calibrated.prm", calibrated_prm(prm, c, states));
+            const std::vector<std::string> names = {"mu_s", "mu_2", "I_0"};
+            for (unsigned int j = 0; j < 3; ++j)
+              {
+                summary.set_measure(names[j], c.friction.coefficients[j]);
+                summary.set_measure(names[j] + "_standard_error", c.friction.standard_error(j));
+              }
+            summary.set_measure("phi_max", c.phi_max());
+            summary.set_measure("phi_max_standard_error", c.dilatancy.standard_error(0));
+            summary.set_measure("phi_min", c.phi_min());
+            summary.set_measure("phi_min_standard_error", c.phi_min_error());
+            summary.set_measure("friction_fit_residual_norm", c.friction.residual_norm);
+            summary.set_measure("dilatancy_fit_residual_norm", c.dilatancy.residual_norm);
+
+            // the continuum on every state with the calibrated law
+            std::ostringstream csv;
+            csv << "state,nominal_inertial_number,inertial_number,inertial_number_error,"
+                   "stress_ratio,stress_ratio_error,solid_fraction,solid_fraction_error,"
+                   "fitted_stress_ratio,fitted_solid_fraction,continuum_stress_ratio,"
+                   "continuum_solid_fraction,stress_ratio_difference,solid_fraction_difference,"
+                   "steps,doublings,particle_wall_time_s,continuum_wall_time_s\n";
+            csv << std::setprecision(10);
+            double       continuum_time = 0.;
+            unsigned int within         = 0;
+            for (unsigned int k = 0; k < n; ++k)
+              {
+                const StateResult &s         = states[k];
+                int                run_code  = exit_success;
+                const Summary      continuum = continuum_state(prm, c, s, k, run_code);
+                if (run_code != exit_success)
+                  throw std::runtime_error("the continuum cell of " + state_name(k) +
+                                           " failed with exit code " + std::to_string(run_code));
+                const double mu_c =
+                  continuum.measure("mean_shear_stress") / continuum.measure("mean_pressure");
+                const double phi_c    = continuum.measure("mean_density") / s.grain_density;
+                const double d_mu     = (mu_c - s.stress_ratio) / s.stress_ratio;
+                const double d_phi    = (phi_c - s.solid_fraction) / s.solid_fraction;
+                const double run_time = continuum.number_entry("wall_time_s");
+                continuum_time += run_time;
+                const bool ok = std::abs(mu_c - s.stress_ratio) <= s.stress_ratio_error &&
+                                std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
+                within += ok ? 1 : 0;
+                summary.add_table_row("states",
+                                      {{"nominal_inertial_number", prm.inertial_numbers[k]},
+                                       {"inertial_number", s.inertial_number},
+                                       {"stress_ratio", s.stress_ratio},
+                                       {"stress_ratio_standard_error", s.stress_ratio_error},
+                                       {"solid_fraction", s.solid_fraction},
+                                       {"solid_fraction_standard_error", s.solid_fraction_error},
+                                       {"continuum_stress_ratio", mu_c},
+                                       {"continuum_solid_fraction", phi_c},
+                                       {"stress_ratio_relative_difference", d_mu},
+                                       {"solid_fraction_relative_difference", d_phi},
+                                       {"within_standard_error", ok ? 1. : 0.},
+                                       {"doublings", double(s.extensions)},
+                                       {"particle_wall_time_s", s.wall_time},
+                                       {"continuum_wall_time_s", run_time}});
+                csv << k << ',' << prm.inertial_numbers[k] << ',' << s.inertial_number << ','
+                    << s.inertial_number_error << ',' << s.stress_ratio << ','
+                    << s.stress_ratio_error << ',' << s.solid_fraction << ','
+                    << s.solid_fraction_error << ',' << c.mu(s.inertial_number) << ','
+                    << c.phi(s.inertial_number) << ',' << mu_c << ',' << phi_c << ',' << d_mu << ','
+                    << d_phi << ',' << s.steps << ',' << s.extensions << ',' << s.wall_time << ','
+                    << run_time << '\n';
+                if (prm.progress)
+                  std::cout << "calibration: continuum at " << state_name(k)
+                            << ": mu = " << rounded(mu_c) << " (particles "
+                            << rounded(s.stress_ratio) << " +- " << rounded(s.stress_ratio_error, 2)
+                            << "), phi = " << rounded(phi_c) << " (particles "
+                            << rounded(s.solid_fraction) << " +- "
+                            << rounded(s.solid_fraction_error, 2) << ")" << std::endl;
+              }
+            write_file_atomically(dir + "/calibration.csv", csv.str());
+            summary.set_measure("continuum_run_time_s", continuum_time);
+            summary.set_measure("states_within_standard_error", within);
+            summary.set_measure("states", n);
+            summary.set("status", "success");
+          }
+        catch (const std::exception &e)
+          {
+            summary.set("status", "failed");
+            summary.set("message", e.what());
+            std::cerr << "micropolar: " << prm.parameter_file << ": " << e.what() << std::endl;
+            code = exit_numerical_failure;
+          }
+        summary.set(
+          "wall_time_s",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        summary.write(dir + "/summary.json");
+      }
+    code = dealii::Utilities::MPI::broadcast(comm, code, 0);
+    if (summary_out)
+      *summary_out = summary;
+    return code;
+  }
+} // namespace micropolar::coupling

@@ -1,0 +1,147 @@
+// The particle-to-continuum calibration job (set module = calibration,
+// issue 13) on its short version, tests/calibration/calibrate_short.prm:
+// four grain shear states run to a detected steady state, the fit of mu(I)
+// and phi(I), calibrated.prm, and the continuum Couette cell of the
+// calibrated law on every state; then the resume of a job whose states are
+// done, and of one that lost a state (a kill before that state ended).
+#include <deal.II/base/parameter_handler.h>
+
+#include <micropolar/core/parameter_file.h>
+#include <micropolar/coupling/calibration_job.h>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace micropolar;
+using micropolar::testing::read_text;
+using micropolar::testing::source_path;
+
+namespace
+{
+  /// The short calibration writing into test_output/@p name.
+  std::string short_calibration(const std::string &name)
+  {
+    std::filesystem::create_directories("test_output");
+    const std::string file = "test_output/" + name + ".prm";
+    std::ofstream(file) << "include " << source_path("tests/calibration/calibrate_short.prm")
+                        << "\nsubsection calibration\n  set particle scene = "
+                        << source_path("tests/calibration/grains_shear_short.prm")
+                        << "\n  set continuum scene = " << source_path("prm/inertial_couette.prm")
+                        << "\nend\nsubsection output\n  set directory = test_output/" << name
+                        << "\n  set progress = false\nend\n";
+    return file;
+  }
+
+  Summary run(const std::string &file, const bool resume, int &code)
+  {
+    dealii::ParameterHandler handler;
+    const auto               prm = coupling::read_calibration_parameters(handler, file, resume);
+    Summary                  summary;
+    code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &summary);
+    return summary;
+  }
+
+  double mu_of_i(const Summary &s, const double I)
+  {
+    const double mu_s = s.measure("mu_s"), mu_2 = s.measure("mu_2"), I_0 = s.measure("I_0");
+    return mu_s + (mu_2 - mu_s) * I / (I + I_0);
+  }
+} // namespace
+
+// The job ends with a fit and the continuum reproduces the fitted law at
+// every state: the Couette cell's stress ratio and solid fraction equal
+// mu(I) and phi(I) of the constants in summary.json, to the regularization
+// budget delta^2 / (0.3 gamma_dot^2) (delta = 1e-4 in the cell; 1.3e-5 at
+// the lowest rate, 0.05); calibrated.prm holds those constants and
+// includes into a continuum scene. Whether the particles lie within their
+// standard errors of the fit is reported (it is the fit's quality, not the
+// job's correctness: these 150-disk states are noisy).
+TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
+{
+  const std::string name = "calibration_short";
+  std::filesystem::remove_all("test_output/" + name);
+  int           code = -1;
+  const Summary s    = run(short_calibration(name), false, code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("status"), "success");
+  const auto states = s.table("states");
+  ASSERT_EQ(states.size(), 4u);
+  for (const auto &row : states)
+    {
+      const double I     = row.at("inertial_number");
+      const double rate  = I; // p = rho_s = d = 1
+      const double bound = 3. * 1e-8 / (0.3 * rate * rate) + 1e-9;
+      EXPECT_NEAR(row.at("continuum_stress_ratio"), mu_of_i(s, I), bound * mu_of_i(s, I)) << I;
+      const double phi = s.measure("phi_max") - (s.measure("phi_max") - s.measure("phi_min")) * I;
+      EXPECT_NEAR(row.at("continuum_solid_fraction"), phi, 1e-6) << I;
+      EXPECT_NEAR(row.at("inertial_number"), row.at("nominal_inertial_number"), 0.01 * I);
+      EXPECT_GT(row.at("stress_ratio_standard_error"), 0.);
+      std::cout << "I = " << I << ": particles mu " << row.at("stress_ratio") << " +- "
+                << row.at("stress_ratio_standard_error") << ", continuum "
+                << row.at("continuum_stress_ratio") << "; phi " << row.at("solid_fraction")
+                << " +- " << row.at("solid_fraction_standard_error") << ", continuum "
+                << row.at("continuum_solid_fraction") << std::endl;
+    }
+  EXPECT_GT(s.measure("mu_s"), 0.);
+  EXPECT_GT(s.measure("mu_2"), s.measure("mu_s"));
+  EXPECT_GT(s.measure("mu_s_standard_error"), 0.);
+  // the solid fraction falls with I (the grains dilate)
+  EXPECT_LT(s.measure("phi_min"), s.measure("phi_max"));
+
+  // calibrated.prm is the law with these constants, and a continuum scene includes it
+  const std::string calibrated = "test_output/" + name + "/calibrated.prm";
+  ASSERT_TRUE(std::filesystem::exists(calibrated));
+  EXPECT_NE(read_text(calibrated).find("# Provenance:"), std::string::npos);
+  const std::string scene = "test_output/" + name + "_included.prm";
+  std::ofstream(scene) << "include " << source_path("prm/inertial_couette.prm") << "\ninclude "
+                       << std::filesystem::absolute(calibrated).string()
+                       << "\nsubsection loads\n  set function constants = shear_rate=0.2, "
+                          "pressure=1\nend\nsubsection output\n  set directory = test_output/"
+                       << name << "_included\n  set progress = false\n  set vtu = false\nend\n";
+  dealii::ParameterHandler handler;
+  const Parameters         prm = read_and_check(handler, scene);
+  Summary                  continuum;
+  ASSERT_EQ(run_continuum_job(prm, handler, MPI_COMM_WORLD, &continuum), exit_success);
+  EXPECT_NEAR(continuum.measure("mean_shear_stress") / continuum.measure("mean_pressure"),
+              mu_of_i(s, 0.2),
+              1e-6);
+}
+
+// --resume reads back the states that are done: with all of them, nothing
+// runs again (the particle wall times in the table are those of the first
+// run) and the constants are the same bits; with one state file removed
+// (the job was killed before that state ended), only that state runs,
+// and, the grain runs being deterministic, the constants are again the
+// same bits.
+TEST(Calibration, ResumeRunsOnlyTheStatesNotDone)
+{
+  const std::string name = "calibration_resume";
+  std::filesystem::remove_all("test_output/" + name);
+  const std::string file  = short_calibration(name);
+  int               code  = -1;
+  const Summary     first = run(file, false, code);
+  ASSERT_EQ(code, exit_success);
+  const Summary again = run(file, true, code);
+  ASSERT_EQ(code, exit_success);
+  for (const char *constant : {"mu_s", "mu_2", "I_0", "phi_max", "phi_min"})
+    EXPECT_EQ(again.measure(constant), first.measure(constant)) << constant;
+  for (unsigned int k = 0; k < 4; ++k)
+    EXPECT_EQ(again.table("states")[k].at("particle_wall_time_s"),
+              first.table("states")[k].at("particle_wall_time_s"));
+
+  std::filesystem::remove("test_output/" + name + "/state_02.json");
+  const Summary resumed = run(file, true, code);
+  ASSERT_EQ(code, exit_success);
+  for (const char *constant : {"mu_s", "mu_2", "I_0", "phi_max", "phi_min"})
+    EXPECT_EQ(resumed.measure(constant), first.measure(constant)) << constant;
+  for (const unsigned int k : {0u, 1u, 3u})
+    EXPECT_EQ(resumed.table("states")[k].at("particle_wall_time_s"),
+              first.table("states")[k].at("particle_wall_time_s"));
+  EXPECT_NE(resumed.table("states")[2].at("particle_wall_time_s"),
+            first.table("states")[2].at("particle_wall_time_s"));
+}
