@@ -253,3 +253,68 @@ TEST(InertialChute, ApproachesBagnoldAsTheGrainsShrink)
         << cells << " cells";
     }
 }
+
+namespace
+{
+  /// The number after "set KEY =" in @p text (fails the test if there is none).
+  double entry_of(const std::string &text, const std::string &key)
+  {
+    const auto at = text.find("set " + key);
+    EXPECT_NE(at, std::string::npos) << key;
+    if (at == std::string::npos)
+      return 0.;
+    const auto equals = text.find('=', at);
+    return std::stod(text.substr(equals + 1));
+  }
+} // namespace
+
+// prm/calibrated_chute.prm, the continuum prediction of the grain chute
+// with the law of prm/calibrated/chute_grains.prm (calibrated from simple
+// shear): from rest it reaches a steady state whose bulk is on the
+// calibrated law (stress ratio tan theta within 2e-3, density rho_s
+// phi(I_theta) within 0.5 %: the spin departs from half the vorticity in
+// layers of a few a = 0.5 at the no-spin base and the free surface, which
+// shift the density by up to 0.9 % at 0.2 h and 0.8 % at 0.88 h), and
+// its mean velocity is converged in the mesh (24 and 48 cells: 0.757865
+// and 0.758283 measured, bound 2e-3 relative; 96 and 192 cells agree to
+// 2e-6 in benchmarks/calibration).
+TEST(CalibratedChute, SteadyOnTheCalibratedLawAndConvergedInTheMesh)
+{
+  const std::string law = micropolar::testing::read_text(
+    micropolar::testing::source_path("prm/calibrated/chute_grains.prm"));
+  const double mu_s = entry_of(law, "static friction"), mu_2 = entry_of(law, "limiting friction");
+  const double I_0     = entry_of(law, "reference inertial number");
+  const double phi_max = entry_of(law, "solid fraction at rest");
+  const double phi_min = entry_of(law, "solid fraction at unit inertial number");
+  const double t = std::tan(24. * M_PI / 180.), I = I_0 * (t - mu_s) / (mu_2 - t);
+  const double rho = 6. / M_PI * (phi_max - (phi_max - phi_min) * I);
+  std::map<unsigned int, double> velocity;
+  for (const unsigned int cells : {24u, 48u})
+    {
+      const std::string name = "calibrated_chute_" + std::to_string(cells);
+      int               code = -1;
+      const Summary     s    = run_scene(
+        "prm/calibrated_chute.prm",
+        name,
+        {{"geometry/generator arguments",
+                 "1," + std::to_string(cells) + " : 0,0 : " + str(9.299 / cells) + ",9.299 : true"},
+                {"output/vtu", "false"},
+                {"output/profile", str(4.6495 / cells) + ",0 : " + str(4.6495 / cells) + ",9.299 : 97"}},
+        MPI_COMM_WORLD,
+        &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_LT(std::abs(s.measure("slab_acceleration")), 1e-5);
+      velocity[cells]    = s.measure("slab_mean_velocity");
+      const auto profile = read_profile(last_profile("test_output/" + name));
+      const auto y       = column(profile, "y");
+      const auto ratio   = column(profile, "stress_ratio");
+      const auto density = column(profile, "density");
+      for (unsigned int k = 0; k < y.size(); ++k)
+        if (y[k] > 0.3 * 9.299 && y[k] < 0.8 * 9.299)
+          {
+            EXPECT_NEAR(ratio[k], t, 2e-3) << "y = " << y[k];
+            EXPECT_NEAR(density[k], rho, 5e-3 * rho) << "y = " << y[k];
+          }
+    }
+  EXPECT_NEAR(velocity[24], velocity[48], 2e-3 * velocity[48]);
+}

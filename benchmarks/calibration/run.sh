@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Particle-to-continuum calibration and prediction (issue 13):
+# 1. the calibration jobs prm/calibrate_grains.prm (2D disks) and
+#    prm/calibrate_chute_grains.prm (the spheres of prm/grains_chute.prm),
+#    on 2 ranks; the second's calibrated.prm becomes
+#    prm/calibrated/chute_grains.prm (with its provenance);
+# 2. the particle chute prm/grains_chute.prm at 21, 24 and 27 deg;
+# 3. the continuum prediction prm/calibrated_chute.prm at the same angles
+#    (depth h = M / (rho_s phi(I_theta)) from the calibrated constants), and
+#    at 24 deg on 24, 48, 96 and 192 cells (mesh convergence);
+# 4. calibration.csv, prediction.csv, and calibration.png, prediction.png
+#    (plot.py, copied to doc/figures).
+# STAGES (default "1 2 3 4") runs a part, keeping the others' results.
+source "$(dirname "$0")/../common.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+out=$here/results
+stages=${STAGES:-1 2 3 4}
+mkdir -p "$out"
+has() { [[ " $stages " == *" $1 "* ]]; }
+
+calibrate() { # name file
+  cat > "$out/$1.prm" <<PRM
+include $top/prm/$2
+subsection calibration
+  set particle scene  = $top/prm/$(grep "particle scene" "$top/prm/$2" | sed 's/.*= *//')
+  set continuum scene = $top/prm/inertial_couette.prm
+end
+subsection output
+  set directory = $out/$1
+end
+PRM
+  mpirun -np 2 "$exe" "$out/$1.prm" > "$out/$1.log"
+}
+if has 1; then
+  rm -rf "$out/calibration_2d" "$out/calibration_chute_grains"
+  calibrate calibration_2d calibrate_grains.prm
+  calibrate calibration_chute_grains calibrate_chute_grains.prm
+  sed 's|^#   calibration file: .*|#   calibration file: prm/calibrate_chute_grains.prm (benchmarks/calibration/run.sh, '"$(date +%F)"')|' \
+    "$out/calibration_chute_grains/calibrated.prm" > "$top/prm/calibrated/chute_grains.prm"
+fi
+
+grain_chute() { # angle
+  cat > "$out/grains_chute_$1.prm" <<PRM
+include $top/prm/grains_chute.prm
+subsection chute
+  set angle = $1
+end
+subsection output
+  set directory = $out/grains_chute_$1
+  set progress = false
+  set snapshot interval = 0
+end
+PRM
+  "$exe" "$out/grains_chute_$1.prm" > "$out/grains_chute_$1.log"
+}
+if has 2; then
+  rm -rf "$out"/grains_chute_*
+  (grain_chute 21; grain_chute 24) &
+  grain_chute 27
+  wait
+fi
+
+continuum_chute() { # angle cells
+  local depth width
+  depth=$("$python" - "$top/prm/calibrated/chute_grains.prm" "$1" <<'PY'
+import math, re, sys
+text = open(sys.argv[1]).read()
+get = lambda key: float(re.search("set " + key + r"\s*=\s*(\S+)", text).group(1))
+mu_s, mu_2, I_0 = get("static friction"), get("limiting friction"), get("reference inertial number")
+phi_max, phi_min = get("solid fraction at rest"), get("solid fraction at unit inertial number")
+t = math.tan(float(sys.argv[2]) * math.pi / 180)
+I = I_0 * (t - mu_s) / (mu_2 - t) if t > mu_s else 0.
+phi = phi_max - (phi_max - phi_min) * min(I, 1.)
+# 1000 spheres of m = d^3, d uniform in 0.9..1.1 (<d^3> = 1.01), on 10 x 10
+print("%.6f" % (1000 * 1.01 / 100 / (6 / math.pi * phi)))
+PY
+)
+  width=$("$python" -c "print('%.8f' % ($depth / $2))")
+  scene "chute_$1_$2" "$top/prm/calibrated_chute.prm" "$out/continuum" \
+    "subsection geometry" "  set generator arguments = 1,$2 : 0,0 : $width,$depth : true" "end" \
+    "subsection loads" "  set function constants = g=1, theta_deg=$1, pi=3.141592653589793, h=$depth" "end" \
+    "subsection output" "  set profile = $("$python" -c "print($width / 2)"),0 : $("$python" -c "print($width / 2)"),$depth : 97" "end" \
+    > /dev/null
+}
+if has 3; then
+  rm -rf "$out/continuum"
+  for angle in 21 24 27; do continuum_chute $angle 48; done
+  for cells in 24 96 192; do continuum_chute 24 $cells; done
+fi
+
+if has 4; then
+  "$python" "$here/plot.py" "$out" "$here"
+  cp "$here/calibration.png" "$top/doc/figures/calibration.png"
+  cp "$here/prediction.png" "$top/doc/figures/calibrated_chute.png"
+fi
