@@ -416,7 +416,7 @@ namespace micropolar
     csv << "step,time,dt,kinetic_energy,nonlinear_iterations,linear_iterations,wall_time_s,"
            "external_power,inertial_power,dissipation,plastic_dissipation";
     if (prm.slab_measures)
-      csv << ",slab_mean_velocity,slab_acceleration";
+      csv << ",slab_mean_velocity,slab_acceleration,normal_velocity_ratio";
     csv << '\n';
     csv.precision(10);
     auto csv_measures =
@@ -424,7 +424,8 @@ namespace micropolar
         out << ',' << m.external_power << ',' << m.inertial_power << ',' << m.dissipation << ','
             << m.plastic_dissipation;
         if (prm.slab_measures)
-          out << ',' << m.slab_mean_velocity << ',' << slab_acceleration;
+          out << ',' << m.slab_mean_velocity << ',' << slab_acceleration << ','
+              << (m.max_velocity > 0. ? m.max_normal_velocity / m.max_velocity : 0.);
         out << '\n';
       };
     const bool rank0     = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
