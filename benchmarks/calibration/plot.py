@@ -128,3 +128,15 @@ with open(os.path.join(here, "mesh.csv"), "w", newline="") as f:
             s = json.load(open(path))
             w.writerow([cells, s["measures"]["slab_mean_velocity"],
                         s["measures"]["mean_density"] / (6 / math.pi), s["wall_time_s"]])
+
+# the disturbed strip: max |v_y| / max |v| every 2.5 time units
+with open(os.path.join(here, "perturbed.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["angle_deg", "rotational_coupling", "mesh", "time", "normal_velocity_ratio",
+                "wall_time_s"])
+    for path in sorted(glob.glob(os.path.join(results, "perturbed", "a*_c*_*", "statistics.csv"))):
+        angle, coupling, mesh = os.path.basename(os.path.dirname(path)).split("_")
+        rows = list(csv.DictReader(open(path)))
+        for r in rows[::25] + [rows[-1]]:
+            w.writerow([angle[1:], coupling[1:], mesh, r["time"], r["normal_velocity_ratio"],
+                        rows[-1]["wall_time_s"]])

@@ -8,13 +8,14 @@
 # 3. the continuum prediction prm/calibrated_chute.prm at the same angles
 #    (depth h = M / (rho_s phi(I_theta)) from the calibrated constants), and
 #    at 24 deg on 24, 48, 96 and 192 cells (mesh convergence);
-# 4. calibration.csv, prediction.csv, and calibration.png, prediction.png
-#    (plot.py, copied to doc/figures).
-# STAGES (default "1 2 3 4") runs a part, keeping the others' results.
+# 4. calibration.csv, prediction.csv, mesh.csv, perturbed.csv, and
+#    calibration.png, prediction.png (plot.py, copied to doc/figures);
+# 5. (before 4) the disturbed strip of perturbed_chute.prm.
+# STAGES (default "1 2 3 5 4") runs a part, keeping the others' results.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
-stages=${STAGES:-1 2 3 4}
+stages=${STAGES:-1 2 3 5 4}
 mkdir -p "$out"
 has() { [[ " $stages " == *" $1 "* ]]; }
 
@@ -86,6 +87,40 @@ if has 3; then
   rm -rf "$out/continuum"
   for angle in 21 24 27; do continuum_chute $angle 48; done
   for cells in 24 96 192; do continuum_chute 24 $cells; done
+fi
+
+# 5. the disturbed strip (perturbed_chute.prm) at 24 and 30 deg, with and
+#    without the rotational coupling, on 16 x 8, 32 x 16 and 64 x 32 cells
+perturbed() { # angle coupling nx ny
+  local values
+  values=$("$python" - "$top/prm/calibrated/chute_grains.prm" "$1" <<'PY'
+import math, re, sys
+text = open(sys.argv[1]).read()
+get = lambda key: float(re.search("set " + key + r"\s*=\s*(\S+)", text).group(1))
+mu_s, mu_2, I_0 = get("static friction"), get("limiting friction"), get("reference inertial number")
+phi_max, phi_min = get("solid fraction at rest"), get("solid fraction at unit inertial number")
+theta = float(sys.argv[2]) * math.pi / 180
+I = I_0 * (math.tan(theta) - mu_s) / (mu_2 - math.tan(theta))
+phi = phi_max - (phi_max - phi_min) * I
+h = 1000 * 1.01 / 100 / (6 / math.pi * phi)
+print("%.6f %.6f %.6f" % (h, 2 * h, 2. / 3. * I * math.sqrt(phi * math.cos(theta))))
+PY
+)
+  read -r depth length speed <<< "$values"
+  scene "a$1_c$2_$3x$4" "$here/perturbed_chute.prm" "$out/perturbed" \
+    "subsection geometry" "  set generator arguments = $3,$4 : 0,0 : $length,$depth : true" "end" \
+    "subsection loads" "  set function constants = g=1, theta_deg=$1, pi=3.141592653589793, h=$depth, L=$length, eps=1e-3, U=$speed" "end" \
+    "subsection material" "  set rotational coupling factor = $2" "end" > /dev/null
+}
+if has 5; then
+  rm -rf "$out/perturbed"
+  for angle in 24 30; do
+    for mesh in "16 8" "32 16" "64 32"; do
+      perturbed $angle 1 $mesh &
+      perturbed $angle 0 $mesh
+      wait
+    done
+  done
 fi
 
 if has 4; then
