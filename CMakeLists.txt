@@ -89,6 +89,7 @@ add_library(micropolar_coupling
   source/coupling/coarse_graining.cc
   source/coupling/particle_snapshots.cc
   source/coupling/mesh_points.cc
+  source/coupling/field_average.cc
   source/coupling/calibration_job.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)

@@ -9,6 +9,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <micropolar/coupling/coarse_graining.h>
+#include <micropolar/coupling/field_average.h>
 #include <micropolar/coupling/mesh_points.h>
 #include <micropolar/coupling/particle_snapshots.h>
 #include <micropolar/particles/grains.h>
@@ -389,4 +390,190 @@ TEST(CoarseGraining, FieldOnTheQuadraturePointsOfAMesh)
             << mass / exact - 1. << std::endl;
   EXPECT_NEAR(volume, 80., 1e-9);
   EXPECT_NEAR(mass / exact, 1., 1e-4);
+}
+
+// The averages of known samples: sample s has density s at every point and
+// momentum -2 s: the mean over 12 samples is 5.5, the block means of 4
+// blocks are 1, 4, 7, 10, and the standard error of the mean is their
+// standard deviation over sqrt(4): sqrt(15) / 2 (a hand computation).
+TEST(FieldAverage, MeansBlocksAndStandardErrorsOfKnownSamples)
+{
+  FieldAverage<2> average(3);
+  for (unsigned int s = 0; s < 12; ++s)
+    {
+      std::vector<CoarseGrainedFields<2>> fields(3);
+      for (auto &f : fields)
+        {
+          f.density              = s;
+          f.momentum[0]          = -2. * s;
+          f.contact_stress[0][1] = 0.5 * s;
+        }
+      average.add(fields);
+    }
+  EXPECT_EQ(average.n_samples(), 12u);
+  for (unsigned int k = 0; k < 3; ++k)
+    {
+      EXPECT_DOUBLE_EQ(average.mean(k).density, 5.5);
+      EXPECT_DOUBLE_EQ(average.mean(k).momentum[0], -11.);
+      EXPECT_DOUBLE_EQ(average.block_mean(k, 2, 4).density, 7.);
+      EXPECT_NEAR(average.standard_error(k, 4).density, std::sqrt(15.) / 2., 1e-12);
+      EXPECT_NEAR(average.standard_error(k, 4).momentum[0], std::sqrt(15.), 1e-12);
+      EXPECT_NEAR(average.standard_error(k, 4).contact_stress[0][1], std::sqrt(15.) / 4., 1e-12);
+      EXPECT_EQ(average.standard_error(k, 4).momentum[1], 0.);
+    }
+  EXPECT_THROW(average.standard_error(0, 1), std::invalid_argument);
+  EXPECT_THROW(average.add(std::vector<CoarseGrainedFields<2>>(2)), std::invalid_argument);
+}
+
+// A flowing 2D chute (428 disks, 28 of them a frozen base, at 22 deg)
+// obeys the coarse-grained momentum balance along the slope, averaged over
+// the window t = 50 to 100: with rows averaged along x, d<j_x>/dt =
+// d<sigma_xy - rho V_x V_y>/dy + <rho> g sin theta (the momentum flux of the
+// coarse-grained velocity V = j / rho is not in the kinetic stress, whose
+// fluctuations are about V), i.e. in each block of the window
+//   R_b(y) = sigma_xy - rho V_x V_y - int_y^top (rho g sin theta - (J_x(end) - J_x(start)) / T_b)
+//   dy' = 0,
+// the block's means from FieldAverage and J_x the momentum rows at the
+// block's ends (500 snapshots, 0.1 apart, in 10 blocks). R must vanish
+// within 4 standard errors of its block mean (about 50 rows are tested:
+// 4 keeps the chance of a false alarm among them below 1 %; the noise is
+// the contact forces' intermittency between snapshots) plus 2e-3 of the
+// base's shear stress (the quadrature of the rows), at every row more than
+// w + 1.5 d above the base. The test has the power to see an error: with
+// half the contact stress it fails at most rows of the layer. (The
+// kinetic stress, 0.1 % of the total here, is below what it resolves.)
+TEST(FieldAverage, FlowingChuteObeysTheAveragedMomentumBalance)
+{
+  const double             theta = 22. * M_PI / 180.;
+  particles::GrainSettings settings;
+  settings.box_lengths   = {{40., 60., 1.}};
+  settings.periodic_y    = false;
+  settings.bottom_wall   = true;
+  settings.gravity       = {{std::sin(theta), -std::cos(theta), 0.}};
+  settings.grain_density = 4. / M_PI; // m = 1 at d = 1
+  particles::GranularSystem<2>     system(settings);
+  std::mt19937_64                  random(3);
+  std::uniform_real_distribution<> unit(0., 1.);
+  for (unsigned int k = 0; k < 28; ++k)
+    system.add_grain({{(k + 0.5) * 40. / 28., 0.5}}, 0.5, {}, {}, true);
+  for (unsigned int k = 0; k < 400; ++k)
+    system.add_grain({{(k % 33 + 0.5) * 40. / 33., 1.7 + (k / 33) * 1.2}},
+                     0.5 * (0.9 + 0.2 * unit(random)));
+  system.initialize();
+  const auto advance = [&](const double until) {
+    while (system.time() < until - 0.5 * settings.time_step)
+      {
+        system.step();
+        ASSERT_TRUE(system.instability().empty()) << system.instability();
+      }
+  };
+  advance(50.);
+
+  const double          w = 1., dy = 0.25, g_x = std::sin(theta);
+  const unsigned int    nx = 160, ny = 64; // rows from y = 0.125 to 15.875, w / 4 apart
+  std::vector<Point<2>> points;
+  for (unsigned int j = 0; j < ny; ++j)
+    for (unsigned int i = 0; i < nx; ++i)
+      points.emplace_back((i + 0.5) * 40. / nx, (j + 0.5) * dy);
+  const CoarseGraining<2>          graining(w);
+  FieldAverage<2>                  average(points.size());
+  const unsigned int               blocks = 10, per_block = 50;
+  const double                     interval = 0.1;
+  std::vector<std::vector<double>> momentum_rows; // J_x(y) at the block ends
+  // the x-averaged rows of the momentum flux of the coarse-grained velocity,
+  // rho V_x V_y = j_x j_y / rho, summed over the samples of each block
+  std::vector<std::vector<double>> flux_rows(blocks, std::vector<double>(ny, 0.));
+  const auto                       rows_of = [&](const std::vector<CoarseGrainedFields<2>> &f) {
+    std::vector<double> J(ny, 0.);
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        J[j] += f[j * nx + i].momentum[0] / nx;
+    return J;
+  };
+  for (unsigned int s = 0; s <= blocks * per_block; ++s)
+    {
+      const auto fields = graining.evaluate(snapshot_of(system), points);
+      if (s % per_block == 0)
+        momentum_rows.push_back(rows_of(fields));
+      if (s < blocks * per_block)
+        {
+          average.add(fields);
+          for (unsigned int j = 0; j < ny; ++j)
+            for (unsigned int i = 0; i < nx; ++i)
+              {
+                const auto &f = fields[j * nx + i];
+                if (f.density > 0.)
+                  flux_rows[s / per_block][j] +=
+                    f.momentum[0] * f.momentum[1] / f.density / (nx * per_block);
+              }
+        }
+      advance(50. + (s + 1) * interval);
+    }
+
+  // per block: the x-averaged rows of sigma_xy, of sigma_xy without the
+  // kinetic part, and of rho; the residual from the top down
+  std::vector<std::vector<double>> residual(blocks, std::vector<double>(ny)),
+    half_contact(blocks, std::vector<double>(ny));
+  double base_shear = 0.;
+  for (unsigned int b = 0; b < blocks; ++b)
+    {
+      std::vector<double> sigma(ny, 0.), contact(ny, 0.), rho(ny, 0.);
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          {
+            const auto f = average.block_mean(j * nx + i, b, blocks);
+            sigma[j] += f.stress()[0][1] / nx;
+            contact[j] += f.contact_stress[0][1] / nx;
+            rho[j] += f.density / nx;
+          }
+      const double T        = per_block * interval;
+      double       integral = 0.;
+      for (int j = ny - 1; j >= 0; --j)
+        {
+          const double load = rho[j] * g_x - (momentum_rows[b + 1][j] - momentum_rows[b][j]) / T;
+          if (j < int(ny) - 1)
+            {
+              const double load_above =
+                rho[j + 1] * g_x - (momentum_rows[b + 1][j + 1] - momentum_rows[b][j + 1]) / T;
+              integral += 0.5 * (load + load_above) * dy;
+            }
+          residual[b][j] = sigma[j] - flux_rows[b][j] - integral;
+
+          half_contact[b][j] = sigma[j] - 0.5 * contact[j] - flux_rows[b][j] - integral;
+        }
+      base_shear += sigma[std::lround(2.5 / dy)] / blocks;
+    }
+  double       worst = 0.;
+  unsigned int rows = 0, detected = 0;
+  for (unsigned int j = 0; j < ny; ++j)
+    {
+      const double y = (j + 0.5) * dy;
+      if (y < 1. + w + 1.5)
+        continue;
+      double mean = 0., mean_half = 0., spread = 0., spread_half = 0.;
+      for (unsigned int b = 0; b < blocks; ++b)
+        mean += residual[b][j] / blocks, mean_half += half_contact[b][j] / blocks;
+      for (unsigned int b = 0; b < blocks; ++b)
+        {
+          spread += (residual[b][j] - mean) * (residual[b][j] - mean);
+          spread_half += (half_contact[b][j] - mean_half) * (half_contact[b][j] - mean_half);
+        }
+      const double error      = std::sqrt(spread / (blocks - 1.) / blocks);
+      const double error_half = std::sqrt(spread_half / (blocks - 1.) / blocks);
+      EXPECT_LT(std::abs(mean), 4. * error + 2e-3 * base_shear) << "y = " << y;
+      worst = std::max(worst, std::abs(mean) / base_shear);
+      // the same test with half the contact stress: where the layer is
+      // (the weight above more than a tenth of the base's), it must fail
+      if (std::abs(mean_half - mean) > 0.1 * base_shear)
+        {
+          ++rows;
+          detected += std::abs(mean_half) > 4. * error_half + 2e-3 * base_shear ? 1 : 0;
+        }
+    }
+  std::cout << "base shear stress " << base_shear << "; the balance's residual at most " << worst
+            << " of it; half the contact stress detected at " << detected << " of " << rows
+            << " rows" << std::endl;
+  EXPECT_GT(rows, 10u);
+  EXPECT_GT(detected, rows / 2);
+  EXPECT_GT(base_shear, 1.);
 }
