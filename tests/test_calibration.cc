@@ -117,7 +117,7 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
 // run) and the constants are the same bits; with one state file removed
 // (the job was killed before that state ended), only that state runs,
 // and, the grain runs being deterministic, the constants are again the
-// same bits.
+// same bits; a state whose file says it was not steady runs again.
 TEST(Calibration, ResumeRunsOnlyTheStatesNotDone)
 {
   const std::string name = "calibration_resume";
@@ -144,4 +144,18 @@ TEST(Calibration, ResumeRunsOnlyTheStatesNotDone)
               first.table("states")[k].at("particle_wall_time_s"));
   EXPECT_NE(resumed.table("states")[2].at("particle_wall_time_s"),
             first.table("states")[2].at("particle_wall_time_s"));
+
+  // a state recorded as not steady runs again on --resume (a file may
+  // allow more extensions then)
+  const std::string state_file = "test_output/" + name + "/state_01.json";
+  Summary           unsteady   = Summary::read(state_file);
+  unsteady.set_measure("steady", 0.);
+  unsteady.write(state_file);
+  const Summary rerun = run(file, true, code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_NE(rerun.table("states")[1].at("particle_wall_time_s"),
+            resumed.table("states")[1].at("particle_wall_time_s"));
+  EXPECT_EQ(rerun.table("states")[0].at("particle_wall_time_s"),
+            resumed.table("states")[0].at("particle_wall_time_s"));
+  EXPECT_EQ(rerun.measure("mu_s"), first.measure("mu_s"));
 }

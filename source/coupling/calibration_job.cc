@@ -564,8 +564,8 @@ namespace micropolar::coupling
       std::filesystem::create_directories(dir);
     MPI_Barrier(comm);
 
-    // the states, round robin over the ranks; a state done before (its
-    // state_NN.json, with --resume) is read back
+    // the states, round robin over the ranks; a state done and steady
+    // before (its state_NN.json, with --resume) is read back
     int code = exit_success;
     for (unsigned int k = rank; k < n && code == exit_success; k += ranks)
       {
@@ -573,8 +573,10 @@ namespace micropolar::coupling
         if (prm.resume && std::filesystem::exists(file))
           {
             const Summary done = Summary::read(file);
+            // a state that was not steady runs again (the file may allow
+            // more extensions now)
             if (done.measure("nominal_inertial_number") == prm.inertial_numbers[k] &&
-                done.measure("seed") == double(prm.seed))
+                done.measure("seed") == double(prm.seed) && done.measure("steady") > 0.5)
               {
                 if (prm.progress)
                   std::cout << "calibration: " << state_name(k)
