@@ -9,6 +9,7 @@
 #include <micropolar/coupling/calibration_job.h>
 #include <micropolar/particles/grain_job.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -126,25 +127,32 @@ namespace micropolar::coupling
       bool          steady = false;
     };
 
+    /// The state's numbers by their measure names: the first ten are the
+    /// grain shear summary's names too, the others only the state file's.
+    const std::array<std::pair<const char *, double StateResult::*>, 13> state_measures = {
+      {{"inertial_number", &StateResult::inertial_number},
+       {"inertial_number_standard_error", &StateResult::inertial_number_error},
+       {"stress_ratio", &StateResult::stress_ratio},
+       {"stress_ratio_standard_error", &StateResult::stress_ratio_error},
+       {"solid_fraction", &StateResult::solid_fraction},
+       {"solid_fraction_standard_error", &StateResult::solid_fraction_error},
+       {"normal_pressure", &StateResult::pressure},
+       {"shear_rate", &StateResult::shear_rate},
+       {"stress_ratio_drift_in_standard_errors", &StateResult::stress_ratio_drift},
+       {"solid_fraction_drift_in_standard_errors", &StateResult::solid_fraction_drift},
+       {"diameter", &StateResult::diameter},
+       {"grain_density", &StateResult::grain_density},
+       {"wall_time_s", &StateResult::wall_time}}};
+    constexpr unsigned int measures_of_a_grain_run = 10;
+
     Summary to_summary(const StateResult &r, const double nominal, const std::uint64_t seed)
     {
       Summary s;
       s.set("status", "success");
       s.set_measure("nominal_inertial_number", nominal);
       s.set_measure("seed", seed);
-      s.set_measure("inertial_number", r.inertial_number);
-      s.set_measure("inertial_number_standard_error", r.inertial_number_error);
-      s.set_measure("stress_ratio", r.stress_ratio);
-      s.set_measure("stress_ratio_standard_error", r.stress_ratio_error);
-      s.set_measure("solid_fraction", r.solid_fraction);
-      s.set_measure("solid_fraction_standard_error", r.solid_fraction_error);
-      s.set_measure("normal_pressure", r.pressure);
-      s.set_measure("shear_rate", r.shear_rate);
-      s.set_measure("diameter", r.diameter);
-      s.set_measure("grain_density", r.grain_density);
-      s.set_measure("stress_ratio_drift_in_standard_errors", r.stress_ratio_drift);
-      s.set_measure("solid_fraction_drift_in_standard_errors", r.solid_fraction_drift);
-      s.set_measure("wall_time_s", r.wall_time);
+      for (const auto &[name, member] : state_measures)
+        s.set_measure(name, r.*member);
       s.set_measure("extensions", r.extensions);
       s.set_measure("dimension", r.dimension);
       s.set_measure("steps", r.steps);
@@ -152,32 +160,22 @@ namespace micropolar::coupling
       return s;
     }
 
-    /// The measures a grain shear summary and a state file share, into @p r.
-    void read_shared_measures(const Summary &s, StateResult &r)
+    /// The measures of a grain shear summary, the first of state_measures, into @p r.
+    void read_grain_run_measures(const Summary &s, StateResult &r)
     {
-      r.inertial_number       = s.measure("inertial_number");
-      r.inertial_number_error = s.measure("inertial_number_standard_error");
-      r.stress_ratio          = s.measure("stress_ratio");
-      r.stress_ratio_error    = s.measure("stress_ratio_standard_error");
-      r.solid_fraction        = s.measure("solid_fraction");
-      r.solid_fraction_error  = s.measure("solid_fraction_standard_error");
-      r.pressure              = s.measure("normal_pressure");
-      r.shear_rate            = s.measure("shear_rate");
-      r.stress_ratio_drift    = s.measure("stress_ratio_drift_in_standard_errors");
-      r.solid_fraction_drift  = s.measure("solid_fraction_drift_in_standard_errors");
+      for (unsigned int k = 0; k < measures_of_a_grain_run; ++k)
+        r.*state_measures[k].second = s.measure(state_measures[k].first);
     }
 
     StateResult from_summary(const Summary &s)
     {
       StateResult r;
-      read_shared_measures(s, r);
-      r.diameter      = s.measure("diameter");
-      r.grain_density = s.measure("grain_density");
-      r.wall_time     = s.measure("wall_time_s");
-      r.extensions    = s.measure("extensions");
-      r.dimension     = s.measure("dimension");
-      r.steps         = s.measure("steps");
-      r.steady        = s.measure("steady") > 0.5;
+      for (const auto &[name, member] : state_measures)
+        r.*member = s.measure(name);
+      r.extensions = s.measure("extensions");
+      r.dimension  = s.measure("dimension");
+      r.steps      = s.measure("steps");
+      r.steady     = s.measure("steady") > 0.5;
       return r;
     }
 
@@ -199,7 +197,7 @@ namespace micropolar::coupling
           const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
           if (code != exit_success)
             return code;
-          read_shared_measures(s, result);
+          read_grain_run_measures(s, result);
           result.diameter      = grain.diameter;
           result.grain_density = grain.settings.grain_density;
           result.extensions    = extension;
