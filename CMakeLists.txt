@@ -44,6 +44,7 @@ add_library(micropolar_continuum
   source/continuum/laws/frictional_law.cc
   source/continuum/laws/collisional_law.cc
   source/continuum/laws/inertial_law.cc
+  source/continuum/laws/suspension_law.cc
   source/continuum/fast_flow_solutions.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc
@@ -90,7 +91,8 @@ add_library(micropolar_coupling
   source/coupling/particle_snapshots.cc
   source/coupling/mesh_points.cc
   source/coupling/field_average.cc
-  source/coupling/calibration_job.cc)
+  source/coupling/calibration_job.cc
+  source/coupling/suspension_calibration.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)
 target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)

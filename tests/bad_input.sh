@@ -80,6 +80,32 @@ calibration calibration_chute_scene $'subsection calibration\n  set particle sce
 expect_failure calibration_chute_scene 2 "calibration/particle scene.*scene/job = shear"
 calibration calibration_free_surface $'subsection calibration\n  set continuum scene = '"$src"$'/prm/chute_inertial.prm\nend'
 expect_failure calibration_free_surface 2 "calibration/continuum scene.*boundary conditions/pressure level"
+# the suspension law and the eta_r(phi) calibration job
+scene_of suspension_couette.prm suspension_jammed $'subsection material\n  subsection suspension\n    set solid fraction = 0.7\n  end\nend'
+expect_failure suspension_jammed 2 "material/suspension/solid fraction.*maximum solid fraction"
+calibration calibration_seeds_of_grains $'subsection calibration\n  set seeds per state = 4\nend'
+expect_failure calibration_seeds_of_grains 2 "calibration/seeds per state.*1 with closure = mu(I)"
+suspension_calibration() { # name extra-lines
+  cat > "$work/$1.prm" <<PRM
+include $src/prm/calibrate_suspension.prm
+subsection calibration
+  set particle scene  = $src/prm/sdpd_suspension_shear_2d.prm
+  set continuum scene = $src/prm/suspension_couette.prm
+end
+subsection output
+  set directory = $work/out_$1
+end
+$2
+PRM
+}
+suspension_calibration suspension_few_states $'subsection calibration\n  set solid fractions = 0.1, 0.3\nend'
+expect_failure suspension_few_states 2 "calibration/solid fractions.*3 to 100"
+suspension_calibration suspension_grain_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/grains_shear.prm\nend'
+expect_failure suspension_grain_scene 2 "calibration/particle scene.*an SDPD scene"
+suspension_calibration suspension_channel_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/sdpd_suspension_channel.prm\nend'
+expect_failure suspension_channel_scene 2 "calibration/particle scene.*Lees-Edwards shear"
+suspension_calibration suspension_grain_cell $'subsection calibration\n  set continuum scene = '"$src"$'/prm/chute_inertial.prm\nend'
+expect_failure suspension_grain_cell 2 "calibration/continuum scene"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

@@ -13,9 +13,13 @@
 
 #include "test_support.h"
 
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 using namespace micropolar;
 using micropolar::testing::read_text;
@@ -51,6 +55,22 @@ namespace
     const double mu_s = s.measure("mu_s"), mu_2 = s.measure("mu_2"), I_0 = s.measure("I_0");
     return mu_s + (mu_2 - mu_s) * I / (I + I_0);
   }
+
+  /// The job drew calibration.png where Debian's python3-matplotlib is (as in CI), or said why not.
+  void expect_figure(const std::string &dir, const Summary &s)
+  {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plot_calibration.py"));
+    EXPECT_TRUE(std::filesystem::exists(dir + "/calibration_curve.csv"));
+    if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") == 0)
+      {
+        EXPECT_TRUE(std::filesystem::exists(dir + "/calibration.png"));
+        EXPECT_GT(std::filesystem::file_size(dir + "/calibration.png"), 10000u);
+        EXPECT_EQ(s.text("figure"), dir + "/calibration.png");
+      }
+    else
+      EXPECT_FALSE(s.warnings().empty());
+  }
+
 } // namespace
 
 // The job ends with a fit and the continuum reproduces the fitted law at
@@ -97,6 +117,7 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
   const std::string calibrated = "test_output/" + name + "/calibrated.prm";
   ASSERT_TRUE(std::filesystem::exists(calibrated));
   EXPECT_NE(read_text(calibrated).find("# Provenance:"), std::string::npos);
+  expect_figure("test_output/" + name, s);
   const std::string scene = "test_output/" + name + "_included.prm";
   std::ofstream(scene) << "include " << source_path("prm/inertial_couette.prm") << "\ninclude "
                        << std::filesystem::absolute(calibrated).string()
@@ -158,4 +179,142 @@ TEST(Calibration, ResumeRunsOnlyTheStatesNotDone)
   EXPECT_EQ(rerun.table("states")[0].at("particle_wall_time_s"),
             resumed.table("states")[0].at("particle_wall_time_s"));
   EXPECT_EQ(rerun.measure("mu_s"), first.measure("mu_s"));
+}
+
+namespace
+{
+  /// The short eta_r(phi) calibration writing into test_output/@p name.
+  std::string short_suspension_calibration(const std::string &name)
+  {
+    std::filesystem::create_directories("test_output");
+    const std::string file = "test_output/" + name + ".prm";
+    std::ofstream(file) << "include "
+                        << source_path("tests/calibration/calibrate_suspension_short.prm")
+                        << "\nsubsection calibration\n  set particle scene = "
+                        << source_path("tests/calibration/suspension_shear_short.prm")
+                        << "\n  set continuum scene = " << source_path("prm/suspension_couette.prm")
+                        << "\nend\nsubsection output\n  set directory = test_output/" << name
+                        << "\n  set progress = false\nend\n";
+    return file;
+  }
+
+  /// eta_r(phi) = (1 - phi/phi_m)^-n of the constants in @p s.
+  double eta_r_of(const Summary &s, const double phi)
+  {
+    return std::pow(1. - phi / s.measure("maximum_solid_fraction"),
+                    -s.measure("viscosity_exponent"));
+  }
+
+  /// Runs the suspension Couette cell with @p extra entries appended; its summary.
+  Summary suspension_cell(const std::string &name, const std::string &extra, int &code)
+  {
+    const std::string scene = "test_output/" + name + ".prm";
+    std::ofstream(scene) << "include " << source_path("prm/suspension_couette.prm") << "\n"
+                         << extra << "\nsubsection output\n  set directory = test_output/" << name
+                         << "\n  set progress = false\nend\n";
+    dealii::ParameterHandler handler;
+    const Parameters         prm = read_and_check(handler, scene);
+    Summary                  summary;
+    code = run_continuum_job(prm, handler, MPI_COMM_WORLD, &summary);
+    return summary;
+  }
+} // namespace
+
+// The law 'suspension' in its Couette cell: the shear stress is eta_f
+// eta_r(phi) times the shear rate, eta_r = (1 - phi/phi_m)^-n, to round-off
+// (the cell is linear and its exact state is in the Q2 space); at phi = 0
+// the fluid's own viscosity. Setting chi = 6 eta instead of 20/3 eta (the
+// classical viscosity of the micropolar law is 3 chi / 20) fails it by 10 %.
+TEST(SuspensionLaw, CouetteCellGivesTheRelativeViscosity)
+{
+  for (const auto &[phi, phi_m, n, eta_f, rate] : std::vector<std::array<double, 5>>{
+         {{0.3, 0.62, 2., 1., 1.}}, {{0.45, 0.58, 0.8, 5., 0.1}}, {{0., 0.62, 2., 2., 0.5}}})
+    {
+      std::ostringstream extra;
+      extra << std::setprecision(17) << "subsection material\n  subsection suspension\n"
+            << "    set solid fraction = " << phi << "\n    set maximum solid fraction = " << phi_m
+            << "\n    set viscosity exponent = " << n << "\n    set fluid viscosity = " << eta_f
+            << "\n  end\nend\nsubsection loads\n  set function constants = shear_rate=" << rate
+            << "\nend\n";
+      int           code = -1;
+      const Summary s    = suspension_cell("suspension_cell", extra.str(), code);
+      ASSERT_EQ(code, exit_success);
+      const double eta_r = std::pow(1. - phi / phi_m, -n);
+      EXPECT_NEAR(s.measure("mean_shear_stress") / (eta_f * rate), eta_r, 1e-10 * eta_r) << phi;
+      EXPECT_NEAR(s.measure("relative_viscosity"), eta_r, 1e-12 * eta_r);
+    }
+}
+
+// The eta_r(phi) job on its short version: three solid fractions of the
+// frictional disks, each to a detected steady state, the fit, calibrated.prm
+// and the continuum cell on every state. The continuum reproduces the
+// fitted law at every state to round-off (a linear law in an exact cell);
+// the particles' relative viscosity rises with phi and the lubrication
+// carries a growing part of it; calibrated.prm includes into a continuum
+// scene and gives eta_r(0.2) of the fitted constants there. Whether the
+// particles lie within their standard errors of the fit is printed, not
+// asserted (the fit's quality on three short noisy states).
+TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
+{
+  const std::string name = "calibration_suspension_short";
+  std::filesystem::remove_all("test_output/" + name);
+  dealii::ParameterHandler handler;
+  const auto               prm =
+    coupling::read_calibration_parameters(handler, short_suspension_calibration(name), false);
+  Summary   s;
+  const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("status"), "success");
+  const auto states = s.table("states");
+  ASSERT_EQ(states.size(), 3u);
+  double previous = 1., previous_lubrication = -1.;
+  for (const auto &row : states)
+    {
+      const double phi = row.at("solid_fraction");
+      EXPECT_NEAR(phi, row.at("nominal_solid_fraction"), 0.03); // whole disks in a small box
+      EXPECT_NEAR(
+        row.at("continuum_relative_viscosity"), eta_r_of(s, phi), 1e-9 * eta_r_of(s, phi));
+      EXPECT_NEAR(row.at("fitted_relative_viscosity"), eta_r_of(s, phi), 1e-12 * eta_r_of(s, phi));
+      EXPECT_GT(row.at("relative_viscosity"), previous) << phi;
+      EXPECT_GT(row.at("lubrication_part"), previous_lubrication) << phi;
+      EXPECT_GT(row.at("relative_viscosity_standard_error"), 0.);
+      previous             = row.at("relative_viscosity");
+      previous_lubrication = row.at("lubrication_part");
+      std::cout << "phi = " << phi << ": particles eta_r " << row.at("relative_viscosity") << " +- "
+                << row.at("relative_viscosity_standard_error") << ", continuum "
+                << row.at("continuum_relative_viscosity") << std::endl;
+    }
+  EXPECT_GT(s.measure("maximum_solid_fraction"), states.back().at("solid_fraction"));
+  EXPECT_LE(s.measure("maximum_solid_fraction"), 1.);
+  EXPECT_GT(s.measure("viscosity_exponent"), 0.);
+  EXPECT_GT(s.measure("maximum_solid_fraction_standard_error"), 0.);
+
+  const std::string calibrated = "test_output/" + name + "/calibrated.prm";
+  ASSERT_TRUE(std::filesystem::exists(calibrated));
+  EXPECT_NE(read_text(calibrated).find("# Provenance:"), std::string::npos);
+  expect_figure("test_output/" + name, s);
+  int           cell_code = -1;
+  const Summary cell =
+    suspension_cell(name + "_included",
+                    "include " + std::filesystem::absolute(calibrated).string() +
+                      "\nsubsection material\n  subsection suspension\n    set solid fraction = "
+                      "0.2\n  end\nend\nsubsection loads\n  set function constants = "
+                      "shear_rate=0.1\nend\n",
+                    cell_code);
+  ASSERT_EQ(cell_code, exit_success);
+  const double eta_f = 5.; // the fluid of prm/sdpd_suspension_shear_2d.prm
+  EXPECT_NEAR(
+    cell.measure("mean_shear_stress") / (eta_f * 0.1), eta_r_of(s, 0.2), 1e-9 * eta_r_of(s, 0.2));
+
+  // --resume with every state done runs none again: the same constants, bit for bit
+  dealii::ParameterHandler again_handler;
+  const auto               again_prm =
+    coupling::read_calibration_parameters(again_handler, short_suspension_calibration(name), true);
+  Summary again;
+  ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
+  EXPECT_EQ(again.measure("maximum_solid_fraction"), s.measure("maximum_solid_fraction"));
+  EXPECT_EQ(again.measure("viscosity_exponent"), s.measure("viscosity_exponent"));
+  for (unsigned int k = 0; k < 3; ++k)
+    EXPECT_EQ(again.table("states")[k].at("particle_wall_time_s"),
+              states[k].at("particle_wall_time_s"));
 }

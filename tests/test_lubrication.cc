@@ -284,7 +284,7 @@ TEST(BodyPlacement, FillsTheFractionWithoutOverlaps)
           if (walls && fraction > 0.5)
             continue; // walls leave less room: 28 spheres do not fit between them
           const std::array<double, 3> box{{18., 18., dim == 3 ? 18. : 0.}};
-          const auto   bodies = random_body_placement(dim, box, 3., fraction, 0.1, walls, 7);
+          const auto   bodies = random_body_placement(dim, box, 3., fraction, 0.1, walls, 0.1, 7);
           const double volume = dim == 2 ? 18. * 18. : 18. * 18. * 18.;
           const double body   = dim == 2 ? M_PI * 9. : 4. / 3. * M_PI * 27.;
           EXPECT_EQ(bodies.size(), std::lround(fraction * volume / body));
@@ -313,9 +313,9 @@ TEST(BodyPlacement, FillsTheFractionWithoutOverlaps)
                   EXPECT_GE(std::sqrt(r2), 6.1) << dim << "D, fraction " << fraction;
                 }
             }
-          EXPECT_EQ(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 7));
-          EXPECT_NE(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 8));
+          EXPECT_EQ(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 0.1, 7));
+          EXPECT_NE(bodies, random_body_placement(dim, box, 3., fraction, 0.1, walls, 0.1, 8));
         }
-  EXPECT_THROW(random_body_placement(2, {{10., 10., 0.}}, 4., 1., 0.1, false, 1),
+  EXPECT_THROW(random_body_placement(2, {{10., 10., 0.}}, 4., 1., 0.1, false, 0.1, 1),
                std::runtime_error);
 }

@@ -3,6 +3,7 @@
 #include <micropolar/continuum/laws/frictional_law.h>
 #include <micropolar/continuum/laws/inertial_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
+#include <micropolar/continuum/laws/suspension_law.h>
 #include <micropolar/core/input_error.h>
 
 #include <stdexcept>
@@ -21,6 +22,7 @@ namespace micropolar
     static const std::vector<LawDescription> laws = {newtonian_law_description(),
                                                      frictional_law_description(),
                                                      inertial_law_description(),
+                                                     suspension_law_description(),
                                                      collisional_law_description(),
                                                      collisional_fluctuation_law_description()};
     return laws;

@@ -9,6 +9,8 @@
 #include <micropolar/coupling/calibration_job.h>
 #include <micropolar/particles/grain_job.h>
 
+#include "calibration_support.h"
+
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -26,45 +28,11 @@ namespace micropolar::coupling
 
   namespace
   {
-    /// The path of @p name relative to the folder of @p file (absolute names as they are).
-    std::string beside(const std::string &file, const std::string &name)
-    {
-      const std::filesystem::path path(name);
-      if (path.is_absolute())
-        return name;
-      return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
-    }
-
-    /// The file names a calibration writes into its output folder.
-    bool holds_a_calibration(const std::string &dir)
-    {
-      for (const char *name :
-           {"calibrated.prm", "calibration.csv", "summary.json", "state_00.json"})
-        if (std::filesystem::exists(dir + "/" + name))
-          return true;
-      return false;
-    }
-
-    std::string state_name(const unsigned int k)
-    {
-      std::ostringstream name;
-      name << "state_" << std::setw(2) << std::setfill('0') << k;
-      return name.str();
-    }
-
-    std::string number(const double x)
-    {
-      std::ostringstream out;
-      out << std::setprecision(17) << x;
-      return out.str();
-    }
-
-    std::string rounded(const double x, const int digits = 4)
-    {
-      std::ostringstream out;
-      out << std::setprecision(digits) << x;
-      return out.str();
-    }
+    using internal::beside;
+    using internal::holds_a_calibration;
+    using internal::number;
+    using internal::rounded;
+    using internal::state_name;
 
     /**
      * The grain scene of state @p k at extension @p extension (its run
@@ -87,26 +55,17 @@ namespace micropolar::coupling
       const double scale =
         (file_inertial_number > 0. ? file_inertial_number / prm.inertial_numbers[k] : 1.) *
         double(1ul << extension);
-      const auto scaled =
-        [&](const std::string &subsection, const std::string &entry, const double factor) {
-          handler.enter_subsection(subsection);
-          const double value = std::stod(handler.get(entry));
-          handler.set(entry, std::to_string(std::max(1l, std::lround(value * factor))));
-          handler.leave_subsection();
-        };
-      scaled("time stepping", "steps", scale);
-      scaled("sampling", "start", scale);
-      scaled("sampling", "interval", scale / double(1ul << extension));
+      internal::scale_count(handler, "time stepping/steps", scale);
+      internal::scale_count(handler, "sampling/start", scale);
+      internal::scale_count(handler, "sampling/interval", scale / double(1ul << extension));
       handler.enter_subsection("output");
       const bool snapshots = std::stod(handler.get("snapshot interval")) > 0.;
       handler.leave_subsection();
       if (snapshots)
-        scaled("output", "snapshot interval", scale);
+        internal::scale_count(handler, "output/snapshot interval", scale);
       set_entry(handler, "shear/inertial number", number(prm.inertial_numbers[k]));
       set_entry(handler, "grains/seed", std::to_string(prm.seed));
-      set_entry(handler, "output/directory", prm.output_directory + "/" + state_name(k));
-      set_entry(handler, "output/replace existing output", "true");
-      set_entry(handler, "output/progress", "false");
+      internal::quiet_output_into(handler, prm.output_directory + "/" + state_name(k));
       particles::GrainParameters p;
       p.parameter_file = prm.particle_scene;
       p.parse(handler);
@@ -188,38 +147,34 @@ namespace micropolar::coupling
      */
     int run_state(const CalibrationParameters &prm, const unsigned int k, StateResult &result)
     {
-      const auto start = std::chrono::steady_clock::now();
-      for (unsigned int extension = 0; extension <= prm.max_extensions; ++extension)
-        {
-          ParameterHandler                 handler;
-          const particles::GrainParameters grain = grain_state(prm, k, extension, handler);
-          Summary                          s;
-          const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
-          if (code != exit_success)
-            return code;
-          read_grain_run_measures(s, result);
-          result.diameter      = grain.diameter;
-          result.grain_density = grain.settings.grain_density;
-          result.extensions    = extension;
-          result.dimension     = grain.dimension;
-          result.steps         = grain.steps;
-          result.steady        = std::abs(result.stress_ratio_drift) <= prm.steady_criterion &&
-                          std::abs(result.solid_fraction_drift) <= prm.steady_criterion;
-          if (prm.progress)
-            std::cout << "calibration: " << state_name(k) << " I = " << prm.inertial_numbers[k]
-                      << ": mu = " << rounded(result.stress_ratio) << " +- "
-                      << rounded(result.stress_ratio_error, 2)
-                      << ", phi = " << rounded(result.solid_fraction) << " +- "
-                      << rounded(result.solid_fraction_error, 2) << ", drifts "
-                      << rounded(result.stress_ratio_drift, 2) << " and "
-                      << rounded(result.solid_fraction_drift, 2) << " standard errors"
-                      << (result.steady ? " (steady)" : " (not steady)") << std::endl;
-          if (result.steady)
-            break;
-        }
-      result.wall_time =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      return exit_success;
+      const auto attempt = [&](const unsigned int extension, bool &steady) {
+        ParameterHandler                 handler;
+        const particles::GrainParameters grain = grain_state(prm, k, extension, handler);
+        Summary                          s;
+        const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
+        if (code != exit_success)
+          return code;
+        read_grain_run_measures(s, result);
+        result.diameter      = grain.diameter;
+        result.grain_density = grain.settings.grain_density;
+        result.extensions    = extension;
+        result.dimension     = grain.dimension;
+        result.steps         = grain.steps;
+        result.steady        = std::abs(result.stress_ratio_drift) <= prm.steady_criterion &&
+                        std::abs(result.solid_fraction_drift) <= prm.steady_criterion;
+        steady = result.steady;
+        if (prm.progress)
+          std::cout << "calibration: " << state_name(k) << " I = " << prm.inertial_numbers[k]
+                    << ": mu = " << rounded(result.stress_ratio) << " +- "
+                    << rounded(result.stress_ratio_error, 2)
+                    << ", phi = " << rounded(result.solid_fraction) << " +- "
+                    << rounded(result.solid_fraction_error, 2) << ", drifts "
+                    << rounded(result.stress_ratio_drift, 2) << " and "
+                    << rounded(result.solid_fraction_drift, 2) << " standard errors"
+                    << (result.steady ? " (steady)" : " (not steady)") << std::endl;
+        return code;
+      };
+      return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
     }
 
     /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) = phi_max - (phi_max -
@@ -308,10 +263,7 @@ namespace micropolar::coupling
                                const std::vector<StateResult> &states)
     {
       std::ostringstream out;
-      const auto         chi2 = [](const LeastSquaresFit &f) {
-        return f.degrees_of_freedom > 0 ? f.residual_norm * f.residual_norm / f.degrees_of_freedom
-                                                : 0.;
-      };
+      const auto        &chi2 = internal::chi_squared_per_degree_of_freedom;
       out << "# The mu(I) law calibrated from simple shear of grains (micropolar, set module =\n"
           << "# calibration; model.md 3b). Include it in a continuum scene:\n"
           << "#   include calibrated.prm\n"
@@ -379,11 +331,8 @@ namespace micropolar::coupling
       set_entry(
         handler, "loads/function constants", cell_constants(handler, shear_rate, state.pressure));
       set_entry(handler, "boundary conditions/pressure level", number(state.pressure));
-      set_entry(handler,
-                "output/directory",
-                prm.output_directory + "/continuum_" + state_name(k).substr(6));
-      set_entry(handler, "output/replace existing output", "true");
-      set_entry(handler, "output/progress", "false");
+      internal::quiet_output_into(handler,
+                                  prm.output_directory + "/continuum_" + state_name(k).substr(6));
       set_entry(handler, "output/print timings", "false");
       const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
       Summary          s;
@@ -412,14 +361,29 @@ namespace micropolar::coupling
     prm.declare_entry("closure",
                       "mu(I)",
                       Anything(),
-                      "The closure form fitted: mu(I) (the stress ratio mu_s + (mu_2 - mu_s)/(1 "
-                      "+ I_0/I) and the solid fraction phi_max - (phi_max - phi_min) I of "
-                      "model.md 3b, the continuum law 'inertial').");
+                      "The closure form fitted: mu(I) (grains: the stress ratio mu_s + (mu_2 - "
+                      "mu_s)/(1 + I_0/I) and the solid fraction phi_max - (phi_max - phi_min) I "
+                      "of model.md 3b, the continuum law 'inertial'; states: inertial numbers) "
+                      "or eta_r(phi) (a suspension of rigid bodies in SDPD: the relative "
+                      "viscosity (1 - phi/phi_m)^-n, the continuum law 'suspension'; states: "
+                      "solid fractions).");
     prm.declare_entry("inertial numbers",
                       "0.02, 0.05, 0.1, 0.2, 0.4",
                       Anything(),
                       "The states: inertial numbers I = gamma_dot d / sqrt(p / rho_s), at least "
                       "4, each in (0, 1], distinct.");
+    prm.declare_entry("solid fractions",
+                      "0.1, 0.2, 0.3, 0.35, 0.4",
+                      Anything(),
+                      "The states of eta_r(phi): solid fractions of the particle scene's "
+                      "randomly placed bodies (particles/rigid body fraction), at least 3, each "
+                      "in (0, 0.55], distinct.");
+    prm.declare_entry("seeds per state",
+                      "1",
+                      Anything(),
+                      "eta_r(phi): independent placements per state (1..100, seeds seed, seed "
+                      "+ 1, ...): with more than one, a state's standard error is that of the "
+                      "ensemble of its runs. mu(I): 1.");
     prm.declare_entry("seed", "1", Anything(), "The seed of every state's placement.");
     prm.declare_entry("steady criterion",
                       "3",
@@ -460,21 +424,45 @@ namespace micropolar::coupling
     particle_scene  = file_entry("particle scene");
     continuum_scene = file_entry("continuum scene");
     closure         = trim(prm.get("closure"));
-    require(closure == "mu(I)", "calibration/closure", closure, "mu(I)");
+    require(closure == "mu(I)" || closure == "eta_r(phi)",
+            "calibration/closure",
+            closure,
+            "mu(I) (grains), eta_r(phi) (suspensions)");
+    // the states: a list of distinct numbers in (0, upper]
+    const auto states = [&](const std::string &entry,
+                            const double       upper,
+                            const unsigned int fewest,
+                            const std::string &why) {
+      std::vector<double> values;
+      const std::string   list = prm.get(entry);
+      const std::string   path = "calibration/" + entry;
+      for (const auto &item : split_list(list, ','))
+        {
+          const double x = parse_number(item, path);
+          require(x > 0. && x <= upper, path, item, "numbers in (0, " + to_text(upper) + "]");
+          for (const double other : values)
+            require(other != x, path, list, "distinct numbers");
+          values.push_back(x);
+        }
+      require(values.size() >= fewest && values.size() <= 100,
+              path,
+              list,
+              std::to_string(fewest) + " to 100 numbers (" + why + ")");
+      return values;
+    };
     inertial_numbers.clear();
-    const std::string list = prm.get("inertial numbers");
-    for (const auto &item : split_list(list, ','))
-      {
-        const double I = parse_number(item, "calibration/inertial numbers");
-        require(I > 0. && I <= 1., "calibration/inertial numbers", item, "numbers in (0, 1]");
-        for (const double other : inertial_numbers)
-          require(other != I, "calibration/inertial numbers", list, "distinct numbers");
-        inertial_numbers.push_back(I);
-      }
-    require(inertial_numbers.size() >= 4 && inertial_numbers.size() <= 100,
-            "calibration/inertial numbers",
-            list,
-            "4 to 100 inertial numbers (3 constants of mu(I) and a degree of freedom)");
+    solid_fractions.clear();
+    if (closure == "mu(I)")
+      inertial_numbers =
+        states("inertial numbers", 1., 4, "3 constants of mu(I) and a degree of freedom");
+    else
+      solid_fractions =
+        states("solid fractions", 0.55, 3, "2 constants of eta_r(phi) and a degree of freedom");
+    seeds_per_state = get_count(prm, "calibration/", "seeds per state", 1, 100);
+    require(closure != "mu(I)" || seeds_per_state == 1,
+            "calibration/seeds per state",
+            prm.get("seeds per state"),
+            "1 with closure = mu(I) (the grain scenes run one placement per state)");
     seed             = get_count(prm, "calibration/", "seed", 0, 9223372036854775807ul);
     steady_criterion = get_positive(prm, "calibration/", "steady criterion");
     max_extensions   = get_count(prm, "calibration/", "max extensions", 0, 5);
@@ -506,6 +494,11 @@ namespace micropolar::coupling
             "output/directory",
             p.output_directory,
             "the folder of the calibration to resume (it does not exist)");
+    if (p.closure == "eta_r(phi)")
+      {
+        check_suspension_scenes(p);
+        return p;
+      }
     // the particle scene as every state runs it: a grain shear at an
     // inertial number, with blocks to split into halves
     {
@@ -551,178 +544,318 @@ namespace micropolar::coupling
     return p;
   }
 
+  unsigned int n_states(const CalibrationParameters &prm)
+  {
+    return prm.closure == "mu(I)" ? prm.inertial_numbers.size() : prm.solid_fractions.size();
+  }
+
+  namespace internal
+  {
+    void write_figure(const std::string                      &dir,
+                      const std::vector<FigurePanel>         &panels,
+                      const std::vector<std::string>         &curve_names,
+                      const std::vector<std::vector<double>> &curve_rows,
+                      Summary                                &summary)
+    {
+      std::ostringstream curve;
+      curve << "x";
+      for (const auto &name : curve_names)
+        curve << ',' << name;
+      curve << '\n' << std::setprecision(10);
+      for (const auto &row : curve_rows)
+        {
+          for (unsigned int j = 0; j < row.size(); ++j)
+            curve << (j > 0 ? "," : "") << row[j];
+          curve << '\n';
+        }
+      write_file_atomically(dir + "/calibration_curve.csv", curve.str());
+      const auto         quoted = [](const std::string &text) { return "'" + text + "'"; };
+      std::ostringstream script;
+      script << "# Draws calibration.png from calibration.csv and calibration_curve.csv\n"
+             << "# (written by micropolar's calibration job; python3-matplotlib).\n"
+             << "import csv, os, sys\nimport matplotlib\nmatplotlib.use('Agg')\n"
+             << "import matplotlib.pyplot as plt\n"
+             << "here = os.path.dirname(os.path.abspath(__file__))\n"
+             << "read = lambda name: list(csv.DictReader(open(os.path.join(here, name))))\n"
+             << "states, curve = read('calibration.csv'), read('calibration_curve.csv')\n"
+             << "panels = [";
+      for (const auto &p : panels)
+        script << "(" << quoted(p.x) << ", " << quoted(p.y) << ", " << quoted(p.error) << ", "
+               << quoted(p.continuum) << ", " << quoted(p.curve) << ", " << quoted(p.x_label)
+               << ", " << quoted(p.y_label) << ", " << (p.log_x ? "True" : "False") << "), ";
+      script << "]\nfig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), "
+                "squeeze=False)\n"
+             << "for ax, (x, y, e, c, k, xl, yl, log) in zip(axes[0], panels):\n"
+             << "    get = lambda rows, col: [float(r[col]) for r in rows]\n"
+             << "    ax.plot(get(curve, 'x'), get(curve, k), 'k-', label='fitted closure')\n"
+             << "    ax.errorbar(get(states, x), get(states, y), yerr=get(states, e), fmt='o', "
+                "capsize=3, label='particles (standard errors)')\n"
+             << "    ax.plot(get(states, x), get(states, c), 'x', ms=9, label='continuum cell')\n"
+             << "    ax.set_xlabel(xl)\n    ax.set_ylabel(yl)\n"
+             << "    if log:\n        ax.set_xscale('log')\n"
+             << "    ax.legend(fontsize=8)\n"
+             << "fig.tight_layout()\nfig.savefig(os.path.join(here, 'calibration.png'), dpi=110)\n";
+      write_file_atomically(dir + "/plot_calibration.py", script.str());
+      const std::string python = "/usr/bin/python3";
+      if (!std::filesystem::exists(python))
+        {
+          summary.add_warning("calibration.png not drawn: " + python + " is missing (" + dir +
+                              "/plot_calibration.py draws it)");
+          return;
+        }
+      const std::string command =
+        python + " '" + dir + "/plot_calibration.py' > '" + dir + "/plot_calibration.log' 2>&1";
+      if (std::system(command.c_str()) == 0 && std::filesystem::exists(dir + "/calibration.png"))
+        summary.set("figure", dir + "/calibration.png");
+      else
+        summary.add_warning("calibration.png not drawn: " + dir +
+                            "/plot_calibration.py failed (python3-matplotlib missing? see " + dir +
+                            "/plot_calibration.log)");
+    }
+
+    int run_until_steady(const unsigned int                              max_extensions,
+                         const std::function<int(unsigned int, bool &)> &attempt,
+                         double                                         &wall_time)
+    {
+      const auto start = std::chrono::steady_clock::now();
+      int        code  = exit_success;
+      for (unsigned int extension = 0; extension <= max_extensions; ++extension)
+        {
+          bool steady = false;
+          code        = attempt(extension, steady);
+          if (code != exit_success || steady)
+            break;
+        }
+      wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return code;
+    }
+
+    int run_states_and_conclude(const CalibrationParameters &prm,
+                                const unsigned int           n,
+                                const StateRunner           &runner,
+                                MPI_Comm                     comm,
+                                Summary                     *summary_out)
+    {
+      const auto         start = std::chrono::steady_clock::now();
+      const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(comm);
+      const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+      const std::string &dir   = prm.output_directory;
+      if (rank == 0)
+        std::filesystem::create_directories(dir);
+      MPI_Barrier(comm);
+
+      // the states, round robin over the ranks; a state done and steady
+      // before (its state_NN.json, with --resume) is read back, one that
+      // was not steady runs again (the file may allow more extensions now)
+      int code = exit_success;
+      for (unsigned int k = rank; k < n && code == exit_success; k += ranks)
+        {
+          const std::string file = dir + "/" + state_name(k) + ".json";
+          if (prm.resume && std::filesystem::exists(file) &&
+              runner.reusable(Summary::read(file), k))
+            {
+              if (prm.progress)
+                std::cout << "calibration: " << state_name(k) << " " << runner.label(k)
+                          << ": done before, read back" << std::endl;
+              continue;
+            }
+          Summary state_file;
+          code = runner.run(k, state_file);
+          if (code == exit_success)
+            state_file.write(file);
+        }
+      code = dealii::Utilities::MPI::max(code, comm);
+      if (code != exit_success)
+        return code;
+
+      Summary summary;
+      summary.set("scene", "calibration");
+      summary.set("parameter_file", prm.parameter_file);
+      summary.set("particle_scene", prm.particle_scene);
+      summary.set("continuum_scene", prm.continuum_scene);
+      summary.set("closure", prm.closure);
+      summary.set("mpi_ranks", ranks);
+      if (rank == 0)
+        {
+          std::vector<Summary> files;
+          double               particle_time = 0.;
+          for (unsigned int k = 0; k < n; ++k)
+            {
+              files.push_back(Summary::read(dir + "/" + state_name(k) + ".json"));
+              particle_time += files.back().measure("wall_time_s");
+            }
+          summary.set_measure("particle_run_time_s", particle_time);
+          try
+            {
+              runner.conclude(files, summary);
+              summary.set("status", "success");
+            }
+          catch (const std::exception &e)
+            {
+              summary.set("status", "failed");
+              summary.set("message", e.what());
+              std::cerr << "micropolar: " << prm.parameter_file << ": " << e.what() << std::endl;
+              code = exit_numerical_failure;
+            }
+          summary.set(
+            "wall_time_s",
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+          summary.write(dir + "/summary.json");
+        }
+      code = dealii::Utilities::MPI::broadcast(comm, code, 0);
+      if (summary_out)
+        *summary_out = summary;
+      return code;
+    }
+  } // namespace internal
+
   int run_calibration_job(const CalibrationParameters &prm, MPI_Comm comm, Summary *summary_out)
   {
-    const auto         start = std::chrono::steady_clock::now();
-    const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(comm);
-    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
-    const unsigned int n     = prm.inertial_numbers.size();
-    const std::string &dir   = prm.output_directory;
-    if (rank == 0)
-      std::filesystem::create_directories(dir);
-    MPI_Barrier(comm);
-
-    // the states, round robin over the ranks; a state done and steady
-    // before (its state_NN.json, with --resume) is read back
-    int code = exit_success;
-    for (unsigned int k = rank; k < n && code == exit_success; k += ranks)
-      {
-        const std::string file = dir + "/" + state_name(k) + ".json";
-        if (prm.resume && std::filesystem::exists(file))
-          {
-            const Summary done = Summary::read(file);
-            // a state that was not steady runs again (the file may allow
-            // more extensions now)
-            if (done.measure("nominal_inertial_number") == prm.inertial_numbers[k] &&
-                done.measure("seed") == double(prm.seed) && done.measure("steady") > 0.5)
-              {
-                if (prm.progress)
-                  std::cout << "calibration: " << state_name(k)
-                            << " I = " << prm.inertial_numbers[k] << ": done before, read back"
-                            << std::endl;
-                continue;
-              }
-          }
-        StateResult result;
-        code = run_state(prm, k, result);
-        if (code == exit_success)
-          to_summary(result, prm.inertial_numbers[k], prm.seed).write(file);
-      }
-    code = dealii::Utilities::MPI::max(code, comm);
-    if (code != exit_success)
+    if (prm.closure == "eta_r(phi)")
+      return run_suspension_calibration(prm, comm, summary_out);
+    const unsigned int    n   = prm.inertial_numbers.size();
+    const std::string    &dir = prm.output_directory;
+    internal::StateRunner runner;
+    runner.label = [&](const unsigned int k) { return "I = " + rounded(prm.inertial_numbers[k]); };
+    runner.reusable = [&](const Summary &done, const unsigned int k) {
+      return done.measure("nominal_inertial_number") == prm.inertial_numbers[k] &&
+             done.measure("seed") == double(prm.seed) && done.measure("steady") > 0.5;
+    };
+    runner.run = [&](const unsigned int k, Summary &state_file) {
+      StateResult result;
+      const int   code = run_state(prm, k, result);
+      state_file       = to_summary(result, prm.inertial_numbers[k], prm.seed);
       return code;
+    };
+    runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
+      std::vector<StateResult> states;
+      for (const auto &f : files)
+        states.push_back(from_summary(f));
+      for (unsigned int k = 0; k < n; ++k)
+        if (!states[k].steady)
+          throw std::runtime_error(state_name(k) + " (I = " + rounded(prm.inertial_numbers[k]) +
+                                   ") is not steady after " + std::to_string(prm.max_extensions) +
+                                   " doublings of its run: the halves of its window differ by " +
+                                   rounded(states[k].stress_ratio_drift, 2) +
+                                   " (stress ratio) and " +
+                                   rounded(states[k].solid_fraction_drift, 2) +
+                                   " (solid fraction) standard "
+                                   "errors, beyond calibration/steady criterion = " +
+                                   rounded(prm.steady_criterion));
+      const Closure c = fit_closure(states);
+      if (!(c.I_0() > 0.) || !(c.mu_2() > c.mu_s()) || !(c.mu_s() > 0.) || !(c.phi_min() > 0.) ||
+          !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()))
+        throw std::runtime_error(
+          "the fit gives constants outside the law's range (mu_s = " + rounded(c.mu_s()) +
+          ", mu_2 = " + rounded(c.mu_2()) + ", I_0 = " + rounded(c.I_0()) +
+          ", phi_max = " + rounded(c.phi_max()) + ", phi_min = " + rounded(c.phi_min()) +
+          "): mu(I) does not describe these states");
+      write_file_atomically(dir + "/calibrated.prm", calibrated_prm(prm, c, states));
+      const std::vector<std::string> names = {"mu_s", "mu_2", "I_0"};
+      for (unsigned int j = 0; j < 3; ++j)
+        {
+          summary.set_measure(names[j], c.friction.coefficients[j]);
+          summary.set_measure(names[j] + "_standard_error", c.friction.standard_error(j));
+        }
+      summary.set_measure("phi_max", c.phi_max());
+      summary.set_measure("phi_max_standard_error", c.dilatancy.standard_error(0));
+      summary.set_measure("phi_min", c.phi_min());
+      summary.set_measure("phi_min_standard_error", c.phi_min_error());
+      summary.set_measure("friction_fit_residual_norm", c.friction.residual_norm);
+      summary.set_measure("dilatancy_fit_residual_norm", c.dilatancy.residual_norm);
 
-    Summary summary;
-    summary.set("scene", "calibration");
-    summary.set("parameter_file", prm.parameter_file);
-    summary.set("particle_scene", prm.particle_scene);
-    summary.set("continuum_scene", prm.continuum_scene);
-    summary.set("closure", prm.closure);
-    summary.set("mpi_ranks", ranks);
-    if (rank == 0)
+      // the continuum on every state with the calibrated law
+      std::ostringstream csv;
+      csv << "state,nominal_inertial_number,inertial_number,inertial_number_error,"
+             "stress_ratio,stress_ratio_error,solid_fraction,solid_fraction_error,"
+             "fitted_stress_ratio,fitted_solid_fraction,continuum_stress_ratio,"
+             "continuum_solid_fraction,stress_ratio_difference,solid_fraction_difference,"
+             "steps,doublings,particle_wall_time_s,continuum_wall_time_s\n";
+      csv << std::setprecision(10);
+      double       continuum_time = 0.;
+      unsigned int within         = 0;
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          const StateResult &s         = states[k];
+          int                run_code  = exit_success;
+          const Summary      continuum = continuum_state(prm, c, s, k, run_code);
+          if (run_code != exit_success)
+            throw std::runtime_error("the continuum cell of " + state_name(k) +
+                                     " failed with exit code " + std::to_string(run_code));
+          const double mu_c =
+            continuum.measure("mean_shear_stress") / continuum.measure("mean_pressure");
+          const double phi_c    = continuum.measure("mean_density") / s.grain_density;
+          const double d_mu     = (mu_c - s.stress_ratio) / s.stress_ratio;
+          const double d_phi    = (phi_c - s.solid_fraction) / s.solid_fraction;
+          const double run_time = continuum.number_entry("wall_time_s");
+          continuum_time += run_time;
+          const bool ok = std::abs(mu_c - s.stress_ratio) <= s.stress_ratio_error &&
+                          std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
+          within += ok ? 1 : 0;
+          summary.add_table_row("states",
+                                {{"nominal_inertial_number", prm.inertial_numbers[k]},
+                                 {"inertial_number", s.inertial_number},
+                                 {"stress_ratio", s.stress_ratio},
+                                 {"stress_ratio_standard_error", s.stress_ratio_error},
+                                 {"solid_fraction", s.solid_fraction},
+                                 {"solid_fraction_standard_error", s.solid_fraction_error},
+                                 {"continuum_stress_ratio", mu_c},
+                                 {"continuum_solid_fraction", phi_c},
+                                 {"stress_ratio_relative_difference", d_mu},
+                                 {"solid_fraction_relative_difference", d_phi},
+                                 {"within_standard_error", ok ? 1. : 0.},
+                                 {"doublings", double(s.extensions)},
+                                 {"particle_wall_time_s", s.wall_time},
+                                 {"continuum_wall_time_s", run_time}});
+          csv << k << ',' << prm.inertial_numbers[k] << ',' << s.inertial_number << ','
+              << s.inertial_number_error << ',' << s.stress_ratio << ',' << s.stress_ratio_error
+              << ',' << s.solid_fraction << ',' << s.solid_fraction_error << ','
+              << c.mu(s.inertial_number) << ',' << c.phi(s.inertial_number) << ',' << mu_c << ','
+              << phi_c << ',' << d_mu << ',' << d_phi << ',' << s.steps << ',' << s.extensions
+              << ',' << s.wall_time << ',' << run_time << '\n';
+          if (prm.progress)
+            std::cout << "calibration: continuum at " << state_name(k) << ": mu = " << rounded(mu_c)
+                      << " (particles " << rounded(s.stress_ratio) << " +- "
+                      << rounded(s.stress_ratio_error, 2) << "), phi = " << rounded(phi_c)
+                      << " (particles " << rounded(s.solid_fraction) << " +- "
+                      << rounded(s.solid_fraction_error, 2) << ")" << std::endl;
+        }
+      write_file_atomically(dir + "/calibration.csv", csv.str());
       {
-        std::vector<StateResult> states;
-        double                   particle_time = 0.;
-        for (unsigned int k = 0; k < n; ++k)
+        double lowest = prm.inertial_numbers[0], highest = lowest;
+        for (const double I : prm.inertial_numbers)
+          lowest = std::min(lowest, I), highest = std::max(highest, I);
+        std::vector<std::vector<double>> curve;
+        for (unsigned int j = 0; j <= 100; ++j)
           {
-            states.push_back(from_summary(Summary::read(dir + "/" + state_name(k) + ".json")));
-            particle_time += states.back().wall_time;
+            const double I = 0.5 * lowest * std::pow(4. * highest / lowest, j / 100.);
+            curve.push_back({I, c.mu(I), c.phi(std::min(I, 1.))});
           }
-        summary.set_measure("particle_run_time_s", particle_time);
-        try
-          {
-            for (unsigned int k = 0; k < n; ++k)
-              if (!states[k].steady)
-                throw std::runtime_error(
-                  state_name(k) + " (I = " + rounded(prm.inertial_numbers[k]) +
-                  ") is not steady after " + std::to_string(prm.max_extensions) +
-                  " doublings of its run: the halves of its window differ by " +
-                  rounded(states[k].stress_ratio_drift, 2) + " (stress ratio) and " +
-                  rounded(states[k].solid_fraction_drift, 2) +
-                  " (solid fraction) standard "
-                  "errors, beyond calibration/steady criterion = " +
-                  rounded(prm.steady_criterion));
-            const Closure c = fit_closure(states);
-            if (!(c.I_0() > 0.) || !(c.mu_2() > c.mu_s()) || !(c.mu_s() > 0.) ||
-                !(c.phi_min() > 0.) || !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()))
-              throw std::runtime_error(
-                "the fit gives constants outside the law's range (mu_s = " + rounded(c.mu_s()) +
-                ", mu_2 = " + rounded(c.mu_2()) + ", I_0 = " + rounded(c.I_0()) +
-                ", phi_max = " + rounded(c.phi_max()) + ", phi_min = " + rounded(c.phi_min()) +
-                "): mu(I) does not describe these states");
-            write_file_atomically(dir + "/calibrated.prm", calibrated_prm(prm, c, states));
-            const std::vector<std::string> names = {"mu_s", "mu_2", "I_0"};
-            for (unsigned int j = 0; j < 3; ++j)
-              {
-                summary.set_measure(names[j], c.friction.coefficients[j]);
-                summary.set_measure(names[j] + "_standard_error", c.friction.standard_error(j));
-              }
-            summary.set_measure("phi_max", c.phi_max());
-            summary.set_measure("phi_max_standard_error", c.dilatancy.standard_error(0));
-            summary.set_measure("phi_min", c.phi_min());
-            summary.set_measure("phi_min_standard_error", c.phi_min_error());
-            summary.set_measure("friction_fit_residual_norm", c.friction.residual_norm);
-            summary.set_measure("dilatancy_fit_residual_norm", c.dilatancy.residual_norm);
-
-            // the continuum on every state with the calibrated law
-            std::ostringstream csv;
-            csv << "state,nominal_inertial_number,inertial_number,inertial_number_error,"
-                   "stress_ratio,stress_ratio_error,solid_fraction,solid_fraction_error,"
-                   "fitted_stress_ratio,fitted_solid_fraction,continuum_stress_ratio,"
-                   "continuum_solid_fraction,stress_ratio_difference,solid_fraction_difference,"
-                   "steps,doublings,particle_wall_time_s,continuum_wall_time_s\n";
-            csv << std::setprecision(10);
-            double       continuum_time = 0.;
-            unsigned int within         = 0;
-            for (unsigned int k = 0; k < n; ++k)
-              {
-                const StateResult &s         = states[k];
-                int                run_code  = exit_success;
-                const Summary      continuum = continuum_state(prm, c, s, k, run_code);
-                if (run_code != exit_success)
-                  throw std::runtime_error("the continuum cell of " + state_name(k) +
-                                           " failed with exit code " + std::to_string(run_code));
-                const double mu_c =
-                  continuum.measure("mean_shear_stress") / continuum.measure("mean_pressure");
-                const double phi_c    = continuum.measure("mean_density") / s.grain_density;
-                const double d_mu     = (mu_c - s.stress_ratio) / s.stress_ratio;
-                const double d_phi    = (phi_c - s.solid_fraction) / s.solid_fraction;
-                const double run_time = continuum.number_entry("wall_time_s");
-                continuum_time += run_time;
-                const bool ok = std::abs(mu_c - s.stress_ratio) <= s.stress_ratio_error &&
-                                std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
-                within += ok ? 1 : 0;
-                summary.add_table_row("states",
-                                      {{"nominal_inertial_number", prm.inertial_numbers[k]},
-                                       {"inertial_number", s.inertial_number},
-                                       {"stress_ratio", s.stress_ratio},
-                                       {"stress_ratio_standard_error", s.stress_ratio_error},
-                                       {"solid_fraction", s.solid_fraction},
-                                       {"solid_fraction_standard_error", s.solid_fraction_error},
-                                       {"continuum_stress_ratio", mu_c},
-                                       {"continuum_solid_fraction", phi_c},
-                                       {"stress_ratio_relative_difference", d_mu},
-                                       {"solid_fraction_relative_difference", d_phi},
-                                       {"within_standard_error", ok ? 1. : 0.},
-                                       {"doublings", double(s.extensions)},
-                                       {"particle_wall_time_s", s.wall_time},
-                                       {"continuum_wall_time_s", run_time}});
-                csv << k << ',' << prm.inertial_numbers[k] << ',' << s.inertial_number << ','
-                    << s.inertial_number_error << ',' << s.stress_ratio << ','
-                    << s.stress_ratio_error << ',' << s.solid_fraction << ','
-                    << s.solid_fraction_error << ',' << c.mu(s.inertial_number) << ','
-                    << c.phi(s.inertial_number) << ',' << mu_c << ',' << phi_c << ',' << d_mu << ','
-                    << d_phi << ',' << s.steps << ',' << s.extensions << ',' << s.wall_time << ','
-                    << run_time << '\n';
-                if (prm.progress)
-                  std::cout << "calibration: continuum at " << state_name(k)
-                            << ": mu = " << rounded(mu_c) << " (particles "
-                            << rounded(s.stress_ratio) << " +- " << rounded(s.stress_ratio_error, 2)
-                            << "), phi = " << rounded(phi_c) << " (particles "
-                            << rounded(s.solid_fraction) << " +- "
-                            << rounded(s.solid_fraction_error, 2) << ")" << std::endl;
-              }
-            write_file_atomically(dir + "/calibration.csv", csv.str());
-            summary.set_measure("continuum_run_time_s", continuum_time);
-            summary.set_measure("states_within_standard_error", within);
-            summary.set_measure("states", n);
-            summary.set("status", "success");
-          }
-        catch (const std::exception &e)
-          {
-            summary.set("status", "failed");
-            summary.set("message", e.what());
-            std::cerr << "micropolar: " << prm.parameter_file << ": " << e.what() << std::endl;
-            code = exit_numerical_failure;
-          }
-        summary.set(
-          "wall_time_s",
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-        summary.write(dir + "/summary.json");
+        internal::write_figure(dir,
+                               {{"inertial_number",
+                                 "stress_ratio",
+                                 "stress_ratio_error",
+                                 "continuum_stress_ratio",
+                                 "stress_ratio",
+                                 "inertial number I",
+                                 "stress ratio mu_eff",
+                                 true},
+                                {"inertial_number",
+                                 "solid_fraction",
+                                 "solid_fraction_error",
+                                 "continuum_solid_fraction",
+                                 "solid_fraction",
+                                 "inertial number I",
+                                 "solid fraction phi",
+                                 true}},
+                               {"stress_ratio", "solid_fraction"},
+                               curve,
+                               summary);
       }
-    code = dealii::Utilities::MPI::broadcast(comm, code, 0);
-    if (summary_out)
-      *summary_out = summary;
-    return code;
+      summary.set_measure("continuum_run_time_s", continuum_time);
+      summary.set_measure("states_within_standard_error", within);
+      summary.set_measure("states", n);
+    };
+    return internal::run_states_and_conclude(prm, n, runner, comm, summary_out);
   }
 } // namespace micropolar::coupling

@@ -191,6 +191,7 @@ namespace micropolar::particles
                                      body_fraction,
                                      0.1 * settings.spacing,
                                      settings.walls,
+                                     1.001 * settings.spacing, // a spacing from the walls
                                      seed);
       }
     catch (const std::runtime_error &e)
@@ -731,6 +732,20 @@ namespace micropolar::particles
                   return run_support::block_average(stress_series[k], blocks).second;
                 };
                 summary.set_measure("shear_viscosity_ratio_block_error", error(0) / s.viscosity);
+                // steadiness: the mean over the second half of the blocks
+                // minus that over the first, in their combined standard
+                // errors (the calibration job's criterion)
+                {
+                  const std::size_t         half = stress_series[0].size() / blocks * (blocks / 2);
+                  const std::vector<double> first(stress_series[0].begin(),
+                                                  stress_series[0].begin() + half),
+                    second(stress_series[0].begin() + half, stress_series[0].begin() + 2 * half);
+                  const auto   a = run_support::block_average(first, blocks / 2);
+                  const auto   b = run_support::block_average(second, blocks / 2);
+                  const double e = std::sqrt(a.second * a.second + b.second * b.second);
+                  summary.set_measure("shear_viscosity_ratio_drift_in_standard_errors",
+                                      e > 0. ? (b.first - a.first) / e : 0.);
+                }
                 summary.set_measure("first_normal_stress_difference_block_error", error(3));
                 if (dim == 3)
                   summary.set_measure("second_normal_stress_difference_block_error", error(4));
@@ -744,6 +759,10 @@ namespace micropolar::particles
                   return stress_series[k].empty() ? 0. : sum / stress_series[k].size();
                 };
                 summary.set_measure("lubrication_viscosity_ratio", mean(2) / s.viscosity);
+                // the rest of the stress: the fluid's pair forces and the
+                // momentum flux (of fluid and body particles alike)
+                summary.set_measure("fluid_viscosity_ratio",
+                                    (mean(0) - mean(1) - mean(2)) / s.viscosity);
                 if (s.body_contacts)
                   {
                     summary.set_measure("contact_viscosity_ratio", mean(1) / s.viscosity);
@@ -757,6 +776,15 @@ namespace micropolar::particles
           }
         else
           {
+            // a flow driven by the body force: the window-averaged mean
+            // velocity across the gap (profile.csv has its profile)
+            if (s.body_force != 0.)
+              {
+                double mean = 0.;
+                for (const double u : mean_velocity)
+                  mean += u / mean_velocity.size();
+                summary.set_measure("mean_flow_velocity", mean);
+              }
             // momentum scale: N m sqrt(kT/m); without noise (kT = 0) there
             // is no thermal scale and only the absolute value is reported
             summary.set_measure("max_momentum", largest_momentum);

@@ -319,7 +319,8 @@ namespace micropolar::particles
                                                            const double                 fraction,
                                                            const double                 clearance,
                                                            const bool                   walls,
-                                                           const std::uint64_t          seed)
+                                                           const double        wall_clearance,
+                                                           const std::uint64_t seed)
   {
     double volume = 1.;
     for (unsigned int d = 0; d < dim; ++d)
@@ -330,7 +331,7 @@ namespace micropolar::particles
     std::mt19937_64                    generator(seed);
     std::uniform_real_distribution<>   uniform(0., 1.);
     std::vector<std::array<double, 4>> bodies(count);
-    const double                       lowest = walls ? radius + clearance : 0.,
+    const double                       lowest = walls ? radius + wall_clearance : 0.,
                  highest                      = walls ? box[1] - lowest : box[1];
     for (auto &b : bodies)
       {

@@ -11,10 +11,12 @@
 namespace micropolar::coupling
 {
   /**
-   * A particle-to-continuum calibration job (set module = calibration): a
+   * A particle-to-continuum calibration job (set module = calibration) of
+   * one of two closures: mu(I) and a linear phi(I) (model.md 3b) from a
    * grain scene of simple shear at imposed pressure run at a list of
-   * inertial numbers, each to a detected steady state; the fit of the
-   * closure (mu(I) and a linear phi(I), model.md 3b) with its
+   * inertial numbers; or eta_r(phi) from an SDPD suspension of rigid bodies
+   * in Lees-Edwards shear run at a list of solid fractions. Every state runs
+   * to a detected steady state; the fit of the closure with its
    * uncertainties; calibrated.prm, the law ready to be included by a
    * continuum scene; and the continuum Couette cell run with that law on
    * every state, compared with the particles. Declared, read and checked in
@@ -22,12 +24,14 @@ namespace micropolar::coupling
    */
   struct CalibrationParameters
   {
-    std::string         parameter_file;  ///< this file
-    std::string         particle_scene;  ///< the grain shear scene (path as resolved)
-    std::string         continuum_scene; ///< the Couette cell of the inertial law
-    std::string         closure = "mu(I)";
-    std::vector<double> inertial_numbers;
-    std::uint64_t       seed = 1;
+    std::string         parameter_file;      ///< this file
+    std::string         particle_scene;      ///< the grain shear scene (path as resolved)
+    std::string         continuum_scene;     ///< the Couette cell of the inertial law
+    std::string         closure = "mu(I)";   ///< mu(I) (grains) or eta_r(phi) (suspensions)
+    std::vector<double> inertial_numbers;    ///< the states of mu(I)
+    std::vector<double> solid_fractions;     ///< the states of eta_r(phi)
+    unsigned int        seeds_per_state = 1; ///< eta_r(phi): placements per state (an ensemble)
+    std::uint64_t       seed            = 1;
     /// a state is steady when the means of stress ratio and solid fraction
     /// over the two halves of its sampled window differ by at most this
     /// many combined standard errors
@@ -58,4 +62,15 @@ namespace micropolar::coupling
   int run_calibration_job(const CalibrationParameters &parameters,
                           MPI_Comm                     communicator,
                           Summary                     *summary = nullptr);
+
+  /// The eta_r(phi) job of run_calibration_job (suspension_calibration.cc).
+  int run_suspension_calibration(const CalibrationParameters &parameters,
+                                 MPI_Comm                     communicator,
+                                 Summary                     *summary = nullptr);
+
+  /// Checks that @p parameters' particle and continuum scenes are those of eta_r(phi).
+  void check_suspension_scenes(const CalibrationParameters &parameters);
+
+  /// The number of states of the job's closure.
+  unsigned int n_states(const CalibrationParameters &parameters);
 } // namespace micropolar::coupling

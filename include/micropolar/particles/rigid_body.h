@@ -121,8 +121,8 @@ namespace micropolar::particles
    * round(fraction V / V_body)): centres uniform at random from @p seed,
    * then overlaps removed by pushing every overlapping pair apart (minimum
    * image) until all surfaces are at least @p clearance apart; with
-   * @p walls, centres stay at least radius + @p clearance from y = 0 and
-   * y = L_y. Returns (x, y, z, radius) per body, z = 0 in 2D; throws
+   * @p walls, centres stay at least radius + @p wall_clearance from y = 0
+   * and y = L_y. Returns (x, y, z, radius) per body, z = 0 in 2D; throws
    * std::runtime_error if 20000 sweeps do not separate them (the fraction
    * is too close to the packing limit).
    */
@@ -132,5 +132,6 @@ namespace micropolar::particles
                                                            double                       fraction,
                                                            double                       clearance,
                                                            bool                         walls,
-                                                           std::uint64_t                seed);
+                                                           double        wall_clearance,
+                                                           std::uint64_t seed);
 } // namespace micropolar::particles

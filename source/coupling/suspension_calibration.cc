@@ -1,0 +1,506 @@
+#include <deal.II/base/mpi.h>
+
+#include <micropolar/continuum/jobs.h>
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/least_squares.h>
+#include <micropolar/core/parameter_file.h>
+#include <micropolar/core/run_control.h>
+#include <micropolar/coupling/calibration_job.h>
+#include <micropolar/particles/particle_job.h>
+
+#include "calibration_support.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+// The eta_r(phi) calibration job: an SDPD suspension of rigid bodies in
+// Lees-Edwards shear at a list of solid fractions, the relative viscosity
+// fitted to (1 - phi/phi_m)^-n, the continuum law 'suspension'.
+namespace micropolar::coupling
+{
+  using dealii::ParameterHandler;
+
+  namespace
+  {
+    using internal::number;
+    using internal::rounded;
+    using internal::state_name;
+
+    /**
+     * The suspension scene of state @p k with its run doubled @p extension
+     * times: the particle file with the state's body fraction, seed,
+     * placements and output folder set in @p handler.
+     */
+    particles::ParticleParameters suspension_state(const CalibrationParameters &prm,
+                                                   const unsigned int           k,
+                                                   const unsigned int           extension,
+                                                   ParameterHandler            &handler)
+    {
+      particles::ParticleParameters::declare(handler);
+      read_parameter_file(handler, prm.particle_scene);
+      internal::scale_count(handler, "time stepping/steps", double(1ul << extension));
+      internal::scale_count(handler, "sampling/start", double(1ul << extension));
+      set_entry(handler, "particles/rigid body fraction", number(prm.solid_fractions[k]));
+      set_entry(handler, "particles/seed", std::to_string(prm.seed));
+      set_entry(handler, "particles/states", std::to_string(prm.seeds_per_state));
+      internal::quiet_output_into(handler, prm.output_directory + "/" + state_name(k));
+      particles::ParticleParameters p;
+      p.parameter_file = prm.particle_scene;
+      p.parse(handler);
+      return p;
+    }
+
+    /// What one state gives: the particle measures and how they were reached.
+    struct SuspensionState
+    {
+      double solid_fraction     = 0.;
+      double relative_viscosity = 0., relative_viscosity_error = 0.;
+      double drift      = 0.; ///< second half minus first, in combined standard errors
+      double fluid_part = 0., lubrication_part = 0., contact_part = 0.;
+      double contacts_per_body = 0., largest_overlap = 0.;
+      double first_normal_stress_difference = 0., first_normal_stress_difference_error = 0.;
+      double shear_rate = 0., fluid_viscosity = 0., fluid_density = 0.;
+      double wall_time = 0., extensions = 0., dimension = 2., seeds = 1., steps = 0.;
+      bool   steady = false;
+    };
+
+    /// The state's numbers by their names in state_NN.json.
+    const std::array<std::pair<const char *, double SuspensionState::*>, 19> state_measures = {
+      {{"solid_fraction", &SuspensionState::solid_fraction},
+       {"relative_viscosity", &SuspensionState::relative_viscosity},
+       {"relative_viscosity_standard_error", &SuspensionState::relative_viscosity_error},
+       {"relative_viscosity_drift_in_standard_errors", &SuspensionState::drift},
+       {"fluid_viscosity_ratio", &SuspensionState::fluid_part},
+       {"lubrication_viscosity_ratio", &SuspensionState::lubrication_part},
+       {"contact_viscosity_ratio", &SuspensionState::contact_part},
+       {"contacts_per_body", &SuspensionState::contacts_per_body},
+       {"largest_overlap_over_diameter", &SuspensionState::largest_overlap},
+       {"first_normal_stress_difference", &SuspensionState::first_normal_stress_difference},
+       {"first_normal_stress_difference_standard_error",
+        &SuspensionState::first_normal_stress_difference_error},
+       {"shear_rate", &SuspensionState::shear_rate},
+       {"fluid_viscosity", &SuspensionState::fluid_viscosity},
+       {"fluid_density", &SuspensionState::fluid_density},
+       {"wall_time_s", &SuspensionState::wall_time},
+       {"extensions", &SuspensionState::extensions},
+       {"dimension", &SuspensionState::dimension},
+       {"seeds", &SuspensionState::seeds},
+       {"steps", &SuspensionState::steps}}};
+
+    /**
+     * The measures of a suspension run's summary: of one run (block
+     * errors) or of an ensemble of placements (the standard error of the
+     * ensemble; the mean drift scaled by sqrt(N), the drift of the
+     * ensemble mean).
+     */
+    void read_run_measures(const Summary &s, const unsigned int seeds, SuspensionState &r)
+    {
+      const auto optional = [&](const std::string &name) {
+        return s.has_measure(name) ? s.measure(name) : 0.;
+      };
+      const bool ensemble        = seeds > 1;
+      r.solid_fraction           = s.measure("solid_fraction");
+      r.relative_viscosity       = s.measure("shear_viscosity_ratio");
+      r.relative_viscosity_error = s.measure(ensemble ? "shear_viscosity_ratio_standard_error"
+                                                      : "shear_viscosity_ratio_block_error");
+      r.drift =
+        s.measure("shear_viscosity_ratio_drift_in_standard_errors") * std::sqrt(double(seeds));
+      r.fluid_part                     = optional("fluid_viscosity_ratio");
+      r.lubrication_part               = optional("lubrication_viscosity_ratio");
+      r.contact_part                   = optional("contact_viscosity_ratio");
+      r.contacts_per_body              = optional("contacts_per_body");
+      r.largest_overlap                = optional("largest_overlap_over_run");
+      r.first_normal_stress_difference = s.measure("first_normal_stress_difference");
+      r.first_normal_stress_difference_error =
+        optional(ensemble ? "first_normal_stress_difference_standard_error"
+                          : "first_normal_stress_difference_block_error");
+    }
+
+    Summary to_summary(const SuspensionState &r, const double nominal, const std::uint64_t seed)
+    {
+      Summary s;
+      s.set("status", "success");
+      s.set_measure("nominal_solid_fraction", nominal);
+      s.set_measure("seed", seed);
+      for (const auto &[name, member] : state_measures)
+        s.set_measure(name, r.*member);
+      s.set_measure("steady", r.steady ? 1. : 0.);
+      return s;
+    }
+
+    SuspensionState from_summary(const Summary &s)
+    {
+      SuspensionState r;
+      for (const auto &[name, member] : state_measures)
+        r.*member = s.measure(name);
+      r.steady = s.measure("steady") > 0.5;
+      return r;
+    }
+
+    /**
+     * Runs state @p k to a steady state (its run doubled up to
+     * max_extensions times while the halves of the sampled window differ
+     * by more than the criterion). Returns the particle job's exit code.
+     */
+    int run_state(const CalibrationParameters &prm, const unsigned int k, SuspensionState &result)
+    {
+      const auto attempt = [&](const unsigned int extension, bool &steady) {
+        ParameterHandler                    handler;
+        const particles::ParticleParameters p = suspension_state(prm, k, extension, handler);
+        Summary                             s;
+        const int code = particles::run_particle_job(p, handler, MPI_COMM_SELF, &s);
+        if (code != exit_success)
+          return code;
+        read_run_measures(s, prm.seeds_per_state, result);
+        result.shear_rate      = p.settings.shear_rate;
+        result.fluid_viscosity = p.settings.viscosity;
+        result.fluid_density   = p.settings.equation_of_state.reference_density;
+        result.extensions      = extension;
+        result.dimension       = p.dimension;
+        result.seeds           = prm.seeds_per_state;
+        result.steps           = p.steps;
+        result.steady          = std::abs(result.drift) <= prm.steady_criterion;
+        steady                 = result.steady;
+        if (prm.progress)
+          std::cout << "calibration: " << state_name(k) << " phi = " << prm.solid_fractions[k]
+                    << ": eta_r = " << rounded(result.relative_viscosity) << " +- "
+                    << rounded(result.relative_viscosity_error, 2) << " (lubrication "
+                    << rounded(result.lubrication_part, 3) << ", contacts "
+                    << rounded(result.contact_part, 3) << "), drift " << rounded(result.drift, 2)
+                    << " standard errors" << (result.steady ? " (steady)" : " (not steady)")
+                    << std::endl;
+        return code;
+      };
+      return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
+    }
+
+    /// eta_r(phi) = (1 - phi/phi_m)^-n, c = {phi_m, n}; not finite for phi >= phi_m.
+    double relative_viscosity_of(const std::vector<double> &c,
+                                 const double               phi,
+                                 std::vector<double>       &gradient)
+    {
+      const double gap = 1. - phi / c[0];
+      if (!(gap > 0.))
+        {
+          gradient = {0., 0.};
+          return std::numeric_limits<double>::quiet_NaN();
+        }
+      const double eta = std::pow(gap, -c[1]);
+      gradient         = {-eta * c[1] * phi / (c[0] * c[0] * gap), -eta * std::log(gap)};
+      return eta;
+    }
+
+    LeastSquaresFit fit_closure(const std::vector<SuspensionState> &states)
+    {
+      std::vector<double> phi, eta, error;
+      for (const auto &s : states)
+        {
+          phi.push_back(s.solid_fraction);
+          eta.push_back(s.relative_viscosity);
+          error.push_back(s.relative_viscosity_error);
+        }
+      const double densest = *std::max_element(phi.begin(), phi.end());
+      return fit_nonlinear_least_squares(
+        relative_viscosity_of, {std::min(1., 1.5 * densest), 2.}, phi, eta, error);
+    }
+
+    /// The law section of calibrated.prm and of the continuum cells, at solid fraction @p phi.
+    std::vector<std::pair<std::string, std::string>>
+    law_entries(const LeastSquaresFit &fit, const SuspensionState &any, const double phi)
+    {
+      return {{"material/law", "suspension"},
+              {"material/density", number(any.fluid_density)},
+              {"material/suspension/fluid viscosity", number(any.fluid_viscosity)},
+              {"material/suspension/maximum solid fraction", number(fit.coefficients[0])},
+              {"material/suspension/viscosity exponent", number(fit.coefficients[1])},
+              {"material/suspension/solid fraction", number(phi)}};
+    }
+
+    std::string calibrated_prm(const CalibrationParameters        &prm,
+                               const LeastSquaresFit              &fit,
+                               const std::vector<SuspensionState> &states)
+    {
+      std::ostringstream out;
+      out << "# The eta_r(phi) law of a suspension calibrated from its simple shear in SDPD\n"
+          << "# (micropolar, set module = calibration; model.md 3b). Include it in a\n"
+          << "# continuum scene and set the scene's solid fraction after the include:\n"
+          << "#   include calibrated.prm\n"
+          << "#   subsection material\n"
+          << "#     subsection suspension\n"
+          << "#       set solid fraction = 0.3\n"
+          << "#     end\n"
+          << "#   end\n"
+          << "# Provenance:\n"
+          << "#   calibration file: " << prm.parameter_file << "\n"
+          << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
+          << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
+          << " per state, shear rate " << rounded(states[0].shear_rate) << ")\n"
+          << "#   states (phi measured, eta_r, its parts fluid/lubrication/contact, steps, "
+             "doublings, drift in standard errors):\n";
+      for (const auto &s : states)
+        out << "#     phi = " << rounded(s.solid_fraction)
+            << "  eta_r = " << rounded(s.relative_viscosity) << " +- "
+            << rounded(s.relative_viscosity_error, 2) << "  parts " << rounded(s.fluid_part, 3)
+            << "/" << rounded(s.lubrication_part, 3) << "/" << rounded(s.contact_part, 3)
+            << "  steps " << s.steps << "  doublings " << s.extensions << "  drift "
+            << rounded(s.drift, 2) << "\n";
+      out << "# Fit of eta_r = (1 - phi/phi_m)^-n (weighted by the standard errors;\n"
+          << "# uncertainties from the covariance):\n"
+          << "#   phi_m = " << rounded(fit.coefficients[0]) << " +- "
+          << rounded(fit.standard_error(0), 2) << "\n"
+          << "#   n     = " << rounded(fit.coefficients[1]) << " +- "
+          << rounded(fit.standard_error(1), 2) << "   (chi^2 per degree of freedom "
+          << rounded(internal::chi_squared_per_degree_of_freedom(fit), 3) << ")\n"
+          << "subsection material\n"
+          << "  set density = " << number(states[0].fluid_density) << "\n"
+          << "  set law     = suspension\n"
+          << "  subsection suspension\n"
+          << "    set fluid viscosity        = " << number(states[0].fluid_viscosity) << "\n"
+          << "    set maximum solid fraction = " << number(fit.coefficients[0]) << "\n"
+          << "    set viscosity exponent     = " << number(fit.coefficients[1]) << "\n"
+          << "    set solid fraction         = " << number(states[states.size() / 2].solid_fraction)
+          << "\n"
+          << "  end\n";
+      out << "end\n";
+      return out.str();
+    }
+
+    /// The scene's function constants with shear_rate set (replaced or added).
+    std::string cell_constants(ParameterHandler &handler, const double shear_rate)
+    {
+      handler.enter_subsection("loads");
+      const std::string constants = handler.get("function constants");
+      handler.leave_subsection();
+      std::string result = "shear_rate=" + number(shear_rate);
+      for (const auto &item : split_list(constants, ','))
+        if (trim(item).rfind("shear_rate", 0) != 0)
+          result += ", " + trim(item);
+      return result;
+    }
+
+    /// The continuum Couette cell with the calibrated law at the state's solid fraction.
+    Summary continuum_state(const CalibrationParameters &prm,
+                            const LeastSquaresFit       &fit,
+                            const SuspensionState       &state,
+                            const unsigned int           k,
+                            int                         &code)
+    {
+      ParameterHandler handler;
+      Parameters::declare(handler);
+      read_parameter_file(handler, prm.continuum_scene);
+      for (const auto &[path, value] : law_entries(fit, state, state.solid_fraction))
+        set_entry(handler, path, value);
+      set_entry(handler, "loads/function constants", cell_constants(handler, state.shear_rate));
+      internal::quiet_output_into(handler,
+                                  prm.output_directory + "/continuum_" + state_name(k).substr(6));
+      set_entry(handler, "output/print timings", "false");
+      const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
+      Summary          s;
+      code = run_continuum_job(continuum, handler, MPI_COMM_SELF, &s);
+      return s;
+    }
+  } // namespace
+
+  void check_suspension_scenes(const CalibrationParameters &p)
+  {
+    // the particle scene as every state runs it: a Lees-Edwards shear of
+    // randomly placed bodies, with samples for the 8 blocks
+    {
+      ParameterHandler              handler;
+      particles::ParticleParameters s;
+      try
+        {
+          s = suspension_state(p, 0, 0, handler);
+        }
+      catch (const InputError &e)
+        {
+          throw InputError("calibration/particle scene",
+                           p.particle_scene,
+                           std::string("an SDPD scene (set module = particles) of randomly "
+                                       "placed bodies in Lees-Edwards shear (the scene with the "
+                                       "state's entries set: ") +
+                             e.what() + ")");
+        }
+      require(s.settings.shear_rate != 0. && !s.settings.walls,
+              "calibration/particle scene",
+              p.particle_scene,
+              "a scene in Lees-Edwards shear (particles/shear rate != 0, no walls)");
+      const unsigned long samples =
+        s.steps >= s.sample_start ? (s.steps - s.sample_start) / s.sample_interval + 1 : 0;
+      require(samples >= 16,
+              "calibration/particle scene",
+              p.particle_scene,
+              "a scene with at least 16 samples (8 blocks of 2; it has " + std::to_string(samples) +
+                ")");
+    }
+    // the continuum scene with a placeholder law of the same form
+    {
+      ParameterHandler continuum;
+      Parameters::declare(continuum);
+      read_parameter_file(continuum, p.continuum_scene);
+      set_entry(continuum, "material/law", "suspension");
+      set_entry(continuum, "loads/function constants", cell_constants(continuum, 1.));
+      try
+        {
+          // a closed cell (its pressure level can be set: no traction-free
+          // boundary), solved steady
+          set_entry(continuum, "boundary conditions/pressure level", "0");
+          const Parameters cell = parse_and_check(continuum, p.continuum_scene);
+          continuum.enter_subsection("time stepping");
+          const std::string scheme = continuum.get("scheme");
+          continuum.leave_subsection();
+          require(cell.time_scheme == TimeScheme::steady, "time stepping/scheme", scheme, "steady");
+        }
+      catch (const InputError &e)
+        {
+          throw InputError("calibration/continuum scene",
+                           p.continuum_scene,
+                           std::string("a continuum Couette cell whose lid moves at shear_rate "
+                                       "(as prm/suspension_couette.prm; the scene with the "
+                                       "state's entries set: ") +
+                             e.what() + ")");
+        }
+    }
+  }
+
+  int run_suspension_calibration(const CalibrationParameters &prm,
+                                 MPI_Comm                     comm,
+                                 Summary                     *summary_out)
+  {
+    const unsigned int    n   = prm.solid_fractions.size();
+    const std::string    &dir = prm.output_directory;
+    internal::StateRunner runner;
+    runner.label = [&](const unsigned int k) { return "phi = " + rounded(prm.solid_fractions[k]); };
+    runner.reusable = [&](const Summary &done, const unsigned int k) {
+      return done.measure("nominal_solid_fraction") == prm.solid_fractions[k] &&
+             done.measure("seed") == double(prm.seed) &&
+             done.measure("seeds") == double(prm.seeds_per_state) && done.measure("steady") > 0.5;
+    };
+    runner.run = [&](const unsigned int k, Summary &state_file) {
+      SuspensionState result;
+      const int       code = run_state(prm, k, result);
+      state_file           = to_summary(result, prm.solid_fractions[k], prm.seed);
+      return code;
+    };
+    runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
+      std::vector<SuspensionState> states;
+      for (const auto &f : files)
+        states.push_back(from_summary(f));
+      for (unsigned int k = 0; k < n; ++k)
+        if (!states[k].steady)
+          throw std::runtime_error(
+            state_name(k) + " (phi = " + rounded(prm.solid_fractions[k]) +
+            ") is not steady after " + std::to_string(prm.max_extensions) +
+            " doublings of its run: the halves of its window differ by " +
+            rounded(states[k].drift, 2) +
+            " standard errors in relative viscosity, beyond calibration/steady "
+            "criterion = " +
+            rounded(prm.steady_criterion));
+      const LeastSquaresFit fit     = fit_closure(states);
+      double                densest = 0.;
+      for (const auto &s : states)
+        densest = std::max(densest, s.solid_fraction);
+      if (!(fit.coefficients[0] > densest) || !(fit.coefficients[0] <= 1.) ||
+          !(fit.coefficients[1] > 0.))
+        throw std::runtime_error("the fit gives constants outside the law's range (phi_m "
+                                 "= " +
+                                 rounded(fit.coefficients[0]) +
+                                 ", n = " + rounded(fit.coefficients[1]) +
+                                 "): eta_r(phi) does not describe these states");
+      write_file_atomically(dir + "/calibrated.prm", calibrated_prm(prm, fit, states));
+      summary.set_measure("maximum_solid_fraction", fit.coefficients[0]);
+      summary.set_measure("maximum_solid_fraction_standard_error", fit.standard_error(0));
+      summary.set_measure("viscosity_exponent", fit.coefficients[1]);
+      summary.set_measure("viscosity_exponent_standard_error", fit.standard_error(1));
+      summary.set_measure("chi_squared_per_degree_of_freedom",
+                          internal::chi_squared_per_degree_of_freedom(fit));
+
+      // the continuum on every state with the calibrated law
+      std::ostringstream csv;
+      csv << "state,nominal_solid_fraction,solid_fraction,relative_viscosity,"
+             "relative_viscosity_error,fitted_relative_viscosity,"
+             "continuum_relative_viscosity,relative_difference,fluid_part,"
+             "lubrication_part,contact_part,contacts_per_body,largest_overlap,"
+             "first_normal_stress_difference,first_normal_stress_difference_error,steps,"
+             "doublings,seeds,particle_wall_time_s,continuum_wall_time_s\n";
+      csv << std::setprecision(10);
+      double       continuum_time = 0.;
+      unsigned int within         = 0;
+      for (unsigned int k = 0; k < n; ++k)
+        {
+          const SuspensionState &s         = states[k];
+          int                    run_code  = exit_success;
+          const Summary          continuum = continuum_state(prm, fit, s, k, run_code);
+          if (run_code != exit_success)
+            throw std::runtime_error("the continuum cell of " + state_name(k) +
+                                     " failed with exit code " + std::to_string(run_code));
+          // the cell's shear stress over eta_f gamma_dot
+          const double eta_c =
+            continuum.measure("mean_shear_stress") / (s.fluid_viscosity * s.shear_rate);
+          std::vector<double> gradient;
+          const double fitted = relative_viscosity_of(fit.coefficients, s.solid_fraction, gradient);
+          const double d      = (eta_c - s.relative_viscosity) / s.relative_viscosity;
+          const double run_time = continuum.number_entry("wall_time_s");
+          continuum_time += run_time;
+          const bool ok = std::abs(eta_c - s.relative_viscosity) <= s.relative_viscosity_error;
+          within += ok ? 1 : 0;
+          summary.add_table_row("states",
+                                {{"nominal_solid_fraction", prm.solid_fractions[k]},
+                                 {"solid_fraction", s.solid_fraction},
+                                 {"relative_viscosity", s.relative_viscosity},
+                                 {"relative_viscosity_standard_error", s.relative_viscosity_error},
+                                 {"fitted_relative_viscosity", fitted},
+                                 {"continuum_relative_viscosity", eta_c},
+                                 {"relative_difference", d},
+                                 {"within_standard_error", ok ? 1. : 0.},
+                                 {"lubrication_part", s.lubrication_part},
+                                 {"contact_part", s.contact_part},
+                                 {"doublings", s.extensions},
+                                 {"particle_wall_time_s", s.wall_time},
+                                 {"continuum_wall_time_s", run_time}});
+          csv << k << ',' << prm.solid_fractions[k] << ',' << s.solid_fraction << ','
+              << s.relative_viscosity << ',' << s.relative_viscosity_error << ',' << fitted << ','
+              << eta_c << ',' << d << ',' << s.fluid_part << ',' << s.lubrication_part << ','
+              << s.contact_part << ',' << s.contacts_per_body << ',' << s.largest_overlap << ','
+              << s.first_normal_stress_difference << ',' << s.first_normal_stress_difference_error
+              << ',' << s.steps << ',' << s.extensions << ',' << s.seeds << ',' << s.wall_time
+              << ',' << run_time << '\n';
+          if (prm.progress)
+            std::cout << "calibration: continuum at " << state_name(k)
+                      << ": eta_r = " << rounded(eta_c) << " (particles "
+                      << rounded(s.relative_viscosity) << " +- "
+                      << rounded(s.relative_viscosity_error, 2) << ")" << std::endl;
+        }
+      write_file_atomically(dir + "/calibration.csv", csv.str());
+      {
+        std::vector<std::vector<double>> curve;
+        std::vector<double>              gradient;
+        for (unsigned int j = 0; j <= 100; ++j)
+          {
+            const double phi = 0.97 * fit.coefficients[0] * j / 100.;
+            curve.push_back({phi, relative_viscosity_of(fit.coefficients, phi, gradient)});
+          }
+        internal::write_figure(dir,
+                               {{"solid_fraction",
+                                 "relative_viscosity",
+                                 "relative_viscosity_error",
+                                 "continuum_relative_viscosity",
+                                 "relative_viscosity",
+                                 "solid fraction phi",
+                                 "relative viscosity eta_r",
+                                 false}},
+                               {"relative_viscosity"},
+                               curve,
+                               summary);
+      }
+      summary.set_measure("continuum_run_time_s", continuum_time);
+      summary.set_measure("states_within_standard_error", within);
+      summary.set_measure("states", n);
+    };
+    return internal::run_states_and_conclude(prm, n, runner, comm, summary_out);
+  }
+} // namespace micropolar::coupling
