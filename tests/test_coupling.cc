@@ -363,6 +363,113 @@ TEST(CoarseGraining, ShearedContactStressIntegratesToTheVirial)
             << " across the boundary; box average "
             << "of the contact stress within " << worst << " of the virial" << std::endl;
   EXPECT_LT(worst, 1e-4);
+
+  // the couple stress likewise integrates to -(1/V) sum (1/2)(t_i - t_j) r_ij
+  // (the frictional contacts' torques, about z in 2D)
+  Tensor<1, 2> couple, couple_sum;
+  for (const auto &f : fields)
+    for (unsigned int b = 0; b < 2; ++b)
+      couple[b] += f.couple_stress[2][b] / double(points.size());
+  double largest_torque = 0.;
+  system.for_each_contact_force(
+    [&](unsigned int, unsigned int, const particles::Vector3 &r, const particles::ContactForce &c) {
+      const double transfer = 0.5 * (c.torque_i[2] - c.torque_j[2]);
+      for (unsigned int b = 0; b < 2; ++b)
+        couple_sum[b] -= transfer * r[b] / (12. * 12.);
+      largest_torque = std::max(largest_torque, std::abs(transfer));
+    });
+  EXPECT_GT(largest_torque, 0.) << "no frictional torque to carry";
+  std::cout << "box average of the couple stress " << couple << " against " << couple_sum
+            << std::endl;
+  EXPECT_LT((couple - couple_sum).norm(), 1e-4 * couple_sum.norm());
+  for (const auto &f : fields)
+    for (unsigned int a = 0; a < 2; ++a)
+      EXPECT_EQ(f.couple_stress[a].norm(), 0.); // in-plane torques: none in 2D
+}
+
+// The couple stress of the contact torques has, as its divergence, the
+// torque the contacts transfer: div M (x) = sum (1/2)(t_i - t_j)(phi(x -
+// x_i) - phi(x - x_j)) at any point, since phi(x - x_i) - phi(x - x_j) =
+// -div(r_ij psi_ij). Random contacts (forces and torques) between the
+// particles of a periodic box (70 in 6 x 5.5, 250 in 6 x 5.5 x 5), 2D
+// (torques about z) and 3D (all three components), at 40 random points and
+// w = 1.3: the central difference of
+// M (step 1e-4 w) against the sum. Bound 1e-6 of the sum's scale, sum
+// |t_i - t_j| / 2 phi(0): the difference's h^2 error (1e-8) and the
+// derivative of the line quadrature's error (1e-8 relative per w).
+// Transferring (t_i + t_j)/2 instead fails it at order one.
+template <int dim>
+void check_couple_stress_divergence()
+{
+  std::array<double, dim> box; // at least 2 w + the longest branch: one image each
+  for (unsigned int d = 0; d < dim; ++d)
+    box[d] = 6. - 0.5 * d; // 6 x 5.5 (x 5)
+  auto                             s = random_state<dim>(dim == 2 ? 70 : 250, box);
+  std::mt19937_64                  random(11);
+  std::uniform_real_distribution<> unit(-1., 1.);
+  for (unsigned int i = 0; i < s.position.size(); ++i)
+    for (unsigned int j = i + 1; j < s.position.size(); ++j)
+      {
+        Tensor<1, dim> r = s.position[i] - s.position[j];
+        for (unsigned int d = 0; d < dim; ++d)
+          r[d] -= s.box[d] * std::round(r[d] / s.box[d]);
+        if (r.norm() > 1.)
+          continue;
+        typename ParticleSnapshot<dim>::Contact c;
+        c.i = i, c.j = j, c.branch = r;
+        for (unsigned int d = 0; d < dim; ++d)
+          c.force[d] = unit(random);
+        for (unsigned int d = 0; d < 3; ++d)
+          if (dim == 3 || d == 2)
+            c.torque_i[d] = unit(random), c.torque_j[d] = unit(random);
+        s.contacts.push_back(c);
+      }
+  ASSERT_GT(s.contacts.size(), 20u);
+  const CoarseGraining<dim> cg(1.3);
+  const double              h     = 1e-4 * cg.width();
+  double                    scale = 0.;
+  for (const auto &c : s.contacts)
+    scale += 0.5 * (c.torque_i - c.torque_j).norm() * cg.kernel(0.);
+  double worst = 0.;
+  for (unsigned int p = 0; p < 40; ++p)
+    {
+      Point<dim> x;
+      for (unsigned int d = 0; d < dim; ++d)
+        x[d] = 0.5 * (1. + unit(random)) * s.box[d];
+      std::vector<Point<dim>> points;
+      for (unsigned int b = 0; b < dim; ++b)
+        {
+          Tensor<1, dim> step;
+          step[b] = h;
+          points.push_back(x + step);
+          points.push_back(x - step);
+        }
+      const auto   fields = cg.evaluate(s, points);
+      Tensor<1, 3> divergence, transferred;
+      for (unsigned int a = 0; a < 3; ++a)
+        for (unsigned int b = 0; b < dim; ++b)
+          divergence[a] +=
+            (fields[2 * b].couple_stress[a][b] - fields[2 * b + 1].couple_stress[a][b]) / (2. * h);
+      const auto periodic_kernel = [&](const Point<dim> &y) {
+        Tensor<1, dim> d = x - y;
+        for (unsigned int k = 0; k < dim; ++k)
+          d[k] -= s.box[k] * std::round(d[k] / s.box[k]);
+        return cg.kernel(d.norm());
+      };
+      for (const auto &c : s.contacts)
+        transferred += 0.5 * (c.torque_i - c.torque_j) *
+                       (periodic_kernel(s.position[c.i]) - periodic_kernel(s.position[c.j]));
+      worst = std::max(worst, (divergence - transferred).norm() / scale);
+    }
+  std::cout << dim << "D: " << s.contacts.size() << " contacts, div M against the transferred "
+            << "torque within " << worst << " of the scale" << std::endl;
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(CoarseGraining, CoupleStressDivergenceIsTheTransferredTorque)
+{
+  check_couple_stress_divergence<2>();
+  check_couple_stress_divergence<3>();
 }
 
 // A particle field on a continuum mesh: the density of 300 random

@@ -269,6 +269,14 @@ namespace micropolar::coupling
           }
         half = std::max(half, 0.5 * c.branch.norm());
       }
+    // one image of a particle's kernel and of a contact's segment reaches
+    // a point: a periodic length of at least 2 w + the longest branch
+    for (unsigned int d = 0; d < dim; ++d)
+      if (s.periodic[d] && s.box[d] < 2. * (support + half))
+        throw std::invalid_argument(
+          "a periodic box length " + std::to_string(s.box[d]) +
+          " below twice the coarse-graining width plus the longest contact branch (" +
+          std::to_string(2. * (support + half)) + "): images would overlap");
     CellGrid<dim> contacts(s, support + half);
     contacts.bin(middle);
 
@@ -311,8 +319,14 @@ namespace micropolar::coupling
           int          image;
           const auto   a   = minimum_image(s, x, s.position[c.i], image);
           const double psi = line_kernel(a, -c.branch); // x - x_i + s r_ij
-          if (psi != 0.)
-            f.contact_stress -= psi * outer_product(c.force, c.branch);
+          if (psi == 0.)
+            return;
+          f.contact_stress -= psi * outer_product(c.force, c.branch);
+          const Tensor<1, 3> transfer = 0.5 * (c.torque_i - c.torque_j);
+          for (unsigned int a = 0; a < 3; ++a)
+            if (transfer[a] != 0.)
+              for (unsigned int b = 0; b < dim; ++b)
+                f.couple_stress[a][b] -= psi * transfer[a] * c.branch[b];
         });
       }
     return fields;

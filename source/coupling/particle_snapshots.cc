@@ -22,14 +22,16 @@ namespace micropolar::coupling
         for (unsigned int d = 0; d < 3; ++d)
           s.angular_momentum[i][d] = inverse > 0. ? system.spin[i][d] / inverse : 0.;
       }
-    system.for_each_contact([&](const unsigned int        i,
-                                const unsigned int        j,
-                                const particles::Vector3 &r,
-                                const particles::Vector3 &f) {
+    system.for_each_contact_force([&](const unsigned int             i,
+                                      const unsigned int             j,
+                                      const particles::Vector3      &r,
+                                      const particles::ContactForce &f) {
       typename ParticleSnapshot<dim>::Contact c;
       c.i = i, c.j = j;
       for (unsigned int d = 0; d < dim; ++d)
-        c.branch[d] = r[d], c.force[d] = f[d];
+        c.branch[d] = r[d], c.force[d] = f.force[d];
+      for (unsigned int d = 0; d < 3; ++d)
+        c.torque_i[d] = f.torque_i[d], c.torque_j[d] = f.torque_j[d];
       s.contacts.push_back(c);
     });
     const auto &settings = system.get_settings();

@@ -20,11 +20,14 @@ namespace micropolar::coupling
   template <int dim>
   struct ParticleSnapshot
   {
-    /// One pair force f_ij acting on i from j, along the branch r_ij = x_i - x_j.
+    /// One pair force f_ij acting on i from j, along the branch r_ij = x_i - x_j,
+    /// with the contact's torques on i and on j about their centres (zero for
+    /// central pair forces).
     struct Contact
     {
       unsigned int           i = 0, j = 0;
       dealii::Tensor<1, dim> force, branch;
+      dealii::Tensor<1, 3>   torque_i, torque_j;
     };
 
     std::vector<dealii::Point<dim>>     position;
@@ -53,6 +56,9 @@ namespace micropolar::coupling
     dealii::Tensor<2, dim> kinetic_stress, contact_stress;
     double                 granular_temperature = 0.; ///< (1/dim) sum m |v'|^2 phi / rho
     dealii::Tensor<1, 3>   spin_density;              ///< sum I w phi, intrinsic angular momentum
+    /// M_ab = -sum_contacts (1/2)(t_i - t_j)_a r_b psi_ij: torque component a
+    /// (0..2) carried across planes normal to b (b < dim; the rest zero)
+    dealii::Tensor<2, 3> couple_stress;
 
     dealii::Tensor<2, dim> stress() const { return kinetic_stress + contact_stress; }
   };
@@ -70,7 +76,13 @@ namespace micropolar::coupling
    *   s r_ij) ds by Gauss-Legendre quadrature on the pieces of the segment
    *   between the points where it enters and leaves the support and its
    *   closest approach to x;
-   * - granular temperature and the spin density.
+   * - granular temperature and the spin density;
+   * - couple stress -sum_contacts (1/2)(t_i - t_j) (x) r_ij psi_ij(x) from the
+   *   contacts' torques t_i on i and t_j on j: since phi(x - x_i) - phi(x -
+   *   x_j) = -div(r_ij psi_ij), its divergence is the torque the contacts
+   *   transfer, sum (1/2)(t_i - t_j)(phi(x - x_i) - phi(x - x_j)); the rest
+   *   of the torques, (1/2)(t_i + t_j) = -(1/2) r_ij x f_ij, is the source
+   *   the antisymmetric contact stress balances (doc/coupling.md).
    * The minimum image is taken in the periodic directions (with the
    * Lees-Edwards shift across y). Particles and contacts are binned in
    * cells of the support, so a point visits only its neighbourhood.

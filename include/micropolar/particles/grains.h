@@ -140,6 +140,20 @@ namespace micropolar::particles
           }
     }
 
+    /// As for_each_contact, with the whole contact force (torques on i and j
+    /// too): f(i, j, r_ij, ContactForce).
+    template <typename Function>
+    void for_each_contact_force(Function &&f) const
+    {
+      for (unsigned int k = 0; k < pairs.size(); ++k)
+        if (pairs[k].history.active)
+          {
+            Vector3 r, v;
+            separation(pairs[k].i, pairs[k].j, r, v);
+            f(pairs[k].i, pairs[k].j, r, pair_force[k]);
+          }
+    }
+
     /// The force on grain @p i from the last step (on a frozen grain: the
     /// contacts' alone).
     const double *force_on(const unsigned int i) const { return &force[dim * i]; }
