@@ -83,6 +83,10 @@ expect_failure calibration_free_surface 2 "calibration/continuum scene.*boundary
 # the suspension law and the eta_r(phi) calibration job
 scene_of suspension_couette.prm suspension_jammed $'subsection material\n  subsection suspension\n    set solid fraction = 0.7\n  end\nend'
 expect_failure suspension_jammed 2 "material/suspension/solid fraction.*maximum solid fraction"
+calibration calibration_dilatancy_form $'subsection calibration\n  set dilatancy form = quadratic\nend'
+expect_failure calibration_dilatancy_form 2 "calibration/dilatancy form.*linear, power"
+scene_of inertial_couette.prm inertial_power_exponent $'subsection material\n  subsection inertial\n    set dilatancy = power\n    set dilatancy exponent = 7\n  end\nend'
+expect_failure inertial_power_exponent 2 "material/inertial/dilatancy exponent.*0.5 <= alpha <= 4"
 calibration calibration_seeds_of_grains $'subsection calibration\n  set seeds per state = 4\nend'
 expect_failure calibration_seeds_of_grains 2 "calibration/seeds per state.*1 with closure = mu(I)"
 suspension_calibration() { # name extra-lines

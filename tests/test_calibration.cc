@@ -28,7 +28,7 @@ using micropolar::testing::source_path;
 namespace
 {
   /// The short calibration writing into test_output/@p name.
-  std::string short_calibration(const std::string &name)
+  std::string short_calibration(const std::string &name, const std::string &extra = "")
   {
     std::filesystem::create_directories("test_output");
     const std::string file = "test_output/" + name + ".prm";
@@ -37,7 +37,8 @@ namespace
                         << source_path("tests/calibration/grains_shear_short.prm")
                         << "\n  set continuum scene = " << source_path("prm/inertial_couette.prm")
                         << "\nend\nsubsection output\n  set directory = test_output/" << name
-                        << "\n  set progress = false\nend\n";
+                        << "\n  set progress = false\nend\n"
+                        << extra;
     return file;
   }
 
@@ -317,4 +318,53 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
   for (unsigned int k = 0; k < 3; ++k)
     EXPECT_EQ(again.table("states")[k].at("particle_wall_time_s"),
               states[k].at("particle_wall_time_s"));
+}
+
+// The power form of phi(I) (calibration/dilatancy form = power): the same
+// short states (the grain runs are deterministic: the same bits as the
+// linear job's), phi_max - (phi_max - phi_min) I^alpha fitted by
+// Levenberg-Marquardt from the line, the law 'inertial' with dilatancy =
+// power in calibrated.prm, and the continuum cells' solid fraction equal
+// to the fitted curve at every state (1e-6: the cell's Newton tolerance).
+// The power form has one constant more, so its chi^2 (not per degree of
+// freedom) is at most the line's, which it starts from.
+TEST(Calibration, PowerDilatancyFitsAndTheContinuumReproducesIt)
+{
+  const std::string name = "calibration_power";
+  std::filesystem::remove_all("test_output/" + name);
+  int           code = -1;
+  const Summary s    = run(short_calibration(name,
+                                          "subsection calibration\n  set dilatancy form = "
+                                             "power\nend\n"),
+                        false,
+                        code);
+  ASSERT_EQ(code, exit_success);
+  const double phi_max = s.measure("phi_max"), phi_min = s.measure("phi_min");
+  const double alpha = s.measure("dilatancy_exponent");
+  EXPECT_GE(alpha, 0.5);
+  EXPECT_LE(alpha, 4.);
+  EXPECT_GT(s.measure("dilatancy_exponent_standard_error"), 0.);
+  for (const auto &row : s.table("states"))
+    {
+      const double I = row.at("inertial_number");
+      EXPECT_NEAR(row.at("continuum_solid_fraction"),
+                  phi_max - (phi_max - phi_min) * std::pow(I, alpha),
+                  1e-6)
+        << I;
+    }
+  EXPECT_NE(read_text("test_output/" + name + "/calibrated.prm").find("= power"),
+            std::string::npos);
+
+  const std::string line_name = "calibration_power_line";
+  std::filesystem::remove_all("test_output/" + line_name);
+  const Summary line = run(short_calibration(line_name), false, code);
+  ASSERT_EQ(code, exit_success);
+  const double chi2_power = s.measure("dilatancy_chi_squared_per_degree_of_freedom"),
+               chi2_line  = line.measure("dilatancy_chi_squared_per_degree_of_freedom");
+  const double states     = s.table("states").size();
+  EXPECT_LE(chi2_power * (states - 3.), chi2_line * (states - 2.) * (1. + 1e-9));
+  EXPECT_EQ(line.measure("dilatancy_exponent"), 1.);
+  std::cout << "chi^2 per degree of freedom of phi(I): line " << chi2_line << ", power "
+            << chi2_power << " (alpha = " << alpha << " +- "
+            << s.measure("dilatancy_exponent_standard_error") << ")" << std::endl;
 }

@@ -106,36 +106,51 @@ TEST(InertialLaw, StressRatioOfSimpleShearIsMuOfI)
 // (truncation) and 1e-7 (round-off of rho ~ 1 over a step of 1e-11).
 TEST(InertialLaw, DerivativesMatchFiniteDifferences)
 {
-  const InertialLaw law(glass_beads(1e-3));
-  const double      a = 0.05;
-  for (const double rate : {1e-3, 0.05, 1., 20.})
-    for (const double p : {0.01, 1., 50.})
-      {
-        const LawState    state = simple_shear(rate, p, a);
-        const LawResponse r     = law.evaluate(state);
-        const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
-        LawState          up = state, down = state;
-        up.omega_hat_squared += hs;
-        down.omega_hat_squared -= hs;
-        const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
-        up = down = state;
-        up.pressure += hp;
-        down.pressure -= hp;
-        const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
-        const auto        near = [](const double fd, const double exact, const char *what) {
-          EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12) << what;
-        };
-        SCOPED_TRACE("rate " + str(rate) + ", p " + str(p));
-        near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
-        near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
-        if (law.inertial_number(state) < 0.99 || law.inertial_number(state) > 1.01)
+  for (const double alpha : {1., 0.7, 1.6}) // linear, and the power form bent both ways
+    {
+      InertialLaw::Constants constants = glass_beads(1e-3);
+      constants.dilatancy_exponent     = alpha;
+      const InertialLaw law(constants);
+      const double      a = 0.05;
+      for (const double rate : {1e-3, 0.05, 1., 20.})
+        for (const double p : {0.01, 1., 50.})
           {
-            near((rs_up.density - rs_down.density) / (2. * hs),
-                 r.d_density_d_omega_hat_squared,
-                 "drho/ds");
-            near((rp_up.density - rp_down.density) / (2. * hp), r.d_density_d_pressure, "drho/dp");
+            const LawState    state = simple_shear(rate, p, a);
+            const LawResponse r     = law.evaluate(state);
+            const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
+            LawState          up = state, down = state;
+            up.omega_hat_squared += hs;
+            down.omega_hat_squared -= hs;
+            const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
+            up = down = state;
+            up.pressure += hp;
+            down.pressure -= hp;
+            const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
+            // plus 4 eps v / h, the round-off of a central difference quotient
+            // of a value v over a step h (a few ulps of each evaluation): at
+            // I ~ 4e-4 with alpha = 1.6, rho = 1.5 changes by 3e-11 over the step)
+            const auto near = [](const double fd,
+                                 const double exact,
+                                 const char  *what,
+                                 const double value = 0.,
+                                 const double step  = 1.) {
+              EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12 + 9e-16 * value / step) << what;
+            };
+            SCOPED_TRACE("alpha " + str(alpha) + ", rate " + str(rate) + ", p " + str(p));
+            near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
+            near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
+            if (law.inertial_number(state) < 0.99 || law.inertial_number(state) > 1.01)
+              {
+                near((rs_up.density - rs_down.density) / (2. * hs),
+                     r.d_density_d_omega_hat_squared,
+                     "drho/ds",
+                     r.density,
+                     hs);
+                near(
+                  (rp_up.density - rp_down.density) / (2. * hp), r.d_density_d_pressure, "drho/dp");
+              }
           }
-      }
+    }
 }
 
 // prm/inertial_couette.prm solved by the continuum (Newton from a curved
@@ -171,20 +186,28 @@ TEST(InertialCouette, StressRatioAndSolidFractionAtThreeInertialNumbers)
 // The Newton tangent of the whole weak form with the dilatant density
 // (body force and inertia depend on I through rho_s phi(I)): the assembled
 // Jacobian against a central difference of the residual, on the Couette
-// cell and in the first steps of the chute from rest.
+// cell and in the first steps of the chute from rest (linear, and the
+// power form with alpha = 1.4).
 TEST(InertialLaw, AssembledTangentIsExact)
 {
   for (const auto &[file, changes] :
        std::vector<std::pair<std::string, std::map<std::string, std::string>>>{
          {"prm/inertial_couette.prm", {}},
          {"prm/chute_inertial.prm",
-          {{"time stepping/end time", "1"}, {"output/vtu", "false"}, {"output/profile", ""}}}})
+          {{"time stepping/end time", "1"}, {"output/vtu", "false"}, {"output/profile", ""}}},
+         {"prm/chute_inertial.prm",
+          {{"time stepping/end time", "1"},
+           {"output/vtu", "false"},
+           {"output/profile", ""},
+           {"material/inertial/dilatancy", "power"},
+           {"material/inertial/dilatancy exponent", "1.4"}}}})
     {
       auto with_check                               = changes;
       with_check["nonlinear solver/check jacobian"] = "true";
       int           code                            = -1;
       const Summary s                               = run_scene(file,
-                                  "inertial_jacobian_" + std::to_string(file.size()),
+                                  "inertial_jacobian_" + std::to_string(file.size()) + "_" +
+                                    std::to_string(changes.size()),
                                   with_check,
                                   MPI_COMM_WORLD,
                                   &code);

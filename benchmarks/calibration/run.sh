@@ -10,7 +10,9 @@
 #    at 24 deg on 24, 48, 96 and 192 cells (mesh convergence);
 # 4. calibration.csv, prediction.csv, mesh.csv, perturbed.csv, and
 #    calibration.png, prediction.png (plot.py, copied to doc/figures);
-# 5. (before 4) the disturbed strip of perturbed_chute.prm.
+# 5. (before 4) the disturbed strip of perturbed_chute.prm;
+# 6. prm/calibrate_grains.prm with the power form of phi(I)
+#    (calibration/dilatancy form = power), calibration_2d_power.
 # STAGES (default "1 2 3 5 4") runs a part, keeping the others' results.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
@@ -19,7 +21,7 @@ stages=${STAGES:-1 2 3 5 4}
 mkdir -p "$out"
 has() { [[ " $stages " == *" $1 "* ]]; }
 
-calibrate() { # name file
+calibrate() { # name file [extra lines]
   cat > "$out/$1.prm" <<PRM
 include $top/prm/$2
 subsection calibration
@@ -29,6 +31,7 @@ end
 subsection output
   set directory = $out/$1
 end
+${3:-}
 PRM
   mpirun -np 2 "$exe" "$out/$1.prm" > "$out/$1.log"
 }
@@ -121,6 +124,13 @@ if has 5; then
       wait
     done
   done
+fi
+
+if has 6; then
+  rm -rf "$out/calibration_2d_power"
+  calibrate calibration_2d_power calibrate_grains.prm \
+    $'subsection calibration\n  set dilatancy form = power\nend' 
+  cp "$out/calibration_2d_power/calibration.csv" "$here/calibration_2d_power.csv"
 fi
 
 if has 4; then

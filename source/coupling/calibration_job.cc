@@ -177,24 +177,43 @@ namespace micropolar::coupling
       return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
     }
 
-    /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) = phi_max - (phi_max -
-    /// phi_min) I.
+    /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) =
+    /// phi_max - (phi_max - phi_min) I^alpha (the line: alpha = 1).
     struct Closure
     {
       LeastSquaresFit friction, dilatancy;
-      double          mu_s() const { return friction.coefficients[0]; }
-      double          mu_2() const { return friction.coefficients[1]; }
-      double          I_0() const { return friction.coefficients[2]; }
-      double          phi_max() const { return dilatancy.coefficients[0]; }
-      double phi_min() const { return dilatancy.coefficients[0] + dilatancy.coefficients[1]; }
+      bool   power = false; ///< dilatancy: {phi_max, phi_min, alpha}; else the line {c0, c1}
+      double mu_s() const { return friction.coefficients[0]; }
+      double mu_2() const { return friction.coefficients[1]; }
+      double I_0() const { return friction.coefficients[2]; }
+      double phi_max() const { return dilatancy.coefficients[0]; }
+      double phi_min() const
+      {
+        return power ? dilatancy.coefficients[1]
+                     : dilatancy.coefficients[0] + dilatancy.coefficients[1];
+      }
       double phi_min_error() const
       {
+        if (power)
+          return dilatancy.standard_error(1);
         const auto &c = dilatancy.covariance;
         return std::sqrt(c[0][0] + 2. * c[0][1] + c[1][1]);
       }
+      double alpha() const { return power ? dilatancy.coefficients[2] : 1.; }
       double mu(const double I) const { return mu_s() + (mu_2() - mu_s()) * I / (I + I_0()); }
-      double phi(const double I) const { return phi_max() + dilatancy.coefficients[1] * I; }
+      double phi(const double I) const
+      {
+        return I < 1. ? phi_max() - (phi_max() - phi_min()) * std::pow(I, alpha()) : phi_min();
+      }
     };
+
+    /// phi(I) = c0 - (c0 - c1) I^c2 and its gradient.
+    double phi_of_i(const std::vector<double> &c, const double I, std::vector<double> &gradient)
+    {
+      const double f = std::pow(I, c[2]);
+      gradient       = {1. - f, f, -(c[0] - c[1]) * f * std::log(I)};
+      return c[0] - (c[0] - c[1]) * f;
+    }
 
     double mu_of_i(const std::vector<double> &c, const double I, std::vector<double> &gradient)
     {
@@ -203,7 +222,7 @@ namespace micropolar::coupling
       return c[0] + (c[1] - c[0]) * f;
     }
 
-    Closure fit_closure(const std::vector<StateResult> &states)
+    Closure fit_closure(const std::vector<StateResult> &states, const bool power)
     {
       std::vector<double> I, mu, mu_error, phi, phi_error;
       for (const auto &s : states)
@@ -223,6 +242,12 @@ namespace micropolar::coupling
       c.friction = fit_nonlinear_least_squares(
         mu_of_i, {low - 0.02, high + 0.1, std::exp(log_mean)}, I, mu, mu_error);
       c.dilatancy = fit_line(I, phi, phi_error);
+      if (power) // from the line
+        {
+          c.dilatancy = fit_nonlinear_least_squares(
+            phi_of_i, {c.phi_max(), c.phi_min(), 1.}, I, phi, phi_error);
+          c.power = true;
+        }
       return c;
     }
 
@@ -253,7 +278,8 @@ namespace micropolar::coupling
               {"material/inertial/limiting friction", number(c.mu_2())},
               {"material/inertial/reference inertial number", number(c.I_0())},
               {"material/inertial/grain density", number(any.grain_density)},
-              {"material/inertial/dilatancy", "linear"},
+              {"material/inertial/dilatancy", c.power ? "power" : "linear"},
+              {"material/inertial/dilatancy exponent", number(c.alpha())},
               {"material/inertial/solid fraction at rest", number(c.phi_max())},
               {"material/inertial/solid fraction at unit inertial number", number(c.phi_min())}};
     }
@@ -294,6 +320,9 @@ namespace micropolar::coupling
           << "#   phi_max = " << rounded(c.phi_max()) << " +- "
           << rounded(c.dilatancy.standard_error(0), 2) << "\n"
           << "#   phi_min = " << rounded(c.phi_min()) << " +- " << rounded(c.phi_min_error(), 2)
+          << (c.power ? "\n#   alpha   = " + rounded(c.alpha()) + " +- " +
+                          rounded(c.dilatancy.standard_error(2), 2)
+                      : std::string())
           << "   (chi^2 per degree of freedom " << rounded(chi2(c.dilatancy), 3) << ")\n"
           << "subsection material\n"
           << "  set law          = inertial\n"
@@ -304,7 +333,9 @@ namespace micropolar::coupling
           << "    set reference inertial number              = " << number(c.I_0()) << "\n"
           << "    set grain density                          = " << number(states[0].grain_density)
           << "\n"
-          << "    set dilatancy                              = linear\n"
+          << "    set dilatancy                              = " << (c.power ? "power" : "linear")
+          << "\n"
+          << "    set dilatancy exponent                     = " << number(c.alpha()) << "\n"
           << "    set solid fraction at rest                 = " << number(c.phi_max()) << "\n"
           << "    set solid fraction at unit inertial number = " << number(c.phi_min()) << "\n"
           << "  end\n"
@@ -372,6 +403,11 @@ namespace micropolar::coupling
                       Anything(),
                       "The states: inertial numbers I = gamma_dot d / sqrt(p / rho_s), at least "
                       "4, each in (0, 1], distinct.");
+    prm.declare_entry("dilatancy form",
+                      "linear",
+                      Anything(),
+                      "mu(I): the phi(I) fitted, linear (phi_max - (phi_max - phi_min) I) or "
+                      "power (phi_max - (phi_max - phi_min) I^alpha, alpha fitted in [0.5, 4]).");
     prm.declare_entry("solid fractions",
                       "0.1, 0.2, 0.3, 0.35, 0.4",
                       Anything(),
@@ -459,6 +495,11 @@ namespace micropolar::coupling
       solid_fractions =
         states("solid fractions", 0.55, 3, "2 constants of eta_r(phi) and a degree of freedom");
     seeds_per_state = get_count(prm, "calibration/", "seeds per state", 1, 100);
+    dilatancy_form  = trim(prm.get("dilatancy form"));
+    require(dilatancy_form == "linear" || dilatancy_form == "power",
+            "calibration/dilatancy form",
+            dilatancy_form,
+            "linear, power");
     require(closure != "mu(I)" || seeds_per_state == 1,
             "calibration/seeds per state",
             prm.get("seeds per state"),
@@ -742,14 +783,15 @@ namespace micropolar::coupling
                                    " (solid fraction) standard "
                                    "errors, beyond calibration/steady criterion = " +
                                    rounded(prm.steady_criterion));
-      const Closure c = fit_closure(states);
+      const Closure c = fit_closure(states, prm.dilatancy_form == "power");
       if (!(c.I_0() > 0.) || !(c.mu_2() > c.mu_s()) || !(c.mu_s() > 0.) || !(c.phi_min() > 0.) ||
-          !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()))
+          !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()) || !(c.alpha() >= 0.5) ||
+          !(c.alpha() <= 4.))
         throw std::runtime_error(
           "the fit gives constants outside the law's range (mu_s = " + rounded(c.mu_s()) +
           ", mu_2 = " + rounded(c.mu_2()) + ", I_0 = " + rounded(c.I_0()) +
           ", phi_max = " + rounded(c.phi_max()) + ", phi_min = " + rounded(c.phi_min()) +
-          "): mu(I) does not describe these states");
+          ", alpha = " + rounded(c.alpha()) + "): mu(I) does not describe these states");
       write_file_atomically(dir + "/calibrated.prm", calibrated_prm(prm, c, states));
       const std::vector<std::string> names = {"mu_s", "mu_2", "I_0"};
       for (unsigned int j = 0; j < 3; ++j)
@@ -761,6 +803,11 @@ namespace micropolar::coupling
       summary.set_measure("phi_max_standard_error", c.dilatancy.standard_error(0));
       summary.set_measure("phi_min", c.phi_min());
       summary.set_measure("phi_min_standard_error", c.phi_min_error());
+      summary.set_measure("dilatancy_exponent", c.alpha());
+      summary.set_measure("dilatancy_exponent_standard_error",
+                          c.power ? c.dilatancy.standard_error(2) : 0.);
+      summary.set_measure("dilatancy_chi_squared_per_degree_of_freedom",
+                          internal::chi_squared_per_degree_of_freedom(c.dilatancy));
       summary.set_measure("friction_fit_residual_norm", c.friction.residual_norm);
       summary.set_measure("dilatancy_fit_residual_norm", c.dilatancy.residual_norm);
 

@@ -777,7 +777,8 @@ namespace micropolar::particles
         else
           {
             // a flow driven by the body force: the window-averaged mean
-            // velocity across the gap (profile.csv has its profile)
+            // velocity across the gap (profile.csv has its profile;
+            // write_profile, called first, turned the sums into means)
             if (s.body_force != 0.)
               {
                 double mean = 0.;

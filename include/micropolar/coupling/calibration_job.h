@@ -31,6 +31,7 @@ namespace micropolar::coupling
     std::vector<double> inertial_numbers;    ///< the states of mu(I)
     std::vector<double> solid_fractions;     ///< the states of eta_r(phi)
     unsigned int        seeds_per_state = 1; ///< eta_r(phi): placements per state (an ensemble)
+    std::string         dilatancy_form  = "linear"; ///< mu(I): the phi(I) fitted, linear or power
     std::uint64_t       seed            = 1;
     /// a state is steady when the means of stress ratio and solid fraction
     /// over the two halves of its sampled window differ by at most this

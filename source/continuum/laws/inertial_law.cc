@@ -32,7 +32,8 @@ namespace micropolar
   {
     const double phi_max = constants.solid_fraction_at_rest;
     const double phi_min = constants.solid_fraction_at_unit_inertial_number;
-    return I < 1. ? phi_max - (phi_max - phi_min) * I : phi_min;
+    return I < 1. ? phi_max - (phi_max - phi_min) * std::pow(I, constants.dilatancy_exponent)
+                  : phi_min;
   }
 
   double InertialLaw::inertial_number(const LawState &state) const
@@ -78,9 +79,12 @@ namespace micropolar
         response.density = constants.grain_density * solid_fraction(I);
         if (I < 1.)
           {
-            const double slope =
-              -constants.grain_density *
-              (constants.solid_fraction_at_rest - constants.solid_fraction_at_unit_inertial_number);
+            // rho_s dphi/dI = -rho_s (phi_max - phi_min) alpha I^(alpha - 1)
+            const double alpha = constants.dilatancy_exponent;
+            const double slope = -constants.grain_density *
+                                 (constants.solid_fraction_at_rest -
+                                  constants.solid_fraction_at_unit_inertial_number) *
+                                 alpha * std::pow(I, alpha - 1.);
             response.d_density_d_omega_hat_squared = slope * I / (2. * w * w);
             response.d_density_d_pressure          = -slope * I / (2. * p);
           }
@@ -106,7 +110,12 @@ namespace micropolar
     summary.set("law_static_friction", constants.static_friction);
     summary.set("law_limiting_friction", constants.limiting_friction);
     summary.set("law_reference_inertial_number", constants.reference_inertial_number);
-    summary.set("law_dilatancy", constants.dilatancy ? "linear" : "none");
+    summary.set("law_dilatancy",
+                !constants.dilatancy                 ? "none"
+                : constants.dilatancy_exponent == 1. ? "linear"
+                                                     : "power");
+    if (constants.dilatancy)
+      summary.set("law_dilatancy_exponent", constants.dilatancy_exponent);
   }
 
   LawDescription inertial_law_description()
@@ -140,7 +149,13 @@ namespace micropolar
                         "none",
                         Patterns::Anything(),
                         "none: the bulk density is material/density; linear: rho_s phi(I), "
-                        "phi(I) = phi_max - (phi_max - phi_min) I, phi_min from I = 1 on.");
+                        "phi(I) = phi_max - (phi_max - phi_min) I, phi_min from I = 1 on; "
+                        "power: phi(I) = phi_max - (phi_max - phi_min) I^alpha, alpha the "
+                        "dilatancy exponent.");
+      prm.declare_entry("dilatancy exponent",
+                        "1",
+                        Patterns::Anything(),
+                        "alpha of dilatancy = power (0.5 <= alpha <= 4; linear is alpha = 1).");
       prm.declare_entry("solid fraction at rest",
                         "0.6",
                         Patterns::Anything(),
@@ -168,11 +183,19 @@ namespace micropolar
               to_text(k.limiting_friction),
               "> static friction = " + to_text(k.static_friction));
       const std::string dilatancy = trim(prm.get("dilatancy"));
-      require(dilatancy == "none" || dilatancy == "linear",
+      require(dilatancy == "none" || dilatancy == "linear" || dilatancy == "power",
               path + "dilatancy",
               dilatancy,
-              "none, linear");
-      k.dilatancy              = dilatancy == "linear";
+              "none, linear, power");
+      k.dilatancy = dilatancy != "none";
+      if (dilatancy == "power")
+        {
+          k.dilatancy_exponent = get_positive(prm, path, "dilatancy exponent");
+          require(k.dilatancy_exponent >= 0.5 && k.dilatancy_exponent <= 4.,
+                  path + "dilatancy exponent",
+                  to_text(k.dilatancy_exponent),
+                  "0.5 <= alpha <= 4");
+        }
       k.solid_fraction_at_rest = get_positive(prm, path, "solid fraction at rest");
       k.solid_fraction_at_unit_inertial_number =
         get_positive(prm, path, "solid fraction at unit inertial number");

@@ -14,9 +14,10 @@ namespace micropolar
    * gamma_dot = sqrt(20/3) omega_hat. omega_hat is regularized as in the
    * frictional law (Bercovier-Engelman: sqrt(omega_hat^2 + delta^2), in chi
    * and in I). With dilatancy, the bulk density is rho_s phi(I), phi(I) =
-   * phi_max - (phi_max - phi_min) I (phi_min for I >= 1): it enters the body
+   * phi_max - (phi_max - phi_min) I^alpha (phi_min for I >= 1): it enters the body
    * force and the inertia of the incompressible equations, with its
-   * derivatives in the Newton tangent.
+   * derivatives in the Newton tangent; the power form phi_max - (phi_max -
+   * phi_min) I^alpha bends the line (alpha = 1 is it).
    */
   class InertialLaw : public ConstitutiveLaw
   {
@@ -31,7 +32,8 @@ namespace micropolar
       bool   dilatancy                              = false;
       double solid_fraction_at_rest                 = 0.6; ///< phi_max
       double solid_fraction_at_unit_inertial_number = 0.3; ///< phi_min
-      double delta                                  = 1e-3;
+      double dilatancy_exponent = 1.; ///< alpha of phi_max - (phi_max - phi_min) I^alpha
+      double delta              = 1e-3;
     };
 
     explicit InertialLaw(const Constants &constants);
