@@ -24,6 +24,26 @@ scene() {
   "$exe" "$out/$name.prm"
 }
 
+# calibration_job NAME FILE CONTINUUM OUTPUT_DIR [extra prm lines]: runs the
+# calibration prm/FILE on 2 ranks into OUTPUT_DIR/NAME, its particle scene
+# (the file's own) and the continuum scene prm/CONTINUUM given by absolute
+# path; the log in OUTPUT_DIR/NAME.log.
+calibration_job() {
+  local name=$1 file=$2 continuum=$3 out=$4
+  cat > "$out/$name.prm" <<PRM
+include $top/prm/$file
+subsection calibration
+  set particle scene  = $top/prm/$(grep "particle scene" "$top/prm/$file" | sed 's/.*= *//')
+  set continuum scene = $top/prm/$continuum
+end
+subsection output
+  set directory = $out/$name
+end
+${5:-}
+PRM
+  mpirun -np 2 "$exe" "$out/$name.prm" > "$out/$name.log"
+}
+
 # tutorial_source STEP: the path of deal.II's tutorial STEP.cc of the
 # installed version (libdeal.ii-doc is installed first if it is missing).
 tutorial_source() {

@@ -57,19 +57,20 @@ expect_failure inertial_unknown_dilatancy 2 "allowed: none, linear"
 scene_of chute_inertial.prm pressure_level_with_surface $'subsection boundary conditions\n  set pressure level = 2\nend'
 expect_failure pressure_level_with_surface 2 "boundary conditions/pressure level"
 # the calibration job (set module = calibration)
-calibration() { # name extra-lines
-  cat > "$work/$1.prm" <<PRM
-include $src/prm/calibrate_grains.prm
+calibration_of() { # calibration-file particle-scene continuum-scene name extra-lines
+  cat > "$work/$4.prm" <<PRM
+include $src/prm/$1
 subsection calibration
-  set particle scene  = $src/prm/grains_shear.prm
-  set continuum scene = $src/prm/inertial_couette.prm
+  set particle scene  = $src/prm/$2
+  set continuum scene = $src/prm/$3
 end
 subsection output
-  set directory = $work/out_$1
+  set directory = $work/out_$4
 end
-$2
+$5
 PRM
 }
+calibration() { calibration_of calibrate_grains.prm grains_shear.prm inertial_couette.prm "$@"; }
 calibration calibration_missing_scene $'subsection calibration\n  set particle scene = nowhere.prm\nend'
 expect_failure calibration_missing_scene 2 "calibration/particle scene.*an existing file"
 calibration calibration_closure $'subsection calibration\n  set closure = mu(J)\nend'
@@ -89,18 +90,8 @@ scene_of inertial_couette.prm inertial_power_exponent $'subsection material\n  s
 expect_failure inertial_power_exponent 2 "material/inertial/dilatancy exponent.*0.5 <= alpha <= 4"
 calibration calibration_seeds_of_grains $'subsection calibration\n  set seeds per state = 4\nend'
 expect_failure calibration_seeds_of_grains 2 "calibration/seeds per state.*1 with closure = mu(I)"
-suspension_calibration() { # name extra-lines
-  cat > "$work/$1.prm" <<PRM
-include $src/prm/calibrate_suspension.prm
-subsection calibration
-  set particle scene  = $src/prm/sdpd_suspension_shear_2d.prm
-  set continuum scene = $src/prm/suspension_couette.prm
-end
-subsection output
-  set directory = $work/out_$1
-end
-$2
-PRM
+suspension_calibration() {
+  calibration_of calibrate_suspension.prm sdpd_suspension_shear_2d.prm suspension_couette.prm "$@"
 }
 suspension_calibration suspension_few_states $'subsection calibration\n  set solid fractions = 0.1, 0.3\nend'
 expect_failure suspension_few_states 2 "calibration/solid fractions.*3 to 100"

@@ -21,20 +21,7 @@ stages=${STAGES:-1 2 3 5 4}
 mkdir -p "$out"
 has() { [[ " $stages " == *" $1 "* ]]; }
 
-calibrate() { # name file [extra lines]
-  cat > "$out/$1.prm" <<PRM
-include $top/prm/$2
-subsection calibration
-  set particle scene  = $top/prm/$(grep "particle scene" "$top/prm/$2" | sed 's/.*= *//')
-  set continuum scene = $top/prm/inertial_couette.prm
-end
-subsection output
-  set directory = $out/$1
-end
-${3:-}
-PRM
-  mpirun -np 2 "$exe" "$out/$1.prm" > "$out/$1.log"
-}
+calibrate() { calibration_job "$1" "$2" inertial_couette.prm "$out" "${3:-}"; } # name file [extra lines]
 if has 1; then
   rm -rf "$out/calibration_2d" "$out/calibration_chute_grains"
   calibrate calibration_2d calibrate_grains.prm

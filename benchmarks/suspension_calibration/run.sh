@@ -22,17 +22,7 @@ has() { [[ " $stages " == *" $1 "* ]]; }
 
 if has 1; then
   rm -rf "$out/calibration"
-  cat > "$out/calibration.prm" <<PRM
-include $top/prm/calibrate_suspension.prm
-subsection calibration
-  set particle scene  = $top/prm/sdpd_suspension_shear_2d.prm
-  set continuum scene = $top/prm/suspension_couette.prm
-end
-subsection output
-  set directory = $out/calibration
-end
-PRM
-  mpirun -np 2 "$exe" "$out/calibration.prm" > "$out/calibration.log"
+  calibration_job calibration calibrate_suspension.prm suspension_couette.prm "$out"
   sed -e 's|^#   calibration file: .*|#   calibration file: prm/calibrate_suspension.prm (benchmarks/suspension_calibration/run.sh, '"$(date +%F)"')|' \
       -e 's|^\(#   particle scene:   \)'"$top"'/|\1|' \
     "$out/calibration/calibrated.prm" > "$top/prm/calibrated/suspension_2d.prm"

@@ -88,7 +88,7 @@ namespace micropolar::coupling
 
     /// The state's numbers by their measure names: the first ten are the
     /// grain shear summary's names too, the others only the state file's.
-    const std::array<std::pair<const char *, double StateResult::*>, 13> state_measures = {
+    const internal::MeasureTable<StateResult, 13> state_measures = {
       {{"inertial_number", &StateResult::inertial_number},
        {"inertial_number_standard_error", &StateResult::inertial_number_error},
        {"stress_ratio", &StateResult::stress_ratio},
@@ -106,35 +106,19 @@ namespace micropolar::coupling
 
     Summary to_summary(const StateResult &r, const double nominal, const std::uint64_t seed)
     {
-      Summary s;
-      s.set("status", "success");
-      s.set_measure("nominal_inertial_number", nominal);
-      s.set_measure("seed", seed);
-      for (const auto &[name, member] : state_measures)
-        s.set_measure(name, r.*member);
+      Summary s = internal::state_file(state_measures, r, "nominal_inertial_number", nominal, seed);
       s.set_measure("extensions", r.extensions);
       s.set_measure("dimension", r.dimension);
       s.set_measure("steps", r.steps);
-      s.set_measure("steady", r.steady ? 1. : 0.);
       return s;
-    }
-
-    /// The measures of a grain shear summary, the first of state_measures, into @p r.
-    void read_grain_run_measures(const Summary &s, StateResult &r)
-    {
-      for (unsigned int k = 0; k < measures_of_a_grain_run; ++k)
-        r.*state_measures[k].second = s.measure(state_measures[k].first);
     }
 
     StateResult from_summary(const Summary &s)
     {
-      StateResult r;
-      for (const auto &[name, member] : state_measures)
-        r.*member = s.measure(name);
-      r.extensions = s.measure("extensions");
-      r.dimension  = s.measure("dimension");
-      r.steps      = s.measure("steps");
-      r.steady     = s.measure("steady") > 0.5;
+      StateResult r = internal::read_state_file(s, state_measures);
+      r.extensions  = s.measure("extensions");
+      r.dimension   = s.measure("dimension");
+      r.steps       = s.measure("steps");
       return r;
     }
 
@@ -154,7 +138,8 @@ namespace micropolar::coupling
         const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
         if (code != exit_success)
           return code;
-        read_grain_run_measures(s, result);
+        // the grain shear summary's measures, the first of the table
+        internal::read_measures(s, state_measures, result, measures_of_a_grain_run);
         result.diameter      = grain.diameter;
         result.grain_density = grain.settings.grain_density;
         result.extensions    = extension;
@@ -251,23 +236,6 @@ namespace micropolar::coupling
       return c;
     }
 
-    /// The scene's function constants with shear_rate and pressure set (replaced or added).
-    std::string
-    cell_constants(ParameterHandler &handler, const double shear_rate, const double pressure)
-    {
-      handler.enter_subsection("loads");
-      const std::string constants = handler.get("function constants");
-      handler.leave_subsection();
-      std::string result = "shear_rate=" + number(shear_rate) + ", pressure=" + number(pressure);
-      for (const auto &item : split_list(constants, ','))
-        {
-          const std::string name = trim(item.substr(0, item.find('=')));
-          if (name != "shear_rate" && name != "pressure")
-            result += ", " + item;
-        }
-      return result;
-    }
-
     /// The law section of calibrated.prm and of the continuum runs.
     std::vector<std::pair<std::string, std::string>> law_entries(const Closure     &c,
                                                                  const StateResult &any)
@@ -351,24 +319,13 @@ namespace micropolar::coupling
                             const unsigned int           k,
                             int                         &code)
     {
-      ParameterHandler handler;
-      Parameters::declare(handler);
-      read_parameter_file(handler, prm.continuum_scene);
-      for (const auto &[path, value] : law_entries(c, state))
-        set_entry(handler, path, value);
+      auto entries = law_entries(c, state);
+      entries.emplace_back("boundary conditions/pressure level", number(state.pressure));
       // the state's measured inertial number at its measured pressure
       const double shear_rate =
         state.inertial_number * std::sqrt(state.pressure / state.grain_density) / state.diameter;
-      set_entry(
-        handler, "loads/function constants", cell_constants(handler, shear_rate, state.pressure));
-      set_entry(handler, "boundary conditions/pressure level", number(state.pressure));
-      internal::quiet_output_into(handler,
-                                  prm.output_directory + "/continuum_" + state_name(k).substr(6));
-      set_entry(handler, "output/print timings", "false");
-      const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
-      Summary          s;
-      code = run_continuum_job(continuum, handler, MPI_COMM_SELF, &s);
-      return s;
+      return internal::run_continuum_cell(
+        prm, k, entries, {{"shear_rate", shear_rate}, {"pressure", state.pressure}}, code);
     }
   } // namespace
 
@@ -567,7 +524,7 @@ namespace micropolar::coupling
       Parameters::declare(continuum);
       read_parameter_file(continuum, p.continuum_scene);
       set_entry(continuum, "material/law", "inertial");
-      set_entry(continuum, "loads/function constants", cell_constants(continuum, 1., 1.));
+      internal::set_function_constants(continuum, {{"shear_rate", 1.}, {"pressure", 1.}});
       const std::string allowed = "a continuum cell of simple shear whose pressure level is set "
                                   "(no traction-free boundary), as prm/inertial_couette.prm";
       try
@@ -592,6 +549,47 @@ namespace micropolar::coupling
 
   namespace internal
   {
+    void set_function_constants(ParameterHandler                                  &handler,
+                                const std::vector<std::pair<std::string, double>> &values)
+    {
+      handler.enter_subsection("loads");
+      const std::string constants = handler.get("function constants");
+      handler.leave_subsection();
+      std::string result;
+      for (const auto &[name, value] : values)
+        result += (result.empty() ? "" : ", ") + name + "=" + number(value);
+      for (const auto &item : split_list(constants, ','))
+        {
+          const std::string name = trim(item.substr(0, item.find('=')));
+          bool              set  = false;
+          for (const auto &value : values)
+            set = set || value.first == name;
+          if (!set)
+            result += ", " + item;
+        }
+      set_entry(handler, "loads/function constants", result);
+    }
+
+    Summary run_continuum_cell(const CalibrationParameters                            &prm,
+                               const unsigned int                                      k,
+                               const std::vector<std::pair<std::string, std::string>> &entries,
+                               const std::vector<std::pair<std::string, double>>      &constants,
+                               int                                                    &code)
+    {
+      ParameterHandler handler;
+      Parameters::declare(handler);
+      read_parameter_file(handler, prm.continuum_scene);
+      for (const auto &[path, value] : entries)
+        set_entry(handler, path, value);
+      set_function_constants(handler, constants);
+      quiet_output_into(handler, prm.output_directory + "/continuum_" + state_name(k).substr(6));
+      set_entry(handler, "output/print timings", "false");
+      const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
+      Summary          s;
+      code = run_continuum_job(continuum, handler, MPI_COMM_SELF, &s);
+      return s;
+    }
+
     void write_figure(const std::string                      &dir,
                       const std::vector<FigurePanel>         &panels,
                       const std::vector<std::string>         &curve_names,

@@ -8,12 +8,16 @@
 #include <micropolar/core/summary.h>
 #include <micropolar/coupling/calibration_job.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 // Helpers shared by the two calibration jobs (grains: calibration_job.cc,
 // suspensions: suspension_calibration.cc); not part of the public headers.
@@ -27,6 +31,71 @@ namespace micropolar::coupling::internal
       return name;
     return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
   }
+
+  /// A state's numbers by their names in its state file: (name, member of State).
+  template <typename State, std::size_t N>
+  using MeasureTable = std::array<std::pair<const char *, double State::*>, N>;
+
+  /**
+   * The state file of @p state: status, the nominal state value under
+   * @p nominal_name, the seed, the members of @p table and whether the
+   * state is steady (State::steady).
+   */
+  template <typename State, std::size_t N>
+  Summary state_file(const MeasureTable<State, N> &table,
+                     const State                  &state,
+                     const std::string            &nominal_name,
+                     const double                  nominal,
+                     const std::uint64_t           seed)
+  {
+    Summary s;
+    s.set("status", "success");
+    s.set_measure(nominal_name, nominal);
+    s.set_measure("seed", seed);
+    for (const auto &[name, member] : table)
+      s.set_measure(name, state.*member);
+    s.set_measure("steady", state.steady ? 1. : 0.);
+    return s;
+  }
+
+  /// The members of @p table (its first @p count) from the measures of @p s into @p state.
+  template <typename State, std::size_t N>
+  void read_measures(const Summary                &s,
+                     const MeasureTable<State, N> &table,
+                     State                        &state,
+                     const std::size_t             count = N)
+  {
+    for (std::size_t k = 0; k < count; ++k)
+      state.*table[k].second = s.measure(table[k].first);
+  }
+
+  /// The state of a state file written by state_file().
+  template <typename State, std::size_t N>
+  State read_state_file(const Summary &s, const MeasureTable<State, N> &table)
+  {
+    State state;
+    read_measures(s, table, state);
+    state.steady = s.measure("steady") > 0.5;
+    return state;
+  }
+
+  /**
+   * Sets the function constants @p values (name, value) in @p handler's
+   * loads, replacing those of the same names and keeping the others.
+   */
+  void set_function_constants(dealii::ParameterHandler                          &handler,
+                              const std::vector<std::pair<std::string, double>> &values);
+
+  /**
+   * Runs the continuum cell of state @p k: the continuum scene with
+   * @p entries and the function constants @p constants set, quietly, into
+   * the job's continuum_NN folder, on one rank; @p code gets its exit code.
+   */
+  Summary run_continuum_cell(const CalibrationParameters                            &parameters,
+                             unsigned int                                            k,
+                             const std::vector<std::pair<std::string, std::string>> &entries,
+                             const std::vector<std::pair<std::string, double>>      &constants,
+                             int                                                    &code);
 
   /// Whether @p dir holds files a calibration writes.
   inline bool holds_a_calibration(const std::string &dir)

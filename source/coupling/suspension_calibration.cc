@@ -69,7 +69,7 @@ namespace micropolar::coupling
     };
 
     /// The state's numbers by their names in state_NN.json.
-    const std::array<std::pair<const char *, double SuspensionState::*>, 19> state_measures = {
+    const internal::MeasureTable<SuspensionState, 19> state_measures = {
       {{"solid_fraction", &SuspensionState::solid_fraction},
        {"relative_viscosity", &SuspensionState::relative_viscosity},
        {"relative_viscosity_standard_error", &SuspensionState::relative_viscosity_error},
@@ -118,27 +118,6 @@ namespace micropolar::coupling
       r.first_normal_stress_difference_error =
         optional(ensemble ? "first_normal_stress_difference_standard_error"
                           : "first_normal_stress_difference_block_error");
-    }
-
-    Summary to_summary(const SuspensionState &r, const double nominal, const std::uint64_t seed)
-    {
-      Summary s;
-      s.set("status", "success");
-      s.set_measure("nominal_solid_fraction", nominal);
-      s.set_measure("seed", seed);
-      for (const auto &[name, member] : state_measures)
-        s.set_measure(name, r.*member);
-      s.set_measure("steady", r.steady ? 1. : 0.);
-      return s;
-    }
-
-    SuspensionState from_summary(const Summary &s)
-    {
-      SuspensionState r;
-      for (const auto &[name, member] : state_measures)
-        r.*member = s.measure(name);
-      r.steady = s.measure("steady") > 0.5;
-      return r;
     }
 
     /**
@@ -269,19 +248,6 @@ namespace micropolar::coupling
       return out.str();
     }
 
-    /// The scene's function constants with shear_rate set (replaced or added).
-    std::string cell_constants(ParameterHandler &handler, const double shear_rate)
-    {
-      handler.enter_subsection("loads");
-      const std::string constants = handler.get("function constants");
-      handler.leave_subsection();
-      std::string result = "shear_rate=" + number(shear_rate);
-      for (const auto &item : split_list(constants, ','))
-        if (trim(item).rfind("shear_rate", 0) != 0)
-          result += ", " + trim(item);
-      return result;
-    }
-
     /// The continuum Couette cell with the calibrated law at the state's solid fraction.
     Summary continuum_state(const CalibrationParameters &prm,
                             const LeastSquaresFit       &fit,
@@ -289,19 +255,11 @@ namespace micropolar::coupling
                             const unsigned int           k,
                             int                         &code)
     {
-      ParameterHandler handler;
-      Parameters::declare(handler);
-      read_parameter_file(handler, prm.continuum_scene);
-      for (const auto &[path, value] : law_entries(fit, state, state.solid_fraction))
-        set_entry(handler, path, value);
-      set_entry(handler, "loads/function constants", cell_constants(handler, state.shear_rate));
-      internal::quiet_output_into(handler,
-                                  prm.output_directory + "/continuum_" + state_name(k).substr(6));
-      set_entry(handler, "output/print timings", "false");
-      const Parameters continuum = parse_and_check(handler, prm.continuum_scene);
-      Summary          s;
-      code = run_continuum_job(continuum, handler, MPI_COMM_SELF, &s);
-      return s;
+      return internal::run_continuum_cell(prm,
+                                          k,
+                                          law_entries(fit, state, state.solid_fraction),
+                                          {{"shear_rate", state.shear_rate}},
+                                          code);
     }
   } // namespace
 
@@ -343,7 +301,7 @@ namespace micropolar::coupling
       Parameters::declare(continuum);
       read_parameter_file(continuum, p.continuum_scene);
       set_entry(continuum, "material/law", "suspension");
-      set_entry(continuum, "loads/function constants", cell_constants(continuum, 1.));
+      internal::set_function_constants(continuum, {{"shear_rate", 1.}});
       try
         {
           // a closed cell (its pressure level can be set: no traction-free
@@ -383,13 +341,14 @@ namespace micropolar::coupling
     runner.run = [&](const unsigned int k, Summary &state_file) {
       SuspensionState result;
       const int       code = run_state(prm, k, result);
-      state_file           = to_summary(result, prm.solid_fractions[k], prm.seed);
+      state_file           = internal::state_file(
+        state_measures, result, "nominal_solid_fraction", prm.solid_fractions[k], prm.seed);
       return code;
     };
     runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
       std::vector<SuspensionState> states;
       for (const auto &f : files)
-        states.push_back(from_summary(f));
+        states.push_back(internal::read_state_file(f, state_measures));
       for (unsigned int k = 0; k < n; ++k)
         if (!states[k].steady)
           throw std::runtime_error(

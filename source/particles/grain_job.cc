@@ -1151,21 +1151,15 @@ namespace micropolar::particles
         // first half of the sampled window (blocks/2 blocks each) in their
         // combined standard errors (the calibration job's criterion)
         {
-          const unsigned int half  = prm.blocks / 2;
-          const auto         drift = [&](const std::vector<double> &block_values) {
-            const std::vector<double> first(block_values.begin(), block_values.begin() + half),
-              second(block_values.begin() + half, block_values.begin() + 2 * half);
-            const auto   a     = run_support::block_average(first, half);
-            const auto   b     = run_support::block_average(second, half);
-            const double error = std::sqrt(a.second * a.second + b.second * b.second);
-            return error > 0. ? (b.first - a.first) / error : 0.;
-          };
+          const unsigned int  half = prm.blocks / 2;
           std::vector<double> solid;
           for (unsigned int b = 0; b < 2 * half; ++b)
             solid.push_back(series.block_mean(1, b, 2 * half));
-          summary.set_measure("stress_ratio_drift_in_standard_errors",
-                              drift(series.block_ratios(3, 2, 2 * half)));
-          summary.set_measure("solid_fraction_drift_in_standard_errors", drift(solid));
+          summary.set_measure(
+            "stress_ratio_drift_in_standard_errors",
+            run_support::drift_between_halves(series.block_ratios(3, 2, 2 * half), 2 * half));
+          summary.set_measure("solid_fraction_drift_in_standard_errors",
+                              run_support::drift_between_halves(solid, 2 * half));
         }
         // I = gamma_dot d / sqrt(P_yy / rho_s) from the block means of P_yy
         std::vector<double> inertial;

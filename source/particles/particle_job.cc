@@ -732,20 +732,10 @@ namespace micropolar::particles
                   return run_support::block_average(stress_series[k], blocks).second;
                 };
                 summary.set_measure("shear_viscosity_ratio_block_error", error(0) / s.viscosity);
-                // steadiness: the mean over the second half of the blocks
-                // minus that over the first, in their combined standard
-                // errors (the calibration job's criterion)
-                {
-                  const std::size_t         half = stress_series[0].size() / blocks * (blocks / 2);
-                  const std::vector<double> first(stress_series[0].begin(),
-                                                  stress_series[0].begin() + half),
-                    second(stress_series[0].begin() + half, stress_series[0].begin() + 2 * half);
-                  const auto   a = run_support::block_average(first, blocks / 2);
-                  const auto   b = run_support::block_average(second, blocks / 2);
-                  const double e = std::sqrt(a.second * a.second + b.second * b.second);
-                  summary.set_measure("shear_viscosity_ratio_drift_in_standard_errors",
-                                      e > 0. ? (b.first - a.first) / e : 0.);
-                }
+                // steadiness: the halves of the blocks in their combined
+                // standard errors (the calibration job's criterion)
+                summary.set_measure("shear_viscosity_ratio_drift_in_standard_errors",
+                                    run_support::drift_between_halves(stress_series[0], blocks));
                 summary.set_measure("first_normal_stress_difference_block_error", error(3));
                 if (dim == 3)
                   summary.set_measure("second_normal_stress_difference_block_error", error(4));

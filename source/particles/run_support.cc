@@ -34,6 +34,18 @@ namespace micropolar::particles::run_support
     return {mean, std::sqrt(square / (blocks * (blocks - 1.)))};
   }
 
+  double drift_between_halves(const std::vector<double> &values, const unsigned int blocks)
+  {
+    const unsigned int        half   = blocks / 2;
+    const std::size_t         length = values.size() / blocks * half;
+    const std::vector<double> first(values.begin(), values.begin() + length),
+      second(values.begin() + length, values.begin() + 2 * length);
+    const auto   a     = block_average(first, half);
+    const auto   b     = block_average(second, half);
+    const double error = std::sqrt(a.second * a.second + b.second * b.second);
+    return error > 0. ? (b.first - a.first) / error : 0.;
+  }
+
   double peak_memory_mb()
   {
     std::ifstream status("/proc/self/status");

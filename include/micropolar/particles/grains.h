@@ -131,13 +131,10 @@ namespace micropolar::particles
     template <typename Function>
     void for_each_contact(Function &&f) const
     {
-      for (unsigned int k = 0; k < pairs.size(); ++k)
-        if (pairs[k].history.active)
-          {
-            Vector3 r, v;
-            separation(pairs[k].i, pairs[k].j, r, v);
-            f(pairs[k].i, pairs[k].j, r, pair_force[k].force);
-          }
+      for_each_contact_force(
+        [&](const unsigned int i, const unsigned int j, const Vector3 &r, const ContactForce &c) {
+          f(i, j, r, c.force);
+        });
     }
 
     /// As for_each_contact, with the whole contact force (torques on i and j

@@ -27,6 +27,14 @@ namespace micropolar::particles
      */
     std::pair<double, double> block_average(const std::vector<double> &values, unsigned int blocks);
 
+    /**
+     * The drift of @p values over a run: the mean of the second half of
+     * its @p blocks (blocks / 2 each, by block_average) minus that of the
+     * first, in their combined standard errors (0 if both are exact); the
+     * steadiness criterion of the calibration jobs.
+     */
+    double drift_between_halves(const std::vector<double> &values, unsigned int blocks);
+
     /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
     double peak_memory_mb();
 

@@ -7,27 +7,30 @@
 
 namespace micropolar
 {
+  namespace
+  {
+    /// (1 - phi / phi_m)^(-n) of @p c at @p phi.
+    double relative_viscosity_of(const SuspensionLaw::Constants &c, const double phi)
+    {
+      return std::pow(1. - phi / c.maximum_solid_fraction, -c.viscosity_exponent);
+    }
+  } // namespace
+
   SuspensionLaw::SuspensionLaw(const Constants &constants)
-      : constants(constants)
-      , chi(20. / 3. * constants.fluid_viscosity * relative_viscosity(constants.solid_fraction))
+      : NewtonianLaw(20. / 3. * constants.fluid_viscosity *
+                     relative_viscosity_of(constants, constants.solid_fraction))
+      , constants(constants)
   {
   }
 
   double SuspensionLaw::relative_viscosity(const double phi) const
   {
-    return std::pow(1. - phi / constants.maximum_solid_fraction, -constants.viscosity_exponent);
-  }
-
-  LawResponse SuspensionLaw::evaluate(const LawState &) const
-  {
-    LawResponse response;
-    response.chi = chi;
-    return response;
+    return relative_viscosity_of(constants, phi);
   }
 
   void SuspensionLaw::report(Summary &summary) const
   {
-    summary.set("chi", chi);
+    NewtonianLaw::report(summary);
     summary.set_measure("relative_viscosity", relative_viscosity(constants.solid_fraction));
     summary.set_measure("suspension_viscosity",
                         constants.fluid_viscosity * relative_viscosity(constants.solid_fraction));

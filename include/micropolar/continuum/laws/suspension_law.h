@@ -1,20 +1,20 @@
 #pragma once
 
-#include <micropolar/continuum/constitutive_law.h>
+#include <micropolar/continuum/laws/newtonian_law.h>
 
 namespace micropolar
 {
   /**
    * The viscous law of a dense non-Brownian suspension at a given solid
    * fraction (model.md 3b, the eta_r(phi) closure of the calibration jobs):
-   * a Newtonian micropolar law whose classical shear viscosity 3 chi / 20 is
+   * the Newtonian micropolar law whose classical shear viscosity 3 chi / 20 is
    * eta_f eta_r(phi), with the relative viscosity of Krieger and Dougherty's
    * form
    *   eta_r(phi) = (1 - phi / phi_m)^(-n)
    * (n = [eta] phi_m; n = 2 is Maron and Pierce's). The solid fraction is
    * uniform: the law does not transport it (no shear-induced migration).
    */
-  class SuspensionLaw : public ConstitutiveLaw
+  class SuspensionLaw : public NewtonianLaw
   {
   public:
     /// The constants of the law as its parameter file states them.
@@ -27,8 +27,6 @@ namespace micropolar
     };
 
     explicit SuspensionLaw(const Constants &constants);
-    LawResponse evaluate(const LawState &state) const override;
-    bool        is_linear() const override { return true; }
     std::string name() const override { return "suspension"; }
 
     /// eta_r at solid fraction @p phi: (1 - phi / phi_m)^(-n).
@@ -40,7 +38,6 @@ namespace micropolar
 
   private:
     Constants constants;
-    double    chi;
   };
 
   /// The registration of the suspension law (law_registry.cc lists it).
