@@ -318,6 +318,9 @@ namespace
     s.law.tangential_damping = 25.;
     s.shear_rate             = 1.;
     s.time_step              = s.law.contact_time(0.5) / 50.;
+    // blocks of 8 grains: most pairs join two blocks, and each thread takes
+    // several, so the blocks' order of the sums is what the tests exercise
+    s.summation_block = 8;
     return s;
   }
 } // namespace
@@ -325,8 +328,10 @@ namespace
 // The neighbour list's skin and the thread count change how pairs are
 // found and summed, not the result: the same trajectory bit for bit after
 // 2000 steps of a sheared, frictional, damped packing (Lees-Edwards), in
-// 2D and 3D. The pairs are listed in (i, j) order and each grain sums its
-// pairs in that order, so a pair listed but not touching adds exact zeros.
+// 2D and 3D. The pairs are listed in (i, j) order and summed block by block
+// of grains (a pair whose grains lie in two blocks after the blocks), each
+// grain in the list's order, so a pair listed but not touching adds exact
+// zeros and the threads, which take whole blocks, do not change the order.
 TEST(Contacts, SkinAndThreadsDoNotChangeTheTrajectory)
 {
   auto check = [](auto reference, auto other, const unsigned int steps) {
@@ -350,7 +355,8 @@ TEST(Contacts, SkinAndThreadsDoNotChangeTheTrajectory)
       wide.skin              = 1.;
       two.threads            = 2;
       two.parallel_threshold = 0; // two threads even on these few grains
-      const unsigned int n   = dim == 2 ? 12 : 6;
+
+      const unsigned int n = dim == 2 ? 12 : 6;
       const auto         builds =
         dim == 2
                   ? check(lattice_of_grains<2>(sheared_grains(2), n), lattice_of_grains<2>(wide, n), 2000)

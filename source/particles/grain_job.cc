@@ -606,7 +606,7 @@ namespace micropolar::particles
       while (system.time() < 100. * unit)
         {
           for (unsigned int k = 0; k < 1000; ++k)
-            system.step();
+            system.step(false);
           if (const std::string where = system.instability(); !where.empty())
             throw std::runtime_error("the settling of the base went unstable: " + where);
           if (system.time() >= 5. * unit && system.kinetic_energy() < 1e-6 * count * mass * g * d)
@@ -1409,7 +1409,9 @@ namespace micropolar::particles
       unsigned int samples         = 0;
       for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
-          system.step();
+          // the contact forces are kept for the steps that sample them
+          system.step(step >= prm.sample_start &&
+                      (step - prm.sample_start) % prm.sample_interval == 0);
           largest_overlap = std::max(largest_overlap, system.largest_overlap());
           if (const std::string where = system.instability(); !where.empty())
             {

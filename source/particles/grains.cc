@@ -15,6 +15,8 @@ namespace micropolar::particles
   GranularSystem<dim>::GranularSystem(const GrainSettings &settings)
       : settings(settings)
   {
+    if (settings.summation_block == 0)
+      throw std::invalid_argument("grains: the summation block must hold at least one grain");
     if (settings.shear_rate != 0. && !settings.periodic_y)
       throw std::invalid_argument("grains: Lees-Edwards shear needs a periodic y");
   }
@@ -61,7 +63,7 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::wrap(const unsigned int i)
+  [[gnu::always_inline]] inline void GranularSystem<dim>::wrap(const unsigned int i)
   {
     double *x = &position[dim * i];
     double *v = &velocity[dim * i];
@@ -89,7 +91,8 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  int GranularSystem<dim>::branch(const unsigned int i, const unsigned int j, Vector3 &r) const
+  [[gnu::always_inline]] inline int
+  GranularSystem<dim>::branch(const unsigned int i, const unsigned int j, Vector3 &r) const
   {
     r[2] = 0.;
     for (unsigned int d = 0; d < dim; ++d)
@@ -265,24 +268,34 @@ namespace micropolar::particles
   template <int dim>
   void GranularSystem<dim>::index_pairs()
   {
+    const unsigned int n = n_grains();
     pair_force.assign(pairs.size(), ContactForce{});
-    pair_branch.assign(pairs.size(), Vector3{});
-    // the pairs of every grain, in the list's order (2 k for i's side, 2 k + 1 for j's)
-    incident_start.assign(n_grains() + 1, 0);
-    for (const auto &p : pairs)
-      ++incident_start[p.i + 1], ++incident_start[p.j + 1];
-    std::partial_sum(incident_start.begin(), incident_start.end(), incident_start.begin());
-    incident.resize(2 * pairs.size());
-    std::vector<unsigned int> fill(incident_start.begin(), incident_start.end() - 1);
-    for (unsigned int k = 0; k < pairs.size(); ++k)
+    // the pairs of each block of grains (by i), and for each grain the pairs
+    // whose i lies in an earlier block, in the list's order
+    const unsigned int n_blocks = (n + settings.summation_block - 1) / settings.summation_block;
+    block_pairs.assign(n_blocks + 1, pairs.size());
+    block_pairs[0] = 0;
+    for (unsigned int b = 1, k = 0; b < n_blocks; ++b)
       {
-        incident[fill[pairs[k].i]++] = 2 * k;
-        incident[fill[pairs[k].j]++] = 2 * k + 1;
+        while (k < pairs.size() && pairs[k].i < b * settings.summation_block)
+          ++k;
+        block_pairs[b] = k;
       }
+    foreign_start.assign(n + 1, 0);
+    for (const auto &p : pairs)
+      if (p.i / settings.summation_block != p.j / settings.summation_block)
+        ++foreign_start[p.j + 1];
+    std::partial_sum(foreign_start.begin(), foreign_start.end(), foreign_start.begin());
+    foreign_share.assign(foreign_start.back(), ForeignShare{});
+    foreign_slot.assign(pairs.size(), 0);
+    std::vector<unsigned int> fill(foreign_start.begin(), foreign_start.end() - 1);
+    for (unsigned int k = 0; k < pairs.size(); ++k)
+      if (pairs[k].i / settings.summation_block != pairs[k].j / settings.summation_block)
+        foreign_slot[k] = fill[pairs[k].j]++;
   }
 
   template <int dim>
-  bool GranularSystem<dim>::list_is_stale() const
+  double GranularSystem<dim>::largest_displacement_squared() const
   {
     double largest = 0.;
     for (unsigned int i = 0; i < n_grains(); ++i)
@@ -292,6 +305,12 @@ namespace micropolar::particles
           s += displacement[dim * i + d] * displacement[dim * i + d];
         largest = std::max(largest, s);
       }
+    return largest;
+  }
+
+  template <int dim>
+  bool GranularSystem<dim>::list_is_stale(const double largest) const
+  {
     // two grains approach by at most twice the largest displacement; across
     // the sliding boundary the images moved by the change of the offset too
     double shift = 0.;
@@ -308,95 +327,131 @@ namespace micropolar::particles
   void GranularSystem<dim>::initialize()
   {
     build_neighbour_list();
-    compute_forces();
+    compute_forces(false);
   }
 
   template <int dim>
-  void GranularSystem<dim>::compute_forces()
+  void GranularSystem<dim>::compute_forces(const bool second_kick)
   {
-    const double       dt = settings.time_step;
-    const unsigned int n  = n_grains();
-    // pair forces, each once
-    double       largest  = 0.;
-    unsigned int touching = 0, sliding = 0;
-#pragma omp parallel for num_threads(threads_now()) schedule(static) \
+    const double       dt       = settings.time_step;
+    const unsigned int n        = n_grains();
+    const unsigned int n_blocks = block_pairs.size() - 1;
+    // pair forces, each once, block by block of grains (pairs sorted by i):
+    // a pair adds its force to i and, if j is in the same block, to j at
+    // once, in the list's order; a pair whose j lies in a later block is
+    // added to j after every block is done (foreign). Each grain's sums
+    // then have one order whatever the threads.
+    double                                     largest  = 0.;
+    unsigned int                               touching = 0, sliding = 0;
+    std::vector<std::array<double, dim * dim>> block_virial(n_blocks);
+    double *const __restrict f_all  = force.data();
+    Vector3 *const __restrict t_all = torque.data();
+#pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1) \
   reduction(max : largest) reduction(+ : touching, sliding)
-    for (unsigned int k = 0; k < pairs.size(); ++k)
+    for (unsigned int b = 0; b < n_blocks; ++b)
       {
-        GrainPair   &p = pairs[k];
-        Vector3      r;
-        const int    image = branch(p.i, p.j, r);
-        const double reach = radius[p.i] + radius[p.j];
-        const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-        if (d2 >= reach * reach)
+        const unsigned int lo = b * settings.summation_block,
+                           hi = std::min(n, lo + settings.summation_block);
+        for (unsigned int i = lo; i < hi; ++i)
           {
-            if (p.history.active) // the contact ended: its spring and force go
-              {
-                p.history     = ContactHistory{};
-                pair_force[k] = ContactForce{};
-              }
-            continue;
+            for (unsigned int d = 0; d < dim; ++d)
+              f_all[dim * i + d] = 0.;
+            t_all[i] = {};
           }
-        // the relative velocity carried by i (j at rest in the frame)
-        Vector3 vi{}, vj{};
-        for (unsigned int d = 0; d < dim; ++d)
-          vi[d] = velocity[dim * p.i + d] - velocity[dim * p.j + d];
-        vi[0] -= image * settings.shear_rate * settings.box_lengths[1];
-        const double reduced = frozen[p.i]   ? mass[p.j]
-                               : frozen[p.j] ? mass[p.i]
-                                             : mass[p.i] * mass[p.j] / (mass[p.i] + mass[p.j]);
-        pair_force[k]        = contact_force(settings.law,
-                                      r,
-                                      radius[p.i],
-                                      radius[p.j],
-                                      vi,
-                                      vj,
-                                      spin[p.i],
-                                      spin[p.j],
-                                      reduced,
-                                      dt,
-                                      p.history);
-        pair_branch[k]       = r;
-        ++touching;
-        if (pair_force[k].sliding)
-          ++sliding;
-        largest =
-          std::max(largest, (reach - std::sqrt(d2)) / (2. * std::min(radius[p.i], radius[p.j])));
+        std::array<double, dim * dim> virial{};
+        for (unsigned int k = block_pairs[b]; k < block_pairs[b + 1]; ++k)
+          {
+            GrainPair   &p = pairs[k];
+            Vector3      r;
+            const int    image = branch(p.i, p.j, r);
+            const double reach = radius[p.i] + radius[p.j];
+            const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+            if (d2 >= reach * reach)
+              {
+                if (p.history.active) // the contact ended: its spring and force go
+                  {
+                    p.history = ContactHistory{};
+                    if (p.j >= hi)
+                      foreign_share[foreign_slot[k]] = {};
+                  }
+                continue;
+              }
+            // the relative velocity carried by i (j at rest in the frame)
+            Vector3 vi{}, vj{};
+            for (unsigned int d = 0; d < dim; ++d)
+              vi[d] = velocity[dim * p.i + d] - velocity[dim * p.j + d];
+            vi[0] -= image * settings.shear_rate * settings.box_lengths[1];
+            const double       reduced = frozen[p.i]   ? mass[p.j]
+                                         : frozen[p.j] ? mass[p.i]
+                                                       : mass[p.i] * mass[p.j] / (mass[p.i] + mass[p.j]);
+            const ContactForce c       = contact_force(settings.law,
+                                                 r,
+                                                 radius[p.i],
+                                                 radius[p.j],
+                                                 vi,
+                                                 vj,
+                                                 spin[p.i],
+                                                 spin[p.j],
+                                                 reduced,
+                                                 dt,
+                                                 p.history);
+            if (record_contact_forces)
+              pair_force[k] = c;
+            for (unsigned int d = 0; d < dim; ++d)
+              f_all[dim * p.i + d] += c.force[d];
+            for (unsigned int d = 0; d < 3; ++d)
+              t_all[p.i][d] += c.torque_i[d];
+            if (p.j < hi)
+              {
+                for (unsigned int d = 0; d < dim; ++d)
+                  f_all[dim * p.j + d] -= c.force[d];
+                for (unsigned int d = 0; d < 3; ++d)
+                  t_all[p.j][d] += c.torque_j[d];
+              }
+            else // j's share, in j's order of the foreign pairs
+              foreign_share[foreign_slot[k]] = {c.force, c.torque_j};
+            for (unsigned int x = 0; x < dim; ++x)
+              for (unsigned int y = 0; y < dim; ++y)
+                virial[x * dim + y] += r[x] * c.force[y];
+            ++touching;
+            if (c.sliding)
+              ++sliding;
+            largest = std::max(largest,
+                               (reach - std::sqrt(d2)) / (2. * std::min(radius[p.i], radius[p.j])));
+          }
+        block_virial[b] = virial;
       }
 
-    // grains sum their pairs, walls and gravity
+    // the virial in the blocks' order
     std::array<double, dim * dim> virial{};
-    std::array<Vector3, 2>        walls{};
-    for (unsigned int k = 0; k < pairs.size(); ++k)
-      if (pairs[k].history.active)
-        for (unsigned int a = 0; a < dim; ++a)
-          for (unsigned int b = 0; b < dim; ++b)
-            virial[a * dim + b] += pair_branch[k][a] * pair_force[k].force[b];
-    const bool   wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
-                                        settings.top_wall && !settings.periodic_y};
-    const double Ly                  = settings.box_lengths[1];
-    double       wall_largest        = 0.;
-    unsigned int wall_touching_count = 0, wall_sliding = 0;
+    for (const auto &v : block_virial)
+      for (unsigned int e = 0; e < dim * dim; ++e)
+        virial[e] += v[e];
+    // grains add their foreign pairs, walls and gravity
+    std::array<Vector3, 2> walls{};
+    const bool             wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
+                                                  settings.top_wall && !settings.periodic_y};
+    const double           Ly                  = settings.box_lengths[1];
+    double                 wall_largest        = 0.;
+    unsigned int           wall_touching_count = 0, wall_sliding = 0;
+    bool                   finite         = true;
+    const double           half           = 0.5 * dt;
+    double *const __restrict velocity_all = velocity.data();
+    Vector3 *const __restrict spin_all    = spin.data();
 #pragma omp parallel for num_threads(threads_now()) schedule(static)                \
-  reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding)
+  reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding) \
+  reduction(&& : finite)
     for (unsigned int i = 0; i < n; ++i)
       {
-        double  *f = &force[dim * i];
-        Vector3 &t = torque[i];
-        for (unsigned int d = 0; d < dim; ++d)
-          f[d] = 0.;
-        t = {};
-        for (unsigned int e = incident_start[i]; e < incident_start[i + 1]; ++e)
+        double  *f = &f_all[dim * i];
+        Vector3 &t = t_all[i];
+        for (unsigned int e = foreign_start[i]; e < foreign_start[i + 1]; ++e)
           {
-            const unsigned int  k    = incident[e] / 2;
-            const bool          is_j = incident[e] % 2;
-            const ContactForce &c    = pair_force[k];
-            const double        sign = is_j ? -1. : 1.;
+            const ForeignShare &c = foreign_share[e];
             for (unsigned int d = 0; d < dim; ++d)
-              f[d] += sign * c.force[d];
-            const Vector3 &tau = is_j ? c.torque_j : c.torque_i;
+              f[d] -= c.force[d];
             for (unsigned int d = 0; d < 3; ++d)
-              t[d] += tau[d];
+              t[d] += c.torque[d];
           }
         // a frozen grain keeps its velocity: its force is the one the
         // others exert on it (the base force of a chute), without gravity
@@ -413,8 +468,11 @@ namespace micropolar::particles
             const double gap = w == 0 ? y : Ly - y;
             if (gap >= radius[i])
               {
-                wall_force[w][i]   = {};
-                wall_history[w][i] = ContactHistory{};
+                if (wall_history[w][i].active) // the contact ended
+                  {
+                    wall_force[w][i]   = {};
+                    wall_history[w][i] = ContactHistory{};
+                  }
                 continue;
               }
             Vector3 r{}, vi{}, vw{}, none{};
@@ -444,7 +502,21 @@ namespace micropolar::particles
               t[d] += c.torque_i[d];
             wall_force[w][i] = c.force; // on the grain
           }
+        if (second_kick) // the half kick that ends the step
+          {
+            const double a = half / mass[i];
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                velocity_all[dim * i + d] += a * f[d];
+                finite = finite && std::isfinite(velocity_all[dim * i + d]);
+              }
+            const double b = half * inverse_inertia[i];
+            for (unsigned int d = 0; d < 3; ++d)
+              spin_all[i][d] += b * t[d];
+            finite = finite && std::isfinite(spin_all[i][2]);
+          }
       }
+    velocities_finite = finite;
     // the walls' totals in a fixed order (the reaction of the grains' wall forces)
     for (unsigned int w = 0; w < 2; ++w)
       if (wall_on[w])
@@ -460,18 +532,11 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::step()
+  void GranularSystem<dim>::step(const bool record)
   {
+    record_contact_forces = record;
     const double       dt = settings.time_step;
     const unsigned int n  = n_grains();
-    kick();
-#pragma omp parallel for num_threads(threads_now()) schedule(static)
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          position[dim * i + d] += dt * velocity[dim * i + d];
-          displacement[dim * i + d] += dt * velocity[dim * i + d];
-        }
     ++step_count;
     if (settings.shear_rate != 0.)
       {
@@ -479,7 +544,44 @@ namespace micropolar::particles
         offset += settings.shear_rate * settings.box_lengths[1] * dt;
         offset -= L * std::floor(offset / L);
       }
-    if (settings.target_pressure > 0.)
+    // the drift; without the barostat the grains are wrapped into the box and
+    // their largest displacement found in the same pass
+    const bool barostat                = settings.target_pressure > 0.;
+    double *const __restrict x         = position.data();
+    double *const __restrict moved     = displacement.data();
+    double *const __restrict v         = velocity.data();
+    Vector3 *const __restrict w        = spin.data();
+    const double *const __restrict f   = force.data();
+    const Vector3 *const __restrict t  = torque.data();
+    const double *const __restrict m   = mass.data();
+    const double *const __restrict j   = inverse_inertia.data();
+    const char *const __restrict still = frozen.data();
+    const double half                  = 0.5 * dt;
+    double       largest               = 0.;
+#pragma omp parallel for num_threads(threads_now()) schedule(static) reduction(max : largest)
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        if (!still[i]) // the first half kick
+          {
+            const double a = half / m[i];
+            for (unsigned int d = 0; d < dim; ++d)
+              v[dim * i + d] += a * f[dim * i + d];
+            const double b = half * j[i];
+            for (unsigned int d = 0; d < 3; ++d)
+              w[i][d] += b * t[i][d];
+          }
+        double s = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x[dim * i + d] += dt * v[dim * i + d];
+            moved[dim * i + d] += dt * v[dim * i + d];
+            s += moved[dim * i + d] * moved[dim * i + d];
+          }
+        largest = std::max(largest, s);
+        if (!barostat)
+          wrap(i);
+      }
+    if (barostat)
       {
         // the box height follows the normal stress of the last step, at most
         // 1e-3 of itself per step
@@ -497,31 +599,13 @@ namespace micropolar::particles
               position[dim * i + 1] *= factor;
               displacement[dim * i + 1] += position[dim * i + 1] - y;
             }
+        for (unsigned int i = 0; i < n; ++i)
+          wrap(i);
+        largest = largest_displacement_squared();
       }
-    for (unsigned int i = 0; i < n; ++i)
-      wrap(i);
-    if (list_is_stale())
+    if (list_is_stale(largest))
       build_neighbour_list();
-    compute_forces();
-    kick();
-  }
-
-  template <int dim>
-  void GranularSystem<dim>::kick()
-  {
-    const double       half = 0.5 * settings.time_step;
-    const unsigned int n    = n_grains();
-#pragma omp parallel for num_threads(threads_now()) schedule(static)
-    for (unsigned int i = 0; i < n; ++i)
-      if (!frozen[i])
-        {
-          const double a = half / mass[i];
-          for (unsigned int d = 0; d < dim; ++d)
-            velocity[dim * i + d] += a * force[dim * i + d];
-          const double b = half * inverse_inertia[i];
-          for (unsigned int d = 0; d < 3; ++d)
-            spin[i][d] += b * torque[i][d];
-        }
+    compute_forces(true);
   }
 
   template <int dim>
@@ -629,7 +713,9 @@ namespace micropolar::particles
   template <int dim>
   std::string GranularSystem<dim>::instability() const
   {
-    for (unsigned int i = 0; i < n_grains(); ++i)
+    // a value that is not finite in a position or a force reaches the
+    // velocities in the kick that ends the step, which checks them
+    for (unsigned int i = 0; i < (velocities_finite ? 0 : n_grains()); ++i)
       {
         bool finite = std::isfinite(spin[i][2]);
         for (unsigned int d = 0; d < dim; ++d)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <istream>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,10 @@ namespace micropolar::particles
     /// four parallel loops a step cost more than the work: 2 threads were
     /// 2.8 times slower than one on 2064 grains, benchmarks/grains_vs_lammps)
     unsigned int parallel_threshold = 8192;
+    /// the pair forces are summed in blocks of this many grains (by index):
+    /// the blocks, not the threads, set the order of each grain's sums, and
+    /// a thread takes whole blocks
+    unsigned int summation_block = 1024;
   };
 
   /// One contact pair of the neighbour list and its tangential history.
@@ -78,8 +83,12 @@ namespace micropolar::particles
     /// Computes the first forces; call after the grains are added.
     void initialize();
 
-    /// Advances one time step.
-    void step();
+    /**
+     * Advances one time step. With @p record_contacts false the contact
+     * forces are not kept for for_each_contact (a step of a run that does
+     * not look at them then).
+     */
+    void step(bool record_contacts = true);
 
     std::uint64_t steps() const { return step_count; }
     double        time() const { return step_count * settings.time_step; }
@@ -142,6 +151,9 @@ namespace micropolar::particles
     template <typename Function>
     void for_each_contact_force(Function &&f) const
     {
+      if (!record_contact_forces)
+        throw std::logic_error("GranularSystem::for_each_contact_force: the last step was "
+                               "taken without keeping its contact forces");
       for (unsigned int k = 0; k < pairs.size(); ++k)
         if (pairs[k].history.active)
           {
@@ -184,12 +196,16 @@ namespace micropolar::particles
     /// The fields of a checkpoint, one list for save (a Writer) and load (a Reader).
     template <typename Self, typename Archive>
     static void transfer_state(Self &self, const Archive &archive);
-    /// pair_force and the incident lists of the pairs as listed.
+    /// pair_force, the blocks' pairs and the foreign lists of the pairs as listed.
     void index_pairs();
-    bool list_is_stale() const;
-    void compute_forces();
-    /// Half a step of the velocities and spins under the forces and torques.
-    void kick();
+    /// The largest squared displacement of a grain since the last build.
+    double largest_displacement_squared() const;
+    /// Whether a grain may have come within reach of one not listed, given
+    /// the largest squared displacement @p largest since the last build.
+    bool list_is_stale(double largest) const;
+    /// The forces and torques of the grains now; with @p second_kick, the
+    /// half kick that ends a step, grain by grain as its force is complete.
+    void compute_forces(bool second_kick);
     void wrap(unsigned int i);
     /// r_ij = x_i - x_j (minimum image, Lees-Edwards); returns the image of
     /// j across the sliding boundary (+1 above, -1 below, 0).
@@ -197,25 +213,36 @@ namespace micropolar::particles
     /// r_ij and v_ij (x_i - x_j, minimum image, Lees-Edwards).
     void separation(unsigned int i, unsigned int j, Vector3 &r, Vector3 &v) const;
 
-    GrainSettings                 settings;
-    std::uint64_t                 step_count     = 0;
-    double                        offset         = 0.; // Lees-Edwards
-    unsigned int                  moving         = 0;
-    double                        largest_radius = 0.;
-    std::vector<double>           force;  // dim per grain
-    std::vector<Vector3>          torque; // 3 per grain
-    std::vector<GrainPair>        pairs;
-    std::vector<ContactForce>     pair_force;
-    std::vector<Vector3>          pair_branch;              // r_ij of the touching pairs, last step
-    std::vector<unsigned int>     incident_start, incident; // CSR: pair index * 2 + (j side)
-    std::vector<ContactHistory>   wall_history[2];
-    std::vector<Vector3>          wall_force[2]; // on each grain, from the last step
-    std::vector<double>           displacement;  // dim per grain, since the last build
-    double                        built_offset         = 0.;
-    unsigned int                  builds               = 0;
-    double                        last_largest_overlap = 0.;
-    unsigned int                  last_contacts = 0, last_sliding = 0;
-    std::array<Vector3, 2>        last_wall_force{};
+    GrainSettings             settings;
+    std::uint64_t             step_count     = 0;
+    double                    offset         = 0.; // Lees-Edwards
+    unsigned int              moving         = 0;
+    double                    largest_radius = 0.;
+    std::vector<double>       force;  // dim per grain
+    std::vector<Vector3>      torque; // 3 per grain
+    std::vector<GrainPair>    pairs;
+    std::vector<ContactForce> pair_force;  // of the touching pairs, last step
+    std::vector<unsigned int> block_pairs; // first pair of each block of grains
+    /// what a pair whose j lies in a later block than i leaves for j
+    struct ForeignShare
+    {
+      Vector3 force{};  ///< on i (j takes the opposite)
+      Vector3 torque{}; ///< on j
+    };
+    std::vector<unsigned int>
+      foreign_start; // CSR per grain j: its pairs (i, j) with i in an earlier block
+    std::vector<ForeignShare>   foreign_share; // in that order
+    std::vector<unsigned int>   foreign_slot;  // of each pair in foreign_share (foreign pairs only)
+    bool                        record_contact_forces = true; // pair_force holds the last step's
+    std::vector<ContactHistory> wall_history[2];
+    std::vector<Vector3>        wall_force[2]; // on each grain, from the last step
+    std::vector<double>         displacement;  // dim per grain, since the last build
+    double                      built_offset         = 0.;
+    unsigned int                builds               = 0;
+    double                      last_largest_overlap = 0.;
+    bool                        velocities_finite    = true; // after the last kick
+    unsigned int                last_contacts = 0, last_sliding = 0;
+    std::array<Vector3, 2>      last_wall_force{};
     std::array<double, dim * dim> contact_virial{};
   };
 } // namespace micropolar::particles
