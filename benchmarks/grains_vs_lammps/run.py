@@ -11,7 +11,11 @@ import sys
 exe, top, out, here = sys.argv[1:5]
 steps = 5000
 angle = 24.0
+# this VM's speed drifts by up to 1.4 times between runs: every run is
+# repeated, the two codes interleaved, and the fastest of each is reported
+repeats = int(os.environ.get("REPEATS", "3"))
 rows = []
+every_run = []
 
 
 def peak_rss_mb(command, log):
@@ -27,11 +31,11 @@ def peak_rss_mb(command, log):
     return float(result.stdout.strip())
 
 
-for side in (10, 32, 100):
+def run_size(side, repeat):
     count = side * side * 20
     length = side * 1.001
-    for threads in ((1, 2) if side != 100 else (1, 2)):
-        name = "micropolar_n%d_t%d" % (count, threads)
+    for threads in (1, 2):
+        name = "micropolar_n%d_t%d_r%d" % (count, threads, repeat)
         directory = os.path.join(out, name)
         prm = os.path.join(out, name + ".prm")
         with open(prm, "w") as f:
@@ -63,19 +67,20 @@ subsection output
   set directory = {directory}
   set snapshot interval = 0
   set progress = false
-  set initial state file = {'true' if threads == 1 else 'false'}
+  set initial state file = {'true' if threads == 1 and repeat == 0 else 'false'}
 end
 """)
         memory = peak_rss_mb([exe, prm], os.path.join(out, name + ".log"))
         s = json.load(open(os.path.join(directory, "summary.json")))
         m = s["measures"]
         atoms = s["n_grains"]
-        rows.append(["micropolar", count, atoms, threads, steps, m["run_time_s"],
-                     atoms * steps / m["run_time_s"], memory, m["neighbour_list_builds"]])
-        print(rows[-1], flush=True)
+        every_run.append(["micropolar", count, atoms, threads, steps, m["run_time_s"],
+                          atoms * steps / m["run_time_s"], memory, m["neighbour_list_builds"],
+                          repeat])
+        print(every_run[-1], flush=True)
 
     # LAMMPS on the same placement, one core
-    data = os.path.join(out, "micropolar_n%d_t1" % count, "initial_state.data")
+    data = os.path.join(out, "micropolar_n%d_t1_r0" % count, "initial_state.data")
     lammps = os.path.join(out, "lammps_n%d.in" % count)
     with open(lammps, "w") as f:
         f.write(f"""units lj
@@ -98,20 +103,35 @@ fix floor flow wall/gran hooke/history 2e5 NULL 50 NULL 0.5 1 yplane 0 NULL
 thermo 1000
 run {steps}
 """)
-    log = os.path.join(out, "lammps_n%d.log" % count)
+    log = os.path.join(out, "lammps_n%d_r%d.log" % (count, repeat))
     memory = peak_rss_mb(["lmp", "-in", lammps, "-log", "none", "-echo", "none"], log)
     text = open(log).read()
     loop = re.search(r"Loop time of ([0-9.eE+-]+) on 1 procs for (\d+) steps with (\d+) atoms", text)
     builds = re.search(r"Neighbor list builds = (\d+)", text)
     seconds, atoms = float(loop.group(1)), int(loop.group(3))
-    rows.append(["lammps", count, atoms, 1, steps, seconds, atoms * steps / seconds, memory,
-                 int(builds.group(1)) if builds else -1])
-    print(rows[-1], flush=True)
+    every_run.append(["lammps", count, atoms, 1, steps, seconds, atoms * steps / seconds, memory,
+                      int(builds.group(1)) if builds else -1, repeat])
+    print(every_run[-1], flush=True)
+
+
+for side in (10, 32, 100):
+    for repeat in range(repeats):
+        run_size(side, repeat)
+# the fastest run of each code, size and thread count
+for key in sorted({(r[0], r[1], r[3]) for r in every_run}, key=lambda k: (k[1], k[0] != "micropolar", k[2])):
+    runs = [r for r in every_run if (r[0], r[1], r[3]) == key]
+    best = min(runs, key=lambda r: r[5])
+    rows.append(best[:9] + [len(runs), max(r[5] for r in runs)])
+with open(os.path.join(here, "throughput_runs.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["code", "grains", "atoms", "threads", "steps", "seconds", "atom_steps_per_second",
+                "peak_memory_mb", "neighbour_list_builds", "repeat"])
+    w.writerows(every_run)
 
 with open(os.path.join(here, "throughput.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["code", "grains", "atoms", "threads", "steps", "seconds", "atom_steps_per_second",
-                "peak_memory_mb", "neighbour_list_builds"])
+                "peak_memory_mb", "neighbour_list_builds", "runs", "slowest_seconds"])
     w.writerows(rows)
 subprocess.run([sys.executable, os.path.join(here, "plot.py"), here], check=True)
 subprocess.run(["cp", os.path.join(here, "throughput.png"),

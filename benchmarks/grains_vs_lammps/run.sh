@@ -11,7 +11,9 @@
 # 20 layers of 10^2, 32^2 and 100^2 grains on the lattice start (2.0e3,
 # 2.0e4, 2.0e5 grains, plus the base). Writes throughput.csv and
 # throughput.png beside this script (plot.py), also copied to doc/figures.
-# Takes about 15 minutes.
+# Every run is made REPEATS times (default 3), the codes interleaved, and
+# the fastest of each is in throughput.csv (all of them in
+# throughput_runs.csv). Takes about 17 minutes.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 if ! command -v lmp > /dev/null; then

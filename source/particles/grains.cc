@@ -50,7 +50,6 @@ namespace micropolar::particles
     for (unsigned int w = 0; w < 2; ++w)
       {
         wall_history[w].emplace_back();
-        wall_force[w].emplace_back();
       }
     wrap(index);
     return index;
@@ -416,8 +415,7 @@ namespace micropolar::particles
             ++touching;
             if (c.sliding)
               ++sliding;
-            largest = std::max(largest,
-                               (reach - std::sqrt(d2)) / (2. * std::min(radius[p.i], radius[p.j])));
+            largest = std::max(largest, c.overlap / (2. * std::min(radius[p.i], radius[p.j])));
           }
         block_virial[b] = virial;
       }
@@ -427,103 +425,110 @@ namespace micropolar::particles
     for (const auto &v : block_virial)
       for (unsigned int e = 0; e < dim * dim; ++e)
         virial[e] += v[e];
-    // grains add their foreign pairs, walls and gravity
-    std::array<Vector3, 2> walls{};
-    const bool             wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
-                                                  settings.top_wall && !settings.periodic_y};
-    const double           Ly                  = settings.box_lengths[1];
-    double                 wall_largest        = 0.;
-    unsigned int           wall_touching_count = 0, wall_sliding = 0;
-    bool                   finite         = true;
-    const double           half           = 0.5 * dt;
+    // grains add their foreign pairs, walls and gravity, block by block (the
+    // walls' totals in the blocks' order)
+    const bool   wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
+                                        settings.top_wall && !settings.periodic_y};
+    const double Ly                  = settings.box_lengths[1];
+    double       wall_largest        = 0.;
+    unsigned int wall_touching_count = 0, wall_sliding = 0;
+    bool         finite              = true;
+    const double half                = 0.5 * dt;
+    // a grain that touched a wall in the last step is now within a radius of
+    // it plus what it moved in one step, which is below a radius in any run
+    // that does not stop (an overlap beyond half a diameter stops it)
+    const double near_wall = 2. * largest_radius * (1. + 2. * settings.skin);
+    std::vector<std::array<Vector3, 2>> block_walls(wall_on[0] || wall_on[1] ? n_blocks : 0);
     double *const __restrict velocity_all = velocity.data();
     Vector3 *const __restrict spin_all    = spin.data();
-#pragma omp parallel for num_threads(threads_now()) schedule(static)                \
+#pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1)             \
   reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding) \
   reduction(&& : finite)
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        double  *f = &f_all[dim * i];
-        Vector3 &t = t_all[i];
-        for (unsigned int e = foreign_start[i]; e < foreign_start[i + 1]; ++e)
-          {
-            const ForeignShare &c = foreign_share[e];
-            for (unsigned int d = 0; d < dim; ++d)
-              f[d] -= c.force[d];
-            for (unsigned int d = 0; d < 3; ++d)
-              t[d] += c.torque[d];
-          }
-        // a frozen grain keeps its velocity: its force is the one the
-        // others exert on it (the base force of a chute), without gravity
-        if (frozen[i])
-          continue;
-        for (unsigned int d = 0; d < dim; ++d)
-          f[d] += mass[i] * settings.gravity[d];
-        // flat walls: a wall is a grain of infinite mass and radius
-        for (unsigned int w = 0; w < 2; ++w)
-          {
-            if (!wall_on[w])
-              continue;
-            const double y   = position[dim * i + 1];
-            const double gap = w == 0 ? y : Ly - y;
-            if (gap >= radius[i])
-              {
-                if (wall_history[w][i].active) // the contact ended
-                  {
-                    wall_force[w][i]   = {};
-                    wall_history[w][i] = ContactHistory{};
-                  }
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      for (unsigned int i = b * settings.summation_block;
+           i < std::min(n, (b + 1) * settings.summation_block);
+           ++i)
+        {
+          double  *f = &f_all[dim * i];
+          Vector3 &t = t_all[i];
+          for (unsigned int e = foreign_start[i]; e < foreign_start[i + 1]; ++e)
+            {
+              const ForeignShare &c = foreign_share[e];
+              for (unsigned int d = 0; d < dim; ++d)
+                f[d] -= c.force[d];
+              for (unsigned int d = 0; d < 3; ++d)
+                t[d] += c.torque[d];
+            }
+          // a frozen grain keeps its velocity: its force is the one the
+          // others exert on it (the base force of a chute), without gravity
+          if (frozen[i])
+            continue;
+          for (unsigned int d = 0; d < dim; ++d)
+            f[d] += mass[i] * settings.gravity[d];
+          // flat walls: a wall is a grain of infinite mass and radius
+          for (unsigned int w = 0; w < 2; ++w)
+            {
+              if (!wall_on[w])
                 continue;
-              }
-            Vector3 r{}, vi{}, vw{}, none{};
-            r[1] = w == 0 ? gap : -gap;
-            for (unsigned int d = 0; d < dim; ++d)
-              vi[d] = velocity[dim * i + d];
-            if (w == 1)
-              vw[0] = settings.top_wall_velocity;
-            const ContactForce c = contact_force(settings.law,
-                                                 r,
-                                                 radius[i],
-                                                 std::numeric_limits<double>::infinity(),
-                                                 vi,
-                                                 vw,
-                                                 spin[i],
-                                                 none,
-                                                 mass[i],
-                                                 dt,
-                                                 wall_history[w][i]);
-            ++wall_touching_count;
-            if (c.sliding)
-              ++wall_sliding;
-            wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
-            for (unsigned int d = 0; d < dim; ++d)
-              f[d] += c.force[d];
-            for (unsigned int d = 0; d < 3; ++d)
-              t[d] += c.torque_i[d];
-            wall_force[w][i] = c.force; // on the grain
-          }
-        if (second_kick) // the half kick that ends the step
-          {
-            const double a = half / mass[i];
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                velocity_all[dim * i + d] += a * f[d];
-                finite = finite && std::isfinite(velocity_all[dim * i + d]);
-              }
-            const double b = half * inverse_inertia[i];
-            for (unsigned int d = 0; d < 3; ++d)
-              spin_all[i][d] += b * t[d];
-            finite = finite && std::isfinite(spin_all[i][2]);
-          }
-      }
+              const double y   = position[dim * i + 1];
+              const double gap = w == 0 ? y : Ly - y;
+              if (gap >= radius[i])
+                {
+                  // the contact ended: only a grain within near_wall can have
+                  // touched in the last step, so farther ones' histories are
+                  // not read
+                  if (gap < near_wall && wall_history[w][i].active)
+                    wall_history[w][i] = ContactHistory{};
+                  continue;
+                }
+              Vector3 r{}, vi{}, vw{}, none{};
+              r[1] = w == 0 ? gap : -gap;
+              for (unsigned int d = 0; d < dim; ++d)
+                vi[d] = velocity[dim * i + d];
+              if (w == 1)
+                vw[0] = settings.top_wall_velocity;
+              const ContactForce c = contact_force(settings.law,
+                                                   r,
+                                                   radius[i],
+                                                   std::numeric_limits<double>::infinity(),
+                                                   vi,
+                                                   vw,
+                                                   spin[i],
+                                                   none,
+                                                   mass[i],
+                                                   dt,
+                                                   wall_history[w][i]);
+              ++wall_touching_count;
+              if (c.sliding)
+                ++wall_sliding;
+              wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
+              for (unsigned int d = 0; d < dim; ++d)
+                f[d] += c.force[d];
+              for (unsigned int d = 0; d < 3; ++d)
+                t[d] += c.torque_i[d];
+              for (unsigned int d = 0; d < 3; ++d) // the force on the grain
+                block_walls[b][w][d] += c.force[d];
+            }
+          if (second_kick) // the half kick that ends the step
+            {
+              const double a = half / mass[i];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  velocity_all[dim * i + d] += a * f[d];
+                  finite = finite && std::isfinite(velocity_all[dim * i + d]);
+                }
+              const double c = half * inverse_inertia[i];
+              for (unsigned int d = 0; d < 3; ++d)
+                spin_all[i][d] += c * t[d];
+              finite = finite && std::isfinite(spin_all[i][2]);
+            }
+        }
     velocities_finite = finite;
-    // the walls' totals in a fixed order (the reaction of the grains' wall forces)
-    for (unsigned int w = 0; w < 2; ++w)
-      if (wall_on[w])
-        for (unsigned int i = 0; i < n; ++i)
-          if (wall_history[w][i].active)
-            for (unsigned int d = 0; d < 3; ++d)
-              walls[w][d] += wall_force[w][i][d];
+    std::array<Vector3, 2> walls{};
+    for (const auto &block : block_walls)
+      for (unsigned int w = 0; w < 2; ++w)
+        for (unsigned int d = 0; d < 3; ++d)
+          walls[w][d] += block[w][d];
     last_largest_overlap = std::max(largest, wall_largest);
     last_contacts        = touching + wall_touching_count;
     last_sliding         = sliding + wall_sliding;

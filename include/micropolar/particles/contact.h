@@ -77,6 +77,7 @@ namespace micropolar::particles
     Vector3 torque_i{};       ///< on i about its centre
     Vector3 torque_j{};       ///< on j about its centre
     double  normal_force = 0; ///< |f_n| (>= 0: a repulsive contact; the law lets damping pull)
+    double  overlap      = 0; ///< R_i + R_j - |x_i - x_j| (R_i - distance for a wall)
     bool    sliding      = false;
   };
 
@@ -145,6 +146,7 @@ namespace micropolar::particles
     for (unsigned int d = 0; d < 3; ++d)
       result.force[d] = normal_magnitude * normal[d];
     result.normal_force = std::abs(normal_magnitude);
+    result.overlap      = overlap;
 
     // tangential spring: advance the history, keep it in the tangent plane
     // with its length (the contact frame turns with the pair)

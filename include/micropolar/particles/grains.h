@@ -235,7 +235,6 @@ namespace micropolar::particles
     std::vector<unsigned int>   foreign_slot;  // of each pair in foreign_share (foreign pairs only)
     bool                        record_contact_forces = true; // pair_force holds the last step's
     std::vector<ContactHistory> wall_history[2];
-    std::vector<Vector3>        wall_force[2]; // on each grain, from the last step
     std::vector<double>         displacement;  // dim per grain, since the last build
     double                      built_offset         = 0.;
     unsigned int                builds               = 0;
