@@ -215,10 +215,17 @@ TEST(GrainChute, ASettledBaseIsRoughAndHoldsALayer)
 }
 
 // Above it (22 deg) the layer flows. Whatever its state, the layer obeys
-// M dV/dt = M g sin theta - F_x: the fitted acceleration of the mean
-// velocity equals the one the measured base force leaves, to 2e-3 g
-// (measured 2e-4 g; leaving out the frozen grains' force, or the flat
-// wall's, changes it by about g sin theta = 0.37 g). The y balance holds on
+// M dV/dt = M g sin theta - F_x: the change of its momentum over the
+// sampling window equals the impulse the base force leaves (the base force
+// is summed every step) to 1e-5 g. Velocity Verlet takes the trapezoid of
+// the step's end forces where the sum takes one end, so the budget is
+// dt |F_x(end) - F_x(start)| / (2 M T): measured 3.5e-7 g, and 5e-7 and
+// 6e-7 g with the grains renumbered or another seed. Leaving out the
+// frozen grains' force makes it fail by 0.36 g; leaving out the flat
+// wall's under them, which few grains reach through the base, by 1.2e-5 g.
+// (The least-squares slope of the mean velocity, which
+// this test compared before, differs from the mean acceleration by up to
+// 5e-3 g when the acceleration changes over the window.) The y balance holds on
 // average (sigma_yy the weight above within 5 %: the window average's
 // noise, measured 1.5 %); the mean spin follows half the vorticity in the
 // bulk (within 20 %).
@@ -230,7 +237,7 @@ TEST(GrainChute, AFlowingLayerObeysItsMomentumBalance)
   ASSERT_EQ(code, exit_success);
   EXPECT_NE(s.text("state"), "stopped");
   EXPECT_GT(s.measure("mean_velocity"), 0.5);
-  EXPECT_NEAR(s.measure("acceleration"), s.measure("acceleration_from_base_force"), 2e-3);
+  EXPECT_NEAR(s.measure("acceleration"), s.measure("acceleration_from_base_force"), 1e-5);
   EXPECT_LT(s.measure("bulk_lithostatic_deviation"), 0.05);
   EXPECT_NEAR(s.measure("bulk_spin_over_half_vorticity"), 1., 0.2);
   std::cout << "22 deg: state " << s.text("state") << ", mean velocity "

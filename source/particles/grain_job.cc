@@ -93,6 +93,13 @@ namespace micropolar::particles
                       "0.2",
                       Patterns::Anything(),
                       "Neighbour-list skin over the largest diameter (0 < skin <= 2).");
+    prm.declare_entry("sort interval",
+                      "1000",
+                      Patterns::Anything(),
+                      "Every this many steps the grains are renumbered in the order of the "
+                      "neighbour list's cells, so that neighbours are close in memory (0: "
+                      "never; 0..1e9). The grains' numbers in the snapshots are those they "
+                      "were placed with.");
     prm.leave_subsection();
 
     prm.enter_subsection("contact");
@@ -233,6 +240,7 @@ namespace micropolar::particles
     s.threads = get_count(prm, "grains/", "threads", 1, 256);
     s.skin    = get_number(prm, "grains/", "skin");
     require(s.skin > 0. && s.skin <= 2., "grains/skin", prm.get("skin"), "a number in (0, 2]");
+    s.sort_interval = get_count(prm, "grains/", "sort interval", 0, 1000000000);
     prm.leave_subsection();
 
     prm.enter_subsection("contact");
@@ -733,12 +741,14 @@ namespace micropolar::particles
       const unsigned int                  n    = system.n_grains();
       std::vector<run_support::PointData> data = {{"diameter", std::vector<double>(n)},
                                                   {"spin_z", std::vector<double>(n)},
-                                                  {"frozen", std::vector<double>(n)}};
+                                                  {"frozen", std::vector<double>(n)},
+                                                  {"grain", std::vector<double>(n)}};
       for (unsigned int i = 0; i < n; ++i)
         {
           data[0].values[i] = 2. * system.radius[i];
           data[1].values[i] = system.spin[i][2];
           data[2].values[i] = system.frozen[i];
+          data[3].values[i] = system.id[i]; // the number it was placed with
         }
       return run_support::points_vtu<dim>(system.position, system.velocity, data, n);
     }
@@ -820,6 +830,22 @@ namespace micropolar::particles
             tt += (times[j] - tm) * (times[j] - tm);
           }
         return tt > 0. ? tv / tt : 0.;
+      }
+
+      /// The change of series @p k from the first to the last sample over
+      /// the time between them.
+      double change_rate(const unsigned int k) const
+      {
+        return size() > 1 ? (values[k].back() - values[k].front()) / duration() : 0.;
+      }
+
+      /// The mean of series @p k over the samples after the first.
+      double mean_after_first(const unsigned int k) const
+      {
+        double sum = 0.;
+        for (std::size_t j = 1; j < size(); ++j)
+          sum += values[k][j];
+        return size() > 1 ? sum / (size() - 1) : 0.;
       }
 
       /// The time from the first to the last sample.
@@ -1053,6 +1079,9 @@ namespace micropolar::particles
         profile.load(in);
       }
 
+      /// Called after every step (the chute sums its base force there).
+      void after_step(const GranularSystem<dim> &) {}
+
     protected:
       SampleSeries     series;
       SlabProfile<dim> profile;
@@ -1213,7 +1242,8 @@ namespace micropolar::particles
                "base_force_y",
                "flow_height",
                "coordination_number",
-               "largest_overlap"},
+               "largest_overlap",
+               "momentum_per_mass"},
               SlabProfile<dim>(
                 std::max(1L, std::lround(system.box()[1] / prm.diameter)), system.box()[1], false))
           , prm(prm)
@@ -1223,23 +1253,48 @@ namespace micropolar::particles
             moving_mass += system.mass[i];
       }
 
+      /**
+       * The base force of this step: the force on the frozen grains and the
+       * reaction on the flat wall under them. Samples take its mean over
+       * the steps since the last one (a step's force is the contacts' of
+       * that instant, and sampled alone it aliases the impacts).
+       */
+      void after_step(const GranularSystem<dim> &system)
+      {
+        const Vector3 &frozen = system.frozen_force();
+        for (unsigned int d = 0; d < dim; ++d)
+          base_sum[d] += frozen[d] - system.wall_forces()[0][d];
+        ++base_steps;
+      }
+
+      void save(std::ostream &out) const
+      {
+        SeriesAndProfile<dim>::save(out);
+        binary::Writer{out}(base_sum, base_steps);
+      }
+
+      void load(std::istream &in)
+      {
+        SeriesAndProfile<dim>::load(in);
+        binary::Reader{in}(base_sum, base_steps);
+      }
+
       void record(const GranularSystem<dim> &system)
       {
-        double  velocity = 0., moving = 0., height = 0.;
+        double  velocity = 0., moving = 0., height = 0., momentum = 0.;
         Vector3 base{};
+        for (unsigned int d = 0; d < dim; ++d)
+          base[d] = base_steps > 0 ? base_sum[d] / base_steps : 0.;
+        base_sum   = {};
+        base_steps = 0;
         for (unsigned int i = 0; i < system.n_grains(); ++i)
-          if (system.frozen[i])
-            for (unsigned int d = 0; d < dim; ++d)
-              base[d] += system.force_on(i)[d];
-          else
+          if (!system.frozen[i])
             {
               velocity += system.velocity[dim * i];
+              momentum += system.mass[i] * system.velocity[dim * i];
               height += system.position[dim * i + 1];
               moving += 1.;
             }
-        // the flat wall under the base: the grains' reaction on it
-        for (unsigned int d = 0; d < dim; ++d)
-          base[d] -= system.wall_forces()[0][d];
         series.add(system.steps(),
                    system.time(),
                    {velocity / moving,
@@ -1248,7 +1303,8 @@ namespace micropolar::particles
                     base[1],
                     2. * (height / moving - prm.base_top),
                     2. * system.n_contacts() / moving,
-                    system.largest_overlap()});
+                    system.largest_overlap(),
+                    momentum / moving_mass});
         profile.record(system);
       }
 
@@ -1271,12 +1327,16 @@ namespace micropolar::particles
         summary.set_measure("base_force_ratio_standard_error", ratio.second);
         summary.set_measure("tan_theta", tan_theta);
         // the momentum balance of the layer along the slope, M dV/dt = M g
-        // sin theta - F_x: the fitted acceleration of the mean velocity
-        // against the one the base force leaves
+        // sin theta - F_x over the sampling window: the change of the
+        // layer's momentum over its mass (the grains' mean velocity weighs
+        // small and large grains alike, and they flow apart) from the first
+        // sample to the last, against the one the base force leaves, whose
+        // samples are the means over the steps between samples
         const double g            = std::hypot(prm.settings.gravity[0], prm.settings.gravity[1]);
-        const double acceleration = series.slope(0);
-        const double mean_force   = summary.measure("base_force_x");
+        const double acceleration = series.change_rate(7);
+        const double mean_force   = series.mean_after_first(2);
         summary.set_measure("acceleration", acceleration);
+        summary.set_measure("fitted_acceleration_of_the_mean_velocity", series.slope(0));
         summary.set_measure("acceleration_from_base_force",
                             g * std::sin(prm.angle * M_PI / 180.) - mean_force / moving_mass);
         // the state: stopped (the last block's mean velocity below 1e-3
@@ -1336,6 +1396,8 @@ namespace micropolar::particles
     private:
       const GrainParameters &prm;
       double                 moving_mass = 0.;
+      Vector3      base_sum{};     // the base force summed over the steps since the last sample
+      unsigned int base_steps = 0; // those steps
     };
 
     /**
@@ -1412,6 +1474,7 @@ namespace micropolar::particles
           // the contact forces are kept for the steps that sample them
           system.step(step >= prm.sample_start &&
                       (step - prm.sample_start) % prm.sample_interval == 0);
+          sampler.after_step(system);
           largest_overlap = std::max(largest_overlap, system.largest_overlap());
           if (const std::string where = system.instability(); !where.empty())
             {

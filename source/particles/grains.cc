@@ -44,6 +44,7 @@ namespace micropolar::particles
     mass.push_back(m);
     inverse_inertia.push_back(1. / ((dim == 2 ? 0.5 : 0.4) * m * r * r));
     frozen.push_back(is_frozen);
+    id.push_back(index);
     if (!is_frozen)
       ++moving;
     largest_radius = std::max(largest_radius, r);
@@ -143,8 +144,89 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::build_neighbour_list()
+  void GranularSystem<dim>::renumber(const std::vector<unsigned int> &order)
   {
+    const unsigned int        n = n_grains();
+    std::vector<unsigned int> new_index(n);
+    for (unsigned int p = 0; p < n; ++p)
+      new_index[order[p]] = p;
+    auto permute = [&](auto &values, const unsigned int width) {
+      auto old = values;
+      for (unsigned int p = 0; p < n; ++p)
+        for (unsigned int c = 0; c < width; ++c)
+          values[width * p + c] = old[width * order[p] + c];
+    };
+    permute(position, dim);
+    permute(velocity, dim);
+    permute(displacement, dim);
+    permute(force, dim);
+    permute(spin, 1);
+    permute(torque, 1);
+    permute(radius, 1);
+    permute(mass, 1);
+    permute(inverse_inertia, 1);
+    permute(frozen, 1);
+    permute(id, 1);
+    permute(wall_history[0], 1);
+    permute(wall_history[1], 1);
+    // the pairs in the new numbers, i < j: a pair turned round keeps its
+    // spring with the sign of the new i's side
+    for (auto &p : pairs)
+      {
+        p.i = new_index[p.i];
+        p.j = new_index[p.j];
+        if (p.i > p.j)
+          {
+            std::swap(p.i, p.j);
+            for (auto &x : p.history.displacement)
+              x = -x;
+          }
+      }
+    std::sort(pairs.begin(), pairs.end(), [](const GrainPair &a, const GrainPair &b) {
+      return a.i < b.i || (a.i == b.i && a.j < b.j);
+    });
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::sort_grains()
+  {
+    // cells of one largest diameter (not the list's cut-off, which the skin
+    // sets), x fastest; the grains of each cell in their present order
+    const unsigned int            n = n_grains();
+    std::array<unsigned int, dim> cells{};
+    unsigned int                  total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        cells[d] =
+          std::max(1u, static_cast<unsigned int>(settings.box_lengths[d] / (2. * largest_radius)));
+        total *= cells[d];
+      }
+    std::vector<unsigned int> of(n), start(total + 1, 0), order(n);
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        unsigned int index = 0, stride = 1;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double x = position[dim * i + d];
+            const double k =
+              std::isfinite(x) ? std::max(x, 0.) * cells[d] / settings.box_lengths[d] : 0.;
+            index += static_cast<unsigned int>(std::min<double>(cells[d] - 1, k)) * stride;
+            stride *= cells[d];
+          }
+        of[i] = index;
+        ++start[index + 1];
+      }
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    for (unsigned int i = 0; i < n; ++i)
+      order[start[of[i]]++] = i;
+    renumber(order);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::build_neighbour_list(const bool sort)
+  {
+    if (sort)
+      sort_grains();
     const unsigned int n      = n_grains();
     const double       cutoff = 2. * largest_radius * (1. + settings.skin);
     // cells of at least the cut-off along each axis
@@ -432,13 +514,14 @@ namespace micropolar::particles
     const double Ly                  = settings.box_lengths[1];
     double       wall_largest        = 0.;
     unsigned int wall_touching_count = 0, wall_sliding = 0;
-    bool         finite              = true;
-    const double half                = 0.5 * dt;
+    bool         finite = true;
+    const double half   = 0.5 * dt;
     // a grain that touched a wall in the last step is now within a radius of
     // it plus what it moved in one step, which is below a radius in any run
     // that does not stop (an overlap beyond half a diameter stops it)
-    const double near_wall = 2. * largest_radius * (1. + 2. * settings.skin);
+    const double                        near_wall = 2. * largest_radius * (1. + 2. * settings.skin);
     std::vector<std::array<Vector3, 2>> block_walls(wall_on[0] || wall_on[1] ? n_blocks : 0);
+    std::vector<Vector3>                block_frozen(n_blocks); // the force on the frozen grains
     double *const __restrict velocity_all = velocity.data();
     Vector3 *const __restrict spin_all    = spin.data();
 #pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1)             \
@@ -462,7 +545,11 @@ namespace micropolar::particles
           // a frozen grain keeps its velocity: its force is the one the
           // others exert on it (the base force of a chute), without gravity
           if (frozen[i])
-            continue;
+            {
+              for (unsigned int d = 0; d < dim; ++d)
+                block_frozen[b][d] += f[d];
+              continue;
+            }
           for (unsigned int d = 0; d < dim; ++d)
             f[d] += mass[i] * settings.gravity[d];
           // flat walls: a wall is a grain of infinite mass and radius
@@ -529,6 +616,10 @@ namespace micropolar::particles
       for (unsigned int w = 0; w < 2; ++w)
         for (unsigned int d = 0; d < 3; ++d)
           walls[w][d] += block[w][d];
+    last_frozen_force = {};
+    for (const auto &block : block_frozen)
+      for (unsigned int d = 0; d < 3; ++d)
+        last_frozen_force[d] += block[d];
     last_largest_overlap = std::max(largest, wall_largest);
     last_contacts        = touching + wall_touching_count;
     last_sliding         = sliding + wall_sliding;
@@ -608,8 +699,9 @@ namespace micropolar::particles
           wrap(i);
         largest = largest_displacement_squared();
       }
-    if (list_is_stale(largest))
-      build_neighbour_list();
+    const bool sort = settings.sort_interval > 0 && step_count % settings.sort_interval == 0;
+    if (sort || list_is_stale(largest))
+      build_neighbour_list(sort);
     compute_forces(true);
   }
 
@@ -729,7 +821,7 @@ namespace micropolar::particles
         if (!finite)
           {
             std::ostringstream m;
-            m << "grain " << i << " has a value that is not finite (position";
+            m << "grain " << id[i] << " has a value that is not finite (position";
             for (unsigned int d = 0; d < dim; ++d)
               m << (d ? ", " : " ") << position[dim * i + d];
             m << ")";
@@ -753,7 +845,7 @@ namespace micropolar::particles
                 worst = o, who = pairs[k].i;
             }
         std::ostringstream m;
-        m << "the contact force blew up: grain " << who << " at (";
+        m << "the contact force blew up: grain " << id[who] << " at (";
         for (unsigned int d = 0; d < dim; ++d)
           m << (d ? ", " : "") << position[dim * who + d];
         m << ") overlaps by " << last_largest_overlap
@@ -781,6 +873,11 @@ namespace micropolar::particles
             self.position,
             self.velocity,
             self.spin,
+            self.id, // the renumbering's order of the grains and their constants
+            self.radius,
+            self.mass,
+            self.inverse_inertia,
+            self.frozen,
             self.force,
             self.torque,
             self.displacement,

@@ -46,6 +46,11 @@ namespace micropolar::particles
     /// the blocks, not the threads, set the order of each grain's sums, and
     /// a thread takes whole blocks
     unsigned int summation_block = 1024;
+    /// every this many steps the grains are renumbered in the order of the
+    /// neighbour list's cells (and the list rebuilt), so that grains close in
+    /// space are close in memory; 0: never. The steps, not the list builds,
+    /// set when, so the skin still does not change the result.
+    unsigned int sort_interval = 0;
   };
 
   /// One contact pair of the neighbour list and its tangential history.
@@ -131,6 +136,8 @@ namespace micropolar::particles
 
     /// The total force that the walls exert (bottom, top), from the last step.
     const std::array<Vector3, 2> &wall_forces() const { return last_wall_force; }
+    /// The total force on the frozen grains (the base force of a chute), from the last step.
+    const Vector3 &frozen_force() const { return last_frozen_force; }
 
     /**
      * Calls f(i, j, r_ij, f_ij) for every grain pair in contact after the
@@ -176,6 +183,9 @@ namespace micropolar::particles
     std::vector<Vector3> spin;
     std::vector<double>  radius, mass, inverse_inertia;
     std::vector<char>    frozen;
+    /// the index each grain was added with (grains are renumbered when
+    /// GrainSettings::sort_interval is set)
+    std::vector<unsigned int> id;
 
     const GrainSettings &get_settings() const { return settings; }
     /// Lees-Edwards offset of the top image now (the integral of
@@ -192,7 +202,14 @@ namespace micropolar::particles
     {
       return n_grains() >= settings.parallel_threshold ? settings.threads : 1;
     }
-    void build_neighbour_list();
+    /// Builds the neighbour list; with @p sort, renumbers the grains first
+    /// in the order of its cells.
+    void build_neighbour_list(bool sort = false);
+    /// Renumbers the grains in the order of cells of one largest diameter.
+    void sort_grains();
+    /// Renumbers the grains: new grain p is old grain @p order[p]; the
+    /// pairs keep their histories.
+    void renumber(const std::vector<unsigned int> &order);
     /// The fields of a checkpoint, one list for save (a Writer) and load (a Reader).
     template <typename Self, typename Archive>
     static void transfer_state(Self &self, const Archive &archive);
@@ -235,13 +252,14 @@ namespace micropolar::particles
     std::vector<unsigned int>   foreign_slot;  // of each pair in foreign_share (foreign pairs only)
     bool                        record_contact_forces = true; // pair_force holds the last step's
     std::vector<ContactHistory> wall_history[2];
-    std::vector<double>         displacement;  // dim per grain, since the last build
+    std::vector<double>         displacement; // dim per grain, since the last build
     double                      built_offset         = 0.;
     unsigned int                builds               = 0;
     double                      last_largest_overlap = 0.;
     bool                        velocities_finite    = true; // after the last kick
     unsigned int                last_contacts = 0, last_sliding = 0;
     std::array<Vector3, 2>      last_wall_force{};
+    Vector3                     last_frozen_force{};
     std::array<double, dim * dim> contact_virial{};
   };
 } // namespace micropolar::particles
