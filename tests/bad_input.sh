@@ -146,6 +146,8 @@ expect_failure fast_fluctuation_layer 2 "the dilated layer of model.md 4.4 is a 
 # the dry-grain scenes (set module = grains)
 scene_of grains_shear.prm grains_big_step $'subsection time stepping\n  set time step = 1e-3\nend'
 expect_failure grains_big_step 2 "time stepping/time step.*steps per contact"
+scene_of grains_shear.prm grains_negative_sort_interval $'subsection grains\n  set sort interval = -1\nend'
+expect_failure grains_negative_sort_interval 2 "grains/sort interval"
 scene_of grains_shear.prm grains_dense_start $'subsection grains\n  set initial solid fraction = 0.7\nend'
 expect_failure grains_dense_start 2 "grains/initial solid fraction"
 scene_of grains_shear.prm grains_bad_law $'subsection contact\n  set law = hooke\nend'
