@@ -425,6 +425,9 @@ namespace micropolar::particles
     double                                     largest  = 0.;
     unsigned int                               touching = 0, sliding = 0;
     std::vector<std::array<double, dim * dim>> block_virial(n_blocks);
+    // the contact virial, for the stress: in the steps that keep the contact
+    // forces, and in every step under the barostat
+    const bool keep_virial          = record_contact_forces || settings.target_pressure > 0.;
     double *const __restrict f_all  = force.data();
     Vector3 *const __restrict t_all = torque.data();
 #pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1) \
@@ -491,13 +494,16 @@ namespace micropolar::particles
               }
             else // j's share, in j's order of the foreign pairs
               foreign_share[foreign_slot[k]] = {c.force, c.torque_j};
-            for (unsigned int x = 0; x < dim; ++x)
-              for (unsigned int y = 0; y < dim; ++y)
-                virial[x * dim + y] += r[x] * c.force[y];
+            if (keep_virial)
+              for (unsigned int x = 0; x < dim; ++x)
+                for (unsigned int y = 0; y < dim; ++y)
+                  virial[x * dim + y] += r[x] * c.force[y];
             ++touching;
             if (c.sliding)
               ++sliding;
-            largest = std::max(largest, c.overlap / (2. * std::min(radius[p.i], radius[p.j])));
+            const double diameter = 2. * std::min(radius[p.i], radius[p.j]);
+            if (c.overlap > largest * diameter) // a division only for a new largest
+              largest = c.overlap / diameter;
           }
         block_virial[b] = virial;
       }
@@ -788,6 +794,9 @@ namespace micropolar::particles
             for (unsigned int b = 0; b < dim; ++b)
               s[a][b] -= mass[i] * u[a] * u[b] / volume;
         }
+    if (!kinetic_only && !record_contact_forces && settings.target_pressure == 0.)
+      throw std::logic_error("GranularSystem::stress: the last step was taken without keeping "
+                             "its contact forces, so the contact stress is not known");
     if (!kinetic_only)
       for (unsigned int a = 0; a < dim; ++a)
         for (unsigned int b = 0; b < dim; ++b)
@@ -884,6 +893,7 @@ namespace micropolar::particles
             self.built_offset,
             self.builds,
             self.contact_virial,
+            self.record_contact_forces,
             keys,
             histories,
             self.wall_history[0],

@@ -90,8 +90,8 @@ namespace micropolar::particles
 
     /**
      * Advances one time step. With @p record_contacts false the contact
-     * forces are not kept for for_each_contact (a step of a run that does
-     * not look at them then).
+     * forces and the contact virial are not kept for for_each_contact and
+     * stress() (a step of a run that does not look at them then).
      */
     void step(bool record_contacts = true);
 
@@ -122,7 +122,8 @@ namespace micropolar::particles
      * The stress tensor sigma = -(1/V) [sum m v' (x) v' + sum r_ij (x) f_ij]
      * (Cauchy, negative in compression), v' the velocity relative to the
      * Lees-Edwards profile, over the box volume; @p kinetic_only leaves out
-     * the contact part.
+     * the contact part. The contact part needs a last step that kept its
+     * contact forces (step(true), or any step under the barostat).
      */
     std::array<std::array<double, dim>, dim> stress(bool kinetic_only = false) const;
 
