@@ -188,82 +188,65 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void GranularSystem<dim>::sort_grains()
+  unsigned int GranularSystem<dim>::cell_of(const CellBins       &bins,
+                                            const unsigned int    i,
+                                            std::array<int, dim> &c) const
   {
-    // cells of one largest diameter (not the list's cut-off, which the skin
-    // sets), x fastest; the grains of each cell in their present order
-    const unsigned int            n = n_grains();
-    std::array<unsigned int, dim> cells{};
-    unsigned int                  total = 1;
+    unsigned int index = 0, stride = 1;
     for (unsigned int d = 0; d < dim; ++d)
       {
-        cells[d] =
-          std::max(1u, static_cast<unsigned int>(settings.box_lengths[d] / (2. * largest_radius)));
-        total *= cells[d];
+        const double x = position[dim * i + d];
+        const double k = std::isfinite(x) ? std::max(x, 0.) / bins.size[d] : 0.;
+        c[d]           = static_cast<int>(std::min<double>(bins.cells[d] - 1, k));
+        index += c[d] * stride;
+        stride *= bins.cells[d];
       }
-    std::vector<unsigned int> of(n), start(total + 1, 0), order(n);
+    return index;
+  }
+
+  template <int dim>
+  typename GranularSystem<dim>::CellBins GranularSystem<dim>::bin_grains(const double width) const
+  {
+    const unsigned int n = n_grains();
+    CellBins           bins;
+    unsigned int       total = 1;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        bins.cells[d] = std::max(1u, static_cast<unsigned int>(settings.box_lengths[d] / width));
+        bins.size[d]  = settings.box_lengths[d] / bins.cells[d];
+        total *= bins.cells[d];
+      }
+    std::vector<unsigned int> of(n);
+    std::array<int, dim>      c;
+    bins.start.assign(total + 1, 0);
     for (unsigned int i = 0; i < n; ++i)
       {
-        unsigned int index = 0, stride = 1;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double x = position[dim * i + d];
-            const double k =
-              std::isfinite(x) ? std::max(x, 0.) * cells[d] / settings.box_lengths[d] : 0.;
-            index += static_cast<unsigned int>(std::min<double>(cells[d] - 1, k)) * stride;
-            stride *= cells[d];
-          }
-        of[i] = index;
-        ++start[index + 1];
+        of[i] = cell_of(bins, i, c);
+        ++bins.start[of[i] + 1];
       }
-    std::partial_sum(start.begin(), start.end(), start.begin());
+    std::partial_sum(bins.start.begin(), bins.start.end(), bins.start.begin());
+    bins.members.resize(n);
+    std::vector<unsigned int> fill(bins.start.begin(), bins.start.end() - 1);
     for (unsigned int i = 0; i < n; ++i)
-      order[start[of[i]]++] = i;
-    renumber(order);
+      bins.members[fill[of[i]]++] = i;
+    return bins;
   }
 
   template <int dim>
   void GranularSystem<dim>::build_neighbour_list(const bool sort)
   {
+    // renumbered in the order of cells of one largest diameter (not the
+    // list's cut-off, which the skin sets)
     if (sort)
-      sort_grains();
-    const unsigned int n      = n_grains();
-    const double       cutoff = 2. * largest_radius * (1. + settings.skin);
+      renumber(bin_grains(2. * largest_radius).members);
+    const unsigned int n = n_grains();
     // cells of at least the cut-off along each axis
-    std::array<unsigned int, dim> cells{};
-    std::array<double, dim>       size{};
-    unsigned int                  total = 1;
-    for (unsigned int d = 0; d < dim; ++d)
-      {
-        cells[d] = std::max(1u, static_cast<unsigned int>(settings.box_lengths[d] / cutoff));
-        size[d]  = settings.box_lengths[d] / cells[d];
-        total *= cells[d];
-      }
-    auto cell_of = [&](const unsigned int i, std::array<int, dim> &c) {
-      unsigned int index = 0, stride = 1;
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          const double x = position[dim * i + d];
-          const double k = std::isfinite(x) ? std::max(x, 0.) / size[d] : 0.;
-          c[d]           = static_cast<int>(std::min<double>(cells[d] - 1, k));
-          index += c[d] * stride;
-          stride *= cells[d];
-        }
-      return index;
-    };
-    std::vector<unsigned int> start(total + 1, 0), members(n), of(n);
-    std::array<int, dim>      c;
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        of[i] = cell_of(i, c);
-        ++start[of[i] + 1];
-      }
-    std::partial_sum(start.begin(), start.end(), start.begin());
-    {
-      std::vector<unsigned int> fill(start.begin(), start.end() - 1);
-      for (unsigned int i = 0; i < n; ++i)
-        members[fill[of[i]]++] = i;
-    }
+    const double                     cutoff  = 2. * largest_radius * (1. + settings.skin);
+    const CellBins                   bins    = bin_grains(cutoff);
+    const auto                      &cells   = bins.cells;
+    const std::vector<unsigned int> &start   = bins.start;
+    const std::vector<unsigned int> &members = bins.members;
+    std::array<int, dim>             c;
 
     // the candidate partners j > i of every i, sorted; across a sliding
     // (Lees-Edwards) y boundary the whole row of the image is searched
@@ -272,7 +255,7 @@ namespace micropolar::particles
 #pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 64) private(c)
     for (unsigned int i = 0; i < n; ++i)
       {
-        cell_of(i, c);
+        cell_of(bins, i, c);
         std::vector<unsigned int> &mine = partners[i];
         std::array<int, 3>         lo{}, hi{};
         for (unsigned int d = 0; d < dim; ++d)

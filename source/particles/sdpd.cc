@@ -605,7 +605,7 @@ namespace micropolar::particles
           ++contact_count;
           if (f.sliding)
             ++sliding_count;
-          const double overlap = (reach - std::sqrt(d2)) / (2. * std::min(A.radius, B.radius));
+          const double overlap = f.overlap / (2. * std::min(A.radius, B.radius));
           if (overlap > current_overlap)
             current_overlap = overlap, overlap_pair = {{a, b}};
         }

@@ -2,6 +2,7 @@
 
 #include <micropolar/particles/rigid_body.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 

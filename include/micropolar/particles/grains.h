@@ -46,9 +46,9 @@ namespace micropolar::particles
     /// the blocks, not the threads, set the order of each grain's sums, and
     /// a thread takes whole blocks
     unsigned int summation_block = 1024;
-    /// every this many steps the grains are renumbered in the order of the
-    /// neighbour list's cells (and the list rebuilt), so that grains close in
-    /// space are close in memory; 0: never. The steps, not the list builds,
+    /// every this many steps the grains are renumbered in the order of cells
+    /// of one largest diameter (and the list rebuilt), so that grains close
+    /// in space are close in memory; 0: never. The steps, not the list builds,
     /// set when, so the skin still does not change the result.
     unsigned int sort_interval = 0;
   };
@@ -203,11 +203,21 @@ namespace micropolar::particles
     {
       return n_grains() >= settings.parallel_threshold ? settings.threads : 1;
     }
+    /// The grains binned in cells of at least a width along each axis.
+    struct CellBins
+    {
+      std::array<unsigned int, dim> cells{}; ///< along each axis
+      std::array<double, dim>       size{};  ///< of a cell along each axis
+      std::vector<unsigned int>     start; ///< each cell's first entry in members (cells x fastest)
+      std::vector<unsigned int> members;   ///< the grains cell by cell, each cell's in their order
+    };
+    /// The grains in cells at least @p width wide.
+    CellBins bin_grains(double width) const;
+    /// The cell of grain @p i in @p bins (its index along each axis in @p c).
+    unsigned int cell_of(const CellBins &bins, unsigned int i, std::array<int, dim> &c) const;
     /// Builds the neighbour list; with @p sort, renumbers the grains first
-    /// in the order of its cells.
+    /// in the order of cells of one largest diameter.
     void build_neighbour_list(bool sort = false);
-    /// Renumbers the grains in the order of cells of one largest diameter.
-    void sort_grains();
     /// Renumbers the grains: new grain p is old grain @p order[p]; the
     /// pairs keep their histories.
     void renumber(const std::vector<unsigned int> &order);
