@@ -148,6 +148,8 @@ scene_of grains_shear.prm grains_big_step $'subsection time stepping\n  set time
 expect_failure grains_big_step 2 "time stepping/time step.*steps per contact"
 scene_of grains_shear.prm grains_negative_sort_interval $'subsection grains\n  set sort interval = -1\nend'
 expect_failure grains_negative_sort_interval 2 "grains/sort interval"
+scene_of sdpd_equilibrium.prm sdpd_negative_skin $'subsection particles\n  set neighbour skin = -0.1\nend'
+expect_failure sdpd_negative_skin 2 "particles/neighbour skin.*from 0 to 2"
 scene_of grains_shear.prm grains_dense_start $'subsection grains\n  set initial solid fraction = 0.7\nend'
 expect_failure grains_dense_start 2 "grains/initial solid fraction"
 scene_of grains_shear.prm grains_bad_law $'subsection contact\n  set law = hooke\nend'

@@ -295,6 +295,63 @@ TEST(SdpdScenes, SameResultWithOneAndTwoThreads)
   EXPECT_EQ(a.measure("pressure_xy"), b.measure("pressure_xy"));
 }
 
+// The neighbour list's skin, the threads and leaving out the virial do not
+// change a trajectory, bit for bit: a thermal fluid under Lees-Edwards shear
+// with two rigid disks (2D, cold: the shear flow sets the rebuilds), and a
+// thermal fluid between walls, the upper one
+// moving (3D). The skin is really used: the list is rebuilt in fewer than a
+// third of the steps.
+template <int dim>
+void check_neighbour_skin(const SdpdSettings &base, const unsigned int steps)
+{
+  SdpdSettings plain = base, skinned = base;
+  plain.skin      = 0.;
+  plain.threads   = 1;
+  skinned.skin    = 0.8;
+  skinned.threads = 2;
+  SdpdSystem<dim> a(plain), b(skinned);
+  a.initialize_lattice();
+  b.initialize_lattice();
+  for (unsigned int step = 1; step <= steps; ++step)
+    {
+      a.step();
+      b.step(step % 3 == 0); // the virial only every third step
+    }
+  EXPECT_GT(a.n_list_builds(), steps - 1) << dim << "D";
+  EXPECT_LT(3 * b.n_list_builds(), steps) << dim << "D";
+  EXPECT_EQ(a.position, b.position) << dim << "D";
+  EXPECT_EQ(a.velocity, b.velocity) << dim << "D";
+  EXPECT_EQ(a.density, b.density) << dim << "D";
+  for (unsigned int k = 0; k < a.n_bodies(); ++k)
+    EXPECT_EQ(a.body(k).angular_momentum, b.body(k).angular_momentum) << k;
+  // the last step kept the virial (steps is a multiple of 3)
+  EXPECT_EQ(a.pressure_tensor(), b.pressure_tensor()) << dim << "D";
+  b.step(false);
+  EXPECT_THROW(b.pressure_tensor(), std::logic_error);
+}
+
+TEST(SdpdNeighbours, SkinThreadsAndVirialDoNotChangeTheTrajectory)
+{
+  SdpdSettings sheared;
+  sheared.box_lengths  = {{24., 24., 0.}};
+  sheared.cutoff_ratio = 3.;
+  sheared.temperature  = 0.01; // the shear, not the noise, sets the rebuilds
+  sheared.shear_rate   = 1.;
+  sheared.time_step    = 0.01;
+  sheared.bodies       = {{{7.5, 14.5, 0., 3.}}, {{17.5, 9.5, 0., 3.}}};
+  check_neighbour_skin<2>(sheared, 300);
+
+  SdpdSettings walls;
+  walls.box_lengths            = {{9., 9., 9.}};
+  walls.cutoff_ratio           = 2.;
+  walls.temperature            = 1.;
+  walls.walls                  = true;
+  walls.wall_velocity          = 1.;
+  walls.time_step              = 0.01;
+  walls.equation_of_state.type = EquationOfState::Type::tait;
+  check_neighbour_skin<3>(walls, 150);
+}
+
 // Lees-Edwards shear without noise: the viscous pair force on the sheared
 // lattice gives the input viscosity to the lattice-sum error (0.2 %).
 TEST(SdpdScenes, ShearViscosityWithoutNoise)

@@ -60,6 +60,12 @@ namespace micropolar::particles
     prm.declare_entry("kernel", "lucy", Patterns::Anything(), "lucy or wendland (Wendland C2).");
     prm.declare_entry(
       "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
+    prm.declare_entry("neighbour skin",
+                      "0.5",
+                      Patterns::Anything(),
+                      "The neighbour list holds the particles within cut-off + skin and is "
+                      "rebuilt when two may have come closer than that by the skin; over the "
+                      "spacing (0..2; 0: rebuilt every step). The results do not depend on it.");
     prm.declare_entry("density", "1", Patterns::Anything(), "Reference mass density rho0 (> 0).");
     prm.declare_entry("viscosity", "1", Patterns::Anything(), "Shear viscosity eta (> 0).");
     prm.declare_entry("temperature", "1", Patterns::Anything(), "k_B T (>= 0; 0: no noise).");
@@ -252,6 +258,11 @@ namespace micropolar::particles
             "particles/cutoff",
             prm.get("cutoff"),
             "a number from 1.5 to 6");
+    s.skin = get_number(prm, "particles/", "neighbour skin");
+    require(s.skin >= 0. && s.skin <= 2.,
+            "particles/neighbour skin",
+            prm.get("neighbour skin"),
+            "a number from 0 to 2");
     for (unsigned int d = 0; d < dimension; ++d)
       require(s.box_lengths[d] >= 3 * s.cutoff_ratio * s.spacing,
               "particles/box",
@@ -930,7 +941,9 @@ namespace micropolar::particles
 
       for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
-          system.step();
+          const bool sample =
+            step >= prm.sample_start && (step - prm.sample_start) % prm.sample_interval == 0;
+          system.step(sample); // the pairs' virial only where the stress is sampled
           if (const std::string where = system.instability(); !where.empty())
             {
               std::ostringstream m;
@@ -952,8 +965,6 @@ namespace micropolar::particles
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
               write_velocity_profile(
                 system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
-          const bool sample =
-            step >= prm.sample_start && (step - prm.sample_start) % prm.sample_interval == 0;
           if (sample && !sampler.record(system, step))
             {
               std::ostringstream m;
@@ -988,6 +999,7 @@ namespace micropolar::particles
             summary.set_measure("largest_overlap_over_run", largest_overlap);
         }
       summary.set_measure("mean_neighbours_end", system.mean_neighbours());
+      summary.set_measure("neighbour_list_builds", double(system.n_list_builds()));
       summary.set_measure("profiles", profiles);
       summary.set_measure("steps", prm.steps);
       summary.set_measure("time_step", s.time_step);

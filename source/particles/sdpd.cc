@@ -30,13 +30,24 @@ namespace micropolar::particles
         wall_thickness = std::ceil(kernel.cutoff() / s.spacing - 1e-12) * s.spacing;
         cell_origin_y  = -wall_thickness;
       }
+    // the skin in use: at most what keeps three cells of cut-off + skin
+    // along every axis (the trajectory does not depend on it)
+    skin_length = std::max(0., s.skin * s.spacing);
     for (unsigned int d = 0; d < dim; ++d)
       {
         const double length = s.box_lengths[d] + (d == 1 ? 2. * wall_thickness : 0.);
-        n_cells[d]          = static_cast<unsigned int>(std::floor(length / kernel.cutoff()));
-        if (n_cells[d] < 3)
+        if (std::floor(length / kernel.cutoff()) < 3)
           throw std::invalid_argument("the box must be at least three kernel cut-offs long in "
                                       "every direction");
+        skin_length = std::min(skin_length, length / 3. - kernel.cutoff());
+      }
+    skin_length = std::max(0., skin_length);
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        const double length = s.box_lengths[d] + (d == 1 ? 2. * wall_thickness : 0.);
+        n_cells[d] =
+          static_cast<unsigned int>(std::floor(length / (kernel.cutoff() + skin_length)));
+        n_cells[d]   = std::max(3u, n_cells[d]);
         cell_size[d] = length / n_cells[d];
       }
   }
@@ -168,7 +179,7 @@ namespace micropolar::particles
     contact_histories.assign(bodies.size() * bodies.size(), ContactHistory{});
     body_contact_force.assign(bodies.size(), Vector3{});
     body_contact_torque.assign(bodies.size(), Vector3{});
-    build_cells();
+    candidates_ok = false;
     compute_density();
     compute_forces();
     compute_body_contacts();
@@ -311,166 +322,337 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  template <typename PairFunction>
-  void
-  SdpdSystem<dim>::for_each_pair(const unsigned int i, PairFunction &&f, const bool same_body) const
+  void SdpdSystem<dim>::build_candidates()
   {
-    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
-    const double h2 = kernel.cutoff() * kernel.cutoff();
-    for_each_neighbour(i, [&](const unsigned int j) {
-      double       r[dim], v[dim];
-      const double r2 = pair_separation(i, j, offset, jump, r, v);
-      if (r2 < h2 && r2 > 0. && (same_body || body_of[i] < 0 || body_of[i] != body_of[j]))
-        f(j, r, v, r2);
-    });
-  }
-
-
-  template <int dim>
-  void SdpdSystem<dim>::compute_density()
-  {
-    // the density pass also lists every particle's neighbours within the
-    // cut-off (in the order of the cell lists) for the force pass of the
-    // same positions: one cell search per step
-    const double self = kernel.value(0.);
-    if (neighbour_capacity == 0)
+    // every fluid particle's partners above it (j > i) within cut-off +
+    // skin, sorted by number: the pairs within the cut-off are then summed
+    // in the same order whenever the list was built
+    build_cells();
+    const double reach = kernel.cutoff() + skin_length, reach2 = reach * reach;
+    if (candidate_capacity == 0)
       {
-        const double volume = dim == 2
-                                ? M_PI * std::pow(kernel.cutoff() / settings.spacing, 2)
-                                : 4. / 3. * M_PI * std::pow(kernel.cutoff() / settings.spacing, 3);
-        neighbour_capacity  = static_cast<unsigned int>(1.5 * volume) + 8;
+        const double ratio = reach / settings.spacing;
+        const double volume =
+          dim == 2 ? M_PI * ratio * ratio : 4. / 3. * M_PI * ratio * ratio * ratio;
+        candidate_capacity = static_cast<unsigned int>(0.75 * volume) + 8;
       }
-    neighbour_count.resize(n_fluid);
-    neighbour_list.resize(std::size_t(n_fluid) * neighbour_capacity);
+    candidate_count.resize(n_fluid);
+    candidate_list.resize(std::size_t(n_fluid) * candidate_capacity);
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     unsigned int most = 0;
 #pragma omp parallel for schedule(static) num_threads(settings.threads) reduction(max : most)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
-        double        sum   = self;
+        unsigned int *list  = &candidate_list[std::size_t(i) * candidate_capacity];
         unsigned int  count = 0;
-        unsigned int *list  = &neighbour_list[std::size_t(i) * neighbour_capacity];
-        for_each_pair(
-          i,
-          [&](const unsigned int j, const double *, const double *, const double r2) {
-            sum += kernel.value(std::sqrt(r2));
-            if (count < neighbour_capacity)
-              list[count] = j;
-            ++count;
-          },
-          true);
-        neighbour_count[i] = count;
+        for_each_neighbour(i, [&](const unsigned int j) {
+          if (j < i)
+            return;
+          double       r[dim], v[dim];
+          const double r2 = pair_separation(i, j, offset, jump, r, v);
+          if (r2 < reach2 && r2 > 0.)
+            {
+              if (count < candidate_capacity)
+                list[count] = j;
+              ++count;
+            }
+        });
+        candidate_count[i] = count;
         most               = std::max(most, count);
+        if (count <= candidate_capacity)
+          std::sort(list, list + count);
+      }
+    if (most > candidate_capacity) // a dense spot: more room, list again
+      {
+        candidate_capacity = most + most / 2;
+        build_candidates();
+        return;
+      }
+    displacement.assign(dim * n_fluid, 0.);
+    body_travel.assign(bodies.size(), 0.);
+    body_reach.assign(bodies.size(), 0.);
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      if (body_of[i] >= 0)
+        {
+          double r2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            r2 += centre_offset[dim * i + d] * centre_offset[dim * i + d];
+          body_reach[body_of[i]] = std::max(body_reach[body_of[i]], std::sqrt(r2));
+        }
+    built_step    = step_count;
+    candidates_ok = true;
+    ++builds;
+  }
+
+  template <int dim>
+  bool SdpdSystem<dim>::candidates_are_stale() const
+  {
+    if (!candidates_ok)
+      return true;
+    double largest = 0.;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      if (body_of[i] < 0)
+        {
+          double s2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            s2 += displacement[dim * i + d] * displacement[dim * i + d];
+          largest = std::max(largest, s2);
+        }
+    largest = std::sqrt(largest);
+    for (const double travel : body_travel)
+      largest = std::max(largest, travel);
+    // two particles approach by at most twice the largest displacement
+    // relative to the shear flow; the flow itself moves a pair that may come
+    // within the cut-off (|r_y| < cut-off + 2 largest) by at most
+    // shear rate x time x that, across the sliding boundary too (the offset
+    // moves with the flow)
+    const double time_since = (step_count - built_step) * settings.time_step;
+    const double sheared =
+      std::abs(settings.shear_rate) * time_since * (kernel.cutoff() + 2. * largest);
+    if (largest == 0. && sheared == 0.)
+      return false; // nothing moved
+    return 2. * largest + sheared >= skin_length;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_density()
+  {
+    // the pairs within the cut-off, each once: i lists its partners j > i
+    // with their kernel values, and every j learns the partners i < j from
+    // them (in increasing order). A particle's density then sums its pairs
+    // in the order of the partners' numbers, as do the forces.
+    if (candidates_are_stale())
+      build_candidates();
+    if (pair_capacity == 0)
+      {
+        const double ratio = kernel.cutoff() / settings.spacing;
+        const double volume =
+          dim == 2 ? M_PI * ratio * ratio : 4. / 3. * M_PI * ratio * ratio * ratio;
+        pair_capacity = static_cast<unsigned int>(0.75 * volume) + 8;
+      }
+    const std::size_t stride = pair_capacity;
+    upper_count.resize(n_fluid);
+    upper_partner.resize(n_fluid * stride);
+    upper_kernel.resize(n_fluid * stride);
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const double h2   = kernel.cutoff() * kernel.cutoff();
+    unsigned int most = 0;
+#pragma omp parallel for schedule(static) num_threads(settings.threads) reduction(max : most)
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        unsigned int        count      = 0;
+        unsigned int       *partner    = &upper_partner[i * stride];
+        double             *value      = &upper_kernel[i * stride];
+        const unsigned int *candidates = &candidate_list[std::size_t(i) * candidate_capacity];
+        for (unsigned int k = 0; k < candidate_count[i]; ++k)
+          {
+            const unsigned int j = candidates[k];
+            double             r[dim], v[dim];
+            const double       r2 = pair_separation(i, j, offset, jump, r, v);
+            if (r2 >= h2 || r2 <= 0.)
+              continue;
+            if (count < pair_capacity)
+              {
+                partner[count] = j;
+                value[count]   = kernel.value(std::sqrt(r2));
+              }
+            ++count;
+          }
+        upper_count[i] = count;
+        most           = std::max(most, count);
+      }
+    // the partners below each particle (walls have none)
+    lower_count.assign(n_fluid, 0);
+    for (unsigned int i = 0; i < n_fluid && most <= pair_capacity; ++i)
+      for (unsigned int k = 0; k < upper_count[i]; ++k)
+        if (upper_partner[i * stride + k] < n_fluid)
+          most = std::max(most, ++lower_count[upper_partner[i * stride + k]]);
+    if (most > pair_capacity) // a dense spot: more room, list again
+      {
+        pair_capacity = most + most / 2;
+        compute_density();
+        return;
+      }
+    lower_partner.resize(n_fluid * stride);
+    lower_slot.resize(n_fluid * stride);
+    std::fill(lower_count.begin(), lower_count.end(), 0);
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      for (unsigned int k = 0; k < upper_count[i]; ++k)
+        {
+          const unsigned int j = upper_partner[i * stride + k];
+          if (j >= n_fluid)
+            continue;
+          const std::size_t m = j * stride + lower_count[j]++;
+          lower_partner[m]    = i;
+          lower_slot[m]       = k;
+        }
+    const double self = kernel.value(0.);
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        double sum = self;
+        for (std::size_t m = i * stride; m < i * stride + lower_count[i]; ++m)
+          sum += upper_kernel[lower_partner[m] * stride + lower_slot[m]];
+        for (std::size_t k = i * stride; k < i * stride + upper_count[i]; ++k)
+          sum += upper_kernel[k];
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
         // stored as p_i / d_i^2, the form the pair force uses
         pressure[i] = settings.equation_of_state.pressure(mass * sum) / (sum * sum);
       }
-    if (most > neighbour_capacity) // a dense spot: more room, list again
-      {
-        neighbour_capacity = most + most / 2;
-        compute_density();
-      }
   }
 
   template <int dim>
-  template <typename PairFunction>
-  void SdpdSystem<dim>::for_each_listed_pair(const unsigned int i, PairFunction &&f) const
-  {
-    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
-    const unsigned int *list = &neighbour_list[std::size_t(i) * neighbour_capacity];
-    const int           own  = body_of[i];
-    for (unsigned int k = 0; k < neighbour_count[i]; ++k)
-      {
-        const unsigned int j = list[k];
-        if (own >= 0 && own == body_of[j])
-          continue; // forces inside a rigid body do nothing to it
-        double       r[dim], v[dim];
-        const double r2 = pair_separation(i, j, offset, jump, r, v);
-        f(j, r, v, r2);
-      }
-  }
-
-  template <int dim>
-  void SdpdSystem<dim>::compute_forces()
+  inline void SdpdSystem<dim>::pair_force(const unsigned int i,
+                                          const unsigned int j,
+                                          const double      *r,
+                                          const double      *relative,
+                                          const double       r2,
+                                          double            *fp) const
   {
     const double dt  = settings.time_step;
     const double eta = settings.viscosity, kT = settings.temperature;
     // viscous pair force -gamma (a v_ij + b e (e.v_ij)), gamma = F/(d_i d_j),
     // and the random force (A dW_sym_traceless + B tr(dW)/D) e / dt with
-    // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md)
-    const double D           = dim;
-    const bool   central     = settings.central_viscous_force;
-    const double a           = central ? 0. : eta * (D + 2.) / D;
-    const double b           = central ? 2. * (D + 2.) * eta : eta * (D + 2.) * (D - 2.) / D;
-    const double noise_a     = 4. * kT * a,
-                 noise_b     = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
-    const std::uint64_t step = step_count;
-    const double        ly   = settings.box_lengths[1];
+    // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md).
+    // Every factor is symmetric in i and j, so the force on j is exactly
+    // minus this one (the pair is computed once).
+    const double D        = dim;
+    const bool   central  = settings.central_viscous_force;
+    const double a        = central ? 0. : eta * (D + 2.) / D;
+    const double b        = central ? 2. * (D + 2.) * eta : eta * (D + 2.) * (D - 2.) / D;
+    const double noise_a  = 4. * kT * a,
+                 noise_b  = 2. * kT * eta * (D + 2.) * (D - 2.) * (D - 1.) / D;
+    const bool   wall     = j >= n_fluid;
+    const double distance = std::sqrt(r2);
+    const double F        = kernel.gradient_factor(distance);
+    // a wall particle takes the density and pressure of the fluid particle
+    // it meets, and (Morris et al. 1997) a velocity extrapolated across the
+    // wall surface: v_ij = beta (v_i - v_wall), beta = min(1.5, 1 + d_wall /
+    // d_fluid) with the distances to the surface
+    const double gamma = F * (inverse_density[i] * inverse_density[wall ? i : j]);
+    double       beta  = 1.;
+    double       v[dim];
+    for (unsigned int d = 0; d < dim; ++d)
+      v[d] = relative[d];
+    if (wall)
+      {
+        const double ly = settings.box_lengths[1];
+        const double yi = position[dim * i + 1], yj = position[dim * j + 1];
+        const double fluid_distance = yj < 0 ? yi : ly - yi;
+        const double wall_distance  = yj < 0 ? -yj : yj - ly;
+        beta = 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
+        for (unsigned int d = 0; d < dim; ++d)
+          v[d] = beta * relative[d];
+      }
+    double e[dim], ev = 0.;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        e[d] = r[d] / distance;
+        ev += e[d] * v[d];
+      }
+    // the Wiener increments of the pair (the same from both sides)
+    const std::uint64_t key = random.pair_key(step_count, std::min(i, j), std::max(i, j));
+    double              traceless[dim], trace;
+    internal::pair_noise<dim>(key, e, dt, traceless, trace);
+    double A = std::sqrt(noise_a * beta * gamma);
+    double B = dim == 2 ? 0. : std::sqrt(noise_b * beta * gamma);
+    if (central) // one scalar increment along e: variance 2 kT gamma b dt
+      {
+        A     = 0.;
+        B     = std::sqrt(2. * kT * b * beta * gamma);
+        trace = D * std::sqrt(dt) * CounterRandom::centred(key, 15);
+      }
+    const double conservative = (pressure[i] + (wall ? pressure[i] : pressure[j])) * F;
+    for (unsigned int p = 0; p < dim; ++p)
+      fp[p] = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
+              (A * traceless[p] + B * trace / D * e[p]) / dt;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_forces(const bool keep_virial)
+  {
+    virial_kept = keep_virial;
+    // each pair i < j once, by i; then every particle sums its pairs in the
+    // order of the partners' numbers, taking the force of a pair below it
+    // (minus it) from the partner. The sums do not depend on the threads.
+    const std::size_t stride = pair_capacity;
+    upper_start.resize(n_fluid + 1);
+    upper_start[0] = 0;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      upper_start[i + 1] = upper_start[i] + upper_count[i];
+    upper_force.resize(dim * upper_start[n_fluid]);
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
-        double f[dim]             = {};
-        f[0]                      = mass * settings.body_force;
-        double       w[dim * dim] = {};
-        const double pi_term      = pressure[i];
-        for_each_listed_pair(
-          i, [&](const unsigned int j, const double *r, const double *relative, const double r2) {
-            const bool   wall     = j >= n_fluid;
-            const double distance = std::sqrt(r2);
-            const double F        = kernel.gradient_factor(distance);
-            // a wall particle takes the density and pressure of the fluid
-            // particle it meets, and (Morris et al. 1997) a velocity
-            // extrapolated across the wall surface: v_ij = beta (v_i - v_wall),
-            // beta = min(1.5, 1 + d_wall / d_fluid) with the distances to the surface
-            const double gamma = F * inverse_density[i] * inverse_density[wall ? i : j];
-            double       beta  = 1.;
-            double       v[dim];
-            for (unsigned int d = 0; d < dim; ++d)
-              v[d] = relative[d];
-            if (wall)
+        const int own = body_of[i];
+        double   *out = &upper_force[dim * upper_start[i]];
+        for (unsigned int k = 0; k < upper_count[i]; ++k, out += dim)
+          {
+            const unsigned int j = upper_partner[i * stride + k];
+            if (own >= 0 && own == body_of[j])
               {
-                const double yi = position[dim * i + 1], yj = position[dim * j + 1];
-                const double fluid_distance = yj < 0 ? yi : ly - yi;
-                const double wall_distance  = yj < 0 ? -yj : yj - ly;
-                beta = 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
                 for (unsigned int d = 0; d < dim; ++d)
-                  v[d] = beta * relative[d];
+                  out[d] = 0.; // forces inside a rigid body do nothing to it
+                continue;
               }
-            double e[dim], ev = 0.;
+            double       r[dim], v[dim];
+            const double r2 = pair_separation(i, j, offset, jump, r, v);
+            pair_force(i, j, r, v, r2, out);
+          }
+      }
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        double f[dim]              = {};
+        f[0]                       = mass * settings.body_force;
+        double        w[dim * dim] = {};
+        const int     own          = body_of[i];
+        const double *ci           = &centre_offset[dim * i];
+        // the molecular virial: a body counts at its centre (its rigid
+        // constraint forces carry the rest of the stress); the arm is
+        // exactly minus the partner's
+        auto add = [&](const unsigned int j, const double *fp) {
+          if (!keep_virial)
+            {
+              for (unsigned int p = 0; p < dim; ++p)
+                f[p] += fp[p];
+              return;
+            }
+          double r[dim], v[dim];
+          pair_separation(i, j, offset, jump, r, v);
+          const double *cj = &centre_offset[dim * j];
+          for (unsigned int p = 0; p < dim; ++p)
+            {
+              f[p] += fp[p];
+              for (unsigned int q = 0; q < dim; ++q)
+                w[q * dim + p] += 0.5 * (r[q] + (cj[q] - ci[q])) * fp[p];
+            }
+        };
+        for (std::size_t m = i * stride; m < i * stride + lower_count[i]; ++m)
+          {
+            const unsigned int j = lower_partner[m];
+            if (own >= 0 && own == body_of[j])
+              continue;
+            const double *in = &upper_force[dim * (upper_start[j] + lower_slot[m])];
+            double        fp[dim];
             for (unsigned int d = 0; d < dim; ++d)
-              {
-                e[d] = r[d] / distance;
-                ev += e[d] * v[d];
-              }
-            // the Wiener increments of the pair (the same from both sides)
-            const std::uint64_t key = random.pair_key(step, std::min(i, j), std::max(i, j));
-            double              traceless[dim], trace;
-            internal::pair_noise<dim>(key, e, dt, traceless, trace);
-            double A = std::sqrt(noise_a * beta * gamma);
-            double B = dim == 2 ? 0. : std::sqrt(noise_b * beta * gamma);
-            if (central) // one scalar increment along e: variance 2 kT gamma b dt
-              {
-                A     = 0.;
-                B     = std::sqrt(2. * kT * b * beta * gamma);
-                trace = D * std::sqrt(dt) * CounterRandom::centred(key, 15);
-              }
-            const double conservative = (pi_term + (wall ? pi_term : pressure[j])) * F;
-            for (unsigned int p = 0; p < dim; ++p)
-              {
-                const double fp = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
-                                  (A * traceless[p] + B * trace / D * e[p]) / dt;
-                f[p] += fp;
-                // the molecular virial: a body counts at its centre (its
-                // rigid constraint forces carry the rest of the stress)
-                for (unsigned int q = 0; q < dim; ++q)
-                  w[q * dim + p] +=
-                    0.5 * (r[q] - centre_offset[dim * i + q] + centre_offset[dim * j + q]) * fp;
-              }
-          });
+              fp[d] = -in[d];
+            add(j, fp);
+          }
+        for (unsigned int k = 0; k < upper_count[i]; ++k)
+          {
+            const unsigned int j = upper_partner[i * stride + k];
+            if (own >= 0 && own == body_of[j])
+              continue;
+            add(j, &upper_force[dim * (upper_start[i] + k)]);
+          }
         for (unsigned int d = 0; d < dim; ++d)
           force[dim * i + d] = f[d];
-        for (unsigned int k = 0; k < dim * dim; ++k)
-          virial[dim * dim * i + k] = w[k];
+        if (keep_virial)
+          for (unsigned int k = 0; k < dim * dim; ++k)
+            virial[dim * dim * i + k] = w[k];
       }
   }
 
@@ -501,7 +683,7 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void SdpdSystem<dim>::step()
+  void SdpdSystem<dim>::step(const bool keep_virial)
   {
     const double dt = settings.time_step, half = 0.5 * dt / mass;
     // Strang splitting: the lubrication of the bodies over dt/2, the
@@ -514,11 +696,33 @@ namespace micropolar::particles
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
     kick_bodies(0.5 * dt);
+    // the displacements relative to the imposed shear flow (the flow
+    // itself is taken into account by candidates_are_stale())
+    const double rate = settings.shear_rate, middle = 0.5 * settings.box_lengths[1];
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const unsigned int k = dim * i + d;
+          displacement[k] +=
+            dt * (d == 0 ? velocity[k] - rate * (position[k + 1] - middle) : velocity[k]);
+        }
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       position[k] += dt * velocity[k];
     ++step_count;
     for (auto &body : bodies)
       {
+        // a member moves at most |V| + |omega| times its distance from the
+        // centre (V relative to the imposed shear flow)
+        const Vector3 &w     = body.angular_velocity;
+        double         speed = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const double u = body.velocity[d] - (d == 0 ? rate * (body.centre[1] - middle) : 0.);
+            speed += u * u;
+          }
+        body_travel[&body - bodies.data()] +=
+          dt * (std::sqrt(speed) + std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) *
+                                     body_reach[&body - bodies.data()]);
         for (unsigned int d = 0; d < dim; ++d)
           body.centre[d] += dt * body.velocity[d];
         body.rotate(dt);
@@ -528,9 +732,8 @@ namespace micropolar::particles
     for (unsigned int i = 0; i < n_fluid; ++i)
       if (body_of[i] < 0)
         wrap(i);
-    build_cells();
     compute_density();
-    compute_forces();
+    compute_forces(keep_virial);
     compute_body_contacts();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
@@ -719,9 +922,18 @@ namespace micropolar::particles
   template <int dim>
   double SdpdSystem<dim>::mean_neighbours() const
   {
-    double total = 0.;
+    // the pairs within the cut-off of the last density pass, without those
+    // inside one rigid body
+    double            total  = 0.;
+    const std::size_t stride = pair_capacity;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for_each_pair(i, [&](unsigned int, const double *, const double *, double) { total += 1.; });
+      for (std::size_t k = i * stride; k < i * stride + upper_count[i]; ++k)
+        {
+          const unsigned int j = upper_partner[k];
+          // a pair of fluid particles counts for both
+          if (body_of[i] < 0 || body_of[i] != body_of[j])
+            total += j < n_fluid ? 2. : 1.;
+        }
     return total / n_fluid;
   }
 
@@ -743,6 +955,9 @@ namespace micropolar::particles
   std::array<std::array<double, dim>, dim>
   SdpdSystem<dim>::pressure_tensor(const bool kinetic_only) const
   {
+    if (!kinetic_only && !virial_kept)
+      throw std::logic_error("SdpdSystem::pressure_tensor: the last step did not keep the "
+                             "pairs' virial (step(true) keeps it)");
     double volume = 1.;
     for (unsigned int d = 0; d < dim; ++d)
       volume *= settings.box_lengths[d];
@@ -959,7 +1174,11 @@ namespace micropolar::particles
   void SdpdSystem<dim>::load(std::istream &in)
   {
     transfer_state(*this, binary::Reader{in});
-    build_cells();
+    // listed again from the loaded positions (the same pairs in the same
+    // order as the run that wrote the checkpoint: its density comes back
+    // bit for bit)
+    candidates_ok = false;
+    compute_density();
   }
 
   template class SdpdSystem<2>;

@@ -50,9 +50,25 @@ namespace micropolar::particles
           r[0] += offset;
           v[0] += jump;
         }
+      // the nearest image along the other axes: r lies within two box
+      // lengths (positions in the box, the offset below one length)
       for (unsigned int d = 0; d < dim; ++d)
         if (d != 1)
-          r[d] -= box[d] * std::round(r[d] / box[d]);
+          {
+            const double length = box[d], half = 0.5 * box[d];
+            if (r[d] > half)
+              {
+                r[d] -= length;
+                if (r[d] > half)
+                  r[d] -= length;
+              }
+            else if (r[d] < -half)
+              {
+                r[d] += length;
+                if (r[d] < -half)
+                  r[d] += length;
+              }
+          }
     }
 
     /**
@@ -144,12 +160,18 @@ namespace micropolar::particles
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
-    bool            central_viscous_force = false;
-    bool            walls = false;      ///< walls of frozen particles below y = 0 and above y = L_y
-    double          wall_velocity = 0.; ///< x velocity of the upper wall (the lower one is at rest)
-    double          spacing       = 1.; ///< initial lattice spacing
-    KernelType      kernel        = KernelType::lucy;
-    double          cutoff_ratio  = 3.; ///< kernel cut-off / spacing
+    bool       central_viscous_force = false;
+    bool       walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
+    double     wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
+    double     spacing       = 1.;    ///< initial lattice spacing
+    KernelType kernel        = KernelType::lucy;
+    double     cutoff_ratio  = 3.; ///< kernel cut-off / spacing
+    /// the neighbour list holds the particles within cut-off + skin
+    /// (skin over the spacing) and is rebuilt when two particles may have
+    /// come closer than that by the skin: 0 rebuilds it every step. The
+    /// trajectory does not depend on the skin, bit for bit (the pairs are
+    /// summed in the order of the partners' numbers)
+    double          skin = 0.;
     EquationOfState equation_of_state;
     double          viscosity   = 1.;
     double          temperature = 1.; ///< k_B T
@@ -192,8 +214,10 @@ namespace micropolar::particles
     /// k_B T (zero total momentum) plus the Lees-Edwards shear profile.
     void initialize_lattice();
 
-    /// Advances one time step.
-    void step();
+    /// Advances one time step. The pairs' virial (the pair part of
+    /// pressure_tensor()) is kept only if @p keep_virial: a step that does
+    /// not sample the stress can leave it out (the trajectory is the same).
+    void step(bool keep_virial = true);
 
     /// Steps since the start, time.
     std::uint64_t steps() const { return step_count; }
@@ -248,10 +272,15 @@ namespace micropolar::particles
     double              particle_mass() const { return mass; }
     double              mean_neighbours() const;
 
+    /// Builds of the neighbour list since the start (or the last load()).
+    unsigned long n_list_builds() const { return builds; }
+
     /// Total momentum (per component) relative to the shear profile's.
     std::array<double, dim> total_momentum() const;
 
-    /// The instantaneous pressure tensor: kinetic (peculiar velocities) + virial.
+    /// The instantaneous pressure tensor: kinetic (peculiar velocities) +
+    /// virial. Throws std::logic_error for the virial after a step that did
+    /// not keep it.
     std::array<std::array<double, dim>, dim> pressure_tensor(bool kinetic_only = false) const;
 
     /// m <(v_a - u_a)^2> / k_B T per component, now.
@@ -284,7 +313,9 @@ namespace micropolar::particles
   private:
     void build_cells();
     void compute_density();
-    void compute_forces();
+    /// The pair forces; the per-particle virial too if @p keep_virial.
+    void compute_forces(bool keep_virial = true);
+    bool virial_kept = true;
     void wrap(unsigned int i);
     /// Wraps @p x into the box (Lees-Edwards across y); returns the jump
     /// of the x velocity that goes with the image.
@@ -299,23 +330,51 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
 
-    /// Calls f(j, r_ij, v_ij, |r_ij|^2) for every j within the cut-off of i
-    /// (Lees-Edwards minimum image), in the order of the cell lists. Pairs
-    /// inside one rigid body are left out unless @p same_body (the density
-    /// counts them; forces between them do nothing to a rigid body).
-    template <typename PairFunction>
-    void for_each_pair(unsigned int i, PairFunction &&f, bool same_body = false) const;
+    /// Lists, for every fluid particle, the particles within the cut-off
+    /// plus the skin (sorted by number) and zeroes the displacements.
+    void build_candidates();
 
-    /// Calls f(j, r_ij, v_ij, |r_ij|^2) for the neighbours j of fluid
-    /// particle i that compute_density() listed, leaving out pairs inside
-    /// one rigid body.
-    template <typename PairFunction>
-    void for_each_listed_pair(unsigned int i, PairFunction &&f) const;
+    /// Whether two particles may have come within the cut-off since the
+    /// last build_candidates() without being listed: twice the largest
+    /// displacement of a particle relative to the imposed shear flow (a body
+    /// member moves at most as fast as its body's outermost member), plus
+    /// what the shear flow moves a pair near the cut-off, exceeds the skin.
+    bool candidates_are_stale() const;
 
-    // the neighbours within the cut-off of each fluid particle, at most
-    // neighbour_capacity each (grown when a particle has more)
-    unsigned int              neighbour_capacity = 0;
-    std::vector<unsigned int> neighbour_count, neighbour_list;
+    /// The pair force on fluid particle i from j (a fluid, body or wall
+    /// particle) at separation r (|r|^2 = r2) and relative velocity v;
+    /// the force on j is exactly minus it.
+    void pair_force(unsigned int  i,
+                    unsigned int  j,
+                    const double *r,
+                    const double *v,
+                    double        r2,
+                    double       *fp) const;
+
+
+    // the pairs within the cut-off, each once: fluid particle i's partners
+    // j > i (fluid, body or wall particles) with their kernel values, at
+    // i * pair_capacity + k, k < upper_count[i]; its partners j < i, at
+    // i * pair_capacity + m, m < lower_count[i], with the position of i in
+    // j's upper list; the pair forces of i's upper list at
+    // upper_force[dim * (upper_start[i] + k)]. pair_capacity grows when a
+    // particle has more.
+    unsigned int              pair_capacity = 0;
+    std::vector<unsigned int> upper_count, upper_partner, lower_count, lower_partner, lower_slot;
+    std::vector<double>       upper_kernel;
+    std::vector<std::size_t>  upper_start;
+    std::vector<double>       upper_force;
+    // the candidates within cut-off + skin, sorted, at most
+    // candidate_capacity each; the skin in use (at most what the cells allow)
+    unsigned int              candidate_capacity = 0;
+    std::vector<unsigned int> candidate_count, candidate_list;
+    double                    skin_length   = 0.;
+    bool                      candidates_ok = false; // false: build before the next density
+    std::vector<double>       displacement;          // of each fluid particle since the build
+    std::vector<double>       body_travel; // bound on a body member's travel since the build
+    std::vector<double>       body_reach;  // largest distance of a member from its centre
+    std::uint64_t             built_step = 0;
+    unsigned long             builds     = 0;
 
     SdpdSettings  settings;
     Kernel<dim>   kernel;
