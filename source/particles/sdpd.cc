@@ -324,9 +324,9 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::build_candidates()
   {
-    // every fluid particle's partners above it (j > i) within cut-off +
-    // skin, sorted by number: the pairs within the cut-off are then summed
-    // in the same order whenever the list was built
+    // every fluid particle's partners within cut-off + skin whose pair it
+    // computes (owns(i, j)), sorted by number: the pairs within the cut-off
+    // are then summed in the same order whenever the list was built
     build_cells();
     const double reach = kernel.cutoff() + skin_length, reach2 = reach * reach;
     if (candidate_capacity == 0)
@@ -346,7 +346,7 @@ namespace micropolar::particles
         unsigned int *list  = &candidate_list[std::size_t(i) * candidate_capacity];
         unsigned int  count = 0;
         for_each_neighbour(i, [&](const unsigned int j) {
-          if (j < i)
+          if (!owns(i, j))
             return;
           double       r[dim], v[dim];
           const double r2 = pair_separation(i, j, offset, jump, r, v);
@@ -415,11 +415,27 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  template <typename PairFunction>
+  inline void SdpdSystem<dim>::for_each_pair_in_order(const unsigned int i, PairFunction &&f) const
+  {
+    // two sorted lists merged: the pairs i owns and those its partners own
+    const std::size_t   stride = pair_capacity;
+    const unsigned int *owned  = &owned_partner[i * stride];
+    unsigned int        k = 0, n_owned = owned_count[i];
+    std::size_t         m = other_start[i], m_end = other_start[i + 1];
+    while (k < n_owned || m < m_end)
+      if (m == m_end || (k < n_owned && owned[k] < other_partner[m]))
+        f(owned[k], true, std::size_t(k)), ++k;
+      else
+        f(other_partner[m], false, m), ++m;
+  }
+
+  template <int dim>
   void SdpdSystem<dim>::compute_density()
   {
-    // the pairs within the cut-off, each once: i lists its partners j > i
-    // with their kernel values, and every j learns the partners i < j from
-    // them (in increasing order). A particle's density then sums its pairs
+    // the pairs within the cut-off, each once: i lists the partners whose
+    // pair it owns, with their kernel values, and every j learns from them
+    // the pairs its partners own. A particle's density then sums its pairs
     // in the order of the partners' numbers, as do the forces.
     if (candidates_are_stale())
       build_candidates();
@@ -431,9 +447,9 @@ namespace micropolar::particles
         pair_capacity = static_cast<unsigned int>(0.75 * volume) + 8;
       }
     const std::size_t stride = pair_capacity;
-    upper_count.resize(n_fluid);
-    upper_partner.resize(n_fluid * stride);
-    upper_kernel.resize(n_fluid * stride);
+    owned_count.resize(n_fluid);
+    owned_partner.resize(n_fluid * stride);
+    owned_kernel.resize(n_fluid * stride);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     const double h2   = kernel.cutoff() * kernel.cutoff();
     unsigned int most = 0;
@@ -441,8 +457,8 @@ namespace micropolar::particles
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         unsigned int        count      = 0;
-        unsigned int       *partner    = &upper_partner[i * stride];
-        double             *value      = &upper_kernel[i * stride];
+        unsigned int       *partner    = &owned_partner[i * stride];
+        double             *value      = &owned_kernel[i * stride];
         const unsigned int *candidates = &candidate_list[std::size_t(i) * candidate_capacity];
         for (unsigned int k = 0; k < candidate_count[i]; ++k)
           {
@@ -458,43 +474,45 @@ namespace micropolar::particles
               }
             ++count;
           }
-        upper_count[i] = count;
+        owned_count[i] = count;
         most           = std::max(most, count);
       }
-    // the partners below each particle (walls have none)
-    lower_count.assign(n_fluid, 0);
-    for (unsigned int i = 0; i < n_fluid && most <= pair_capacity; ++i)
-      for (unsigned int k = 0; k < upper_count[i]; ++k)
-        if (upper_partner[i * stride + k] < n_fluid)
-          most = std::max(most, ++lower_count[upper_partner[i * stride + k]]);
     if (most > pair_capacity) // a dense spot: more room, list again
       {
         pair_capacity = most + most / 2;
         compute_density();
         return;
       }
-    lower_partner.resize(n_fluid * stride);
-    lower_slot.resize(n_fluid * stride);
-    std::fill(lower_count.begin(), lower_count.end(), 0);
+    // the pairs the partners own, each particle's in increasing order of
+    // the partner (walls own none)
+    other_start.assign(n_fluid + 1, 0);
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (unsigned int k = 0; k < upper_count[i]; ++k)
+      for (unsigned int k = 0; k < owned_count[i]; ++k)
+        if (owned_partner[i * stride + k] < n_fluid)
+          ++other_start[owned_partner[i * stride + k] + 1];
+    std::partial_sum(other_start.begin(), other_start.end(), other_start.begin());
+    other_partner.resize(other_start[n_fluid]);
+    other_slot.resize(other_start[n_fluid]);
+    std::vector<std::size_t> fill(other_start.begin(), other_start.end() - 1);
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      for (unsigned int k = 0; k < owned_count[i]; ++k)
         {
-          const unsigned int j = upper_partner[i * stride + k];
+          const unsigned int j = owned_partner[i * stride + k];
           if (j >= n_fluid)
             continue;
-          const std::size_t m = j * stride + lower_count[j]++;
-          lower_partner[m]    = i;
-          lower_slot[m]       = k;
+          const std::size_t m = fill[j]++;
+          other_partner[m]    = i;
+          other_slot[m]       = k;
         }
     const double self = kernel.value(0.);
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double sum = self;
-        for (std::size_t m = i * stride; m < i * stride + lower_count[i]; ++m)
-          sum += upper_kernel[lower_partner[m] * stride + lower_slot[m]];
-        for (std::size_t k = i * stride; k < i * stride + upper_count[i]; ++k)
-          sum += upper_kernel[k];
+        for_each_pair_in_order(i, [&](const unsigned int, const bool owned, const std::size_t at) {
+          sum += owned ? owned_kernel[i * stride + at]
+                       : owned_kernel[std::size_t(other_partner[at]) * stride + other_slot[at]];
+        });
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
         // stored as p_i / d_i^2, the form the pair force uses
@@ -573,24 +591,25 @@ namespace micropolar::particles
   void SdpdSystem<dim>::compute_forces(const bool keep_virial)
   {
     virial_kept = keep_virial;
-    // each pair i < j once, by i; then every particle sums its pairs in the
-    // order of the partners' numbers, taking the force of a pair below it
-    // (minus it) from the partner. The sums do not depend on the threads.
+    // each pair once, by its owner; then every particle sums its pairs in
+    // the order of the partners' numbers, taking the force of a pair its
+    // partner owns (minus it) from the partner. The sums do not depend on
+    // the threads.
     const std::size_t stride = pair_capacity;
-    upper_start.resize(n_fluid + 1);
-    upper_start[0] = 0;
+    owned_start.resize(n_fluid + 1);
+    owned_start[0] = 0;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      upper_start[i + 1] = upper_start[i] + upper_count[i];
-    upper_force.resize(dim * upper_start[n_fluid]);
+      owned_start[i + 1] = owned_start[i] + owned_count[i];
+    owned_force.resize(dim * owned_start[n_fluid]);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         const int own = body_of[i];
-        double   *out = &upper_force[dim * upper_start[i]];
-        for (unsigned int k = 0; k < upper_count[i]; ++k, out += dim)
+        double   *out = &owned_force[dim * owned_start[i]];
+        for (unsigned int k = 0; k < owned_count[i]; ++k, out += dim)
           {
-            const unsigned int j = upper_partner[i * stride + k];
+            const unsigned int j = owned_partner[i * stride + k];
             if (own >= 0 && own == body_of[j])
               {
                 for (unsigned int d = 0; d < dim; ++d)
@@ -630,24 +649,21 @@ namespace micropolar::particles
                 w[q * dim + p] += 0.5 * (r[q] + (cj[q] - ci[q])) * fp[p];
             }
         };
-        for (std::size_t m = i * stride; m < i * stride + lower_count[i]; ++m)
-          {
-            const unsigned int j = lower_partner[m];
+        for_each_pair_in_order(
+          i, [&](const unsigned int j, const bool owned, const std::size_t at) {
             if (own >= 0 && own == body_of[j])
-              continue;
-            const double *in = &upper_force[dim * (upper_start[j] + lower_slot[m])];
+              return;
+            if (owned)
+              {
+                add(j, &owned_force[dim * (owned_start[i] + at)]);
+                return;
+              }
+            const double *in = &owned_force[dim * (owned_start[j] + other_slot[at])];
             double        fp[dim];
             for (unsigned int d = 0; d < dim; ++d)
               fp[d] = -in[d];
             add(j, fp);
-          }
-        for (unsigned int k = 0; k < upper_count[i]; ++k)
-          {
-            const unsigned int j = upper_partner[i * stride + k];
-            if (own >= 0 && own == body_of[j])
-              continue;
-            add(j, &upper_force[dim * (upper_start[i] + k)]);
-          }
+          });
         for (unsigned int d = 0; d < dim; ++d)
           force[dim * i + d] = f[d];
         if (keep_virial)
@@ -927,9 +943,9 @@ namespace micropolar::particles
     double            total  = 0.;
     const std::size_t stride = pair_capacity;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (std::size_t k = i * stride; k < i * stride + upper_count[i]; ++k)
+      for (std::size_t k = i * stride; k < i * stride + owned_count[i]; ++k)
         {
-          const unsigned int j = upper_partner[k];
+          const unsigned int j = owned_partner[k];
           // a pair of fluid particles counts for both
           if (body_of[i] < 0 || body_of[i] != body_of[j])
             total += j < n_fluid ? 2. : 1.;

@@ -330,8 +330,24 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
 
+    /// Whether fluid particle @p i computes its pair with @p j (else j does):
+    /// i < j for an even i + j, i > j for an odd one, so that every particle
+    /// owns about half of its pairs wherever the numbers of its neighbours
+    /// lie; a pair with a wall particle is the fluid particle's.
+    bool owns(unsigned int i, unsigned int j) const
+    {
+      return j >= n_fluid || ((i < j) != (((i + j) & 1u) != 0));
+    }
+
+    /// Calls f(j, owned, at) for every pair of fluid particle i within the
+    /// cut-off, in increasing order of the partner j: at is the pair's
+    /// position in i's owned list (owned) or in other_partner (not owned).
+    template <typename PairFunction>
+    void for_each_pair_in_order(unsigned int i, PairFunction &&f) const;
+
     /// Lists, for every fluid particle, the particles within the cut-off
-    /// plus the skin (sorted by number) and zeroes the displacements.
+    /// plus the skin whose pair it owns (sorted by number) and zeroes the
+    /// displacements.
     void build_candidates();
 
     /// Whether two particles may have come within the cut-off since the
@@ -352,18 +368,18 @@ namespace micropolar::particles
                     double       *fp) const;
 
 
-    // the pairs within the cut-off, each once: fluid particle i's partners
-    // j > i (fluid, body or wall particles) with their kernel values, at
-    // i * pair_capacity + k, k < upper_count[i]; its partners j < i, at
-    // i * pair_capacity + m, m < lower_count[i], with the position of i in
-    // j's upper list; the pair forces of i's upper list at
-    // upper_force[dim * (upper_start[i] + k)]. pair_capacity grows when a
-    // particle has more.
+    // the pairs within the cut-off, each once (owns()): the partners of
+    // fluid particle i whose pair it owns (fluid, body or wall particles),
+    // with their kernel values, at i * pair_capacity + k, k <
+    // owned_count[i], and their forces at owned_force[dim * (owned_start[i]
+    // + k)]; the partners that own their pair with i, at other_start[i] ..
+    // other_start[i + 1], with the position of i in the partner's list.
+    // pair_capacity grows when a particle owns more.
     unsigned int              pair_capacity = 0;
-    std::vector<unsigned int> upper_count, upper_partner, lower_count, lower_partner, lower_slot;
-    std::vector<double>       upper_kernel;
-    std::vector<std::size_t>  upper_start;
-    std::vector<double>       upper_force;
+    std::vector<unsigned int> owned_count, owned_partner, other_partner, other_slot;
+    std::vector<double>       owned_kernel;
+    std::vector<std::size_t>  owned_start, other_start;
+    std::vector<double>       owned_force;
     // the candidates within cut-off + skin, sorted, at most
     // candidate_capacity each; the skin in use (at most what the cells allow)
     unsigned int              candidate_capacity = 0;
