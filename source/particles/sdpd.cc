@@ -1,6 +1,10 @@
 #include <micropolar/core/binary_io.h>
 #include <micropolar/particles/sdpd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -17,6 +21,44 @@ namespace micropolar::particles
     return background_pressure +
            reference_density * c2 / exponent * (std::pow(rho / reference_density, exponent) - 1.);
   }
+
+  namespace
+  {
+    /// The number of the calling thread in an OpenMP team (0 without OpenMP).
+    unsigned int thread_number()
+    {
+#ifdef _OPENMP
+      return omp_get_thread_num();
+#else
+      return 0;
+#endif
+    }
+
+    /**
+     * The lists the threads of a static schedule filled, one chunk each in
+     * the order of the items (thread t holds the items after thread t - 1's),
+     * as one list: items i's entries at start[i] .. start[i + 1], count[i]
+     * of them. The chunks are emptied.
+     */
+    template <typename T>
+    void concatenate(std::vector<std::vector<T>>     &chunks,
+                     const std::vector<unsigned int> &count,
+                     std::vector<std::size_t>        &start,
+                     std::vector<T>                  &list)
+    {
+      start.resize(count.size() + 1);
+      start[0] = 0;
+      for (std::size_t i = 0; i < count.size(); ++i)
+        start[i + 1] = start[i] + count[i];
+      list.resize(start.back());
+      auto at = list.begin();
+      for (auto &chunk : chunks)
+        {
+          at = std::copy(chunk.begin(), chunk.end(), at);
+          std::vector<T>().swap(chunk);
+        }
+    }
+  } // namespace
 
   template <int dim>
   SdpdSystem<dim>::SdpdSystem(const SdpdSettings &s)
@@ -325,49 +367,33 @@ namespace micropolar::particles
   void SdpdSystem<dim>::build_candidates()
   {
     // every fluid particle's partners within cut-off + skin whose pair it
-    // computes (owns(i, j)), sorted by number: the pairs within the cut-off
+    // computes (j > i), sorted by number: the pairs within the cut-off
     // are then summed in the same order whenever the list was built
     build_cells();
     const double reach = kernel.cutoff() + skin_length, reach2 = reach * reach;
-    if (candidate_capacity == 0)
-      {
-        const double ratio = reach / settings.spacing;
-        const double volume =
-          dim == 2 ? M_PI * ratio * ratio : 4. / 3. * M_PI * ratio * ratio * ratio;
-        candidate_capacity = static_cast<unsigned int>(0.75 * volume) + 8;
-      }
-    candidate_count.resize(n_fluid);
-    candidate_list.resize(std::size_t(n_fluid) * candidate_capacity);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
-    unsigned int most = 0;
-#pragma omp parallel for schedule(static) num_threads(settings.threads) reduction(max : most)
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      {
-        unsigned int *list  = &candidate_list[std::size_t(i) * candidate_capacity];
-        unsigned int  count = 0;
-        for_each_neighbour(i, [&](const unsigned int j) {
-          if (!owns(i, j))
-            return;
-          double       r[dim], v[dim];
-          const double r2 = pair_separation(i, j, offset, jump, r, v);
-          if (r2 < reach2 && r2 > 0.)
-            {
-              if (count < candidate_capacity)
-                list[count] = j;
-              ++count;
-            }
-        });
-        candidate_count[i] = count;
-        most               = std::max(most, count);
-        if (count <= candidate_capacity)
-          std::sort(list, list + count);
-      }
-    if (most > candidate_capacity) // a dense spot: more room, list again
-      {
-        candidate_capacity = most + most / 2;
-        build_candidates();
-        return;
-      }
+    candidate_count.resize(n_fluid);
+    std::vector<std::vector<unsigned int>> chunks(settings.threads);
+#pragma omp parallel num_threads(settings.threads)
+    {
+      std::vector<unsigned int> &mine = chunks[thread_number()];
+#pragma omp for schedule(static)
+      for (unsigned int i = 0; i < n_fluid; ++i)
+        {
+          const std::size_t first = mine.size();
+          for_each_neighbour(i, [&](const unsigned int j) {
+            if (j < i)
+              return;
+            double       r[dim], v[dim];
+            const double r2 = pair_separation(i, j, offset, jump, r, v);
+            if (r2 < reach2 && r2 > 0.)
+              mine.push_back(j);
+          });
+          std::sort(mine.begin() + first, mine.end());
+          candidate_count[i] = mine.size() - first;
+        }
+    }
+    concatenate(chunks, candidate_count, candidate_start, candidate_list);
     displacement.assign(dim * n_fluid, 0.);
     body_travel.assign(bodies.size(), 0.);
     body_reach.assign(bodies.size(), 0.);
@@ -418,16 +444,14 @@ namespace micropolar::particles
   template <typename PairFunction>
   inline void SdpdSystem<dim>::for_each_pair_in_order(const unsigned int i, PairFunction &&f) const
   {
-    // two sorted lists merged: the pairs i owns and those its partners own
-    const std::size_t   stride = pair_capacity;
-    const unsigned int *owned  = &owned_partner[i * stride];
-    unsigned int        k = 0, n_owned = owned_count[i];
-    std::size_t         m = other_start[i], m_end = other_start[i + 1];
-    while (k < n_owned || m < m_end)
-      if (m == m_end || (k < n_owned && owned[k] < other_partner[m]))
-        f(owned[k], true, std::size_t(k)), ++k;
-      else
-        f(other_partner[m], false, m), ++m;
+    // the pairs its partners own, then those i owns, each in increasing
+    // order of the partner: which list a pair is in does not depend on the
+    // skin, so neither does the order
+    for (std::size_t m = other_start[i]; m < other_start[i + 1]; ++m)
+      f(other_partner[m], false, m);
+    const unsigned int *owned = &owned_partner[owned_start[i]];
+    for (unsigned int k = 0; k < owned_count[i]; ++k)
+      f(owned[k], true, std::size_t(k));
   }
 
   template <int dim>
@@ -439,57 +463,41 @@ namespace micropolar::particles
     // in the order of the partners' numbers, as do the forces.
     if (candidates_are_stale())
       build_candidates();
-    if (pair_capacity == 0)
-      {
-        const double ratio = kernel.cutoff() / settings.spacing;
-        const double volume =
-          dim == 2 ? M_PI * ratio * ratio : 4. / 3. * M_PI * ratio * ratio * ratio;
-        pair_capacity = static_cast<unsigned int>(0.75 * volume) + 8;
-      }
-    const std::size_t stride = pair_capacity;
     owned_count.resize(n_fluid);
-    owned_partner.resize(n_fluid * stride);
-    owned_kernel.resize(n_fluid * stride);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
-    const double h2   = kernel.cutoff() * kernel.cutoff();
-    unsigned int most = 0;
-#pragma omp parallel for schedule(static) num_threads(settings.threads) reduction(max : most)
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      {
-        unsigned int        count      = 0;
-        unsigned int       *partner    = &owned_partner[i * stride];
-        double             *value      = &owned_kernel[i * stride];
-        const unsigned int *candidates = &candidate_list[std::size_t(i) * candidate_capacity];
-        for (unsigned int k = 0; k < candidate_count[i]; ++k)
-          {
-            const unsigned int j = candidates[k];
-            double             r[dim], v[dim];
-            const double       r2 = pair_separation(i, j, offset, jump, r, v);
-            if (r2 >= h2 || r2 <= 0.)
-              continue;
-            if (count < pair_capacity)
-              {
-                partner[count] = j;
-                value[count]   = kernel.value(std::sqrt(r2));
-              }
-            ++count;
-          }
-        owned_count[i] = count;
-        most           = std::max(most, count);
-      }
-    if (most > pair_capacity) // a dense spot: more room, list again
-      {
-        pair_capacity = most + most / 2;
-        compute_density();
-        return;
-      }
+    const double h2 = kernel.cutoff() * kernel.cutoff();
+    std::vector<std::vector<unsigned int>> partners(settings.threads);
+    std::vector<std::vector<double>>       values(settings.threads);
+#pragma omp parallel num_threads(settings.threads)
+    {
+      std::vector<unsigned int> &partner = partners[thread_number()];
+      std::vector<double>       &value   = values[thread_number()];
+#pragma omp for schedule(static)
+      for (unsigned int i = 0; i < n_fluid; ++i)
+        {
+          const std::size_t first = partner.size();
+          for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
+            {
+              const unsigned int j = candidate_list[k];
+              double             r[dim], v[dim];
+              const double       r2 = pair_separation(i, j, offset, jump, r, v);
+              if (r2 >= h2 || r2 <= 0.)
+                continue;
+              partner.push_back(j);
+              value.push_back(kernel.value(std::sqrt(r2)));
+            }
+          owned_count[i] = partner.size() - first;
+        }
+    }
+    concatenate(partners, owned_count, owned_start, owned_partner);
+    concatenate(values, owned_count, owned_start, owned_kernel);
     // the pairs the partners own, each particle's in increasing order of
     // the partner (walls own none)
     other_start.assign(n_fluid + 1, 0);
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (unsigned int k = 0; k < owned_count[i]; ++k)
-        if (owned_partner[i * stride + k] < n_fluid)
-          ++other_start[owned_partner[i * stride + k] + 1];
+      for (std::size_t k = owned_start[i]; k < owned_start[i + 1]; ++k)
+        if (owned_partner[k] < n_fluid)
+          ++other_start[owned_partner[k] + 1];
     std::partial_sum(other_start.begin(), other_start.end(), other_start.begin());
     other_partner.resize(other_start[n_fluid]);
     other_slot.resize(other_start[n_fluid]);
@@ -497,7 +505,7 @@ namespace micropolar::particles
     for (unsigned int i = 0; i < n_fluid; ++i)
       for (unsigned int k = 0; k < owned_count[i]; ++k)
         {
-          const unsigned int j = owned_partner[i * stride + k];
+          const unsigned int j = owned_partner[owned_start[i] + k];
           if (j >= n_fluid)
             continue;
           const std::size_t m = fill[j]++;
@@ -510,8 +518,8 @@ namespace micropolar::particles
       {
         double sum = self;
         for_each_pair_in_order(i, [&](const unsigned int, const bool owned, const std::size_t at) {
-          sum += owned ? owned_kernel[i * stride + at]
-                       : owned_kernel[std::size_t(other_partner[at]) * stride + other_slot[at]];
+          sum += owned ? owned_kernel[owned_start[i] + at]
+                       : owned_kernel[owned_start[other_partner[at]] + other_slot[at]];
         });
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
@@ -595,11 +603,6 @@ namespace micropolar::particles
     // the order of the partners' numbers, taking the force of a pair its
     // partner owns (minus it) from the partner. The sums do not depend on
     // the threads.
-    const std::size_t stride = pair_capacity;
-    owned_start.resize(n_fluid + 1);
-    owned_start[0] = 0;
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      owned_start[i + 1] = owned_start[i] + owned_count[i];
     owned_force.resize(dim * owned_start[n_fluid]);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
@@ -609,7 +612,7 @@ namespace micropolar::particles
         double   *out = &owned_force[dim * owned_start[i]];
         for (unsigned int k = 0; k < owned_count[i]; ++k, out += dim)
           {
-            const unsigned int j = owned_partner[i * stride + k];
+            const unsigned int j = owned_partner[owned_start[i] + k];
             if (own >= 0 && own == body_of[j])
               {
                 for (unsigned int d = 0; d < dim; ++d)
@@ -940,10 +943,9 @@ namespace micropolar::particles
   {
     // the pairs within the cut-off of the last density pass, without those
     // inside one rigid body
-    double            total  = 0.;
-    const std::size_t stride = pair_capacity;
+    double total = 0.;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (std::size_t k = i * stride; k < i * stride + owned_count[i]; ++k)
+      for (std::size_t k = owned_start[i]; k < owned_start[i + 1]; ++k)
         {
           const unsigned int j = owned_partner[k];
           // a pair of fluid particles counts for both

@@ -330,24 +330,15 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
 
-    /// Whether fluid particle @p i computes its pair with @p j (else j does):
-    /// i < j for an even i + j, i > j for an odd one, so that every particle
-    /// owns about half of its pairs wherever the numbers of its neighbours
-    /// lie; a pair with a wall particle is the fluid particle's.
-    bool owns(unsigned int i, unsigned int j) const
-    {
-      return j >= n_fluid || ((i < j) != (((i + j) & 1u) != 0));
-    }
-
     /// Calls f(j, owned, at) for every pair of fluid particle i within the
-    /// cut-off, in increasing order of the partner j: at is the pair's
-    /// position in i's owned list (owned) or in other_partner (not owned).
+    /// cut-off, in increasing order of the partner j (first the partners
+    /// j < i, which own the pair, then those i owns, j > i): at is the
+    /// pair's position in i's owned list (owned) or in other_partner.
     template <typename PairFunction>
     void for_each_pair_in_order(unsigned int i, PairFunction &&f) const;
 
-    /// Lists, for every fluid particle, the particles within the cut-off
-    /// plus the skin whose pair it owns (sorted by number) and zeroes the
-    /// displacements.
+    /// Lists, for every fluid particle i, the particles j > i within the
+    /// cut-off plus the skin (sorted by number) and zeroes the displacements.
     void build_candidates();
 
     /// Whether two particles may have come within the cut-off since the
@@ -368,22 +359,21 @@ namespace micropolar::particles
                     double       *fp) const;
 
 
-    // the pairs within the cut-off, each once (owns()): the partners of
-    // fluid particle i whose pair it owns (fluid, body or wall particles),
-    // with their kernel values, at i * pair_capacity + k, k <
+    // the pairs within the cut-off, each once, computed by the particle of
+    // the lower number: fluid particle i's partners j > i (fluid, body or
+    // wall particles), with their kernel values, at owned_start[i] + k, k <
     // owned_count[i], and their forces at owned_force[dim * (owned_start[i]
-    // + k)]; the partners that own their pair with i, at other_start[i] ..
-    // other_start[i + 1], with the position of i in the partner's list.
-    // pair_capacity grows when a particle owns more.
-    unsigned int              pair_capacity = 0;
+    // + k)]; its partners j < i at other_start[i] .. other_start[i + 1],
+    // with the position of i in j's list
     std::vector<unsigned int> owned_count, owned_partner, other_partner, other_slot;
     std::vector<double>       owned_kernel;
     std::vector<std::size_t>  owned_start, other_start;
     std::vector<double>       owned_force;
-    // the candidates within cut-off + skin, sorted, at most
-    // candidate_capacity each; the skin in use (at most what the cells allow)
-    unsigned int              candidate_capacity = 0;
+    // the candidates j > i within cut-off + skin of each fluid particle i,
+    // sorted, at candidate_start[i] .. candidate_start[i + 1]; the skin in
+    // use (at most what the cells allow)
     std::vector<unsigned int> candidate_count, candidate_list;
+    std::vector<std::size_t>  candidate_start;
     double                    skin_length   = 0.;
     bool                      candidates_ok = false; // false: build before the next density
     std::vector<double>       displacement;          // of each fluid particle since the build
