@@ -57,7 +57,7 @@ for repeat in 1 2 3; do
       n=$((side * side * side))
       steps=$(((h == 2 ? 3000000 : 1500000) / n))
       steps=$((steps < 10 ? 10 : steps))
-      case_of h${h}_n${side}_skin0.5_r$repeat $side $h $steps 0.5
+      case_of h${h}_n${side}_skin0.3_r$repeat $side $h $steps 0.3
     done
   done
 done
@@ -92,7 +92,7 @@ fig, ax = plt.subplots(figsize=(6, 4))
 for h, colour in (("2", "C0"), ("3", "C1")):
     sel = sorted((r for r in rows if r["support_h"] == h and float(r["skin"]) > 0), key=lambda r: int(r["particles"]))
     ax.loglog([int(r["particles"]) for r in sel], [float(r["particle_steps_per_second"]) for r in sel], "o-",
-              color=colour, label=f"this module, h = {h} ({float(sel[-1]['mean_neighbours_end']):.0f} neighbours), skin 0.5")
+              color=colour, label=f"this module, h = {h} ({float(sel[-1]['mean_neighbours_end']):.0f} neighbours), skin 0.3")
     for r in rows:
         if r["support_h"] == h and float(r["skin"]) == 0:
             ax.loglog([int(r["particles"])], [float(r["particle_steps_per_second"])], "x", color=colour, ms=9,

@@ -61,7 +61,7 @@ namespace micropolar::particles
     prm.declare_entry(
       "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
     prm.declare_entry("neighbour skin",
-                      "0.5",
+                      "0.3",
                       Patterns::Anything(),
                       "The neighbour list holds the particles within cut-off + skin and is "
                       "rebuilt when two may have come closer than that by the skin; over the "

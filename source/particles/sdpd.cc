@@ -38,7 +38,8 @@ namespace micropolar::particles
      * The lists the threads of a static schedule filled, one chunk each in
      * the order of the items (thread t holds the items after thread t - 1's),
      * as one list: items i's entries at start[i] .. start[i + 1], count[i]
-     * of them. The chunks are emptied.
+     * of them. The chunks are emptied (keeping their room for the next
+     * step: memory that is freed and taken again is faulted in again).
      */
     template <typename T>
     void concatenate(std::vector<std::vector<T>>     &chunks,
@@ -55,7 +56,7 @@ namespace micropolar::particles
       for (auto &chunk : chunks)
         {
           at = std::copy(chunk.begin(), chunk.end(), at);
-          std::vector<T>().swap(chunk);
+          chunk.clear();
         }
     }
   } // namespace
@@ -373,7 +374,8 @@ namespace micropolar::particles
     const double reach = kernel.cutoff() + skin_length, reach2 = reach * reach;
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     candidate_count.resize(n_fluid);
-    std::vector<std::vector<unsigned int>> chunks(settings.threads);
+    auto &chunks = partner_chunks;
+    chunks.resize(settings.threads);
 #pragma omp parallel num_threads(settings.threads)
     {
       std::vector<unsigned int> &mine = chunks[thread_number()];
@@ -394,6 +396,24 @@ namespace micropolar::particles
         }
     }
     concatenate(chunks, candidate_count, candidate_start, candidate_list);
+    // the candidates below each particle, in increasing order, with the
+    // particle's position in the partner's list (walls have none)
+    other_start.assign(n_fluid + 1, 0);
+    for (const unsigned int j : candidate_list)
+      if (j < n_fluid)
+        ++other_start[j + 1];
+    std::partial_sum(other_start.begin(), other_start.end(), other_start.begin());
+    other_partner.resize(other_start[n_fluid]);
+    other_slot.resize(other_start[n_fluid]);
+    std::vector<std::size_t> fill(other_start.begin(), other_start.end() - 1);
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
+        if (const unsigned int j = candidate_list[k]; j < n_fluid)
+          {
+            const std::size_t m = fill[j]++;
+            other_partner[m]    = i;
+            other_slot[m]       = k - candidate_start[i];
+          }
     displacement.assign(dim * n_fluid, 0.);
     body_travel.assign(bodies.size(), 0.);
     body_reach.assign(bodies.size(), 0.);
@@ -444,83 +464,49 @@ namespace micropolar::particles
   template <typename PairFunction>
   inline void SdpdSystem<dim>::for_each_pair_in_order(const unsigned int i, PairFunction &&f) const
   {
-    // the pairs its partners own, then those i owns, each in increasing
-    // order of the partner: which list a pair is in does not depend on the
-    // skin, so neither does the order
+    // the pairs its partners own (j < i), then those i owns (j > i), each
+    // in increasing order of the partner: the order does not depend on the
+    // skin
     for (std::size_t m = other_start[i]; m < other_start[i + 1]; ++m)
-      f(other_partner[m], false, m);
-    const unsigned int *owned = &owned_partner[owned_start[i]];
-    for (unsigned int k = 0; k < owned_count[i]; ++k)
-      f(owned[k], true, std::size_t(k));
+      {
+        const unsigned int j = other_partner[m];
+        const std::size_t  k = candidate_start[j] + other_slot[m];
+        if (pair_kernel[k] > 0.)
+          f(j, k, false);
+      }
+    for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
+      if (pair_kernel[k] > 0.)
+        f(candidate_list[k], k, true);
   }
 
   template <int dim>
   void SdpdSystem<dim>::compute_density()
   {
-    // the pairs within the cut-off, each once: i lists the partners whose
-    // pair it owns, with their kernel values, and every j learns from them
-    // the pairs its partners own. A particle's density then sums its pairs
-    // in the order of the partners' numbers, as do the forces.
+    // the pairs within the cut-off, each once: i keeps the kernel value of
+    // each of its candidates j > i (0 beyond the cut-off). A particle's
+    // density then sums its pairs in the order of the partners' numbers, as
+    // do the forces.
     if (candidates_are_stale())
       build_candidates();
-    owned_count.resize(n_fluid);
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     const double h2 = kernel.cutoff() * kernel.cutoff();
-    std::vector<std::vector<unsigned int>> partners(settings.threads);
-    std::vector<std::vector<double>>       values(settings.threads);
-#pragma omp parallel num_threads(settings.threads)
-    {
-      std::vector<unsigned int> &partner = partners[thread_number()];
-      std::vector<double>       &value   = values[thread_number()];
-#pragma omp for schedule(static)
-      for (unsigned int i = 0; i < n_fluid; ++i)
-        {
-          const std::size_t first = partner.size();
-          for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
-            {
-              const unsigned int j = candidate_list[k];
-              double             r[dim], v[dim];
-              const double       r2 = pair_separation(i, j, offset, jump, r, v);
-              if (r2 >= h2 || r2 <= 0.)
-                continue;
-              partner.push_back(j);
-              value.push_back(kernel.value(std::sqrt(r2)));
-            }
-          owned_count[i] = partner.size() - first;
-        }
-    }
-    concatenate(partners, owned_count, owned_start, owned_partner);
-    concatenate(values, owned_count, owned_start, owned_kernel);
-    // the pairs the partners own, each particle's in increasing order of
-    // the partner (walls own none)
-    other_start.assign(n_fluid + 1, 0);
+    pair_kernel.resize(candidate_list.size());
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (std::size_t k = owned_start[i]; k < owned_start[i + 1]; ++k)
-        if (owned_partner[k] < n_fluid)
-          ++other_start[owned_partner[k] + 1];
-    std::partial_sum(other_start.begin(), other_start.end(), other_start.begin());
-    other_partner.resize(other_start[n_fluid]);
-    other_slot.resize(other_start[n_fluid]);
-    std::vector<std::size_t> fill(other_start.begin(), other_start.end() - 1);
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      for (unsigned int k = 0; k < owned_count[i]; ++k)
+      for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
         {
-          const unsigned int j = owned_partner[owned_start[i] + k];
-          if (j >= n_fluid)
-            continue;
-          const std::size_t m = fill[j]++;
-          other_partner[m]    = i;
-          other_slot[m]       = k;
+          double       r[dim], v[dim];
+          const double r2 = pair_separation(i, candidate_list[k], offset, jump, r, v);
+          // inside the support the kernel is positive
+          pair_kernel[k] = r2 < h2 && r2 > 0. ? kernel.value(std::sqrt(r2)) : 0.;
         }
     const double self = kernel.value(0.);
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double sum = self;
-        for_each_pair_in_order(i, [&](const unsigned int, const bool owned, const std::size_t at) {
-          sum += owned ? owned_kernel[owned_start[i] + at]
-                       : owned_kernel[owned_start[other_partner[at]] + other_slot[at]];
-        });
+        for_each_pair_in_order(
+          i, [&](const unsigned int, const std::size_t k, const bool) { sum += pair_kernel[k]; });
         density[i]         = sum;
         inverse_density[i] = 1. / sum;
         // stored as p_i / d_i^2, the form the pair force uses
@@ -599,29 +585,26 @@ namespace micropolar::particles
   void SdpdSystem<dim>::compute_forces(const bool keep_virial)
   {
     virial_kept = keep_virial;
-    // each pair once, by its owner; then every particle sums its pairs in
-    // the order of the partners' numbers, taking the force of a pair its
-    // partner owns (minus it) from the partner. The sums do not depend on
-    // the threads.
-    owned_force.resize(dim * owned_start[n_fluid]);
+    // each pair once, by the particle of the lower number; then every
+    // particle sums its pairs in the order of the partners' numbers, taking
+    // the force of a pair below it (minus it) from the partner. The sums do
+    // not depend on the threads.
+    pair_force_of.resize(dim * candidate_list.size());
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         const int own = body_of[i];
-        double   *out = &owned_force[dim * owned_start[i]];
-        for (unsigned int k = 0; k < owned_count[i]; ++k, out += dim)
+        for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
           {
-            const unsigned int j = owned_partner[owned_start[i] + k];
-            if (own >= 0 && own == body_of[j])
-              {
-                for (unsigned int d = 0; d < dim; ++d)
-                  out[d] = 0.; // forces inside a rigid body do nothing to it
-                continue;
-              }
+            const unsigned int j = candidate_list[k];
+            // beyond the cut-off, or inside one rigid body (forces there do
+            // nothing to it): not a pair of the force pass
+            if (pair_kernel[k] == 0. || (own >= 0 && own == body_of[j]))
+              continue;
             double       r[dim], v[dim];
             const double r2 = pair_separation(i, j, offset, jump, r, v);
-            pair_force(i, j, r, v, r2, out);
+            pair_force(i, j, r, v, r2, &pair_force_of[dim * k]);
           }
       }
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
@@ -652,21 +635,15 @@ namespace micropolar::particles
                 w[q * dim + p] += 0.5 * (r[q] + (cj[q] - ci[q])) * fp[p];
             }
         };
-        for_each_pair_in_order(
-          i, [&](const unsigned int j, const bool owned, const std::size_t at) {
-            if (own >= 0 && own == body_of[j])
-              return;
-            if (owned)
-              {
-                add(j, &owned_force[dim * (owned_start[i] + at)]);
-                return;
-              }
-            const double *in = &owned_force[dim * (owned_start[j] + other_slot[at])];
-            double        fp[dim];
-            for (unsigned int d = 0; d < dim; ++d)
-              fp[d] = -in[d];
-            add(j, fp);
-          });
+        for_each_pair_in_order(i, [&](const unsigned int j, const std::size_t k, const bool owned) {
+          if (own >= 0 && own == body_of[j])
+            return;
+          const double *in = &pair_force_of[dim * k];
+          double        fp[dim];
+          for (unsigned int d = 0; d < dim; ++d)
+            fp[d] = owned ? in[d] : -in[d];
+          add(j, fp);
+        });
         for (unsigned int d = 0; d < dim; ++d)
           force[dim * i + d] = f[d];
         if (keep_virial)
@@ -945,9 +922,11 @@ namespace micropolar::particles
     // inside one rigid body
     double total = 0.;
     for (unsigned int i = 0; i < n_fluid; ++i)
-      for (std::size_t k = owned_start[i]; k < owned_start[i + 1]; ++k)
+      for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
         {
-          const unsigned int j = owned_partner[k];
+          const unsigned int j = candidate_list[k];
+          if (pair_kernel[k] == 0.)
+            continue;
           // a pair of fluid particles counts for both
           if (body_of[i] < 0 || body_of[i] != body_of[j])
             total += j < n_fluid ? 2. : 1.;

@@ -330,10 +330,10 @@ namespace micropolar::particles
     template <typename PairFunction>
     void for_each_neighbour(unsigned int i, PairFunction &&f) const;
 
-    /// Calls f(j, owned, at) for every pair of fluid particle i within the
+    /// Calls f(j, k, owned) for every pair of fluid particle i within the
     /// cut-off, in increasing order of the partner j (first the partners
-    /// j < i, which own the pair, then those i owns, j > i): at is the
-    /// pair's position in i's owned list (owned) or in other_partner.
+    /// j < i, which compute the pair, then those i computes, j > i): k is
+    /// the pair's position in the candidates (of j if not owned).
     template <typename PairFunction>
     void for_each_pair_in_order(unsigned int i, PairFunction &&f) const;
 
@@ -359,16 +359,16 @@ namespace micropolar::particles
                     double       *fp) const;
 
 
-    // the pairs within the cut-off, each once, computed by the particle of
-    // the lower number: fluid particle i's partners j > i (fluid, body or
-    // wall particles), with their kernel values, at owned_start[i] + k, k <
-    // owned_count[i], and their forces at owned_force[dim * (owned_start[i]
-    // + k)]; its partners j < i at other_start[i] .. other_start[i + 1],
-    // with the position of i in j's list
-    std::vector<unsigned int> owned_count, owned_partner, other_partner, other_slot;
-    std::vector<double>       owned_kernel;
-    std::vector<std::size_t>  owned_start, other_start;
-    std::vector<double>       owned_force;
+    // the pairs, each once, computed by the particle of the lower number:
+    // for candidate k of fluid particle i (at candidate_start[i] + ..), the
+    // kernel value (0 beyond the cut-off) and the pair force on i; the
+    // candidates j < i of i at other_start[i] .. other_start[i + 1], with
+    // the position of i in j's list
+    std::vector<double>       pair_kernel, pair_force_of;
+    std::vector<unsigned int> other_partner, other_slot;
+    std::vector<std::size_t>  other_start;
+    // what each thread lists before the lists are joined (kept between builds)
+    std::vector<std::vector<unsigned int>> partner_chunks;
     // the candidates j > i within cut-off + skin of each fluid particle i,
     // sorted, at candidate_start[i] .. candidate_start[i + 1]; the skin in
     // use (at most what the cells allow)
