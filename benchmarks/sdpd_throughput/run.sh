@@ -55,8 +55,8 @@ best = {}
 for s in sorted(pathlib.Path(sys.argv[1]).glob("*/summary.json")):
     d = json.loads(s.read_text()); m = d["measures"]
     case, repeat = s.parent.name.rsplit("_r", 1)
-    row = (d["dimension"], d["n_particles"], int(case.rsplit("_t", 1)[1]), m["mean_neighbours"],
-           m["steps"], m["run_time_s"], m["particle_steps_per_second"],
+    row = (int(d["dimension"]), int(d["n_particles"]), int(case.rsplit("_t", 1)[1]), m["mean_neighbours"],
+           int(m["steps"]), m["run_time_s"], m["particle_steps_per_second"],
            1e9 / m["particle_steps_per_second"], m["peak_memory_mb"])
     if case not in best or row[6] > best[case][6]:
         best[case] = row
