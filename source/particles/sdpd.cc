@@ -365,7 +365,7 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  void SdpdSystem<dim>::build_candidates()
+  void SdpdSystem<dim>::build_candidates(const bool fresh)
   {
     // every fluid particle's partners within cut-off + skin whose pair it
     // computes (j > i), sorted by number: the pairs within the cut-off
@@ -414,8 +414,6 @@ namespace micropolar::particles
             other_partner[m]    = i;
             other_slot[m]       = k - candidate_start[i];
           }
-    displacement.assign(dim * n_fluid, 0.);
-    body_travel.assign(bodies.size(), 0.);
     body_reach.assign(bodies.size(), 0.);
     for (unsigned int i = 0; i < n_fluid; ++i)
       if (body_of[i] >= 0)
@@ -425,8 +423,12 @@ namespace micropolar::particles
             r2 += centre_offset[dim * i + d] * centre_offset[dim * i + d];
           body_reach[body_of[i]] = std::max(body_reach[body_of[i]], std::sqrt(r2));
         }
-    built_step    = step_count;
     candidates_ok = true;
+    if (!fresh)
+      return;
+    displacement.assign(dim * n_fluid, 0.);
+    body_travel.assign(bodies.size(), 0.);
+    built_step = step_count;
     ++builds;
   }
 
@@ -1137,6 +1139,7 @@ namespace micropolar::particles
                                std::to_string(n_bodies) + " rigid bodies, the scene has " +
                                std::to_string(self.n) + " and " +
                                std::to_string(self.bodies.size()));
+    archive(self.displacement, self.body_travel, self.built_step, self.builds);
     archive(self.step_count,
             self.position,
             self.velocity,
@@ -1174,7 +1177,9 @@ namespace micropolar::particles
     // listed again from the loaded positions (the same pairs in the same
     // order as the run that wrote the checkpoint: its density comes back
     // bit for bit)
-    candidates_ok = false;
+    // the displacements since the last build come back with the state, so
+    // the next builds fall at the steps of the run that wrote it
+    build_candidates(false);
     compute_density();
   }
 

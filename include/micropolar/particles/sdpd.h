@@ -273,7 +273,7 @@ namespace micropolar::particles
     double              mean_neighbours() const;
 
     /// Builds of the neighbour list since the start (or the last load()).
-    unsigned long n_list_builds() const { return builds; }
+    std::uint64_t n_list_builds() const { return builds; }
 
     /// Total momentum (per component) relative to the shear profile's.
     std::array<double, dim> total_momentum() const;
@@ -338,8 +338,11 @@ namespace micropolar::particles
     void for_each_pair_in_order(unsigned int i, PairFunction &&f) const;
 
     /// Lists, for every fluid particle i, the particles j > i within the
-    /// cut-off plus the skin (sorted by number) and zeroes the displacements.
-    void build_candidates();
+    /// cut-off plus the skin (sorted by number); if @p fresh, zeroes the
+    /// displacements and counts the build (a loaded state keeps those of
+    /// the run that wrote it: the list is then at least as fresh as they
+    /// say).
+    void build_candidates(bool fresh = true);
 
     /// Whether two particles may have come within the cut-off since the
     /// last build_candidates() without being listed: twice the largest
@@ -380,7 +383,7 @@ namespace micropolar::particles
     std::vector<double>       body_travel; // bound on a body member's travel since the build
     std::vector<double>       body_reach;  // largest distance of a member from its centre
     std::uint64_t             built_step = 0;
-    unsigned long             builds     = 0;
+    std::uint64_t             builds     = 0;
 
     SdpdSettings  settings;
     Kernel<dim>   kernel;
