@@ -69,3 +69,23 @@ CMAKE
   cmake -S "$dir" -B "$dir/build" -DCMAKE_BUILD_TYPE=Release > /dev/null
   cmake --build "$dir/build" -j 2 > /dev/null
 }
+
+# sdpd_scene NAME OUTPUT_DIR DIM BOX CUTOFF STEPS THREADS [entries of
+# 'particles']: prm/sdpd_equilibrium.prm with these entries, sampled once at
+# the end of STEPS steps, run into OUTPUT_DIR/NAME (its log hidden).
+sdpd_scene() {
+  local name=$1 out=$2 dim=$3 box=$4 cutoff=$5 steps=$6 threads=$7
+  shift 7
+  {
+    echo "include $top/prm/sdpd_equilibrium.prm"
+    echo "set dimension = $dim"
+    printf 'subsection particles\n  set box = %s\n  set cutoff = %s\n  set threads = %s\n' \
+      "$box" "$cutoff" "$threads"
+    for entry in "$@"; do echo "  $entry"; done
+    echo "end"
+    printf 'subsection time stepping\n  set steps = %s\nend\n' "$steps"
+    printf 'subsection sampling\n  set start = 0\n  set interval = %s\nend\n' "$steps"
+    printf 'subsection output\n  set directory = %s\n  set progress = false\nend\n' "$out/$name"
+  } > "$out/$name.prm"
+  "$exe" "$out/$name.prm" > /dev/null
+}

@@ -22,32 +22,9 @@ if $runs; then
   rm -rf "$out"
   mkdir -p "$out"
 fi
-case_of() { # name side cutoff steps skin
-  cat > "$out/$1.prm" <<PRM
-include $top/prm/sdpd_equilibrium.prm
-set dimension = 3
-subsection particles
-  set box               = $2, $2, $2
-  set cutoff            = $3
-  set equation of state = tait
-  set sound speed       = 10
-  set neighbour skin    = $5
-  set threads           = 1
-end
-subsection time stepping
-  set time step = 0.01
-  set steps     = $4
-end
-subsection sampling
-  set start    = 0
-  set interval = $4
-end
-subsection output
-  set directory = $out/$1
-  set progress  = false
-end
-PRM
-  "$exe" "$out/$1.prm" > /dev/null
+case_of() { # name side cutoff steps skin: the 3D lattice, one thread
+  sdpd_scene "$1" "$out" 3 "$2, $2, $2" "$3" "$4" 1 "set equation of state = tait" \
+    "set sound speed = 10" "set neighbour skin = $5"
 }
 for repeat in 1 2 3; do
   $runs || break

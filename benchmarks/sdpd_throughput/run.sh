@@ -10,29 +10,6 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
 rm -rf "$out"
 mkdir -p "$out"
-particle_scene() { # name dim box steps threads cutoff
-  cat > "$out/$1.prm" <<PRM
-include $top/prm/sdpd_equilibrium.prm
-set dimension = $2
-subsection particles
-  set box     = $3
-  set cutoff  = $6
-  set threads = $5
-end
-subsection time stepping
-  set steps = $4
-end
-subsection sampling
-  set start    = 0
-  set interval = $4
-end
-subsection output
-  set directory = $out/$1
-  set progress  = false
-end
-PRM
-  "$exe" "$out/$1.prm"
-}
 # each case three times, the fastest kept: this VM's speed varies by up to
 # 1.4x from run to run with the load of its host
 for repeat in 1 2 3; do
@@ -40,12 +17,12 @@ for repeat in 1 2 3; do
     # 2D: 32^2 .. 1024^2 particles
     for side in 32 100 316 1000; do
       steps=$(( 3000000 / (side * side) + 5 ))
-      particle_scene d2_n${side}_t${threads}_r$repeat 2 "$side, $side" $steps $threads 3.1
+      sdpd_scene d2_n${side}_t${threads}_r$repeat "$out" 2 "$side, $side" 3.1 $steps $threads
     done
     # 3D: 10^3 .. 100^3 particles
     for side in 10 22 46 100; do
       steps=$(( 1500000 / (side * side * side) + 3 ))
-      particle_scene d3_n${side}_t${threads}_r$repeat 3 "$side, $side, $side" $steps $threads 2
+      sdpd_scene d3_n${side}_t${threads}_r$repeat "$out" 3 "$side, $side, $side" 2 $steps $threads
     done
   done
 done
