@@ -952,3 +952,50 @@ TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
   for (const double v : stiffest.velocity)
     ASSERT_TRUE(std::isfinite(v));
 }
+
+// The particle pressure of a sheared dense suspension (the isotropic part of
+// the stress the forces between bodies carry, contacts and lubrication) and
+// what it gives in Boyer et al.'s variables: the viscous number J = eta_f
+// gamma_dot / Pi and the macroscopic friction mu = tau / Pi. The 3D spheres
+// of prm/sdpd_suspension_frictional.prm (radius 3, frictional contacts,
+// lubrication), 1000 steps (strain 2, sampled from strain 0.4), at phi =
+// 0.3 and 0.4: the forces between bodies push them apart (Pi > 0: a
+// pressure of the wrong sign gives no J and the test fails), J and mu are
+// those of the run's own Pi, eta_r and rate, and the denser state is the
+// more confined one, with the larger Pi and the smaller J (as phi(J) =
+// phi_c / (1 + J^(1/2)) of model.md 3b orders them). Measured: Pi = 0.23
+// +- 0.08 and 1.68 +- 0.23, J = 2.2 and 0.30, mu = 5.5 and 1.79. (The 2D
+// disks of the calibration scene give Pi = -0.06 +- 0.02 to 0.10 +- 0.11 at
+// area fractions 0.3 to 0.45, far below their jamming: no J there.)
+TEST(SuspensionContacts, ParticlePressureGivesTheViscousNumberAndTheFriction)
+{
+  std::array<Summary, 2> runs;
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int code = -1;
+      runs[k]  = run_particles("prm/sdpd_suspension_frictional.prm",
+                              "suspension_particle_pressure_" + std::to_string(k),
+                              {{"particles/rigid body fraction", k == 0 ? "0.3" : "0.4"},
+                                {"particles/threads", "1"},
+                                {"time stepping/steps", "1000"},
+                                {"sampling/start", "200"}},
+                              &code);
+      ASSERT_EQ(code, 0);
+      const Summary &s     = runs[k];
+      const double   eta_f = 5., rate = 0.1; // the fluid and rate of the scene
+      const double   pressure = s.measure("particle_pressure");
+      EXPECT_GT(pressure, 0.);
+      EXPECT_GT(s.measure("particle_pressure_block_error"), 0.);
+      EXPECT_LT(s.measure("particle_pressure_block_error"), 0.5 * pressure);
+      EXPECT_NEAR(s.measure("viscous_number"), eta_f * rate / pressure, 1e-12);
+      EXPECT_NEAR(s.measure("macroscopic_friction"),
+                  s.measure("shear_viscosity_ratio") * eta_f * rate / pressure,
+                  1e-12);
+      EXPECT_GT(s.measure("macroscopic_friction_block_error"), 0.);
+    }
+  EXPECT_GT(runs[1].measure("particle_pressure"),
+            runs[0].measure("particle_pressure") +
+              2. * (runs[0].measure("particle_pressure_block_error") +
+                    runs[1].measure("particle_pressure_block_error")));
+  EXPECT_LT(runs[1].measure("viscous_number"), runs[0].measure("viscous_number"));
+}

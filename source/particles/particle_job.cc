@@ -645,6 +645,12 @@ namespace micropolar::particles
             stress_series[8].push_back(system.n_contacts() > 0
                                          ? double(system.n_sliding_contacts()) / system.n_contacts()
                                          : 0.);
+            // the particle pressure: the isotropic part of the stress that
+            // the forces between bodies (contacts and lubrication) carry
+            double trace = 0.;
+            for (unsigned int d = 0; d < dim; ++d)
+              trace += C[d][d] + L[d][d];
+            stress_series[9].push_back(trace / dim);
           }
         return true;
       }
@@ -773,6 +779,7 @@ namespace micropolar::particles
                     summary.set_measure("contacts_per_body", mean(7));
                     summary.set_measure("sliding_contact_fraction", mean(8));
                   }
+                report_particle_pressure(summary, mean(0) * s.shear_rate, mean(9));
               }
           }
         else
@@ -820,6 +827,52 @@ namespace micropolar::particles
       }
 
     private:
+      /**
+       * The particle pressure Pi of the forces between bodies and what it
+       * gives in the variables of Boyer et al. (2011): the viscous number
+       * J = eta_f gamma_dot / Pi and the macroscopic friction coefficient
+       * mu = tau / Pi (tau the whole shear stress), each with the standard
+       * error of 8 block means (mu from the ratio of each block's means).
+       * Pi leaves out the traction of the fluid on each body (its stresslet),
+       * so it is the particle pressure where contacts carry it (dense
+       * suspensions); J and mu are reported only for a compressive Pi.
+       */
+      void
+      report_particle_pressure(Summary &summary, const double shear_stress, const double pressure)
+      {
+        const SdpdSettings    &s      = settings;
+        constexpr unsigned int blocks = 8;
+        const unsigned int     per    = stress_series[9].size() / blocks;
+        summary.set_measure("particle_pressure", pressure);
+        const double error =
+          per >= 2 ? run_support::block_average(stress_series[9], blocks).second : 0.;
+        if (per >= 2)
+          summary.set_measure("particle_pressure_block_error", error);
+        if (!(pressure > 0.))
+          return;
+        summary.set_measure("viscous_number", s.viscosity * s.shear_rate / pressure);
+        summary.set_measure("macroscopic_friction", shear_stress / pressure);
+        if (per < 2)
+          return;
+        summary.set_measure("viscous_number_block_error",
+                            s.viscosity * s.shear_rate * error / (pressure * pressure));
+        // the friction of each block from its own means (sample counts past
+        // whole blocks are left out, as block_average does)
+        std::vector<double> friction(blocks);
+        for (unsigned int b = 0; b < blocks; ++b)
+          {
+            double tau = 0., pi = 0.;
+            for (unsigned int k = b * per; k < (b + 1) * per; ++k)
+              {
+                tau += stress_series[0][k] * s.shear_rate;
+                pi += stress_series[9][k];
+              }
+            friction[b] = tau / pi;
+          }
+        summary.set_measure("macroscopic_friction_block_error",
+                            run_support::block_average(friction, blocks).second);
+      }
+
       /// The fields of a checkpoint, one list for save and load.
       template <typename Self, typename Archive>
       static void transfer(Self &self, const Archive &archive, std::string &rows)
@@ -844,7 +897,7 @@ namespace micropolar::particles
       std::vector<Vector3>             body_spin;
       const unsigned int               bins;
       std::vector<double>              mean_velocity, spin_sum, spin_count;
-      std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(9);
+      std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(10);
     };
 
     /// The instantaneous velocity profile across y at a given time (profile_NNNN.csv).
