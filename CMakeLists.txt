@@ -45,6 +45,7 @@ add_library(micropolar_continuum
   source/continuum/laws/collisional_law.cc
   source/continuum/laws/inertial_law.cc
   source/continuum/laws/suspension_law.cc
+  source/continuum/laws/viscous_law.cc
   source/continuum/fast_flow_solutions.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc

@@ -1,5 +1,5 @@
-// The mu(I) law of dry grains in Kanatani's structure (material/law =
-// inertial, model.md 3b): its stress ratio in simple shear against
+// The rate-dependent laws of model.md 3b. The mu(I) law of dry grains in
+// Kanatani's structure (material/law = inertial): its stress ratio in simple shear against
 // mu_s + (mu_2 - mu_s)/(1 + I_0/I) through the solver's own kinematics, its
 // derivatives (the Newton tangent) against finite differences, a Couette
 // cell solved by the continuum at three inertial numbers, and the steady
@@ -9,6 +9,7 @@
 
 #include <micropolar/continuum/kinematics.h>
 #include <micropolar/continuum/laws/inertial_law.h>
+#include <micropolar/continuum/laws/viscous_law.h>
 
 #include <gtest/gtest.h>
 
@@ -213,6 +214,135 @@ TEST(InertialLaw, AssembledTangentIsExact)
                                   &code);
       ASSERT_EQ(code, micropolar::exit_success) << file;
       EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6) << file;
+    }
+}
+
+namespace
+{
+  /// Boyer et al.'s (2011) constants, eta_f = 0.1, particles twice as dense as the fluid.
+  ViscousLaw::Constants boyer_suspension(const double delta)
+  {
+    ViscousLaw::Constants k;
+    k.static_friction          = 0.32;
+    k.limiting_friction        = 0.7;
+    k.reference_viscous_number = 0.005;
+    k.critical_solid_fraction  = 0.585;
+    k.fluid_viscosity          = 0.1;
+    k.fluid_density            = 1.;
+    k.particle_density         = 2.;
+    k.delta                    = delta;
+    return k;
+  }
+} // namespace
+
+// The mu(J) law of dense suspensions (material/law = viscous, model.md 3b):
+// its shear stress over p in simple shear is mu_eff(J) at J = eta_f
+// gamma_dot / p, through the solver's kinematics (the factors m = sqrt(10)/3
+// mu_eff and gamma_dot = sqrt(20/3) omega_hat), from J = 1e-4 (contacts
+// carry it) to 10 (the fluid does); the bulk density is rho_f + (rho_p -
+// rho_f) phi(J). At no particle pressure the stress is the fluid's eta_f
+// gamma_dot (mu p -> J p). Budget as for mu(I): delta = 1e-9.
+TEST(ViscousLaw, StressRatioOfSimpleShearIsMuOfJ)
+{
+  const ViscousLaw law(boyer_suspension(1e-9));
+  const double     a = 0.05, p = 2., eta_f = 0.1;
+  for (const double J : {1e-4, 1e-3, 5e-3, 0.1, 1., 10.})
+    {
+      const double   rate  = J * p / eta_f;
+      const LawState state = simple_shear(rate, p, a);
+      EXPECT_NEAR(law.viscous_number(state), J, 1e-9 * J);
+      const double shear_stress = law.evaluate(state).chi * 0.3 * 0.5 * rate;
+      EXPECT_NEAR(shear_stress / p, law.stress_ratio(J), 1e-9 * law.stress_ratio(J)) << J;
+      EXPECT_NEAR(law.evaluate(state).density, 1. + law.solid_fraction(J), 1e-9) << J;
+    }
+  EXPECT_NEAR(law.stress_ratio(0.), 0.32, 1e-15);
+  EXPECT_NEAR(
+    law.stress_ratio(0.005), 0.5 * (0.32 + 0.7) + 0.005 + 2.5 * 0.585 * std::sqrt(0.005), 1e-15);
+  EXPECT_NEAR(law.solid_fraction(1.), 0.585 / 2., 1e-15);
+  EXPECT_EQ(*law.repose_angle_tangent(), 0.32);
+  // no particle pressure: the fluid's viscosity, the fluid's density
+  const double      rate = 3.;
+  const LawResponse free = law.evaluate(simple_shear(rate, 0., a));
+  EXPECT_NEAR(free.chi * 0.3 * 0.5 * rate, eta_f * rate, 1e-9 * eta_f * rate);
+  EXPECT_EQ(free.d_chi_d_pressure, 0.);
+  EXPECT_EQ(free.density, 1.);
+}
+
+// The derivatives the Newton tangent uses, against central differences,
+// from contact-dominated (J = 5e-6) to fluid-dominated (J = 200) states.
+// Budget as for mu(I): 1e-6 relative (truncation 1e-8, round-off 1e-7).
+TEST(ViscousLaw, DerivativesMatchFiniteDifferences)
+{
+  const ViscousLaw law(boyer_suspension(1e-3));
+  const double     a = 0.05;
+  for (const double rate : {1e-3, 0.05, 1., 20.})
+    for (const double p : {0.01, 1., 50.})
+      {
+        const LawState    state = simple_shear(rate, p, a);
+        const LawResponse r     = law.evaluate(state);
+        const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
+        LawState          up = state, down = state;
+        up.omega_hat_squared += hs;
+        down.omega_hat_squared -= hs;
+        const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
+        up = down = state;
+        up.pressure += hp;
+        down.pressure -= hp;
+        const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
+        const auto        near = [](const double fd,
+                             const double exact,
+                             const char  *what,
+                             const double value = 0.,
+                             const double step  = 1.) {
+          EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12 + 9e-16 * value / step) << what;
+        };
+        SCOPED_TRACE("rate " + str(rate) + ", p " + str(p));
+        near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
+        near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
+        near((rs_up.density - rs_down.density) / (2. * hs),
+             r.d_density_d_omega_hat_squared,
+             "drho/ds",
+             r.density,
+             hs);
+        near((rp_up.density - rp_down.density) / (2. * hp),
+             r.d_density_d_pressure,
+             "drho/dp",
+             r.density,
+             hp);
+      }
+}
+
+// prm/viscous_couette.prm solved by the continuum (Newton from a curved
+// profile without spin) at lid speeds giving J = 0.01, 0.1 and 1 (eta_f =
+// 0.1, p0 = 1): the volume means of shear stress and pressure give
+// mu_eff(J), the mass rho_f + (rho_p - rho_f) phi(J); the jacobian check
+// of the assembled tangent at J = 0.1. Budget: delta = 1e-4 against
+// omega_hat^2 = 0.15 U^2 shifts the stress ratio by at most delta^2 /
+// (0.3 U^2) = 3.3e-6 relative at U = 0.1; the uniform state is exact in
+// the discrete spaces.
+TEST(ViscousCouette, StressRatioAndSolidFractionAtThreeViscousNumbers)
+{
+  const ViscousLaw law(boyer_suspension(1e-4));
+  for (const double U : {0.1, 1., 10.})
+    {
+      const double                       J = 0.1 * U;
+      std::map<std::string, std::string> changes{
+        {"loads/function constants", "shear_rate=" + str(U) + ", pressure=1"}};
+      if (U == 1.)
+        changes["nonlinear solver/check jacobian"] = "true";
+      int           code = -1;
+      const Summary s    = run_scene(
+        "prm/viscous_couette.prm", "viscous_couette_" + str(U), changes, MPI_COMM_WORLD, &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      const double ratio = s.measure("mean_shear_stress") / s.measure("mean_pressure");
+      EXPECT_NEAR(s.measure("mean_pressure"), 1., 1e-12);
+      EXPECT_NEAR(s.measure("mean_shear_rate"), U, 1e-10 * U);
+      EXPECT_NEAR(ratio, law.stress_ratio(J), 1e-5 * law.stress_ratio(J)) << "J = " << J;
+      // the cell's area is 0.125
+      EXPECT_NEAR(s.measure("mass") / 0.125, 1. + law.solid_fraction(J), 1e-6) << "J = " << J;
+      EXPECT_LE(s.measure("nonlinear_iterations"), 12.);
+      if (U == 1.)
+        EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
     }
 }
 

@@ -4,6 +4,7 @@
 #include <micropolar/continuum/laws/inertial_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
 #include <micropolar/continuum/laws/suspension_law.h>
+#include <micropolar/continuum/laws/viscous_law.h>
 #include <micropolar/core/input_error.h>
 
 #include <stdexcept>
@@ -23,6 +24,7 @@ namespace micropolar
                                                      frictional_law_description(),
                                                      inertial_law_description(),
                                                      suspension_law_description(),
+                                                     viscous_law_description(),
                                                      collisional_law_description(),
                                                      collisional_fluctuation_law_description()};
     return laws;
