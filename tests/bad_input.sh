@@ -73,8 +73,10 @@ PRM
 calibration() { calibration_of calibrate_grains.prm grains_shear.prm inertial_couette.prm "$@"; }
 calibration calibration_missing_scene $'subsection calibration\n  set particle scene = nowhere.prm\nend'
 expect_failure calibration_missing_scene 2 "calibration/particle scene.*an existing file"
-calibration calibration_closure $'subsection calibration\n  set closure = mu(J)\nend'
+calibration calibration_closure $'subsection calibration\n  set closure = mu(K)\nend'
 expect_failure calibration_closure 2 "calibration/closure.*allowed: mu(I)"
+calibration calibration_friction_one_state $'subsection calibration\n  set closure = mu(J)\n  set solid fractions = 0.4\nend'
+expect_failure calibration_friction_one_state 2 "calibration/solid fractions.*2 to 100 numbers"
 calibration calibration_few_states $'subsection calibration\n  set inertial numbers = 0.1, 0.2, 0.4\nend'
 expect_failure calibration_few_states 2 "calibration/inertial numbers.*4 to 100"
 calibration calibration_chute_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/grains_chute.prm\nend'

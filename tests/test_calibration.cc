@@ -320,6 +320,102 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
               states[k].at("particle_wall_time_s"));
 }
 
+namespace
+{
+  /// The short mu(J) calibration writing into test_output/@p name.
+  std::string short_friction_calibration(const std::string &name)
+  {
+    std::filesystem::create_directories("test_output");
+    const std::string file = "test_output/" + name + ".prm";
+    std::ofstream(file) << "include "
+                        << source_path("tests/calibration/calibrate_suspension_friction_short.prm")
+                        << "\nsubsection calibration\n  set particle scene = "
+                        << source_path("tests/calibration/suspension_friction_short.prm")
+                        << "\n  set continuum scene = " << source_path("prm/viscous_couette.prm")
+                        << "\nend\nsubsection output\n  set directory = test_output/" << name
+                        << "\n  set progress = false\nend\n";
+    return file;
+  }
+} // namespace
+
+// The mu(J) job on its short version: the 3D frictional spheres at phi =
+// 0.35 and 0.45 (strain 2 each), their particle pressure, viscous number
+// and macroscopic friction, the fits of phi_c (phi(J) = phi_c / (1 +
+// J^(1/2))) and of the contact friction mu_c (mu = mu_c + J + 5/2 phi_c
+// J^(1/2)), calibrated.prm, and the continuum cell of prm/viscous_couette.prm
+// at every state's shear rate and particle pressure. The cell's J is the
+// particles' (the same eta_f gamma_dot / Pi), so its stress ratio is the
+// fitted mu(J) there to the cell's Newton tolerance and its delta (1e-5),
+// and the law's phi(J) is the fitted one. The denser state has the larger
+// Pi and the smaller J; calibrated.prm includes into the Couette cell and
+// gives mu(J) at J = 0.5; --resume gives the same constants bit for bit.
+// Measured: Pi = 0.51 and 2.37, J = 0.99 and 0.21, mu = 3.40 +- 0.71 and
+// 1.66 +- 0.43, phi_c = 0.662 +- 0.016, mu_c = 0.71 +- 0.37 (Boyer et al.
+// 2011: 0.585 and mu_2 = 0.7).
+TEST(Calibration, SuspensionFrictionShortJobFitsMuOfJ)
+{
+  const std::string name = "calibration_suspension_friction_short";
+  std::filesystem::remove_all("test_output/" + name);
+  dealii::ParameterHandler handler;
+  const auto               prm =
+    coupling::read_calibration_parameters(handler, short_friction_calibration(name), false);
+  Summary   s;
+  const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("status"), "success");
+  const double phi_c = s.measure("critical_solid_fraction"), mu_c = s.measure("contact_friction");
+  const auto   mu_of  = [&](const double J) { return mu_c + J + 2.5 * phi_c * std::sqrt(J); };
+  const auto   states = s.table("states");
+  ASSERT_EQ(states.size(), 2u);
+  for (const auto &row : states)
+    {
+      const double J = row.at("viscous_number");
+      EXPECT_GT(row.at("particle_pressure"), 0.);
+      EXPECT_GT(row.at("friction_standard_error"), 0.);
+      EXPECT_NEAR(row.at("fitted_friction"), mu_of(J), 1e-12 * mu_of(J));
+      EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J));
+      EXPECT_NEAR(row.at("continuum_solid_fraction"), phi_c / (1. + std::sqrt(J)), 1e-6);
+      std::cout << "phi = " << row.at("solid_fraction") << ": J " << J << ", particles mu "
+                << row.at("friction") << " +- " << row.at("friction_standard_error")
+                << ", continuum " << row.at("continuum_friction") << std::endl;
+    }
+  EXPECT_GT(states[1].at("particle_pressure"), states[0].at("particle_pressure"));
+  EXPECT_LT(states[1].at("viscous_number"), states[0].at("viscous_number"));
+  EXPECT_GT(phi_c, states[1].at("solid_fraction"));
+  EXPECT_LT(phi_c, 1.);
+  EXPECT_GT(mu_c, 0.);
+  EXPECT_GT(s.measure("critical_solid_fraction_standard_error"), 0.);
+  EXPECT_GT(s.measure("contact_friction_standard_error"), 0.);
+
+  const std::string calibrated = "test_output/" + name + "/calibrated.prm";
+  ASSERT_TRUE(std::filesystem::exists(calibrated));
+  EXPECT_NE(read_text(calibrated).find("# Provenance:"), std::string::npos);
+  expect_figure("test_output/" + name, s);
+  // the calibrated law in the Couette cell at J = eta_f gamma_dot / p = 5 * 0.1 / 1 = 0.5
+  const std::string scene = "test_output/" + name + "_included.prm";
+  std::ofstream(scene) << "include " << source_path("prm/viscous_couette.prm") << "\ninclude "
+                       << std::filesystem::absolute(calibrated).string()
+                       << "\nsubsection loads\n  set function constants = shear_rate=0.1, "
+                          "pressure=1\nend\nsubsection output\n  set directory = test_output/"
+                       << name << "_included\n  set progress = false\nend\n";
+  dealii::ParameterHandler cell_handler;
+  const Parameters         cell_prm = read_and_check(cell_handler, scene);
+  Summary                  cell;
+  ASSERT_EQ(run_continuum_job(cell_prm, cell_handler, MPI_COMM_WORLD, &cell), exit_success);
+  EXPECT_NEAR(cell.measure("mean_shear_stress") / cell.measure("mean_pressure"),
+              mu_of(0.5),
+              1e-5 * mu_of(0.5));
+
+  // --resume with every state done runs none again: the same constants, bit for bit
+  dealii::ParameterHandler again_handler;
+  const auto               again_prm =
+    coupling::read_calibration_parameters(again_handler, short_friction_calibration(name), true);
+  Summary again;
+  ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
+  EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);
+  EXPECT_EQ(again.measure("contact_friction"), mu_c);
+}
+
 // The power form of phi(I) (calibration/dilatancy form = power): the same
 // short states (the grain runs are deterministic: the same bits as the
 // linear job's), phi_max - (phi_max - phi_min) I^alpha fitted by

@@ -354,7 +354,11 @@ namespace micropolar::coupling
                       "of model.md 3b, the continuum law 'inertial'; states: inertial numbers) "
                       "or eta_r(phi) (a suspension of rigid bodies in SDPD: the relative "
                       "viscosity (1 - phi/phi_m)^-n, the continuum law 'suspension'; states: "
-                      "solid fractions).");
+                      "solid fractions) or mu(J) (the same suspension: the macroscopic friction "
+                      "mu_c + J + 5/2 phi_c J^(1/2) and the solid fraction phi_c / (1 + J^(1/2)) "
+                      "of model.md 3b against the viscous number J = eta_f gamma_dot / Pi, Pi the "
+                      "particle pressure, the continuum law 'viscous'; states: solid "
+                      "fractions).");
     prm.declare_entry("inertial numbers",
                       "0.02, 0.05, 0.1, 0.2, 0.4",
                       Anything(),
@@ -368,9 +372,9 @@ namespace micropolar::coupling
     prm.declare_entry("solid fractions",
                       "0.1, 0.2, 0.3, 0.35, 0.4",
                       Anything(),
-                      "The states of eta_r(phi): solid fractions of the particle scene's "
-                      "randomly placed bodies (particles/rigid body fraction), at least 3, each "
-                      "in (0, 0.55], distinct.");
+                      "The states of eta_r(phi) and mu(J): solid fractions of the particle "
+                      "scene's randomly placed bodies (particles/rigid body fraction), at least 3 "
+                      "(eta_r(phi)) or 2 (mu(J)), each in (0, 0.55], distinct.");
     prm.declare_entry("seeds per state",
                       "1",
                       Anything(),
@@ -417,10 +421,10 @@ namespace micropolar::coupling
     particle_scene  = file_entry("particle scene");
     continuum_scene = file_entry("continuum scene");
     closure         = trim(prm.get("closure"));
-    require(closure == "mu(I)" || closure == "eta_r(phi)",
+    require(closure == "mu(I)" || closure == "eta_r(phi)" || closure == "mu(J)",
             "calibration/closure",
             closure,
-            "mu(I) (grains), eta_r(phi) (suspensions)");
+            "mu(I) (grains), eta_r(phi) or mu(J) (suspensions)");
     // the states: a list of distinct numbers in (0, upper]
     const auto states = [&](const std::string &entry,
                             const double       upper,
@@ -448,9 +452,12 @@ namespace micropolar::coupling
     if (closure == "mu(I)")
       inertial_numbers =
         states("inertial numbers", 1., 4, "3 constants of mu(I) and a degree of freedom");
-    else
+    else if (closure == "eta_r(phi)")
       solid_fractions =
         states("solid fractions", 0.55, 3, "2 constants of eta_r(phi) and a degree of freedom");
+    else
+      solid_fractions =
+        states("solid fractions", 0.55, 2, "phi_c and mu_c, each with a degree of freedom");
     seeds_per_state = get_count(prm, "calibration/", "seeds per state", 1, 100);
     dilatancy_form  = trim(prm.get("dilatancy form"));
     require(dilatancy_form == "linear" || dilatancy_form == "power",
@@ -492,7 +499,7 @@ namespace micropolar::coupling
             "output/directory",
             p.output_directory,
             "the folder of the calibration to resume (it does not exist)");
-    if (p.closure == "eta_r(phi)")
+    if (p.closure != "mu(I)")
       {
         check_suspension_scenes(p);
         return p;
@@ -750,7 +757,7 @@ namespace micropolar::coupling
 
   int run_calibration_job(const CalibrationParameters &prm, MPI_Comm comm, Summary *summary_out)
   {
-    if (prm.closure == "eta_r(phi)")
+    if (prm.closure != "mu(I)")
       return run_suspension_calibration(prm, comm, summary_out);
     const unsigned int    n   = prm.inertial_numbers.size();
     const std::string    &dir = prm.output_directory;

@@ -65,11 +65,15 @@ namespace micropolar::coupling
       double first_normal_stress_difference = 0., first_normal_stress_difference_error = 0.;
       double shear_rate = 0., fluid_viscosity = 0., fluid_density = 0.;
       double wall_time = 0., extensions = 0., dimension = 2., seeds = 1., steps = 0.;
+      /// Boyer et al.'s variables (0 where the particle pressure is not compressive)
+      double particle_pressure = 0., particle_pressure_error = 0.;
+      double viscous_number = 0., viscous_number_error = 0.;
+      double friction = 0., friction_error = 0.;
       bool   steady = false;
     };
 
     /// The state's numbers by their names in state_NN.json.
-    const internal::MeasureTable<SuspensionState, 19> state_measures = {
+    const internal::MeasureTable<SuspensionState, 25> state_measures = {
       {{"solid_fraction", &SuspensionState::solid_fraction},
        {"relative_viscosity", &SuspensionState::relative_viscosity},
        {"relative_viscosity_standard_error", &SuspensionState::relative_viscosity_error},
@@ -89,7 +93,13 @@ namespace micropolar::coupling
        {"extensions", &SuspensionState::extensions},
        {"dimension", &SuspensionState::dimension},
        {"seeds", &SuspensionState::seeds},
-       {"steps", &SuspensionState::steps}}};
+       {"steps", &SuspensionState::steps},
+       {"particle_pressure", &SuspensionState::particle_pressure},
+       {"particle_pressure_standard_error", &SuspensionState::particle_pressure_error},
+       {"viscous_number", &SuspensionState::viscous_number},
+       {"viscous_number_standard_error", &SuspensionState::viscous_number_error},
+       {"macroscopic_friction", &SuspensionState::friction},
+       {"macroscopic_friction_standard_error", &SuspensionState::friction_error}}};
 
     /**
      * The measures of a suspension run's summary: of one run (block
@@ -118,6 +128,13 @@ namespace micropolar::coupling
       r.first_normal_stress_difference_error =
         optional(ensemble ? "first_normal_stress_difference_standard_error"
                           : "first_normal_stress_difference_block_error");
+      const std::string error   = ensemble ? "_standard_error" : "_block_error";
+      r.particle_pressure       = optional("particle_pressure");
+      r.particle_pressure_error = optional("particle_pressure" + error);
+      r.viscous_number          = optional("viscous_number");
+      r.viscous_number_error    = optional("viscous_number" + error);
+      r.friction                = optional("macroscopic_friction");
+      r.friction_error          = optional("macroscopic_friction" + error);
     }
 
     /**
@@ -261,6 +278,281 @@ namespace micropolar::coupling
                                           {{"shear_rate", state.shear_rate}},
                                           code);
     }
+
+    // ---- mu(J) and phi(J) (closure = mu(J)) ----
+
+    /**
+     * The fitted mu(J) closure of model.md 3b. phi(J) = phi_c / (1 +
+     * J^(1/2)) gives phi_c from the states' (phi, J), fitted as J(phi) =
+     * (phi_c/phi - 1)^2 weighted by the errors of J (phi is imposed). The
+     * friction mu_1 + (mu_2 - mu_1)/(1 + J_0/J) + J + 5/2 phi_c J^(1/2) has a
+     * contact part that changes from mu_1 to mu_2 around J_0; with states
+     * far above J_0 (Boyer et al.: J_0 = 0.005) only its limit is seen, so
+     * the fit is the rate-independent contact friction mu_c = mu_1 = mu_2
+     * (weighted by the errors of mu, phi_c from the first fit).
+     */
+    struct FrictionClosure
+    {
+      LeastSquaresFit dilatancy, friction;
+      double          phi_c() const { return dilatancy.coefficients[0]; }
+      double          mu_c() const { return friction.coefficients[0]; }
+      double          stress_ratio(const double J) const
+      {
+        return mu_c() + J + 2.5 * phi_c() * std::sqrt(J);
+      }
+      double solid_fraction(const double J) const { return phi_c() / (1. + std::sqrt(J)); }
+    };
+
+    /// J(phi) = (phi_c/phi - 1)^2 of c = {phi_c}; not finite for phi >= phi_c.
+    double
+    viscous_number_of(const std::vector<double> &c, const double phi, std::vector<double> &gradient)
+    {
+      const double root = c[0] / phi - 1.;
+      if (!(root > 0.))
+        {
+          gradient = {0.};
+          return std::numeric_limits<double>::quiet_NaN();
+        }
+      gradient = {2. * root / phi};
+      return root * root;
+    }
+
+    FrictionClosure fit_friction_closure(const std::vector<SuspensionState> &states)
+    {
+      std::vector<double> phi, J, J_error, mu_error;
+      for (const auto &s : states)
+        {
+          phi.push_back(s.solid_fraction);
+          J.push_back(s.viscous_number);
+          J_error.push_back(s.viscous_number_error);
+          mu_error.push_back(s.friction_error);
+        }
+      const double    densest = *std::max_element(phi.begin(), phi.end());
+      FrictionClosure c;
+      c.dilatancy = fit_nonlinear_least_squares(
+        viscous_number_of, {std::min(0.99, 1.4 * densest)}, phi, J, J_error);
+      std::vector<std::vector<double>> design;
+      std::vector<double>              contact;
+      for (const auto &s : states)
+        {
+          design.push_back({1.});
+          contact.push_back(s.friction - s.viscous_number -
+                            2.5 * c.phi_c() * std::sqrt(s.viscous_number));
+        }
+      c.friction = fit_least_squares(design, contact, mu_error);
+      return c;
+    }
+
+    /// The law section of calibrated.prm and of the continuum cells.
+    std::vector<std::pair<std::string, std::string>>
+    friction_law_entries(const FrictionClosure &c, const SuspensionState &any)
+    {
+      return {{"material/law", "viscous"},
+              {"material/density", number(any.fluid_density)},
+              {"material/viscous/fluid viscosity", number(any.fluid_viscosity)},
+              {"material/viscous/static friction", number(c.mu_c())},
+              {"material/viscous/limiting friction", number(c.mu_c())},
+              {"material/viscous/critical solid fraction", number(c.phi_c())},
+              {"material/viscous/particle density", ""}};
+    }
+
+    std::string friction_calibrated_prm(const CalibrationParameters        &prm,
+                                        const FrictionClosure              &c,
+                                        const std::vector<SuspensionState> &states)
+    {
+      std::ostringstream out;
+      out << "# The mu(J) law of a suspension calibrated from its simple shear in SDPD at\n"
+          << "# imposed solid fractions (micropolar, set module = calibration; model.md 3b).\n"
+          << "# Include it in a continuum scene: include calibrated.prm\n"
+          << "# Provenance:\n"
+          << "#   calibration file: " << prm.parameter_file << "\n"
+          << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
+          << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
+          << " per state, shear rate " << rounded(states[0].shear_rate) << ")\n"
+          << "#   states (phi measured, particle pressure Pi, J = eta_f gamma_dot / Pi,\n"
+          << "#   mu = tau / Pi, steps, doublings, drift of eta_r in standard errors):\n";
+      for (const auto &s : states)
+        out << "#     phi = " << rounded(s.solid_fraction)
+            << "  Pi = " << rounded(s.particle_pressure) << " +- "
+            << rounded(s.particle_pressure_error, 2) << "  J = " << rounded(s.viscous_number)
+            << " +- " << rounded(s.viscous_number_error, 2) << "  mu = " << rounded(s.friction)
+            << " +- " << rounded(s.friction_error, 2) << "  steps " << s.steps << "  doublings "
+            << s.extensions << "  drift " << rounded(s.drift, 2) << "\n";
+      out << "# Fits (weighted by the standard errors; uncertainties from the covariance):\n"
+          << "#   phi(J) = phi_c / (1 + J^(1/2)):  phi_c = " << rounded(c.phi_c()) << " +- "
+          << rounded(c.dilatancy.standard_error(0), 2) << "  (chi^2 per degree of freedom "
+          << rounded(internal::chi_squared_per_degree_of_freedom(c.dilatancy), 3) << ")\n"
+          << "#   mu(J) = mu_c + J + 5/2 phi_c J^(1/2):  mu_c = " << rounded(c.mu_c()) << " +- "
+          << rounded(c.friction.standard_error(0), 2) << "  (chi^2 per degree of freedom "
+          << rounded(internal::chi_squared_per_degree_of_freedom(c.friction), 3) << ")\n"
+          << "# The states lie above J = "
+          << rounded(std::min_element(states.begin(),
+                                      states.end(),
+                                      [](const auto &a, const auto &b) {
+                                        return a.viscous_number < b.viscous_number;
+                                      })
+                       ->viscous_number)
+          << ": the contact friction's change from mu_1 to mu_2 around J_0 is not\n"
+          << "# resolved, so mu_1 = mu_2 = mu_c (J_0 then plays no part).\n"
+          << "subsection material\n"
+          << "  set density = " << number(states[0].fluid_density) << "\n"
+          << "  set law     = viscous\n"
+          << "  subsection viscous\n"
+          << "    set fluid viscosity         = " << number(states[0].fluid_viscosity) << "\n"
+          << "    set static friction         = " << number(c.mu_c()) << "\n"
+          << "    set limiting friction       = " << number(c.mu_c()) << "\n"
+          << "    set critical solid fraction = " << number(c.phi_c()) << "\n"
+          << "  end\n"
+          << "end\n";
+      return out.str();
+    }
+
+    /**
+     * The conclusion of closure = mu(J): the fits, calibrated.prm, and the
+     * continuum Couette cell of every state at its shear rate and particle
+     * pressure, whose stress ratio is compared with the particles' mu and
+     * whose J gives the law's phi(J) against the particles' phi.
+     */
+    void conclude_friction(const CalibrationParameters        &prm,
+                           const std::vector<SuspensionState> &states,
+                           Summary                            &summary)
+    {
+      const std::string &dir = prm.output_directory;
+      for (unsigned int k = 0; k < states.size(); ++k)
+        if (!(states[k].particle_pressure > 0.) || !(states[k].viscous_number_error > 0.) ||
+            !(states[k].friction_error > 0.))
+          throw std::runtime_error(
+            state_name(k) + " (phi = " + rounded(prm.solid_fractions[k]) +
+            ") has no compressive particle pressure with an error (Pi = " +
+            rounded(states[k].particle_pressure) +
+            "): mu(J) needs states dense enough for the forces between bodies to push them apart");
+      const FrictionClosure c       = fit_friction_closure(states);
+      double                densest = 0.;
+      for (const auto &s : states)
+        densest = std::max(densest, s.solid_fraction);
+      if (!(c.phi_c() > densest) || !(c.phi_c() < 1.) || !(c.mu_c() > 0.))
+        throw std::runtime_error(
+          "the fit gives constants outside the law's range (phi_c = " + rounded(c.phi_c()) +
+          ", mu_c = " + rounded(c.mu_c()) + "): mu(J) does not describe these states");
+      write_file_atomically(dir + "/calibrated.prm", friction_calibrated_prm(prm, c, states));
+      summary.set_measure("critical_solid_fraction", c.phi_c());
+      summary.set_measure("critical_solid_fraction_standard_error", c.dilatancy.standard_error(0));
+      summary.set_measure("contact_friction", c.mu_c());
+      summary.set_measure("contact_friction_standard_error", c.friction.standard_error(0));
+      summary.set_measure("dilatancy_chi_squared_per_degree_of_freedom",
+                          internal::chi_squared_per_degree_of_freedom(c.dilatancy));
+      summary.set_measure("friction_chi_squared_per_degree_of_freedom",
+                          internal::chi_squared_per_degree_of_freedom(c.friction));
+
+      std::ostringstream csv;
+      csv << "state,nominal_solid_fraction,solid_fraction,particle_pressure,"
+             "particle_pressure_error,viscous_number,viscous_number_error,friction,friction_error,"
+             "fitted_friction,continuum_friction,relative_difference,fitted_solid_fraction,"
+             "continuum_solid_fraction,solid_fraction_error,relative_viscosity,steps,doublings,"
+             "seeds,"
+             "particle_wall_time_s,continuum_wall_time_s\n";
+      csv << std::setprecision(10);
+      double       continuum_time = 0.;
+      unsigned int within = 0, within_J = 0;
+      for (unsigned int k = 0; k < states.size(); ++k)
+        {
+          const SuspensionState &s   = states[k];
+          auto                   law = friction_law_entries(c, s);
+          law.emplace_back("boundary conditions/pressure level", number(s.particle_pressure));
+          int           run_code  = exit_success;
+          const Summary continuum = internal::run_continuum_cell(
+            prm,
+            k,
+            law,
+            {{"shear_rate", s.shear_rate}, {"pressure", s.particle_pressure}},
+            run_code);
+          if (run_code != exit_success)
+            throw std::runtime_error("the continuum cell of " + state_name(k) +
+                                     " failed with exit code " + std::to_string(run_code));
+          const double p_c      = continuum.measure("mean_pressure");
+          const double mu_c     = continuum.measure("mean_shear_stress") / p_c;
+          const double J_c      = s.fluid_viscosity * continuum.measure("mean_shear_rate") / p_c;
+          const double phi_c    = c.solid_fraction(J_c);
+          const double d        = (mu_c - s.friction) / s.friction;
+          const double run_time = continuum.number_entry("wall_time_s");
+          continuum_time += run_time;
+          const bool ok = std::abs(mu_c - s.friction) <= s.friction_error;
+          within += ok ? 1 : 0;
+          // the law's J at the particles' phi, against their J
+          const double root = c.phi_c() / s.solid_fraction - 1.;
+          const bool   ok_J = std::abs(root * root - s.viscous_number) <= s.viscous_number_error;
+          within_J += ok_J ? 1 : 0;
+          summary.add_table_row(
+            "states",
+            {{"nominal_solid_fraction", prm.solid_fractions[k]},
+             {"solid_fraction", s.solid_fraction},
+             {"particle_pressure", s.particle_pressure},
+             {"viscous_number", s.viscous_number},
+             {"viscous_number_standard_error", s.viscous_number_error},
+             {"friction", s.friction},
+             {"friction_standard_error", s.friction_error},
+             {"fitted_friction", c.stress_ratio(s.viscous_number)},
+             {"continuum_friction", mu_c},
+             {"relative_difference", d},
+             {"within_standard_error", ok ? 1. : 0.},
+             {"continuum_solid_fraction", phi_c},
+             {"solid_fraction_relative_difference", (phi_c - s.solid_fraction) / s.solid_fraction},
+             {"viscous_number_within_standard_error", ok_J ? 1. : 0.},
+             {"particle_wall_time_s", s.wall_time},
+             {"continuum_wall_time_s", run_time}});
+          csv << k << ',' << prm.solid_fractions[k] << ',' << s.solid_fraction << ','
+              << s.particle_pressure << ',' << s.particle_pressure_error << ',' << s.viscous_number
+              << ',' << s.viscous_number_error << ',' << s.friction << ',' << s.friction_error
+              << ',' << c.stress_ratio(s.viscous_number) << ',' << mu_c << ',' << d << ','
+              << c.solid_fraction(s.viscous_number) << ',' << phi_c << ",0," << s.relative_viscosity
+              << ',' << s.steps << ',' << s.extensions << ',' << s.seeds << ',' << s.wall_time
+              << ',' << run_time << '\n';
+          if (prm.progress)
+            std::cout << "calibration: continuum at " << state_name(k) << ": mu = " << rounded(mu_c)
+                      << " (particles " << rounded(s.friction) << " +- "
+                      << rounded(s.friction_error, 2) << "), phi(J) = " << rounded(phi_c)
+                      << " (particles " << rounded(s.solid_fraction) << ")" << std::endl;
+        }
+      write_file_atomically(dir + "/calibration.csv", csv.str());
+      {
+        double lowest = std::numeric_limits<double>::infinity(), highest = 0.;
+        for (const auto &s : states)
+          {
+            lowest  = std::min(lowest, s.viscous_number);
+            highest = std::max(highest, s.viscous_number);
+          }
+        std::vector<std::vector<double>> curve;
+        for (unsigned int j = 0; j <= 100; ++j)
+          {
+            const double J = 0.5 * lowest * std::pow(4. * highest / lowest, j / 100.);
+            curve.push_back({J, c.stress_ratio(J), c.solid_fraction(J)});
+          }
+        internal::write_figure(dir,
+                               {{"viscous_number",
+                                 "friction",
+                                 "friction_error",
+                                 "continuum_friction",
+                                 "friction",
+                                 "viscous number J",
+                                 "macroscopic friction mu = tau / Pi",
+                                 true},
+                                {"viscous_number",
+                                 "solid_fraction",
+                                 "solid_fraction_error",
+                                 "continuum_solid_fraction",
+                                 "solid_fraction",
+                                 "viscous number J",
+                                 "solid fraction phi",
+                                 true}},
+                               {"friction", "solid_fraction"},
+                               curve,
+                               summary);
+      }
+      summary.set_measure("continuum_run_time_s", continuum_time);
+      summary.set_measure("states_within_standard_error", within);
+      summary.set_measure("states_viscous_number_within_standard_error", within_J);
+      summary.set_measure("states", states.size());
+    }
   } // namespace
 
   void check_suspension_scenes(const CalibrationParameters &p)
@@ -300,13 +592,17 @@ namespace micropolar::coupling
       ParameterHandler continuum;
       Parameters::declare(continuum);
       read_parameter_file(continuum, p.continuum_scene);
-      set_entry(continuum, "material/law", "suspension");
-      internal::set_function_constants(continuum, {{"shear_rate", 1.}});
+      const bool friction = p.closure == "mu(J)";
+      set_entry(continuum, "material/law", friction ? "viscous" : "suspension");
+      if (friction)
+        internal::set_function_constants(continuum, {{"shear_rate", 1.}, {"pressure", 1.}});
+      else
+        internal::set_function_constants(continuum, {{"shear_rate", 1.}});
       try
         {
           // a closed cell (its pressure level can be set: no traction-free
           // boundary), solved steady
-          set_entry(continuum, "boundary conditions/pressure level", "0");
+          set_entry(continuum, "boundary conditions/pressure level", friction ? "1" : "0");
           const Parameters cell = parse_and_check(continuum, p.continuum_scene);
           continuum.enter_subsection("time stepping");
           const std::string scheme = continuum.get("scheme");
@@ -318,7 +614,8 @@ namespace micropolar::coupling
           throw InputError("calibration/continuum scene",
                            p.continuum_scene,
                            std::string("a continuum Couette cell whose lid moves at shear_rate "
-                                       "(as prm/suspension_couette.prm; the scene with the "
+                                       "(as prm/suspension_couette.prm, or "
+                                       "prm/viscous_couette.prm for mu(J); the scene with the "
                                        "state's entries set: ") +
                              e.what() + ")");
         }
@@ -359,6 +656,11 @@ namespace micropolar::coupling
             " standard errors in relative viscosity, beyond calibration/steady "
             "criterion = " +
             rounded(prm.steady_criterion));
+      if (prm.closure == "mu(J)")
+        {
+          conclude_friction(prm, states, summary);
+          return;
+        }
       const LeastSquaresFit fit     = fit_closure(states);
       double                densest = 0.;
       for (const auto &s : states)

@@ -27,9 +27,9 @@ namespace micropolar::coupling
     std::string         parameter_file;      ///< this file
     std::string         particle_scene;      ///< the grain shear scene (path as resolved)
     std::string         continuum_scene;     ///< the Couette cell of the inertial law
-    std::string         closure = "mu(I)";   ///< mu(I) (grains) or eta_r(phi) (suspensions)
+    std::string         closure = "mu(I)";   ///< mu(I) (grains), eta_r(phi) or mu(J) (suspensions)
     std::vector<double> inertial_numbers;    ///< the states of mu(I)
-    std::vector<double> solid_fractions;     ///< the states of eta_r(phi)
+    std::vector<double> solid_fractions;     ///< the states of eta_r(phi) and mu(J)
     unsigned int        seeds_per_state = 1; ///< eta_r(phi): placements per state (an ensemble)
     std::string         dilatancy_form  = "linear"; ///< mu(I): the phi(I) fitted, linear or power
     std::uint64_t       seed            = 1;

@@ -133,7 +133,7 @@ namespace micropolar
       prm.declare_entry("limiting friction",
                         "0.7",
                         Patterns::Anything(),
-                        "mu_2, the contact part as J -> infinity (> static friction).");
+                        "mu_2, the contact part as J -> infinity (>= static friction).");
       prm.declare_entry("reference viscous number",
                         "0.005",
                         Patterns::Anything(),
@@ -162,10 +162,12 @@ namespace micropolar
       k.critical_solid_fraction  = get_positive(prm, path, "critical solid fraction");
       k.fluid_viscosity          = get_positive(prm, path, "fluid viscosity");
       k.delta                    = get_positive(prm, path, "delta");
-      require(k.limiting_friction > k.static_friction,
+      // equal: a rate-independent contact part (what a calibration gives
+      // from states far above J_0)
+      require(k.limiting_friction >= k.static_friction,
               path + "limiting friction",
               to_text(k.limiting_friction),
-              "> static friction = " + to_text(k.static_friction));
+              ">= static friction = " + to_text(k.static_friction));
       require(k.critical_solid_fraction < 1.,
               path + "critical solid fraction",
               to_text(k.critical_solid_fraction),
