@@ -13,6 +13,7 @@
 #include <micropolar/coupling/mesh_points.h>
 #include <micropolar/coupling/particle_snapshots.h>
 #include <micropolar/particles/grains.h>
+#include <micropolar/particles/sdpd.h>
 
 #include <gtest/gtest.h>
 
@@ -464,6 +465,123 @@ void check_couple_stress_divergence()
   std::cout << dim << "D: " << s.contacts.size() << " contacts, div M against the transferred "
             << "torque within " << worst << " of the scale" << std::endl;
   EXPECT_LT(worst, 1e-6);
+}
+
+namespace
+{
+  /**
+   * Two disks of radius 4 in a 30 x 30 SDPD box in Lees-Edwards shear
+   * (gamma_dot 0.2, no noise) that the shear brings together: the upper one
+   * 14 behind the lower, their centres 4 apart across the flow. With
+   * @p lubrication the gap's lubrication keeps them apart; with
+   * @p contacts (and no lubrication) they touch.
+   */
+  particles::SdpdSettings meeting_disks(const bool lubrication, const bool contacts)
+  {
+    particles::SdpdSettings s;
+    s.box_lengths                      = {{30., 30., 0.}};
+    s.kernel                           = particles::KernelType::lucy;
+    s.cutoff_ratio                     = 3.;
+    s.viscosity                        = 5.;
+    s.temperature                      = 0.;
+    s.shear_rate                       = 0.2;
+    s.central_viscous_force            = true;
+    s.time_step                        = 0.005;
+    s.bodies                           = {{{8.5, 17.5, 0., 4.}}, {{22.5, 13.5, 0., 4.}}};
+    s.lubrication.enabled              = lubrication;
+    s.lubrication.cutoff_gap           = 1.;
+    s.lubrication.minimum_gap          = 0.01;
+    s.body_contacts                    = contacts;
+    s.contact_law.normal_stiffness     = 2e4;
+    s.contact_law.tangential_stiffness = 2e4 / 3.;
+    s.contact_law.normal_damping       = 5.;
+    s.contact_law.tangential_damping   = 2.5;
+    s.contact_law.friction             = 0.5;
+    return s;
+  }
+
+  /// The box average of the coarse-grained pair stress of @p part and of
+  /// the density, on a grid of 10 points per kernel width 2.
+  std::pair<Tensor<2, 2>, double> box_average(const particles::SdpdSystem<2> &system,
+                                              const SdpdStressPart            part)
+  {
+    const auto   snapshot = snapshot_of(system, part);
+    const auto   points   = grid<2>(snapshot.box, {{150, 150}});
+    const auto   fields   = CoarseGraining<2>(2.).evaluate(snapshot, points);
+    Tensor<2, 2> stress;
+    double       density = 0.;
+    for (const auto &f : fields)
+      {
+        stress += f.contact_stress / double(points.size());
+        density += f.density / double(points.size());
+      }
+    return {stress, density};
+  }
+} // namespace
+
+// The coarse-graining of an SDPD state with rigid bodies (model.md 6): the
+// free fluid particles and the bodies at their centres, the pair forces in
+// three parts. Each part's coarse-grained stress, averaged over the box,
+// is minus its share of the pressure tensor (the transpose convention as
+// for the grains): the SDPD pairs (the pressure tensor's virial less the
+// lubrication and contact parts), the lubrication between the two sheared
+// disks (while their gap is below the cut-off gap) and, without
+// lubrication, their contact; the density averages to the total mass over
+// the box. Bound 1e-4 of the largest component: the grid quadrature of the
+// kernels (4th order, as for the grains); measured 1.4e-8 to 3.4e-7.
+// Carrying a body's pairs at its members instead of its centre misses the
+// SDPD part by 17 to 19 % of its largest component.
+TEST(CoarseGraining, SdpdStressPartsIntegrateToThePressureTensor)
+{
+  const auto check = [](const Tensor<2, 2>                         &average,
+                        const std::array<std::array<double, 2>, 2> &pressure,
+                        const char                                 *what) {
+    double largest = 0., worst = 0.;
+    for (unsigned int a = 0; a < 2; ++a)
+      for (unsigned int b = 0; b < 2; ++b)
+        largest = std::max(largest, std::abs(pressure[a][b]));
+    ASSERT_GT(largest, 0.) << what;
+    for (unsigned int a = 0; a < 2; ++a)
+      for (unsigned int b = 0; b < 2; ++b)
+        worst = std::max(worst, std::abs(average[b][a] + pressure[a][b]) / largest);
+    std::cout << what << ": box average within " << worst << " of the pressure tensor's part"
+              << std::endl;
+    EXPECT_LT(worst, 1e-4) << what;
+  };
+  for (const bool lubrication : {true, false})
+    {
+      particles::SdpdSystem<2> system(meeting_disks(lubrication, !lubrication));
+      system.initialize_lattice();
+      for (unsigned int step = 0; step < 6000; ++step)
+        {
+          system.step();
+          ASSERT_TRUE(system.instability().empty()) << system.instability();
+          if (lubrication ? system.lubrication_pair_forces().size() > 0 && step > 50
+                          : system.n_contacts() > 0)
+            break;
+        }
+      ASSERT_GT(lubrication ? system.lubrication_pair_forces().size() : system.n_contacts(), 0u);
+      const auto P = system.pressure_tensor(), K = system.pressure_tensor(true);
+      const auto L = system.lubrication_pressure(), C = system.contact_pressure();
+      std::array<std::array<double, 2>, 2> fluid{};
+      for (unsigned int a = 0; a < 2; ++a)
+        for (unsigned int b = 0; b < 2; ++b)
+          fluid[a][b] = P[a][b] - K[a][b] - L[a][b] - C[a][b];
+      const auto [fluid_stress, density] = box_average(system, SdpdStressPart::fluid);
+      check(fluid_stress, fluid, "SDPD pairs");
+      EXPECT_NEAR(density, system.n_particles() * system.particle_mass() / 900., 1e-6);
+      if (lubrication)
+        check(box_average(system, SdpdStressPart::lubrication).first, L, "lubrication");
+      else
+        check(box_average(system, SdpdStressPart::contacts).first, C, "contacts");
+      // the parts add up
+      const auto                           all = box_average(system, SdpdStressPart::all).first;
+      std::array<std::array<double, 2>, 2> pairs{};
+      for (unsigned int a = 0; a < 2; ++a)
+        for (unsigned int b = 0; b < 2; ++b)
+          pairs[a][b] = P[a][b] - K[a][b];
+      check(all, pairs, "all pairs");
+    }
 }
 
 TEST(CoarseGraining, CoupleStressDivergenceIsTheTransferredTorque)

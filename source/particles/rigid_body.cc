@@ -221,7 +221,8 @@ namespace micropolar::particles
                            const double                   jump,
                            const bool                     walls,
                            const double                   dt,
-                           std::array<double, dim * dim> &virial)
+                           std::array<double, dim * dim> &virial,
+                           std::vector<BodyPairForce>    *pairs)
   {
     double smallest = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < bodies.size(); ++i)
@@ -309,6 +310,21 @@ namespace micropolar::particles
           for (unsigned int p = 0; p < dim; ++p)
             for (unsigned int q = 0; q < dim; ++q)
               virial[p * dim + q] += r[p] * total[q] / dt;
+          if (pairs)
+            {
+              // every impulse acts at the middle of the gap
+              BodyPairForce f;
+              f.a = i, f.b = j;
+              for (unsigned int d = 0; d < dim; ++d)
+                f.branch[d] = r[d];
+              for (unsigned int d = 0; d < 3; ++d)
+                f.force[d] = total[d] / dt;
+              f.torque_a = cross(arm_a, f.force);
+              f.torque_b = cross(arm_b, f.force);
+              for (auto &x : f.torque_b)
+                x = -x;
+              pairs->push_back(f);
+            }
         }
     return smallest;
   }
@@ -400,7 +416,8 @@ namespace micropolar::particles
                                        double,
                                        bool,
                                        double,
-                                       std::array<double, 4> &);
+                                       std::array<double, 4> &,
+                                       std::vector<BodyPairForce> *);
   template double apply_lubrication<3>(std::vector<RigidBody<3>> &,
                                        const LubricationSettings &,
                                        double,
@@ -409,5 +426,6 @@ namespace micropolar::particles
                                        double,
                                        bool,
                                        double,
-                                       std::array<double, 9> &);
+                                       std::array<double, 9> &,
+                                       std::vector<BodyPairForce> *);
 } // namespace micropolar::particles

@@ -655,11 +655,35 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  void SdpdSystem<dim>::for_each_pair_force(
+    const std::function<void(unsigned int, unsigned int, const double *, const double *)> &f) const
+  {
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        const int own = body_of[i];
+        for (std::size_t k = candidate_start[i]; k < candidate_start[i + 1]; ++k)
+          {
+            const unsigned int j = candidate_list[k];
+            // the pairs of the force pass (compute_forces), without the walls
+            if (j >= n_fluid || pair_kernel[k] == 0. || (own >= 0 && own == body_of[j]))
+              continue;
+            double r[dim], v[dim];
+            pair_separation(i, j, offset, jump, r, v);
+            for (unsigned int d = 0; d < dim; ++d)
+              r[d] += centre_offset[dim * j + d] - centre_offset[dim * i + d];
+            f(i, j, r, &pair_force_of[dim * k]);
+          }
+      }
+  }
+
+  template <int dim>
   void SdpdSystem<dim>::lubricate(const double dt)
   {
     if (bodies.size() < 2)
       return;
     std::array<double, dim * dim> w{};
+    const std::size_t             first_pair = lubrication_pairs.size();
     last_smallest_gap =
       std::min(last_smallest_gap,
                apply_lubrication<dim>(bodies,
@@ -670,12 +694,20 @@ namespace micropolar::particles
                                       settings.shear_rate * settings.box_lengths[1],
                                       settings.walls,
                                       dt,
-                                      w));
+                                      w,
+                                      &lubrication_pairs));
     if (!settings.lubrication.enabled)
       return; // only the smallest gap was measured: no impulse, nothing to update
     // two half steps: the mean force over the step is half the sum of J / (dt/2)
     for (unsigned int k = 0; k < dim * dim; ++k)
       lubrication_virial[k] += 0.5 * w[k];
+    for (std::size_t k = first_pair; k < lubrication_pairs.size(); ++k)
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          lubrication_pairs[k].force[d] *= 0.5;
+          lubrication_pairs[k].torque_a[d] *= 0.5;
+          lubrication_pairs[k].torque_b[d] *= 0.5;
+        }
     for (const auto &body : bodies)
       set_member_velocities(body);
   }
@@ -689,7 +721,8 @@ namespace micropolar::particles
     // dt/2. Only the fluid moves; wall particles are frozen; body members
     // follow their body.
     lubrication_virial = {};
-    last_smallest_gap  = std::numeric_limits<double>::infinity();
+    lubrication_pairs.clear();
+    last_smallest_gap = std::numeric_limits<double>::infinity();
     lubricate(0.5 * dt);
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
@@ -742,7 +775,8 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::compute_body_contacts()
   {
-    contact_virial  = {};
+    contact_virial = {};
+    contact_pairs.clear();
     current_overlap = 0.;
     contact_count = sliding_count = 0;
     if (!settings.body_contacts || bodies.size() < 2)
@@ -803,6 +837,12 @@ namespace micropolar::particles
           for (unsigned int p = 0; p < dim; ++p)
             for (unsigned int q = 0; q < dim; ++q)
               contact_virial[p * dim + q] += r[p] * f.force[q];
+          BodyPairForce pair;
+          pair.a = a, pair.b = b, pair.force = f.force;
+          pair.torque_a = f.torque_i, pair.torque_b = f.torque_j;
+          for (unsigned int d = 0; d < dim; ++d)
+            pair.branch[d] = r[d];
+          contact_pairs.push_back(pair);
           ++contact_count;
           if (f.sliding)
             ++sliding_count;

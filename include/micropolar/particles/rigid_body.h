@@ -89,6 +89,18 @@ namespace micropolar::particles
                                                  double                     gap);
 
   /**
+   * The mean force of one pair of bodies over the last step (lubrication
+   * or contact): on body @p a from body @p b, along the branch r = x_a -
+   * x_b (minimum image), with the torques on each about its centre; what
+   * the coarse-graining of an SDPD state takes from the bodies' pairs.
+   */
+  struct BodyPairForce
+  {
+    unsigned int a = 0, b = 0;
+    Vector3      branch{}, force{}, torque_a{}, torque_b{};
+  };
+
+  /**
    * Applies the lubrication correction to all pairs of @p bodies over a
    * time @p dt, pair by pair (a Shardlow-type splitting): each pair's normal
    * and tangential relative velocities decay implicitly, u' = u / (1 + c k
@@ -99,7 +111,8 @@ namespace micropolar::particles
    * of the gap). The minimum image uses @p box with a Lees-Edwards
    * @p offset and velocity @p jump (y periodic unless @p walls). Adds the
    * pair virial sum r_ij (x) J_ij / dt to @p virial (dim x dim, row-major)
-   * and returns the smallest gap met.
+   * and, with @p pairs, each pair's force J_ij / dt and torques to it;
+   * returns the smallest gap met.
    */
   template <int dim>
   double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
@@ -110,7 +123,8 @@ namespace micropolar::particles
                            double                         jump,
                            bool                           walls,
                            double                         dt,
-                           std::array<double, dim * dim> &virial);
+                           std::array<double, dim * dim> &virial,
+                           std::vector<BodyPairForce>    *pairs = nullptr);
 } // namespace micropolar::particles
 
 namespace micropolar::particles

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <limits>
 #include <ostream>
@@ -250,6 +251,28 @@ namespace micropolar::particles
     /// The lubrication part of the pressure tensor (of the last step).
     std::array<std::array<double, dim>, dim> lubrication_pressure() const;
 
+    /**
+     * Every SDPD pair force of the last step once, for the coarse-graining:
+     * @p f(i, j, branch, force) with the force on particle i from j and the
+     * molecular branch (x_i - x_j with a body particle at its body's
+     * centre, the arm of the pressure tensor's virial). Pairs inside one
+     * body and pairs with a wall particle (j >= n_particles(): walls are
+     * external) are left out.
+     */
+    void for_each_pair_force(
+      const std::function<
+        void(unsigned int i, unsigned int j, const double *branch, const double *force)> &f) const;
+
+    /// The x shift of the Lees-Edwards image above in y, now (0 without shear).
+    double shear_offset() const;
+
+    const SdpdSettings &get_settings() const { return settings; }
+
+    /// The lubrication forces between bodies of the last step (each of its
+    /// two half steps as a pair of half the force), and the contacts.
+    const std::vector<BodyPairForce> &lubrication_pair_forces() const { return lubrication_pairs; }
+    const std::vector<BodyPairForce> &contact_pair_forces() const { return contact_pairs; }
+
     unsigned int n_bodies() const { return bodies.size(); }
 
     /// Fluid, body and wall particles (the length of the state arrays / dim).
@@ -320,7 +343,6 @@ namespace micropolar::particles
     /// Wraps @p x into the box (Lees-Edwards across y); returns the jump
     /// of the x velocity that goes with the image.
     double wrap_position(double *x) const;
-    double shear_offset() const;
 
     /// r_ij and v_ij (minimum image, Lees-Edwards @p offset and @p jump); returns |r_ij|^2.
     double pair_separation(
@@ -399,6 +421,7 @@ namespace micropolar::particles
     std::vector<double>           centre_offset; // r_i - centre of its body (0 for the fluid)
     std::vector<double>           member_jump;   // x velocity of a member's Lees-Edwards image
     std::array<double, dim * dim> lubrication_virial{}; // sum r_ab (x) F_ab of the last step
+    std::vector<BodyPairForce>    lubrication_pairs, contact_pairs; // the pairs of the last step
     double                        last_smallest_gap = std::numeric_limits<double>::infinity();
     void                          place_body_members(RigidBody<dim> &body);
     void                          set_member_velocities(const RigidBody<dim> &body);
