@@ -90,8 +90,8 @@ calibration calibration_dilatancy_form $'subsection calibration\n  set dilatancy
 expect_failure calibration_dilatancy_form 2 "calibration/dilatancy form.*linear, power"
 scene_of inertial_couette.prm inertial_power_exponent $'subsection material\n  subsection inertial\n    set dilatancy = power\n    set dilatancy exponent = 7\n  end\nend'
 expect_failure inertial_power_exponent 2 "material/inertial/dilatancy exponent.*0.5 <= alpha <= 4"
-calibration calibration_seeds_of_grains $'subsection calibration\n  set seeds per state = 4\nend'
-expect_failure calibration_seeds_of_grains 2 "calibration/seeds per state.*1 with closure = mu(I)"
+calibration calibration_seeds_of_grains $'subsection calibration\n  set seeds per state = 0\nend'
+expect_failure calibration_seeds_of_grains 2 "calibration/seeds per state"
 suspension_calibration() {
   calibration_of calibrate_suspension.prm sdpd_suspension_shear_2d.prm suspension_couette.prm "$@"
 }

@@ -134,6 +134,45 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
               1e-6);
 }
 
+// Ensembles of placements for grains (calibration/seeds per state = 2):
+// each state runs seeds 1 and 2 (state_NN/seed_0 and seed_1), and its
+// stress ratio, solid fraction and inertial number are the means of the
+// two runs' summaries with the ensemble's standard error, |a - b| / 2 for
+// two (to round-off); the two placements differ; the fit and the
+// continuum stand on these means, and calibrated.prm names both seeds.
+TEST(Calibration, GrainEnsemblesAverageTheSeedsOfAState)
+{
+  const std::string name = "calibration_grain_ensemble";
+  std::filesystem::remove_all("test_output/" + name);
+  int           code = -1;
+  const Summary s =
+    run(short_calibration(name, "subsection calibration\n  set seeds per state = 2\nend\n"),
+        false,
+        code);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("status"), "success");
+  const auto states = s.table("states");
+  ASSERT_EQ(states.size(), 4u);
+  for (unsigned int k = 0; k < states.size(); ++k)
+    {
+      const std::string dir = "test_output/" + name + "/state_0" + std::to_string(k);
+      const Summary     a   = Summary::read(dir + "/seed_0/summary.json"),
+                    b       = Summary::read(dir + "/seed_1/summary.json");
+      for (const std::string measure : {"stress_ratio", "solid_fraction", "inertial_number"})
+        {
+          const double x = a.measure(measure), y = b.measure(measure);
+          EXPECT_NE(x, y) << measure;
+          EXPECT_NEAR(states[k].at(measure), 0.5 * (x + y), 1e-14 * std::abs(x + y)) << measure;
+          EXPECT_NEAR(states[k].at(measure + "_standard_error"),
+                      0.5 * std::abs(x - y),
+                      1e-12 * std::abs(x + y))
+            << measure;
+        }
+    }
+  EXPECT_NE(read_text("test_output/" + name + "/calibrated.prm").find("seeds 1 to 2 per state"),
+            std::string::npos);
+}
+
 // --resume reads back the states that are done: with all of them, nothing
 // runs again (the particle wall times in the table are those of the first
 // run) and the constants are the same bits; with one state file removed

@@ -36,13 +36,16 @@ namespace micropolar::coupling
 
     /**
      * The grain scene of state @p k at extension @p extension (its run
-     * length doubled that many times): the particle file with the state's
-     * inertial number, seed and output folder set in @p handler.
+     * length doubled that many times) for member @p member of the state's
+     * ensemble: the particle file with the state's inertial number, seed +
+     * member and output folder (state_NN, or state_NN/seed_M in an
+     * ensemble) set in @p handler.
      */
     particles::GrainParameters grain_state(const CalibrationParameters &prm,
                                            const unsigned int           k,
                                            const unsigned int           extension,
-                                           ParameterHandler            &handler)
+                                           ParameterHandler            &handler,
+                                           const unsigned int           member = 0)
     {
       particles::GrainParameters::declare(handler);
       read_parameter_file(handler, prm.particle_scene);
@@ -64,8 +67,11 @@ namespace micropolar::coupling
       if (snapshots)
         internal::scale_count(handler, "output/snapshot interval", scale);
       set_entry(handler, "shear/inertial number", number(prm.inertial_numbers[k]));
-      set_entry(handler, "grains/seed", std::to_string(prm.seed));
-      internal::quiet_output_into(handler, prm.output_directory + "/" + state_name(k));
+      set_entry(handler, "grains/seed", std::to_string(prm.seed + member));
+      internal::quiet_output_into(
+        handler,
+        prm.output_directory + "/" + state_name(k) +
+          (prm.seeds_per_state > 1 ? "/seed_" + std::to_string(member) : std::string()));
       particles::GrainParameters p;
       p.parameter_file = prm.particle_scene;
       p.parse(handler);
@@ -104,9 +110,13 @@ namespace micropolar::coupling
        {"wall_time_s", &StateResult::wall_time}}};
     constexpr unsigned int measures_of_a_grain_run = 10;
 
-    Summary to_summary(const StateResult &r, const double nominal, const std::uint64_t seed)
+    Summary to_summary(const StateResult  &r,
+                       const double        nominal,
+                       const std::uint64_t seed,
+                       const unsigned int  seeds)
     {
       Summary s = internal::state_file(state_measures, r, "nominal_inertial_number", nominal, seed);
+      s.set_measure("seeds", seeds);
       s.set_measure("extensions", r.extensions);
       s.set_measure("dimension", r.dimension);
       s.set_measure("steps", r.steps);
@@ -123,6 +133,46 @@ namespace micropolar::coupling
     }
 
     /**
+     * The measures of a state from the runs of its placements: one run as
+     * it is (block errors); several: the means, the standard errors of the
+     * ensemble (the spread of the runs' means over sqrt(N)) and the mean
+     * drifts times sqrt(N) (the drift of the ensemble mean, as for the
+     * suspensions).
+     */
+    void combine_ensemble(const std::vector<StateResult> &runs, StateResult &result)
+    {
+      const double n = runs.size();
+      if (runs.size() == 1)
+        {
+          result = runs[0];
+          return;
+        }
+      const auto mean = [&](double StateResult::*member) {
+        double sum = 0.;
+        for (const auto &r : runs)
+          sum += r.*member;
+        return sum / n;
+      };
+      const auto error = [&](double StateResult::*member) {
+        const double m      = mean(member);
+        double       square = 0.;
+        for (const auto &r : runs)
+          square += (r.*member - m) * (r.*member - m);
+        return std::sqrt(square / (n * (n - 1.)));
+      };
+      result.inertial_number       = mean(&StateResult::inertial_number);
+      result.inertial_number_error = error(&StateResult::inertial_number);
+      result.stress_ratio          = mean(&StateResult::stress_ratio);
+      result.stress_ratio_error    = error(&StateResult::stress_ratio);
+      result.solid_fraction        = mean(&StateResult::solid_fraction);
+      result.solid_fraction_error  = error(&StateResult::solid_fraction);
+      result.pressure              = mean(&StateResult::pressure);
+      result.shear_rate            = mean(&StateResult::shear_rate);
+      result.stress_ratio_drift    = mean(&StateResult::stress_ratio_drift) * std::sqrt(n);
+      result.solid_fraction_drift  = mean(&StateResult::solid_fraction_drift) * std::sqrt(n);
+    }
+
+    /**
      * Runs state @p k to a steady state: the particle scene as it is, then
      * with its run doubled up to max_extensions times while the halves of
      * the sampled window differ by more than the criterion. Returns the
@@ -132,14 +182,22 @@ namespace micropolar::coupling
     int run_state(const CalibrationParameters &prm, const unsigned int k, StateResult &result)
     {
       const auto attempt = [&](const unsigned int extension, bool &steady) {
-        ParameterHandler                 handler;
-        const particles::GrainParameters grain = grain_state(prm, k, extension, handler);
-        Summary                          s;
-        const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
-        if (code != exit_success)
-          return code;
-        // the grain shear summary's measures, the first of the table
-        internal::read_measures(s, state_measures, result, measures_of_a_grain_run);
+        // the state's placements (seeds seed, seed + 1, ...), one after the other
+        const unsigned int         n_seeds = prm.seeds_per_state;
+        std::vector<StateResult>   runs(n_seeds);
+        particles::GrainParameters grain;
+        for (unsigned int member = 0; member < n_seeds; ++member)
+          {
+            ParameterHandler handler;
+            grain = grain_state(prm, k, extension, handler, member);
+            Summary   s;
+            const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
+            if (code != exit_success)
+              return code;
+            // the grain shear summary's measures, the first of the table
+            internal::read_measures(s, state_measures, runs[member], measures_of_a_grain_run);
+          }
+        combine_ensemble(runs, result);
         result.diameter      = grain.diameter;
         result.grain_density = grain.settings.grain_density;
         result.extensions    = extension;
@@ -157,7 +215,7 @@ namespace micropolar::coupling
                     << rounded(result.stress_ratio_drift, 2) << " and "
                     << rounded(result.solid_fraction_drift, 2) << " standard errors"
                     << (result.steady ? " (steady)" : " (not steady)") << std::endl;
-        return code;
+        return int(exit_success);
       };
       return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
     }
@@ -264,7 +322,8 @@ namespace micropolar::coupling
           << "# Provenance:\n"
           << "#   calibration file: " << prm.parameter_file << "\n"
           << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
-          << ", seed " << prm.seed << ")\n"
+          << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
+          << " per state)\n"
           << "#   states (I measured, mu_eff, phi, steps, doublings, drifts in standard errors):\n";
       for (unsigned int k = 0; k < states.size(); ++k)
         {
@@ -378,9 +437,9 @@ namespace micropolar::coupling
     prm.declare_entry("seeds per state",
                       "1",
                       Anything(),
-                      "eta_r(phi): independent placements per state (1..100, seeds seed, seed "
-                      "+ 1, ...): with more than one, a state's standard error is that of the "
-                      "ensemble of its runs. mu(I): 1.");
+                      "Independent placements per state (1..100, seeds seed, seed + 1, ...): "
+                      "with more than one, a state's standard errors are those of the ensemble "
+                      "of its runs (grains: run one after the other, each in state_NN/seed_M).");
     prm.declare_entry("seed", "1", Anything(), "The seed of every state's placement.");
     prm.declare_entry("steady criterion",
                       "3",
@@ -464,10 +523,6 @@ namespace micropolar::coupling
             "calibration/dilatancy form",
             dilatancy_form,
             "linear, power");
-    require(closure != "mu(I)" || seeds_per_state == 1,
-            "calibration/seeds per state",
-            prm.get("seeds per state"),
-            "1 with closure = mu(I) (the grain scenes run one placement per state)");
     seed             = get_count(prm, "calibration/", "seed", 0, 9223372036854775807ul);
     steady_criterion = get_positive(prm, "calibration/", "steady criterion");
     max_extensions   = get_count(prm, "calibration/", "max extensions", 0, 5);
@@ -765,12 +820,15 @@ namespace micropolar::coupling
     runner.label = [&](const unsigned int k) { return "I = " + rounded(prm.inertial_numbers[k]); };
     runner.reusable = [&](const Summary &done, const unsigned int k) {
       return done.measure("nominal_inertial_number") == prm.inertial_numbers[k] &&
-             done.measure("seed") == double(prm.seed) && done.measure("steady") > 0.5;
+             done.measure("seed") == double(prm.seed) &&
+             (done.has_measure("seeds") ? done.measure("seeds") : 1.) ==
+               double(prm.seeds_per_state) &&
+             done.measure("steady") > 0.5;
     };
     runner.run = [&](const unsigned int k, Summary &state_file) {
       StateResult result;
       const int   code = run_state(prm, k, result);
-      state_file       = to_summary(result, prm.inertial_numbers[k], prm.seed);
+      state_file       = to_summary(result, prm.inertial_numbers[k], prm.seed, prm.seeds_per_state);
       return code;
     };
     runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
@@ -847,6 +905,7 @@ namespace micropolar::coupling
           summary.add_table_row("states",
                                 {{"nominal_inertial_number", prm.inertial_numbers[k]},
                                  {"inertial_number", s.inertial_number},
+                                 {"inertial_number_standard_error", s.inertial_number_error},
                                  {"stress_ratio", s.stress_ratio},
                                  {"stress_ratio_standard_error", s.stress_ratio_error},
                                  {"solid_fraction", s.solid_fraction},
