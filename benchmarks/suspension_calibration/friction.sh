@@ -6,6 +6,7 @@
 # calibrated.prm becomes prm/calibrated/suspension_friction_3d.prm, its
 # calibration.csv friction.csv beside this script, and calibration.png
 # doc/figures/suspension_friction_calibration.png.
+set -e
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
@@ -20,7 +21,7 @@ end
 PRM
 start=$(date +%s)
 calibration_job friction calibrate_suspension_friction.prm viscous_couette.prm "$out" \
-  $'subsection calibration\n  set particle scene = '"$out"'/friction_particles.prm\nend'
+  $'subsection calibration\n  set particle scene = '"$out"$'/friction_particles.prm\nend'
 echo "wall time: $(( $(date +%s) - start )) s" | tee "$out/friction_wall_time.txt"
 sed -e 's|^#   calibration file: .*|#   calibration file: prm/calibrate_suspension_friction.prm (benchmarks/suspension_calibration/friction.sh, '"$(date +%F)"')|' \
     -e 's|^\(#   particle scene:   \).*\(friction_particles.prm\)|\1prm/sdpd_suspension_frictional.prm with one thread|' \

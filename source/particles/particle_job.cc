@@ -668,6 +668,10 @@ namespace micropolar::particles
       {
         std::string rows;
         transfer(*this, binary::Reader{in}, rows);
+        // a checkpoint of a version with fewer series (before the particle
+        // pressure) resumes with the new ones empty: they are not reported
+        if (stress_series.size() < 10)
+          stress_series.resize(10);
         csv.str("");
         csv << rows;
       }
@@ -843,6 +847,8 @@ namespace micropolar::particles
         const SdpdSettings    &s      = settings;
         constexpr unsigned int blocks = 8;
         const unsigned int     per    = stress_series[9].size() / blocks;
+        if (stress_series[9].size() != stress_series[0].size())
+          return; // resumed from a checkpoint without the particle pressure's samples
         summary.set_measure("particle_pressure", pressure);
         const double error =
           per >= 2 ? run_support::block_average(stress_series[9], blocks).second : 0.;
