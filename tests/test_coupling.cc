@@ -530,7 +530,10 @@ namespace
 // the box. Bound 1e-4 of the largest component: the grid quadrature of the
 // kernels (4th order, as for the grains); measured 1.4e-8 to 3.4e-7.
 // Carrying a body's pairs at its members instead of its centre misses the
-// SDPD part by 17 to 19 % of its largest component.
+// SDPD part by 17 to 19 % of its largest component. The SDPD pairs'
+// torques on each body (about its centre, the couple stress's source) sum
+// to those of its particles' forces, to 1e-12 (a wrong sign on the
+// partner's torque fails it).
 TEST(CoarseGraining, SdpdStressPartsIntegrateToThePressureTensor)
 {
   const auto check = [](const Tensor<2, 2>                         &average,
@@ -569,6 +572,29 @@ TEST(CoarseGraining, SdpdStressPartsIntegrateToThePressureTensor)
           fluid[a][b] = P[a][b] - K[a][b] - L[a][b] - C[a][b];
       const auto [fluid_stress, density] = box_average(system, SdpdStressPart::fluid);
       check(fluid_stress, fluid, "SDPD pairs");
+      // the torques of the SDPD pairs on each body (about its centre) are
+      // those of its particles' forces: sum_k arm_k x f_k
+      {
+        const auto         snapshot = snapshot_of(system, SdpdStressPart::fluid);
+        const unsigned int free     = snapshot.mass.size() - system.n_bodies();
+        for (unsigned int b = 0; b < system.n_bodies(); ++b)
+          {
+            double torque = 0., expected = 0., scale = 0.;
+            for (const auto &c : snapshot.contacts)
+              torque +=
+                (c.i == free + b ? c.torque_i[2] : 0.) + (c.j == free + b ? c.torque_j[2] : 0.);
+            const auto &body = system.body(b);
+            for (unsigned int k = 0; k < body.members.size(); ++k)
+              {
+                const auto         arm = body.arm(k);
+                const unsigned int m   = body.members[k];
+                const double t = arm[0] * system.force[2 * m + 1] - arm[1] * system.force[2 * m];
+                expected += t;
+                scale += std::abs(t);
+              }
+            EXPECT_NEAR(torque, expected, 1e-12 * scale) << "body " << b;
+          }
+      }
       EXPECT_NEAR(density, system.n_particles() * system.particle_mass() / 900., 1e-6);
       if (lubrication)
         check(box_average(system, SdpdStressPart::lubrication).first, L, "lubrication");

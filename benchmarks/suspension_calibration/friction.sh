@@ -28,3 +28,4 @@ sed -e 's|^#   calibration file: .*|#   calibration file: prm/calibrate_suspensi
   "$out/friction/calibrated.prm" > "$top/prm/calibrated/suspension_friction_3d.prm"
 cp "$out/friction/calibration.csv" "$here/friction.csv"
 cp "$out/friction/calibration.png" "$top/doc/figures/suspension_friction_calibration.png"
+"$python" "$here/friction_plot.py"

@@ -88,14 +88,24 @@ namespace micropolar::coupling
       }
     using Contact = typename ParticleSnapshot<dim>::Contact;
     if (part == SdpdStressPart::fluid || part == SdpdStressPart::all)
-      system.for_each_pair_force(
-        [&](const unsigned int i, const unsigned int j, const double *branch, const double *force) {
-          Contact c;
-          c.i = index[i], c.j = index[j];
-          for (unsigned int d = 0; d < dim; ++d)
-            c.branch[d] = branch[d], c.force[d] = force[d];
-          s.contacts.push_back(c);
-        });
+      system.for_each_pair_force([&](const unsigned int i,
+                                     const unsigned int j,
+                                     const double      *branch,
+                                     const double      *force,
+                                     const double      *arm_i,
+                                     const double      *arm_j) {
+        Contact c;
+        c.i = index[i], c.j = index[j];
+        for (unsigned int d = 0; d < dim; ++d)
+          c.branch[d] = branch[d], c.force[d] = force[d];
+        // the torques about the bodies' centres (zero for a fluid particle)
+        dealii::Tensor<1, 3> a, b, f;
+        for (unsigned int d = 0; d < dim; ++d)
+          a[d] = arm_i[d], b[d] = arm_j[d], f[d] = force[d];
+        c.torque_i = dealii::cross_product_3d(a, f);
+        c.torque_j = -dealii::cross_product_3d(b, f);
+        s.contacts.push_back(c);
+      });
     const auto add_bodies = [&](const std::vector<particles::BodyPairForce> &pairs) {
       for (const auto &p : pairs)
         {

@@ -656,7 +656,9 @@ namespace micropolar::particles
 
   template <int dim>
   void SdpdSystem<dim>::for_each_pair_force(
-    const std::function<void(unsigned int, unsigned int, const double *, const double *)> &f) const
+    const std::function<void(
+      unsigned int, unsigned int, const double *, const double *, const double *, const double *)>
+      &f) const
   {
     const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
     for (unsigned int i = 0; i < n_fluid; ++i)
@@ -672,7 +674,7 @@ namespace micropolar::particles
             pair_separation(i, j, offset, jump, r, v);
             for (unsigned int d = 0; d < dim; ++d)
               r[d] += centre_offset[dim * j + d] - centre_offset[dim * i + d];
-            f(i, j, r, &pair_force_of[dim * k]);
+            f(i, j, r, &pair_force_of[dim * k], &centre_offset[dim * i], &centre_offset[dim * j]);
           }
       }
   }

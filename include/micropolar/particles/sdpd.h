@@ -253,15 +253,20 @@ namespace micropolar::particles
 
     /**
      * Every SDPD pair force of the last step once, for the coarse-graining:
-     * @p f(i, j, branch, force) with the force on particle i from j and the
-     * molecular branch (x_i - x_j with a body particle at its body's
-     * centre, the arm of the pressure tensor's virial). Pairs inside one
-     * body and pairs with a wall particle (j >= n_particles(): walls are
-     * external) are left out.
+     * @p f(i, j, branch, force, arm_i, arm_j) with the force on particle i
+     * from j, the molecular branch (x_i - x_j with a body particle at its
+     * body's centre, the arm of the pressure tensor's virial) and each
+     * particle's offset from its body's centre (zero for the fluid: the
+     * arm of the pair force's torque on a body). Pairs inside one body and
+     * pairs with a wall particle (j >= n_particles(): walls are external)
+     * are left out.
      */
-    void for_each_pair_force(
-      const std::function<
-        void(unsigned int i, unsigned int j, const double *branch, const double *force)> &f) const;
+    void for_each_pair_force(const std::function<void(unsigned int  i,
+                                                      unsigned int  j,
+                                                      const double *branch,
+                                                      const double *force,
+                                                      const double *arm_i,
+                                                      const double *arm_j)> &f) const;
 
     /// The x shift of the Lees-Edwards image above in y, now (0 without shear).
     double shear_offset() const;
