@@ -166,9 +166,14 @@ namespace micropolar::coupling
                     << ": eta_r = " << rounded(result.relative_viscosity) << " +- "
                     << rounded(result.relative_viscosity_error, 2) << " (lubrication "
                     << rounded(result.lubrication_part, 3) << ", contacts "
-                    << rounded(result.contact_part, 3) << "), drift " << rounded(result.drift, 2)
-                    << " standard errors" << (result.steady ? " (steady)" : " (not steady)")
-                    << std::endl;
+                    << rounded(result.contact_part, 3) << ")"
+                    << (prm.closure == "mu(J)"
+                          ? ", J = " + rounded(result.viscous_number) + " +- " +
+                              rounded(result.viscous_number_error, 2) + ", mu = " +
+                              rounded(result.friction) + " +- " + rounded(result.friction_error, 2)
+                          : std::string())
+                    << ", drift " << rounded(result.drift, 2) << " standard errors"
+                    << (result.steady ? " (steady)" : " (not steady)") << std::endl;
         return code;
       };
       return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
