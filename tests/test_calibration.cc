@@ -388,8 +388,8 @@ namespace
 // and the law's phi(J) is the fitted one. The denser state has the larger
 // Pi and the smaller J; calibrated.prm includes into the Couette cell and
 // gives mu(J) at J = 0.5; --resume gives the same constants bit for bit.
-// Measured: Pi = 0.51 and 2.37, J = 0.99 and 0.21, mu = 3.40 +- 0.71 and
-// 1.66 +- 0.43, phi_c = 0.662 +- 0.016, mu_c = 0.71 +- 0.37 (Boyer et al.
+// Measured: Pi = 0.51 and 2.37, J = 0.99 and 0.21, mu = 3.40 +- 0.47 and
+// 1.66 +- 0.20, phi_c = 0.662 +- 0.016, mu_c = 0.70 +- 0.19 (Boyer et al.
 // 2011: 0.585 and mu_2 = 0.7).
 TEST(Calibration, SuspensionFrictionShortJobFitsMuOfJ)
 {

@@ -836,7 +836,8 @@ namespace micropolar::particles
        * gives in the variables of Boyer et al. (2011): the viscous number
        * J = eta_f gamma_dot / Pi and the macroscopic friction coefficient
        * mu = tau / Pi (tau the whole shear stress), each with the standard
-       * error of 8 block means (mu from the ratio of each block's means).
+       * error of 8 block means (mu's to first order, with the covariance of
+       * the blocks of tau and Pi).
        * Pi leaves out the traction of the fluid on each body (its stresslet),
        * so it is the particle pressure where contacts carry it (dense
        * suspensions); J and mu are reported only for a compressive Pi.
@@ -862,21 +863,33 @@ namespace micropolar::particles
           return;
         summary.set_measure("viscous_number_block_error",
                             s.viscosity * s.shear_rate * error / (pressure * pressure));
-        // the friction of each block from its own means (sample counts past
-        // whole blocks are left out, as block_average does)
-        std::vector<double> friction(blocks);
+        // mu = tau / Pi to first order in the errors of both block means and
+        // their covariance (a ratio of each block's means is heavy-tailed
+        // where a block's Pi comes near zero)
+        std::vector<double> tau(blocks, 0.), pi(blocks, 0.);
         for (unsigned int b = 0; b < blocks; ++b)
           {
-            double tau = 0., pi = 0.;
             for (unsigned int k = b * per; k < (b + 1) * per; ++k)
               {
-                tau += stress_series[0][k] * s.shear_rate;
-                pi += stress_series[9][k];
+                tau[b] += stress_series[0][k] * s.shear_rate / per;
+                pi[b] += stress_series[9][k] / per;
               }
-            friction[b] = tau / pi;
           }
+        double tau_mean = 0., pi_mean = 0.;
+        for (unsigned int b = 0; b < blocks; ++b)
+          tau_mean += tau[b] / blocks, pi_mean += pi[b] / blocks;
+        double var_tau = 0., var_pi = 0., covariance = 0.;
+        for (unsigned int b = 0; b < blocks; ++b)
+          {
+            var_tau += (tau[b] - tau_mean) * (tau[b] - tau_mean) / (blocks * (blocks - 1.));
+            var_pi += (pi[b] - pi_mean) * (pi[b] - pi_mean) / (blocks * (blocks - 1.));
+            covariance += (tau[b] - tau_mean) * (pi[b] - pi_mean) / (blocks * (blocks - 1.));
+          }
+        const double ratio    = tau_mean / pi_mean;
+        const double relative = var_tau / (tau_mean * tau_mean) + var_pi / (pi_mean * pi_mean) -
+                                2. * covariance / (tau_mean * pi_mean);
         summary.set_measure("macroscopic_friction_block_error",
-                            run_support::block_average(friction, blocks).second);
+                            std::abs(ratio) * std::sqrt(std::max(relative, 0.)));
       }
 
       /// The fields of a checkpoint, one list for save and load.
