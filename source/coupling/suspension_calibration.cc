@@ -358,6 +358,7 @@ namespace micropolar::coupling
               {"material/viscous/static friction", number(c.mu_c())},
               {"material/viscous/limiting friction", number(c.mu_c())},
               {"material/viscous/critical solid fraction", number(c.phi_c())},
+              {"material/viscous/fluid density", number(any.fluid_density)},
               {"material/viscous/particle density", ""}};
     }
 
@@ -407,6 +408,7 @@ namespace micropolar::coupling
           << "    set static friction         = " << number(c.mu_c()) << "\n"
           << "    set limiting friction       = " << number(c.mu_c()) << "\n"
           << "    set critical solid fraction = " << number(c.phi_c()) << "\n"
+          << "    set fluid density           = " << number(states[0].fluid_density) << "\n"
           << "  end\n"
           << "end\n";
       return out.str();

@@ -143,11 +143,13 @@ namespace micropolar
                         Patterns::Anything(),
                         "phi_c, the solid fraction as J -> 0 (0 < phi_c < 1).");
       prm.declare_entry("fluid viscosity", "1", Patterns::Anything(), "eta_f (> 0).");
+      prm.declare_entry("fluid density", "1", Patterns::Anything(), "rho_f (> 0).");
       prm.declare_entry("particle density",
                         "",
                         Patterns::Anything(),
-                        "rho_p (> 0); empty: material/density (neutrally buoyant, no "
-                        "dilatancy in the density). The fluid's density is material/density.");
+                        "rho_p (> 0); empty: the fluid density (neutrally buoyant: "
+                        "material/density is the bulk density). Otherwise the bulk density is "
+                        "rho_f + (rho_p - rho_f) phi(J), in place of material/density.");
       prm.declare_entry("delta",
                         "1e-3",
                         Patterns::Anything(),
@@ -172,10 +174,7 @@ namespace micropolar
               path + "critical solid fraction",
               to_text(k.critical_solid_fraction),
               "0 < phi_c < 1");
-      // the fluid's density is the material's (material/density, read by the caller)
-      prm.leave_subsection();
-      k.fluid_density = get_positive(prm, "material/", "density");
-      prm.enter_subsection("viscous");
+      k.fluid_density    = get_positive(prm, path, "fluid density");
       k.particle_density = trim(prm.get("particle density")).empty()
                              ? k.fluid_density
                              : get_positive(prm, path, "particle density");
