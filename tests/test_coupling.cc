@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sheared_disks.h"
+
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -469,37 +471,6 @@ void check_couple_stress_divergence()
 
 namespace
 {
-  /**
-   * Two disks of radius 4 in a 30 x 30 SDPD box in Lees-Edwards shear
-   * (gamma_dot 0.2, no noise) that the shear brings together: the upper one
-   * 14 behind the lower, their centres 4 apart across the flow. With
-   * @p lubrication the gap's lubrication keeps them apart; with
-   * @p contacts (and no lubrication) they touch.
-   */
-  particles::SdpdSettings meeting_disks(const bool lubrication, const bool contacts)
-  {
-    particles::SdpdSettings s;
-    s.box_lengths                      = {{30., 30., 0.}};
-    s.kernel                           = particles::KernelType::lucy;
-    s.cutoff_ratio                     = 3.;
-    s.viscosity                        = 5.;
-    s.temperature                      = 0.;
-    s.shear_rate                       = 0.2;
-    s.central_viscous_force            = true;
-    s.time_step                        = 0.005;
-    s.bodies                           = {{{8.5, 17.5, 0., 4.}}, {{22.5, 13.5, 0., 4.}}};
-    s.lubrication.enabled              = lubrication;
-    s.lubrication.cutoff_gap           = 1.;
-    s.lubrication.minimum_gap          = 0.01;
-    s.body_contacts                    = contacts;
-    s.contact_law.normal_stiffness     = 2e4;
-    s.contact_law.tangential_stiffness = 2e4 / 3.;
-    s.contact_law.normal_damping       = 5.;
-    s.contact_law.tangential_damping   = 2.5;
-    s.contact_law.friction             = 0.5;
-    return s;
-  }
-
   /// The box average of the coarse-grained pair stress of @p part and of
   /// the density, on a grid of 10 points per kernel width 2.
   std::pair<Tensor<2, 2>, double> box_average(const particles::SdpdSystem<2> &system,
@@ -553,7 +524,8 @@ TEST(CoarseGraining, SdpdStressPartsIntegrateToThePressureTensor)
   };
   for (const bool lubrication : {true, false})
     {
-      particles::SdpdSystem<2> system(meeting_disks(lubrication, !lubrication));
+      particles::SdpdSystem<2> system(
+        micropolar::testing::sheared_disks(!lubrication, 2e4, lubrication));
       system.initialize_lattice();
       for (unsigned int step = 0; step < 6000; ++step)
         {

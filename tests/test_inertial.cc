@@ -56,6 +56,49 @@ namespace
     return state;
   }
 
+  /// A law's response at a state and central differences of its chi and
+  /// density in omega_hat^2 and p, with relative steps 1e-4.
+  struct CentralDifferences
+  {
+    LawResponse exact;
+    double      hs = 0., hp = 0.; ///< the steps in omega_hat^2 and p
+    double      chi_s = 0., chi_p = 0., density_s = 0., density_p = 0.;
+  };
+
+  CentralDifferences central_differences(const ConstitutiveLaw &law, const LawState &state)
+  {
+    CentralDifferences d;
+    d.exact     = law.evaluate(state);
+    d.hs        = 1e-4 * state.omega_hat_squared;
+    d.hp        = 1e-4 * state.pressure;
+    LawState up = state, down = state;
+    up.omega_hat_squared += d.hs;
+    down.omega_hat_squared -= d.hs;
+    const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
+    up = down = state;
+    up.pressure += d.hp;
+    down.pressure -= d.hp;
+    const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
+    d.chi_s     = (rs_up.chi - rs_down.chi) / (2. * d.hs);
+    d.chi_p     = (rp_up.chi - rp_down.chi) / (2. * d.hp);
+    d.density_s = (rs_up.density - rs_down.density) / (2. * d.hs);
+    d.density_p = (rp_up.density - rp_down.density) / (2. * d.hp);
+    return d;
+  }
+
+  /// A difference quotient @p fd against the derivative @p exact: 1e-6
+  /// relative plus 1e-12, plus 4 eps v / h, the round-off of a central
+  /// difference quotient of a value v over a step h (a few ulps of each
+  /// evaluation), where @p value and @p step are given.
+  void expect_near_difference(const double fd,
+                              const double exact,
+                              const char  *what,
+                              const double value = 0.,
+                              const double step  = 1.)
+  {
+    EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12 + 9e-16 * value / step) << what;
+  }
+
   // the steady chute of prm/chute_inertial.prm: uniform I at tan theta
   constexpr double theta = 24. * M_PI / 180.;
   double           chute_inertial_number()
@@ -116,39 +159,19 @@ TEST(InertialLaw, DerivativesMatchFiniteDifferences)
       for (const double rate : {1e-3, 0.05, 1., 20.})
         for (const double p : {0.01, 1., 50.})
           {
-            const LawState    state = simple_shear(rate, p, a);
-            const LawResponse r     = law.evaluate(state);
-            const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
-            LawState          up = state, down = state;
-            up.omega_hat_squared += hs;
-            down.omega_hat_squared -= hs;
-            const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
-            up = down = state;
-            up.pressure += hp;
-            down.pressure -= hp;
-            const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
-            // plus 4 eps v / h, the round-off of a central difference quotient
-            // of a value v over a step h (a few ulps of each evaluation): at
-            // I ~ 4e-4 with alpha = 1.6, rho = 1.5 changes by 3e-11 over the step)
-            const auto near = [](const double fd,
-                                 const double exact,
-                                 const char  *what,
-                                 const double value = 0.,
-                                 const double step  = 1.) {
-              EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12 + 9e-16 * value / step) << what;
-            };
+            const LawState           state = simple_shear(rate, p, a);
+            const CentralDifferences d     = central_differences(law, state);
+            const LawResponse       &r     = d.exact;
             SCOPED_TRACE("alpha " + str(alpha) + ", rate " + str(rate) + ", p " + str(p));
-            near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
-            near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
+            expect_near_difference(d.chi_s, r.d_chi_d_omega_hat_squared, "dchi/ds");
+            expect_near_difference(d.chi_p, r.d_chi_d_pressure, "dchi/dp");
             if (law.inertial_number(state) < 0.99 || law.inertial_number(state) > 1.01)
               {
-                near((rs_up.density - rs_down.density) / (2. * hs),
-                     r.d_density_d_omega_hat_squared,
-                     "drho/ds",
-                     r.density,
-                     hs);
-                near(
-                  (rp_up.density - rp_down.density) / (2. * hp), r.d_density_d_pressure, "drho/dp");
+                // the round-off term: at I ~ 4e-4 with alpha = 1.6, rho =
+                // 1.5 changes by 3e-11 over the step
+                expect_near_difference(
+                  d.density_s, r.d_density_d_omega_hat_squared, "drho/ds", r.density, d.hs);
+                expect_near_difference(d.density_p, r.d_density_d_pressure, "drho/dp");
               }
           }
     }
@@ -278,37 +301,14 @@ TEST(ViscousLaw, DerivativesMatchFiniteDifferences)
   for (const double rate : {1e-3, 0.05, 1., 20.})
     for (const double p : {0.01, 1., 50.})
       {
-        const LawState    state = simple_shear(rate, p, a);
-        const LawResponse r     = law.evaluate(state);
-        const double      hs = 1e-4 * state.omega_hat_squared, hp = 1e-4 * p;
-        LawState          up = state, down = state;
-        up.omega_hat_squared += hs;
-        down.omega_hat_squared -= hs;
-        const LawResponse rs_up = law.evaluate(up), rs_down = law.evaluate(down);
-        up = down = state;
-        up.pressure += hp;
-        down.pressure -= hp;
-        const LawResponse rp_up = law.evaluate(up), rp_down = law.evaluate(down);
-        const auto        near = [](const double fd,
-                             const double exact,
-                             const char  *what,
-                             const double value = 0.,
-                             const double step  = 1.) {
-          EXPECT_NEAR(fd, exact, 1e-6 * std::abs(exact) + 1e-12 + 9e-16 * value / step) << what;
-        };
+        const CentralDifferences d = central_differences(law, simple_shear(rate, p, a));
+        const LawResponse       &r = d.exact;
         SCOPED_TRACE("rate " + str(rate) + ", p " + str(p));
-        near((rs_up.chi - rs_down.chi) / (2. * hs), r.d_chi_d_omega_hat_squared, "dchi/ds");
-        near((rp_up.chi - rp_down.chi) / (2. * hp), r.d_chi_d_pressure, "dchi/dp");
-        near((rs_up.density - rs_down.density) / (2. * hs),
-             r.d_density_d_omega_hat_squared,
-             "drho/ds",
-             r.density,
-             hs);
-        near((rp_up.density - rp_down.density) / (2. * hp),
-             r.d_density_d_pressure,
-             "drho/dp",
-             r.density,
-             hp);
+        expect_near_difference(d.chi_s, r.d_chi_d_omega_hat_squared, "dchi/ds");
+        expect_near_difference(d.chi_p, r.d_chi_d_pressure, "dchi/dp");
+        expect_near_difference(
+          d.density_s, r.d_density_d_omega_hat_squared, "drho/ds", r.density, d.hs);
+        expect_near_difference(d.density_p, r.d_density_d_pressure, "drho/dp", r.density, d.hp);
       }
 }
 
@@ -342,7 +342,9 @@ TEST(ViscousCouette, StressRatioAndSolidFractionAtThreeViscousNumbers)
       EXPECT_NEAR(s.measure("mass") / 0.125, 1. + law.solid_fraction(J), 1e-6) << "J = " << J;
       EXPECT_LE(s.measure("nonlinear_iterations"), 12.);
       if (U == 1.)
-        EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+        {
+          EXPECT_LT(s.measure("jacobian_relative_difference"), 1e-6);
+        }
     }
 }
 

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sheared_disks.h"
 #include "test_support.h"
 
 #include <cmath>
@@ -24,6 +25,7 @@
 
 using namespace micropolar;
 using namespace micropolar::particles;
+using micropolar::testing::sheared_disks;
 using micropolar::testing::source_path;
 
 namespace
@@ -792,34 +794,6 @@ TEST(SdpdScenes, DenseSuspensionWithLubrication)
 
 namespace
 {
-  /**
-   * Two disks of radius 4 in a 30 x 30 periodic SDPD box in Lees-Edwards
-   * shear (gamma_dot 0.2) without noise and without lubrication: the
-   * upper disk starts 14 behind the lower one, their centres 4 apart
-   * across the flow, so it overtakes it and the two collide. @p contacts
-   * switches the contact law (k_n @p stiffness, gamma_n 5, mu_p 0.5).
-   */
-  SdpdSettings colliding_disks(const bool contacts, const double stiffness = 2e4)
-  {
-    SdpdSettings s;
-    s.box_lengths                      = {{30., 30., 0.}};
-    s.kernel                           = KernelType::lucy;
-    s.cutoff_ratio                     = 3.;
-    s.viscosity                        = 5.;
-    s.temperature                      = 0.;
-    s.shear_rate                       = 0.2;
-    s.central_viscous_force            = true;
-    s.time_step                        = 0.005;
-    s.bodies                           = {{{8.5, 17.5, 0., 4.}}, {{22.5, 13.5, 0., 4.}}};
-    s.body_contacts                    = contacts;
-    s.contact_law.normal_stiffness     = stiffness;
-    s.contact_law.tangential_stiffness = stiffness / 3.;
-    s.contact_law.normal_damping       = 5.;
-    s.contact_law.tangential_damping   = 2.5;
-    s.contact_law.friction             = 0.5;
-    return s;
-  }
-
   /// The smallest gap and the largest contact overlap (over a diameter)
   /// of the colliding disks over @p steps, the steps in contact, and the
   /// speed of approach (v_0 - v_1) . n of the step before the first contact.
@@ -866,19 +840,19 @@ namespace
 // check before any value overflows.
 TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
 {
-  SdpdSystem<2> without(colliding_disks(false));
+  SdpdSystem<2> without(sheared_disks(false));
   without.initialize_lattice();
   const auto free = collide(without, 3000);
   EXPECT_LT(free[0], -0.2) << "the fluid alone kept the disks apart: the test shows nothing";
 
-  SdpdSystem<2> with(colliding_disks(true));
+  SdpdSystem<2> with(sheared_disks(true));
   with.initialize_lattice();
   const auto touching = collide(with, 3000);
   EXPECT_GT(touching[2], 50.) << "steps in contact";
   EXPECT_GT(touching[1], 0.);
   EXPECT_LT(touching[1], 2e-3);
   EXPECT_GT(touching[0], -2e-3 * 8.);
-  SdpdSystem<2> stiffer(colliding_disks(true, 8e4));
+  SdpdSystem<2> stiffer(sheared_disks(true, 8e4));
   stiffer.initialize_lattice();
   const auto stiff_touching = collide(stiffer, 3000);
   // the deepest overlap of a damped linear impact at speed v: (v / omega)
@@ -904,7 +878,7 @@ TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
     }
 
   // a checkpoint in contact
-  SdpdSystem<2> first(colliding_disks(true));
+  SdpdSystem<2> first(sheared_disks(true));
   first.initialize_lattice();
   unsigned int in_contact = 0;
   for (unsigned int step = 0; step < 3000 && in_contact < 20; ++step)
@@ -916,7 +890,7 @@ TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
   ASSERT_EQ(in_contact, 20u);
   std::stringstream checkpoint;
   first.save(checkpoint);
-  SdpdSystem<2> second(colliding_disks(true));
+  SdpdSystem<2> second(sheared_disks(true));
   second.initialize_lattice();
   second.load(checkpoint);
   for (unsigned int step = 0; step < 200; ++step)
@@ -926,7 +900,7 @@ TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
   EXPECT_EQ(first.body(0).angular_momentum, second.body(0).angular_momentum);
 
   // too soft for the load: the overlap check
-  SdpdSettings fast = colliding_disks(true, 1e-2);
+  SdpdSettings fast = sheared_disks(true, 1e-2);
   fast.shear_rate   = 2.;
   SdpdSystem<2> soft(fast);
   soft.initialize_lattice();
@@ -940,7 +914,7 @@ TEST(SuspensionContacts, ShearedDisksTouchWithoutInterpenetrating)
   EXPECT_NE(caught.find("contact/normal stiffness"), std::string::npos) << caught;
 
   // too stiff for the step: the speed check
-  SdpdSystem<2> stiffest(colliding_disks(true, 1e11));
+  SdpdSystem<2> stiffest(sheared_disks(true, 1e11));
   stiffest.initialize_lattice();
   caught.clear();
   for (unsigned int step = 0; step < 3000 && caught.empty(); ++step)

@@ -486,8 +486,10 @@ namespace micropolar::coupling
           const bool ok = std::abs(mu_c - s.friction) <= s.friction_error;
           within += ok ? 1 : 0;
           // the law's J at the particles' phi, against their J
-          const double root = c.phi_c() / s.solid_fraction - 1.;
-          const bool   ok_J = std::abs(root * root - s.viscous_number) <= s.viscous_number_error;
+          std::vector<double> gradient;
+          const double        J_law =
+            viscous_number_of(c.dilatancy.coefficients, s.solid_fraction, gradient);
+          const bool ok_J = std::abs(J_law - s.viscous_number) <= s.viscous_number_error;
           within_J += ok_J ? 1 : 0;
           summary.add_table_row(
             "states",

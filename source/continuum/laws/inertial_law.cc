@@ -1,4 +1,5 @@
 #include <micropolar/continuum/laws/inertial_law.h>
+#include <micropolar/continuum/laws/rate_dependent_friction.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/summary.h>
@@ -9,13 +10,8 @@
 
 namespace micropolar
 {
-  namespace
-  {
-    /// m / mu_eff: the law's coefficient over the stress ratio of simple shear (model.md 3b).
-    const double law_per_stress_ratio = std::sqrt(10.) / 3.;
-    /// gamma_dot / omega_hat in simple shear with R = 0.
-    const double shear_rate_per_omega_hat = std::sqrt(20. / 3.);
-  } // namespace
+  using rate_dependent_friction::law_per_stress_ratio;
+  using rate_dependent_friction::shear_rate_per_omega_hat;
 
   InertialLaw::InertialLaw(const Constants &constants)
       : constants(constants)
@@ -94,8 +90,7 @@ namespace micropolar
 
   double InertialLaw::plastic_dissipation(const LawState &state) const
   {
-    return std::sqrt(6.) * law_per_stress_ratio * constants.static_friction *
-           std::max(state.pressure, 0.) * std::sqrt(std::max(state.omega_hat_squared, 0.));
+    return rate_dependent_friction::plastic_dissipation(constants.static_friction, state);
   }
 
   std::optional<double> InertialLaw::repose_angle_tangent() const

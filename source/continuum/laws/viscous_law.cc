@@ -1,3 +1,4 @@
+#include <micropolar/continuum/laws/rate_dependent_friction.h>
 #include <micropolar/continuum/laws/viscous_law.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
@@ -9,13 +10,8 @@
 
 namespace micropolar
 {
-  namespace
-  {
-    /// m / mu_eff: the law's coefficient over the stress ratio of simple shear (model.md 3b).
-    const double law_per_stress_ratio = std::sqrt(10.) / 3.;
-    /// gamma_dot / omega_hat in simple shear with R = 0.
-    const double shear_rate_per_omega_hat = std::sqrt(20. / 3.);
-  } // namespace
+  using rate_dependent_friction::law_per_stress_ratio;
+  using rate_dependent_friction::shear_rate_per_omega_hat;
 
   ViscousLaw::ViscousLaw(const Constants &constants)
       : constants(constants)
@@ -96,8 +92,7 @@ namespace micropolar
 
   double ViscousLaw::plastic_dissipation(const LawState &state) const
   {
-    return std::sqrt(6.) * law_per_stress_ratio * constants.static_friction *
-           std::max(state.pressure, 0.) * std::sqrt(std::max(state.omega_hat_squared, 0.));
+    return rate_dependent_friction::plastic_dissipation(constants.static_friction, state);
   }
 
   std::optional<double> ViscousLaw::repose_angle_tangent() const
