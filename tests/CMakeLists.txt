@@ -40,6 +40,9 @@ deal_ii_setup_target(test_calibration)
 add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
+add_executable(test_thermal_sdpd test_thermal_sdpd.cc)
+target_link_libraries(test_thermal_sdpd micropolar_particles GTest::gtest GTest::gtest_main)
+
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side
 # by side, a failure names the case).
@@ -64,6 +67,11 @@ gtest_discover_tests(test_particles
 gtest_discover_tests(test_grains
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "grains."
+  PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_thermal_sdpd
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "thermal_sdpd."
   PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
   DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_calibration
