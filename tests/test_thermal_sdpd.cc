@@ -73,8 +73,8 @@ namespace
 // energy error over a fixed time falls four times per halving of dt.
 TEST(ThermalSdpd, EnergyIsConservedToSecondOrderAndMomentumExactly)
 {
-  const auto          s0 = settings_of({{16., 16., 0.}}, ThermalEquationOfState::Type::ideal_gas, 2);
-  const double        end_time = 20.;
+  const auto   s0       = settings_of({{16., 16., 0.}}, ThermalEquationOfState::Type::ideal_gas, 2);
+  const double end_time = 20.;
   std::vector<double> errors;
   for (const double dt : {0.008, 0.004, 0.002})
     {
@@ -147,4 +147,214 @@ TEST(ThermalSdpd, EntropyNeverDecreasesWithoutNoise2D)
 TEST(ThermalSdpd, EntropyNeverDecreasesWithoutNoise3D)
 {
   entropy_never_decreases<3>();
+}
+
+// At equilibrium with noise a particle's temperature fluctuates with
+// variance k_B T^2 / C (Einstein; the particle's internal energy is
+// Gamma-distributed, so exactly k_B <T>^2 / (C + k_B)), and the kinetic
+// temperature m <v^2> / (D k_B) is the particles' mean temperature
+// (equipartition between the momenta and the internal energies).
+template <int dim>
+void temperature_fluctuations(const ThermalEquationOfState::Type type)
+{
+  auto s = settings_of(dim == 2 ? std::array<double, 3>{{16., 16., 0.}}
+                                : std::array<double, 3>{{9., 9., 9.}},
+                       type,
+                       dim);
+  s.boltzmann_constant     = 1.;
+  s.conductivity           = 20.;
+  s.time_step              = 0.01;
+  s.seed                   = 7;
+  const double           C = 50.;
+  ThermalSdpdSystem<dim> system(s);
+  system.initialize_lattice([](const double *) { return 1.; }, [&](const double *) { return C; });
+  ASSERT_LT(s.time_step, system.stable_time_step());
+  // the variance over the particles in each sample, averaged over samples
+  // 10 steps apart after 1000 steps (sum of squares about the sample mean)
+  std::vector<double> variance, mean, kinetic;
+  for (unsigned int n = 1; n <= (dim == 2 ? 6000u : 3000u); ++n)
+    {
+      system.step();
+      if (n <= 1000 || n % 10 != 0)
+        continue;
+      double sum = 0., squares = 0.;
+      for (unsigned int i = 0; i < system.n_particles(); ++i)
+        sum += system.temperature(i);
+      const double m = sum / system.n_particles();
+      for (unsigned int i = 0; i < system.n_particles(); ++i)
+        squares += std::pow(system.temperature(i) - m, 2);
+      variance.push_back(squares / (system.n_particles() - 1));
+      mean.push_back(m);
+      kinetic.push_back(system.kinetic_temperature());
+    }
+  ASSERT_TRUE(system.instability().empty()) << system.instability();
+  auto average = [](const std::vector<double> &v) {
+    return std::accumulate(v.begin(), v.end(), 0.) / v.size();
+  };
+  const double T = average(mean), var = average(variance);
+  const double exact = s.boltzmann_constant * T * T / (C + s.boltzmann_constant);
+  std::cout << "dim " << dim << ": <T> " << T << ", var T " << var << ", k_B <T>^2/(C + k_B) "
+            << exact << " (ratio " << var / exact << "), k_B <T>^2 / C "
+            << s.boltzmann_constant * T * T / C << ", kinetic temperature " << average(kinetic)
+            << std::endl;
+  EXPECT_NEAR(var / exact, 1., 0.05);
+  EXPECT_NEAR(average(kinetic) / T, 1., 0.02);
+}
+
+TEST(ThermalSdpd, TemperatureVarianceIsKbTSquaredOverCIdealGas2D)
+{
+  temperature_fluctuations<2>(ThermalEquationOfState::Type::ideal_gas);
+}
+
+TEST(ThermalSdpd, TemperatureVarianceIsKbTSquaredOverCLiquid2D)
+{
+  temperature_fluctuations<2>(ThermalEquationOfState::Type::liquid);
+}
+
+TEST(ThermalSdpd, TemperatureVarianceIsKbTSquaredOverCIdealGas3D)
+{
+  temperature_fluctuations<3>(ThermalEquationOfState::Type::ideal_gas);
+}
+
+// Two blocks at T1 and T2 of heat capacities C1 and C2 per particle
+// equilibrate to (C1 T1 + C2 T2) / (C1 + C2) (no noise). The liquid does
+// not move (its pressure does not depend on T); the ideal gas expands and
+// its motion is dissipated into heat: with E = C T for the gas too, the
+// final temperature is the same.
+template <int dim>
+void two_blocks(const ThermalEquationOfState::Type type,
+                const double                       tolerance,
+                const double                       energy_tolerance)
+{
+  auto s = settings_of(dim == 2 ? std::array<double, 3>{{24., 10., 0.}}
+                                : std::array<double, 3>{{24., 10., 10.}},
+                       type,
+                       dim);
+  s.conductivity            = 40.;
+  s.time_step               = 0.02;
+  const double           T1 = 1., T2 = 2., C1 = 10., C2 = 30., lx = s.box_lengths[0];
+  auto                   left = [&](const double *x) { return x[0] < 0.5 * lx; };
+  ThermalSdpdSystem<dim> system(s);
+  system.initialize_lattice([&](const double *x) { return left(x) ? T1 : T2; },
+                            [&](const double *x) { return left(x) ? C1 : C2; });
+  ASSERT_LT(s.time_step, system.stable_time_step());
+  const double expected = (C1 * T1 + C2 * T2) / (C1 + C2);
+  const double E0       = system.total_energy();
+  for (unsigned int n = 0; n < 4000; ++n)
+    system.step();
+  ASSERT_TRUE(system.instability().empty()) << system.instability();
+  double largest = 0.;
+  for (unsigned int i = 0; i < system.n_particles(); ++i)
+    largest = std::max(largest, std::abs(system.temperature(i) - expected));
+  std::cout << "dim " << dim << ": expected " << expected << ", largest |T_i - expected| "
+            << largest << ", kinetic energy " << system.kinetic_energy() << ", energy change "
+            << system.total_energy() - E0 << std::endl;
+  EXPECT_LT(largest / (T2 - T1), tolerance);
+  EXPECT_LT(std::abs(system.total_energy() - E0), energy_tolerance * E0);
+}
+
+TEST(ThermalSdpd, TwoBlocksEquilibrateToTheCapacityWeightedMeanLiquid2D)
+{
+  // at rest: the reversible step does nothing, energy is kept to round-off
+  two_blocks<2>(ThermalEquationOfState::Type::liquid, 1e-4, 1e-12);
+}
+
+TEST(ThermalSdpd, TwoBlocksEquilibrateToTheCapacityWeightedMeanIdealGas2D)
+{
+  // the flow's energy error is the Verlet step's: 3.3e-9 at dt 0.008 in the
+  // energy test, so about 2e-8 at dt 0.02
+  two_blocks<2>(ThermalEquationOfState::Type::ideal_gas, 1e-3, 1e-7);
+}
+
+// Steady conduction between walls at T_low and T_high: the profile is
+// linear, and the conductivity measured from the heat flux into the walls
+// over the bulk's temperature gradient is the input kappa within 5 %.
+TEST(ThermalSdpd, SteadyConductionBetweenWallsGivesTheInputConductivity)
+{
+  auto s                   = settings_of({{10., 24., 0.}}, ThermalEquationOfState::Type::liquid, 2);
+  s.walls                  = true;
+  s.lower_wall_temperature = 1.;
+  s.upper_wall_temperature = 1.2;
+  s.conductivity           = 40.;
+  s.time_step              = 0.02;
+  const double         C = 10., ly = s.box_lengths[1];
+  ThermalSdpdSystem<2> system(s);
+  system.initialize_lattice([](const double *) { return 1.1; }, [&](const double *) { return C; });
+  // to the steady state (diffusion time L^2 C d / kappa = 144), then the
+  // wall heat rates over a window
+  for (unsigned int n = 0; n < 20000; ++n)
+    system.step();
+  const double lower0 = system.wall_heat(0), upper0 = system.wall_heat(1), t0 = system.time();
+  for (unsigned int n = 0; n < 2000; ++n)
+    system.step();
+  ASSERT_TRUE(system.instability().empty()) << system.instability();
+  const double window = system.time() - t0;
+  // heat per time and wall length: into the lower wall, out of the upper one
+  const double into_lower = (system.wall_heat(0) - lower0) / window / s.box_lengths[0];
+  const double from_upper = -(system.wall_heat(1) - upper0) / window / s.box_lengths[0];
+  // least-squares slope of T(y) over the middle half
+  double sy = 0., st = 0., syy = 0., syt = 0., count = 0.;
+  double largest_residual = 0.;
+  for (unsigned int i = 0; i < system.n_particles(); ++i)
+    {
+      const double y = system.position[2 * i + 1];
+      if (y < 0.25 * ly || y > 0.75 * ly)
+        continue;
+      const double T = system.temperature(i);
+      sy += y, st += T, syy += y * y, syt += y * T, ++count;
+    }
+  const double slope     = (count * syt - sy * st) / (count * syy - sy * sy);
+  const double intercept = (st - slope * sy) / count;
+  for (unsigned int i = 0; i < system.n_particles(); ++i)
+    {
+      const double y = system.position[2 * i + 1];
+      if (y >= 0.25 * ly && y <= 0.75 * ly)
+        largest_residual =
+          std::max(largest_residual, std::abs(system.temperature(i) - intercept - slope * y));
+    }
+  const double kappa = 0.5 * (into_lower + from_upper) / slope;
+  std::cout << "flux into the lower wall " << into_lower << ", out of the upper " << from_upper
+            << ", slope " << slope << ", measured kappa " << kappa << " (input " << s.conductivity
+            << "), largest residual of the linear fit " << largest_residual << std::endl;
+  EXPECT_NEAR(into_lower / from_upper, 1., 1e-3); // steady
+  EXPECT_NEAR(kappa / s.conductivity, 1., 0.05);
+  EXPECT_LT(largest_residual, 1e-3 * (s.upper_wall_temperature - s.lower_wall_temperature));
+}
+
+// A sinusoidal temperature mode decays as exp(-kappa k^2 t / (rho c_v))
+// within 5 %, rho c_v = C d per volume (the liquid: no thermal expansion,
+// so c_p = c_v and the mode does not drive a flow).
+template <int dim>
+void mode_decay()
+{
+  auto s = settings_of(dim == 2 ? std::array<double, 3>{{64., 10., 0.}}
+                                : std::array<double, 3>{{36., 9., 9.}},
+                       ThermalEquationOfState::Type::liquid,
+                       dim);
+  s.conductivity           = 40.;
+  s.time_step              = 0.02;
+  const double           C = 10., k = 2. * pi / s.box_lengths[0];
+  ThermalSdpdSystem<dim> system(s);
+  system.initialize_lattice([&](const double *x) { return 1. + 0.1 * std::sin(k * x[0]); },
+                            [&](const double *) { return C; });
+  const double d        = system.density[0];
+  const double expected = s.conductivity * k * k / (C * d);
+  const double a0       = sine_amplitude(system, k);
+  const double end_time = 1. / expected; // one e-fold
+  while (system.time() < end_time - 1e-9)
+    system.step();
+  const double rate = -std::log(sine_amplitude(system, k) / a0) / system.time();
+  std::cout << "dim " << dim << ": decay rate " << rate << ", kappa k^2 / (C d) " << expected
+            << " (ratio " << rate / expected << ")" << std::endl;
+  EXPECT_NEAR(rate / expected, 1., 0.05);
+}
+
+TEST(ThermalSdpd, TemperatureModeDecaysAtTheHeatEquationsRate2D)
+{
+  mode_decay<2>();
+}
+
+TEST(ThermalSdpd, TemperatureModeDecaysAtTheHeatEquationsRate3D)
+{
+  mode_decay<3>();
 }
