@@ -73,6 +73,7 @@ add_library(micropolar_particles
   source/particles/kernel.cc
   source/particles/sdpd.cc
   source/particles/thermal_sdpd.cc
+  source/particles/thermal_job.cc
   source/particles/rigid_body.cc
   source/particles/contact.cc
   source/particles/contact_parameters.cc

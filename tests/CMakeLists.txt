@@ -41,7 +41,8 @@ add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
 add_executable(test_thermal_sdpd test_thermal_sdpd.cc)
-target_link_libraries(test_thermal_sdpd micropolar_particles GTest::gtest GTest::gtest_main)
+target_link_libraries(test_thermal_sdpd micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
+deal_ii_setup_target(test_thermal_sdpd)
 
 set(_work ${CMAKE_CURRENT_BINARY_DIR})
 # Every GoogleTest case is its own ctest entry (ctest -j 2 runs them side

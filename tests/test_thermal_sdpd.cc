@@ -1,16 +1,21 @@
 // Non-isothermal SDPD (doc/sdpd_thermal.md): the two laws of
 // thermodynamics, the fluctuations of a particle's temperature, and
 // conduction against the heat equation.
+#include <micropolar/particles/thermal_job.h>
 #include <micropolar/particles/thermal_sdpd.h>
 
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <numeric>
 #include <vector>
 
 using namespace micropolar::particles;
+using micropolar::Summary;
 
 namespace
 {
@@ -357,4 +362,52 @@ TEST(ThermalSdpd, TemperatureModeDecaysAtTheHeatEquationsRate2D)
 TEST(ThermalSdpd, TemperatureModeDecaysAtTheHeatEquationsRate3D)
 {
   mode_decay<3>();
+}
+
+namespace
+{
+  /// Runs the scene of @p file (one of prm/) into test_output/@p name.
+  Summary run_thermal_scene(const std::string &file, const std::string &name)
+  {
+    dealii::ParameterHandler handler;
+    auto prm             = read_thermal_parameters(handler, micropolar::testing::source_path(file));
+    prm.output_directory = "test_output/" + name;
+    prm.progress         = false;
+    prm.settings.threads = test_threads();
+    std::filesystem::remove_all(prm.output_directory);
+    Summary   summary;
+    const int code = run_thermal_job(prm, handler, MPI_COMM_SELF, &summary);
+    EXPECT_EQ(code, 0);
+    return summary;
+  }
+} // namespace
+
+// The three scenes of prm/ reach what their files state (doc/sdpd_thermal.md).
+TEST(ThermalScenes, ConductionBetweenWallsMeasuresKappa)
+{
+  const auto summary = run_thermal_scene("prm/sdpd_thermal_conduction.prm", "thermal_conduction");
+  EXPECT_LT(std::abs(summary.measure("conductivity_relative_error")), 0.05);
+  EXPECT_NEAR(summary.measure("heat_flux_into_lower_wall") /
+                summary.measure("heat_flux_from_upper_wall"),
+              1.,
+              1e-3);
+  // with the reservoirs' Q / T_wall, entropy never decreases
+  EXPECT_GE(summary.measure("smallest_entropy_change_in_a_step"), -1e-12);
+  EXPECT_LT(summary.measure("energy_change_over_energy"), 1e-12); // at rest: no Verlet error
+}
+
+TEST(ThermalScenes, ModeDecaysAtTheHeatEquationsRate)
+{
+  const auto summary = run_thermal_scene("prm/sdpd_thermal_mode.prm", "thermal_mode");
+  EXPECT_LT(std::abs(summary.measure("mode_decay_rate_relative_error")), 0.05);
+  EXPECT_GE(summary.measure("smallest_entropy_change_in_a_step"), -1e-12);
+}
+
+TEST(ThermalScenes, EquilibriumFluctuations)
+{
+  const auto summary = run_thermal_scene("prm/sdpd_thermal_equilibrium.prm", "thermal_equilibrium");
+  EXPECT_LT(std::abs(summary.measure("temperature_variance_relative_error")), 0.05);
+  EXPECT_LT(std::abs(summary.measure("kinetic_temperature_relative_error")), 0.02);
+  EXPECT_LT(summary.measure("energy_change_over_energy"), 1e-5);
+  EXPECT_EQ(summary.measure("snapshots"), 6.);
 }

@@ -7,6 +7,7 @@
 #include <micropolar/coupling/calibration_job.h>
 #include <micropolar/particles/grain_job.h>
 #include <micropolar/particles/particle_job.h>
+#include <micropolar/particles/thermal_job.h>
 
 #include <iostream>
 #include <string>
@@ -23,15 +24,17 @@ namespace
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
            "  micropolar --resume FILE.prm         continue an interrupted or killed run from\n"
            "                                       its last checkpoint (same file, same result)\n"
-           "  micropolar --print-parameters [particles|grains|calibration]\n"
+           "  micropolar --print-parameters [particles|grains|thermal|calibration]\n"
            "                                       every parameter with default and documentation\n"
-           "                                       (of continuum, SDPD, dry-grain or calibration "
-           "files)\n"
+           "                                       (of continuum, SDPD, dry-grain, non-isothermal\n"
+           "                                       SDPD or calibration files)\n"
            "  micropolar --help                    this text\n"
            "\n"
            "A file with 'set module = particles' is a particle (SDPD) scene, one with\n"
            "'set module = grains' a dry-grain (DEM) scene, one with 'set module =\n"
-           "calibration' a particle-to-continuum calibration job (doc/coupling.md).\n"
+           "thermal particles' a non-isothermal SDPD scene (doc/sdpd_thermal.md), one\n"
+           "with 'set module = calibration' a particle-to-continuum calibration job\n"
+           "(doc/coupling.md).\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
            "summary.json. Exit codes: 0 success, 1 internal error (also a file that\n"
@@ -67,6 +70,8 @@ int main(int argc, char **argv)
         particles::ParticleParameters::declare(handler);
       else if (argc > 2 && std::string(argv[2]) == "grains")
         particles::GrainParameters::declare(handler);
+      else if (argc > 2 && std::string(argv[2]) == "thermal")
+        particles::ThermalParameters::declare(handler);
       else if (argc > 2 && std::string(argv[2]) == "calibration")
         coupling::CalibrationParameters::declare(handler);
       else
@@ -101,10 +106,10 @@ int main(int argc, char **argv)
           dealii::ParameterHandler handler;
           const std::string        module = module_of(file);
           require(module == "continuum" || module == "particles" || module == "grains" ||
-                    module == "calibration",
+                    module == "thermal particles" || module == "calibration",
                   "module",
                   module,
-                  "continuum, particles, grains, calibration");
+                  "continuum, particles, grains, thermal particles, calibration");
           if (module == "calibration")
             {
               const auto prm = coupling::read_calibration_parameters(handler, file, resume);
@@ -128,6 +133,18 @@ int main(int argc, char **argv)
                   continue;
                 }
               code = particles::run_grain_job(prm, handler, comm);
+              continue;
+            }
+          if (module == "thermal particles")
+            {
+              const auto prm = particles::read_thermal_parameters(handler, file, resume);
+              if (check_only)
+                {
+                  if (rank0)
+                    std::cout << file << ": ok" << std::endl;
+                  continue;
+                }
+              code = particles::run_thermal_job(prm, handler, comm);
               continue;
             }
           if (module == "particles")
