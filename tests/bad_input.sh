@@ -193,6 +193,18 @@ printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\ngarbage\n' > "$work/broken
 scene broken_mesh $'subsection geometry\n  set mesh source = gmsh\n  set mesh file = broken.msh\nend'
 expect_failure broken_mesh 2 "broken.msh"
 
+# non-isothermal SDPD (set module = thermal particles)
+scene_of sdpd_thermal_mode.prm thermal_unknown_equation_of_state $'subsection particles\n  set equation of state = van der waals\nend'
+expect_failure thermal_unknown_equation_of_state 2 "ideal gas, liquid"
+scene_of sdpd_thermal_mode.prm thermal_time_step $'subsection time stepping\n  set time step = 0.5\nend'
+expect_failure thermal_time_step 2 "time stepping/time step"
+scene_of sdpd_thermal_mode.prm thermal_small_box $'subsection particles\n  set box = 6, 10\nend'
+expect_failure thermal_small_box 2 "particles/box"
+scene_of sdpd_thermal_mode.prm thermal_unknown_start $'subsection temperature\n  set initial = gaussian\nend'
+expect_failure thermal_unknown_start 2 "uniform, mode, two blocks"
+scene_of sdpd_thermal_mode.prm thermal_negative_capacity $'subsection particles\n  set heat capacity = -1\nend'
+expect_failure thermal_negative_capacity 2 "particles/heat capacity"
+
 out=$("$exe" "$work/no_such_file.prm" 2>&1); code=$?
 if [ $code -eq 2 ] && grep -q "no_such_file.prm" <<<"$out"; then passed=$((passed + 1)); echo "ok   missing_file: $out"
 else failures=$((failures + 1)); echo "FAIL missing_file: $code $out"; fi
