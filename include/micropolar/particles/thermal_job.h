@@ -69,9 +69,9 @@ namespace micropolar::particles
    * temperature variance against k_B T^2 / (C + k_B), the mode's decay
    * rate against kappa k^2 / (rho c_v), the conductivity measured between
    * walls, the blocks' final temperature). The
-   * entropy reported with walls includes the reservoirs' (Q / T_wall). Returns 0, 3 if the state went
-   * unstable (step, particle, position named) or 4 if interrupted
-   * (checkpoint written: --resume continues).
+   * entropy reported with walls includes the reservoirs' (Q / T_wall). Returns 0, 3 if the state
+   * went unstable (step, particle, position named) or 4 if interrupted (checkpoint written:
+   * --resume continues).
    */
   int run_thermal_job(const ThermalParameters        &parameters,
                       const dealii::ParameterHandler &handler,
