@@ -411,3 +411,11 @@ TEST(ThermalScenes, EquilibriumFluctuations)
   EXPECT_LT(summary.measure("energy_change_over_energy"), 1e-5);
   EXPECT_EQ(summary.measure("snapshots"), 6.);
 }
+
+TEST(ThermalScenes, TwoBlocksReachTheCapacityWeightedMean)
+{
+  const auto summary = run_thermal_scene("prm/sdpd_thermal_blocks.prm", "thermal_blocks");
+  EXPECT_DOUBLE_EQ(summary.measure("expected_final_temperature"), 1.75);
+  EXPECT_LT(summary.measure("largest_temperature_deviation_over_difference"), 1e-3);
+  EXPECT_GE(summary.measure("smallest_entropy_change_in_a_step"), -1e-12);
+}
