@@ -526,6 +526,98 @@ TEST(SdpdScenes, StartingPoiseuilleFlowBetweenWalls)
     }
 }
 
+// A shear-thinning matrix in Lees-Edwards shear without noise
+// (prm/sdpd_shear_thinning.prm): over two decades of shear rate (lambda
+// gamma_dot = 0.1 to 10) the measured viscosity is the input Carreau curve
+// to the lattice-sum error of the Newtonian case (0.5 %, its test above),
+// and Cross's at one rate. Each particle's SPH shear rate is the imposed one.
+TEST(SdpdScenes, ShearThinningMatrixFollowsTheInputCurve)
+{
+  for (const char *model : {"carreau", "cross"})
+    for (const double rate : {0.01, 0.1, 1.})
+      {
+        if (std::string(model) == "cross" && rate != 0.1)
+          continue;
+        int           code = -1;
+        const Summary s    = run_particles("prm/sdpd_shear_thinning.prm",
+                                        "sdpd_thinning",
+                                        {{"particles/shear rate", micropolar::testing::str(rate)},
+                                            {"matrix/viscosity model", model}},
+                                        &code);
+        ASSERT_EQ(code, 0);
+        const double expected = s.measure("matrix_viscosity_ratio_at_shear_rate");
+        std::cout << model << " rate " << rate << ": eta / eta0 "
+                  << s.measure("shear_viscosity_ratio") << ", input " << expected
+                  << ", mean SPH shear rate " << s.measure("mean_local_shear_rate") << std::endl;
+        EXPECT_NEAR(s.measure("shear_viscosity_ratio") / expected, 1., 0.005)
+          << model << " " << rate;
+        EXPECT_NEAR(s.measure("mean_local_shear_rate") / rate, 1., 0.005);
+      }
+}
+
+namespace
+{
+  /**
+   * The steady Poiseuille profile of a Carreau fluid between walls at y =
+   * 0 and L under a body force g (density 1): sigma_xy = g (L/2 - y) =
+   * eta(gamma_dot) gamma_dot, inverted for gamma_dot by bisection and
+   * integrated from the wall by Simpson's rule (1e-9 relative).
+   */
+  double carreau_poiseuille(const double           y,
+                            const double           g,
+                            const double           L,
+                            const MatrixViscosity &matrix,
+                            const double           eta0)
+  {
+    auto rate = [&](const double stress) {
+      double low = 0., high = 1.;
+      while (matrix.viscosity(eta0, high) * high < stress)
+        high *= 2.;
+      for (unsigned int k = 0; k < 200; ++k)
+        {
+          const double middle                                             = 0.5 * (low + high);
+          (matrix.viscosity(eta0, middle) * middle < stress ? low : high) = middle;
+        }
+      return 0.5 * (low + high);
+    };
+    const double       end = std::min(y, L - y);
+    const unsigned int n   = 2000;
+    double             u   = 0.;
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const double a = end * k / n, b = end * (k + 1) / n;
+        u += (rate(g * (0.5 * L - a)) + 4. * rate(g * (0.5 * L - 0.5 * (a + b))) +
+              rate(g * (0.5 * L - b))) *
+             (b - a) / 6.;
+      }
+    return u;
+  }
+} // namespace
+
+// A shear-thinning (Carreau) matrix driven between walls
+// (prm/sdpd_shear_thinning_poiseuille.prm): the steady profile at t = 150
+// against the exact one of the input curve.
+TEST(SdpdScenes, ShearThinningPoiseuilleFlowBetweenWalls)
+{
+  int           code = -1;
+  const Summary s =
+    run_particles("prm/sdpd_shear_thinning_poiseuille.prm", "sdpd_thinning_poiseuille", {}, &code);
+  ASSERT_EQ(code, 0);
+  MatrixViscosity carreau;
+  carreau.type          = MatrixViscosity::Type::carreau;
+  carreau.time_constant = 50.;
+  carreau.exponent      = 0.5;
+  const double error =
+    profile_error("test_output/sdpd_thinning_poiseuille/profile_0000.csv",
+                  [&](const double y) { return carreau_poiseuille(y, 0.05, 20., carreau, 10.); });
+  // The resolution's error: 1.8 % here (20 spacings across), 0.31 % for
+  // the same flow in a channel of 40 spacings (doc/sdpd.md); the run is
+  // deterministic, so the bound is 2 %. The Newtonian parabola of eta0 is
+  // 45 % below this profile at the centre.
+  std::cout << "L2 relative error " << error << std::endl;
+  EXPECT_LT(error, 0.02);
+}
+
 // A moving upper wall: the steady Couette profile u = U y / L within 2 %.
 TEST(SdpdScenes, CouetteFlowBetweenMovingWalls)
 {

@@ -125,6 +125,24 @@ namespace micropolar::particles
                       "over the MPI ranks; summary.json averages their measures.");
     prm.leave_subsection();
 
+    prm.enter_subsection("matrix");
+    prm.declare_entry("viscosity model",
+                      "newtonian",
+                      Patterns::Anything(),
+                      "newtonian, carreau (eta = eta_inf + (eta0 - eta_inf) (1 + (lambda "
+                      "gamma_dot)^2)^((n-1)/2)) or cross (eta_inf + (eta0 - eta_inf) / (1 + "
+                      "(lambda gamma_dot)^n)): a shear-thinning matrix, eta0 = "
+                      "particles/viscosity; each particle's viscosity from its SPH shear rate "
+                      "sqrt(2 D':D'), a pair's the mean of its two (viscous force and noise).");
+    prm.declare_entry(
+      "infinite-shear viscosity", "0", Patterns::Anything(), "eta_inf (0 <= eta_inf <= eta0).");
+    prm.declare_entry("time constant", "1", Patterns::Anything(), "lambda (> 0).");
+    prm.declare_entry("exponent",
+                      "0.5",
+                      Patterns::Anything(),
+                      "n: carreau 0 < n <= 1 (1: Newtonian), cross n > 0.");
+    prm.leave_subsection();
+
     prm.enter_subsection("lubrication");
     prm.declare_entry("enabled",
                       "false",
@@ -381,6 +399,32 @@ namespace micropolar::particles
     s.seed    = get_count(prm, "particles/", "seed", 0, 9223372036854775807UL);
     s.threads = get_count(prm, "particles/", "threads", 1, 256);
     states    = get_count(prm, "particles/", "states", 1, 10000);
+    prm.leave_subsection();
+
+    prm.enter_subsection("matrix");
+    {
+      const std::string model = trim(prm.get("viscosity model"));
+      require(model == "newtonian" || model == "carreau" || model == "cross",
+              "matrix/viscosity model",
+              model,
+              "newtonian, carreau, cross");
+      auto &m                    = s.matrix;
+      m.type                     = model == "carreau" ? MatrixViscosity::Type::carreau
+                                   : model == "cross" ? MatrixViscosity::Type::cross
+                                                      : MatrixViscosity::Type::newtonian;
+      m.infinite_shear_viscosity = get_number(prm, "matrix/", "infinite-shear viscosity");
+      require(m.infinite_shear_viscosity >= 0 && m.infinite_shear_viscosity <= s.viscosity,
+              "matrix/infinite-shear viscosity",
+              prm.get("infinite-shear viscosity"),
+              "a number from 0 to particles/viscosity = " + text_of(s.viscosity) +
+                " (the matrix thins)");
+      m.time_constant = get_positive(prm, "matrix/", "time constant");
+      m.exponent      = get_positive(prm, "matrix/", "exponent");
+      require(m.type != MatrixViscosity::Type::carreau || m.exponent <= 1.,
+              "matrix/exponent",
+              prm.get("exponent"),
+              "0 < n <= 1 for carreau (shear thinning)");
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("lubrication");
@@ -737,6 +781,10 @@ namespace micropolar::particles
             summary.set_measure("shear_rate", s.shear_rate);
             summary.set_measure("shear_viscosity", eta);
             summary.set_measure("shear_viscosity_ratio", eta / s.viscosity);
+            if (!s.matrix.newtonian()) // the input curve at the imposed rate
+              summary.set_measure("matrix_viscosity_ratio_at_shear_rate",
+                                  s.matrix.viscosity(s.viscosity, std::abs(s.shear_rate)) /
+                                    s.viscosity);
             // N1 = sigma_xx - sigma_yy, N2 = sigma_yy - sigma_zz (3D), sigma = -P
             summary.set_measure("first_normal_stress_difference",
                                 -(average.pressure_tensor[0][0] - average.pressure_tensor[1][1]));
@@ -1071,6 +1119,15 @@ namespace micropolar::particles
             summary.set_measure("largest_overlap_over_run", largest_overlap);
         }
       summary.set_measure("mean_neighbours_end", system.mean_neighbours());
+      if (!s.matrix.newtonian())
+        {
+          // the fluid's local shear rates and viscosities now
+          double rate = 0., eta = 0.;
+          for (unsigned int i = 0; i < system.n_particles(); ++i)
+            rate += system.local_shear_rate(i), eta += system.local_viscosity(i);
+          summary.set_measure("mean_local_shear_rate", rate / system.n_particles());
+          summary.set_measure("mean_local_viscosity", eta / system.n_particles());
+        }
       summary.set_measure("neighbour_list_builds", double(system.n_list_builds()));
       summary.set_measure("profiles", profiles);
       summary.set_measure("steps", prm.steps);

@@ -22,6 +22,22 @@ namespace micropolar::particles
            reference_density * c2 / exponent * (std::pow(rho / reference_density, exponent) - 1.);
   }
 
+  double MatrixViscosity::viscosity(const double eta0, const double rate) const
+  {
+    const double x = time_constant * rate;
+    switch (type)
+      {
+        case Type::carreau:
+          return infinite_shear_viscosity +
+                 (eta0 - infinite_shear_viscosity) * std::pow(1. + x * x, 0.5 * (exponent - 1.));
+        case Type::cross:
+          return infinite_shear_viscosity +
+                 (eta0 - infinite_shear_viscosity) / (1. + std::pow(x, exponent));
+        default:
+          return eta0;
+      }
+  }
+
   namespace
   {
     /// The number of the calling thread in an OpenMP team (0 without OpenMP).
@@ -224,6 +240,7 @@ namespace micropolar::particles
     body_contact_torque.assign(bodies.size(), Vector3{});
     candidates_ok = false;
     compute_density();
+    compute_matrix_viscosity();
     compute_forces();
     compute_body_contacts();
   }
@@ -524,8 +541,13 @@ namespace micropolar::particles
                                           const double       r2,
                                           double            *fp) const
   {
-    const double dt  = settings.time_step;
-    const double eta = settings.viscosity, kT = settings.temperature;
+    const double dt = settings.time_step;
+    // a thinning matrix: the mean of the two particles' viscosities (a wall
+    // particle takes the fluid particle's)
+    const double eta = matrix_viscosity.empty()
+                         ? settings.viscosity
+                         : 0.5 * (matrix_viscosity[i] + matrix_viscosity[j < n_fluid ? j : i]);
+    const double kT  = settings.temperature;
     // viscous pair force -gamma (a v_ij + b e (e.v_ij)), gamma = F/(d_i d_j),
     // and the random force (A dW_sym_traceless + B tr(dW)/D) e / dt with
     // A^2 = 4 kT a gamma, B^2 = 2 kT gamma eta (D+2)(D-2)(D-1)/D (doc/sdpd.md).
@@ -542,23 +564,13 @@ namespace micropolar::particles
     const double F        = kernel.gradient_factor(distance);
     // a wall particle takes the density and pressure of the fluid particle
     // it meets, and (Morris et al. 1997) a velocity extrapolated across the
-    // wall surface: v_ij = beta (v_i - v_wall), beta = min(1.5, 1 + d_wall /
-    // d_fluid) with the distances to the surface
+    // wall surface: v_ij = beta (v_i - v_wall), beta = 1 + d_wall /
+    // max(d_fluid, dx/2) with the distances to the surface
     const double gamma = F * (inverse_density[i] * inverse_density[wall ? i : j]);
-    double       beta  = 1.;
+    const double beta  = wall ? wall_extrapolation(i, j) : 1.;
     double       v[dim];
     for (unsigned int d = 0; d < dim; ++d)
-      v[d] = relative[d];
-    if (wall)
-      {
-        const double ly = settings.box_lengths[1];
-        const double yi = position[dim * i + 1], yj = position[dim * j + 1];
-        const double fluid_distance = yj < 0 ? yi : ly - yi;
-        const double wall_distance  = yj < 0 ? -yj : yj - ly;
-        beta = 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
-        for (unsigned int d = 0; d < dim; ++d)
-          v[d] = beta * relative[d];
-      }
+      v[d] = beta * relative[d];
     double e[dim], ev = 0.;
     for (unsigned int d = 0; d < dim; ++d)
       {
@@ -581,6 +593,58 @@ namespace micropolar::particles
     for (unsigned int p = 0; p < dim; ++p)
       fp[p] = conservative * r[p] - gamma * (a * v[p] + b * e[p] * ev) +
               (A * traceless[p] + B * trace / D * e[p]) / dt;
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::wall_extrapolation(const unsigned int i, const unsigned int j) const
+  {
+    const double ly = settings.box_lengths[1];
+    const double yi = position[dim * i + 1], yj = position[dim * j + 1];
+    const double fluid_distance = yj < 0 ? yi : ly - yi;
+    const double wall_distance  = yj < 0 ? -yj : yj - ly;
+    return 1. + wall_distance / std::max(fluid_distance, 0.5 * settings.spacing);
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_matrix_viscosity()
+  {
+    if (settings.matrix.newtonian())
+      return;
+    // grad v_i = sum_j (v_j - v_i) (x) grad_i W_ij / d_j = sum_j F_ij v_ij (x)
+    // r_ij / d_j (exact for a linear field up to the lattice sum); a wall
+    // particle takes the fluid particle's density and its own velocity
+    matrix_viscosity.resize(n_fluid);
+    shear_rate_of.resize(n_fluid);
+    const double offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+#pragma omp parallel for schedule(static) num_threads(settings.threads)
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        double G[dim][dim] = {};
+        for_each_pair_in_order(i, [&](const unsigned int j, const std::size_t, const bool) {
+          double       r[dim], v[dim];
+          const double r2   = pair_separation(i, j, offset, jump, r, v);
+          const bool   wall = j >= n_fluid;
+          // the wall's velocity extrapolated as in the viscous force
+          const double w = kernel.gradient_factor(std::sqrt(r2)) * inverse_density[wall ? i : j] *
+                           (wall ? wall_extrapolation(i, j) : 1.);
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              G[p][q] += w * v[p] * r[q];
+        });
+        // the deviatoric rate of strain D' and gamma_dot = sqrt(2 D':D')
+        double trace = 0.;
+        for (unsigned int p = 0; p < dim; ++p)
+          trace += G[p][p];
+        double dd = 0.;
+        for (unsigned int p = 0; p < dim; ++p)
+          for (unsigned int q = 0; q < dim; ++q)
+            {
+              const double d = 0.5 * (G[p][q] + G[q][p]) - (p == q ? trace / dim : 0.);
+              dd += d * d;
+            }
+        shear_rate_of[i]    = std::sqrt(2. * dd);
+        matrix_viscosity[i] = settings.matrix.viscosity(settings.viscosity, shear_rate_of[i]);
+      }
   }
 
   template <int dim>
@@ -766,6 +830,7 @@ namespace micropolar::particles
       if (body_of[i] < 0)
         wrap(i);
     compute_density();
+    compute_matrix_viscosity();
     compute_forces(keep_virial);
     compute_body_contacts();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
@@ -1223,6 +1288,7 @@ namespace micropolar::particles
     // the next builds fall at the steps of the run that wrote it
     build_candidates(false);
     compute_density();
+    compute_matrix_viscosity();
   }
 
   template class SdpdSystem<2>;

@@ -142,6 +142,31 @@ namespace micropolar::particles
   };
 
   /**
+   * The viscosity of a generalized Newtonian (shear-thinning) matrix as a
+   * function of the local shear rate, eta(gamma_dot), with eta0 the
+   * zero-shear viscosity (SdpdSettings::viscosity):
+   * - newtonian: eta0;
+   * - carreau: eta_inf + (eta0 - eta_inf) (1 + (lambda gamma_dot)^2)^((n - 1)/2), 0 < n <= 1;
+   * - cross: eta_inf + (eta0 - eta_inf) / (1 + (lambda gamma_dot)^n), n > 0.
+   */
+  struct MatrixViscosity
+  {
+    enum class Type
+    {
+      newtonian,
+      carreau,
+      cross
+    };
+    Type   type                     = Type::newtonian;
+    double infinite_shear_viscosity = 0.;  ///< eta_inf (at most eta0)
+    double time_constant            = 1.;  ///< lambda
+    double exponent                 = 0.5; ///< n
+
+    double viscosity(double zero_shear_viscosity, double shear_rate) const;
+    bool   newtonian() const { return type == Type::newtonian; }
+  };
+
+  /**
    * Everything an SDPD state needs: box, fluid, kernel, integration. The
    * same for 2D and 3D (a 2D state uses the first two box lengths).
    */
@@ -174,7 +199,10 @@ namespace micropolar::particles
     /// summed in the order of the partners' numbers)
     double          skin = 0.;
     EquationOfState equation_of_state;
-    double          viscosity   = 1.;
+    double          viscosity = 1.; ///< eta (the zero-shear viscosity of a thinning matrix)
+    /// a shear-thinning matrix: each particle's viscosity from its SPH shear
+    /// rate, a pair's the mean of its two (viscous force and noise alike)
+    MatrixViscosity matrix;
     double          temperature = 1.; ///< k_B T
     double          body_force  = 0.; ///< per unit mass along x
     double          time_step   = 1e-3;
@@ -295,6 +323,17 @@ namespace micropolar::particles
       return double(members) / n_fluid;
     }
 
+    /// The local viscosity and shear rate sqrt(2 D':D') of fluid particle
+    /// @p i in the last force pass (a thinning matrix only; else eta and 0).
+    double local_viscosity(unsigned int i) const
+    {
+      return matrix_viscosity.empty() ? settings.viscosity : matrix_viscosity[i];
+    }
+    double local_shear_rate(unsigned int i) const
+    {
+      return shear_rate_of.empty() ? 0. : shear_rate_of[i];
+    }
+
     /// Mean x velocity of the fluid in @p bins slabs across 0 < y < L_y.
     std::vector<double> velocity_profile(unsigned int bins) const;
     double              particle_mass() const { return mass; }
@@ -343,8 +382,16 @@ namespace micropolar::particles
     void compute_density();
     /// The pair forces; the per-particle virial too if @p keep_virial.
     void compute_forces(bool keep_virial = true);
-    bool virial_kept = true;
-    void wrap(unsigned int i);
+    /// Each fluid particle's SPH velocity gradient sum_j F_ij v_ij (x) r_ij /
+    /// d_j, its shear rate and the matrix viscosity there.
+    void compute_matrix_viscosity();
+    /// Morris et al.'s factor beta = 1 + d_wall / max(d_fluid, dx/2) of the
+    /// velocity of fluid particle i relative to wall particle j (distances to
+    /// the wall surface).
+    double              wall_extrapolation(unsigned int i, unsigned int j) const;
+    std::vector<double> matrix_viscosity, shear_rate_of;
+    bool                virial_kept = true;
+    void                wrap(unsigned int i);
     /// Wraps @p x into the box (Lees-Edwards across y); returns the jump
     /// of the x velocity that goes with the image.
     double wrap_position(double *x) const;
