@@ -243,6 +243,34 @@ TEST(Lubrication, ConservesMomentumAndAngularMomentum)
   EXPECT_GT(e0 - e1, 1e-3 * e0); // the correction did act
 }
 
+// In a shear-thinning matrix the resistance takes the matrix's viscosity
+// at the gap's shear rate |relative surface velocity| / h: two spheres
+// approaching head-on at U across a gap h get exactly the Newtonian impulse
+// of a fluid of viscosity eta(U / h), not eta0's.
+TEST(Lubrication, ThinningMatrixActsAtTheGapsShearRate)
+{
+  const auto      s = settings(1., 0.01);
+  MatrixViscosity carreau;
+  carreau.type          = MatrixViscosity::Type::carreau;
+  carreau.time_constant = 20.;
+  carreau.exponent      = 0.3;
+  const double h = 0.2, U = 0.5, eta0 = 2.;
+  auto         pair = [&]() {
+    std::vector<RigidBody<3>> b{ball<3>({{0., 0., 0.}}, 2.), ball<3>({{4. + h, 0., 0.}}, 2.)};
+    b[0].velocity[0] = U;
+    return b;
+  };
+  std::array<double, 9> virial{};
+  auto                  thinned = pair(), newtonian = pair(), zero_shear = pair();
+  apply_lubrication<3>(thinned, s, eta0, big_box, 0., 0., false, 0.01, virial, nullptr, &carreau);
+  const double eta_gap = carreau.viscosity(eta0, U / h);
+  apply_lubrication<3>(newtonian, s, eta_gap, big_box, 0., 0., false, 0.01, virial);
+  apply_lubrication<3>(zero_shear, s, eta0, big_box, 0., 0., false, 0.01, virial);
+  EXPECT_LT(eta_gap, 0.2 * eta0); // lambda U / h = 50: strongly thinned
+  EXPECT_DOUBLE_EQ(thinned[0].velocity[0], newtonian[0].velocity[0]);
+  EXPECT_LT(U - thinned[0].velocity[0], 0.5 * (U - zero_shear[0].velocity[0]));
+}
+
 // Two spheres side by side sliding past each other at a fixed gap: the
 // relative velocity of the surfaces decays at the rate c_t k, k = sum
 // (1/m + a^2 / I) with the arm a to the middle of the gap (the rotation

@@ -1121,12 +1121,15 @@ namespace micropolar::particles
       summary.set_measure("mean_neighbours_end", system.mean_neighbours());
       if (!s.matrix.newtonian())
         {
-          // the fluid's local shear rates and viscosities now
-          double rate = 0., eta = 0.;
+          // the fluid's local shear rates and viscosities now (not the
+          // bodies' particles, which move rigidly)
+          double       rate = 0., eta = 0.;
+          unsigned int count = 0;
           for (unsigned int i = 0; i < system.n_particles(); ++i)
-            rate += system.local_shear_rate(i), eta += system.local_viscosity(i);
-          summary.set_measure("mean_local_shear_rate", rate / system.n_particles());
-          summary.set_measure("mean_local_viscosity", eta / system.n_particles());
+            if (system.body_of_particle(i) < 0)
+              rate += system.local_shear_rate(i), eta += system.local_viscosity(i), ++count;
+          summary.set_measure("mean_local_shear_rate", rate / count);
+          summary.set_measure("mean_local_viscosity", eta / count);
         }
       summary.set_measure("neighbour_list_builds", double(system.n_list_builds()));
       summary.set_measure("profiles", profiles);

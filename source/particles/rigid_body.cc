@@ -222,7 +222,8 @@ namespace micropolar::particles
                            const bool                     walls,
                            const double                   dt,
                            std::array<double, dim * dim> &virial,
-                           std::vector<BodyPairForce>    *pairs)
+                           std::vector<BodyPairForce>    *pairs,
+                           const MatrixViscosity         *matrix)
   {
     double smallest = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < bodies.size(); ++i)
@@ -249,8 +250,6 @@ namespace micropolar::particles
           smallest         = std::min(smallest, gap);
           if (!settings.enabled || gap >= settings.cutoff_gap)
             continue;
-          const auto c =
-            lubrication_coefficients<dim>(settings, viscosity, a.radius, b.radius, gap);
           // n from a to b; the arms reach the middle of the gap
           Vector3 n{}, relative{};
           for (unsigned int d = 0; d < dim; ++d)
@@ -265,6 +264,22 @@ namespace micropolar::particles
           Vector3 image{}; // the Lees-Edwards velocity jump between the images
           for (unsigned int d = 0; d < dim; ++d)
             image[d] = v[d] - (a.velocity[d] - b.velocity[d]);
+          double eta = viscosity;
+          if (matrix && !matrix->newtonian())
+            {
+              // the matrix at the gap's shear rate: the surfaces' relative
+              // velocity (translation, spin, image) over the gap
+              const Vector3 spin_a = cross(a.angular_velocity, arm_a),
+                            spin_b = cross(b.angular_velocity, arm_b);
+              Vector3 surface{};
+              for (unsigned int d = 0; d < dim; ++d)
+                surface[d] = a.velocity[d] - b.velocity[d] + image[d];
+              for (unsigned int d = 0; d < 3; ++d)
+                surface[d] += spin_a[d] - spin_b[d];
+              eta = matrix->viscosity(
+                viscosity, std::sqrt(dot(surface, surface)) / std::max(gap, settings.minimum_gap));
+            }
+          const auto c = lubrication_coefficients<dim>(settings, eta, a.radius, b.radius, gap);
           // normal: U = (v_a - v_b).n decays implicitly
           {
             const double U = dot(relative, n), k = 1. / a.mass + 1. / b.mass;
@@ -417,7 +432,8 @@ namespace micropolar::particles
                                        bool,
                                        double,
                                        std::array<double, 4> &,
-                                       std::vector<BodyPairForce> *);
+                                       std::vector<BodyPairForce> *,
+                                       const MatrixViscosity *);
   template double apply_lubrication<3>(std::vector<RigidBody<3>> &,
                                        const LubricationSettings &,
                                        double,
@@ -427,5 +443,6 @@ namespace micropolar::particles
                                        bool,
                                        double,
                                        std::array<double, 9> &,
-                                       std::vector<BodyPairForce> *);
+                                       std::vector<BodyPairForce> *,
+                                       const MatrixViscosity *);
 } // namespace micropolar::particles

@@ -761,7 +761,8 @@ namespace micropolar::particles
                                       settings.walls,
                                       dt,
                                       w,
-                                      &lubrication_pairs));
+                                      &lubrication_pairs,
+                                      &settings.matrix));
     if (!settings.lubrication.enabled)
       return; // only the smallest gap was measured: no impulse, nothing to update
     // two half steps: the mean force over the step is half the sum of J / (dt/2)

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <micropolar/particles/matrix_viscosity.h>
+
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -112,7 +114,10 @@ namespace micropolar::particles
    * @p offset and velocity @p jump (y periodic unless @p walls). Adds the
    * pair virial sum r_ij (x) J_ij / dt to @p virial (dim x dim, row-major)
    * and, with @p pairs, each pair's force J_ij / dt and torques to it;
-   * returns the smallest gap met.
+   * returns the smallest gap met. With a shear-thinning @p matrix the
+   * resistances take its viscosity at the gap's shear rate, |relative
+   * surface velocity| / max(h, h_min), of the step's start (@p viscosity
+   * its zero-shear value).
    */
   template <int dim>
   double apply_lubrication(std::vector<RigidBody<dim>>   &bodies,
@@ -124,7 +129,8 @@ namespace micropolar::particles
                            bool                           walls,
                            double                         dt,
                            std::array<double, dim * dim> &virial,
-                           std::vector<BodyPairForce>    *pairs = nullptr);
+                           std::vector<BodyPairForce>    *pairs  = nullptr,
+                           const MatrixViscosity         *matrix = nullptr);
 } // namespace micropolar::particles
 
 namespace micropolar::particles
