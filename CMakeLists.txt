@@ -73,6 +73,8 @@ add_library(micropolar_particles
   source/particles/kernel.cc
   source/particles/sdpd.cc
   source/particles/thermal_sdpd.cc
+  source/particles/magnetic.cc
+  source/particles/chain_sampler.cc
   source/particles/thermal_job.cc
   source/particles/rigid_body.cc
   source/particles/contact.cc

@@ -40,6 +40,9 @@ deal_ii_setup_target(test_calibration)
 add_executable(test_contacts test_contacts.cc)
 target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gtest_main)
 
+add_executable(test_magnetic test_magnetic.cc)
+target_link_libraries(test_magnetic micropolar_particles GTest::gtest GTest::gtest_main)
+
 add_executable(test_thermal_sdpd test_thermal_sdpd.cc)
 target_link_libraries(test_thermal_sdpd micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
 deal_ii_setup_target(test_thermal_sdpd)
@@ -68,6 +71,11 @@ gtest_discover_tests(test_particles
 gtest_discover_tests(test_grains
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "grains."
+  PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_magnetic
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "magnetic."
   PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
   DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_thermal_sdpd

@@ -7,6 +7,7 @@
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
+#include <micropolar/particles/chain_sampler.h>
 #include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/particle_job.h>
 #include <micropolar/particles/run_support.h>
@@ -23,6 +24,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -123,6 +125,33 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "Independent states with seeds seed, seed + 1, ... (1..10000), spread "
                       "over the MPI ranks; summary.json averages their measures.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("magnetic");
+    prm.declare_entry("enabled",
+                      "false",
+                      Patterns::Bool(),
+                      "true: paramagnetic rigid bodies, each with the induced dipole m = V "
+                      "Delta_chi B / mu0 along the applied field (V of a sphere of the body's "
+                      "radius), and the dipoles' pair forces (doc/sdpd.md, Paramagnetic bodies).");
+    prm.declare_entry("field", "1", Patterns::Anything(), "B0 (> 0).");
+    prm.declare_entry("angular frequency",
+                      "0",
+                      Patterns::Anything(),
+                      "w: B = B0 (cos w t, sin w t, 0); 0: a constant field along x.");
+    prm.declare_entry("susceptibility", "1", Patterns::Anything(), "Delta chi (> 0).");
+    prm.declare_entry("permeability", "1", Patterns::Anything(), "mu0 (> 0).");
+    prm.declare_entry("cutoff",
+                      "0",
+                      Patterns::Anything(),
+                      "Pairs of bodies farther apart (centre to centre) are left out (>= 0; 0: "
+                      "every pair at its minimum image). A pair at the cut-off r_c feels (2a / "
+                      "r_c)^4 of the force between touching beads of radius a.");
+    prm.declare_entry("bond gap",
+                      "0.5",
+                      Patterns::Anything(),
+                      "Bodies whose surfaces are closer than this belong to one chain (> 0): "
+                      "chains.csv and the chain measures of summary.json.");
     prm.leave_subsection();
 
     prm.enter_subsection("matrix");
@@ -399,6 +428,20 @@ namespace micropolar::particles
     s.seed    = get_count(prm, "particles/", "seed", 0, 9223372036854775807UL);
     s.threads = get_count(prm, "particles/", "threads", 1, 256);
     states    = get_count(prm, "particles/", "states", 1, 10000);
+    prm.leave_subsection();
+
+    prm.enter_subsection("magnetic");
+    {
+      auto &m             = s.magnetic;
+      m.enabled           = prm.get_bool("enabled");
+      m.field             = get_positive(prm, "magnetic/", "field");
+      m.angular_frequency = get_number(prm, "magnetic/", "angular frequency");
+      m.susceptibility    = get_positive(prm, "magnetic/", "susceptibility");
+      m.permeability      = get_positive(prm, "magnetic/", "permeability");
+      m.cutoff            = get_number(prm, "magnetic/", "cutoff");
+      require(m.cutoff >= 0., "magnetic/cutoff", prm.get("cutoff"), ">= 0 (0: every pair)");
+      bond_gap = get_positive(prm, "magnetic/", "bond gap");
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("matrix");
@@ -1012,8 +1055,12 @@ namespace micropolar::particles
       summary.set_measure("stable_time_step", stable);
       summary.set_measure("force_time_step", force_limit);
 
-      auto                   start = std::chrono::steady_clock::now();
-      Sampler<dim>           sampler(system, s);
+      auto         start = std::chrono::steady_clock::now();
+      Sampler<dim> sampler(system, s);
+      // the chains of paramagnetic bodies
+      std::unique_ptr<ChainSampler<dim>> chains;
+      if (s.magnetic.enabled && system.n_bodies() > 1)
+        chains = std::make_unique<ChainSampler<dim>>(s, prm.bond_gap);
       run_support::Snapshots snapshots(dir);
       unsigned int           profiles          = 0;
       double                 smallest_gap      = std::numeric_limits<double>::infinity();
@@ -1040,6 +1087,8 @@ namespace micropolar::particles
         snapshots.save(out);
         double wall = elapsed();
         counters(binary::Writer{out}, wall);
+        if (chains)
+          chains->save(out);
         fs::create_directories(dir + "/checkpoint");
         write_file_atomically(checkpoint, out.str());
         sampler.write_samples(dir); // what a killed run keeps besides the checkpoint
@@ -1052,6 +1101,8 @@ namespace micropolar::particles
           sampler.load(in);
           snapshots.load(in);
           counters(binary::Reader{in}, earlier_wall);
+          if (chains)
+            chains->load(in);
           first_step = system.steps() + 1;
           if (prm.progress)
             std::cout << "resuming " << dir << " at step " << first_step << std::endl;
@@ -1085,6 +1136,8 @@ namespace micropolar::particles
             if (step == static_cast<unsigned int>(std::lround(t / s.time_step)))
               write_velocity_profile(
                 system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
+          if (sample && chains)
+            chains->record(system);
           if (sample && !sampler.record(system, step))
             {
               std::ostringstream m;
@@ -1111,6 +1164,11 @@ namespace micropolar::particles
       snapshots.finish(summary);
       sampler.write_profile(dir, prm.sample_start);
       sampler.report(system, summary);
+      if (chains)
+        {
+          chains->write(dir);
+          chains->report(system, prm.sample_start * s.time_step, summary);
+        }
       if (system.n_bodies() > 1)
         {
           summary.set_measure("smallest_gap", smallest_gap);

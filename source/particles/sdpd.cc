@@ -243,6 +243,7 @@ namespace micropolar::particles
     compute_matrix_viscosity();
     compute_forces();
     compute_body_contacts();
+    compute_body_magnetic();
   }
 
   template <int dim>
@@ -834,6 +835,7 @@ namespace micropolar::particles
     compute_matrix_viscosity();
     compute_forces(keep_virial);
     compute_body_contacts();
+    compute_body_magnetic();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
     kick_bodies(0.5 * dt);
@@ -918,6 +920,62 @@ namespace micropolar::particles
           if (overlap > current_overlap)
             current_overlap = overlap, overlap_pair = {{a, b}};
         }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_body_magnetic()
+  {
+    const auto &magnetic = settings.magnetic;
+    magnetic_virial      = {};
+    if (!magnetic.enabled || bodies.size() < 2)
+      {
+        body_magnetic_force.clear();
+        return;
+      }
+    const unsigned int n_b = bodies.size();
+    body_magnetic_force.assign(n_b, Vector3{});
+    const double  offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const Vector3 b = magnetic.direction(time());
+    const double  cutoff2 =
+      magnetic.cutoff > 0. ? magnetic.cutoff * magnetic.cutoff : std::numeric_limits<double>::max();
+    // every pair once, in a fixed order, at its minimum image
+    for (unsigned int i = 0; i < n_b; ++i)
+      for (unsigned int j = i + 1; j < n_b; ++j)
+        {
+          const auto &A = bodies[i], &B = bodies[j];
+          double      r[dim], v[dim];
+          internal::separation<dim>(A.centre.data(),
+                                    B.centre.data(),
+                                    A.velocity.data(),
+                                    B.velocity.data(),
+                                    settings.box_lengths,
+                                    offset,
+                                    jump,
+                                    r,
+                                    v,
+                                    !settings.walls);
+          Vector3 separation{};
+          double  r2 = 0.;
+          for (unsigned int d = 0; d < dim; ++d)
+            separation[d] = r[d], r2 += r[d] * r[d];
+          if (r2 >= cutoff2)
+            continue;
+          Vector3 m_i{}, m_j{};
+          for (unsigned int d = 0; d < 3; ++d)
+            m_i[d] = magnetic.moment(A.radius) * b[d], m_j[d] = magnetic.moment(B.radius) * b[d];
+          const Vector3 f = dipole_pair_force(m_i, m_j, separation, magnetic.permeability);
+          for (unsigned int d = 0; d < 3; ++d)
+            body_magnetic_force[i][d] += f[d], body_magnetic_force[j][d] -= f[d];
+          for (unsigned int p = 0; p < dim; ++p)
+            for (unsigned int q = 0; q < dim; ++q)
+              magnetic_virial[p * dim + q] += r[p] * f[q];
+        }
+  }
+
+  template <int dim>
+  std::array<std::array<double, dim>, dim> SdpdSystem<dim>::magnetic_pressure() const
+  {
+    return box_average(magnetic_virial);
   }
 
   template <int dim>
@@ -1015,6 +1073,12 @@ namespace micropolar::particles
             const std::size_t b = &body - bodies.data();
             for (unsigned int d = 0; d < 3; ++d)
               total[d] += body_contact_force[b][d], torque[d] += body_contact_torque[b][d];
+          }
+        if (!body_magnetic_force.empty())
+          {
+            const std::size_t b = &body - bodies.data();
+            for (unsigned int d = 0; d < 3; ++d)
+              total[d] += body_magnetic_force[b][d];
           }
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
@@ -1290,6 +1354,7 @@ namespace micropolar::particles
     build_candidates(false);
     compute_density();
     compute_matrix_viscosity();
+    compute_body_magnetic();
   }
 
   template class SdpdSystem<2>;

@@ -42,6 +42,7 @@ namespace micropolar::particles
     double              body_fraction = 0.; ///< > 0: bodies placed at random
     double              body_radius   = 3.;
     ContactParameters   contact; ///< the contact subsection (its law is also settings.contact_law)
+    double bond_gap = 0.5;       ///< magnetic/bond gap: surfaces closer than this are one chain
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

@@ -2,6 +2,7 @@
 
 #include <micropolar/particles/contact.h>
 #include <micropolar/particles/kernel.h>
+#include <micropolar/particles/magnetic.h>
 #include <micropolar/particles/matrix_viscosity.h>
 #include <micropolar/particles/random.h>
 #include <micropolar/particles/rigid_body.h>
@@ -157,8 +158,10 @@ namespace micropolar::particles
     LubricationSettings lubrication;
     /// frictional contacts between the bodies (their contact radius is the
     /// solid radius): off unless @p body_contacts
-    bool       body_contacts = false;
-    ContactLaw contact_law;
+    bool body_contacts = false;
+    /// paramagnetic bodies: the dipole pair forces in the applied field
+    MagneticSettings magnetic;
+    ContactLaw       contact_law;
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
@@ -251,6 +254,10 @@ namespace micropolar::particles
 
     /// The contact part of the pressure tensor, (1/V) sum r_ab (x) F_ab.
     std::array<std::array<double, dim>, dim> contact_pressure() const;
+
+    /// The magnetic part of the pressure tensor, (1/V) sum r_ab (x) F_ab of
+    /// the dipole pair forces now.
+    std::array<std::array<double, dim>, dim> magnetic_pressure() const;
 
     /// The lubrication part of the pressure tensor (of the last step).
     std::array<std::array<double, dim>, dim> lubrication_pressure() const;
@@ -463,6 +470,11 @@ namespace micropolar::particles
     /// positions (velocities of the half step), advancing the histories
     /// over a step.
     void compute_body_contacts();
+    /// The dipole pair forces on the bodies at the current positions and
+    /// time (a function of them: recomputed, not checkpointed).
+    void                          compute_body_magnetic();
+    std::vector<Vector3>          body_magnetic_force;
+    std::array<double, dim * dim> magnetic_virial{};
 
     // the contacts of the bodies: the history of pair (a, b), a < b, at
     // a * n_bodies + b; the force and torque on each body; the virial

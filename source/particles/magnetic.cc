@@ -1,0 +1,110 @@
+#include <micropolar/particles/magnetic.h>
+
+#include <algorithm>
+#include <numeric>
+
+namespace micropolar::particles
+{
+  namespace
+  {
+    /// x_a - x_b at the minimum image of the periodic directions.
+    std::array<double, 3> minimum_image(const std::array<double, 3> &a,
+                                        const std::array<double, 3> &b,
+                                        const std::array<double, 3> &box,
+                                        const unsigned int           dim,
+                                        const bool                   walls)
+    {
+      std::array<double, 3> r{};
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          r[d] = a[d] - b[d];
+          if (!(d == 1 && walls))
+            r[d] -= box[d] * std::round(r[d] / box[d]);
+        }
+      return r;
+    }
+  } // namespace
+
+  std::vector<unsigned int> body_clusters(const std::vector<std::array<double, 3>> &centres,
+                                          const std::vector<double>                &radii,
+                                          const std::array<double, 3>              &box,
+                                          const unsigned int                        dim,
+                                          const bool                                walls,
+                                          const double                              bond_gap)
+  {
+    const std::size_t         n = centres.size();
+    std::vector<unsigned int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto root = [&](unsigned int i) {
+      while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        {
+          const auto   r        = minimum_image(centres[i], centres[j], box, dim, walls);
+          const double distance = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+          if (distance - radii[i] - radii[j] < bond_gap)
+            {
+              const unsigned int a = root(i), b = root(j);
+              parent[std::max(a, b)] = std::min(a, b);
+            }
+        }
+    // number the clusters in the order of their lowest body
+    std::vector<unsigned int> number(n, n), cluster(n);
+    unsigned int              next = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        const unsigned int r = root(i);
+        if (number[r] == n)
+          number[r] = next++;
+        cluster[i] = number[r];
+      }
+    return cluster;
+  }
+
+  std::array<double, 2> cluster_orientation(const std::vector<std::array<double, 3>> &centres,
+                                            const std::vector<unsigned int>          &members,
+                                            const std::array<double, 3>              &box,
+                                            const unsigned int                        dim,
+                                            const bool                                walls)
+  {
+    if (members.size() < 2)
+      return {{0., 0.}};
+    // unwrapped through the minimum image from the first member
+    std::vector<std::array<double, 2>> x;
+    for (const unsigned int k : members)
+      {
+        const auto r = minimum_image(centres[k], centres[members[0]], box, dim, walls);
+        x.push_back({{r[0], r[1]}});
+      }
+    double mx = 0., my = 0.;
+    for (const auto &p : x)
+      mx += p[0] / x.size(), my += p[1] / x.size();
+    double sxx = 0., syy = 0., sxy = 0.;
+    for (const auto &p : x)
+      {
+        sxx += (p[0] - mx) * (p[0] - mx);
+        syy += (p[1] - my) * (p[1] - my);
+        sxy += (p[0] - mx) * (p[1] - my);
+      }
+    double principal = 0.5 * std::atan2(2. * sxy, sxx - syy);
+    if (principal < 0.)
+      principal += M_PI;
+    // the bodies in the order along the axis; the two either side of the middle
+    const double              ex = std::cos(principal), ey = std::sin(principal);
+    std::vector<unsigned int> order(x.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+      return x[a][0] * ex + x[a][1] * ey < x[b][0] * ex + x[b][1] * ey;
+    });
+    const std::size_t size = x.size();
+    const std::size_t low  = size % 2 == 0 ? size / 2 - 1 : size / 2 - (size > 2 ? 1 : 0);
+    const std::size_t high = size % 2 == 0 ? size / 2 : std::min(size - 1, size / 2 + 1);
+    const auto       &a = x[order[low]], &b = x[order[high]];
+    double            middle = std::atan2(b[1] - a[1], b[0] - a[0]);
+    middle                   = std::fmod(middle + 2. * M_PI, M_PI);
+    return {{principal, middle}};
+  }
+} // namespace micropolar::particles

@@ -1,0 +1,197 @@
+// Paramagnetic bodies (doc/sdpd.md, Paramagnetic bodies): the dipole pair
+// force against the formula and the energy's gradient in every
+// orientation, the chain analysis, and SDPD bodies in a constant and a
+// rotating field.
+#include <micropolar/particles/magnetic.h>
+#include <micropolar/particles/sdpd.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+using namespace micropolar::particles;
+
+namespace
+{
+  /// The dipole energy U = mu0 / (4 pi r^3) [m_i.m_j - 3 (m_i.e)(m_j.e)].
+  double dipole_energy(const std::array<double, 3> &mi,
+                       const std::array<double, 3> &mj,
+                       const std::array<double, 3> &r,
+                       const double                 mu0)
+  {
+    const double d = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    double       a = 0., b = 0., c = 0.;
+    for (unsigned int k = 0; k < 3; ++k)
+      a += mi[k] * mj[k], b += mi[k] * r[k] / d, c += mj[k] * r[k] / d;
+    return mu0 / (4. * M_PI * d * d * d) * (a - 3. * b * c);
+  }
+} // namespace
+
+// Equal moments along b at angle theta to the pair axis: the normal part is
+// 3 mu0 m^2/(4 pi r^4) (1 - 3 cos^2 theta) (attraction along the field,
+// repulsion across it, zero at the magic angle) and the part normal to the
+// axis sin(2 theta) of it, for every theta.
+TEST(DipolePairForce, EveryOrientationAgainstTheFormula)
+{
+  const double m = 2.5, mu0 = 1.3, r = 1.7;
+  const double K = 3. * mu0 * m * m / (4. * M_PI * std::pow(r, 4));
+  for (unsigned int k = 0; k <= 90; ++k)
+    {
+      const double                theta = k * M_PI / 180.;
+      const std::array<double, 3> e{{1., 0., 0.}}, t{{0., 1., 0.}};
+      const std::array<double, 3> b{{std::cos(theta), std::sin(theta), 0.}};
+      const std::array<double, 3> mi{{m * b[0], m * b[1], 0.}};
+      const auto                  f      = dipole_pair_force(mi, mi, {{r * e[0], 0., 0.}}, mu0);
+      const double                normal = f[0] * e[0], tangential = f[1] * t[1];
+      EXPECT_NEAR(normal, K * (1. - 3. * std::cos(theta) * std::cos(theta)), 1e-12 * K);
+      EXPECT_NEAR(tangential, K * std::sin(2. * theta), 1e-12 * K);
+      EXPECT_NEAR(f[2], 0., 1e-15);
+    }
+  // along the field: attraction -2K e; across: repulsion +K e
+  const auto along  = dipole_pair_force({{m, 0., 0.}}, {{m, 0., 0.}}, {{r, 0., 0.}}, mu0);
+  const auto across = dipole_pair_force({{0., m, 0.}}, {{0., m, 0.}}, {{r, 0., 0.}}, mu0);
+  EXPECT_NEAR(along[0], -2. * K, 1e-12 * K);
+  EXPECT_NEAR(across[0], K, 1e-12 * K);
+  // at the magic angle arccos(1/sqrt 3) the normal part vanishes
+  const double magic = std::acos(1. / std::sqrt(3.));
+  const auto   f     = dipole_pair_force({{m * std::cos(magic), m * std::sin(magic), 0.}},
+                                   {{m * std::cos(magic), m * std::sin(magic), 0.}},
+                                   {{r, 0., 0.}},
+                                   mu0);
+  EXPECT_NEAR(f[0], 0., 1e-12 * K);
+  EXPECT_GT(f[1], 0.9 * K);
+}
+
+// Any two moments at any separation in 3D: the force is minus the gradient
+// of the dipole energy with respect to x_i (central differences), and the
+// force on j is minus that on i.
+TEST(DipolePairForce, IsMinusTheGradientOfTheDipoleEnergy)
+{
+  const double mu0  = 0.7;
+  double       seed = 0.37;
+  auto         next = [&]() { return seed = std::fmod(seed * 9.13 + 0.29, 1.) - 0.5; };
+  for (unsigned int trial = 0; trial < 50; ++trial)
+    {
+      const std::array<double, 3> mi{{next(), next(), next()}}, mj{{next(), next(), next()}};
+      std::array<double, 3>       r{{next() * 4., next() * 4., next() * 4.}};
+      if (std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) < 0.5)
+        continue;
+      const auto f     = dipole_pair_force(mi, mj, r, mu0);
+      const auto fj    = dipole_pair_force(mj, mi, {{-r[0], -r[1], -r[2]}}, mu0);
+      double     scale = 0.;
+      for (unsigned int d = 0; d < 3; ++d)
+        scale = std::max(scale, std::abs(f[d]));
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          const double h    = 1e-5;
+          auto         plus = r, minus = r;
+          plus[d] += h, minus[d] -= h;
+          const double gradient =
+            (dipole_energy(mi, mj, plus, mu0) - dipole_energy(mi, mj, minus, mu0)) / (2. * h);
+          EXPECT_NEAR(f[d], -gradient, 1e-6 * scale + 1e-12) << trial << " " << d;
+          EXPECT_NEAR(fj[d], -f[d], 1e-14 * scale);
+        }
+    }
+}
+
+// The Mason number's definition: the free-draining viscous torque on two
+// touching beads turning at w, 12 pi eta a^3 w, over the largest magnetic
+// torque between them, 2a x sin(2 theta) K m^2 at 45 degrees.
+TEST(DipolePairForce, MasonNumberIsTheRatioOfTheTwoTorques)
+{
+  MagneticSettings m;
+  m.field = 2.2, m.susceptibility = 0.8, m.permeability = 1.4, m.angular_frequency = 0.03;
+  const double a = 1.9, eta = 3.1, moment = m.moment(a);
+  const double viscous = 12. * M_PI * eta * a * a * a * m.angular_frequency;
+  const double magnetic =
+    2. * a * 3. * m.permeability * moment * moment / (4. * M_PI * std::pow(2. * a, 4));
+  EXPECT_NEAR(m.mason_number(eta), viscous / magnetic, 1e-12 * viscous / magnetic);
+}
+
+// Bodies closer than the bond gap form one cluster (periodic images
+// included); a chain's principal axis and the axis at its middle.
+TEST(Chains, ClustersAndOrientation)
+{
+  const std::array<double, 3>        box{{40., 40., 0.}};
+  std::vector<std::array<double, 3>> c;
+  // a chain of four at 30 degrees starting near the x boundary, and a lone body
+  const double angle = M_PI / 6.;
+  for (unsigned int k = 0; k < 4; ++k)
+    c.push_back(
+      {{std::fmod(38. + 6.2 * k * std::cos(angle), 40.), 10. + 6.2 * k * std::sin(angle), 0.}});
+  c.push_back({{20., 30., 0.}});
+  const std::vector<double> radii(5, 3.);
+  const auto                cluster = body_clusters(c, radii, box, 2, false, 0.5);
+  EXPECT_EQ(cluster, (std::vector<unsigned int>{0, 0, 0, 0, 1}));
+  const auto orientation = cluster_orientation(c, {0, 1, 2, 3}, box, 2, false);
+  EXPECT_NEAR(orientation[0], angle, 1e-12);
+  EXPECT_NEAR(orientation[1], angle, 1e-12);
+  EXPECT_NEAR(axis_lag(angle + 0.1, orientation[0]), 0.1, 1e-12);
+  EXPECT_NEAR(axis_lag(0.05, M_PI - 0.05), 0.1, 1e-12); // across the axis' wrap
+  EXPECT_NEAR(axis_angle(0., M_PI - 0.2), 0.2, 1e-12);
+  // a gap of 0.6 breaks the chain at the bond gap 0.5
+  EXPECT_EQ(body_clusters(c, radii, box, 2, false, 0.1)[1], 1u);
+}
+
+namespace
+{
+  unsigned int test_threads()
+  {
+    const char *threads = std::getenv("MICROPOLAR_TEST_THREADS");
+    return threads ? std::max(1, std::atoi(threads)) : 2;
+  }
+
+  /// An SDPD box of disks of radius 3 in a field (no noise), contacts on.
+  SdpdSettings magnetic_disks(const std::array<double, 3>              &box,
+                              const std::vector<std::array<double, 4>> &bodies,
+                              const double                              field,
+                              const double                              omega)
+  {
+    SdpdSettings s;
+    s.box_lengths                      = box;
+    s.viscosity                        = 1.;
+    s.temperature                      = 0.;
+    s.time_step                        = 0.01;
+    s.central_viscous_force            = true;
+    s.bodies                           = bodies;
+    s.body_contacts                    = true;
+    s.contact_law.normal_stiffness     = 5e3;
+    s.contact_law.normal_damping       = 20.;
+    s.contact_law.tangential_stiffness = 2. / 7. * 5e3;
+    s.contact_law.friction             = 0.;
+    s.magnetic.enabled                 = true;
+    s.magnetic.field                   = field;
+    s.magnetic.angular_frequency       = omega;
+    s.threads                          = test_threads();
+    return s;
+  }
+} // namespace
+
+// In a constant field along x two disks at 45 degrees to it turn towards
+// the field and close up: the pair ends bonded along x.
+TEST(MagneticBodies, APairTurnsIntoTheConstantFieldAndCloses)
+{
+  const double d = 8. / std::sqrt(2.);
+  const auto   s = magnetic_disks(
+    {{36., 36., 0.}},
+    {{{13.5 - 0.5 * d, 13.5 - 0.5 * d, 0., 3.}}, {{13.5 + 0.5 * d, 13.5 + 0.5 * d, 0., 3.}}},
+    2.68,
+    0.);
+  SdpdSystem<2> system(s);
+  system.initialize_lattice();
+  for (unsigned int n = 0; n < 3000; ++n)
+    {
+      system.step(false);
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
+    }
+  std::vector<std::array<double, 3>> c;
+  for (unsigned int b = 0; b < 2; ++b)
+    c.push_back({{system.body(b).centre[0], system.body(b).centre[1], 0.}});
+  const auto   orientation = cluster_orientation(c, {0, 1}, s.box_lengths, 2, false);
+  const double gap         = std::hypot(c[1][0] - c[0][0], c[1][1] - c[0][1]) - 6.;
+  std::cout << "pair axis at " << orientation[0] * 180. / M_PI << " deg to the field, gap " << gap
+            << std::endl;
+  EXPECT_LT(axis_angle(orientation[0], 0.), 5. * M_PI / 180.);
+  EXPECT_LT(gap, 0.5);
+}
