@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -194,4 +195,83 @@ TEST(MagneticBodies, APairTurnsIntoTheConstantFieldAndCloses)
             << std::endl;
   EXPECT_LT(axis_angle(orientation[0], 0.), 5. * M_PI / 180.);
   EXPECT_LT(gap, 0.5);
+}
+
+namespace
+{
+  /// A chain of four touching disks along x in a field rotating at w,
+  /// run for @p steps; returns (clusters, lag of the largest, centre angle)
+  /// at the end, and in @p whole the largest angle between the field and
+  /// the chain at its centre while the chain was whole (every 50 steps).
+  std::array<double, 3> rotating_chain(const double       field,
+                                       const double       omega,
+                                       const unsigned int steps,
+                                       double            *whole = nullptr)
+  {
+    std::vector<std::array<double, 4>> chain;
+    for (unsigned int k = 0; k < 4; ++k)
+      chain.push_back({{8.7 + 6.2 * k, 18., 0., 3.}});
+    const auto    s = magnetic_disks({{36., 36., 0.}}, chain, field, omega);
+    SdpdSystem<2> system(s);
+    system.initialize_lattice();
+    std::vector<double> radii(4, 3.);
+    auto                measure = [&]() -> std::array<double, 3> {
+      std::vector<std::array<double, 3>> c;
+      for (unsigned int b = 0; b < 4; ++b)
+        c.push_back({{system.body(b).centre[0], system.body(b).centre[1], 0.}});
+      const auto   cluster = body_clusters(c, radii, s.box_lengths, 2, false, 0.5);
+      const auto   angle = cluster_orientation(c, {0, 1, 2, 3}, s.box_lengths, 2, false);
+      const double B     = s.magnetic.field_angle(system.time());
+      return {{double(*std::max_element(cluster.begin(), cluster.end()) + 1),
+               axis_lag(B, angle[0]),
+               axis_angle(B, angle[1])}};
+    };
+    bool broken = false;
+    for (unsigned int n = 1; n <= steps; ++n)
+      {
+        system.step(false);
+        if (!system.instability().empty())
+          {
+            ADD_FAILURE() << system.instability();
+            return {{0., 0., 0.}};
+          }
+        if (whole && !broken && n % 50 == 0)
+          {
+            const auto m = measure();
+            broken       = m[0] > 1.;
+            if (!broken)
+              *whole = std::max(*whole, m[2]);
+          }
+      }
+    return measure();
+  }
+} // namespace
+
+// At Mn = 0.05 (w = 0.02, B0 = 5.37) the chain turns with the field a
+// quarter turn, whole, behind it by a small positive lag (0.5 degrees in
+// prm/sdpd_magnetic_chain.prm: the 2D fluid drags far less than the 3D
+// free-draining estimate's 4.4 degrees, doc/sdpd.md).
+TEST(MagneticBodies, AChainFollowsASlowlyRotatingField)
+{
+  const auto r = rotating_chain(5.37, 0.02, 7850);
+  std::cout << "clusters " << r[0] << ", lag " << r[1] * 180. / M_PI << " deg, centre angle "
+            << r[2] * 180. / M_PI << " deg" << std::endl;
+  EXPECT_EQ(r[0], 1.);
+  EXPECT_GT(r[1], 0.);
+  EXPECT_LT(r[1], 5. * M_PI / 180.);
+}
+
+// At Mn = 5 (B0 = 0.537) the field turns faster than the chain can follow:
+// its lag grows until the angle between the field and the chain at its
+// centre passes the magic angle arccos(1/sqrt 3), where the middle pair's
+// normal force turns repulsive, and the chain breaks (at t = 111 in
+// prm/sdpd_magnetic_chain.prm with field = 0.537).
+TEST(MagneticBodies, AChainBreaksInAFastRotatingFieldPastTheMagicAngle)
+{
+  double     whole = 0.;
+  const auto r     = rotating_chain(0.537, 0.02, 12000, &whole);
+  std::cout << "clusters " << r[0] << " at t = 120; largest centre angle while whole "
+            << whole * 180. / M_PI << " deg" << std::endl;
+  EXPECT_GT(r[0], 1.);
+  EXPECT_GT(whole, std::acos(1. / std::sqrt(3.)));
 }
