@@ -193,6 +193,18 @@ printf '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\ngarbage\n' > "$work/broken
 scene broken_mesh $'subsection geometry\n  set mesh source = gmsh\n  set mesh file = broken.msh\nend'
 expect_failure broken_mesh 2 "broken.msh"
 
+# the shear-thinning matrix and paramagnetic bodies of the SDPD module
+scene_of sdpd_shear_thinning.prm matrix_unknown_model $'subsection matrix\n  set viscosity model = bingham\nend'
+expect_failure matrix_unknown_model 2 "newtonian, carreau, cross"
+scene_of sdpd_shear_thinning.prm matrix_thickening $'subsection matrix\n  set exponent = 1.5\nend'
+expect_failure matrix_thickening 2 "matrix/exponent"
+scene_of sdpd_shear_thinning.prm matrix_infinite_above_zero_shear $'subsection matrix\n  set infinite-shear viscosity = 7\nend'
+expect_failure matrix_infinite_above_zero_shear 2 "matrix/infinite-shear viscosity"
+scene_of sdpd_magnetic_chain.prm magnetic_negative_cutoff $'subsection magnetic\n  set cutoff = -1\nend'
+expect_failure magnetic_negative_cutoff 2 "magnetic/cutoff"
+scene_of sdpd_magnetic_chain.prm magnetic_zero_field $'subsection magnetic\n  set field = 0\nend'
+expect_failure magnetic_zero_field 2 "magnetic/field"
+
 # non-isothermal SDPD (set module = thermal particles)
 scene_of sdpd_thermal_mode.prm thermal_unknown_equation_of_state $'subsection particles\n  set equation of state = van der waals\nend'
 expect_failure thermal_unknown_equation_of_state 2 "ideal gas, liquid"

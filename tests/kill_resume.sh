@@ -115,6 +115,11 @@ killed_and_resumed grains grains_shear \
   'subsection output\n  set snapshot interval = 50000\nend\nsubsection grains\n  set count = 200\n  set threads = 1\nend\nsubsection checkpoint\n  set interval steps = 20000\nend\n' \
   samples.csv profile.csv particles_0003.vtu particles.pvd
 
+# --- particles: a chain of paramagnetic disks in a rotating field, 6000 steps, a checkpoint every 2000
+killed_and_resumed magnetic sdpd_magnetic_chain \
+  'subsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 6000\nend\nsubsection sampling\n  set start = 1000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \
+  samples.csv chains.csv
+
 # --- thermal particles: the equilibrium gas with noise, 20000 steps, a checkpoint every 2000
 killed_and_resumed thermal sdpd_thermal_equilibrium \
   'subsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 20000\nend\nsubsection output\n  set snapshot interval = 5000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \
