@@ -1493,16 +1493,10 @@ namespace micropolar::particles
                 std::cout << "step " << step << "  t = " << system.time() << "  "
                           << sampler.progress() << std::endl;
             }
-          if (Interruption::requested())
-            {
-              save_checkpoint();
-              return run_support::interrupted(summary, step, dir);
-            }
-          if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
-            {
-              save_checkpoint();
-              last_checkpoint = std::chrono::steady_clock::now();
-            }
+          if (const int code = run_support::checkpoint_after_step(
+                step, prm.steps, prm.checkpoint, last_checkpoint, save_checkpoint, summary, dir);
+              code >= 0)
+            return code;
         }
       const double wall = elapsed();
       snapshots.finish(summary);
@@ -1537,46 +1531,24 @@ namespace micropolar::particles
                     MPI_Comm                comm,
                     Summary                *summary_out)
   {
-    const std::string &target = prm.output_directory;
-    const bool         resume = prm.checkpoint.resume;
-    Summary            summary;
-    int                code = exit_success;
-    on_rank_zero(comm, [&]() {
-      const std::string dir   = OutputDirectory::begin(target, resume);
-      const auto        start = std::chrono::steady_clock::now();
-      summary.set("scene", prm.scene_name);
-      summary.set("parameter_file", prm.parameter_file);
-      summary.set("module", "grains");
-      summary.set("dimension", prm.dimension);
-      summary.set("contact_law", prm.settings.law.name());
-      summary.set("integrator",
-                  "velocity Verlet, damping at the half-step velocity (LAMMPS fix nve/sphere)");
-      summary.set("status", "success");
-      run_support::record_parameters(handler, dir, resume, free_entries);
-      try
-        {
-          code = prm.dimension == 2 ? run_job<2>(prm, dir, summary) : run_job<3>(prm, dir, summary);
-        }
-      catch (const InputError &)
-        {
-          OutputDirectory::finish(target, exit_input_error);
-          throw;
-        }
-      catch (const std::exception &e)
-        {
-          code = exit_internal_error;
-          summary.set("status", "failed");
-          summary.set("message", e.what());
-          std::cerr << "micropolar: " << e.what() << std::endl;
-        }
-      summary.set("wall_time_s",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      summary.write(dir + "/summary.json");
-      OutputDirectory::finish(target, code);
-    });
-    code = Utilities::MPI::broadcast(comm, code, 0);
-    if (summary_out)
-      *summary_out = summary;
-    return code;
+    return run_support::run_on_rank_zero(
+      prm.output_directory,
+      prm.checkpoint.resume,
+      handler,
+      free_entries,
+      comm,
+      summary_out,
+      [&](Summary &summary) {
+        summary.set("scene", prm.scene_name);
+        summary.set("parameter_file", prm.parameter_file);
+        summary.set("module", "grains");
+        summary.set("dimension", prm.dimension);
+        summary.set("contact_law", prm.settings.law.name());
+        summary.set("integrator",
+                    "velocity Verlet, damping at the half-step velocity (LAMMPS fix nve/sphere)");
+      },
+      [&](const std::string &dir, Summary &summary) {
+        return prm.dimension == 2 ? run_job<2>(prm, dir, summary) : run_job<3>(prm, dir, summary);
+      });
   }
 } // namespace micropolar::particles

@@ -53,15 +53,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("particles");
-    prm.declare_entry("box",
-                      "20, 20",
-                      Patterns::Anything(),
-                      "Box lengths, one per dimension, each a multiple of the lattice "
-                      "spacing and at least three kernel cut-offs.");
-    prm.declare_entry("lattice spacing", "1", Patterns::Anything(), "Initial spacing (> 0).");
-    prm.declare_entry("kernel", "lucy", Patterns::Anything(), "lucy or wendland (Wendland C2).");
-    prm.declare_entry(
-      "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
+    run_support::declare_lattice(prm);
     prm.declare_entry("neighbour skin",
                       "0.3",
                       Patterns::Anything(),
@@ -1148,16 +1140,10 @@ namespace micropolar::particles
           if (sample && prm.progress && sampler.samples() % 100 == 0)
             std::cout << "step " << step << "  t = " << system.time()
                       << "  T/T0 = " << sampler.temperature_ratio_x() << std::endl;
-          if (Interruption::requested())
-            {
-              save_checkpoint();
-              return run_support::interrupted(summary, step, dir);
-            }
-          if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
-            {
-              save_checkpoint();
-              last_checkpoint = std::chrono::steady_clock::now();
-            }
+          if (const int code = run_support::checkpoint_after_step(
+                step, prm.steps, prm.checkpoint, last_checkpoint, save_checkpoint, summary, dir);
+              code >= 0)
+            return code;
         }
       const double wall = elapsed();
       sampler.write_samples(dir);

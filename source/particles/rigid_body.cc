@@ -264,19 +264,23 @@ namespace micropolar::particles
           Vector3 image{}; // the Lees-Edwards velocity jump between the images
           for (unsigned int d = 0; d < dim; ++d)
             image[d] = v[d] - (a.velocity[d] - b.velocity[d]);
+          // the surfaces' relative velocity at the middle of the gap
+          // (translation, spin, image), now
+          auto surface_velocity = [&]() {
+            const Vector3 spin_a = cross(a.angular_velocity, arm_a),
+                          spin_b = cross(b.angular_velocity, arm_b);
+            Vector3 surface{};
+            for (unsigned int d = 0; d < dim; ++d)
+              surface[d] = a.velocity[d] - b.velocity[d] + image[d];
+            for (unsigned int d = 0; d < 3; ++d)
+              surface[d] += spin_a[d] - spin_b[d];
+            return surface;
+          };
           double eta = viscosity;
-          if (matrix && !matrix->newtonian())
+          if (matrix && !matrix->newtonian()) // the matrix at the gap's shear rate
             {
-              // the matrix at the gap's shear rate: the surfaces' relative
-              // velocity (translation, spin, image) over the gap
-              const Vector3 spin_a = cross(a.angular_velocity, arm_a),
-                            spin_b = cross(b.angular_velocity, arm_b);
-              Vector3 surface{};
-              for (unsigned int d = 0; d < dim; ++d)
-                surface[d] = a.velocity[d] - b.velocity[d] + image[d];
-              for (unsigned int d = 0; d < 3; ++d)
-                surface[d] += spin_a[d] - spin_b[d];
-              eta = matrix->viscosity(
+              const Vector3 surface = surface_velocity();
+              eta                   = matrix->viscosity(
                 viscosity, std::sqrt(dot(surface, surface)) / std::max(gap, settings.minimum_gap));
             }
           const auto c = lubrication_coefficients<dim>(settings, eta, a.radius, b.radius, gap);
@@ -292,17 +296,11 @@ namespace micropolar::particles
               x = -x;
             b.apply_impulse(J, arm_b);
           }
-          // tangential: the surfaces' relative velocity at the middle of the gap
+          // tangential: the surfaces' relative velocity after the normal impulse
           {
-            const Vector3 spin_a = cross(a.angular_velocity, arm_a),
-                          spin_b = cross(b.angular_velocity, arm_b);
-            Vector3 surface{};
-            for (unsigned int d = 0; d < dim; ++d)
-              surface[d] = a.velocity[d] - b.velocity[d] + image[d];
-            for (unsigned int d = 0; d < 3; ++d)
-              surface[d] += spin_a[d] - spin_b[d];
-            const double normal = dot(surface, n);
-            Vector3      t{};
+            const Vector3 surface = surface_velocity();
+            const double  normal  = dot(surface, n);
+            Vector3       t{};
             for (unsigned int d = 0; d < 3; ++d)
               t[d] = surface[d] - normal * n[d];
             const double V = std::sqrt(dot(t, t));

@@ -2,9 +2,12 @@
 #include <deal.II/base/utilities.h>
 
 #include <micropolar/core/binary_io.h>
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/output_directory.h>
 #include <micropolar/core/run_control.h>
 #include <micropolar/particles/run_support.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -178,5 +181,83 @@ namespace micropolar::particles::run_support
     DataOutBase::write_pvd_record(pvd, list);
     write_file_atomically(dir + "/particles.pvd", without_generation_date(pvd.str()));
     summary.set_measure("snapshots", list.size());
+  }
+
+  int run_on_rank_zero(const std::string                                        &target,
+                       const bool                                                resume,
+                       const ParameterHandler                                   &handler,
+                       const std::set<std::string>                              &free,
+                       MPI_Comm                                                  comm,
+                       Summary                                                  *summary_out,
+                       const std::function<void(Summary &)>                     &header,
+                       const std::function<int(const std::string &, Summary &)> &body)
+  {
+    Summary summary;
+    int     code = exit_success;
+    on_rank_zero(comm, [&]() {
+      const std::string dir   = OutputDirectory::begin(target, resume);
+      const auto        start = std::chrono::steady_clock::now();
+      header(summary);
+      summary.set("status", "success");
+      record_parameters(handler, dir, resume, free);
+      try
+        {
+          code = body(dir, summary);
+        }
+      catch (const InputError &)
+        {
+          OutputDirectory::finish(target, exit_input_error);
+          throw;
+        }
+      catch (const std::exception &e)
+        {
+          code = exit_internal_error;
+          summary.set("status", "failed");
+          summary.set("message", e.what());
+          std::cerr << "micropolar: " << e.what() << std::endl;
+        }
+      summary.set("wall_time_s",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      summary.write(dir + "/summary.json");
+      OutputDirectory::finish(target, code);
+    });
+    code = Utilities::MPI::broadcast(comm, code, 0);
+    if (summary_out)
+      *summary_out = summary;
+    return code;
+  }
+
+  void declare_lattice(ParameterHandler &prm)
+  {
+    prm.declare_entry("box",
+                      "20, 20",
+                      Patterns::Anything(),
+                      "Box lengths, one per dimension, each a multiple of the lattice "
+                      "spacing and at least three kernel cut-offs.");
+    prm.declare_entry("lattice spacing", "1", Patterns::Anything(), "Initial spacing (> 0).");
+    prm.declare_entry("kernel", "lucy", Patterns::Anything(), "lucy or wendland (Wendland C2).");
+    prm.declare_entry(
+      "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
+  }
+
+  int checkpoint_after_step(const unsigned long                    step,
+                            const unsigned long                    steps,
+                            const CheckpointSettings              &checkpoint,
+                            std::chrono::steady_clock::time_point &last,
+                            const std::function<void()>           &save,
+                            Summary                               &summary,
+                            const std::string                     &dir)
+  {
+    if (Interruption::requested())
+      {
+        save();
+        return interrupted(summary, step, dir);
+      }
+    if (step < steps && checkpoint.due(step, last))
+      {
+        save();
+        last = std::chrono::steady_clock::now();
+      }
+    return -1;
   }
 } // namespace micropolar::particles::run_support

@@ -861,16 +861,7 @@ namespace micropolar::particles
         {
           const auto &A = bodies[a], &B = bodies[b];
           double      r[dim], v[dim];
-          internal::separation<dim>(A.centre.data(),
-                                    B.centre.data(),
-                                    A.velocity.data(),
-                                    B.velocity.data(),
-                                    settings.box_lengths,
-                                    offset,
-                                    jump,
-                                    r,
-                                    v,
-                                    !settings.walls);
+          body_separation(A, B, offset, jump, r, v);
           double d2 = 0.;
           for (unsigned int d = 0; d < dim; ++d)
             d2 += r[d] * r[d];
@@ -923,6 +914,26 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  void SdpdSystem<dim>::body_separation(const RigidBody<dim> &A,
+                                        const RigidBody<dim> &B,
+                                        const double          offset,
+                                        const double          jump,
+                                        double               *r,
+                                        double               *v) const
+  {
+    internal::separation<dim>(A.centre.data(),
+                              B.centre.data(),
+                              A.velocity.data(),
+                              B.velocity.data(),
+                              settings.box_lengths,
+                              offset,
+                              jump,
+                              r,
+                              v,
+                              !settings.walls);
+  }
+
+  template <int dim>
   void SdpdSystem<dim>::compute_body_magnetic()
   {
     const auto &magnetic = settings.magnetic;
@@ -944,16 +955,7 @@ namespace micropolar::particles
         {
           const auto &A = bodies[i], &B = bodies[j];
           double      r[dim], v[dim];
-          internal::separation<dim>(A.centre.data(),
-                                    B.centre.data(),
-                                    A.velocity.data(),
-                                    B.velocity.data(),
-                                    settings.box_lengths,
-                                    offset,
-                                    jump,
-                                    r,
-                                    v,
-                                    !settings.walls);
+          body_separation(A, B, offset, jump, r, v);
           Vector3 separation{};
           double  r2 = 0.;
           for (unsigned int d = 0; d < dim; ++d)

@@ -33,15 +33,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("particles");
-    prm.declare_entry("box",
-                      "20, 20",
-                      Patterns::Anything(),
-                      "Box lengths, one per dimension, each a multiple of the lattice "
-                      "spacing and at least three kernel cut-offs.");
-    prm.declare_entry("lattice spacing", "1", Patterns::Anything(), "Initial spacing (> 0).");
-    prm.declare_entry("kernel", "lucy", Patterns::Anything(), "lucy or wendland (Wendland C2).");
-    prm.declare_entry(
-      "cutoff", "3", Patterns::Anything(), "Kernel cut-off over the spacing (1.5..6).");
+    run_support::declare_lattice(prm);
     prm.declare_entry("density",
                       "1",
                       Patterns::Anything(),
@@ -482,16 +474,10 @@ namespace micropolar::particles
                 std::cout << "step " << step << "  t = " << system.time() << "  E = " << E
                           << "  S = " << S << "  <T> = " << mean << std::endl;
             }
-          if (Interruption::requested())
-            {
-              save_checkpoint();
-              return run_support::interrupted(summary, step, dir);
-            }
-          if (step < prm.steps && prm.checkpoint.due(step, last_checkpoint))
-            {
-              save_checkpoint();
-              last_checkpoint = std::chrono::steady_clock::now();
-            }
+          if (const int code = run_support::checkpoint_after_step(
+                step, prm.steps, prm.checkpoint, last_checkpoint, save_checkpoint, summary, dir);
+              code >= 0)
+            return code;
         }
       const double wall = elapsed();
       snapshots.finish(summary);
@@ -665,47 +651,25 @@ namespace micropolar::particles
                       MPI_Comm                 comm,
                       Summary                 *summary_out)
   {
-    const std::string &target = prm.output_directory;
-    const bool         resume = prm.checkpoint.resume;
-    Summary            summary;
-    int                code = exit_success;
-    on_rank_zero(comm, [&]() {
-      const std::string dir   = OutputDirectory::begin(target, resume);
-      const auto        start = std::chrono::steady_clock::now();
-      summary.set("scene", prm.scene_name);
-      summary.set("parameter_file", prm.parameter_file);
-      summary.set("module", "thermal particles");
-      summary.set("dimension", prm.dimension);
-      summary.set("equation_of_state", prm.equation_of_state_name);
-      summary.set("integrator",
-                  "exchange step (explicit, energy-conserving), then velocity Verlet of the "
-                  "reversible part at fixed entropies");
-      summary.set("status", "success");
-      run_support::record_parameters(handler, dir, resume, free_entries);
-      try
-        {
-          code = prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
-        }
-      catch (const InputError &)
-        {
-          OutputDirectory::finish(target, exit_input_error);
-          throw;
-        }
-      catch (const std::exception &e)
-        {
-          code = exit_internal_error;
-          summary.set("status", "failed");
-          summary.set("message", e.what());
-          std::cerr << "micropolar: " << e.what() << std::endl;
-        }
-      summary.set("wall_time_s",
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      summary.write(dir + "/summary.json");
-      OutputDirectory::finish(target, code);
-    });
-    code = Utilities::MPI::broadcast(comm, code, 0);
-    if (summary_out)
-      *summary_out = summary;
-    return code;
+    return run_support::run_on_rank_zero(
+      prm.output_directory,
+      prm.checkpoint.resume,
+      handler,
+      free_entries,
+      comm,
+      summary_out,
+      [&](Summary &summary) {
+        summary.set("scene", prm.scene_name);
+        summary.set("parameter_file", prm.parameter_file);
+        summary.set("module", "thermal particles");
+        summary.set("dimension", prm.dimension);
+        summary.set("equation_of_state", prm.equation_of_state_name);
+        summary.set("integrator",
+                    "exchange step (explicit, energy-conserving), then velocity Verlet of the "
+                    "reversible part at fixed entropies");
+      },
+      [&](const std::string &dir, Summary &summary) {
+        return prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+      });
   }
 } // namespace micropolar::particles

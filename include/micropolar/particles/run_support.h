@@ -1,9 +1,13 @@
 #pragma once
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
+#include <chrono>
+#include <functional>
 #include <istream>
 #include <ostream>
 #include <set>
@@ -60,6 +64,43 @@ namespace micropolar::particles
                            bool                            resume,
                            const std::set<std::string>    &free,
                            const std::string              &extra = "");
+
+    /**
+     * A single-rank particle run of @p communicator's rank 0 into @p target:
+     * the staging folder begun (kept with @p resume), @p header's entries and
+     * status success set, the parameters of @p handler recorded (@p free may
+     * change on resume), @p body run in the staging folder, then the wall
+     * time, summary.json and the folder committed. An InputError is thrown
+     * on after the folder is finished; any other exception fails the run
+     * (status failed, exit 1). Returns @p body's exit code on every rank and
+     * the summary in @p summary_out.
+     */
+    int run_on_rank_zero(const std::string                                        &target,
+                         bool                                                      resume,
+                         const dealii::ParameterHandler                           &handler,
+                         const std::set<std::string>                              &free,
+                         MPI_Comm                                                  communicator,
+                         Summary                                                  *summary_out,
+                         const std::function<void(Summary &)>                     &header,
+                         const std::function<int(const std::string &, Summary &)> &body);
+
+    /**
+     * The checkpoints of a step loop after step @p step of @p steps: on
+     * SIGTERM or SIGINT @p save and the end of an interrupted run
+     * (interrupted(): its exit code is returned); else @p save when a
+     * checkpoint is due (@p last its time). Returns -1 to go on.
+     */
+    int checkpoint_after_step(unsigned long                          step,
+                              unsigned long                          steps,
+                              const CheckpointSettings              &checkpoint,
+                              std::chrono::steady_clock::time_point &last,
+                              const std::function<void()>           &save,
+                              Summary                               &summary,
+                              const std::string                     &dir);
+
+    /// Declares the lattice of an SDPD scene in the current subsection:
+    /// box, lattice spacing, kernel, cutoff.
+    void declare_lattice(dealii::ParameterHandler &prm);
 
     /// One named scalar per point of a snapshot.
     struct PointData

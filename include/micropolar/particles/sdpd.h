@@ -472,7 +472,14 @@ namespace micropolar::particles
     void compute_body_contacts();
     /// The dipole pair forces on the bodies at the current positions and
     /// time (a function of them: recomputed, not checkpointed).
-    void                          compute_body_magnetic();
+    void compute_body_magnetic();
+    /// x_A - x_B and v_A - v_B of two bodies' centres (minimum image, Lees-Edwards).
+    void                          body_separation(const RigidBody<dim> &A,
+                                                  const RigidBody<dim> &B,
+                                                  double                offset,
+                                                  double                jump,
+                                                  double               *r,
+                                                  double               *v) const;
     std::vector<Vector3>          body_magnetic_force;
     std::array<double, dim * dim> magnetic_virial{};
 
