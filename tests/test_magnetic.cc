@@ -275,3 +275,50 @@ TEST(MagneticBodies, AChainBreaksInAFastRotatingFieldPastTheMagicAngle)
   EXPECT_GT(r[0], 1.);
   EXPECT_GT(whole, std::acos(1. / std::sqrt(3.)));
 }
+
+// A dilute random suspension (area fraction 0.1) in a constant field along
+// x chains up: after t = 30 the clusters are at most half as many (7 -> 3
+// measured) and the bonded pairs lie along the field: bond order <cos 2
+// theta> 0.952 measured, asserted above 0.9 (within 13 degrees on average;
+// random bonds give 0, bonds across the field -1).
+TEST(MagneticBodies, ADiluteSuspensionChainsUpAlongAConstantField)
+{
+  const std::array<double, 3> box{{48., 48., 0.}};
+  const auto                  placement = random_body_placement(2, box, 3., 0.1, 0.1, false, 0., 3);
+  const auto                  s         = magnetic_disks(box, placement, 5.37, 0.);
+  SdpdSystem<2>               system(s);
+  system.initialize_lattice();
+  auto clusters = [&](double &order) {
+    std::vector<std::array<double, 3>> c;
+    std::vector<double>                radii;
+    for (unsigned int b = 0; b < system.n_bodies(); ++b)
+      c.push_back({{system.body(b).centre[0], system.body(b).centre[1], 0.}}),
+        radii.push_back(system.body(b).radius);
+    const auto   cluster = body_clusters(c, radii, box, 2, false, 0.5);
+    unsigned int bonds   = 0;
+    order                = 0.;
+    for (unsigned int a = 0; a < c.size(); ++a)
+      for (unsigned int b = a + 1; b < c.size(); ++b)
+        {
+          double r[2];
+          for (unsigned int d = 0; d < 2; ++d)
+            r[d] = c[a][d] - c[b][d] - box[d] * std::round((c[a][d] - c[b][d]) / box[d]);
+          if (std::hypot(r[0], r[1]) - 6. < 0.5)
+            order += std::cos(2. * std::atan2(r[1], r[0])), ++bonds;
+        }
+    order = bonds ? order / bonds : 0.;
+    return *std::max_element(cluster.begin(), cluster.end()) + 1;
+  };
+  double     order = 0.;
+  const auto start = clusters(order);
+  for (unsigned int n = 0; n < 3000; ++n)
+    {
+      system.step(false);
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
+    }
+  const auto end = clusters(order);
+  std::cout << system.n_bodies() << " disks: clusters " << start << " -> " << end << ", bond order "
+            << order << std::endl;
+  EXPECT_LE(2 * end, start);
+  EXPECT_GT(order, 0.9);
+}

@@ -63,6 +63,7 @@ namespace micropolar::particles
             order += std::cos(2. * (pair[0] - B));
             ++bonds;
           }
+    total_bodies = n;
     time.push_back(system.time());
     field_angle.push_back(B);
     clusters.push_back(count);
@@ -79,11 +80,13 @@ namespace micropolar::particles
   {
     std::ostringstream out;
     out.precision(10);
-    out << "time,field_angle,clusters,largest_cluster,lag_of_largest,centre_angle_of_largest,"
-           "bond_order\n";
+    out << "time,field_angle,clusters,largest_cluster,mean_cluster_size,lag_of_largest,"
+           "centre_angle_of_largest,bond_order\n";
+    const double bodies = total_bodies;
     for (std::size_t k = 0; k < time.size(); ++k)
       out << time[k] << ',' << field_angle[k] << ',' << clusters[k] << ',' << largest[k] << ','
-          << lag[k] << ',' << centre_angle[k] << ',' << bond_order[k] << '\n';
+          << bodies / clusters[k] << ',' << lag[k] << ',' << centre_angle[k] << ',' << bond_order[k]
+          << '\n';
     write_file_atomically(dir + "/chains.csv", out.str());
   }
 
@@ -101,6 +104,8 @@ namespace micropolar::particles
     summary.set_measure("largest_cluster_end", largest.back());
     summary.set_measure("bond_order_end", bond_order.back());
     summary.set_measure("clusters_start", clusters.front());
+    summary.set_measure("mean_cluster_size_start", total_bodies / clusters.front());
+    summary.set_measure("mean_cluster_size_end", total_bodies / clusters.back());
     if (first_break >= 0.)
       summary.set_measure("first_break_time", first_break);
     std::vector<double> window_lag, window_centre, window_order;
@@ -132,15 +137,29 @@ namespace micropolar::particles
   template <int dim>
   void ChainSampler<dim>::save(std::ostream &out) const
   {
-    binary::Writer{out}(
-      time, field_angle, clusters, largest, lag, centre_angle, bond_order, first_break);
+    binary::Writer{out}(time,
+                        field_angle,
+                        clusters,
+                        largest,
+                        lag,
+                        centre_angle,
+                        bond_order,
+                        first_break,
+                        total_bodies);
   }
 
   template <int dim>
   void ChainSampler<dim>::load(std::istream &in)
   {
-    binary::Reader{in}(
-      time, field_angle, clusters, largest, lag, centre_angle, bond_order, first_break);
+    binary::Reader{in}(time,
+                       field_angle,
+                       clusters,
+                       largest,
+                       lag,
+                       centre_angle,
+                       bond_order,
+                       first_break,
+                       total_bodies);
   }
 
   template class ChainSampler<2>;

@@ -18,7 +18,8 @@ namespace micropolar::particles
    * and the angle between the field and the chain at its centre (the
    * slides' breakup criterion: above arccos(1/sqrt 3) the middle pair
    * repels); the bond order <cos 2 (theta_bond - theta_B)> of all bonded
-   * pairs. Writes chains.csv and reports into summary.json.
+   * pairs, and the mean cluster size (the chain-length statistics of a
+   * suspension chaining up). Writes chains.csv and reports into summary.json.
    */
   template <int dim>
   class ChainSampler
@@ -41,6 +42,7 @@ namespace micropolar::particles
     const SdpdSettings &settings;
     double              bond_gap;
     std::vector<double> time, field_angle, clusters, largest, lag, centre_angle, bond_order;
-    double              first_break = -1.; ///< time the initial single chain first broke
+    double              first_break  = -1.; ///< time the initial single chain first broke
+    double              total_bodies = 0.;
   };
 } // namespace micropolar::particles
