@@ -131,6 +131,12 @@ TEST(Chains, ClustersAndOrientation)
   EXPECT_NEAR(axis_lag(angle + 0.1, orientation[0]), 0.1, 1e-12);
   EXPECT_NEAR(axis_lag(0.05, M_PI - 0.05), 0.1, 1e-12); // across the axis' wrap
   EXPECT_NEAR(axis_angle(0., M_PI - 0.2), 0.2, 1e-12);
+  // a chain longer than half the box, across its boundary: still whole
+  std::vector<std::array<double, 3>> long_chain;
+  for (unsigned int k = 0; k < 5; ++k)
+    long_chain.push_back(
+      {{std::fmod(30. + 6.1 * k * std::cos(angle), 40.), 5. + 6.1 * k * std::sin(angle), 0.}});
+  EXPECT_NEAR(cluster_orientation(long_chain, {0, 1, 2, 3, 4}, box, 2, false)[0], angle, 1e-12);
   // a gap of 0.6 breaks the chain at the bond gap 0.5
   EXPECT_EQ(body_clusters(c, radii, box, 2, false, 0.1)[1], 1u);
 }

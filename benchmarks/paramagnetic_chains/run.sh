@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Paramagnetic chains in a rotating field (doc/sdpd.md, Paramagnetic
-# bodies): chains of N = 2, 3, 4, 6 and 8 touching disks (radius 3, 2D
+# bodies): chains of N = 2, 3, 4 and 6 touching disks (radius 3, 2D
 # SDPD, eta = 1, no noise, contacts without friction) in a field rotating
 # at w = 0.02, its strength B0 set for Mason numbers Mn = 72 mu0 eta w /
 # (Delta_chi B0)^2 = 0.1 to 12.8. Each run lasts half a turn of the field (t
-# = 157) or until the chain breaks; it reports whether it broke, when, and
-# the lag of the chain behind the field over the last quarter of the run.
+# = 157) in a box twice the chain's length (its periodic images stay a
+# chain length away). It reports whether the chain broke (a gap above the
+# bond gap 0.5) and when, and the lag of the chain behind the field over
+# the last quarter of the run; a chain follows the field if it stayed
+# whole with a lag between 0 and 45 degrees (the rigid rod's largest).
 # The free-draining rigid chain (3D beads) predicts sin 2 alpha = Mn N (N^2
 # - 1) / (6 S_N) and breakup above Mn_c = 6 S_N / (N (N^2 - 1)).
 # Writes chains.csv and chains.png here (the figure also into doc/figures/).
@@ -16,14 +19,14 @@ src=$(cd "$here/../.." && pwd)
 exe=${1:-$src/build/micropolar}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-echo "beads,mason_number,field,broke,first_break_time,lag_angle,lag_angle_error,largest_centre_angle,free_draining_sin_2alpha,free_draining_critical_mason,run_time_s" > "$here/chains.csv"
-for n in 2 3 4 6 8; do
+echo "beads,mason_number,field,broke,follows,first_break_time,lag_angle,lag_angle_error,largest_centre_angle,free_draining_sin_2alpha,free_draining_critical_mason,run_time_s" > "$here/chains.csv"
+for n in 2 3 4 6; do
   for mn in 0.1 0.2 0.4 0.8 1.6 3.2 6.4 12.8; do
     read -r box bodies field sn <<< "$(python3 - "$n" "$mn" <<'PY'
 import math, sys
 n, mn = int(sys.argv[1]), float(sys.argv[2])
 length = 6.2 * (n - 1) + 6
-box = max(36, int(math.ceil(length + 12)))
+box = max(36, int(math.ceil(2 * length)))
 x0 = 0.5 * box - 3.1 * (n - 1)
 bodies = "; ".join(f"{x0 + 6.2 * k:.4f}, {0.5 * box:.1f}, 3" for k in range(n))
 field = math.sqrt(72 * 1.0 * 0.02 / mn)
@@ -59,7 +62,9 @@ m = json.load(open(sys.argv[1]))["measures"]
 n, mn, field, sn = int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), float(sys.argv[5])
 broke = "first_break_time" in m
 prediction = mn * n * (n * n - 1) / (6 * sn)
-print(f"{n},{mn:g},{field:.6g},{int(broke)},{m.get('first_break_time', -1):g},{m.get('lag_angle', float('nan')):.6g},"
+lag = m.get('lag_angle', float('nan'))
+follows = (not broke) and 0 < lag < math.pi / 4
+print(f"{n},{mn:g},{field:.6g},{int(broke)},{int(follows)},{m.get('first_break_time', -1):g},{m.get('lag_angle', float('nan')):.6g},"
       f"{m.get('lag_angle_error', float('nan')):.3g},{m.get('largest_centre_angle', float('nan')):.5g},"
       f"{prediction:.5g},{6 * sn / (n * (n * n - 1)):.5g},{m['run_time_s']:.1f}")
 PY

@@ -1,6 +1,7 @@
 #include <micropolar/particles/magnetic.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace micropolar::particles
@@ -72,12 +73,32 @@ namespace micropolar::particles
   {
     if (members.size() < 2)
       return {{0., 0.}};
-    // unwrapped through the minimum image from the first member
-    std::vector<std::array<double, 2>> x;
-    for (const unsigned int k : members)
+    // unwrapped member by member: each next the one nearest (minimum image)
+    // to one already placed, at that one's position plus the minimum image
+    // (a chain longer than half the box stays whole)
+    const std::size_t                  size = members.size();
+    std::vector<std::array<double, 2>> x(size);
+    std::vector<bool>                  placed(size, false);
+    placed[0] = true;
+    x[0]      = {{0., 0.}};
+    for (std::size_t count = 1; count < size; ++count)
       {
-        const auto r = minimum_image(centres[k], centres[members[0]], box, dim, walls);
-        x.push_back({{r[0], r[1]}});
+        double                best = std::numeric_limits<double>::max();
+        std::size_t           next = 0;
+        std::array<double, 2> at{};
+        for (std::size_t k = 0; k < size; ++k)
+          if (!placed[k])
+            for (std::size_t q = 0; q < size; ++q)
+              if (placed[q])
+                {
+                  const auto r =
+                    minimum_image(centres[members[k]], centres[members[q]], box, dim, walls);
+                  const double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+                  if (r2 < best)
+                    best = r2, next = k, at = {{x[q][0] + r[0], x[q][1] + r[1]}};
+                }
+        placed[next] = true;
+        x[next]      = at;
       }
     double mx = 0., my = 0.;
     for (const auto &p : x)
@@ -99,7 +120,6 @@ namespace micropolar::particles
     std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
       return x[a][0] * ex + x[a][1] * ey < x[b][0] * ex + x[b][1] * ey;
     });
-    const std::size_t size = x.size();
     const std::size_t low  = size % 2 == 0 ? size / 2 - 1 : size / 2 - (size > 2 ? 1 : 0);
     const std::size_t high = size % 2 == 0 ? size / 2 : std::min(size - 1, size / 2 + 1);
     const auto       &a = x[order[low]], &b = x[order[high]];

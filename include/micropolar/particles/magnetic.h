@@ -98,8 +98,9 @@ namespace micropolar::particles
                                           double                                    bond_gap);
 
   /**
-   * The orientation of the cluster of bodies @p members (unwrapped through
-   * the minimum image from the first): the angle in [0, pi) of the
+   * The orientation of the cluster of bodies @p members (unwrapped member by
+   * member through the minimum image to the nearest one placed, so a chain
+   * longer than half the box stays whole): the angle in [0, pi) of the
    * principal axis of its centres in the xy plane, and the angle of the
    * axis between the two bodies at its middle along that axis (the local
    * direction at the chain's centre; the principal angle for fewer than
