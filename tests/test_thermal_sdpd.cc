@@ -29,8 +29,7 @@ namespace
 
   /// A box of lattice spacing 1, Lucy kernel of cut-off 3, mass 1.
   ThermalSdpdSettings settings_of(const std::array<double, 3>       &box,
-                                  const ThermalEquationOfState::Type type,
-                                  const unsigned int                 dim)
+                                  const ThermalEquationOfState::Type type)
   {
     ThermalSdpdSettings s;
     s.box_lengths                           = box;
@@ -44,7 +43,6 @@ namespace
     s.viscosity                             = 1.;
     s.conductivity                          = 10.;
     s.threads                               = test_threads();
-    (void)dim;
     return s;
   }
 
@@ -78,8 +76,8 @@ namespace
 // energy error over a fixed time falls four times per halving of dt.
 TEST(ThermalSdpd, EnergyIsConservedToSecondOrderAndMomentumExactly)
 {
-  const auto   s0       = settings_of({{16., 16., 0.}}, ThermalEquationOfState::Type::ideal_gas, 2);
-  const double end_time = 20.;
+  const auto          s0 = settings_of({{16., 16., 0.}}, ThermalEquationOfState::Type::ideal_gas);
+  const double        end_time = 20.;
   std::vector<double> errors;
   for (const double dt : {0.008, 0.004, 0.002})
     {
@@ -122,8 +120,7 @@ void entropy_never_decreases()
 {
   const auto s = settings_of(dim == 2 ? std::array<double, 3>{{16., 16., 0.}}
                                       : std::array<double, 3>{{10., 10., 10.}},
-                             ThermalEquationOfState::Type::ideal_gas,
-                             dim);
+                             ThermalEquationOfState::Type::ideal_gas);
   auto t      = s;
   t.time_step = 0.005;
   ThermalSdpdSystem<dim> system(t);
@@ -162,10 +159,8 @@ TEST(ThermalSdpd, EntropyNeverDecreasesWithoutNoise3D)
 template <int dim>
 void temperature_fluctuations(const ThermalEquationOfState::Type type)
 {
-  auto s = settings_of(dim == 2 ? std::array<double, 3>{{16., 16., 0.}}
-                                : std::array<double, 3>{{9., 9., 9.}},
-                       type,
-                       dim);
+  auto s = settings_of(
+    dim == 2 ? std::array<double, 3>{{16., 16., 0.}} : std::array<double, 3>{{9., 9., 9.}}, type);
   s.boltzmann_constant     = 1.;
   s.conductivity           = 20.;
   s.time_step              = 0.01;
@@ -233,8 +228,7 @@ void two_blocks(const ThermalEquationOfState::Type type,
 {
   auto s = settings_of(dim == 2 ? std::array<double, 3>{{24., 10., 0.}}
                                 : std::array<double, 3>{{24., 10., 10.}},
-                       type,
-                       dim);
+                       type);
   s.conductivity            = 40.;
   s.time_step               = 0.02;
   const double           T1 = 1., T2 = 2., C1 = 10., C2 = 30., lx = s.box_lengths[0];
@@ -276,7 +270,7 @@ TEST(ThermalSdpd, TwoBlocksEquilibrateToTheCapacityWeightedMeanIdealGas2D)
 // over the bulk's temperature gradient is the input kappa within 5 %.
 TEST(ThermalSdpd, SteadyConductionBetweenWallsGivesTheInputConductivity)
 {
-  auto s                   = settings_of({{10., 24., 0.}}, ThermalEquationOfState::Type::liquid, 2);
+  auto s                   = settings_of({{10., 24., 0.}}, ThermalEquationOfState::Type::liquid);
   s.walls                  = true;
   s.lower_wall_temperature = 1.;
   s.upper_wall_temperature = 1.2;
@@ -334,8 +328,7 @@ void mode_decay()
 {
   auto s = settings_of(dim == 2 ? std::array<double, 3>{{64., 10., 0.}}
                                 : std::array<double, 3>{{36., 9., 9.}},
-                       ThermalEquationOfState::Type::liquid,
-                       dim);
+                       ThermalEquationOfState::Type::liquid);
   s.conductivity           = 40.;
   s.time_step              = 0.02;
   const double           C = 10., k = 2. * pi / s.box_lengths[0];
