@@ -46,23 +46,14 @@ namespace micropolar::particles
     unsigned int bonds = 0;
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int b = a + 1; b < n; ++b)
-        if (cluster[a] == cluster[b])
-          {
-            const auto pair = cluster_orientation(
-              centres, std::vector<unsigned int>{a, b}, settings.box_lengths, dim, settings.walls);
-            std::array<double, 3> r{};
-            for (unsigned int d = 0; d < dim; ++d)
-              {
-                r[d] = centres[a][d] - centres[b][d];
-                if (!(d == 1 && settings.walls))
-                  r[d] -= settings.box_lengths[d] * std::round(r[d] / settings.box_lengths[d]);
-              }
-            if (std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - radii[a] - radii[b] >=
-                bond_gap)
-              continue; // in one cluster through others, not bonded itself
-            order += std::cos(2. * (pair[0] - B));
-            ++bonds;
-          }
+        {
+          const auto r =
+            minimum_image(centres[a], centres[b], settings.box_lengths, dim, settings.walls);
+          if (std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - radii[a] - radii[b] >= bond_gap)
+            continue; // not bonded (maybe in one cluster through others)
+          order += std::cos(2. * (std::atan2(r[1], r[0]) - B));
+          ++bonds;
+        }
     total_bodies = n;
     time.push_back(system.time());
     field_angle.push_back(B);

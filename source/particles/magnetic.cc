@@ -6,25 +6,21 @@
 
 namespace micropolar::particles
 {
-  namespace
+  std::array<double, 3> minimum_image(const std::array<double, 3> &a,
+                                      const std::array<double, 3> &b,
+                                      const std::array<double, 3> &box,
+                                      const unsigned int           dim,
+                                      const bool                   walls)
   {
-    /// x_a - x_b at the minimum image of the periodic directions.
-    std::array<double, 3> minimum_image(const std::array<double, 3> &a,
-                                        const std::array<double, 3> &b,
-                                        const std::array<double, 3> &box,
-                                        const unsigned int           dim,
-                                        const bool                   walls)
-    {
-      std::array<double, 3> r{};
-      for (unsigned int d = 0; d < dim; ++d)
-        {
-          r[d] = a[d] - b[d];
-          if (!(d == 1 && walls))
-            r[d] -= box[d] * std::round(r[d] / box[d]);
-        }
-      return r;
-    }
-  } // namespace
+    std::array<double, 3> r{};
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        r[d] = a[d] - b[d];
+        if (!(d == 1 && walls))
+          r[d] -= box[d] * std::round(r[d] / box[d]);
+      }
+    return r;
+  }
 
   std::vector<unsigned int> body_clusters(const std::vector<std::array<double, 3>> &centres,
                                           const std::vector<double>                &radii,

@@ -937,7 +937,6 @@ namespace micropolar::particles
   void SdpdSystem<dim>::compute_body_magnetic()
   {
     const auto &magnetic = settings.magnetic;
-    magnetic_virial      = {};
     if (!magnetic.enabled || bodies.size() < 2)
       {
         body_magnetic_force.clear();
@@ -968,16 +967,7 @@ namespace micropolar::particles
           const Vector3 f = dipole_pair_force(m_i, m_j, separation, magnetic.permeability);
           for (unsigned int d = 0; d < 3; ++d)
             body_magnetic_force[i][d] += f[d], body_magnetic_force[j][d] -= f[d];
-          for (unsigned int p = 0; p < dim; ++p)
-            for (unsigned int q = 0; q < dim; ++q)
-              magnetic_virial[p * dim + q] += r[p] * f[q];
         }
-  }
-
-  template <int dim>
-  std::array<std::array<double, dim>, dim> SdpdSystem<dim>::magnetic_pressure() const
-  {
-    return box_average(magnetic_virial);
   }
 
   template <int dim>

@@ -2,6 +2,7 @@
 
 #include <micropolar/core/binary_io.h>
 #include <micropolar/core/input_error.h>
+#include <micropolar/core/least_squares.h>
 #include <micropolar/core/output_directory.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
@@ -319,14 +320,13 @@ namespace micropolar::particles
       return 2. * sum / system.n_particles();
     }
 
-    /// Least-squares slope of y against x.
+    /// The least-squares slope of y against x (the fit of y = c0 + c1 x).
     double slope_of(const std::vector<double> &x, const std::vector<double> &y)
     {
-      double       sx = 0., sy = 0., sxx = 0., sxy = 0.;
-      const double n = x.size();
-      for (std::size_t k = 0; k < x.size(); ++k)
-        sx += x[k], sy += y[k], sxx += x[k] * x[k], sxy += x[k] * y[k];
-      return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+      std::vector<std::vector<double>> design;
+      for (const double v : x)
+        design.push_back({1., v});
+      return fit_least_squares(design, y).coefficients[1];
     }
 
     /// The lattice of @p prm's initial temperatures and heat capacities.

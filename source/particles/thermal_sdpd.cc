@@ -284,30 +284,23 @@ namespace micropolar::particles
     partner.resize(pair_start.back());
     pair_r.resize(dim * pair_start.back());
     pair_F.resize(pair_start.back());
-    pair_W.resize(pair_start.back());
+    // the densities in the same pass: a wall particle takes the density of
+    // the fluid particle it meets, so the fluid's own sum includes the walls
+    const double self = kernel.value(0.);
 #pragma omp parallel for schedule(static) num_threads(settings.threads)
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
-        std::size_t k = pair_start[i];
+        std::size_t k   = pair_start[i];
+        double      sum = self;
         visit(i, [&](const unsigned int j, const double *r, const double r2) {
           const double distance = std::sqrt(r2);
           partner[k]            = j;
           for (unsigned int d = 0; d < dim; ++d)
             pair_r[dim * k + d] = r[d];
           pair_F[k] = kernel.gradient_factor(distance);
-          pair_W[k] = kernel.value(distance);
+          sum += kernel.value(distance);
           ++k;
         });
-      }
-    // the densities: a wall particle takes the density of the fluid
-    // particle it meets, so the fluid's own sum includes the walls
-    const double self = kernel.value(0.);
-#pragma omp parallel for schedule(static) num_threads(settings.threads)
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      {
-        double sum = self;
-        for (std::size_t k = pair_start[i]; k < pair_start[i + 1]; ++k)
-          sum += pair_W[k];
         density[i] = sum;
       }
   }

@@ -83,6 +83,14 @@ namespace micropolar::particles
     return f;
   }
 
+  /// x_a - x_b at the minimum image of the periodic directions of @p box
+  /// (y periodic unless @p walls; no Lees-Edwards offset).
+  std::array<double, 3> minimum_image(const std::array<double, 3> &a,
+                                      const std::array<double, 3> &b,
+                                      const std::array<double, 3> &box,
+                                      unsigned int                 dim,
+                                      bool                         walls);
+
   /**
    * The clusters of bodies (chains) at centres @p centres (3 per body, the
    * minimum image in the periodic directions of @p box, y periodic unless

@@ -255,10 +255,6 @@ namespace micropolar::particles
     /// The contact part of the pressure tensor, (1/V) sum r_ab (x) F_ab.
     std::array<std::array<double, dim>, dim> contact_pressure() const;
 
-    /// The magnetic part of the pressure tensor, (1/V) sum r_ab (x) F_ab of
-    /// the dipole pair forces now.
-    std::array<std::array<double, dim>, dim> magnetic_pressure() const;
-
     /// The lubrication part of the pressure tensor (of the last step).
     std::array<std::array<double, dim>, dim> lubrication_pressure() const;
 
@@ -474,14 +470,13 @@ namespace micropolar::particles
     /// time (a function of them: recomputed, not checkpointed).
     void compute_body_magnetic();
     /// x_A - x_B and v_A - v_B of two bodies' centres (minimum image, Lees-Edwards).
-    void                          body_separation(const RigidBody<dim> &A,
-                                                  const RigidBody<dim> &B,
-                                                  double                offset,
-                                                  double                jump,
-                                                  double               *r,
-                                                  double               *v) const;
-    std::vector<Vector3>          body_magnetic_force;
-    std::array<double, dim * dim> magnetic_virial{};
+    void                 body_separation(const RigidBody<dim> &A,
+                                         const RigidBody<dim> &B,
+                                         double                offset,
+                                         double                jump,
+                                         double               *r,
+                                         double               *v) const;
+    std::vector<Vector3> body_magnetic_force;
 
     // the contacts of the bodies: the history of pair (a, b), a < b, at
     // a * n_bodies + b; the force and torque on each body; the virial

@@ -164,10 +164,10 @@ namespace micropolar::particles
     std::vector<double>   heat_capacity, temperature_of, pressure_over_d2, conservative_force;
     std::vector<double>   energy_of; // E(S_i, V_i)
     // the neighbours of each fluid particle (both directions, walls too) at
-    // pair_start[i] .. pair_start[i + 1]: partner, r_ij, F_ij, W_ij
+    // pair_start[i] .. pair_start[i + 1]: partner, r_ij, F_ij
     std::vector<unsigned int> partner;
     std::vector<std::size_t>  pair_start;
-    std::vector<double>       pair_r, pair_F, pair_W;
+    std::vector<double>       pair_r, pair_F;
     // cell lists of all particles
     std::array<unsigned int, dim> n_cells{};
     std::array<double, dim>       cell_size{};
