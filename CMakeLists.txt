@@ -75,6 +75,8 @@ add_library(micropolar_particles
   source/particles/thermal_sdpd.cc
   source/particles/magnetic.cc
   source/particles/chain_sampler.cc
+  source/particles/magnetic_beads.cc
+  source/particles/bead_job.cc
   source/particles/thermal_job.cc
   source/particles/rigid_body.cc
   source/particles/contact.cc

@@ -43,6 +43,10 @@ target_link_libraries(test_contacts micropolar_particles GTest::gtest GTest::gte
 add_executable(test_magnetic test_magnetic.cc)
 target_link_libraries(test_magnetic micropolar_particles GTest::gtest GTest::gtest_main)
 
+add_executable(test_magnetic_beads test_magnetic_beads.cc)
+target_link_libraries(test_magnetic_beads micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
+deal_ii_setup_target(test_magnetic_beads)
+
 add_executable(test_thermal_sdpd test_thermal_sdpd.cc)
 target_link_libraries(test_thermal_sdpd micropolar_test_support micropolar_particles micropolar_core GTest::gtest)
 deal_ii_setup_target(test_thermal_sdpd)
@@ -77,6 +81,11 @@ gtest_discover_tests(test_magnetic
   WORKING_DIRECTORY ${_work}
   TEST_PREFIX "magnetic."
   PROPERTIES TIMEOUT 1800 ENVIRONMENT MICROPOLAR_TEST_THREADS=1
+  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_magnetic_beads
+  WORKING_DIRECTORY ${_work}
+  TEST_PREFIX "magnetic_beads."
+  PROPERTIES TIMEOUT 1800
   DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_thermal_sdpd
   WORKING_DIRECTORY ${_work}

@@ -5,6 +5,7 @@
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/coupling/calibration_job.h>
+#include <micropolar/particles/bead_job.h>
 #include <micropolar/particles/grain_job.h>
 #include <micropolar/particles/particle_job.h>
 #include <micropolar/particles/thermal_job.h>
@@ -24,17 +25,18 @@ namespace
            "  micropolar --check FILE.prm [...]    read and check files, run nothing\n"
            "  micropolar --resume FILE.prm         continue an interrupted or killed run from\n"
            "                                       its last checkpoint (same file, same result)\n"
-           "  micropolar --print-parameters [particles|grains|thermal|calibration]\n"
+           "  micropolar --print-parameters [particles|grains|thermal|beads|calibration]\n"
            "                                       every parameter with default and documentation\n"
            "                                       (of continuum, SDPD, dry-grain, non-isothermal\n"
-           "                                       SDPD or calibration files)\n"
+           "                                       SDPD, magnetic-bead or calibration files)\n"
            "  micropolar --help                    this text\n"
            "\n"
            "A file with 'set module = particles' is a particle (SDPD) scene, one with\n"
            "'set module = grains' a dry-grain (DEM) scene, one with 'set module =\n"
            "thermal particles' a non-isothermal SDPD scene (doc/sdpd_thermal.md), one\n"
-           "with 'set module = calibration' a particle-to-continuum calibration job\n"
-           "(doc/coupling.md).\n"
+           "with 'set module = magnetic beads' paramagnetic beads in a Stokes fluid\n"
+           "(doc/sdpd.md), one with 'set module = calibration' a particle-to-continuum\n"
+           "calibration job (doc/coupling.md).\n"
            "Output goes to the folder of 'subsection output / set directory':\n"
            "VTU/PVTU + solution.pvd (ParaView), statistics.csv, parameters_used.prm,\n"
            "summary.json. Exit codes: 0 success, 1 internal error (also a file that\n"
@@ -72,6 +74,8 @@ int main(int argc, char **argv)
         particles::GrainParameters::declare(handler);
       else if (argc > 2 && std::string(argv[2]) == "thermal")
         particles::ThermalParameters::declare(handler);
+      else if (argc > 2 && std::string(argv[2]) == "beads")
+        particles::BeadParameters::declare(handler);
       else if (argc > 2 && std::string(argv[2]) == "calibration")
         coupling::CalibrationParameters::declare(handler);
       else
@@ -106,58 +110,56 @@ int main(int argc, char **argv)
           dealii::ParameterHandler handler;
           const std::string        module = module_of(file);
           require(module == "continuum" || module == "particles" || module == "grains" ||
-                    module == "thermal particles" || module == "calibration",
+                    module == "thermal particles" || module == "magnetic beads" ||
+                    module == "calibration",
                   "module",
                   module,
-                  "continuum, particles, grains, thermal particles, calibration");
+                  "continuum, particles, grains, thermal particles, magnetic beads, calibration");
+          // a module's parameters, read and checked; then its run, unless --check
+          auto check_or_run = [&](const auto &prm, const auto &run) {
+            if (check_only)
+              {
+                if (rank0)
+                  std::cout << file << ": ok" << std::endl;
+                return;
+              }
+            code = run(prm);
+          };
           if (module == "calibration")
             {
-              const auto prm = coupling::read_calibration_parameters(handler, file, resume);
-              if (check_only)
-                {
-                  if (rank0)
-                    std::cout << file << ": ok" << std::endl;
-                  continue;
-                }
               // the states spread over the ranks, one grain run per rank at a time
-              code = coupling::run_calibration_job(prm, comm);
+              check_or_run(
+                coupling::read_calibration_parameters(handler, file, resume),
+                [&](const auto &prm) { return coupling::run_calibration_job(prm, comm); });
               continue;
             }
           if (module == "grains")
             {
-              const auto prm = particles::read_grain_parameters(handler, file, resume);
-              if (check_only)
-                {
-                  if (rank0)
-                    std::cout << file << ": ok" << std::endl;
-                  continue;
-                }
-              code = particles::run_grain_job(prm, handler, comm);
+              check_or_run(
+                particles::read_grain_parameters(handler, file, resume),
+                [&](const auto &prm) { return particles::run_grain_job(prm, handler, comm); });
               continue;
             }
           if (module == "thermal particles")
             {
-              const auto prm = particles::read_thermal_parameters(handler, file, resume);
-              if (check_only)
-                {
-                  if (rank0)
-                    std::cout << file << ": ok" << std::endl;
-                  continue;
-                }
-              code = particles::run_thermal_job(prm, handler, comm);
+              check_or_run(
+                particles::read_thermal_parameters(handler, file, resume),
+                [&](const auto &prm) { return particles::run_thermal_job(prm, handler, comm); });
+              continue;
+            }
+          if (module == "magnetic beads")
+            {
+              check_or_run(
+                particles::read_bead_parameters(handler, file, resume),
+                [&](const auto &prm) { return particles::run_bead_job(prm, handler, comm); });
               continue;
             }
           if (module == "particles")
             {
-              const auto prm = particles::read_particle_parameters(handler, file, resume);
-              if (check_only)
-                {
-                  if (rank0)
-                    std::cout << file << ": ok" << std::endl;
-                  continue;
-                }
               // one state runs on rank 0; several states spread over the ranks
-              code = particles::run_particle_job(prm, handler, comm);
+              check_or_run(
+                particles::read_particle_parameters(handler, file, resume),
+                [&](const auto &prm) { return particles::run_particle_job(prm, handler, comm); });
               continue;
             }
           const Parameters prm = read_and_check(handler, file, resume);

@@ -1,4 +1,6 @@
 #include <micropolar/core/binary_io.h>
+#include <micropolar/core/input_error.h>
+#include <micropolar/core/parameter_file.h>
 #include <micropolar/core/summary.h>
 #include <micropolar/particles/chain_sampler.h>
 #include <micropolar/particles/run_support.h>
@@ -9,61 +11,65 @@
 namespace micropolar::particles
 {
   template <int dim>
-  ChainSampler<dim>::ChainSampler(const SdpdSettings &settings, const double bond_gap)
-      : settings(settings)
+  ChainSampler<dim>::ChainSampler(const MagneticSettings      &magnetic,
+                                  const std::array<double, 3> &box,
+                                  const bool                   walls,
+                                  const double                 bond_gap)
+      : magnetic(magnetic)
+      , box(box)
+      , walls(walls)
       , bond_gap(bond_gap)
   {
   }
 
   template <int dim>
-  void ChainSampler<dim>::record(const SdpdSystem<dim> &system)
+  void ChainSampler<dim>::record(const double                              t,
+                                 const std::vector<std::array<double, 3>> &centres,
+                                 const std::vector<double>                &radii)
   {
-    const unsigned int                 n = system.n_bodies();
-    std::vector<std::array<double, 3>> centres(n);
-    std::vector<double>                radii(n);
-    for (unsigned int b = 0; b < n; ++b)
-      {
-        for (unsigned int d = 0; d < dim; ++d)
-          centres[b][d] = system.body(b).centre[d];
-        radii[b] = system.body(b).radius;
-      }
-    const auto cluster =
-      body_clusters(centres, radii, settings.box_lengths, dim, settings.walls, bond_gap);
+    const unsigned int        n       = centres.size();
+    const auto                cluster = body_clusters(centres, radii, box, dim, walls, bond_gap);
     const unsigned int        count = n ? *std::max_element(cluster.begin(), cluster.end()) + 1 : 0;
     std::vector<unsigned int> size(count, 0);
     for (const unsigned int c : cluster)
       ++size[c];
-    const unsigned int        biggest = std::max_element(size.begin(), size.end()) - size.begin();
+    const unsigned int biggest =
+      count ? std::max_element(size.begin(), size.end()) - size.begin() : 0;
     std::vector<unsigned int> members;
     for (unsigned int b = 0; b < n; ++b)
       if (cluster[b] == biggest)
         members.push_back(b);
-    const double B = settings.magnetic.field_angle(system.time());
-    const auto   angle =
-      cluster_orientation(centres, members, settings.box_lengths, dim, settings.walls);
-    // the bond order of every bonded pair (its axis against the field's)
-    double       order = 0.;
+    const double B     = magnetic.field_angle(t);
+    const auto   angle = cluster_orientation(centres, members, box, dim, walls);
+    // the bond order and length of every bonded pair (its axis against the field's)
+    double       order = 0., length = 0.;
     unsigned int bonds = 0;
     for (unsigned int a = 0; a < n; ++a)
       for (unsigned int b = a + 1; b < n; ++b)
         {
-          const auto r =
-            minimum_image(centres[a], centres[b], settings.box_lengths, dim, settings.walls);
-          if (std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) - radii[a] - radii[b] >= bond_gap)
+          const auto   r        = minimum_image(centres[a], centres[b], box, dim, walls);
+          const double distance = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+          if (distance - radii[a] - radii[b] >= bond_gap)
             continue; // not bonded (maybe in one cluster through others)
           order += std::cos(2. * (std::atan2(r[1], r[0]) - B));
+          length += distance;
           ++bonds;
         }
+    sizes.assign(n, 0);
+    for (const unsigned int s : size)
+      ++sizes[s - 1];
     total_bodies = n;
-    time.push_back(system.time());
+    time.push_back(t);
     field_angle.push_back(B);
     clusters.push_back(count);
-    largest.push_back(size[biggest]);
+    largest.push_back(count ? size[biggest] : 0);
     lag.push_back(axis_lag(B, angle[0]));
     centre_angle.push_back(axis_angle(B, angle[1]));
     bond_order.push_back(bonds ? order / bonds : 0.);
+    bond_length.push_back(bonds ? length / bonds : 0.);
+    histogram.push_back(sizes);
     if (first_break < 0. && clusters.front() == 1 && count > 1)
-      first_break = system.time();
+      first_break = t;
   }
 
   template <int dim>
@@ -79,16 +85,25 @@ namespace micropolar::particles
           << bodies / clusters[k] << ',' << lag[k] << ',' << centre_angle[k] << ',' << bond_order[k]
           << '\n';
     write_file_atomically(dir + "/chains.csv", out.str());
+    // the chain-length distribution: the clusters of each size at every sample
+    std::ostringstream lengths;
+    lengths << "time";
+    for (unsigned int k = 1; k <= total_bodies; ++k)
+      lengths << ",clusters_of_" << k;
+    lengths << '\n';
+    for (std::size_t k = 0; k < time.size(); ++k)
+      {
+        lengths << time[k];
+        for (const unsigned int c : histogram[k])
+          lengths << ',' << c;
+        lengths << '\n';
+      }
+    write_file_atomically(dir + "/chain_lengths.csv", lengths.str());
   }
 
   template <int dim>
-  void ChainSampler<dim>::report(const SdpdSystem<dim> &system,
-                                 const double           window_start,
-                                 Summary               &summary) const
+  void ChainSampler<dim>::report(const double window_start, Summary &summary) const
   {
-    const auto &m = settings.magnetic;
-    summary.set_measure("mason_number", m.mason_number(settings.viscosity));
-    summary.set_measure("dipole_moment", system.n_bodies() ? m.moment(system.body(0).radius) : 0.);
     if (time.empty())
       return;
     summary.set_measure("clusters_end", clusters.back());
@@ -99,7 +114,12 @@ namespace micropolar::particles
     summary.set_measure("mean_cluster_size_end", total_bodies / clusters.back());
     if (first_break >= 0.)
       summary.set_measure("first_break_time", first_break);
-    std::vector<double> window_lag, window_centre, window_order;
+    // the mean and the weight-average chain length at the end: sum s^2 n_s / sum s n_s
+    double weighted = 0.;
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      weighted += (k + 1.) * (k + 1.) * sizes[k];
+    summary.set_measure("weight_average_cluster_size_end", weighted / total_bodies);
+    std::vector<double> window_lag, window_centre, window_order, window_length;
     double              largest_centre = 0.;
     for (std::size_t k = 0; k < time.size(); ++k)
       if (time[k] >= window_start - 1e-12)
@@ -107,6 +127,7 @@ namespace micropolar::particles
           window_lag.push_back(lag[k]);
           window_centre.push_back(centre_angle[k]);
           window_order.push_back(bond_order[k]);
+          window_length.push_back(bond_length[k]);
           largest_centre = std::max(largest_centre, centre_angle[k]);
         }
     constexpr unsigned int blocks = 8;
@@ -121,6 +142,7 @@ namespace micropolar::particles
         summary.set_measure("centre_angle_error", centre_error);
         summary.set_measure("bond_order", order_mean);
         summary.set_measure("bond_order_error", order_error);
+        summary.set_measure("bond_length", run_support::block_average(window_length, blocks).first);
       }
     summary.set_measure("largest_centre_angle", largest_centre);
   }
@@ -135,6 +157,9 @@ namespace micropolar::particles
                         lag,
                         centre_angle,
                         bond_order,
+                        bond_length,
+                        histogram,
+                        sizes,
                         first_break,
                         total_bodies);
   }
@@ -149,8 +174,45 @@ namespace micropolar::particles
                        lag,
                        centre_angle,
                        bond_order,
+                       bond_length,
+                       histogram,
+                       sizes,
                        first_break,
                        total_bodies);
+  }
+
+  void declare_magnetic_field(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Anything;
+    prm.declare_entry("field", "1", Anything(), "B0 (> 0).");
+    prm.declare_entry("angular frequency",
+                      "0",
+                      Anything(),
+                      "w: B = B0 (cos w t, sin w t, 0); 0: a constant field along x.");
+    prm.declare_entry("susceptibility", "1", Anything(), "Delta chi (> 0).");
+    prm.declare_entry("permeability", "1", Anything(), "mu0 (> 0).");
+    prm.declare_entry("cutoff",
+                      "0",
+                      Anything(),
+                      "Pairs farther apart (centre to centre) are left out (>= 0; 0: every "
+                      "pair, at its minimum image in a periodic box). A pair at the cut-off r_c "
+                      "feels (2a / r_c)^4 of the force between touching beads of radius a.");
+    prm.declare_entry("bond gap",
+                      "0.5",
+                      Anything(),
+                      "Bodies whose surfaces are closer than this belong to one chain (> 0): "
+                      "chains.csv, chain_lengths.csv and the chain measures of summary.json.");
+  }
+
+  void parse_magnetic_field(dealii::ParameterHandler &prm, MagneticSettings &m, double &bond_gap)
+  {
+    m.field             = get_positive(prm, "magnetic/", "field");
+    m.angular_frequency = get_number(prm, "magnetic/", "angular frequency");
+    m.susceptibility    = get_positive(prm, "magnetic/", "susceptibility");
+    m.permeability      = get_positive(prm, "magnetic/", "permeability");
+    m.cutoff            = get_number(prm, "magnetic/", "cutoff");
+    require(m.cutoff >= 0., "magnetic/cutoff", prm.get("cutoff"), ">= 0 (0: every pair)");
+    bond_gap = get_positive(prm, "magnetic/", "bond gap");
   }
 
   template class ChainSampler<2>;

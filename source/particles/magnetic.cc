@@ -16,7 +16,7 @@ namespace micropolar::particles
     for (unsigned int d = 0; d < dim; ++d)
       {
         r[d] = a[d] - b[d];
-        if (!(d == 1 && walls))
+        if (box[d] > 0. && !(d == 1 && walls))
           r[d] -= box[d] * std::round(r[d] / box[d]);
       }
     return r;

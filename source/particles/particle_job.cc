@@ -126,24 +126,7 @@ namespace micropolar::particles
                       "true: paramagnetic rigid bodies, each with the induced dipole m = V "
                       "Delta_chi B / mu0 along the applied field (V of a sphere of the body's "
                       "radius), and the dipoles' pair forces (doc/sdpd.md, Paramagnetic bodies).");
-    prm.declare_entry("field", "1", Patterns::Anything(), "B0 (> 0).");
-    prm.declare_entry("angular frequency",
-                      "0",
-                      Patterns::Anything(),
-                      "w: B = B0 (cos w t, sin w t, 0); 0: a constant field along x.");
-    prm.declare_entry("susceptibility", "1", Patterns::Anything(), "Delta chi (> 0).");
-    prm.declare_entry("permeability", "1", Patterns::Anything(), "mu0 (> 0).");
-    prm.declare_entry("cutoff",
-                      "0",
-                      Patterns::Anything(),
-                      "Pairs of bodies farther apart (centre to centre) are left out (>= 0; 0: "
-                      "every pair at its minimum image). A pair at the cut-off r_c feels (2a / "
-                      "r_c)^4 of the force between touching beads of radius a.");
-    prm.declare_entry("bond gap",
-                      "0.5",
-                      Patterns::Anything(),
-                      "Bodies whose surfaces are closer than this belong to one chain (> 0): "
-                      "chains.csv and the chain measures of summary.json.");
+    declare_magnetic_field(prm);
     prm.leave_subsection();
 
     prm.enter_subsection("matrix");
@@ -424,15 +407,9 @@ namespace micropolar::particles
 
     prm.enter_subsection("magnetic");
     {
-      auto &m             = s.magnetic;
-      m.enabled           = prm.get_bool("enabled");
-      m.field             = get_positive(prm, "magnetic/", "field");
-      m.angular_frequency = get_number(prm, "magnetic/", "angular frequency");
-      m.susceptibility    = get_positive(prm, "magnetic/", "susceptibility");
-      m.permeability      = get_positive(prm, "magnetic/", "permeability");
-      m.cutoff            = get_number(prm, "magnetic/", "cutoff");
-      require(m.cutoff >= 0., "magnetic/cutoff", prm.get("cutoff"), ">= 0 (0: every pair)");
-      bond_gap = get_positive(prm, "magnetic/", "bond gap");
+      auto &m   = s.magnetic;
+      m.enabled = prm.get_bool("enabled");
+      parse_magnetic_field(prm, m, bond_gap);
     }
     prm.leave_subsection();
 
@@ -1052,7 +1029,8 @@ namespace micropolar::particles
       // the chains of paramagnetic bodies
       std::unique_ptr<ChainSampler<dim>> chains;
       if (s.magnetic.enabled && system.n_bodies() > 1)
-        chains = std::make_unique<ChainSampler<dim>>(s, prm.bond_gap);
+        chains =
+          std::make_unique<ChainSampler<dim>>(s.magnetic, s.box_lengths, s.walls, prm.bond_gap);
       run_support::Snapshots snapshots(dir);
       unsigned int           profiles          = 0;
       double                 smallest_gap      = std::numeric_limits<double>::infinity();
@@ -1129,7 +1107,17 @@ namespace micropolar::particles
               write_velocity_profile(
                 system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
           if (sample && chains)
-            chains->record(system);
+            {
+              std::vector<std::array<double, 3>> centres(system.n_bodies());
+              std::vector<double>                radii(system.n_bodies());
+              for (unsigned int b = 0; b < system.n_bodies(); ++b)
+                {
+                  for (unsigned int d = 0; d < dim; ++d)
+                    centres[b][d] = system.body(b).centre[d];
+                  radii[b] = system.body(b).radius;
+                }
+              chains->record(system.time(), centres, radii);
+            }
           if (sample && !sampler.record(system, step))
             {
               std::ostringstream m;
@@ -1153,7 +1141,9 @@ namespace micropolar::particles
       if (chains)
         {
           chains->write(dir);
-          chains->report(system, prm.sample_start * s.time_step, summary);
+          summary.set_measure("mason_number", s.magnetic.mason_number(s.viscosity));
+          summary.set_measure("dipole_moment", s.magnetic.moment(system.body(0).radius));
+          chains->report(prm.sample_start * s.time_step, summary);
         }
       if (system.n_bodies() > 1)
         {

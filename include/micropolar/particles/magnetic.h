@@ -84,7 +84,8 @@ namespace micropolar::particles
   }
 
   /// x_a - x_b at the minimum image of the periodic directions of @p box
-  /// (y periodic unless @p walls; no Lees-Edwards offset).
+  /// (y periodic unless @p walls; a length of 0: not periodic; no
+  /// Lees-Edwards offset).
   std::array<double, 3> minimum_image(const std::array<double, 3> &a,
                                       const std::array<double, 3> &b,
                                       const std::array<double, 3> &box,
