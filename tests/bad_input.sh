@@ -216,6 +216,13 @@ scene_of sdpd_thermal_mode.prm thermal_unknown_start $'subsection temperature\n 
 expect_failure thermal_unknown_start 2 "uniform, mode, two blocks"
 scene_of sdpd_thermal_mode.prm thermal_negative_capacity $'subsection particles\n  set heat capacity = -1\nend'
 expect_failure thermal_negative_capacity 2 "particles/heat capacity"
+# magnetic beads in a Stokes fluid (set module = magnetic beads)
+scene_of beads_chain_rotating.prm beads_unknown_mobility $'subsection fluid\n  set mobility = stokesian\nend'
+expect_failure beads_unknown_mobility 2 "free draining, rotne prager"
+scene_of beads_chain_rotating.prm beads_time_step $'subsection time stepping\n  set time step = 0.5\nend'
+expect_failure beads_time_step 2 "time stepping/time step"
+scene_of beads_chaining.prm beads_small_region $'subsection beads\n  set region = 5\nend'
+expect_failure beads_small_region 2 "beads/region"
 
 out=$("$exe" "$work/no_such_file.prm" 2>&1); code=$?
 if [ $code -eq 2 ] && grep -q "no_such_file.prm" <<<"$out"; then passed=$((passed + 1)); echo "ok   missing_file: $out"

@@ -125,6 +125,11 @@ killed_and_resumed thermal sdpd_thermal_equilibrium \
   'subsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 20000\nend\nsubsection output\n  set snapshot interval = 5000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \
   samples.csv profile.csv particles_0003.vtu particles.pvd
 
+# --- magnetic beads: forty beads chaining up in 3D, 100000 steps, a checkpoint every 10000
+killed_and_resumed beads beads_chaining \
+  'subsection checkpoint\n  set interval steps = 10000\nend\n' \
+  chains.csv chain_lengths.csv particles_0003.vtu particles.pvd
+
 # several states (spread over the ranks): the states that had ended are
 # kept, the others continue from their checkpoints
 for name in states full_states; do

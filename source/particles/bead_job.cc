@@ -372,10 +372,13 @@ namespace micropolar::particles
           const auto lag = m.find("lag_angle");
           if (lag != m.end())
             summary.set_measure("sin_twice_lag", std::sin(2. * lag->second));
-          // it follows the field if it stayed whole, turning at a steady lag below 45 degrees
+          // it follows the field if it stayed whole, turning at a steady lag
+          // (within 0.1 rad over the window; a chain that slips turns sweeps
+          // through every lag)
           const bool whole = chains.last_cluster_sizes().back() == 1;
-          const bool follows =
-            whole && lag != m.end() && lag->second > 0. && lag->second < 0.25 * M_PI;
+          const auto low = m.find("smallest_lag_angle"), high = m.find("largest_lag_angle");
+          const bool follows = whole && low != m.end() && high != m.end() && low->second > 0. &&
+                               high->second < 0.5 * M_PI && high->second - low->second < 0.1;
           summary.set_measure("follows_field", follows ? 1. : 0.);
         }
       summary.set_measure("steps", prm.steps);

@@ -121,6 +121,7 @@ namespace micropolar::particles
     summary.set_measure("weight_average_cluster_size_end", weighted / total_bodies);
     std::vector<double> window_lag, window_centre, window_order, window_length;
     double              largest_centre = 0.;
+    double              smallest_lag = M_PI, largest_lag = -M_PI;
     for (std::size_t k = 0; k < time.size(); ++k)
       if (time[k] >= window_start - 1e-12)
         {
@@ -129,6 +130,8 @@ namespace micropolar::particles
           window_order.push_back(bond_order[k]);
           window_length.push_back(bond_length[k]);
           largest_centre = std::max(largest_centre, centre_angle[k]);
+          smallest_lag   = std::min(smallest_lag, lag[k]);
+          largest_lag    = std::max(largest_lag, lag[k]);
         }
     constexpr unsigned int blocks = 8;
     if (window_lag.size() >= 2 * blocks)
@@ -145,6 +148,11 @@ namespace micropolar::particles
         summary.set_measure("bond_length", run_support::block_average(window_length, blocks).first);
       }
     summary.set_measure("largest_centre_angle", largest_centre);
+    if (largest_lag >= smallest_lag)
+      {
+        summary.set_measure("smallest_lag_angle", smallest_lag);
+        summary.set_measure("largest_lag_angle", largest_lag);
+      }
   }
 
   template <int dim>
