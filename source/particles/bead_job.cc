@@ -99,17 +99,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
-    prm.declare_entry("replace existing output",
-                      "true",
-                      Patterns::Bool(),
-                      "false: refuse to write into a non-empty folder.");
-    prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
-    prm.declare_entry("snapshot interval",
-                      "0",
-                      Patterns::Anything(),
-                      "Steps between bead snapshots particles_NNNN.vtu (position, velocity, "
-                      "radius, cluster) in particles.pvd; 0: none.");
+    run_support::declare_output(prm, "the beads' position, velocity, radius and cluster");
     prm.leave_subsection();
   }
 
@@ -191,14 +181,8 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    output_directory        = trim(prm.get("directory"));
-    replace_existing_output = prm.get_bool("replace existing output");
-    progress                = prm.get_bool("progress");
-    snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
-    require(snapshot_interval == 0 || steps / snapshot_interval <= 100000,
-            "output/snapshot interval",
-            prm.get("snapshot interval"),
-            "0 or an interval that writes at most 100000 snapshots");
+    run_support::parse_output(
+      prm, steps, output_directory, replace_existing_output, progress, snapshot_interval);
     prm.leave_subsection();
   }
 
@@ -395,14 +379,7 @@ namespace micropolar::particles
   BeadParameters
   read_bead_parameters(ParameterHandler &handler, const std::string &file, const bool resume)
   {
-    BeadParameters::declare(handler);
-    read_parameter_file(handler, file);
-    BeadParameters p;
-    p.parameter_file = file;
-    p.parse(handler);
-    p.checkpoint.resume = resume;
-    OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
-    return p;
+    return run_support::read_parameters<BeadParameters>(handler, file, resume);
   }
 
   int run_bead_job(const BeadParameters   &prm,

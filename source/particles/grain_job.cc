@@ -177,12 +177,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
-    prm.declare_entry("replace existing output",
-                      "true",
-                      Patterns::Bool(),
-                      "false: refuse to write into a non-empty folder.");
-    prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    run_support::declare_output(prm, "position, diameter, velocity, spin");
     prm.declare_entry("initial state file",
                       "false",
                       Patterns::Bool(),
@@ -190,11 +185,6 @@ namespace micropolar::particles
                       "data file (atom_style sphere: id, type 1 moving or 2 frozen, diameter, "
                       "density, position), so that another code can start from the same "
                       "grains.");
-    prm.declare_entry("snapshot interval",
-                      "0",
-                      Patterns::Anything(),
-                      "Steps between grain snapshots particles_NNNN.vtu (position, diameter, "
-                      "velocity, spin) in particles.pvd for ParaView; 0: none.");
     prm.leave_subsection();
   }
 
@@ -385,29 +375,16 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    output_directory        = trim(prm.get("directory"));
-    replace_existing_output = prm.get_bool("replace existing output");
-    progress                = prm.get_bool("progress");
-    snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
-    initial_state_file      = prm.get_bool("initial state file");
-    require(snapshot_interval == 0 || steps / snapshot_interval <= 100000,
-            "output/snapshot interval",
-            prm.get("snapshot interval"),
-            "0 or an interval that writes at most 100000 snapshots");
+    run_support::parse_output(
+      prm, steps, output_directory, replace_existing_output, progress, snapshot_interval);
+    initial_state_file = prm.get_bool("initial state file");
     prm.leave_subsection();
   }
 
   GrainParameters
   read_grain_parameters(ParameterHandler &handler, const std::string &file, const bool resume)
   {
-    GrainParameters::declare(handler);
-    read_parameter_file(handler, file);
-    GrainParameters p;
-    p.parameter_file = file;
-    p.parse(handler);
-    p.checkpoint.resume = resume;
-    OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
-    return p;
+    return run_support::read_parameters<GrainParameters>(handler, file, resume);
   }
 
   namespace

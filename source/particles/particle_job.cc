@@ -188,23 +188,13 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
-    prm.declare_entry("replace existing output",
-                      "true",
-                      Patterns::Bool(),
-                      "false: refuse to write into a non-empty folder.");
-    prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    run_support::declare_output(
+      prm, "positions, velocity, density, body, kind: 0 fluid, 1 body, 2 wall");
     prm.declare_entry("max output files",
                       "100000",
                       Patterns::Anything(),
                       "Most files a run may write (snapshots, profiles, ...); a scene that would "
                       "write more is refused at parse time.");
-    prm.declare_entry("snapshot interval",
-                      "0",
-                      Patterns::Anything(),
-                      "Steps between particle snapshots particles_NNNN.vtu (positions, "
-                      "velocity, density, body, kind: 0 fluid, 1 body, 2 wall) listed in "
-                      "particles.pvd for ParaView; 0: none.");
     prm.leave_subsection();
   }
 
@@ -512,11 +502,10 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("output");
-    output_directory        = trim(prm.get("directory"));
-    replace_existing_output = prm.get_bool("replace existing output");
-    progress                = prm.get_bool("progress");
-    snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
-    max_output_files        = get_count(prm, "output/", "max output files", 1, 100000000);
+    // the count of files is checked below against max output files
+    run_support::parse_output(
+      prm, 0, output_directory, replace_existing_output, progress, snapshot_interval);
+    max_output_files = get_count(prm, "output/", "max output files", 1, 100000000);
     {
       const double files =
         states * ((snapshot_interval > 0 ? double(steps / snapshot_interval) : 0.) +
@@ -534,15 +523,8 @@ namespace micropolar::particles
   ParticleParameters
   read_particle_parameters(ParameterHandler &handler, const std::string &file, const bool resume)
   {
-    ParticleParameters::declare(handler);
-    read_parameter_file(handler, file);
-    ParticleParameters p;
-    p.parameter_file = file;
-    p.parse(handler);
-    p.checkpoint.resume = resume;
-    check_initial_state(p);
-    OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
-    return p;
+    return run_support::read_parameters<ParticleParameters>(
+      handler, file, resume, check_initial_state);
   }
 
   namespace

@@ -4,6 +4,7 @@
 #include <micropolar/core/binary_io.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/output_directory.h>
+#include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
 #include <micropolar/particles/run_support.h>
 
@@ -225,6 +226,38 @@ namespace micropolar::particles::run_support
     if (summary_out)
       *summary_out = summary;
     return code;
+  }
+
+  void declare_output(ParameterHandler &prm, const std::string &snapshots)
+  {
+    prm.declare_entry("directory", "output", Patterns::Anything(), "Folder for all output.");
+    prm.declare_entry("replace existing output",
+                      "true",
+                      Patterns::Bool(),
+                      "false: refuse to write into a non-empty folder.");
+    prm.declare_entry("progress", "true", Patterns::Bool(), "Print progress lines.");
+    prm.declare_entry("snapshot interval",
+                      "0",
+                      Patterns::Anything(),
+                      "Steps between snapshots particles_NNNN.vtu (" + snapshots +
+                        ") listed in particles.pvd for ParaView; 0: none.");
+  }
+
+  void parse_output(ParameterHandler   &prm,
+                    const unsigned long steps,
+                    std::string        &directory,
+                    bool               &replace_existing_output,
+                    bool               &progress,
+                    unsigned int       &snapshot_interval)
+  {
+    directory               = trim(prm.get("directory"));
+    replace_existing_output = prm.get_bool("replace existing output");
+    progress                = prm.get_bool("progress");
+    snapshot_interval       = get_count(prm, "output/", "snapshot interval", 0, 1000000000);
+    require(steps == 0 || snapshot_interval == 0 || steps / snapshot_interval <= 100000,
+            "output/snapshot interval",
+            prm.get("snapshot interval"),
+            "0 or an interval that writes at most 100000 snapshots");
   }
 
   void declare_lattice(ParameterHandler &prm)

@@ -3,6 +3,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/core/output_directory.h>
+#include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
@@ -97,6 +99,47 @@ namespace micropolar::particles
                               const std::function<void()>           &save,
                               Summary                               &summary,
                               const std::string                     &dir);
+
+    /**
+     * Declares, in the current (output) subsection, what every particle
+     * run's output has: directory, replace existing output, progress, and
+     * snapshot interval, whose documentation names @p snapshots (what a
+     * particles_NNNN.vtu holds).
+     */
+    void declare_output(dealii::ParameterHandler &prm, const std::string &snapshots);
+
+    /// Reads those entries (in the output subsection); with @p steps > 0 the
+    /// snapshot interval must write at most 100000 snapshots in that many steps.
+    void parse_output(dealii::ParameterHandler &prm,
+                      unsigned long             steps,
+                      std::string              &directory,
+                      bool                     &replace_existing_output,
+                      bool                     &progress,
+                      unsigned int             &snapshot_interval);
+
+    /**
+     * A particle run's parameters from @p file: declared into @p handler,
+     * read and parsed; then @p check (checks that need the parsed
+     * parameters, e.g. a stable time step) and the output folder's check
+     * (OutputDirectory::check). Each raises InputError naming the entry.
+     */
+    template <typename Parameters>
+    Parameters read_parameters(dealii::ParameterHandler                      &handler,
+                               const std::string                             &file,
+                               const bool                                     resume,
+                               const std::function<void(const Parameters &)> &check = {})
+    {
+      Parameters::declare(handler);
+      read_parameter_file(handler, file);
+      Parameters p;
+      p.parameter_file = file;
+      p.parse(handler);
+      p.checkpoint.resume = resume;
+      if (check)
+        check(p);
+      OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
+      return p;
+    }
 
     /// Declares the lattice of an SDPD scene in the current subsection:
     /// box, lattice spacing, kernel, cutoff.
