@@ -66,10 +66,12 @@ for mobility, key in MOBILITIES.items():
         # the rigid-rod regime: the lag at a tenth of the rigid critical Mn
         small = run(n, 0.1 * rigid, mobility, 0.5, "s", 0.5)
         ratio = small["sin_twice_lag"] / small[f"{key}_sin_twice_lag"]
+        larger = run(n, 0.3 * rigid, mobility, 0.5, "s", 0.5)
+        ratio3 = larger["sin_twice_lag"] / larger[f"{key}_sin_twice_lag"]
         below = run(n, low, mobility, 2, "c")
         rows.append(dict(mobility=key, beads=n, rigid_critical_mason=rigid,
                          critical_mason_low=low, critical_mason_high=high,
-                         lag_ratio_at_tenth=ratio,
+                         lag_ratio_at_tenth=ratio, lag_ratio_at_three_tenths=ratio3,
                          lag_at_critical=below["lag_angle"],
                          centre_angle_at_critical=below["centre_angle"],
                          run_time_s=time.time() - start))
@@ -80,7 +82,9 @@ with open(f"{out}/beads_critical.csv", "w") as f:
         f.write(",".join(f"{v:.6g}" if isinstance(v, float) else str(v) for v in r.values()) + "\n")
 
 # 2. a chain of 40 beads breaks into fragments: the largest and the
-# weight-average fragment after three turns, against Mn
+# weight-average fragment after three turns, against Mn, and the bond order
+# <cos 2 (theta_bond - theta_B)> at the end (near 1: chains along the
+# field; near 0: clusters that no longer follow it)
 frows = []
 for mobility, key in MOBILITIES.items():
     for mason in [0.003, 0.006, 0.012, 0.025, 0.05, 0.1, 0.2, 0.4]:
@@ -91,7 +95,8 @@ for mobility, key in MOBILITIES.items():
         largest = max(k + 1 for k, c in enumerate(counts) if c > 0)
         frows.append(dict(mobility=key, mason_number=mason, largest_fragment=largest,
                           weight_average_fragment=m["weight_average_cluster_size_end"],
-                          fragments=m["clusters_end"], run_time_s=time.time() - start))
+                          fragments=m["clusters_end"], bond_order_end=m["bond_order_end"],
+                          run_time_s=time.time() - start))
         print(frows[-1], flush=True)
 with open(f"{out}/beads_fragments.csv", "w") as f:
     f.write(",".join(frows[0].keys()) + "\n")

@@ -24,6 +24,8 @@ for key, (colour, label) in styles.items():
               label=f"rigid chain, {label}")
 nn = [2 + 0.1 * k for k in range(190)]
 ax.loglog(nn, [7.2 / x**2 for x in nn], ":", color="grey", label="7.2 / N$^2$")
+ax.set_xticks([2, 3, 4, 6, 10, 20])
+ax.set_xticklabels(["2", "3", "4", "6", "10", "20"])
 ax.set_xlabel("beads N")
 ax.set_ylabel("critical Mason number Mn$_c$")
 ax.legend(fontsize=8)
