@@ -387,26 +387,22 @@ namespace micropolar::particles
                    MPI_Comm                comm,
                    Summary                *summary_out)
   {
-    return run_support::run_on_rank_zero(
-      prm.output_directory,
-      prm.checkpoint.resume,
+    return run_support::run_scene(
+      prm,
+      "magnetic beads",
       handler,
       free_entries,
       comm,
       summary_out,
       [&](Summary &summary) {
-        summary.set("scene", prm.scene_name);
-        summary.set("parameter_file", prm.parameter_file);
-        summary.set("module", "magnetic beads");
-        summary.set("dimension", prm.dimension);
         summary.set("mobility",
                     prm.settings.mobility == MagneticBeadSettings::Mobility::rotne_prager
                       ? "rotne prager"
                       : "free draining");
         summary.set("integrator", "Heun (explicit trapezoidal rule) of dx/dt = M(x) F(x, t)");
       },
-      [&](const std::string &dir, Summary &summary) {
-        return prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+      [&](const auto dim, const std::string &dir, Summary &summary) {
+        return run_dim<decltype(dim)::value>(prm, dir, summary);
       });
   }
 } // namespace micropolar::particles

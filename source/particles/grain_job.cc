@@ -1508,24 +1508,20 @@ namespace micropolar::particles
                     MPI_Comm                comm,
                     Summary                *summary_out)
   {
-    return run_support::run_on_rank_zero(
-      prm.output_directory,
-      prm.checkpoint.resume,
+    return run_support::run_scene(
+      prm,
+      "grains",
       handler,
       free_entries,
       comm,
       summary_out,
       [&](Summary &summary) {
-        summary.set("scene", prm.scene_name);
-        summary.set("parameter_file", prm.parameter_file);
-        summary.set("module", "grains");
-        summary.set("dimension", prm.dimension);
         summary.set("contact_law", prm.settings.law.name());
         summary.set("integrator",
                     "velocity Verlet, damping at the half-step velocity (LAMMPS fix nve/sphere)");
       },
-      [&](const std::string &dir, Summary &summary) {
-        return prm.dimension == 2 ? run_job<2>(prm, dir, summary) : run_job<3>(prm, dir, summary);
+      [&](const auto dim, const std::string &dir, Summary &summary) {
+        return run_job<decltype(dim)::value>(prm, dir, summary);
       });
   }
 } // namespace micropolar::particles

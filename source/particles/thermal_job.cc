@@ -630,25 +630,21 @@ namespace micropolar::particles
                       MPI_Comm                 comm,
                       Summary                 *summary_out)
   {
-    return run_support::run_on_rank_zero(
-      prm.output_directory,
-      prm.checkpoint.resume,
+    return run_support::run_scene(
+      prm,
+      "thermal particles",
       handler,
       free_entries,
       comm,
       summary_out,
       [&](Summary &summary) {
-        summary.set("scene", prm.scene_name);
-        summary.set("parameter_file", prm.parameter_file);
-        summary.set("module", "thermal particles");
-        summary.set("dimension", prm.dimension);
         summary.set("equation_of_state", prm.equation_of_state_name);
         summary.set("integrator",
                     "exchange step (explicit, energy-conserving), then velocity Verlet of the "
                     "reversible part at fixed entropies");
       },
-      [&](const std::string &dir, Summary &summary) {
-        return prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+      [&](const auto dim, const std::string &dir, Summary &summary) {
+        return run_dim<decltype(dim)::value>(prm, dir, summary);
       });
   }
 } // namespace micropolar::particles

@@ -14,6 +14,7 @@
 #include <ostream>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -85,6 +86,43 @@ namespace micropolar::particles
                          Summary                                                  *summary_out,
                          const std::function<void(Summary &)>                     &header,
                          const std::function<int(const std::string &, Summary &)> &body);
+
+    /**
+     * run_on_rank_zero for the parameters @p prm of a single-rank scene
+     * (their output folder, resume flag, scene name, file and dimension go
+     * into the summary's header with @p module and @p header's entries),
+     * running run_dim<2> or run_dim<3> of @p body (called as body(dim
+     * tag, folder, summary), the tag a std::integral_constant<int, dim>).
+     */
+    template <typename Parameters, typename Body>
+    int run_scene(const Parameters                     &prm,
+                  const std::string                    &module,
+                  const dealii::ParameterHandler       &handler,
+                  const std::set<std::string>          &free,
+                  MPI_Comm                              communicator,
+                  Summary                              *summary_out,
+                  const std::function<void(Summary &)> &header,
+                  const Body                           &body)
+    {
+      return run_on_rank_zero(
+        prm.output_directory,
+        prm.checkpoint.resume,
+        handler,
+        free,
+        communicator,
+        summary_out,
+        [&](Summary &summary) {
+          summary.set("scene", prm.scene_name);
+          summary.set("parameter_file", prm.parameter_file);
+          summary.set("module", module);
+          summary.set("dimension", prm.dimension);
+          header(summary);
+        },
+        [&](const std::string &dir, Summary &summary) {
+          return prm.dimension == 2 ? body(std::integral_constant<int, 2>(), dir, summary)
+                                    : body(std::integral_constant<int, 3>(), dir, summary);
+        });
+    }
 
     /**
      * The checkpoints of a step loop after step @p step of @p steps: on
