@@ -95,6 +95,8 @@ killed_and_resumed() {
   kill_after_checkpoint "$name" KILL
   "${launch[@]}" --resume "$name.prm" > "resume_$name.log" 2>&1; local code=$?
   if [ $code -ne 0 ]; then bad "$name: resume exit $code: $(tail -3 "resume_$name.log")"
+  elif ! grep -q '"resumed_at_step"' "out_$name/summary.json"; then
+    bad "$name: the resumed run started from step 1, not from its checkpoint"
   else same_results "$name" "$@"; fi
 }
 

@@ -172,12 +172,7 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("sampling");
-    sample_start    = get_count(prm, "sampling/", "start", 0, 1000000000);
-    sample_interval = get_count(prm, "sampling/", "interval", 1, 1000000000);
-    require(sample_start < steps,
-            "sampling/start",
-            prm.get("start"),
-            "a step before time stepping/steps = " + std::to_string(steps));
+    run_support::parse_sampling_window(prm, steps, sample_start, sample_interval);
     prm.leave_subsection();
 
     prm.enter_subsection("output");
@@ -265,39 +260,31 @@ namespace micropolar::particles
       ChainSampler<dim>      chains(s.magnetic, {{0., 0., 0.}}, false, prm.bond_gap);
       run_support::Snapshots snapshots(dir);
       double                 largest_overlap = 0., earlier_wall = 0.;
-      namespace fs                 = std::filesystem;
-      const std::string checkpoint = dir + "/checkpoint/state.bin";
-      const auto        start      = std::chrono::steady_clock::now();
-      auto              elapsed    = [&]() {
+      const auto             start   = std::chrono::steady_clock::now();
+      auto                   elapsed = [&]() {
         return earlier_wall +
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       };
       auto save_checkpoint = [&]() {
-        std::ostringstream out(std::ios::binary);
-        beads.save(out);
-        snapshots.save(out);
-        chains.save(out);
-        binary::Writer{out}(largest_overlap, elapsed());
-        fs::create_directories(dir + "/checkpoint");
-        write_file_atomically(checkpoint, out.str());
+        run_support::write_checkpoint(dir, [&](std::ostream &out) {
+          beads.save(out);
+          snapshots.save(out);
+          chains.save(out);
+          binary::Writer{out}(largest_overlap, elapsed());
+        });
       };
-      unsigned int first_step = 1;
-      if (prm.checkpoint.resume && fs::exists(checkpoint))
-        {
-          std::ifstream in(checkpoint, std::ios::binary);
+      const unsigned long first_step = run_support::first_step_after_checkpoint(
+        dir, prm.checkpoint.resume, prm.progress, summary, [&](std::istream &in) {
           beads.load(in);
           snapshots.load(in);
           chains.load(in);
           binary::Reader{in}(largest_overlap, earlier_wall);
-          first_step = beads.steps() + 1;
-          summary.set_measure("resumed_at_step", first_step);
-          if (prm.progress)
-            std::cout << "resuming " << dir << " at step " << first_step << std::endl;
-        }
-      else
+          return beads.steps();
+        });
+      if (first_step == 1)
         chains.record(beads.time(), beads.centres(), radii);
       auto last_checkpoint = std::chrono::steady_clock::now();
-      for (unsigned int step = first_step; step <= prm.steps; ++step)
+      for (unsigned long step = first_step; step <= prm.steps; ++step)
         {
           beads.step();
           if (const std::string where = beads.instability(); !where.empty())

@@ -156,37 +156,33 @@ namespace micropolar::particles
   }
 
   template <int dim>
+  template <typename Self, typename Archive>
+  void ChainSampler<dim>::transfer(Self &self, const Archive &archive)
+  {
+    archive(self.time,
+            self.field_angle,
+            self.clusters,
+            self.largest,
+            self.lag,
+            self.centre_angle,
+            self.bond_order,
+            self.bond_length,
+            self.histogram,
+            self.sizes,
+            self.first_break,
+            self.total_bodies);
+  }
+
+  template <int dim>
   void ChainSampler<dim>::save(std::ostream &out) const
   {
-    binary::Writer{out}(time,
-                        field_angle,
-                        clusters,
-                        largest,
-                        lag,
-                        centre_angle,
-                        bond_order,
-                        bond_length,
-                        histogram,
-                        sizes,
-                        first_break,
-                        total_bodies);
+    transfer(*this, binary::Writer{out});
   }
 
   template <int dim>
   void ChainSampler<dim>::load(std::istream &in)
   {
-    binary::Reader{in}(time,
-                       field_angle,
-                       clusters,
-                       largest,
-                       lag,
-                       centre_angle,
-                       bond_order,
-                       bond_length,
-                       histogram,
-                       sizes,
-                       first_break,
-                       total_bodies);
+    transfer(*this, binary::Reader{in});
   }
 
   void declare_magnetic_field(dealii::ParameterHandler &prm)

@@ -360,13 +360,8 @@ namespace micropolar::particles
     }
 
     prm.enter_subsection("sampling");
-    sample_start    = get_count(prm, "sampling/", "start", 0, 1000000000);
-    sample_interval = get_count(prm, "sampling/", "interval", 1, 1000000000);
-    blocks          = get_count(prm, "sampling/", "blocks", 2, 1000);
-    require(sample_start < steps,
-            "sampling/start",
-            prm.get("start"),
-            "a step before time stepping/steps = " + std::to_string(steps));
+    run_support::parse_sampling_window(prm, steps, sample_start, sample_interval);
+    blocks = get_count(prm, "sampling/", "blocks", 2, 1000);
     require((steps - sample_start) / sample_interval >= blocks,
             "sampling/interval",
             prm.get("interval"),
@@ -1414,36 +1409,27 @@ namespace micropolar::particles
       Sampler<dim>           sampler(prm, system);
       run_support::Snapshots snapshots(dir);
       double                 largest_overlap = 0., earlier_wall = 0.;
-      namespace fs                 = std::filesystem;
-      const std::string checkpoint = dir + "/checkpoint/state.bin";
-      const auto        start      = std::chrono::steady_clock::now();
-      auto              elapsed    = [&]() {
+      const auto             start   = std::chrono::steady_clock::now();
+      auto                   elapsed = [&]() {
         return earlier_wall +
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       };
       auto save_checkpoint = [&]() {
-        std::ostringstream out(std::ios::binary);
-        system.save(out);
-        snapshots.save(out);
-        sampler.save(out);
-        double wall = elapsed();
-        binary::Writer{out}(largest_overlap, wall);
-        fs::create_directories(dir + "/checkpoint");
-        write_file_atomically(checkpoint, out.str());
+        run_support::write_checkpoint(dir, [&](std::ostream &out) {
+          system.save(out);
+          snapshots.save(out);
+          sampler.save(out);
+          binary::Writer{out}(largest_overlap, elapsed());
+        });
       };
-      unsigned int first_step = 1;
-      if (prm.checkpoint.resume && fs::exists(checkpoint))
-        {
-          std::ifstream in(checkpoint, std::ios::binary);
+      const unsigned long first_step = run_support::first_step_after_checkpoint(
+        dir, prm.checkpoint.resume, prm.progress, summary, [&](std::istream &in) {
           system.load(in);
           snapshots.load(in);
           sampler.load(in);
           binary::Reader{in}(largest_overlap, earlier_wall);
-          first_step = system.steps() + 1;
-          summary.set_measure("resumed_at_step", first_step);
-          if (prm.progress)
-            std::cout << "resuming " << dir << " at step " << first_step << std::endl;
-        }
+          return system.steps();
+        });
       auto         last_checkpoint = std::chrono::steady_clock::now();
       unsigned int samples         = 0;
       for (unsigned int step = first_step; step <= prm.steps; ++step)

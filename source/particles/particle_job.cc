@@ -1022,9 +1022,7 @@ namespace micropolar::particles
 
       // the checkpoint: the system, the sampler, the snapshots and the
       // counters of this loop, in one file written atomically
-      namespace fs                 = std::filesystem;
-      const std::string checkpoint = dir + "/checkpoint/state.bin";
-      auto              elapsed    = [&]() {
+      auto elapsed = [&]() {
         return earlier_wall +
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       };
@@ -1033,33 +1031,27 @@ namespace micropolar::particles
         archive(profiles, smallest_gap, overlapping_steps, largest_overlap, wall);
       };
       auto save_checkpoint = [&]() {
-        std::ostringstream out(std::ios::binary);
-        system.save(out);
-        sampler.save(out);
-        snapshots.save(out);
-        double wall = elapsed();
-        counters(binary::Writer{out}, wall);
-        if (chains)
-          chains->save(out);
-        fs::create_directories(dir + "/checkpoint");
-        write_file_atomically(checkpoint, out.str());
+        run_support::write_checkpoint(dir, [&](std::ostream &out) {
+          system.save(out);
+          sampler.save(out);
+          snapshots.save(out);
+          double wall = elapsed();
+          counters(binary::Writer{out}, wall);
+          if (chains)
+            chains->save(out);
+        });
         sampler.write_samples(dir); // what a killed run keeps besides the checkpoint
       };
-      unsigned int first_step = 1;
-      if (prm.checkpoint.resume && fs::exists(checkpoint))
-        {
-          std::ifstream in(checkpoint, std::ios::binary);
+      const unsigned long first_step = run_support::first_step_after_checkpoint(
+        dir, prm.checkpoint.resume, prm.progress, summary, [&](std::istream &in) {
           system.load(in);
           sampler.load(in);
           snapshots.load(in);
           counters(binary::Reader{in}, earlier_wall);
           if (chains)
             chains->load(in);
-          first_step = system.steps() + 1;
-          if (prm.progress)
-            std::cout << "resuming " << dir << " at step " << first_step << std::endl;
-          summary.set_measure("resumed_at_step", first_step);
-        }
+          return system.steps();
+        });
       auto last_checkpoint = std::chrono::steady_clock::now();
 
       for (unsigned int step = first_step; step <= prm.steps; ++step)

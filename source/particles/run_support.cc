@@ -260,6 +260,45 @@ namespace micropolar::particles::run_support
             "0 or an interval that writes at most 100000 snapshots");
   }
 
+  void parse_sampling_window(ParameterHandler   &prm,
+                             const unsigned long steps,
+                             unsigned int       &start,
+                             unsigned int       &interval)
+  {
+    start    = get_count(prm, "sampling/", "start", 0, 1000000000);
+    interval = get_count(prm, "sampling/", "interval", 1, 1000000000);
+    require(start < steps,
+            "sampling/start",
+            prm.get("start"),
+            "a step before time stepping/steps = " + std::to_string(steps));
+  }
+
+  void write_checkpoint(const std::string &dir, const std::function<void(std::ostream &)> &write)
+  {
+    std::ostringstream out(std::ios::binary);
+    write(out);
+    std::filesystem::create_directories(dir + "/checkpoint");
+    write_file_atomically(dir + "/checkpoint/state.bin", out.str());
+  }
+
+  unsigned long
+  first_step_after_checkpoint(const std::string                                  &dir,
+                              const bool                                          resume,
+                              const bool                                          progress,
+                              Summary                                            &summary,
+                              const std::function<std::uint64_t(std::istream &)> &read)
+  {
+    const std::string file = dir + "/checkpoint/state.bin";
+    if (!resume || !std::filesystem::exists(file))
+      return 1;
+    std::ifstream       in(file, std::ios::binary);
+    const unsigned long first = read(in) + 1;
+    summary.set_measure("resumed_at_step", first);
+    if (progress)
+      std::cout << "resuming " << dir << " at step " << first << std::endl;
+    return first;
+  }
+
   void declare_lattice(ParameterHandler &prm)
   {
     prm.declare_entry("box",

@@ -225,13 +225,8 @@ namespace micropolar::particles
     prm.leave_subsection();
 
     prm.enter_subsection("sampling");
-    sample_start    = get_count(prm, "sampling/", "start", 0, 1000000000);
-    sample_interval = get_count(prm, "sampling/", "interval", 1, 1000000000);
-    bins            = get_count(prm, "sampling/", "bins", 1, 10000);
-    require(sample_start < steps,
-            "sampling/start",
-            prm.get("start"),
-            "a step before time stepping/steps = " + std::to_string(steps));
+    run_support::parse_sampling_window(prm, steps, sample_start, sample_interval);
+    bins = get_count(prm, "sampling/", "bins", 1, 10000);
     prm.leave_subsection();
 
     prm.enter_subsection("output");
@@ -363,40 +358,32 @@ namespace micropolar::particles
 
       ThermalRecord          record;
       run_support::Snapshots snapshots(dir);
-      namespace fs                 = std::filesystem;
-      const std::string checkpoint = dir + "/checkpoint/state.bin";
-      const auto        start      = std::chrono::steady_clock::now();
-      auto              elapsed    = [&]() {
+      const auto             start   = std::chrono::steady_clock::now();
+      auto                   elapsed = [&]() {
         return record.earlier_wall +
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       };
       auto save_checkpoint = [&]() {
-        std::ostringstream out(std::ios::binary);
-        system.save(out);
-        snapshots.save(out);
-        const double wall   = record.earlier_wall;
-        record.earlier_wall = elapsed();
-        record.transfer(binary::Writer{out});
-        record.earlier_wall = wall;
-        fs::create_directories(dir + "/checkpoint");
-        write_file_atomically(checkpoint, out.str());
+        run_support::write_checkpoint(dir, [&](std::ostream &out) {
+          system.save(out);
+          snapshots.save(out);
+          const double wall   = record.earlier_wall;
+          record.earlier_wall = elapsed();
+          record.transfer(binary::Writer{out});
+          record.earlier_wall = wall;
+        });
       };
       record.energy0 = system.total_energy(), record.entropy0 = system.total_entropy();
       record.previous_entropy        = record.entropy0;
       record.smallest_entropy_change = std::numeric_limits<double>::infinity();
       record.profile_sum.assign(prm.bins, 0.), record.profile_count.assign(prm.bins, 0.);
-      unsigned int first_step = 1;
-      if (prm.checkpoint.resume && fs::exists(checkpoint))
-        {
-          std::ifstream in(checkpoint, std::ios::binary);
+      const unsigned long first_step = run_support::first_step_after_checkpoint(
+        dir, prm.checkpoint.resume, prm.progress, summary, [&](std::istream &in) {
           system.load(in);
           snapshots.load(in);
           record.transfer(binary::Reader{in});
-          first_step = system.steps() + 1;
-          summary.set_measure("resumed_at_step", first_step);
-          if (prm.progress)
-            std::cout << "resuming " << dir << " at step " << first_step << std::endl;
-        }
+          return system.steps();
+        });
       auto open_window = [&]() {
         record.window_open = true;
         record.window_time = system.time();
@@ -405,7 +392,7 @@ namespace micropolar::particles
       if (prm.sample_start == 0 && !record.window_open)
         open_window();
       auto last_checkpoint = std::chrono::steady_clock::now();
-      for (unsigned int step = first_step; step <= prm.steps; ++step)
+      for (unsigned long step = first_step; step <= prm.steps; ++step)
         {
           system.step();
           if (const std::string where = system.instability(); !where.empty())

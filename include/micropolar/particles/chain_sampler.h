@@ -57,6 +57,10 @@ namespace micropolar::particles
     void load(std::istream &in);
 
   private:
+    /// The sampled state, one list for save (a Writer) and load (a Reader).
+    template <typename Self, typename Archive>
+    static void transfer(Self &self, const Archive &archive);
+
     MagneticSettings      magnetic;
     std::array<double, 3> box;
     bool                  walls;

@@ -9,6 +9,7 @@
 #include <micropolar/core/summary.h>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <istream>
 #include <ostream>
@@ -178,6 +179,34 @@ namespace micropolar::particles
       OutputDirectory::check(p.output_directory, p.replace_existing_output, resume);
       return p;
     }
+
+    /**
+     * Reads, in the sampling subsection, the window of a run of @p steps
+     * steps: its first step @p start (before the last step) and the steps
+     * @p interval between samples (>= 1).
+     */
+    void parse_sampling_window(dealii::ParameterHandler &prm,
+                               unsigned long             steps,
+                               unsigned int             &start,
+                               unsigned int             &interval);
+
+    /// Writes the checkpoint of the run in @p dir (dir/checkpoint/state.bin,
+    /// atomically): what @p write puts into its stream.
+    void write_checkpoint(const std::string &dir, const std::function<void(std::ostream &)> &write);
+
+    /**
+     * The first step of a run in @p dir: 1, or with @p resume and a
+     * checkpoint there, the step after the one it holds. @p read reads the
+     * checkpoint's stream and returns the steps done it held; the resumed
+     * step goes into summary.json (resumed_at_step) and, with @p progress,
+     * to standard output.
+     */
+    unsigned long
+    first_step_after_checkpoint(const std::string                                  &dir,
+                                bool                                                resume,
+                                bool                                                progress,
+                                Summary                                            &summary,
+                                const std::function<std::uint64_t(std::istream &)> &read);
 
     /// Declares the lattice of an SDPD scene in the current subsection:
     /// box, lattice spacing, kernel, cutoff.
