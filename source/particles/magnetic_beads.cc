@@ -258,11 +258,11 @@ namespace micropolar::particles
     if (n < 2)
       throw std::invalid_argument(
         "rigid_chain_critical_mason_number: a chain has at least two beads");
-    // Mn at w divided by sin 2 alpha at w: independent of w
-    const auto  &m             = settings.magnetic;
-    const double per_frequency = 72. * m.permeability * settings.viscosity /
-                                 (m.susceptibility * m.susceptibility * m.field * m.field);
-    return per_frequency * largest_magnetic_torque(settings, n, spacing) /
+    // Mn at w divided by sin 2 alpha at w: independent of w, so taken at w = 1
+    MagneticSettings unit_frequency  = settings.magnetic;
+    unit_frequency.angular_frequency = 1.;
+    return unit_frequency.mason_number(settings.viscosity) *
+           largest_magnetic_torque(settings, n, spacing) /
            rigid_chain_drag_torque(settings, n, spacing);
   }
 
