@@ -87,9 +87,10 @@ add_library(micropolar_particles
   source/particles/particle_job.cc)
 target_include_directories(micropolar_particles PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_particles micropolar_core OpenMP::OpenMP_CXX)
-# the pair loops are the hot path of particle scenes
-target_compile_options(micropolar_particles PRIVATE $<$<CONFIG:Release>:-O3>)
 deal_ii_setup_target(micropolar_particles)
+# the pair loops are the hot path of particle scenes; after deal.II's flags,
+# whose -O2 would otherwise come last and win
+target_compile_options(micropolar_particles PRIVATE $<$<CONFIG:Release>:-O3>)
 
 # The homogenization interface: particle states to continuum fields; it
 # knows the particle module (and, for calibration, the continuum).
@@ -102,8 +103,8 @@ add_library(micropolar_coupling
   source/coupling/suspension_calibration.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)
-target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)
 deal_ii_setup_target(micropolar_coupling)
+target_compile_options(micropolar_coupling PRIVATE $<$<CONFIG:Release>:-O3>)
 
 add_executable(micropolar source/app/main.cc)
 target_link_libraries(micropolar micropolar_coupling micropolar_continuum micropolar_particles micropolar_core)

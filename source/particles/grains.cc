@@ -11,6 +11,67 @@
 
 namespace micropolar::particles
 {
+  namespace
+  {
+    /**
+     * The minimum image r_ij = x_i - x_j of two grains inside a periodic
+     * (Lees-Edwards along y) box, with the box copied into the object so
+     * that a pair loop keeps it in registers.
+     */
+    template <int dim>
+    struct MinimumImage
+    {
+      MinimumImage(const GrainSettings &settings, const double offset)
+          : lengths(settings.box_lengths)
+          , half_lengths{{0.5 * lengths[0], 0.5 * lengths[1], 0.5 * lengths[2]}}
+          , offset(offset)
+          , periodic_y(settings.periodic_y)
+      {
+      }
+
+      /// Writes r_ij; returns the image of j across the sliding boundary
+      /// (+1 above, -1 below, 0). Grains are inside the box, so there is
+      /// one period at most, except along x across the sliding boundary.
+      [[gnu::always_inline]] int operator()(const double *x_i, const double *x_j, Vector3 &r) const
+      {
+        r[2] = 0.;
+        for (unsigned int d = 0; d < dim; ++d)
+          r[d] = x_i[d] - x_j[d];
+        int image = 0;
+        if (periodic_y)
+          {
+            if (r[1] > half_lengths[1])
+              {
+                r[1] -= lengths[1];
+                r[0] -= offset;
+                image = 1;
+              }
+            else if (r[1] < -half_lengths[1])
+              {
+                r[1] += lengths[1];
+                r[0] += offset;
+                image = -1;
+              }
+          }
+        for (unsigned int d = 0; d < dim; ++d)
+          if (d != 1)
+            {
+              if (d == 0 && image != 0)
+                r[d] -= lengths[d] * std::round(r[d] / lengths[d]);
+              else if (r[d] > half_lengths[d])
+                r[d] -= lengths[d];
+              else if (r[d] < -half_lengths[d])
+                r[d] += lengths[d];
+            }
+        return image;
+      }
+
+      std::array<double, 3> lengths, half_lengths;
+      double                offset;
+      bool                  periodic_y;
+    };
+  } // namespace
+
   template <int dim>
   GranularSystem<dim>::GranularSystem(const GrainSettings &settings)
       : settings(settings)
@@ -94,40 +155,7 @@ namespace micropolar::particles
   [[gnu::always_inline]] inline int
   GranularSystem<dim>::branch(const unsigned int i, const unsigned int j, Vector3 &r) const
   {
-    r[2] = 0.;
-    for (unsigned int d = 0; d < dim; ++d)
-      r[d] = position[dim * i + d] - position[dim * j + d];
-    int image = 0; // the Lees-Edwards image of j: +1 above, -1 below
-    if (settings.periodic_y)
-      {
-        const double Ly = settings.box_lengths[1];
-        if (r[1] > 0.5 * Ly)
-          {
-            r[1] -= Ly;
-            r[0] -= offset;
-            image = 1;
-          }
-        else if (r[1] < -0.5 * Ly)
-          {
-            r[1] += Ly;
-            r[0] += offset;
-            image = -1;
-          }
-      }
-    // the minimum image along x and z: grains are inside the box, so one
-    // period at most, except along x across the sliding boundary
-    for (unsigned int d = 0; d < dim; ++d)
-      if (d != 1)
-        {
-          const double L = settings.box_lengths[d];
-          if (d == 0 && image != 0)
-            r[d] -= L * std::round(r[d] / L);
-          else if (r[d] > 0.5 * L)
-            r[d] -= L;
-          else if (r[d] < -0.5 * L)
-            r[d] += L;
-        }
-    return image;
+    return MinimumImage<dim>(settings, offset)(&position[dim * i], &position[dim * j], r);
   }
 
   template <int dim>
@@ -334,17 +362,12 @@ namespace micropolar::particles
   {
     const unsigned int n = n_grains();
     pair_force.assign(pairs.size(), ContactForce{});
-    // the pairs of each block of grains (by i), and for each grain the pairs
-    // whose i lies in an earlier block, in the list's order
-    const unsigned int n_blocks = (n + settings.summation_block - 1) / settings.summation_block;
-    block_pairs.assign(n_blocks + 1, pairs.size());
-    block_pairs[0] = 0;
-    for (unsigned int b = 1, k = 0; b < n_blocks; ++b)
-      {
-        while (k < pairs.size() && pairs[k].i < b * settings.summation_block)
-          ++k;
-        block_pairs[b] = k;
-      }
+    // the pairs of each grain as i, and for each grain the pairs whose i
+    // lies in an earlier block, in the list's order
+    row_start.assign(n + 1, 0);
+    for (const auto &p : pairs)
+      ++row_start[p.i + 1];
+    std::partial_sum(row_start.begin(), row_start.end(), row_start.begin());
     foreign_start.assign(n + 1, 0);
     for (const auto &p : pairs)
       if (p.i / settings.summation_block != p.j / settings.summation_block)
@@ -399,7 +422,7 @@ namespace micropolar::particles
   {
     const double       dt       = settings.time_step;
     const unsigned int n        = n_grains();
-    const unsigned int n_blocks = block_pairs.size() - 1;
+    const unsigned int n_blocks = (n + settings.summation_block - 1) / settings.summation_block;
     // pair forces, each once, block by block of grains (pairs sorted by i):
     // a pair adds its force to i and, if j is in the same block, to j at
     // once, in the list's order; a pair whose j lies in a later block is
@@ -408,11 +431,25 @@ namespace micropolar::particles
     double                                     largest  = 0.;
     unsigned int                               touching = 0, sliding = 0;
     std::vector<std::array<double, dim * dim>> block_virial(n_blocks);
+    touching_of_block.resize(n_blocks);
     // the contact virial, for the stress: in the steps that keep the contact
     // forces, and in every step under the barostat
     const bool keep_virial          = record_contact_forces || settings.target_pressure > 0.;
     double *const __restrict f_all  = force.data();
     Vector3 *const __restrict t_all = torque.data();
+    // the loop reads the state through local pointers and the box through
+    // local values: written through pairs and forces, members would be read
+    // again for every pair
+    const double *const __restrict x_all  = position.data();
+    const double *const __restrict v_all  = velocity.data();
+    const Vector3 *const __restrict w_all = spin.data();
+    const double *const __restrict r_all  = radius.data();
+    const double *const __restrict m_all  = mass.data();
+    const char *const __restrict still    = frozen.data();
+    GrainPair *const __restrict pair_all  = pairs.data();
+    const MinimumImage<dim> images(settings, offset);
+    const ContactLaw        law        = settings.law;
+    const double            wall_speed = settings.shear_rate * settings.box_lengths[1];
 #pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1) \
   reduction(max : largest) reduction(+ : touching, sliding)
     for (unsigned int b = 0; b < n_blocks; ++b)
@@ -426,54 +463,54 @@ namespace micropolar::particles
             t_all[i] = {};
           }
         std::array<double, dim * dim> virial{};
-        for (unsigned int k = block_pairs[b]; k < block_pairs[b + 1]; ++k)
+        // first the pairs that touch, in the list's order (a short loop over
+        // positions and radii); then their forces
+        std::vector<unsigned int> &touching_pairs = touching_of_block[b];
+        touching_pairs.clear();
+        for (unsigned int k = row_start[lo]; k < row_start[hi]; ++k)
           {
-            GrainPair   &p = pairs[k];
-            Vector3      r;
-            const int    image = branch(p.i, p.j, r);
-            const double reach = radius[p.i] + radius[p.j];
-            const double d2    = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
-            if (d2 >= reach * reach)
+            GrainPair         &p = pair_all[k];
+            const unsigned int i = p.i, j = p.j;
+            Vector3            r;
+            images(&x_all[dim * i], &x_all[dim * j], r);
+            const double reach = r_all[i] + r_all[j];
+            if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < reach * reach)
+              touching_pairs.push_back(k);
+            else if (p.history.active) // the contact ended: its spring and force go
               {
-                if (p.history.active) // the contact ended: its spring and force go
-                  {
-                    p.history = ContactHistory{};
-                    if (p.j >= hi)
-                      foreign_share[foreign_slot[k]] = {};
-                  }
-                continue;
+                p.history = ContactHistory{};
+                if (j >= hi)
+                  foreign_share[foreign_slot[k]] = {};
               }
+          }
+        for (const unsigned int k : touching_pairs)
+          {
+            GrainPair         &p = pair_all[k];
+            const unsigned int i = p.i, j = p.j;
+            Vector3            r;
+            const int          image = images(&x_all[dim * i], &x_all[dim * j], r);
             // the relative velocity carried by i (j at rest in the frame)
             Vector3 vi{}, vj{};
             for (unsigned int d = 0; d < dim; ++d)
-              vi[d] = velocity[dim * p.i + d] - velocity[dim * p.j + d];
-            vi[0] -= image * settings.shear_rate * settings.box_lengths[1];
-            const double       reduced = frozen[p.i]   ? mass[p.j]
-                                         : frozen[p.j] ? mass[p.i]
-                                                       : mass[p.i] * mass[p.j] / (mass[p.i] + mass[p.j]);
-            const ContactForce c       = contact_force(settings.law,
-                                                 r,
-                                                 radius[p.i],
-                                                 radius[p.j],
-                                                 vi,
-                                                 vj,
-                                                 spin[p.i],
-                                                 spin[p.j],
-                                                 reduced,
-                                                 dt,
-                                                 p.history);
+              vi[d] = v_all[dim * i + d] - v_all[dim * j + d];
+            vi[0] -= image * wall_speed;
+            const double       reduced = still[i]   ? m_all[j]
+                                         : still[j] ? m_all[i]
+                                                    : m_all[i] * m_all[j] / (m_all[i] + m_all[j]);
+            const ContactForce c       = contact_force(
+              law, r, r_all[i], r_all[j], vi, vj, w_all[i], w_all[j], reduced, dt, p.history);
             if (record_contact_forces)
               pair_force[k] = c;
             for (unsigned int d = 0; d < dim; ++d)
-              f_all[dim * p.i + d] += c.force[d];
+              f_all[dim * i + d] += c.force[d];
             for (unsigned int d = 0; d < 3; ++d)
-              t_all[p.i][d] += c.torque_i[d];
-            if (p.j < hi)
+              t_all[i][d] += c.torque_i[d];
+            if (j < hi)
               {
                 for (unsigned int d = 0; d < dim; ++d)
-                  f_all[dim * p.j + d] -= c.force[d];
+                  f_all[dim * j + d] -= c.force[d];
                 for (unsigned int d = 0; d < 3; ++d)
-                  t_all[p.j][d] += c.torque_j[d];
+                  t_all[j][d] += c.torque_j[d];
               }
             else // j's share, in j's order of the foreign pairs
               foreign_share[foreign_slot[k]] = {c.force, c.torque_j};
@@ -484,13 +521,12 @@ namespace micropolar::particles
             ++touching;
             if (c.sliding)
               ++sliding;
-            const double diameter = 2. * std::min(radius[p.i], radius[p.j]);
+            const double diameter = 2. * std::min(r_all[i], r_all[j]);
             if (c.overlap > largest * diameter) // a division only for a new largest
               largest = c.overlap / diameter;
           }
         block_virial[b] = virial;
       }
-
     // the virial in the blocks' order
     std::array<double, dim * dim> virial{};
     for (const auto &v : block_virial)
@@ -615,6 +651,7 @@ namespace micropolar::particles
     last_wall_force      = walls;
     contact_virial       = virial;
   }
+
 
   template <int dim>
   void GranularSystem<dim>::step(const bool record)

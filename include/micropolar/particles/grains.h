@@ -249,8 +249,10 @@ namespace micropolar::particles
     std::vector<double>       force;  // dim per grain
     std::vector<Vector3>      torque; // 3 per grain
     std::vector<GrainPair>    pairs;
-    std::vector<ContactForce> pair_force;  // of the touching pairs, last step
-    std::vector<unsigned int> block_pairs; // first pair of each block of grains
+    std::vector<ContactForce> pair_force; // of the touching pairs, last step
+    std::vector<unsigned int> row_start;  // first pair of each grain as i (n + 1)
+    /// the touching pairs of each block of grains in the last step (a buffer)
+    std::vector<std::vector<unsigned int>> touching_of_block;
     /// what a pair whose j lies in a later block than i leaves for j
     struct ForeignShare
     {
