@@ -204,6 +204,14 @@ scene_of sdpd_magnetic_chain.prm magnetic_negative_cutoff $'subsection magnetic\
 expect_failure magnetic_negative_cutoff 2 "magnetic/cutoff"
 scene_of sdpd_magnetic_chain.prm magnetic_zero_field $'subsection magnetic\n  set field = 0\nend'
 expect_failure magnetic_zero_field 2 "magnetic/field"
+scene_of sdpd_magnetic_particles.prm magnetic_shared_particle $'subsection magnetic\n  set particles = 9.5, 12.5; 9.6, 12.5\nend'
+expect_failure magnetic_shared_particle 2 "magnetic/particles"
+scene_of sdpd_magnetic_chain.prm magnetic_particles_and_bodies $'subsection magnetic\n  set particles = 5.5, 5.5; 6.5, 5.5\nend'
+expect_failure magnetic_particles_and_bodies 2 "magnetic/particles"
+scene_of sdpd_magnetic_particles.prm magnetic_particle_radius $'subsection magnetic\n  set particle radius = 1.5\nend'
+expect_failure magnetic_particle_radius 2 "magnetic/particle radius"
+scene_of sdpd_magnetic_particles.prm magnetic_particle_contact_time $'subsection contact\n  set normal stiffness = 1e4\nend'
+expect_failure magnetic_particle_contact_time 2 "two paramagnetic particles"
 
 # non-isothermal SDPD (set module = thermal particles)
 scene_of sdpd_thermal_mode.prm thermal_unknown_equation_of_state $'subsection particles\n  set equation of state = van der waals\nend'

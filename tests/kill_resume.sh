@@ -122,6 +122,11 @@ killed_and_resumed magnetic sdpd_magnetic_chain \
   'subsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 6000\nend\nsubsection sampling\n  set start = 1000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \
   samples.csv chains.csv
 
+# --- particles: a chain of paramagnetic single particles in a rotating field, a checkpoint every 2000
+killed_and_resumed magnetic_particles sdpd_magnetic_particles \
+  'subsection output\n  set snapshot interval = 2000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \
+  samples.csv chains.csv chain_lengths.csv particles_0002.vtu particles.pvd
+
 # --- thermal particles: the equilibrium gas with noise, 20000 steps, a checkpoint every 2000
 killed_and_resumed thermal sdpd_thermal_equilibrium \
   'subsection particles\n  set threads = 1\nend\nsubsection time stepping\n  set steps = 20000\nend\nsubsection output\n  set snapshot interval = 5000\nend\nsubsection checkpoint\n  set interval steps = 2000\nend\n' \

@@ -328,3 +328,145 @@ TEST(MagneticBodies, ADiluteSuspensionChainsUpAlongAConstantField)
   EXPECT_LE(2 * end, start);
   EXPECT_GT(order, 0.9);
 }
+
+namespace
+{
+  /// A 2D SDPD box without noise (spacing 1, Lucy cut-off 3) in a field,
+  /// contacts on for paramagnetic single particles of radius 0.5 (the
+  /// contact law of prm/sdpd_magnetic_particles.prm).
+  SdpdSettings magnetic_fluid(const double size, const double field, const double omega)
+  {
+    SdpdSettings s                     = magnetic_disks({{size, size, 0.}}, {}, field, omega);
+    s.contact_law.normal_stiffness     = 250.;
+    s.contact_law.normal_damping       = 5.;
+    s.contact_law.tangential_stiffness = 2. / 7. * 250.;
+    return s;
+  }
+
+  /// The fluid particle nearest each point (no periodic image needed: the
+  /// points are inside the box, away from its faces).
+  std::vector<unsigned int> nearest_particles(const SdpdSystem<2>                      &system,
+                                              const std::vector<std::array<double, 2>> &points)
+  {
+    std::vector<unsigned int> chosen;
+    for (const auto &p : points)
+      {
+        unsigned int best = 0;
+        double       d2   = std::numeric_limits<double>::infinity();
+        for (unsigned int i = 0; i < system.n_particles(); ++i)
+          {
+            const double dx = system.position[2 * i] - p[0], dy = system.position[2 * i + 1] - p[1];
+            if (dx * dx + dy * dy < d2)
+              d2 = dx * dx + dy * dy, best = i;
+          }
+        chosen.push_back(best);
+      }
+    return chosen;
+  }
+
+  /// The centres of the paramagnetic particles of @p system.
+  std::vector<std::array<double, 3>> magnetic_centres(const SdpdSystem<2> &system)
+  {
+    std::vector<std::array<double, 3>> c;
+    for (const unsigned int i : system.magnetic_particles())
+      c.push_back({{system.position[2 * i], system.position[2 * i + 1], 0.}});
+    return c;
+  }
+} // namespace
+
+// Paramagnetic single particles (magnetic/particles): the dipole and
+// contact forces act in equal and opposite pairs, so a resting periodic box
+// keeps zero momentum to round-off while a chain of six forms in the field.
+TEST(MagneticParticles, PairForcesKeepTheMomentum)
+{
+  SdpdSystem<2> system(magnetic_fluid(20., 4., 0.));
+  system.initialize_lattice();
+  // a loose line at 30 degrees to the field: the dipoles pull it together
+  system.set_magnetic_particles(
+    nearest_particles(
+      system,
+      {{{6.5, 6.5}}, {{8.5, 7.5}}, {{10.5, 8.5}}, {{12.5, 9.5}}, {{13.5, 11.5}}, {{14.5, 12.5}}}),
+    0.5);
+  ASSERT_EQ(system.magnetic_particles().size(), 6u);
+  double largest = 0.;
+  for (unsigned int n = 0; n < 1000; ++n)
+    {
+      system.step(false);
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
+      const auto P = system.total_momentum();
+      largest      = std::max(largest, std::hypot(P[0], P[1]));
+    }
+  // the particles moved: the dipoles did work
+  const auto   c = magnetic_centres(system);
+  const double moved =
+    std::hypot(c[1][0] - c[0][0], c[1][1] - c[0][1]) - std::hypot(8.5 - 6.5, 7.5 - 6.5);
+  std::cout << "largest |momentum| " << largest << ", first pair closer by " << -moved << std::endl;
+  EXPECT_LT(largest, 1e-10);
+  EXPECT_LT(moved, -0.1);
+}
+
+namespace
+{
+  /// A chain of six touching paramagnetic particles along x in a 24 x 24
+  /// box, the field turning a quarter turn at w = 0.02: the mean and the
+  /// largest lag of the chain's axis behind the field over the turn, and
+  /// the clusters at its end.
+  std::array<double, 3> rotating_particle_chain(const double field)
+  {
+    SdpdSystem<2> system(magnetic_fluid(24., field, 0.02));
+    system.initialize_lattice();
+    std::vector<std::array<double, 2>> chain;
+    for (unsigned int k = 0; k < 6; ++k)
+      chain.push_back({{9.5 + k, 12.5}});
+    system.set_magnetic_particles(nearest_particles(system, chain), 0.5);
+    const std::vector<unsigned int> members = {0, 1, 2, 3, 4, 5};
+    const std::vector<double>       radii(6, 0.5);
+    const auto                     &box = system.get_settings().box_lengths;
+    double                          sum = 0., largest = 0.;
+    unsigned int                    samples = 0, clusters = 0;
+    for (unsigned int n = 1; n <= 7850; ++n)
+      {
+        system.step(false);
+        if (!system.instability().empty())
+          {
+            ADD_FAILURE() << system.instability();
+            return {{0., 0., 0.}};
+          }
+        if (n % 50 == 0)
+          {
+            const auto   c   = magnetic_centres(system);
+            const double lag = axis_lag(system.get_settings().magnetic.field_angle(system.time()),
+                                        cluster_orientation(c, members, box, 2, false)[0]);
+            sum += lag, ++samples;
+            largest            = std::max(largest, lag);
+            const auto cluster = body_clusters(c, radii, box, 2, false, 0.3);
+            clusters           = *std::max_element(cluster.begin(), cluster.end()) + 1;
+          }
+      }
+    return {{sum / samples, largest, double(clusters)}};
+  }
+} // namespace
+
+// The chain of single particles turns with a slow field, whole, its lag
+// growing in proportion to Mn = 72 mu0 eta w / (Delta_chi B0)^2 (the
+// rigid-rod regime: sin 2 alpha = Mn times a constant of the chain); at Mn
+// = 4 the magnetic torque, at most at 45 degrees of lag, cannot keep up:
+// the lag passes 45 degrees and the chain slips behind the field.
+TEST(MagneticParticles, AChainFollowsASlowFieldAndSlipsBehindAFastOne)
+{
+  const auto slow   = rotating_particle_chain(4. * std::sqrt(2.)); // Mn = 0.045
+  const auto faster = rotating_particle_chain(4.);                 // Mn = 0.09
+  const auto fast   = rotating_particle_chain(0.6);                // Mn = 4
+  std::cout << "Mn 0.045: lag " << slow[0] << " (largest " << slow[1] << ", " << slow[2]
+            << " clusters); Mn 0.09: " << faster[0] << " (" << faster[1] << ", " << faster[2]
+            << "); Mn 4: " << fast[0] << " (" << fast[1] << ")" << std::endl;
+  EXPECT_EQ(slow[2], 1.);
+  EXPECT_EQ(faster[2], 1.);
+  EXPECT_GT(slow[0], 0.);
+  EXPECT_LT(faster[1], 0.25 * M_PI);
+  // rigid rod: sin 2 alpha doubles with Mn, within the lag's spin-up
+  // (the window starts at the field's start: the chain starts aligned)
+  const double ratio = std::sin(2. * faster[0]) / std::sin(2. * slow[0]);
+  EXPECT_NEAR(ratio, 2., 0.3);
+  EXPECT_GT(fast[1], 0.25 * M_PI);
+}

@@ -127,6 +127,20 @@ namespace micropolar::particles
                       "Delta_chi B / mu0 along the applied field (V of a sphere of the body's "
                       "radius), and the dipoles' pair forces (doc/sdpd.md, Paramagnetic bodies).");
     declare_magnetic_field(prm);
+    prm.declare_entry("particles",
+                      "",
+                      Patterns::Anything(),
+                      "Single paramagnetic SDPD particles instead of bodies, for cheap runs: "
+                      "'x, y; x, y; ...' (2D) or 'x, y, z; ...' (3D); the fluid particle "
+                      "nearest each point carries the dipole of a sphere of particle radius "
+                      "and, with contact/enabled, the contact law at that radius (no spin). "
+                      "Empty: the dipoles are on the rigid bodies.");
+    prm.declare_entry("particle radius",
+                      "0.5",
+                      Patterns::Anything(),
+                      "The radius of a paramagnetic particle (> 0, at most the lattice spacing): "
+                      "its dipole is that of a sphere of this radius, and two of them touch at "
+                      "twice it.");
     prm.leave_subsection();
 
     prm.enter_subsection("matrix");
@@ -400,6 +414,32 @@ namespace micropolar::particles
       auto &m   = s.magnetic;
       m.enabled = prm.get_bool("enabled");
       parse_magnetic_field(prm, m, bond_gap);
+      magnetic_radius = get_positive(prm, "magnetic/", "particle radius");
+      require(magnetic_radius <= s.spacing,
+              "magnetic/particle radius",
+              prm.get("particle radius"),
+              "a radius in (0, particles/lattice spacing = " + text_of(s.spacing) + "]");
+      magnetic_points.clear();
+      const std::string allowed =
+        dimension == 2 ? "'x, y; ...' inside the box" : "'x, y, z; ...' inside the box";
+      for (const auto &item : split_list(prm.get("particles"), ';'))
+        {
+          const auto parts = split_list(item, ',');
+          require(parts.size() == dimension, "magnetic/particles", item, allowed);
+          std::array<double, 3> point{};
+          bool                  inside = true;
+          for (unsigned int d = 0; d < dimension; ++d)
+            {
+              point[d] = parse_number(parts[d], "magnetic/particles");
+              inside   = inside && point[d] >= 0. && point[d] < s.box_lengths[d];
+            }
+          require(inside, "magnetic/particles", item, allowed);
+          magnetic_points.push_back(point);
+        }
+      require(magnetic_points.empty() || m.enabled,
+              "magnetic/particles",
+              prm.get("particles"),
+              "empty unless magnetic/enabled = true");
     }
     prm.leave_subsection();
 
@@ -448,6 +488,16 @@ namespace micropolar::particles
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
+    require(magnetic_points.empty() || s.bodies.empty(),
+            "magnetic/particles",
+            "(" + std::to_string(magnetic_points.size()) + " points)",
+            "empty in a scene with rigid bodies (the dipoles are on the bodies or on single "
+            "particles, not both)");
+    if (s.body_contacts && magnetic_points.size() > 1)
+      contact.check_time_step(s.time_step,
+                              0.5 * s.equation_of_state.reference_density *
+                                std::pow(s.spacing, dimension),
+                              "two paramagnetic particles");
     if (s.body_contacts && s.bodies.size() > 1)
       {
         // the two smallest bodies, of the fluid's density: their lattice
@@ -529,11 +579,56 @@ namespace micropolar::particles
 
   namespace
   {
+    /**
+     * The fluid particle nearest each of @p points (minimum image), each
+     * particle once: InputError naming magnetic/particles if two points
+     * share their nearest particle.
+     */
+    template <int dim>
+    std::vector<unsigned int>
+    nearest_fluid_particles(const SdpdSystem<dim>                    &system,
+                            const std::vector<std::array<double, 3>> &points)
+    {
+      const SdpdSettings       &s = system.get_settings();
+      std::vector<unsigned int> chosen;
+      for (const auto &point : points)
+        {
+          unsigned int best     = 0;
+          double       distance = std::numeric_limits<double>::infinity();
+          for (unsigned int i = 0; i < system.n_particles(); ++i)
+            {
+              if (system.body_of_particle(i) >= 0)
+                continue;
+              std::array<double, 3> x{};
+              for (unsigned int d = 0; d < dim; ++d)
+                x[d] = system.position[dim * i + d];
+              const auto   r  = minimum_image(x, point, s.box_lengths, dim, s.walls);
+              const double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+              if (d2 < distance)
+                distance = d2, best = i;
+            }
+          if (std::find(chosen.begin(), chosen.end(), best) != chosen.end())
+            {
+              std::string where;
+              for (unsigned int d = 0; d < dim; ++d)
+                where += (d ? ", " : "") + text_of(point[d]);
+              throw InputError("magnetic/particles",
+                               where + " (its nearest particle is an earlier point's)",
+                               "points a lattice spacing apart, each nearest its own particle");
+            }
+          chosen.push_back(best);
+        }
+      return chosen;
+    }
+
     template <int dim>
     void check_initial_state_dim(const ParticleParameters &prm)
     {
       SdpdSystem<dim> system(prm.settings);
       system.initialize_lattice();
+      if (!prm.magnetic_points.empty()) // two points may share their particle
+        system.set_magnetic_particles(nearest_fluid_particles(system, prm.magnetic_points),
+                                      prm.magnetic_radius);
       const double limit = system.force_time_step();
       require(prm.settings.time_step <= limit,
               "time stepping/time step",
@@ -576,6 +671,8 @@ namespace micropolar::particles
                               : system.body_of_particle(i) >= 0 ? 1
                                                                 : 0;
         }
+      for (const unsigned int i : system.magnetic_particles())
+        data[2].values[i] = 3; // kind: 0 fluid, 1 body, 2 wall, 3 paramagnetic particle
       return run_support::points_vtu<dim>(system.position, system.velocity, data, n);
     }
 
@@ -998,6 +1095,9 @@ namespace micropolar::particles
       const double        stable = system.stable_time_step(); // checked while parsing
 
       system.initialize_lattice();
+      if (!prm.magnetic_points.empty())
+        system.set_magnetic_particles(nearest_fluid_particles(system, prm.magnetic_points),
+                                      prm.magnetic_radius);
       const double force_limit = system.force_time_step(); // checked while parsing
       summary.set("n_particles", system.n_particles());
       summary.set_measure("mean_neighbours", system.mean_neighbours());
@@ -1008,9 +1108,10 @@ namespace micropolar::particles
 
       auto         start = std::chrono::steady_clock::now();
       Sampler<dim> sampler(system, s);
-      // the chains of paramagnetic bodies
+      // the chains of paramagnetic bodies or single particles
       std::unique_ptr<ChainSampler<dim>> chains;
-      if (s.magnetic.enabled && system.n_bodies() > 1)
+      const unsigned int                 magnetic_particles = system.magnetic_particles().size();
+      if (s.magnetic.enabled && (system.n_bodies() > 1 || magnetic_particles > 1))
         chains =
           std::make_unique<ChainSampler<dim>>(s.magnetic, s.box_lengths, s.walls, prm.bond_gap);
       run_support::Snapshots snapshots(dir);
@@ -1018,7 +1119,8 @@ namespace micropolar::particles
       double                 smallest_gap      = std::numeric_limits<double>::infinity();
       unsigned int           overlapping_steps = 0;
       double                 largest_overlap   = 0.; // over the smaller diameter, contacts on
-      double                 earlier_wall      = 0.; // of the runs before a resume
+      double                 largest_magnetic_overlap = 0.; // of paramagnetic particles
+      double                 earlier_wall             = 0.; // of the runs before a resume
 
       // the checkpoint: the system, the sampler, the snapshots and the
       // counters of this loop, in one file written atomically
@@ -1028,7 +1130,12 @@ namespace micropolar::particles
       };
       // the loop's own counters, one list for save and load
       auto counters = [&](const auto &archive, double &wall) {
-        archive(profiles, smallest_gap, overlapping_steps, largest_overlap, wall);
+        archive(profiles,
+                smallest_gap,
+                overlapping_steps,
+                largest_overlap,
+                largest_magnetic_overlap,
+                wall);
       };
       auto save_checkpoint = [&]() {
         run_support::write_checkpoint(dir, [&](std::ostream &out) {
@@ -1069,6 +1176,8 @@ namespace micropolar::particles
             }
           if (prm.snapshot_interval > 0 && step % prm.snapshot_interval == 0)
             snapshots.write(system.time(), snapshot_vtu(system));
+          largest_magnetic_overlap =
+            std::max(largest_magnetic_overlap, system.magnetic_particle_overlap());
           if (system.n_bodies() > 1)
             {
               smallest_gap = std::min(smallest_gap, system.smallest_gap());
@@ -1082,13 +1191,21 @@ namespace micropolar::particles
                 system, s, dir + "/profile_" + Utilities::int_to_string(profiles++, 4) + ".csv");
           if (sample && chains)
             {
-              std::vector<std::array<double, 3>> centres(system.n_bodies());
-              std::vector<double>                radii(system.n_bodies());
+              std::vector<std::array<double, 3>> centres;
+              std::vector<double>                radii;
               for (unsigned int b = 0; b < system.n_bodies(); ++b)
                 {
+                  centres.push_back({});
                   for (unsigned int d = 0; d < dim; ++d)
-                    centres[b][d] = system.body(b).centre[d];
-                  radii[b] = system.body(b).radius;
+                    centres.back()[d] = system.body(b).centre[d];
+                  radii.push_back(system.body(b).radius);
+                }
+              for (const unsigned int i : system.magnetic_particles())
+                {
+                  centres.push_back({});
+                  for (unsigned int d = 0; d < dim; ++d)
+                    centres.back()[d] = system.position[dim * i + d];
+                  radii.push_back(system.magnetic_particle_radius());
                 }
               chains->record(system.time(), centres, radii);
             }
@@ -1116,7 +1233,12 @@ namespace micropolar::particles
         {
           chains->write(dir);
           summary.set_measure("mason_number", s.magnetic.mason_number(s.viscosity));
-          summary.set_measure("dipole_moment", s.magnetic.moment(system.body(0).radius));
+          summary.set_measure("dipole_moment",
+                              s.magnetic.moment(magnetic_particles > 0
+                                                  ? system.magnetic_particle_radius()
+                                                  : system.body(0).radius));
+          if (magnetic_particles > 0)
+            summary.set_measure("largest_magnetic_particle_overlap", largest_magnetic_overlap);
           chains->report(prm.sample_start * s.time_step, summary);
         }
       if (system.n_bodies() > 1)

@@ -836,6 +836,7 @@ namespace micropolar::particles
     compute_forces(keep_virial);
     compute_body_contacts();
     compute_body_magnetic();
+    add_magnetic_particle_forces();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k];
     kick_bodies(0.5 * dt);
@@ -967,6 +968,77 @@ namespace micropolar::particles
           const Vector3 f = dipole_pair_force(m_i, m_j, separation, magnetic.permeability);
           for (unsigned int d = 0; d < 3; ++d)
             body_magnetic_force[i][d] += f[d], body_magnetic_force[j][d] -= f[d];
+        }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::set_magnetic_particles(const std::vector<unsigned int> &indices,
+                                               const double                     radius)
+  {
+    for (const unsigned int i : indices)
+      if (i >= n_fluid || body_of[i] >= 0)
+        throw std::invalid_argument("SdpdSystem::set_magnetic_particles: particle " +
+                                    std::to_string(i) + " is not a fluid particle");
+    if (!(radius > 0.))
+      throw std::invalid_argument("SdpdSystem::set_magnetic_particles: the radius must be > 0");
+    magnetic_members = indices;
+    magnetic_radius  = radius;
+    magnetic_histories.assign(indices.size() * indices.size(), ContactHistory{});
+    add_magnetic_particle_forces();
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::add_magnetic_particle_forces()
+  {
+    magnetic_overlap        = 0.;
+    const std::size_t count = magnetic_members.size();
+    if (!settings.magnetic.enabled || count < 2)
+      return;
+    const auto   &magnetic = settings.magnetic;
+    const double  offset = shear_offset(), jump = settings.shear_rate * settings.box_lengths[1];
+    const Vector3 b      = magnetic.direction(time());
+    const double  moment = magnetic.moment(magnetic_radius);
+    const Vector3 m{{moment * b[0], moment * b[1], moment * b[2]}};
+    const double  cutoff2 =
+      magnetic.cutoff > 0. ? magnetic.cutoff * magnetic.cutoff : std::numeric_limits<double>::max();
+    const Vector3 no_spin{};
+    // every pair once, in a fixed order, at its minimum image
+    for (std::size_t a = 0; a < count; ++a)
+      for (std::size_t c = a + 1; c < count; ++c)
+        {
+          const unsigned int i = magnetic_members[a], j = magnetic_members[c];
+          double             r[dim], v[dim];
+          const double       r2 = pair_separation(i, j, offset, jump, r, v);
+          Vector3            separation{}, relative{};
+          for (unsigned int d = 0; d < dim; ++d)
+            separation[d] = r[d], relative[d] = v[d];
+          Vector3 f{};
+          if (r2 < cutoff2)
+            f = dipole_pair_force(m, m, separation, magnetic.permeability);
+          ContactHistory &history = magnetic_histories[a * count + c];
+          if (settings.body_contacts && r2 < 4. * magnetic_radius * magnetic_radius)
+            {
+              const ContactForce contact = contact_force(settings.contact_law,
+                                                         separation,
+                                                         magnetic_radius,
+                                                         magnetic_radius,
+                                                         relative,
+                                                         Vector3{},
+                                                         no_spin,
+                                                         no_spin,
+                                                         0.5 * mass,
+                                                         settings.time_step,
+                                                         history);
+              for (unsigned int d = 0; d < 3; ++d)
+                f[d] += contact.force[d];
+              const double overlap = contact.overlap / (2. * magnetic_radius);
+              if (overlap > magnetic_overlap)
+                magnetic_overlap = overlap, magnetic_overlap_pair = {{i, j}};
+            }
+          else
+            history = ContactHistory{}; // no contact: the spring goes
+          for (unsigned int d = 0; d < dim; ++d)
+            force[dim * i + d] += f[d], force[dim * j + d] -= f[d];
         }
   }
 
@@ -1261,6 +1333,17 @@ namespace micropolar::particles
           << " allowed): the contact force blew up; stiffen contact/normal stiffness";
         return m.str();
       }
+    if (magnetic_overlap > maximum_overlap)
+      {
+        std::ostringstream m;
+        m << "paramagnetic particles " << magnetic_overlap_pair[0] << " and "
+          << magnetic_overlap_pair[1] << " at (";
+        for (unsigned int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << position[dim * magnetic_overlap_pair[0] + d];
+        m << ") overlap by " << magnetic_overlap << " of their diameter (at most "
+          << maximum_overlap << " allowed): stiffen contact/normal stiffness";
+        return m.str();
+      }
     if (std::isfinite(moved) && moved <= 1.)
       return "";
     std::ostringstream m;
@@ -1323,7 +1406,12 @@ namespace micropolar::particles
             self.current_overlap,
             self.overlap_pair,
             self.contact_count,
-            self.sliding_count);
+            self.sliding_count,
+            self.magnetic_members,
+            self.magnetic_radius,
+            self.magnetic_histories,
+            self.magnetic_overlap,
+            self.magnetic_overlap_pair);
     for (auto &b : self.bodies)
       archive(b.centre, b.velocity, b.angular_momentum, b.angular_velocity, b.rotation);
   }

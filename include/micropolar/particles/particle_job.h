@@ -43,6 +43,10 @@ namespace micropolar::particles
     double              body_radius   = 3.;
     ContactParameters   contact; ///< the contact subsection (its law is also settings.contact_law)
     double bond_gap = 0.5;       ///< magnetic/bond gap: surfaces closer than this are one chain
+    /// magnetic/particles: the fluid particles nearest these points carry
+    /// dipoles (3 coordinates, the third 0 in 2D); magnetic/particle radius
+    std::vector<std::array<double, 3>> magnetic_points;
+    double                             magnetic_radius = 0.5;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

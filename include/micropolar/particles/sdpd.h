@@ -287,6 +287,23 @@ namespace micropolar::particles
 
     unsigned int n_bodies() const { return bodies.size(); }
 
+    /**
+     * Makes the fluid particles @p indices paramagnetic (settings.magnetic,
+     * for cheap runs: a chain of single particles instead of rigid bodies).
+     * Each carries the induced dipole of a sphere of radius @p radius along
+     * the field and feels the dipoles' pair forces of the others and, with
+     * body contacts on, the contact law at that radius between them (a
+     * particle has no spin: the tangential force acts at the centres and
+     * turns nothing). Their forces are added to the present ones.
+     */
+    void set_magnetic_particles(const std::vector<unsigned int> &indices, double radius);
+    /// The paramagnetic single particles, and their radius.
+    const std::vector<unsigned int> &magnetic_particles() const { return magnetic_members; }
+    double                           magnetic_particle_radius() const { return magnetic_radius; }
+    /// The largest overlap of two paramagnetic particles now, over their
+    /// diameter (0 without contacts between them).
+    double magnetic_particle_overlap() const { return magnetic_overlap; }
+
     /// Fluid, body and wall particles (the length of the state arrays / dim).
     unsigned int n_all_particles() const { return n; }
 
@@ -477,6 +494,15 @@ namespace micropolar::particles
                                          double               *r,
                                          double               *v) const;
     std::vector<Vector3> body_magnetic_force;
+    /// The dipole and contact forces between the paramagnetic single
+    /// particles, added to their forces.
+    void                        add_magnetic_particle_forces();
+    std::vector<unsigned int>   magnetic_members;
+    double                      magnetic_radius  = 0.;
+    double                      magnetic_overlap = 0.;
+    std::array<unsigned int, 2> magnetic_overlap_pair{}; // particles of magnetic_overlap
+    /// the contact history of pair (a, b) of them, a < b, at a * count + b
+    std::vector<ContactHistory> magnetic_histories;
 
     // the contacts of the bodies: the history of pair (a, b), a < b, at
     // a * n_bodies + b; the force and torque on each body; the virial
