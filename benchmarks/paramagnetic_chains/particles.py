@@ -99,10 +99,12 @@ if __name__ == "__main__" and len(sys.argv) > 4 and sys.argv[4] == "box":
     with open(os.path.join(out, "particles_box.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["box", "particles", "follows_up_to", "slips_from", "critical_mason_number",
-                    "run_time_s"])
-        for box, (n, low, high, seconds, _) in zip(boxes, results):
+                    "lag_at_follows_up_to", "lag_at_smallest_mason", "run_time_s"])
+        for box, (n, low, high, seconds, rows) in zip(boxes, results):
+            # the mean lag (second quarter turn) at the largest Mn that follows and at Mn = 0.05
+            at = {r[1]: r[2] for r in rows}
             w.writerow([box, n, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}",
-                        f"{seconds:.1f}"])
+                        f"{at[low]:.6g}", f"{at[0.05]:.6g}", f"{seconds:.1f}"])
             print(f"box {box}: Mn_c of N = 6 in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
                   flush=True)
     sys.exit(0)
