@@ -621,14 +621,23 @@ namespace micropolar::particles
       return chosen;
     }
 
+    /// The initial state of @p prm: the lattice with its bodies, then the
+    /// paramagnetic single particles (InputError naming magnetic/particles
+    /// if two points share their nearest particle).
+    template <int dim>
+    void initialize_state(SdpdSystem<dim> &system, const ParticleParameters &prm)
+    {
+      system.initialize_lattice();
+      if (!prm.magnetic_points.empty())
+        system.set_magnetic_particles(nearest_fluid_particles(system, prm.magnetic_points),
+                                      prm.magnetic_radius);
+    }
+
     template <int dim>
     void check_initial_state_dim(const ParticleParameters &prm)
     {
       SdpdSystem<dim> system(prm.settings);
-      system.initialize_lattice();
-      if (!prm.magnetic_points.empty()) // two points may share their particle
-        system.set_magnetic_particles(nearest_fluid_particles(system, prm.magnetic_points),
-                                      prm.magnetic_radius);
+      initialize_state(system, prm);
       const double limit = system.force_time_step();
       require(prm.settings.time_step <= limit,
               "time stepping/time step",
@@ -1094,10 +1103,7 @@ namespace micropolar::particles
       SdpdSystem<dim>     system(s);
       const double        stable = system.stable_time_step(); // checked while parsing
 
-      system.initialize_lattice();
-      if (!prm.magnetic_points.empty())
-        system.set_magnetic_particles(nearest_fluid_particles(system, prm.magnetic_points),
-                                      prm.magnetic_radius);
+      initialize_state(system, prm);
       const double force_limit = system.force_time_step(); // checked while parsing
       summary.set("n_particles", system.n_particles());
       summary.set_measure("mean_neighbours", system.mean_neighbours());
