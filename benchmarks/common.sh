@@ -10,6 +10,12 @@ fi
 python=/usr/bin/python3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 
+# work_dir: a fresh temporary folder in $work, removed when the script exits
+work_dir() {
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+}
+
 # scene NAME BASE_PRM OUTPUT_DIR [extra prm lines]: writes NAME.prm that
 # includes BASE_PRM and overrides entries, then runs it.
 scene() {

@@ -13,12 +13,10 @@
 # - 1) / (6 S_N) and breakup above Mn_c = 6 S_N / (N (N^2 - 1)).
 # Writes chains.csv and chains.png here (the figure also into doc/figures/).
 # Usage: bash benchmarks/paramagnetic_chains/run.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 echo "beads,mason_number,field,broke,follows,first_break_time,lag_angle,lag_angle_error,largest_centre_angle,free_draining_sin_2alpha,free_draining_critical_mason,run_time_s" > "$here/chains.csv"
 for n in 2 3 4 6; do
   for mn in 0.1 0.2 0.4 0.8 1.6 3.2 6.4 12.8; do
@@ -36,7 +34,7 @@ PY
 )"
     name=n${n}_mn${mn}
     cat > "$work/$name.prm" <<PRM
-include $src/prm/sdpd_magnetic_chain.prm
+include $top/prm/sdpd_magnetic_chain.prm
 subsection particles
   set box          = $box, $box
   set rigid bodies = ${bodies//_/ }
@@ -71,4 +69,4 @@ PY
     tail -1 "$here/chains.csv"
   done
 done
-/usr/bin/python3 "$here/plot.py" "$here" "$src/doc/figures/paramagnetic_chains.png"
+"$python" "$here/plot.py" "$here" "$top/doc/figures/paramagnetic_chains.png"

@@ -10,12 +10,11 @@
 # (BOX: the periodic box's side, 32 by default; OUTPUT: the folder of a
 # finished SDPD run of that box to compare instead of running it, about 30
 # min on one core)
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-exe=${1:-$(cd "$here/../.." && pwd)/build/micropolar}
 box=${2:-32}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 out=${3:-}
 if [ -z "$out" ]; then
   out=$work/sdpd

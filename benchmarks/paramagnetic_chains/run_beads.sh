@@ -7,11 +7,9 @@
 # interactions (beads.py). Writes beads_critical.csv, beads_fragments.csv
 # and beads.png here (the figure also into doc/figures/paramagnetic_beads.png).
 # Usage: bash benchmarks/paramagnetic_chains/run_beads.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-/usr/bin/python3 "$here/beads.py" "$exe" "$here" "$work"
-/usr/bin/python3 "$here/plot_beads.py" "$here" "$src/doc/figures/paramagnetic_beads.png"
+work_dir
+"$python" "$here/beads.py" "$exe" "$here" "$work"
+"$python" "$here/plot_beads.py" "$here" "$top/doc/figures/paramagnetic_beads.png"

@@ -6,17 +6,15 @@
 # here: box, particles, the lag over the last three quarters with its
 # block error, the angle at the centre, run time.
 # Usage: bash benchmarks/paramagnetic_chains/run_box.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 echo "box,particles,mason_number,lag_angle,lag_angle_error,centre_angle,run_time_s" > "$here/box.csv"
 for box in 50 70 100 140; do
   bodies=$(python3 -c "h = $box / 2; print('; '.join(f'{h - 9.3 + 6.2 * k:.4f}, {h:.1f}, 3' for k in range(4)))")
   cat > "$work/box$box.prm" <<PRM
-include $src/prm/sdpd_magnetic_chain.prm
+include $top/prm/sdpd_magnetic_chain.prm
 subsection particles
   set box          = $box, $box
   set rigid bodies = $bodies

@@ -7,15 +7,13 @@
 # of chains of each length over the placements, the mean cluster size
 # and its standard error over the placements, and the run times.
 # Usage: bash benchmarks/paramagnetic_chains/run_chaining.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 for seed in 1 2 3 4 5 6 7 8; do
   cat > "$work/seed$seed.prm" <<PRM
-include $src/prm/beads_chaining.prm
+include $top/prm/beads_chaining.prm
 subsection beads
   set seed = $seed
 end
@@ -26,7 +24,7 @@ end
 PRM
   "$exe" "$work/seed$seed.prm"
 done
-/usr/bin/python3 - "$work" "$here/chaining.csv" <<'PY'
+"$python" - "$work" "$here/chaining.csv" <<'PY'
 import csv, json, math, sys
 work, out = sys.argv[1], sys.argv[2]
 times = [0, 100, 200, 500, 1000, 2000]

@@ -7,14 +7,12 @@
 # minutes on two cores; the box series (particles_box.csv) and the 3D chain
 # (particles_3d.csv) about 15 more.
 # Usage: bash benchmarks/paramagnetic_chains/run_particles.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-/usr/bin/python3 "$here/particles.py" "$exe" "$here" "$work"
-/usr/bin/python3 "$here/plot_particles.py" "$here" "$src/doc/figures/paramagnetic_particles.png"
+work_dir
+"$python" "$here/particles.py" "$exe" "$here" "$work"
+"$python" "$here/plot_particles.py" "$here" "$top/doc/figures/paramagnetic_particles.png"
 # the chain of six in 2D boxes of 24 to 64 spacings, and in 3D cubes of 14 and 20
-/usr/bin/python3 "$here/particles.py" "$exe" "$here" "$work" box
-/usr/bin/python3 "$here/particles_3d.py" "$exe" "$here" "$work"
+"$python" "$here/particles.py" "$exe" "$here" "$work" box
+"$python" "$here/particles_3d.py" "$exe" "$here" "$work"

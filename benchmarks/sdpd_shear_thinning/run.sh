@@ -11,19 +11,17 @@
 # rho gamma_dot a^2 / eta0 = 0.18 stays the same.
 # Writes thinning.csv and thinning.png here (and the figure into
 # doc/figures/). Usage: bash benchmarks/sdpd_shear_thinning/run.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 echo "solid_fraction,time_constant,carreau_number,viscosity_ratio,viscosity_ratio_error,lubrication_part,contact_part,matrix_ratio_at_rate,fluid_shear_rate_over_imposed,fluid_viscosity_over_eta0,run_time_s" > "$here/thinning.csv"
 for phi in 0 0.2 0.3 0.4; do
   for lambda in 0 3 10 30 100; do
     name=phi${phi}_lambda${lambda}
     if [ "$lambda" = 0 ]; then model=newtonian; tc=1; else model=carreau; tc=$lambda; fi
     cat > "$work/$name.prm" <<PRM
-include $src/prm/sdpd_suspension_shear_2d.prm
+include $top/prm/sdpd_suspension_shear_2d.prm
 subsection particles
   set temperature         = 0
   set rigid body fraction = $phi
@@ -52,4 +50,4 @@ PY
     tail -1 "$here/thinning.csv"
   done
 done
-/usr/bin/python3 "$here/plot.py" "$here" "$src/doc/figures/sdpd_shear_thinning.png"
+"$python" "$here/plot.py" "$here" "$top/doc/figures/sdpd_shear_thinning.png"

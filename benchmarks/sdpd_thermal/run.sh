@@ -7,18 +7,16 @@
 #   the profile against the linear one.
 # Writes mode.csv, conduction_profile.csv and sdpd_thermal.png here (and
 # the figure into doc/figures/). Usage: bash benchmarks/sdpd_thermal/run.sh [EXE]
-set -euo pipefail
+# the executable: the first argument, else $MICROPOLAR, else build/micropolar
+MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-src=$(cd "$here/../.." && pwd)
-exe=${1:-$src/build/micropolar}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work_dir
 echo "length,k_h,particles,steps,decay_rate,expected_rate,relative_error,run_time_s" > "$here/mode.csv"
 for length in 32 64 128 256; do
   # one e-fold: t = C d L^2 / (4 pi^2 kappa) with C = 10, kappa = 40, d ~ 1
   steps=$(python3 -c "import math; print(int(round(10 * $length**2 / (4 * math.pi**2 * 40) / 0.02)))")
   cat > "$work/mode_$length.prm" <<PRM
-include $src/prm/sdpd_thermal_mode.prm
+include $top/prm/sdpd_thermal_mode.prm
 subsection particles
   set box = $length, 10
 end
@@ -39,7 +37,7 @@ print(f"{length:g},{2 * math.pi / length * 3:.4f},{int(length * 10)},{steps},{m[
 PY
 done
 cat > "$work/conduction.prm" <<PRM
-include $src/prm/sdpd_thermal_conduction.prm
+include $top/prm/sdpd_thermal_conduction.prm
 subsection output
   set directory = $work/conduction
 end
@@ -53,4 +51,4 @@ print(f"conduction: kappa {m['measured_conductivity']:.6g} (error {m['conductivi
       f"run time {m['run_time_s']:.2f} s")
 PY
 cat "$here/mode.csv"
-/usr/bin/python3 "$here/plot.py" "$here" "$src/doc/figures/sdpd_thermal.png"
+"$python" "$here/plot.py" "$here" "$top/doc/figures/sdpd_thermal.png"
