@@ -47,6 +47,7 @@ add_library(micropolar_continuum
   source/continuum/laws/suspension_law.cc
   source/continuum/laws/viscous_law.cc
   source/continuum/fast_flow_solutions.cc
+  source/continuum/plane_shear_stability.cc
   source/continuum/parameters.cc
   source/continuum/exact_solution.cc
   source/continuum/time_stepper.cc

@@ -181,6 +181,12 @@ scene_of sdpd_suspension_frictional.prm suspension_crowded $'subsection particle
 expect_failure suspension_crowded 2 "particles/rigid body fraction.*\\[0, 0.55\\]"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
+scene stability_slow_regime $'subsection scene\n  set job = plane shear stability\nend'
+expect_failure stability_slow_regime 2 "parameter .scene/job.; allowed: .*unless scene/equations = fast"
+scene_of plane_shear_stability.prm stability_wave_numbers $'subsection plane shear stability\n  set wave numbers = 10, 1\nend'
+expect_failure stability_wave_numbers 2 "plane shear stability/wave numbers.*increasing numbers > 0"
+scene_of plane_shear_stability.prm stability_packed $'subsection material\n  set density = 0.7\nend'
+expect_failure stability_packed 2 "material/density.*its close packing density"
 scene free_slip_not_plane $'subsection geometry\n  set generator = hyper_ball\n  set generator arguments = 0,0 : 1 : false\n  set global refinements = 1\nend\nsubsection boundary conditions\n  set periodic =\n  set velocity = 0: free-slip\n  set spin =\nend\nsubsection output\n  set profile =\nend'
 expect_failure free_slip_not_plane 2 "boundary conditions/velocity: free-slip on boundary id 0 needs a boundary made of faces normal to x, y"
 scene slow_imposed $'subsection boundary conditions\n  set imposed spin = 1\nend'

@@ -10,6 +10,7 @@
 
 #include "test_support.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -568,4 +569,37 @@ TEST(FastFlow, FastChuteIn3DIsThePlaneChute)
   EXPECT_NEAR(s[1].measure("wall_force_x_2") / width,
               s[0].measure("wall_force_x_2"),
               1e-8 * std::abs(s[0].measure("wall_force_x_2")));
+}
+
+// The plane-shear stability job from its parameter files: the
+// local-equilibrium law is found ill-posed (the growth rate of the largest
+// |k| grows as |k|^2, at 45 degrees), the law with fluctuation energy
+// bounded; growth_rates.csv holds every |k| and direction of the grid.
+TEST(FastFlow, PlaneShearStabilityJobTellsTheIllPosedLawFromTheWellPosedOne)
+{
+  for (const bool fluctuation : {false, true})
+    {
+      const std::string name =
+        fluctuation ? "plane_shear_stability_fluctuation" : "plane_shear_stability";
+      int           code = -1;
+      const Summary s    = run_scene("prm/" + name + ".prm",
+                                  name,
+                                  {{"plane shear stability/wave numbers", "10, 1000, 100000"},
+                                      {"plane shear stability/angles", "90"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_EQ(s.measure("ill_posed"), fluctuation ? 0 : 1);
+      EXPECT_EQ(s.table("most_unstable").size(), 3u);
+      if (!fluctuation)
+        {
+          EXPECT_NEAR(s.measure("growth_rate_exponent"), 2., 0.01);
+          EXPECT_NEAR(s.measure("largest_growth_rate_angle_deg"), 45., 2.);
+        }
+      else
+        EXPECT_LT(s.measure("largest_growth_rate"), 0.);
+      const std::string csv =
+        micropolar::testing::read_text("test_output/" + name + "/growth_rates.csv");
+      EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 90);
+    }
 }

@@ -6,6 +6,7 @@
 #include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/laws/frictional_law.h>
 #include <micropolar/continuum/laws/newtonian_law.h>
+#include <micropolar/continuum/plane_shear_stability.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/summary.h>
 
@@ -495,4 +496,91 @@ TEST(CollisionalLaw, DensityAtPressureInvertsTheEquationOfState)
       state.pressure = -1e-3;
       EXPECT_TRUE(std::isnan(law.density_at_pressure(state).density));
     }
+}
+
+namespace
+{
+  /// The plane shear of benchmarks/fast_flow/couette_2d.prm: rho 0.3, gamma 10, a 0.05.
+  PlaneShearState couette_shear(const double conductivity = 0.01, const double relaxation = 2.)
+  {
+    PlaneShearState s;
+    s.density         = 0.3;
+    s.shear_rate      = 10.;
+    s.grain_radius    = 0.05;
+    s.conductivity    = conductivity;
+    s.relaxation_rate = relaxation;
+    return s;
+  }
+
+  CollisionalLaw model_collisional(const CollisionalLaw::Closure closure)
+  {
+    CollisionalLaw::Constants c; // mu 0.5, T_e 1, rho0 0.64, rho_s 1
+    c.delta = 1e-6;
+    return CollisionalLaw(closure, c);
+  }
+} // namespace
+
+// Hadamard's test of the local-equilibrium law in plane shear (doc/theory.md,
+// "Well-posedness of the fast regime"): at fixed density the pressure grows
+// with the shear rate (p ~ omega_hat^2), and through the mass balance this
+// acts as a negative viscosity on waves at 45 degrees to the flow, whose
+// growth rate then grows as |k|^2 without bound: the equations are
+// ill-posed in two dimensions. Waves along y (a layer that varies in depth
+// only, as the chutes) stay bounded.
+TEST(PlaneShearStability, LocalEquilibriumLawIsIllPosedInPlaneShear)
+{
+  const auto law   = model_collisional(CollisionalLaw::Closure::local_equilibrium);
+  const auto shear = couette_shear();
+  const auto rows  = most_unstable_directions(law, shear, {1e3, 1e4, 1e5}, 360);
+  for (unsigned int i = 0; i < rows.size(); ++i)
+    {
+      EXPECT_GT(rows[i].growth.rate, 0.);
+      EXPECT_NEAR(rows[i].angle, 45., 1.);
+      // |k|^2 to 1 %: the O(gamma) terms are 1e-3 of the rate at |k| = 1e3
+      if (i > 0)
+        {
+          EXPECT_NEAR(rows[i].growth.rate / rows[i - 1].growth.rate, 100., 1.);
+        }
+    }
+  // along y: a decay rate that tends to a constant
+  const double along_y_4 = plane_shear_growth_rate(law, shear, 0., 1e4).rate;
+  const double along_y_5 = plane_shear_growth_rate(law, shear, 0., 1e5).rate;
+  EXPECT_LT(along_y_5, 0.);
+  EXPECT_NEAR(along_y_5, along_y_4, 0.01 * std::abs(along_y_4));
+}
+
+// The law with fluctuation energy has no pressure that follows the shear
+// rate at once: eps relaxes to eps_eq at the finite rate lambda and is
+// conducted, so short waves see the pressure of the base state and decay.
+// Its growth rate is bounded (the problem is well-posed); it tends to a
+// decay rate at large |k|.
+TEST(PlaneShearStability, FluctuationEnergyLawIsWellPosedInPlaneShear)
+{
+  const auto law  = model_collisional(CollisionalLaw::Closure::fluctuation_energy);
+  const auto rows = most_unstable_directions(law, couette_shear(), {1e3, 1e4, 1e5}, 360);
+  for (const auto &row : rows)
+    EXPECT_LT(row.growth.rate, 0.);
+  EXPECT_NEAR(rows[2].growth.rate, rows[1].growth.rate, 0.01 * std::abs(rows[1].growth.rate));
+}
+
+// As lambda grows, the fluctuation-energy law tends to local equilibrium
+// (model.md 3) in the linearized equations too: at |k| = 100 and 45
+// degrees, with lambda = 1e8 and no conduction, the growth rate of the
+// fluctuation-energy law is the local-equilibrium one within 1e-5 (the
+// relaxation's correction is of order rate / lambda = 1e-7). Conduction
+// and relaxation bound the ill-posed range: with lambda = 1e4 the waves of
+// |k| = 1e3 still grow, those of |k| = 1e5 decay.
+TEST(PlaneShearStability, FluctuationEnergyTendsToLocalEquilibriumAsRelaxationGrows)
+{
+  const auto   equilibrium = model_collisional(CollisionalLaw::Closure::local_equilibrium);
+  const auto   fluctuation = model_collisional(CollisionalLaw::Closure::fluctuation_energy);
+  const double k           = 100. / std::sqrt(2.);
+  const double target      = plane_shear_growth_rate(equilibrium, couette_shear(), k, k).rate;
+  const double stiff = plane_shear_growth_rate(fluctuation, couette_shear(0., 1e8), k, k).rate;
+  EXPECT_GT(target, 10.);
+  EXPECT_NEAR(stiff, target, 1e-5 * target);
+  const auto rows =
+    most_unstable_directions(fluctuation, couette_shear(0.01, 1e4), {1e3, 1e5}, 360);
+  EXPECT_GT(rows[0].growth.rate, 100.);
+  EXPECT_LT(rows[1].growth.rate, 0.);
 }

@@ -3,6 +3,7 @@
 
 #include <micropolar/continuum/fluctuation_energy.h>
 #include <micropolar/continuum/jobs.h>
+#include <micropolar/continuum/plane_shear_stability.h>
 #include <micropolar/continuum/problem.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/least_squares.h>
@@ -347,6 +348,72 @@ namespace micropolar
       return exit_success;
     }
 
+    /**
+     * The plane-shear stability job (plane_shear_stability.h): the growth
+     * rate of every wave vector of the grid (|k|, angle) into
+     * growth_rates.csv, the most unstable direction of each |k| into
+     * summary.json, and the verdict of Hadamard's test: the growth rate at
+     * the two largest |k| positive and growing at least as |k| (exponent
+     * >= 1) is an ill-posed problem.
+     */
+    int plane_shear_stability(const Parameters &prm, MPI_Comm comm, Summary &summary)
+    {
+      ConditionalOStream pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0);
+      PlaneShearState    base;
+      base.density             = prm.density;
+      base.shear_rate          = prm.stability_shear_rate;
+      base.grain_radius        = prm.grain_radius;
+      base.rotational_coupling = prm.rotational_coupling;
+      base.conductivity        = prm.conductivity;
+      base.relaxation_rate     = prm.relaxation_rate;
+      std::ostringstream csv;
+      csv << "wave_number,angle_deg,growth_rate,frequency\n" << std::setprecision(12);
+      for (const double K : prm.stability_wave_numbers)
+        for (unsigned int i = 0; i < prm.stability_angles; ++i)
+          {
+            const double     angle = 180. * i / prm.stability_angles;
+            const double     theta = angle * numbers::PI / 180.;
+            const GrowthRate g =
+              plane_shear_growth_rate(*prm.law, base, K * std::cos(theta), K * std::sin(theta));
+            csv << K << ',' << angle << ',' << g.rate << ',' << g.frequency << '\n';
+          }
+      const auto rows =
+        most_unstable_directions(*prm.law, base, prm.stability_wave_numbers, prm.stability_angles);
+      pcout << "plane shear stability: " << prm.law_name << " law, density " << prm.density
+            << ", shear rate " << prm.stability_shear_rate << std::endl;
+      for (const auto &row : rows)
+        {
+          summary.add_table_row("most_unstable",
+                                {{"wave_number", row.wave_number},
+                                 {"angle_deg", row.angle},
+                                 {"growth_rate", row.growth.rate},
+                                 {"frequency", row.growth.frequency}});
+          pcout << "  |k| = " << row.wave_number << ": largest growth rate " << row.growth.rate
+                << " at " << row.angle << " deg" << std::endl;
+        }
+      const StabilityRow &last     = rows.back();
+      double              exponent = 0.;
+      if (rows.size() > 1)
+        {
+          const StabilityRow &before = rows[rows.size() - 2];
+          if (last.growth.rate > 0. && before.growth.rate > 0.)
+            exponent = std::log(last.growth.rate / before.growth.rate) /
+                       std::log(last.wave_number / before.wave_number);
+        }
+      const bool ill_posed = rows.size() > 1 && last.growth.rate > 0. && exponent >= 1.;
+      summary.set_measure("largest_growth_rate", last.growth.rate);
+      summary.set_measure("largest_growth_rate_angle_deg", last.angle);
+      summary.set_measure("growth_rate_exponent", exponent);
+      summary.set_measure("ill_posed", ill_posed ? 1 : 0);
+      pcout << (ill_posed ? "ill-posed: the growth rate grows as |k|^"
+                          : "bounded growth at the largest |k| (exponent ")
+            << exponent << (ill_posed ? "" : ")") << std::endl;
+      on_rank_zero(comm, [&]() {
+        write_file_atomically(prm.output_directory + "/growth_rates.csv", csv.str());
+      });
+      return exit_success;
+    }
+
     template <int dim>
     int run_dim(const Parameters &prm, MPI_Comm comm, Summary &summary)
     {
@@ -355,6 +422,8 @@ namespace micropolar
       const bool         spin = prm.spin;
       if (prm.equations == Equations::fluctuation_energy)
         return run_fluctuation_energy<dim>(prm, comm, summary);
+      if (prm.job == Job::plane_shear_stability)
+        return plane_shear_stability(prm, comm, summary);
       if (prm.job == Job::angle_of_repose)
         try
           {
@@ -584,7 +653,8 @@ namespace micropolar
     summary.set("job",
                 prm.job == Job::run                 ? "run"
                 : prm.job == Job::convergence_study ? "convergence study"
-                                                    : "angle of repose");
+                : prm.job == Job::angle_of_repose   ? "angle of repose"
+                                                    : "plane shear stability");
     summary.set("status", "success");
     int code = exit_success;
     try

@@ -8,6 +8,7 @@
 #include <micropolar/continuum/fast_flow_solutions.h>
 #include <micropolar/continuum/laws/collisional_law.h>
 #include <micropolar/continuum/parameters.h>
+#include <micropolar/continuum/plane_shear_stability.h>
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 
@@ -289,7 +290,9 @@ namespace micropolar
                         "against the exact solution of subsection "
                         "verification) or 'angle of repose' (a sweep and a "
                         "bisection on the slope angle, subsection 'angle of "
-                        "repose'; frictional law).");
+                        "repose'; frictional law) or 'plane shear stability' (the "
+                        "growth rates of plane waves in uniform plane shear, subsection "
+                        "'plane shear stability'; equations = fast).");
       prm.declare_entry("equations",
                         "momentum",
                         Patterns::Anything(),
@@ -316,7 +319,8 @@ namespace micropolar
                       prm.get("job"),
                       {{"run", Job::run},
                               {"convergence study", Job::convergence_study},
-                              {"angle of repose", Job::angle_of_repose}});
+                              {"angle of repose", Job::angle_of_repose},
+                              {"plane shear stability", Job::plane_shear_stability}});
     equations  = select<Equations>("scene/equations",
                                   prm.get("equations"),
                                   {{"momentum", Equations::momentum},
@@ -1096,6 +1100,56 @@ namespace micropolar
     prm.leave_subsection();
   }
 
+  void StabilityParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("plane shear stability");
+    {
+      prm.declare_entry("shear rate",
+                        "10",
+                        Patterns::Anything(),
+                        "gamma of the base state u = gamma y, spin -gamma/2 (> 0); its density "
+                        "is material/density, eps = eps_eq for a law with fluctuation energy.");
+      prm.declare_entry("wave numbers",
+                        "1, 10, 100, 1000, 10000",
+                        Patterns::Anything(),
+                        "The lengths |k| of the wave vectors analysed, increasing and > 0, "
+                        "comma-separated (at most 1000).");
+      prm.declare_entry("angles",
+                        "360",
+                        Patterns::Anything(),
+                        "How many directions of k, evenly spaced in [0, 180) degrees from "
+                        "the flow direction (4..100000).");
+    }
+    prm.leave_subsection();
+  }
+
+  void StabilityParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("plane shear stability");
+    {
+      const std::string path    = "plane shear stability/";
+      stability_shear_rate      = get_positive(prm, path, "shear rate");
+      const std::string text    = prm.get("wave numbers");
+      const std::string allowed = "a comma-separated list of 1 to 1000 increasing numbers > 0";
+      stability_wave_numbers.clear();
+      for (const auto &item : split_list(text, ','))
+        {
+          const double k = parse_number(item, path + "wave numbers");
+          require(k > 0. && (stability_wave_numbers.empty() || k > stability_wave_numbers.back()),
+                  path + "wave numbers",
+                  text,
+                  allowed);
+          stability_wave_numbers.push_back(k);
+        }
+      require(!stability_wave_numbers.empty() && stability_wave_numbers.size() <= 1000,
+              path + "wave numbers",
+              text,
+              allowed);
+      stability_angles = get_count(prm, path, "angles", 4, 100000);
+    }
+    prm.leave_subsection();
+  }
+
   void VerificationParameters::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("verification");
@@ -1237,6 +1291,7 @@ namespace micropolar
     AngleOfReposeParameters::declare(prm);
     VerificationParameters::declare(prm);
     FluctuationEnergyParameters::declare(prm);
+    StabilityParameters::declare(prm);
   }
 
   void Parameters::parse(ParameterHandler &prm)
@@ -1262,6 +1317,7 @@ namespace micropolar
     AngleOfReposeParameters::parse(prm);
     VerificationParameters::parse(prm);
     FluctuationEnergyParameters::parse(prm);
+    StabilityParameters::parse(prm);
     check_combinations();
   }
 
@@ -1311,6 +1367,28 @@ namespace micropolar
 
   void Parameters::check_combinations() const
   {
+    if (job == Job::plane_shear_stability)
+      {
+        // the job needs the law and the material only: no mesh, no time stepping
+        require(equations == Equations::fast_flow && law->pressure_is_constitutive(),
+                "scene/job",
+                "plane shear stability",
+                "run, convergence study or angle of repose unless scene/equations = fast with "
+                "the law collisional or collisional-fluctuation (the job linearizes the fast "
+                "regime)");
+        PlaneShearState base;
+        base.density      = density;
+        base.shear_rate   = stability_shear_rate;
+        base.grain_radius = grain_radius;
+        const GrowthRate g =
+          plane_shear_growth_rate(*law, base, 0., stability_wave_numbers.front());
+        require(std::isfinite(g.rate),
+                "material/density",
+                to_text(density),
+                "a density of the law's states, 0 < density < its close packing density, with "
+                "scene/job = plane shear stability");
+        return;
+      }
     if (equations != Equations::fast_flow)
       {
         require(imposed_velocity_component < 0 && imposed_spin.empty(),
@@ -1355,7 +1433,10 @@ namespace micropolar
                     "model.md 4.4 is a state of local equilibrium; the chute of 4.6 is a state "
                     "of both closures, with eps = eps_eq)");
           }
-        require(job == Job::run, "scene/job", "a study", "run with scene/equations = fast");
+        require(job == Job::run,
+                "scene/job",
+                "a study",
+                "run or plane shear stability with scene/equations = fast");
         require(time_scheme != TimeScheme::steady,
                 "time stepping/scheme",
                 "steady",

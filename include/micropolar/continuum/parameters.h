@@ -19,9 +19,10 @@ namespace micropolar
   /// What a run does with its scene.
   enum class Job
   {
-    run,               ///< one run of the scene (steady or in time)
-    convergence_study, ///< the scene on refined meshes, errors against an exact solution
-    angle_of_repose    ///< sweep and bisection on the slope angle: the critical angle of a layer
+    run,                  ///< one run of the scene (steady or in time)
+    convergence_study,    ///< the scene on refined meshes, errors against an exact solution
+    angle_of_repose,      ///< sweep and bisection on the slope angle: the critical angle of a layer
+    plane_shear_stability ///< growth rates of plane waves in uniform plane shear (fast regime)
   };
 
   /// The balance laws a scene solves.
@@ -297,6 +298,22 @@ namespace micropolar
     void parse(ParameterHandler &prm);
   };
 
+  /**
+   * Subsection "plane shear stability": the job that linearizes the fast
+   * regime about uniform plane shear and reports the growth rates of plane
+   * waves (plane_shear_stability.h). The density and grain radius are the
+   * material's, kappa and lambda those of subsection "fluctuation energy".
+   */
+  struct StabilityParameters
+  {
+    double              stability_shear_rate = 10.;
+    std::vector<double> stability_wave_numbers; ///< |k|, increasing
+    unsigned int        stability_angles = 360; ///< directions of k in [0, 180) degrees
+
+    static void declare(ParameterHandler &prm);
+    void        parse(ParameterHandler &prm);
+  };
+
   /// Subsection "verification": exact solutions and convergence studies.
   struct VerificationParameters
   {
@@ -361,7 +378,8 @@ namespace micropolar
                       MeasureParameters,
                       AngleOfReposeParameters,
                       VerificationParameters,
-                      FluctuationEnergyParameters
+                      FluctuationEnergyParameters,
+                      StabilityParameters
   {
     unsigned int       dimension = 2;
     std::string        parameter_file;
