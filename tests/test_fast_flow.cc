@@ -603,3 +603,37 @@ TEST(FastFlow, PlaneShearStabilityJobTellsTheIllPosedLawFromTheWellPosedOne)
       EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3 * 90);
     }
 }
+
+// The iterative solver on the well-posed law in 2D
+// (prm/fast_couette_fluctuation.prm): at a fixed Courant number (dt halved
+// with h), FGMRES with the block preconditioner (AMG with an ILU smoother
+// on the velocity-spin block) takes about as many iterations per Newton
+// iteration on 16 x 16 as on 32 x 32 cells (measured 26.3 and 30.0; with the
+// Chebyshev smoother of the slow regime 481 and more than 1000), and
+// Newton converges in 3 iterations per step. Asserted: within a factor 1.5
+// and below 60 on both meshes.
+TEST(FastFlow, IterativeSolverIterationsStayFlatAtAFixedCourantNumber)
+{
+  std::array<double, 2> per_newton{};
+  for (unsigned int level = 0; level < 2; ++level)
+    {
+      const double  dt   = 0.02 / (1 << level);
+      int           code = -1;
+      const Summary s    = run_scene("prm/fast_couette_fluctuation.prm",
+                                  "fast_couette_fluctuation_" + std::to_string(level),
+                                  {{"geometry/global refinements", std::to_string(2 + level)},
+                                      {"time stepping/time step", str(dt)},
+                                      {"time stepping/end time", str(2 * dt)},
+                                      {"output/vtu", "false"}},
+                                  MPI_COMM_WORLD,
+                                  &code);
+      ASSERT_EQ(code, micropolar::exit_success);
+      EXPECT_EQ(s.measure("step_cuts"), 0);
+      EXPECT_EQ(s.measure("nonlinear_iterations"), 6);
+      per_newton[level] = s.measure("linear_iterations") / s.measure("nonlinear_iterations");
+      EXPECT_LT(per_newton[level], 60.);
+      std::cout << "refinement " << 2 + level << ": " << per_newton[level]
+                << " FGMRES iterations per Newton iteration" << std::endl;
+    }
+  EXPECT_LT(std::max(per_newton[0], per_newton[1]) / std::min(per_newton[0], per_newton[1]), 1.5);
+}

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -75,35 +76,38 @@ namespace micropolar
       const TrilinosWrappers::PreconditionJacobi &mass_jacobi;
     };
 
+    /// An approximate solve with one diagonal block: dst = B^-1 src.
+    using BlockSolve =
+      std::function<void(TrilinosWrappers::MPI::Vector &, const TrilinosWrappers::MPI::Vector &)>;
+
     /**
      * Block upper-triangular preconditioner of the fast regime's system
      * [A B^T E^T; B' C G^T; E' G' D] (velocity-spin, ln p, ln eps): the
-     * balance of ln eps by one ILU sweep of D, the pressure by its Schur
-     * complement S = C - B' A^-1 B^T, approximated by C plus a weighted
-     * mass matrix (rho p/eta, positive) and applied by one ILU sweep, and
-     * the velocity-spin block by one AMG cycle on the residual the other
-     * two leave. Used inside FGMRES.
+     * balance of ln eps by an approximate solve with D, the pressure by one
+     * with an approximation of its Schur complement S = C - B' A^-1 B^T, and
+     * the velocity-spin block by one with A on the residual the other two
+     * leave. Used inside FGMRES.
      */
     class FastBlockPreconditioner : public Subscriptor
     {
     public:
       FastBlockPreconditioner(const TrilinosWrappers::BlockSparseMatrix &system,
-                              const TrilinosWrappers::PreconditionAMG   &velocity_amg,
-                              const TrilinosWrappers::PreconditionILU   &schur_ilu,
-                              const TrilinosWrappers::PreconditionILU   *energy_ilu)
+                              BlockSolve                                 velocity,
+                              BlockSolve                                 schur,
+                              BlockSolve                                 energy)
           : system(system)
-          , velocity_amg(velocity_amg)
-          , schur_ilu(schur_ilu)
-          , energy_ilu(energy_ilu)
+          , velocity(std::move(velocity))
+          , schur(std::move(schur))
+          , energy(std::move(energy))
       {
       }
 
       void vmult(TrilinosWrappers::MPI::BlockVector       &dst,
                  const TrilinosWrappers::MPI::BlockVector &src) const
       {
-        const bool with_energy = energy_ilu != nullptr;
+        const bool with_energy = static_cast<bool>(energy);
         if (with_energy)
-          energy_ilu->vmult(dst.block(2), src.block(2));
+          energy(dst.block(2), src.block(2));
         TrilinosWrappers::MPI::Vector pressure_rhs(src.block(1));
         if (with_energy)
           {
@@ -111,7 +115,7 @@ namespace micropolar
             system.block(1, 2).vmult(coupled, dst.block(2));
             pressure_rhs -= coupled;
           }
-        schur_ilu.vmult(dst.block(1), pressure_rhs);
+        schur(dst.block(1), pressure_rhs);
         TrilinosWrappers::MPI::Vector rhs(src.block(0)), coupled(src.block(0));
         system.block(0, 1).vmult(coupled, dst.block(1));
         rhs -= coupled;
@@ -120,14 +124,12 @@ namespace micropolar
             system.block(0, 2).vmult(coupled, dst.block(2));
             rhs -= coupled;
           }
-        velocity_amg.vmult(dst.block(0), rhs);
+        velocity(dst.block(0), rhs);
       }
 
     private:
       const TrilinosWrappers::BlockSparseMatrix &system;
-      const TrilinosWrappers::PreconditionAMG   &velocity_amg;
-      const TrilinosWrappers::PreconditionILU   &schur_ilu;
-      const TrilinosWrappers::PreconditionILU   *energy_ilu;
+      BlockSolve                                 velocity, schur, energy;
     };
 
     /**
@@ -180,6 +182,17 @@ namespace micropolar
         amg_data.aggregation_threshold = 0.02;
         amg_data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
         amg_data.constant_modes = constant_modes;
+        if (prm.equations == Equations::fast_flow)
+          {
+            // the fast regime's block is dominated by the advection (cell
+            // Reynolds numbers of 20 to 200, Courant numbers above 1): an
+            // incomplete factorization smooths it where Chebyshev (tuned for
+            // the symmetric slow regime) does not (481 FGMRES iterations per
+            // Newton iteration against 15 on 16 x 16 cells of the 2D Couette
+            // flow, doc/verification_fast.md, "Solvers")
+            amg_data.smoother_type   = "ILU";
+            amg_data.smoother_sweeps = 1;
+          }
         TrilinosWrappers::PreconditionAMG velocity_amg;
         velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
 
@@ -196,8 +209,12 @@ namespace micropolar
             const bool with_energy = layout.has(FieldKind::fluctuation_energy);
             if (with_energy)
               energy_ilu.initialize(block_matrix.block(2, 2));
-            const FastBlockPreconditioner preconditioner(
-              block_matrix, velocity_amg, schur_ilu, with_energy ? &energy_ilu : nullptr);
+            BlockSolve velocity = [&](auto &x, const auto &b) { velocity_amg.vmult(x, b); };
+            BlockSolve schur    = [&](auto &x, const auto &b) { schur_ilu.vmult(x, b); };
+            BlockSolve energy;
+            if (with_energy)
+              energy = [&](auto &x, const auto &b) { energy_ilu.vmult(x, b); };
+            const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
             solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
           }
         else
