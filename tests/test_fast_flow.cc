@@ -608,8 +608,8 @@ TEST(FastFlow, PlaneShearStabilityJobTellsTheIllPosedLawFromTheWellPosedOne)
 // (prm/fast_couette_fluctuation.prm): at a fixed Courant number (dt halved
 // with h), FGMRES with the block preconditioner (AMG with an ILU smoother
 // on the velocity-spin block) takes about as many iterations per Newton
-// iteration on 16 x 16 as on 32 x 32 cells (measured 26.3 and 30.0; with the
-// Chebyshev smoother of the slow regime 481 and more than 1000), and
+// iteration on 16 x 16 as on 32 x 32 cells (measured 23.2 and 27.3; with the
+// Chebyshev smoother of the slow regime 1455 and 1439), and
 // Newton converges in 3 iterations per step. Asserted: within a factor 1.5
 // and below 60 on both meshes.
 TEST(FastFlow, IterativeSolverIterationsStayFlatAtAFixedCourantNumber)

@@ -1,4 +1,5 @@
-"""Plots newton.png from newton.csv."""
+"""Plots newton.png from newton.csv: Newton iterations per step of the
+direct solver against unknowns (left), assembly and MUMPS time (right)."""
 import csv
 import os
 import sys
@@ -10,28 +11,16 @@ import matplotlib.pyplot as plt
 
 here = sys.argv[1]
 rows = list(csv.DictReader(open(os.path.join(here, "newton.csv"))))
-fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4))
+fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
 direct = [r for r in rows if r["solver"] == "direct"]
 n = [float(r["unknowns"]) for r in direct]
 left.semilogx(n, [float(r["newton_iterations_per_step"]) for r in direct], "o-", label="direct")
-for dt in sorted({r["dt"] for r in rows if r["solver"] == "fgmres"}):
-    sel = [r for r in rows if r["solver"] == "fgmres" and r["dt"] == dt]
-    m = [float(r["unknowns"]) for r in sel]
-    left.semilogx(m, [float(r["newton_iterations_per_step"]) for r in sel], "s--",
-                  label="fgmres, dt " + dt)
-    middle.loglog(m, [float(r["linear_iterations_per_newton_iteration"]) for r in sel], "s-",
-                  label="dt " + dt)
 left.set_ylim(0, None)
 left.set_xlabel("unknowns")
 left.set_ylabel("Newton iterations per step")
-left.set_title("2D Couette, collisional law")
+left.set_title("2D Couette, local-equilibrium law")
 left.legend()
 left.grid(True, alpha=0.3)
-middle.set_xlabel("unknowns")
-middle.set_ylabel("FGMRES iterations per Newton iteration")
-middle.set_title("block preconditioner (AMG, ILU)")
-middle.legend()
-middle.grid(True, which="both", alpha=0.3)
 right.loglog(n, [float(r["assembly_time_s"]) for r in direct], "o-", label="assembly")
 right.loglog(n, [float(r["solve_time_s"]) for r in direct], "s-", label="MUMPS")
 right.set_xlabel("unknowns")

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# The fast regime's nonlinear and linear iterations against mesh size on a
-# two-dimensional flow (couette_2d.prm: Couette flow of the collisional
-# law from a density perturbed along both axes):
-#  - direct solver (MUMPS), 4 x 4 cells refined 3 to 6 times (1.4e4 to
-#    8.6e5 unknowns), 3 steps of dt 0.01: Newton iterations per step,
-#    assembly and solve time;
-#  - FGMRES with the block preconditioner, refined 2 to 4 times, at dt 0.01
-#    and 0.001, 2 steps: linear iterations per Newton iteration.
-# Writes newton.csv beside this script and newton.png (plot.py), also
-# copied to doc/figures.
+# The fast regime's Newton iterations against mesh size on a
+# two-dimensional flow (couette_2d.prm: Couette flow of the
+# local-equilibrium collisional law from a density perturbed along both
+# axes), with the direct solver (MUMPS): 4 x 4 cells refined 3 to 6 times
+# (1.4e4 to 8.6e5 unknowns), 3 steps of dt 0.01: Newton iterations per
+# step, assembly and solve time. The iterative solver is measured by
+# scaling.sh, on the law with fluctuation energy (this law is ill-posed in
+# 2D: doc/theory.md, "Well-posedness of the fast regime"). Writes
+# newton.csv beside this script and newton.png (plot.py), also copied to
+# doc/figures.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
@@ -19,15 +19,6 @@ for r in 3 4 5 6; do
   scene direct_dt0.01_r$r "$couette" "$out" \
     "subsection geometry" "  set global refinements = $r" "end" \
     "subsection linear solver" "  set type = direct" "end" > /dev/null
-done
-for dt in 0.01 0.001; do
-  for r in 2 3 4; do
-    scene fgmres_dt${dt}_r$r "$couette" "$out" \
-      "subsection geometry" "  set global refinements = $r" "end" \
-      "subsection linear solver" "  set type = fgmres" "  set max iterations = 5000" "end" \
-      "subsection time stepping" "  set time step = $dt" "  set end time = $("$python" -c "print(2*$dt)")" "end" \
-      > /dev/null || true
-  done
 done
 "$python" - "$out" "$here" <<'PY'
 import csv, glob, json, os, sys
@@ -40,7 +31,7 @@ for path in sorted(glob.glob(os.path.join(results, "*", "summary.json"))):
     m = s["measures"]
     newton = m["nonlinear_iterations"]
     rows.append([solver, float(dt[2:]), int(r[1:]), s["n_dofs"], m["steps"], newton / m["steps"],
-                 m["linear_iterations"] / newton if solver == "fgmres" else 1, m["step_cuts"],
+                 1, m["step_cuts"],
                  s["wall_time_s"], m["assembly_time_s"], m["solve_time_s"],
                  m["max_mass_relative_change"]])
 rows.sort(key=lambda r: (r[0], r[1], r[3]))

@@ -204,16 +204,27 @@ namespace micropolar
         newton_update = 0.;
         if (prm.equations == Equations::fast_flow)
           {
-            TrilinosWrappers::PreconditionILU energy_ilu, schur_ilu;
-            schur_ilu.initialize(preconditioner_matrix.block(1, 1));
+            // the Schur approximation and the ln eps block carry the
+            // advection too (of the density and of eps): one AMG W-cycle
+            // with the ILU smoother each, as good as exact solves of them
+            // on the 4 x 32 cells of the chute with fluctuation energy
+            // (49.5 against 49.0 FGMRES iterations per Newton iteration;
+            // one ILU sweep each: 512)
+            TrilinosWrappers::PreconditionAMG::AdditionalData scalar_data;
+            scalar_data.elliptic        = true;
+            scalar_data.smoother_type   = "ILU";
+            scalar_data.smoother_sweeps = 1;
+            scalar_data.w_cycle         = true;
+            TrilinosWrappers::PreconditionAMG schur_amg, energy_amg;
+            schur_amg.initialize(preconditioner_matrix.block(1, 1), scalar_data);
             const bool with_energy = layout.has(FieldKind::fluctuation_energy);
             if (with_energy)
-              energy_ilu.initialize(block_matrix.block(2, 2));
+              energy_amg.initialize(block_matrix.block(2, 2), scalar_data);
             BlockSolve velocity = [&](auto &x, const auto &b) { velocity_amg.vmult(x, b); };
-            BlockSolve schur    = [&](auto &x, const auto &b) { schur_ilu.vmult(x, b); };
+            BlockSolve schur    = [&](auto &x, const auto &b) { schur_amg.vmult(x, b); };
             BlockSolve energy;
             if (with_energy)
-              energy = [&](auto &x, const auto &b) { energy_ilu.vmult(x, b); };
+              energy = [&](auto &x, const auto &b) { energy_amg.vmult(x, b); };
             const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
             solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
           }
