@@ -13,8 +13,9 @@ import matplotlib.pyplot as plt
 here = sys.argv[1]
 rows = list(csv.DictReader(open(os.path.join(here, "scaling.csv"))))
 fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
-for solver, policy, style in [("fgmres", "fixed Courant", "o-"), ("fgmres", "fixed dt", "s--"),
-                              ("direct", "fixed Courant", "^:")]:
+for solver, policy, style, color in [("fgmres", "fixed Courant", "o-", "C0"),
+                                     ("fgmres", "fixed dt", "s--", "C1"),
+                                     ("direct", "fixed Courant", "^:", "C2")]:
     sel = [r for r in rows if r["law"] == "fluctuation energy" and r["solver"] == solver and
            r["time_step_policy"] == policy]
     if not sel:
@@ -23,22 +24,23 @@ for solver, policy, style in [("fgmres", "fixed Courant", "o-"), ("fgmres", "fix
     label = ("FGMRES" if solver == "fgmres" else "MUMPS") + ", " + policy
     if solver == "fgmres":
         left.semilogx(n, [float(r["linear_iterations_per_newton_iteration"]) for r in sel], style,
-                      label=label + ": FGMRES per Newton")
-    left.semilogx(n, [float(r["newton_iterations_per_step"]) for r in sel], style, alpha=0.5,
-                  label=label + ": Newton per step")
+                      color=color, label=label + ": FGMRES per Newton")
+    left.semilogx(n, [float(r["newton_iterations_per_step"]) for r in sel], style, alpha=0.4,
+                  color=color, label=label + ": Newton per step")
     right.loglog(n, [float(r["solve_time_s"]) / (float(r["newton_iterations_per_step"]) *
                                                   float(r["steps"])) for r in sel], style,
-                 label=label)
+                 color=color, label=label)
 sel = [r for r in rows if r["law"] == "local equilibrium" and r["time_step_policy"] == "fixed Courant"]
 if sel:
     left.semilogx([float(r["unknowns"]) for r in sel],
                   [float(r["linear_iterations_per_newton_iteration"]) for r in sel], "kx-",
                   label="local-equilibrium law (ill-posed), fixed Courant: FGMRES per Newton")
 left.set_yscale("log")
+left.set_ylim(0.15, 80)
 left.set_xlabel("unknowns")
 left.set_ylabel("iterations")
 left.set_title("2D Couette, law with fluctuation energy")
-left.legend(fontsize=7)
+left.legend(fontsize=6, loc="lower left")
 left.grid(True, alpha=0.3)
 right.set_xlabel("unknowns")
 right.set_ylabel("solve time per Newton iteration [s]")
