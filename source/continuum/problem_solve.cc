@@ -187,9 +187,10 @@ namespace micropolar
             // the fast regime's block is dominated by the advection (cell
             // Reynolds numbers of 20 to 200, Courant numbers above 1): an
             // incomplete factorization smooths it where Chebyshev (tuned for
-            // the symmetric slow regime) does not (481 FGMRES iterations per
-            // Newton iteration against 15 on 16 x 16 cells of the 2D Couette
-            // flow, doc/verification_fast.md, "Solvers")
+            // the symmetric slow regime) does not (1455 FGMRES iterations
+            // per Newton iteration against 23 on 16 x 16 cells of
+            // prm/fast_couette_fluctuation.prm at dt 0.02,
+            // doc/verification_fast.md, "Solvers")
             amg_data.smoother_type   = "ILU";
             amg_data.smoother_sweeps = 1;
           }
