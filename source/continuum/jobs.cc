@@ -366,19 +366,14 @@ namespace micropolar
       base.rotational_coupling = prm.rotational_coupling;
       base.conductivity        = prm.conductivity;
       base.relaxation_rate     = prm.relaxation_rate;
+      const auto grid =
+        growth_rates(*prm.law, base, prm.stability_wave_numbers, prm.stability_angles);
       std::ostringstream csv;
       csv << "wave_number,angle_deg,growth_rate,frequency\n" << std::setprecision(12);
-      for (const double K : prm.stability_wave_numbers)
-        for (unsigned int i = 0; i < prm.stability_angles; ++i)
-          {
-            const double     angle = 180. * i / prm.stability_angles;
-            const double     theta = angle * numbers::PI / 180.;
-            const GrowthRate g =
-              plane_shear_growth_rate(*prm.law, base, K * std::cos(theta), K * std::sin(theta));
-            csv << K << ',' << angle << ',' << g.rate << ',' << g.frequency << '\n';
-          }
-      const auto rows =
-        most_unstable_directions(*prm.law, base, prm.stability_wave_numbers, prm.stability_angles);
+      for (const auto &row : grid)
+        csv << row.wave_number << ',' << row.angle << ',' << row.growth.rate << ','
+            << row.growth.frequency << '\n';
+      const auto rows = most_unstable_directions(grid);
       pcout << "plane shear stability: " << prm.law_name << " law, density " << prm.density
             << ", shear rate " << prm.stability_shear_rate << std::endl;
       for (const auto &row : rows)

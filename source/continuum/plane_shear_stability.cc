@@ -179,31 +179,42 @@ namespace micropolar
     return largest;
   }
 
+  std::vector<StabilityRow> growth_rates(const ConstitutiveLaw     &law,
+                                         const PlaneShearState     &state,
+                                         const std::vector<double> &wave_numbers,
+                                         const unsigned int         n_angles)
+  {
+    std::vector<StabilityRow> grid;
+    for (const double K : wave_numbers)
+      for (unsigned int i = 0; i < n_angles; ++i)
+        {
+          StabilityRow row;
+          row.wave_number    = K;
+          row.angle          = 180. * i / n_angles;
+          const double theta = row.angle * M_PI / 180.;
+          row.growth =
+            plane_shear_growth_rate(law, state, K * std::cos(theta), K * std::sin(theta));
+          grid.push_back(row);
+        }
+    return grid;
+  }
+
+  std::vector<StabilityRow> most_unstable_directions(const std::vector<StabilityRow> &grid)
+  {
+    std::vector<StabilityRow> rows;
+    for (const StabilityRow &row : grid)
+      if (rows.empty() || rows.back().wave_number != row.wave_number)
+        rows.push_back(row);
+      else if (row.growth.rate > rows.back().growth.rate)
+        rows.back() = row;
+    return rows;
+  }
+
   std::vector<StabilityRow> most_unstable_directions(const ConstitutiveLaw     &law,
                                                      const PlaneShearState     &state,
                                                      const std::vector<double> &wave_numbers,
                                                      const unsigned int         n_angles)
   {
-    std::vector<StabilityRow> rows;
-    for (const double K : wave_numbers)
-      {
-        StabilityRow best;
-        best.wave_number = K;
-        best.growth.rate = -std::numeric_limits<double>::infinity();
-        for (unsigned int i = 0; i < n_angles; ++i)
-          {
-            const double     angle = 180. * i / n_angles;
-            const double     theta = angle * M_PI / 180.;
-            const GrowthRate g =
-              plane_shear_growth_rate(law, state, K * std::cos(theta), K * std::sin(theta));
-            if (g.rate > best.growth.rate)
-              {
-                best.growth = g;
-                best.angle  = angle;
-              }
-          }
-        rows.push_back(best);
-      }
-    return rows;
+    return most_unstable_directions(growth_rates(law, state, wave_numbers, n_angles));
   }
 } // namespace micropolar

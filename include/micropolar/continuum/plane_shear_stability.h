@@ -58,7 +58,7 @@ namespace micropolar
                                      double                 wave_number_x,
                                      double                 wave_number_y);
 
-  /// The most unstable direction of the wave vector at one |k|.
+  /// The growth rate of one wave vector, given by its length and direction.
   struct StabilityRow
   {
     double     wave_number = 0.;
@@ -67,10 +67,20 @@ namespace micropolar
   };
 
   /**
-   * For each |k| of @p wave_numbers, the largest growth rate over
-   * @p n_angles directions of k evenly spaced in [0, 180) degrees (k and -k
-   * give complex conjugate eigenvalues).
+   * The growth rates of the grid of wave vectors: every |k| of
+   * @p wave_numbers in @p n_angles directions evenly spaced in [0, 180)
+   * degrees (k and -k give complex conjugate eigenvalues), ordered by |k|,
+   * then by angle.
    */
+  std::vector<StabilityRow> growth_rates(const ConstitutiveLaw     &law,
+                                         const PlaneShearState     &state,
+                                         const std::vector<double> &wave_numbers,
+                                         unsigned int               n_angles);
+
+  /// The most unstable direction of each |k| of a grid from growth_rates().
+  std::vector<StabilityRow> most_unstable_directions(const std::vector<StabilityRow> &grid);
+
+  /// The same, computed on the grid of growth_rates().
   std::vector<StabilityRow> most_unstable_directions(const ConstitutiveLaw     &law,
                                                      const PlaneShearState     &state,
                                                      const std::vector<double> &wave_numbers,
