@@ -608,8 +608,10 @@ TEST(FastFlow, PlaneShearStabilityJobTellsTheIllPosedLawFromTheWellPosedOne)
 // (prm/fast_couette_fluctuation.prm): at a fixed Courant number (dt halved
 // with h), FGMRES with the block preconditioner (AMG with an ILU smoother
 // on the velocity-spin block) takes about as many iterations per Newton
-// iteration on 16 x 16 as on 32 x 32 cells (measured 23.2 and 27.3; with the
-// Chebyshev smoother of the slow regime 1455 and 1439), and
+// iteration on 16 x 16 as on 32 x 32 cells (measured 26.0 and 26.5 with the
+// AMG hierarchies kept over the step's Newton iterations, 23.2 and 27.3
+// built for every solve; with the Chebyshev smoother of the slow regime
+// 1455 and 1439), and
 // Newton converges in 3 iterations per step. Asserted: within a factor 1.5
 // and below 60 on both meshes.
 TEST(FastFlow, IterativeSolverIterationsStayFlatAtAFixedCourantNumber)
@@ -636,4 +638,56 @@ TEST(FastFlow, IterativeSolverIterationsStayFlatAtAFixedCourantNumber)
                 << " FGMRES iterations per Newton iteration" << std::endl;
     }
   EXPECT_LT(std::max(per_newton[0], per_newton[1]) / std::min(per_newton[0], per_newton[1]), 1.5);
+}
+
+// The 3D iterative solver on the well-posed law
+// (prm/fast_couette_fluctuation_3d.prm, 4^3 and 6^3 hexahedra, 4,624 and
+// 13,868 unknowns, at a fixed Courant number): FGMRES iterations per Newton
+// iteration about the same on both meshes (measured 15.2 and 14.2), with
+// one build of the AMG hierarchies kept over the 6 Newton iterations of the
+// 2 steps. Built for every solve instead, the run takes the same Newton
+// iterations and reaches the same state: two converged Newton solutions of
+// a step differ by the Newton tolerance (1e-9 of the residual) times the
+// step's condition; measured 2e-16 in the mean pressure, asserted 1e-8.
+TEST(FastFlow, IterativeSolverIn3DKeepsItsIterationsAndItsPreconditioner)
+{
+  const auto run = [](const unsigned int n, const bool reuse) {
+    const double  dt   = 0.08 / n;
+    int           code = -1;
+    const Summary s    = run_scene("prm/fast_couette_fluctuation_3d.prm",
+                                "fast_couette_fluctuation_3d_" + std::to_string(n) +
+                                  (reuse ? "_reuse" : "_rebuild"),
+                                {{"geometry/generator arguments",
+                                     std::to_string(n) + "," + std::to_string(n) + "," +
+                                       std::to_string(n) + " : 0,0,0 : 1,1,1 : true"},
+                                    {"time stepping/time step", str(dt)},
+                                    {"time stepping/end time", str(2 * dt)},
+                                    {"linear solver/reuse preconditioner", reuse ? "true" : "false"},
+                                    {"output/vtu", "false"}},
+                                MPI_COMM_WORLD,
+                                &code);
+    EXPECT_EQ(code, micropolar::exit_success);
+    EXPECT_EQ(s.measure("step_cuts"), 0);
+    return s;
+  };
+  const Summary         coarse = run(4, true), rebuilt = run(4, false), fine = run(6, true);
+  std::array<double, 2> per_newton{};
+  unsigned int          i = 0;
+  for (const Summary *s : {&coarse, &fine})
+    {
+      EXPECT_EQ(s->measure("nonlinear_iterations"), 6);
+      EXPECT_LT(s->measure("preconditioner_builds"), 3);
+      per_newton[i] = s->measure("linear_iterations") / s->measure("nonlinear_iterations");
+      EXPECT_LT(per_newton[i], 30.);
+      std::cout << "3D, " << 4 + 2 * i << "^3 cells: " << per_newton[i]
+                << " FGMRES iterations per Newton iteration, "
+                << s->measure("preconditioner_builds") << " preconditioner builds" << std::endl;
+      ++i;
+    }
+  EXPECT_LT(std::max(per_newton[0], per_newton[1]) / std::min(per_newton[0], per_newton[1]), 1.5);
+  EXPECT_EQ(rebuilt.measure("preconditioner_builds"), rebuilt.measure("nonlinear_iterations"));
+  EXPECT_EQ(rebuilt.measure("nonlinear_iterations"), coarse.measure("nonlinear_iterations"));
+  EXPECT_NEAR(coarse.measure("mean_pressure"),
+              rebuilt.measure("mean_pressure"),
+              1e-8 * rebuilt.measure("mean_pressure"));
 }

@@ -866,6 +866,14 @@ namespace micropolar
                         Patterns::Anything(),
                         "Krylov vectors kept by fgmres before a restart (2..1000); memory is "
                         "restart times the size of the solution.");
+      prm.declare_entry("reuse preconditioner",
+                        "true",
+                        Patterns::Bool(),
+                        "The fast regime with fgmres: keep the AMG hierarchies of "
+                        "the block preconditioner over Newton iterations and time steps, and "
+                        "build them again only when a solve fails or takes more than twice "
+                        "the iterations (plus 10) of the first solve after the last build, or "
+                        "when the mesh changes. false: build them for every solve.");
     }
     prm.leave_subsection();
   }
@@ -880,6 +888,7 @@ namespace micropolar
     linear_tolerance      = get_fraction(prm, "linear solver/", "tolerance");
     max_linear_iterations = get_count(prm, "linear solver/", "max iterations", 1, 100000);
     krylov_restart        = get_count(prm, "linear solver/", "restart", 2, 1000);
+    reuse_preconditioner  = prm.get_bool("reuse preconditioner");
     prm.leave_subsection();
   }
 

@@ -295,6 +295,7 @@ namespace micropolar
   void MicropolarProblem<dim>::setup_system()
   {
     TimerOutput::Scope scope(timer, "setup");
+    fast_preconditioners.reset(); // they refer to the matrices set up here
     dof_handler.distribute_dofs(*fe);
     DoFRenumbering::Cuthill_McKee(dof_handler);
     const std::vector<unsigned int> block_component = layout.block_of_each_component();

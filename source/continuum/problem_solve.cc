@@ -194,9 +194,6 @@ namespace micropolar
             amg_data.smoother_type   = "ILU";
             amg_data.smoother_sweeps = 1;
           }
-        TrilinosWrappers::PreconditionAMG velocity_amg;
-        velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
-
         SolverControl control(
           prm.max_linear_iterations, prm.linear_tolerance * system_rhs.l2_norm(), false, false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
@@ -205,39 +202,73 @@ namespace micropolar
         newton_update = 0.;
         if (prm.equations == Equations::fast_flow)
           {
-            // the Schur approximation and the ln eps block carry the
-            // advection too (of the density and of eps): one AMG W-cycle
-            // with the ILU smoother each, as good as exact solves of them
-            // on the 4 x 32 cells of the chute with fluctuation energy
-            // (49.5 against 49.0 FGMRES iterations per Newton iteration;
-            // one ILU sweep each: 512)
-            TrilinosWrappers::PreconditionAMG::AdditionalData scalar_data;
-            scalar_data.elliptic        = true;
-            scalar_data.smoother_type   = "ILU";
-            scalar_data.smoother_sweeps = 1;
-            scalar_data.w_cycle         = true;
-            TrilinosWrappers::PreconditionAMG schur_amg, energy_amg;
-            schur_amg.initialize(preconditioner_matrix.block(1, 1), scalar_data);
-            const bool with_energy = layout.has(FieldKind::fluctuation_energy);
-            if (with_energy)
-              energy_amg.initialize(block_matrix.block(2, 2), scalar_data);
-            BlockSolve velocity = [&](auto &x, const auto &b) { velocity_amg.vmult(x, b); };
-            BlockSolve schur    = [&](auto &x, const auto &b) { schur_amg.vmult(x, b); };
-            BlockSolve energy;
-            if (with_energy)
-              energy = [&](auto &x, const auto &b) { energy_amg.vmult(x, b); };
-            const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
-            solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+            const auto build = [&]() {
+              // the Schur approximation and the ln eps block carry the
+              // advection too (of the density and of eps): one AMG W-cycle
+              // with the ILU smoother each, as good as exact solves of them
+              // on the 4 x 32 cells of the chute with fluctuation energy
+              // (49.5 against 49.0 FGMRES iterations per Newton iteration;
+              // one ILU sweep each: 512)
+              TrilinosWrappers::PreconditionAMG::AdditionalData scalar_data;
+              scalar_data.elliptic        = true;
+              scalar_data.smoother_type   = "ILU";
+              scalar_data.smoother_sweeps = 1;
+              scalar_data.w_cycle         = true;
+              fast_preconditioners        = std::make_unique<FastPreconditioners>();
+              auto &amg                   = *fast_preconditioners;
+              amg.velocity.initialize(block_matrix.block(0, 0), amg_data);
+              amg.schur.initialize(preconditioner_matrix.block(1, 1), scalar_data);
+              amg.with_energy = layout.has(FieldKind::fluctuation_energy);
+              if (amg.with_energy)
+                amg.energy.initialize(block_matrix.block(2, 2), scalar_data);
+              ++preconditioner_builds;
+            };
+            const auto solve_fast_system = [&]() {
+              auto      &amg      = *fast_preconditioners;
+              BlockSolve velocity = [&](auto &x, const auto &b) { amg.velocity.vmult(x, b); };
+              BlockSolve schur    = [&](auto &x, const auto &b) { amg.schur.vmult(x, b); };
+              BlockSolve energy;
+              if (amg.with_energy)
+                energy = [&](auto &x, const auto &b) { amg.energy.vmult(x, b); };
+              const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
+              solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+            };
+            const bool reused =
+              fast_preconditioners && !fast_preconditioners->stale && prm.reuse_preconditioner;
+            if (!reused)
+              build();
+            try
+              {
+                solve_fast_system();
+              }
+            catch (const SolverControl::NoConvergence &)
+              {
+                if (!reused)
+                  throw;
+                // the kept hierarchies no longer fit the matrix: once more
+                // with new ones
+                build();
+                newton_update = 0.;
+                solve_fast_system();
+              }
+            iterations = control.last_step();
+            auto &amg  = *fast_preconditioners;
+            if (amg.first_iterations == 0)
+              amg.first_iterations = std::max(1u, iterations);
+            else if (iterations > 2 * amg.first_iterations + 10)
+              amg.stale = true;
           }
         else
           {
+            TrilinosWrappers::PreconditionAMG velocity_amg;
+            velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
             TrilinosWrappers::PreconditionJacobi mass_jacobi;
             mass_jacobi.initialize(preconditioner_matrix.block(1, 1));
             const BlockSchurPreconditioner preconditioner(
               block_matrix, preconditioner_matrix.block(1, 1), velocity_amg, mass_jacobi);
             solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
+            iterations = control.last_step();
           }
-        iterations = control.last_step();
       }
     zero_constraints.distribute(newton_update);
     return iterations;
@@ -676,11 +707,12 @@ namespace micropolar
         for (const auto &warning : stats.warnings)
           pcout << "warning: " << warning << std::endl;
       }
-    stats.jacobian_difference = jacobian_difference;
-    stats.final_time          = time;
-    current_time              = time;
-    stats.kinetic_energy      = kinetic_energy();
-    stats.spin_l2_norm        = spin_norm();
+    stats.jacobian_difference   = jacobian_difference;
+    stats.preconditioner_builds = preconditioner_builds;
+    stats.final_time            = time;
+    current_time                = time;
+    stats.kinetic_energy        = kinetic_energy();
+    stats.spin_l2_norm          = spin_norm();
     for (const auto &[id, force] : wall_forces)
       for (unsigned int d = 0; d < dim; ++d)
         stats.wall_forces[id][d] = force[d];

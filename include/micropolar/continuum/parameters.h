@@ -240,6 +240,9 @@ namespace micropolar
     double           linear_tolerance      = 1e-10;
     unsigned int     max_linear_iterations = 1000;
     unsigned int     krylov_restart        = 200;
+    /// the fast regime: keep the AMG hierarchies of the block preconditioner
+    /// over Newton iterations and time steps while they still work
+    bool reuse_preconditioner = true;
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

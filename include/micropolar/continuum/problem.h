@@ -9,6 +9,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_block_sparse_matrix.h>
 #include <deal.II/lac/trilinos_parallel_block_vector.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 
 #include <micropolar/continuum/exact_solution.h>
@@ -103,7 +104,8 @@ namespace micropolar
     double       solve_time            = 0.;
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
-    FlowMeasures measures;                ///< after the last step
+    unsigned int preconditioner_builds = 0; ///< AMG set-ups of the fast regime's fgmres
+    FlowMeasures measures;                  ///< after the last step
     double       initial_mass       = 0.; ///< int rho of the initial state (or of the resumed one)
     double max_mass_relative_change = 0.; ///< the largest |mass - initial| / initial over the steps
     double slab_acceleration        = 0.; ///< d/dt slab_mean_velocity over the last step
@@ -256,6 +258,25 @@ namespace micropolar
     /// the matrix of the iterative solver's approximation of the pressure
     /// Schur complement
     TrilinosWrappers::BlockSparseMatrix preconditioner_matrix;
+
+    /**
+     * The fast regime's AMG hierarchies (velocity-spin block, pressure
+     * Schur approximation, ln eps block), kept over Newton iterations and
+     * time steps: their set-up (the incomplete factorization of the finest
+     * level) costs more than the FGMRES iterations they serve, most of all
+     * in 3D. Built again when a solve fails or slows down (see
+     * solve_linear_system), and dropped when the matrices are set up anew.
+     */
+    struct FastPreconditioners
+    {
+      TrilinosWrappers::PreconditionAMG velocity, schur, energy;
+      bool                              with_energy = false;
+      /// FGMRES iterations of the first solve after the build (0: none yet)
+      unsigned int first_iterations = 0;
+      bool         stale            = false; ///< build again before the next solve
+    };
+    std::unique_ptr<FastPreconditioners> fast_preconditioners;
+    unsigned int                         preconditioner_builds = 0;
 
     TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
     TrilinosWrappers::MPI::BlockVector system_rhs, newton_update;
