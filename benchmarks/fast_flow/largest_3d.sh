@@ -4,7 +4,7 @@
 # unknowns), 2 steps at the fixed Courant number of scaling_3d.sh
 # (dt = 0.08 / 16), FGMRES with the AMG hierarchies kept, 1 rank. Writes
 # largest_3d.csv beside this script, with the columns of scaling_3d.csv
-# (about 20 min).
+# (13 min here).
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 work_dir
