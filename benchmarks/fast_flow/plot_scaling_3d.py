@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 
 here = sys.argv[1]
 rows = list(csv.DictReader(open(os.path.join(here, "scaling_3d.csv"))))
-# the largest run (largest_3d.sh), if it was made
+# the largest run (LARGEST=1 bash scaling_3d.sh), if it was made
 largest = os.path.join(here, "largest_3d.csv")
 if os.path.exists(largest):
     rows += list(csv.DictReader(open(largest)))

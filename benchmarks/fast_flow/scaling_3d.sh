@@ -8,6 +8,9 @@
 # iterations per Newton iteration, preconditioner builds, assembly and solve
 # time, peak memory of rank 0. Writes scaling_3d.csv beside this script and
 # scaling_3d.png (plot_scaling_3d.py), also copied to doc/figures.
+# With LARGEST=1 in the environment it runs only the largest case, 16^3
+# hexahedra (225,448 unknowns, FGMRES with the hierarchies kept, 1 rank;
+# 13 min here), into largest_3d.csv, which the plot adds.
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 work_dir
@@ -29,17 +32,23 @@ run() { # name n ranks solver reuse
   /usr/bin/time -f "%M" -o "$work/$name.memory" \
     mpirun -np "$ranks" "$exe" "$work/$name.prm" > /dev/null
 }
-for n in 4 6 8 10; do
-  run "fgmres-kept_1_$n" "$n" 1 fgmres true
-  run "fgmres-kept_2_$n" "$n" 2 fgmres true
-  if [ "$n" -le 8 ]; then
-    run "fgmres-rebuilt_1_$n" "$n" 1 fgmres false
-    run "direct_1_$n" "$n" 1 direct true
-  fi
-done
-"$python" - "$work" "$here" <<'PY'
+csv_name=scaling_3d.csv
+if [ "${LARGEST:-0}" = 1 ]; then
+  csv_name=largest_3d.csv
+  run "fgmres-kept_1_16" 16 1 fgmres true
+else
+  for n in 4 6 8 10; do
+    run "fgmres-kept_1_$n" "$n" 1 fgmres true
+    run "fgmres-kept_2_$n" "$n" 2 fgmres true
+    if [ "$n" -le 8 ]; then
+      run "fgmres-rebuilt_1_$n" "$n" 1 fgmres false
+      run "direct_1_$n" "$n" 1 direct true
+    fi
+  done
+fi
+"$python" - "$work" "$here" "$csv_name" <<'PY'
 import csv, glob, json, os, sys
-work, here = sys.argv[1], sys.argv[2]
+work, here, csv_name = sys.argv[1], sys.argv[2], sys.argv[3]
 rows = []
 for path in sorted(glob.glob(os.path.join(work, "*", "summary.json"))):
     name = os.path.basename(os.path.dirname(path))
@@ -53,7 +62,7 @@ for path in sorted(glob.glob(os.path.join(work, "*", "summary.json"))):
                  m["preconditioner_builds"], m["step_cuts"], s["wall_time_s"],
                  m["assembly_time_s"], m["solve_time_s"], memory, m["mean_pressure"]])
 rows.sort(key=lambda r: (r[0], r[1], r[3]))
-with open(os.path.join(here, "scaling_3d.csv"), "w", newline="") as f:
+with open(os.path.join(here, csv_name), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["solver", "ranks", "n", "unknowns", "steps", "newton_iterations_per_step",
                 "linear_iterations_per_newton_iteration", "preconditioner_builds", "step_cuts",
