@@ -691,3 +691,35 @@ TEST(FastFlow, IterativeSolverIn3DKeepsItsIterationsAndItsPreconditioner)
               rebuilt.measure("mean_pressure"),
               1e-8 * rebuilt.measure("mean_pressure"));
 }
+
+// A kept preconditioner that no longer does its work within the iteration
+// limit is built again and the solve repeated, without a step cut: the 3D
+// Couette flow at 4^3 for 5 steps with fgmres limited to 12 iterations
+// (fresh hierarchies take about 10, kept ones up to 21 late in the run)
+// builds 3 times (measured) and reaches the state of the unlimited run
+// (one build) to the Newton tolerance (asserted 1e-8, as above).
+TEST(FastFlow, KeptPreconditionerIsBuiltAgainWhenASolveFails)
+{
+  const auto run = [](const std::string &name, const std::string &limit) {
+    int           code = -1;
+    const Summary s    = run_scene("prm/fast_couette_fluctuation_3d.prm",
+                                name,
+                                {{"time stepping/end time", "0.1"},
+                                    {"linear solver/max iterations", limit},
+                                    {"output/vtu", "false"}},
+                                MPI_COMM_WORLD,
+                                &code);
+    EXPECT_EQ(code, micropolar::exit_success);
+    EXPECT_EQ(s.measure("steps"), 5);
+    EXPECT_EQ(s.measure("step_cuts"), 0);
+    return s;
+  };
+  const Summary limited = run("kept_preconditioner_limited", "12");
+  const Summary free    = run("kept_preconditioner_free", "1000");
+  EXPECT_EQ(free.measure("preconditioner_builds"), 1);
+  EXPECT_GE(limited.measure("preconditioner_builds"), 2);
+  EXPECT_LT(limited.measure("preconditioner_builds"), limited.measure("nonlinear_iterations"));
+  EXPECT_NEAR(limited.measure("mean_pressure"),
+              free.measure("mean_pressure"),
+              1e-8 * free.measure("mean_pressure"));
+}
