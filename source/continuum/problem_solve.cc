@@ -165,35 +165,40 @@ namespace micropolar
       }
     else
       {
-        // the constant modes of the velocity-spin block, the one AMG sees
-        ComponentMask first_block = layout.mask(FieldKind::velocity);
-        if (layout.has(FieldKind::spin))
-          first_block = first_block | layout.mask(FieldKind::spin);
-        std::vector<std::vector<bool>> constant_modes;
-        DoFTools::extract_constant_modes(dof_handler, first_block, constant_modes);
-        const unsigned int n_local = owned_partitioning[0].n_elements();
-        for (auto &mode : constant_modes)
-          mode.resize(n_local);
+        // the settings of the velocity-spin block's AMG, made only when one
+        // is built (the fast regime keeps its hierarchies over many solves)
+        const auto velocity_amg_data = [&]() {
+          // the constant modes of the velocity-spin block, the one AMG sees
+          ComponentMask first_block = layout.mask(FieldKind::velocity);
+          if (layout.has(FieldKind::spin))
+            first_block = first_block | layout.mask(FieldKind::spin);
+          std::vector<std::vector<bool>> constant_modes;
+          DoFTools::extract_constant_modes(dof_handler, first_block, constant_modes);
+          const unsigned int n_local = owned_partitioning[0].n_elements();
+          for (auto &mode : constant_modes)
+            mode.resize(n_local);
 
-        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-        amg_data.elliptic              = true;
-        amg_data.higher_order_elements = true;
-        amg_data.smoother_sweeps       = 2;
-        amg_data.aggregation_threshold = 0.02;
-        amg_data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
-        amg_data.constant_modes = constant_modes;
-        if (prm.equations == Equations::fast_flow)
-          {
-            // the fast regime's block is dominated by the advection (cell
-            // Reynolds numbers of 20 to 200, Courant numbers above 1): an
-            // incomplete factorization smooths it where Chebyshev (tuned for
-            // the symmetric slow regime) does not (1455 FGMRES iterations
-            // per Newton iteration against 23 on 16 x 16 cells of
-            // prm/fast_couette_fluctuation.prm at dt 0.02,
-            // doc/verification_fast.md, "Solvers")
-            amg_data.smoother_type   = "ILU";
-            amg_data.smoother_sweeps = 1;
-          }
+          TrilinosWrappers::PreconditionAMG::AdditionalData data;
+          data.elliptic              = true;
+          data.higher_order_elements = true;
+          data.smoother_sweeps       = 2;
+          data.aggregation_threshold = 0.02;
+          data.w_cycle        = true; // iterations flatter in the mesh size than with V-cycles
+          data.constant_modes = constant_modes;
+          if (prm.equations == Equations::fast_flow)
+            {
+              // the fast regime's block is dominated by the advection (cell
+              // Reynolds numbers of 20 to 200, Courant numbers above 1): an
+              // incomplete factorization smooths it where Chebyshev (tuned for
+              // the symmetric slow regime) does not (1455 FGMRES iterations
+              // per Newton iteration against 23 on 16 x 16 cells of
+              // prm/fast_couette_fluctuation.prm at dt 0.02,
+              // doc/verification_fast.md, "Solvers")
+              data.smoother_type   = "ILU";
+              data.smoother_sweeps = 1;
+            }
+          return data;
+        };
         SolverControl control(
           prm.max_linear_iterations, prm.linear_tolerance * system_rhs.l2_norm(), false, false);
         SolverFGMRES<TrilinosWrappers::MPI::BlockVector> solver(
@@ -216,7 +221,7 @@ namespace micropolar
               scalar_data.w_cycle         = true;
               fast_preconditioners        = std::make_unique<FastPreconditioners>();
               auto &amg                   = *fast_preconditioners;
-              amg.velocity.initialize(block_matrix.block(0, 0), amg_data);
+              amg.velocity.initialize(block_matrix.block(0, 0), velocity_amg_data());
               amg.schur.initialize(preconditioner_matrix.block(1, 1), scalar_data);
               amg.with_energy = layout.has(FieldKind::fluctuation_energy);
               if (amg.with_energy)
@@ -261,7 +266,7 @@ namespace micropolar
         else
           {
             TrilinosWrappers::PreconditionAMG velocity_amg;
-            velocity_amg.initialize(block_matrix.block(0, 0), amg_data);
+            velocity_amg.initialize(block_matrix.block(0, 0), velocity_amg_data());
             TrilinosWrappers::PreconditionJacobi mass_jacobi;
             mass_jacobi.initialize(preconditioner_matrix.block(1, 1));
             const BlockSchurPreconditioner preconditioner(
