@@ -362,6 +362,11 @@ namespace micropolar::particles
   {
     const unsigned int n = n_grains();
     pair_force.assign(pairs.size(), ContactForce{});
+    if (n >= in_contact)
+      throw std::length_error("grains: at most 2^31 - 1 grains");
+    pair_key.resize(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      pair_key[k] = {pairs[k].i, pairs[k].j | (pairs[k].history.active ? in_contact : 0u)};
     // the pairs of each grain as i, and for each grain the pairs whose i
     // lies in an earlier block, in the list's order
     row_start.assign(n + 1, 0);
@@ -447,6 +452,7 @@ namespace micropolar::particles
     const double *const __restrict m_all  = mass.data();
     const char *const __restrict still    = frozen.data();
     GrainPair *const __restrict pair_all  = pairs.data();
+    PairKey *const __restrict key_all     = pair_key.data();
     const MinimumImage<dim> images(settings, offset);
     const ContactLaw        law        = settings.law;
     const double            wall_speed = settings.shear_rate * settings.box_lengths[1];
@@ -467,18 +473,20 @@ namespace micropolar::particles
         // positions and radii); then their forces
         std::vector<unsigned int> &touching_pairs = touching_of_block[b];
         touching_pairs.clear();
+        // (the scan reads the pairs' keys, 8 bytes a pair, not their
+        // 40-byte records)
         for (unsigned int k = row_start[lo]; k < row_start[hi]; ++k)
           {
-            GrainPair         &p = pair_all[k];
-            const unsigned int i = p.i, j = p.j;
+            const unsigned int i = key_all[k].i, j = key_all[k].j & ~in_contact;
             Vector3            r;
             images(&x_all[dim * i], &x_all[dim * j], r);
             const double reach = r_all[i] + r_all[j];
             if (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] < reach * reach)
               touching_pairs.push_back(k);
-            else if (p.history.active) // the contact ended: its spring and force go
+            else if (key_all[k].j & in_contact) // the contact ended: its spring and force go
               {
-                p.history = ContactHistory{};
+                key_all[k].j        = j;
+                pair_all[k].history = ContactHistory{};
                 if (j >= hi)
                   foreign_share[foreign_slot[k]] = {};
               }
@@ -499,6 +507,7 @@ namespace micropolar::particles
                                                     : m_all[i] * m_all[j] / (m_all[i] + m_all[j]);
             const ContactForce c       = contact_force(
               law, r, r_all[i], r_all[j], vi, vj, w_all[i], w_all[j], reduced, dt, p.history);
+            key_all[k].j |= in_contact;
             if (record_contact_forces)
               pair_force[k] = c;
             for (unsigned int d = 0; d < dim; ++d)

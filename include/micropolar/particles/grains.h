@@ -251,6 +251,15 @@ namespace micropolar::particles
     std::vector<GrainPair>    pairs;
     std::vector<ContactForce> pair_force; // of the touching pairs, last step
     std::vector<unsigned int> row_start;  // first pair of each grain as i (n + 1)
+    /// A pair as the pair loop's scan reads it: i, and j with the bit
+    /// in_contact set while the pair is in contact (pairs[k].history.active,
+    /// kept equal to it); 8 bytes a pair instead of the pair's 40.
+    struct PairKey
+    {
+      unsigned int i, j;
+    };
+    std::vector<PairKey>          pair_key;
+    static constexpr unsigned int in_contact = 1u << 31;
     /// the touching pairs of each block of grains in the last step (a buffer)
     std::vector<std::vector<unsigned int>> touching_of_block;
     /// what a pair whose j lies in a later block than i leaves for j
