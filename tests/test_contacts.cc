@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -484,4 +485,30 @@ TEST(Contacts, ABlownUpContactIsReported)
     }
   EXPECT_NE(where.find("the contact force blew up: grain 0 at ("), std::string::npos) << where;
   EXPECT_GT(grains.largest_overlap(), 0.5);
+}
+
+// A velocity or spin that is not finite is found in the kick that ends the
+// step, and instability() names the grain by the index it was added with.
+TEST(Contacts, AValueThatIsNotFiniteIsReported)
+{
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()})
+    for (const bool in_spin : {false, true})
+      {
+        GranularSystem<3> grains(unit_grains(10., 0., 3));
+        for (unsigned int k = 0; k < 4; ++k)
+          grains.add_grain({{1. + 2. * k, 5., 5.}}, 0.5);
+        grains.initialize();
+        grains.step();
+        EXPECT_EQ(grains.instability(), "");
+        if (in_spin)
+          grains.spin[2][0] = bad;
+        else
+          grains.velocity[3 * 2 + 1] = bad;
+        grains.step();
+        const std::string where = grains.instability();
+        EXPECT_NE(where.find("grain 2 has a value that is not finite"), std::string::npos)
+          << bad << (in_spin ? " in the spin: " : " in the velocity: ") << where;
+      }
 }

@@ -548,103 +548,115 @@ namespace micropolar::particles
     const double Ly                  = settings.box_lengths[1];
     double       wall_largest        = 0.;
     unsigned int wall_touching_count = 0, wall_sliding = 0;
-    bool         finite = true;
-    const double half   = 0.5 * dt;
+    const double half = 0.5 * dt;
     // a grain that touched a wall in the last step is now within a radius of
     // it plus what it moved in one step, which is below a radius in any run
     // that does not stop (an overlap beyond half a diameter stops it)
     const double                        near_wall = 2. * largest_radius * (1. + 2. * settings.skin);
     std::vector<std::array<Vector3, 2>> block_walls(wall_on[0] || wall_on[1] ? n_blocks : 0);
     std::vector<Vector3>                block_frozen(n_blocks); // the force on the frozen grains
-    double *const __restrict velocity_all = velocity.data();
-    Vector3 *const __restrict spin_all    = spin.data();
+    double *const __restrict velocity_all              = velocity.data();
+    Vector3 *const __restrict spin_all                 = spin.data();
+    const double *const __restrict inverse_inertia_all = inverse_inertia.data();
+    // 0 while every velocity and spin of the kick is finite (0 times a value
+    // that is not finite is NaN, which the sum keeps)
+    double probe = 0.;
 #pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1)             \
   reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding) \
-  reduction(&& : finite)
+  reduction(+ : probe)
     for (unsigned int b = 0; b < n_blocks; ++b)
-      for (unsigned int i = b * settings.summation_block;
-           i < std::min(n, (b + 1) * settings.summation_block);
-           ++i)
-        {
-          double  *f = &f_all[dim * i];
-          Vector3 &t = t_all[i];
-          for (unsigned int e = foreign_start[i]; e < foreign_start[i + 1]; ++e)
+      {
+        // the loop's constants as locals of the block, which the stores
+        // through the force and velocity pointers cannot change
+        const Vector3 gravity = settings.gravity;
+        const bool    bottom = wall_on[0], top = wall_on[1];
+        // the contact of grain i with wall w at a distance gap
+        auto wall_contact = [&](const unsigned int i, const unsigned int w, const double gap) {
+          if (gap >= radius[i])
             {
-              const ForeignShare &c = foreign_share[e];
-              for (unsigned int d = 0; d < dim; ++d)
-                f[d] -= c.force[d];
-              for (unsigned int d = 0; d < 3; ++d)
-                t[d] += c.torque[d];
+              if (wall_history[w][i].active) // the contact ended
+                wall_history[w][i] = ContactHistory{};
+              return;
             }
-          // a frozen grain keeps its velocity: its force is the one the
-          // others exert on it (the base force of a chute), without gravity
-          if (frozen[i])
-            {
-              for (unsigned int d = 0; d < dim; ++d)
-                block_frozen[b][d] += f[d];
-              continue;
-            }
+          Vector3 r{}, vi{}, vw{}, none{};
+          r[1] = w == 0 ? gap : -gap;
           for (unsigned int d = 0; d < dim; ++d)
-            f[d] += mass[i] * settings.gravity[d];
-          // flat walls: a wall is a grain of infinite mass and radius
-          for (unsigned int w = 0; w < 2; ++w)
-            {
-              if (!wall_on[w])
+            vi[d] = velocity[dim * i + d];
+          if (w == 1)
+            vw[0] = settings.top_wall_velocity;
+          const ContactForce c = contact_force(settings.law,
+                                               r,
+                                               radius[i],
+                                               std::numeric_limits<double>::infinity(),
+                                               vi,
+                                               vw,
+                                               spin[i],
+                                               none,
+                                               mass[i],
+                                               dt,
+                                               wall_history[w][i]);
+          ++wall_touching_count;
+          if (c.sliding)
+            ++wall_sliding;
+          wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
+          for (unsigned int d = 0; d < dim; ++d)
+            f_all[dim * i + d] += c.force[d];
+          for (unsigned int d = 0; d < 3; ++d)
+            t_all[i][d] += c.torque_i[d];
+          for (unsigned int d = 0; d < 3; ++d) // the force on the grain
+            block_walls[b][w][d] += c.force[d];
+        };
+        const unsigned int lo = b * settings.summation_block,
+                           hi = std::min(n, lo + settings.summation_block);
+        for (unsigned int i = lo; i < hi; ++i)
+          {
+            double *const __restrict f = f_all + std::size_t(dim) * i;
+            Vector3 &t                 = t_all[i];
+            for (unsigned int e = foreign_start[i]; e < foreign_start[i + 1]; ++e)
+              {
+                const ForeignShare &c = foreign_share[e];
+                for (unsigned int d = 0; d < dim; ++d)
+                  f[d] -= c.force[d];
+                for (unsigned int d = 0; d < 3; ++d)
+                  t[d] += c.torque[d];
+              }
+            // a frozen grain keeps its velocity: its force is the one the
+            // others exert on it (the base force of a chute), without gravity
+            if (still[i])
+              {
+                for (unsigned int d = 0; d < dim; ++d)
+                  block_frozen[b][d] += f[d];
                 continue;
-              const double y   = position[dim * i + 1];
-              const double gap = w == 0 ? y : Ly - y;
-              if (gap >= radius[i])
-                {
-                  // the contact ended: only a grain within near_wall can have
-                  // touched in the last step, so farther ones' histories are
-                  // not read
-                  if (gap < near_wall && wall_history[w][i].active)
-                    wall_history[w][i] = ContactHistory{};
-                  continue;
-                }
-              Vector3 r{}, vi{}, vw{}, none{};
-              r[1] = w == 0 ? gap : -gap;
-              for (unsigned int d = 0; d < dim; ++d)
-                vi[d] = velocity[dim * i + d];
-              if (w == 1)
-                vw[0] = settings.top_wall_velocity;
-              const ContactForce c = contact_force(settings.law,
-                                                   r,
-                                                   radius[i],
-                                                   std::numeric_limits<double>::infinity(),
-                                                   vi,
-                                                   vw,
-                                                   spin[i],
-                                                   none,
-                                                   mass[i],
-                                                   dt,
-                                                   wall_history[w][i]);
-              ++wall_touching_count;
-              if (c.sliding)
-                ++wall_sliding;
-              wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
-              for (unsigned int d = 0; d < dim; ++d)
-                f[d] += c.force[d];
-              for (unsigned int d = 0; d < 3; ++d)
-                t[d] += c.torque_i[d];
-              for (unsigned int d = 0; d < 3; ++d) // the force on the grain
-                block_walls[b][w][d] += c.force[d];
-            }
-          if (second_kick) // the half kick that ends the step
-            {
-              const double a = half / mass[i];
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  velocity_all[dim * i + d] += a * f[d];
-                  finite = finite && std::isfinite(velocity_all[dim * i + d]);
-                }
-              const double c = half * inverse_inertia[i];
-              for (unsigned int d = 0; d < 3; ++d)
-                spin_all[i][d] += c * t[d];
-              finite = finite && std::isfinite(spin_all[i][2]);
-            }
-        }
-    velocities_finite = finite;
+              }
+            const double m_i = m_all[i];
+            for (unsigned int d = 0; d < dim; ++d)
+              f[d] += m_i * gravity[d];
+            // flat walls: a wall is a grain of infinite mass and radius; only
+            // a grain within near_wall of a wall is looked at
+            const double y = x_all[dim * i + 1];
+            if (bottom && y < near_wall)
+              wall_contact(i, 0, y);
+            if (top && Ly - y < near_wall)
+              wall_contact(i, 1, Ly - y);
+            if (second_kick) // the half kick that ends the step
+              {
+                const double a               = half / m_i;
+                double *const __restrict v_i = velocity_all + std::size_t(dim) * i;
+                for (unsigned int d = 0; d < dim; ++d)
+                  {
+                    v_i[d] += a * f[d];
+                    probe += 0. * v_i[d];
+                  }
+                const double c = half * inverse_inertia_all[i];
+                for (unsigned int d = 0; d < 3; ++d)
+                  {
+                    spin_all[i][d] += c * t[d];
+                    probe += 0. * spin_all[i][d];
+                  }
+              }
+          }
+      }
+    velocities_finite = probe == 0.;
     std::array<Vector3, 2> walls{};
     for (const auto &block : block_walls)
       for (unsigned int w = 0; w < 2; ++w)
@@ -677,39 +689,50 @@ namespace micropolar::particles
       }
     // the drift; without the barostat the grains are wrapped into the box and
     // their largest displacement found in the same pass
-    const bool barostat                = settings.target_pressure > 0.;
-    double *const __restrict x         = position.data();
-    double *const __restrict moved     = displacement.data();
-    double *const __restrict v         = velocity.data();
-    Vector3 *const __restrict w        = spin.data();
-    const double *const __restrict f   = force.data();
-    const Vector3 *const __restrict t  = torque.data();
-    const double *const __restrict m   = mass.data();
-    const double *const __restrict j   = inverse_inertia.data();
-    const char *const __restrict still = frozen.data();
-    const double half                  = 0.5 * dt;
-    double       largest               = 0.;
+    const bool barostat                    = settings.target_pressure > 0.;
+    double *const __restrict x             = position.data();
+    double *const __restrict moved         = displacement.data();
+    double *const __restrict v             = velocity.data();
+    Vector3 *const __restrict w            = spin.data();
+    const double *const __restrict f       = force.data();
+    const Vector3 *const __restrict t      = torque.data();
+    const double *const __restrict m       = mass.data();
+    const double *const __restrict j       = inverse_inertia.data();
+    const char *const __restrict still     = frozen.data();
+    const double                half       = 0.5 * dt;
+    double                      largest    = 0.;
+    const std::array<double, 3> box        = settings.box_lengths;
+    const bool                  periodic_y = settings.periodic_y;
 #pragma omp parallel for num_threads(threads_now()) schedule(static) reduction(max : largest)
     for (unsigned int i = 0; i < n; ++i)
       {
+        // (the grain's values through pointers of its own, the box as
+        // locals: a grain inside it needs no wrap)
+        double *const __restrict x_i     = x + std::size_t(dim) * i;
+        double *const __restrict v_i     = v + std::size_t(dim) * i;
+        double *const __restrict moved_i = moved + std::size_t(dim) * i;
         if (!still[i]) // the first half kick
           {
-            const double a = half / m[i];
+            const double  a   = half / m[i];
+            const double *f_i = f + std::size_t(dim) * i;
             for (unsigned int d = 0; d < dim; ++d)
-              v[dim * i + d] += a * f[dim * i + d];
+              v_i[d] += a * f_i[d];
             const double b = half * j[i];
             for (unsigned int d = 0; d < 3; ++d)
               w[i][d] += b * t[i][d];
           }
-        double s = 0.;
+        double s      = 0.;
+        bool   inside = true;
         for (unsigned int d = 0; d < dim; ++d)
           {
-            x[dim * i + d] += dt * v[dim * i + d];
-            moved[dim * i + d] += dt * v[dim * i + d];
-            s += moved[dim * i + d] * moved[dim * i + d];
+            const double step_d = dt * v_i[d];
+            x_i[d] += step_d;
+            moved_i[d] += step_d;
+            s += moved_i[d] * moved_i[d];
+            inside = inside && ((d == 1 && !periodic_y) || (x_i[d] >= 0. && x_i[d] < box[d]));
           }
         largest = std::max(largest, s);
-        if (!barostat)
+        if (!barostat && !inside)
           wrap(i);
       }
     if (barostat)
@@ -852,7 +875,8 @@ namespace micropolar::particles
     // velocities in the kick that ends the step, which checks them
     for (unsigned int i = 0; i < (velocities_finite ? 0 : n_grains()); ++i)
       {
-        bool finite = std::isfinite(spin[i][2]);
+        bool finite =
+          std::isfinite(spin[i][0]) && std::isfinite(spin[i][1]) && std::isfinite(spin[i][2]);
         for (unsigned int d = 0; d < dim; ++d)
           finite = finite && std::isfinite(position[dim * i + d]) &&
                    std::isfinite(velocity[dim * i + d]) && std::isfinite(force[dim * i + d]);
