@@ -31,15 +31,10 @@ def peak_rss_mb(command, log):
     return float(result.stdout.strip())
 
 
-def run_size(side, repeat):
-    count = side * side * 20
-    length = side * 1.001
-    for threads in (1, 2):
-        name = "micropolar_n%d_t%d_r%d" % (count, threads, repeat)
-        directory = os.path.join(out, name)
-        prm = os.path.join(out, name + ".prm")
-        with open(prm, "w") as f:
-            f.write(f"""include {top}/prm/grains_chute.prm
+def micropolar_prm(count, threads, directory, initial_state):
+    """The chute of run.sh for this module: count grains on threads."""
+    length = (count // 20) ** 0.5 * 1.001
+    return f"""include {top}/prm/grains_chute.prm
 subsection grains
   set count = {count}
   set polydispersity = 0
@@ -67,23 +62,14 @@ subsection output
   set directory = {directory}
   set snapshot interval = 0
   set progress = false
-  set initial state file = {'true' if threads == 1 and repeat == 0 else 'false'}
+  set initial state file = {'true' if initial_state else 'false'}
 end
-""")
-        memory = peak_rss_mb([exe, prm], os.path.join(out, name + ".log"))
-        s = json.load(open(os.path.join(directory, "summary.json")))
-        m = s["measures"]
-        atoms = s["n_grains"]
-        every_run.append(["micropolar", count, atoms, threads, steps, m["run_time_s"],
-                          atoms * steps / m["run_time_s"], memory, m["neighbour_list_builds"],
-                          repeat])
-        print(every_run[-1], flush=True)
+"""
 
-    # LAMMPS on the same placement, one core
-    data = os.path.join(out, "micropolar_n%d_t1_r0" % count, "initial_state.data")
-    lammps = os.path.join(out, "lammps_n%d.in" % count)
-    with open(lammps, "w") as f:
-        f.write(f"""units lj
+
+def lammps_input(data):
+    """The same chute for LAMMPS, from this module's placement in data."""
+    return f"""units lj
 atom_style sphere
 dimension 3
 boundary p fm p
@@ -102,7 +88,31 @@ fix weight flow gravity 1.0 vector {math.sin(math.radians(angle))} {-math.cos(ma
 fix floor flow wall/gran hooke/history 2e5 NULL 50 NULL 0.5 1 yplane 0 NULL
 thermo 1000
 run {steps}
-""")
+"""
+
+
+def run_size(side, repeat):
+    count = side * side * 20
+    for threads in (1, 2):
+        name = "micropolar_n%d_t%d_r%d" % (count, threads, repeat)
+        directory = os.path.join(out, name)
+        prm = os.path.join(out, name + ".prm")
+        with open(prm, "w") as f:
+            f.write(micropolar_prm(count, threads, directory, threads == 1 and repeat == 0))
+        memory = peak_rss_mb([exe, prm], os.path.join(out, name + ".log"))
+        s = json.load(open(os.path.join(directory, "summary.json")))
+        m = s["measures"]
+        atoms = s["n_grains"]
+        every_run.append(["micropolar", count, atoms, threads, steps, m["run_time_s"],
+                          atoms * steps / m["run_time_s"], memory, m["neighbour_list_builds"],
+                          repeat])
+        print(every_run[-1], flush=True)
+
+    # LAMMPS on the same placement, one core
+    data = os.path.join(out, "micropolar_n%d_t1_r0" % count, "initial_state.data")
+    lammps = os.path.join(out, "lammps_n%d.in" % count)
+    with open(lammps, "w") as f:
+        f.write(lammps_input(data))
     log = os.path.join(out, "lammps_n%d_r%d.log" % (count, repeat))
     memory = peak_rss_mb(["lmp", "-in", lammps, "-log", "none", "-echo", "none"], log)
     text = open(log).read()
@@ -114,6 +124,42 @@ run {steps}
     print(every_run[-1], flush=True)
 
 
+def instructions(count):
+    """Instructions of the time loop of both codes on the same grains
+    (callgrind: this module's GranularSystem::step, LAMMPS's Verlet::run),
+    a count the VM's drift in speed does not change; writes instructions.csv."""
+    directory = os.path.join(out, "instructions_micropolar")
+    prm = os.path.join(out, "instructions_micropolar.prm")
+    with open(prm, "w") as f:
+        f.write(micropolar_prm(count, 1, directory, True))
+    subprocess.run([exe, prm], stdout=subprocess.DEVNULL, check=True)
+    lammps = os.path.join(out, "instructions_lammps.in")
+    with open(lammps, "w") as f:
+        f.write(lammps_input(os.path.join(directory, "initial_state.data")))
+    rows = []
+    for code, toggle, command in (
+            ("micropolar", "micropolar::particles::GranularSystem<3>::step(bool)", [exe, prm]),
+            ("lammps", "LAMMPS_NS::Verlet::run(int)",
+             ["lmp", "-in", lammps, "-log", "none", "-echo", "none"])):
+        log = os.path.join(out, "instructions_%s.log" % code)
+        with open(log, "w") as f:
+            subprocess.run(["valgrind", "--tool=callgrind", "--toggle-collect=" + toggle,
+                            "--callgrind-out-file=" + os.path.join(out, code + ".callgrind")]
+                           + command, stdout=f, stderr=subprocess.STDOUT, check=True)
+        collected = int(re.search(r"Collected : (\d+)", open(log).read()).group(1))
+        atoms = json.load(open(os.path.join(directory, "summary.json")))["n_grains"]
+        rows.append([code, count, atoms, steps, collected, collected / (atoms * steps)])
+        print(rows[-1], flush=True)
+    with open(os.path.join(here, "instructions.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["code", "grains", "atoms", "steps", "instructions_in_time_loop",
+                    "instructions_per_grain_step"])
+        w.writerows(rows)
+
+
+if os.environ.get("INSTRUCTIONS"):
+    instructions(2000)
+    sys.exit(0)
 for side in (10, 32, 100):
     for repeat in range(repeats):
         run_size(side, repeat)

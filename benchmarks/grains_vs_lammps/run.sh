@@ -14,10 +14,13 @@
 # Every run is made REPEATS times (default 3), the codes interleaved, and
 # the fastest of each is in throughput.csv (all of them in
 # throughput_runs.csv). Takes about 17 minutes.
+# INSTRUCTIONS=1 instead counts the instructions of both codes' time loops
+# on the 2,064 grains under callgrind (valgrind), a figure the VM's drift in
+# speed does not change, into instructions.csv (about 2 minutes).
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
-if ! command -v lmp > /dev/null; then
-  apt-get update > /dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends lammps > /dev/null
+if ! command -v lmp > /dev/null || { [ -n "${INSTRUCTIONS:-}" ] && ! command -v valgrind > /dev/null; }; then
+  apt-get update > /dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends lammps valgrind > /dev/null
 fi
 out=$here/results
 rm -rf "$out"
