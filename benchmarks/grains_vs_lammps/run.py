@@ -132,7 +132,7 @@ def instructions(count):
     prm = os.path.join(out, "instructions_micropolar.prm")
     with open(prm, "w") as f:
         f.write(micropolar_prm(count, 1, directory, True))
-    subprocess.run([exe, prm], stdout=subprocess.DEVNULL, check=True)
+    # this module runs first: its run writes the placement LAMMPS reads
     lammps = os.path.join(out, "instructions_lammps.in")
     with open(lammps, "w") as f:
         f.write(lammps_input(os.path.join(directory, "initial_state.data")))
