@@ -63,23 +63,27 @@ def follows(m):
     return m is not None and m["clusters_end"] == 1.0 and m["largest_lag_angle"] < 0.25 * math.pi
 
 
-def critical(n, box=None):
-    """Bisection of Mn_c for a chain of n; returns (n, low, high, seconds, rows)."""
+def critical(n, box=None, runner=run, steps=6, strict=True):
+    """Bisection of Mn_c for a chain of n (runner(n, Mn, name, box) runs one
+    half turn); returns (n, low, high, seconds, rows). If [0.05, 6.4] does
+    not bracket Mn_c, it stops (strict) or returns low = high = nan."""
     low, high = 0.05, 6.4
     rows, seconds = [], 0.0
     tag = f"n{n}" + (f"_box{box}" if box else "")
     for k, mason in enumerate([low, high]):
-        m, s = run(n, mason, f"{tag}_b{k}", box)
+        m, s = runner(n, mason, f"{tag}_b{k}", box)
         seconds += s
         rows.append([n, mason, m and m["lag_angle"], m and m["largest_lag_angle"],
-                     m and m["clusters_end"], follows(m)])
-        assert follows(m) == (k == 0), f"N = {n}: the bracket [{low}, {high}] does not hold Mn_c"
-    for k in range(6):
+                     m and m["clusters_end"], follows(m), m])
+        if follows(m) != (k == 0):
+            assert not strict, f"N = {n}: the bracket [{low}, {high}] does not hold Mn_c"
+            return n, math.nan, math.nan, seconds, rows
+    for k in range(steps):
         mason = math.sqrt(low * high)
-        m, s = run(n, mason, f"{tag}_{k}", box)
+        m, s = runner(n, mason, f"{tag}_{k}", box)
         seconds += s
         rows.append([n, mason, m and m["lag_angle"], m and m["largest_lag_angle"],
-                     m and m["clusters_end"], follows(m)])
+                     m and m["clusters_end"], follows(m), m])
         if follows(m):
             low = mason
         else:
@@ -91,39 +95,44 @@ def critical_in_box(box):
     return critical(6, box)
 
 
-if __name__ == "__main__" and len(sys.argv) > 4 and sys.argv[4] == "box":
-    # Mn_c of the chain of six in boxes of 24 to 64 spacings
-    boxes = [24, 32, 48, 64]
-    with futures.ProcessPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(critical_in_box, boxes))
-    with open(os.path.join(out, "particles_box.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["box", "particles", "follows_up_to", "slips_from", "critical_mason_number",
-                    "lag_at_follows_up_to", "lag_at_smallest_mason", "run_time_s"])
-        for box, (n, low, high, seconds, rows) in zip(boxes, results):
-            # the mean lag (second quarter turn) at the largest Mn that follows and at Mn = 0.05
-            at = {r[1]: r[2] for r in rows}
-            w.writerow([box, n, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}",
-                        f"{at[low]:.6g}", f"{at[0.05]:.6g}", f"{seconds:.1f}"])
-            print(f"box {box}: Mn_c of N = 6 in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
-                  flush=True)
-    sys.exit(0)
+def main():
+    if len(sys.argv) > 4 and sys.argv[4] == "box":
+        # Mn_c of the chain of six in boxes of 24 to 64 spacings
+        boxes = [24, 32, 48, 64]
+        with futures.ProcessPoolExecutor(max_workers=2) as pool:
+            results = list(pool.map(critical_in_box, boxes))
+        with open(os.path.join(out, "particles_box.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["box", "particles", "follows_up_to", "slips_from", "critical_mason_number",
+                        "lag_at_follows_up_to", "lag_at_smallest_mason", "run_time_s"])
+            for box, (n, low, high, seconds, rows) in zip(boxes, results):
+                # the mean lag (second quarter turn) at the largest Mn that follows and at Mn = 0.05
+                at = {r[1]: r[2] for r in rows}
+                w.writerow([box, n, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}",
+                            f"{at[low]:.6g}", f"{at[0.05]:.6g}", f"{seconds:.1f}"])
+                print(f"box {box}: Mn_c of N = 6 in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
+                      flush=True)
+        return
 
-sizes = [4, 6, 8, 10, 14, 20]
-with futures.ProcessPoolExecutor(max_workers=2) as pool:
-    results = list(pool.map(critical, sizes))
-with open(os.path.join(out, "particles_critical.csv"), "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(["particles", "follows_up_to", "slips_from", "critical_mason_number", "run_time_s"])
-    for n, low, high, seconds, _ in results:
-        w.writerow([n, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}", f"{seconds:.1f}"])
-        print(f"N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)", flush=True)
-with open(os.path.join(out, "particles_lag.csv"), "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(["particles", "mason_number", "lag_angle", "largest_lag_angle", "clusters_end",
-                "follows"])
-    for *_, rows in results:
-        for r in sorted(rows, key=lambda r: r[1]):
-            w.writerow([r[0], f"{r[1]:.6g}", "" if r[2] is None else f"{r[2]:.6g}",
-                        "" if r[3] is None else f"{r[3]:.6g}",
-                        "" if r[4] is None else int(r[4]), int(r[5])])
+    sizes = [4, 6, 8, 10, 14, 20]
+    with futures.ProcessPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(critical, sizes))
+    with open(os.path.join(out, "particles_critical.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["particles", "follows_up_to", "slips_from", "critical_mason_number", "run_time_s"])
+        for n, low, high, seconds, _ in results:
+            w.writerow([n, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}", f"{seconds:.1f}"])
+            print(f"N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)", flush=True)
+    with open(os.path.join(out, "particles_lag.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["particles", "mason_number", "lag_angle", "largest_lag_angle", "clusters_end",
+                    "follows"])
+        for *_, rows in results:
+            for r in sorted(rows, key=lambda r: r[1]):
+                w.writerow([r[0], f"{r[1]:.6g}", "" if r[2] is None else f"{r[2]:.6g}",
+                            "" if r[3] is None else f"{r[3]:.6g}",
+                            "" if r[4] is None else int(r[4]), int(r[5])])
+
+
+if __name__ == "__main__":
+    main()

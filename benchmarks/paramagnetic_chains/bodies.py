@@ -1,0 +1,169 @@
+"""Long chains of paramagnetic rigid bodies in a rotating field (doc/sdpd.md,
+Paramagnetic bodies): for N = 3 to 20 touching disks of radius 3 in a 2D
+SDPD fluid (prm/sdpd_magnetic_chain.prm: eta = 1, no noise, lubrication and
+contacts without friction), centres 6.2 apart along x, the field turning at
+w = 0.02 for half a turn, the critical Mason number Mn_c by bisection in
+log Mn (B0 = sqrt(72 w / Mn)), with the criterion of particles.py: a chain
+follows when it is whole at the end and its largest lag over the second
+quarter turn stays below 45 degrees. The box is the chain's length L =
+6.2 (N - 1) + 6 plus 36 spacings (six radii between the chain's ends and
+its images when it lies along x). Runs two scenes at a time, one thread
+each; the longest chains first.
+
+With a fourth argument 'box': the chain of ten at the two Mason numbers
+that bracket its Mn_c (from bodies_critical.csv) in boxes of L + 36, 2 L
+and 2.5 L, to show that the breakdown is not the box's.
+
+Writes bodies_critical.csv and bodies_lag.csv (or bodies_box.csv) into
+OUTDIR. Usage: python3 bodies.py EXE OUTDIR WORKDIR [box]"""
+import concurrent.futures as futures
+import csv, functools, json, math, os, subprocess, sys, time
+
+from particles import STEPS, W, critical, follows
+
+exe, out, work = sys.argv[1], sys.argv[2], sys.argv[3]
+base = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "prm",
+                    "sdpd_magnetic_chain.prm")
+RADIUS, PITCH = 3.0, 6.2
+
+
+def chain_length(n):
+    return PITCH * (n - 1) + 2 * RADIUS
+
+
+def default_box(n):
+    return int(math.ceil(chain_length(n))) + 36
+
+
+VISCOSITY = 1.0  # eta (and nu: the density is 1); 'viscous' runs set 10
+
+
+def reynolds_number(n, viscosity):
+    """The chain's Reynolds number w L^2 / (2 nu): its tip speed w L / 2 times L over nu."""
+    return W * chain_length(n) ** 2 / (2 * viscosity)
+
+
+def run_bodies(n, mason, name, box=None):
+    """One half turn of a chain of n disks at Mn in a square box."""
+    box = box or default_box(n)
+    x0 = 0.5 * box - 0.5 * PITCH * (n - 1)
+    bodies = "; ".join(f"{x0 + PITCH * k:.4f}, {0.5 * box:.4f}, {RADIUS:g}" for k in range(n))
+    field = math.sqrt(72.0 * VISCOSITY * W / mason)
+    prm = f"""include {base}
+subsection particles
+  set box          = {box}, {box}
+  set rigid bodies = {bodies}
+  set threads      = 1
+  set viscosity    = {VISCOSITY:g}
+end
+subsection magnetic
+  set field = {field:.12g}
+end
+subsection time stepping
+  set steps = {STEPS}
+end
+subsection sampling
+  set start    = {STEPS // 2}
+  set interval = 50
+end
+subsection output
+  set directory         = {work}/{name}
+  set snapshot interval = 0
+end
+"""
+    path = f"{work}/{name}.prm"
+    open(path, "w").write(prm)
+    start = time.time()
+    code = subprocess.run([exe, path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+    seconds = time.time() - start
+    if code != 0:
+        return None, seconds
+    return json.load(open(f"{work}/{name}/summary.json"))["measures"], seconds
+
+
+def lag_row(n, box, mason, m, seconds=None):
+    """n, box, Mn, follows, lag, its error, largest lag, centre angle, clusters, first break."""
+    value = lambda key, fmt=".6g": "" if m is None or key not in m else format(m[key], fmt)
+    row = [n, box, f"{mason:.6g}", int(follows(m)), value("lag_angle"), value("lag_angle_error", ".3g"),
+           value("largest_lag_angle"), value("centre_angle"), value("clusters_end", ".0f"),
+           value("first_break_time", ".4g")]
+    return row + ([f"{seconds:.1f}"] if seconds is not None else [])
+
+
+LAG_HEADER = ["bodies", "box", "mason_number", "follows", "lag_angle", "lag_angle_error",
+              "largest_lag_angle", "centre_angle", "clusters_end", "first_break_time"]
+
+
+def box_case(args):
+    n, box, mason = args
+    m, seconds = run_bodies(n, mason, f"n{n}_box{box}_mn{mason:.5g}", box)
+    return lag_row(n, box, mason, m, seconds)
+
+
+def viscous_critical(n):
+    global VISCOSITY
+    VISCOSITY = 10.0
+    return critical(n, runner=run_bodies, steps=5, strict=False)
+
+
+def main():
+    if len(sys.argv) > 4 and sys.argv[4] == "viscous":
+        # the same bisection at eta = 10: the chains' Reynolds number a tenth
+        sizes = [20, 10, 6]
+        with futures.ProcessPoolExecutor(max_workers=2) as pool:
+            results = list(pool.map(viscous_critical, sizes))
+        with open(os.path.join(out, "bodies_viscous.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["bodies", "viscosity", "reynolds_number", "follows_up_to", "slips_from",
+                        "critical_mason_number", "run_time_s"])
+            for n, low, high, seconds, _ in sorted(results):
+                w.writerow([n, 10, f"{reynolds_number(n, 10.0):.4g}", f"{low:.6g}", f"{high:.6g}",
+                            f"{math.sqrt(low * high):.6g}", f"{seconds:.1f}"])
+                print(f"eta = 10, N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
+                      flush=True)
+        with open(os.path.join(out, "bodies_viscous_lag.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(LAG_HEADER)
+            for n, *_, rows in sorted(results):
+                for r in sorted(rows, key=lambda r: r[1]):
+                    w.writerow(lag_row(n, default_box(n), r[1], r[6]))
+        return
+    if len(sys.argv) > 4 and sys.argv[4] == "box":
+        n = 10
+        row = next(r for r in csv.DictReader(open(os.path.join(out, "bodies_critical.csv")))
+                   if int(r["bodies"]) == n)
+        length = chain_length(n)
+        boxes = [default_box(n), int(math.ceil(2 * length)), int(math.ceil(2.5 * length))]
+        cases = [(n, box, float(row[key])) for box in boxes for key in ("follows_up_to", "slips_from")]
+        with futures.ProcessPoolExecutor(max_workers=2) as pool:
+            rows = list(pool.map(box_case, sorted(cases, key=lambda c: -c[1])))
+        with open(os.path.join(out, "bodies_box.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(LAG_HEADER + ["run_time_s"])
+            for r in sorted(rows, key=lambda r: (r[1], float(r[2]))):
+                w.writerow(r)
+                print(",".join(map(str, r)), flush=True)
+        return
+
+    sizes = [20, 14, 10, 6, 4, 3]
+    with futures.ProcessPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(functools.partial(critical, runner=run_bodies, steps=5), sizes))
+    with open(os.path.join(out, "bodies_critical.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["bodies", "box", "particles", "follows_up_to", "slips_from",
+                    "critical_mason_number", "run_time_s"])
+        for n, low, high, seconds, _ in sorted(results):
+            box = default_box(n)
+            w.writerow([n, box, box * box, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}",
+                        f"{seconds:.1f}"])
+            print(f"N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)", flush=True)
+    with open(os.path.join(out, "bodies_lag.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(LAG_HEADER)
+        for n, *_, rows in sorted(results):
+            for r in sorted(rows, key=lambda r: r[1]):
+                w.writerow(lag_row(n, default_box(n), r[1], r[6]))
+
+
+if __name__ == "__main__":
+    main()
