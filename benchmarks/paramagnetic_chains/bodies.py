@@ -10,16 +10,20 @@ quarter turn stays below 45 degrees. The box is the chain's length L =
 its images when it lies along x). Runs two scenes at a time, one thread
 each; the longest chains first.
 
+With a fourth argument 'viscous': the bisection for N = 6, 10 and 20 at
+eta = 10 (B0 scaled to keep Mn), a tenth of the chains' Reynolds number
+(bodies_viscous.csv, bodies_viscous_lag.csv).
+
 With a fourth argument 'box': the chain of ten at the two Mason numbers
 that bracket its Mn_c (from bodies_critical.csv) in boxes of L + 36, 2 L
 and 2.5 L, to show that the breakdown is not the box's.
 
 Writes bodies_critical.csv and bodies_lag.csv (or bodies_box.csv) into
-OUTDIR. Usage: python3 bodies.py EXE OUTDIR WORKDIR [box]"""
+OUTDIR. Usage: python3 bodies.py EXE OUTDIR WORKDIR [viscous | box]"""
 import concurrent.futures as futures
-import csv, functools, json, math, os, subprocess, sys, time
+import csv, functools, math, os, sys
 
-from particles import STEPS, W, critical, follows
+from particles import W, critical, follows, run_half_turn
 
 exe, out, work = sys.argv[1], sys.argv[2], sys.argv[3]
 base = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "prm",
@@ -49,8 +53,7 @@ def run_bodies(n, mason, name, box=None):
     x0 = 0.5 * box - 0.5 * PITCH * (n - 1)
     bodies = "; ".join(f"{x0 + PITCH * k:.4f}, {0.5 * box:.4f}, {RADIUS:g}" for k in range(n))
     field = math.sqrt(72.0 * VISCOSITY * W / mason)
-    prm = f"""include {base}
-subsection particles
+    return run_half_turn(base, f"""subsection particles
   set box          = {box}, {box}
   set rigid bodies = {bodies}
   set threads      = 1
@@ -59,26 +62,7 @@ end
 subsection magnetic
   set field = {field:.12g}
 end
-subsection time stepping
-  set steps = {STEPS}
-end
-subsection sampling
-  set start    = {STEPS // 2}
-  set interval = 50
-end
-subsection output
-  set directory         = {work}/{name}
-  set snapshot interval = 0
-end
-"""
-    path = f"{work}/{name}.prm"
-    open(path, "w").write(prm)
-    start = time.time()
-    code = subprocess.run([exe, path], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
-    seconds = time.time() - start
-    if code != 0:
-        return None, seconds
-    return json.load(open(f"{work}/{name}/summary.json"))["measures"], seconds
+""", name)
 
 
 def lag_row(n, box, mason, m, seconds=None):
@@ -100,6 +84,29 @@ def box_case(args):
     return lag_row(n, box, mason, m, seconds)
 
 
+CRITICAL_HEADER = ["bodies", "box", "particles", "viscosity", "reynolds_number", "follows_up_to",
+                   "slips_from", "critical_mason_number", "run_time_s"]
+
+
+def write_bisection(results, viscosity, critical_name, lag_name):
+    """The brackets of Mn_c (critical_name) and every run's lag (lag_name) in OUTDIR."""
+    with open(os.path.join(out, critical_name), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(CRITICAL_HEADER)
+        for n, low, high, seconds, _ in sorted(results):
+            box = default_box(n)
+            w.writerow([n, box, box * box, f"{viscosity:g}", f"{reynolds_number(n, viscosity):.4g}",
+                        f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}", f"{seconds:.1f}"])
+            print(f"eta = {viscosity:g}, N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
+                  flush=True)
+    with open(os.path.join(out, lag_name), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(LAG_HEADER)
+        for n, *_, rows in sorted(results):
+            for r in sorted(rows, key=lambda r: r[1]):
+                w.writerow(lag_row(n, default_box(n), r[1], r[6]))
+
+
 def viscous_critical(n):
     global VISCOSITY
     VISCOSITY = 10.0
@@ -112,21 +119,7 @@ def main():
         sizes = [20, 10, 6]
         with futures.ProcessPoolExecutor(max_workers=2) as pool:
             results = list(pool.map(viscous_critical, sizes))
-        with open(os.path.join(out, "bodies_viscous.csv"), "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["bodies", "viscosity", "reynolds_number", "follows_up_to", "slips_from",
-                        "critical_mason_number", "run_time_s"])
-            for n, low, high, seconds, _ in sorted(results):
-                w.writerow([n, 10, f"{reynolds_number(n, 10.0):.4g}", f"{low:.6g}", f"{high:.6g}",
-                            f"{math.sqrt(low * high):.6g}", f"{seconds:.1f}"])
-                print(f"eta = 10, N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)",
-                      flush=True)
-        with open(os.path.join(out, "bodies_viscous_lag.csv"), "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(LAG_HEADER)
-            for n, *_, rows in sorted(results):
-                for r in sorted(rows, key=lambda r: r[1]):
-                    w.writerow(lag_row(n, default_box(n), r[1], r[6]))
+        write_bisection(results, 10.0, "bodies_viscous.csv", "bodies_viscous_lag.csv")
         return
     if len(sys.argv) > 4 and sys.argv[4] == "box":
         n = 10
@@ -148,21 +141,7 @@ def main():
     sizes = [20, 14, 10, 6, 4, 3]
     with futures.ProcessPoolExecutor(max_workers=2) as pool:
         results = list(pool.map(functools.partial(critical, runner=run_bodies, steps=5), sizes))
-    with open(os.path.join(out, "bodies_critical.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["bodies", "box", "particles", "follows_up_to", "slips_from",
-                    "critical_mason_number", "run_time_s"])
-        for n, low, high, seconds, _ in sorted(results):
-            box = default_box(n)
-            w.writerow([n, box, box * box, f"{low:.6g}", f"{high:.6g}", f"{math.sqrt(low * high):.6g}",
-                        f"{seconds:.1f}"])
-            print(f"N = {n}: Mn_c in [{low:.4g}, {high:.4g}] ({seconds:.0f} s)", flush=True)
-    with open(os.path.join(out, "bodies_lag.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(LAG_HEADER)
-        for n, *_, rows in sorted(results):
-            for r in sorted(rows, key=lambda r: r[1]):
-                w.writerow(lag_row(n, default_box(n), r[1], r[6]))
+    write_bisection(results, 1.0, "bodies_critical.csv", "bodies_lag.csv")
 
 
 if __name__ == "__main__":

@@ -28,8 +28,7 @@ def run(n, mason, name, box=None):
     x0 = box / 2 - n / 2 + 0.5
     points = "; ".join(f"{x0 + k:.1f}, {y:.1f}" for k in range(n))
     field = math.sqrt(72.0 * W / mason)
-    prm = f"""include {base}
-subsection particles
+    return run_half_turn(base, f"""subsection particles
   set box = {box}, {box}
 end
 subsection magnetic
@@ -37,7 +36,14 @@ subsection magnetic
   set angular frequency = {W}
   set particles         = {points}
 end
-subsection time stepping
+""", name)
+
+
+def run_half_turn(scene, sections, name):
+    """Runs WORK/name.prm: the scene file, these sections, and half a turn of
+    the field sampled over its second quarter; (measures or None, seconds)."""
+    prm = f"""include {scene}
+{sections}subsection time stepping
   set steps = {STEPS}
 end
 subsection sampling

@@ -2,7 +2,8 @@
 paramagnetic rigid disks in 2D SDPD against N, beside the single SDPD
 particles (particles_critical.csv), the beads in a Stokes fluid
 (beads_critical.csv) and the free-draining rigid chain's Mn_c = 6 S_N /
-(N (N^2 - 1)); and the lag of the body chains that follow, with the angle
+(N (N^2 - 1)), and the same disks at eta = 10 if bodies_viscous.csv is
+there; and the lag of the body chains that follow, with the angle
 at the chain's centre (above the lag: the S-shape). Usage: python3
 plot_bodies.py DIR FIGURE"""
 import csv, math, sys
@@ -31,6 +32,16 @@ slope, intercept = np.polyfit(np.log(n[long]), np.log(mid[long]), 1)
 nn = np.linspace(6, n.max(), 50)
 ax.plot(nn, np.exp(intercept) * nn**slope, "-", color="C1", lw=0.8,
         label=f"fit N >= 6: Mn$_c$ ~ N$^{{{slope:.2f}}}$")
+try:  # the same chains at eta = 10 (bodies.py viscous), a tenth of their Reynolds number
+    viscous = read("bodies_viscous.csv")
+    vn = np.array([int(r["bodies"]) for r in viscous])
+    vlow = np.array([float(r["follows_up_to"]) for r in viscous])
+    vhigh = np.array([float(r["slips_from"]) for r in viscous])
+    vmid = np.sqrt(vlow * vhigh)
+    ax.errorbar(vn, vmid, yerr=[vmid - vlow, vhigh - vmid], fmt="D", color="C5", capsize=3, ms=4,
+                label="SDPD rigid disks, eta = 10 (Re / 10)")
+except FileNotFoundError:
+    pass
 ax.plot([int(r["particles"]) for r in particles],
         [float(r["critical_mason_number"]) for r in particles], "s", color="C2",
         label="SDPD single particles (2D)")
