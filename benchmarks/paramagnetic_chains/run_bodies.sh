@@ -6,7 +6,7 @@
 # boxes. Writes bodies_critical.csv, bodies_lag.csv, bodies_box.csv and
 # bodies.png here (the figure also into doc/figures/paramagnetic_bodies.png).
 # About 45 minutes on two cores for the bisection, 10 more for the boxes.
-# Usage: bash benchmarks/paramagnetic_chains/run_bodies.sh [EXE]
+# Usage: [VISCOUS=1] bash benchmarks/paramagnetic_chains/run_bodies.sh [EXE]
 # the executable: the first argument, else $MICROPOLAR, else build/micropolar
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
@@ -14,4 +14,7 @@ work_dir
 cd "$here"
 "$python" bodies.py "$exe" "$here" "$work"
 "$python" bodies.py "$exe" "$here" "$work" box
+# with VISCOUS=1: N = 6, 10 and 20 again at eta = 10 (a tenth of the
+# chains' Reynolds number; bodies_viscous.csv, about 55 minutes more)
+if [ "${VISCOUS:-0}" = 1 ]; then "$python" bodies.py "$exe" "$here" "$work" viscous; fi
 "$python" plot_bodies.py "$here" "$top/doc/figures/paramagnetic_bodies.png"
