@@ -5,7 +5,7 @@
 # the chain of ten at the two Mason numbers that bracket its Mn_c in three
 # boxes. Writes bodies_critical.csv, bodies_lag.csv, bodies_box.csv and
 # bodies.png here (the figure also into doc/figures/paramagnetic_bodies.png).
-# About 45 minutes on two cores for the bisection, 10 more for the boxes.
+# About 48 minutes on two cores for the bisection, 14 more for the boxes.
 # Usage: [VISCOUS=1] bash benchmarks/paramagnetic_chains/run_bodies.sh [EXE]
 # the executable: the first argument, else $MICROPOLAR, else build/micropolar
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
