@@ -39,15 +39,16 @@ end
 """, name)
 
 
-def run_half_turn(scene, sections, name):
+def run_half_turn(scene, sections, name, start=STEPS // 2):
     """Runs WORK/name.prm: the scene file, these sections, and half a turn of
-    the field sampled over its second quarter; (measures or None, seconds)."""
+    the field sampled from step start (by default over its second quarter);
+    (measures or None, seconds)."""
     prm = f"""include {scene}
 {sections}subsection time stepping
   set steps = {STEPS}
 end
 subsection sampling
-  set start    = {STEPS // 2}
+  set start    = {start}
   set interval = 50
 end
 subsection output
@@ -76,21 +77,23 @@ def critical(n, box=None, runner=run, steps=6, strict=True):
     low, high = 0.05, 6.4
     rows, seconds = [], 0.0
     tag = f"n{n}" + (f"_box{box}" if box else "")
-    for k, mason in enumerate([low, high]):
-        m, s = runner(n, mason, f"{tag}_b{k}", box)
+
+    def measure(mason, name):
+        """Runs the chain at Mn, records its row; whether it follows."""
+        nonlocal seconds
+        m, s = runner(n, mason, f"{tag}_{name}", box)
         seconds += s
         rows.append([n, mason, m and m["lag_angle"], m and m["largest_lag_angle"],
                      m and m["clusters_end"], follows(m), m])
-        if follows(m) != (k == 0):
+        return follows(m)
+
+    for k, mason in enumerate([low, high]):
+        if measure(mason, f"b{k}") != (k == 0):
             assert not strict, f"N = {n}: the bracket [{low}, {high}] does not hold Mn_c"
             return n, math.nan, math.nan, seconds, rows
     for k in range(steps):
         mason = math.sqrt(low * high)
-        m, s = runner(n, mason, f"{tag}_{k}", box)
-        seconds += s
-        rows.append([n, mason, m and m["lag_angle"], m and m["largest_lag_angle"],
-                     m and m["clusters_end"], follows(m), m])
-        if follows(m):
+        if measure(mason, str(k)):
             low = mason
         else:
             high = mason
