@@ -183,6 +183,34 @@ namespace micropolar::particles
     ContactParameters::declare(prm, true);
     prm.leave_subsection();
 
+    prm.enter_subsection("particle pressure");
+    prm.declare_entry("enabled",
+                      "false",
+                      Patterns::Bool(),
+                      "true: two planes normal to y, permeable to the fluid and not to the "
+                      "bodies, hold the bodies in a layer about y = L_y/2 whose height follows "
+                      "the imposed particle pressure (shear at imposed particle pressure, "
+                      "Boyer et al. 2011); needs contact/enabled = true (the planes push with "
+                      "its normal force, without friction).");
+    prm.declare_entry("pressure",
+                      "1",
+                      Patterns::Anything(),
+                      "Pi (> 0): the bodies' force on the planes per unit area that the "
+                      "barostat holds.");
+    prm.declare_entry("layer height",
+                      "0",
+                      Patterns::Anything(),
+                      "The planes' distance at the start, at least a body diameter plus two "
+                      "spacings and at most the box height less two kernel cut-offs; "
+                      "particles/rigid body fraction is then the fraction of this layer, "
+                      "and the bodies are placed inside it.");
+    prm.declare_entry("barostat rate",
+                      "0.1",
+                      Patterns::Anything(),
+                      "1/tau (> 0) of d gap/dt = gap (Pi_planes - Pi) / (Pi tau), at most 1e-3 "
+                      "of the gap per step.");
+    prm.leave_subsection();
+
     prm.enter_subsection("time stepping");
     prm.declare_entry("time step",
                       "0.005",
@@ -217,14 +245,30 @@ namespace micropolar::particles
   {
     try
       {
-        return random_body_placement(dimension,
-                                     settings.box_lengths,
-                                     body_radius,
-                                     body_fraction,
-                                     0.1 * settings.spacing,
-                                     settings.walls,
-                                     1.001 * settings.spacing, // a spacing from the walls
-                                     seed);
+        const auto &planes = settings.permeable_planes;
+        if (!planes.enabled)
+          return random_body_placement(dimension,
+                                       settings.box_lengths,
+                                       body_radius,
+                                       body_fraction,
+                                       0.1 * settings.spacing,
+                                       settings.walls,
+                                       1.001 * settings.spacing, // a spacing from the walls
+                                       seed);
+        // in the layer between the permeable planes, clear of them
+        auto layer  = settings.box_lengths;
+        layer[1]    = planes.initial_gap;
+        auto bodies = random_body_placement(dimension,
+                                            layer,
+                                            body_radius,
+                                            body_fraction,
+                                            0.1 * settings.spacing,
+                                            true,
+                                            0.1 * settings.spacing,
+                                            seed);
+        for (auto &b : bodies)
+          b[1] += 0.5 * (settings.box_lengths[1] - planes.initial_gap);
+        return bodies;
       }
     catch (const std::runtime_error &e)
       {
@@ -325,6 +369,17 @@ namespace micropolar::particles
               "espanol-revenga, central");
       s.central_viscous_force = viscous == "central";
     }
+    prm.leave_subsection();
+    prm.enter_subsection("particle pressure");
+    {
+      auto &planes         = s.permeable_planes;
+      planes.enabled       = prm.get_bool("enabled");
+      planes.pressure      = get_positive(prm, "particle pressure/", "pressure");
+      planes.barostat_rate = get_positive(prm, "particle pressure/", "barostat rate");
+      planes.initial_gap   = get_number(prm, "particle pressure/", "layer height");
+    }
+    prm.leave_subsection();
+    prm.enter_subsection("particles");
     s.bodies.clear();
     body_fraction = get_number(prm, "particles/", "rigid body fraction");
     require(body_fraction >= 0. && body_fraction <= 0.55,
@@ -335,7 +390,28 @@ namespace micropolar::particles
             "particles/rigid bodies",
             prm.get("rigid bodies"),
             "empty with particles/rigid body fraction > 0 (the bodies are placed at random)");
-    body_radius                         = get_positive(prm, "particles/", "rigid body radius");
+    body_radius = get_positive(prm, "particles/", "rigid body radius");
+    if (const auto &planes = s.permeable_planes; planes.enabled)
+      {
+        const double cutoff = s.cutoff_ratio * s.spacing;
+        require(!s.walls,
+                "particles/walls",
+                prm.get("walls"),
+                "false with particle pressure/enabled = true (the planes hold the bodies in a "
+                "periodic box)");
+        prm.leave_subsection();
+        prm.enter_subsection("particle pressure");
+        require(planes.initial_gap >= 2. * body_radius + 2. * s.spacing &&
+                  planes.initial_gap <= s.box_lengths[1] - 2. * cutoff,
+                "particle pressure/layer height",
+                prm.get("layer height"),
+                "a height from a body diameter plus two spacings (" +
+                  text_of(2. * body_radius + 2. * s.spacing) +
+                  ") to the box height less two kernel cut-offs (" +
+                  text_of(s.box_lengths[1] - 2. * cutoff) + ")");
+        prm.leave_subsection();
+        prm.enter_subsection("particles");
+      }
     std::vector<std::string> body_items = split_list(prm.get("rigid bodies"), ';');
     if (body_fraction > 0.)
       {
@@ -383,6 +459,14 @@ namespace micropolar::particles
                 item,
                 "a body clear of the walls at y = 0 and y = " + text_of(s.box_lengths[1]) +
                   " (by one spacing) with particles/walls = true");
+        require(!s.permeable_planes.enabled ||
+                  std::abs(body[1] - 0.5 * s.box_lengths[1]) + body[3] <=
+                    0.5 * s.permeable_planes.initial_gap,
+                "particles/rigid bodies",
+                item,
+                "a body inside the layer of particle pressure/layer height = " +
+                  text_of(s.permeable_planes.initial_gap) +
+                  " about y = " + text_of(0.5 * s.box_lengths[1]));
         for (const auto &other : s.bodies) // no two bodies overlap (minimum image)
           {
             double r2 = 0.;
@@ -484,6 +568,11 @@ namespace micropolar::particles
     s.body_contacts = contact.enabled;
     s.contact_law   = contact.law;
     prm.leave_subsection();
+    require(!s.permeable_planes.enabled || (s.body_contacts && !s.bodies.empty()),
+            "particle pressure/enabled",
+            "true",
+            "false unless contact/enabled = true and the scene has rigid bodies (the planes "
+            "push the bodies with the contact law's normal force)");
 
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
@@ -498,7 +587,7 @@ namespace micropolar::particles
                               0.5 * s.equation_of_state.reference_density *
                                 std::pow(s.spacing, dimension),
                               "two paramagnetic particles");
-    if (s.body_contacts && s.bodies.size() > 1)
+    if (s.body_contacts && (s.bodies.size() > 1 || s.permeable_planes.enabled))
       {
         // the two smallest bodies, of the fluid's density: their lattice
         // mass differs from this by the lattice's count of members
@@ -507,9 +596,12 @@ namespace micropolar::particles
           smallest = std::min(smallest, b[3]);
         const double volume =
           dimension == 2 ? M_PI * smallest * smallest : 4. / 3. * M_PI * std::pow(smallest, 3);
+        // two bodies: half a body's mass; a body on a plane: its mass
         contact.check_time_step(s.time_step,
-                                0.5 * s.equation_of_state.reference_density * volume,
-                                "two of the smallest rigid bodies");
+                                (s.bodies.size() > 1 ? 0.5 : 1.) *
+                                  s.equation_of_state.reference_density * volume,
+                                s.bodies.size() > 1 ? "two of the smallest rigid bodies"
+                                                    : "a rigid body on a permeable plane");
       }
     {
       const double stable = stable_time_step(s, dimension);
@@ -712,6 +804,8 @@ namespace micropolar::particles
             csv << ",pressure_" << axes[p] << axes[q];
         for (unsigned int d = 0; d < dim; ++d)
           csv << ",momentum_" << axes[d];
+        if (settings.permeable_planes.enabled)
+          csv << ",plane_pressure,plane_gap,core_solid_fraction,core_shear_rate";
         csv << '\n';
         csv.precision(10);
       }
@@ -768,6 +862,18 @@ namespace micropolar::particles
             csv << ',' << M[d];
             if (settings.shear_rate == 0.)
               largest_momentum = std::max(largest_momentum, std::abs(M[d]));
+          }
+        if (settings.permeable_planes.enabled)
+          {
+            // the series of the layer (also at rest)
+            const auto core = system.layer_core(core_fraction);
+            layer_series[0].push_back(system.plane_pressure());
+            layer_series[1].push_back(system.plane_gap());
+            layer_series[2].push_back(system.layer_solid_fraction());
+            layer_series[3].push_back(core[0]);
+            layer_series[4].push_back(core[1]);
+            csv << ',' << system.plane_pressure() << ',' << system.plane_gap() << ',' << core[0]
+                << ',' << core[1];
           }
         csv << '\n';
         last_temperature_ratio = T[0];
@@ -931,7 +1037,8 @@ namespace micropolar::particles
                     summary.set_measure("contacts_per_body", mean(7));
                     summary.set_measure("sliding_contact_fraction", mean(8));
                   }
-                report_particle_pressure(summary, mean(0) * s.shear_rate, mean(9));
+                if (!s.permeable_planes.enabled)
+                  report_particle_pressure(summary, mean(0) * s.shear_rate, mean(9));
               }
           }
         else
@@ -955,6 +1062,8 @@ namespace micropolar::particles
                 largest_momentum /
                   (system.n_particles() * std::sqrt(system.particle_mass() * s.temperature)));
           }
+        if (s.permeable_planes.enabled)
+          report_layer(summary);
         for (unsigned int b = 0; b < system.n_bodies(); ++b)
           {
             const double w = body_spin[b][2] / average.samples;
@@ -1011,33 +1120,86 @@ namespace micropolar::particles
           return;
         summary.set_measure("viscous_number_block_error",
                             s.viscosity * s.shear_rate * error / (pressure * pressure));
-        // mu = tau / Pi to first order in the errors of both block means and
-        // their covariance (a ratio of each block's means is heavy-tailed
-        // where a block's Pi comes near zero)
-        std::vector<double> tau(blocks, 0.), pi(blocks, 0.);
-        for (unsigned int b = 0; b < blocks; ++b)
-          {
-            for (unsigned int k = b * per; k < (b + 1) * per; ++k)
-              {
-                tau[b] += stress_series[0][k] * s.shear_rate / per;
-                pi[b] += stress_series[9][k] / per;
-              }
-          }
-        double tau_mean = 0., pi_mean = 0.;
-        for (unsigned int b = 0; b < blocks; ++b)
-          tau_mean += tau[b] / blocks, pi_mean += pi[b] / blocks;
-        double var_tau = 0., var_pi = 0., covariance = 0.;
-        for (unsigned int b = 0; b < blocks; ++b)
-          {
-            var_tau += (tau[b] - tau_mean) * (tau[b] - tau_mean) / (blocks * (blocks - 1.));
-            var_pi += (pi[b] - pi_mean) * (pi[b] - pi_mean) / (blocks * (blocks - 1.));
-            covariance += (tau[b] - tau_mean) * (pi[b] - pi_mean) / (blocks * (blocks - 1.));
-          }
-        const double ratio    = tau_mean / pi_mean;
-        const double relative = var_tau / (tau_mean * tau_mean) + var_pi / (pi_mean * pi_mean) -
-                                2. * covariance / (tau_mean * pi_mean);
+        std::vector<double> tau(stress_series[0]);
+        for (double &x : tau)
+          x *= s.shear_rate;
         summary.set_measure("macroscopic_friction_block_error",
-                            std::abs(ratio) * std::sqrt(std::max(relative, 0.)));
+                            ratio_of_means(tau, stress_series[9])[1]);
+      }
+
+      /**
+       * The ratio of the means of two series sampled together and its
+       * standard error from 8 block means, to first order in the errors of
+       * both and their covariance (a ratio of each block's means is
+       * heavy-tailed where a block's denominator comes near zero).
+       */
+      static std::array<double, 2> ratio_of_means(const std::vector<double> &a,
+                                                  const std::vector<double> &b)
+      {
+        constexpr unsigned int blocks = 8;
+        const unsigned int     per    = a.size() / blocks;
+        std::vector<double>    x(blocks, 0.), y(blocks, 0.);
+        double                 x_mean = 0., y_mean = 0.;
+        for (unsigned int k = 0; k < blocks * per; ++k)
+          x[k / per] += a[k] / per, y[k / per] += b[k] / per;
+        for (unsigned int k = 0; k < blocks; ++k)
+          x_mean += x[k] / blocks, y_mean += y[k] / blocks;
+        double var_x = 0., var_y = 0., covariance = 0.;
+        for (unsigned int k = 0; k < blocks; ++k)
+          {
+            var_x += (x[k] - x_mean) * (x[k] - x_mean) / (blocks * (blocks - 1.));
+            var_y += (y[k] - y_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
+            covariance += (x[k] - x_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
+          }
+        const double ratio    = x_mean / y_mean;
+        const double relative = var_x / (x_mean * x_mean) + var_y / (y_mean * y_mean) -
+                                2. * covariance / (x_mean * y_mean);
+        return {{ratio, per >= 2 ? std::abs(ratio) * std::sqrt(std::max(relative, 0.)) : 0.}};
+      }
+
+      /**
+       * Shear at imposed particle pressure (permeable planes): the planes'
+       * pressure Pi, the gap, the solid fraction of the layer and of its
+       * core (the central half of the gap), the core's shear rate, and from
+       * them the layer's relative viscosity tau / (eta_f gamma_core), the
+       * viscous number J = eta_f gamma_core / Pi and the macroscopic
+       * friction mu = tau / Pi, with the standard errors of 8 block means.
+       * tau is the box's shear stress: in a steady state the x momentum
+       * flux is the same across every plane normal to y, fluid or layer.
+       */
+      void report_layer(Summary &summary)
+      {
+        const SdpdSettings    &s      = settings;
+        constexpr unsigned int blocks = 8;
+        if (layer_series[0].size() < 2 * blocks)
+          return;
+        const char *names[] = {"plane_pressure",
+                               "layer_gap",
+                               "layer_solid_fraction",
+                               "core_solid_fraction",
+                               "core_shear_rate"};
+        for (unsigned int k = 0; k < 5; ++k)
+          {
+            const auto [mean, error] = run_support::block_average(layer_series[k], blocks);
+            summary.set_measure(names[k], mean);
+            summary.set_measure(std::string(names[k]) + "_block_error", error);
+          }
+        summary.set_measure("imposed_particle_pressure", s.permeable_planes.pressure);
+        if (s.shear_rate == 0. || stress_series[0].size() != layer_series[0].size())
+          return;
+        std::vector<double> tau(stress_series[0]), rate(layer_series[4]);
+        for (double &x : tau)
+          x *= s.shear_rate;
+        for (double &x : rate)
+          x *= s.viscosity;
+        const auto eta_r = ratio_of_means(tau, rate), J = ratio_of_means(rate, layer_series[0]),
+                   mu = ratio_of_means(tau, layer_series[0]);
+        summary.set_measure("layer_viscosity_ratio", eta_r[0]);
+        summary.set_measure("layer_viscosity_ratio_block_error", eta_r[1]);
+        summary.set_measure("viscous_number", J[0]);
+        summary.set_measure("viscous_number_block_error", J[1]);
+        summary.set_measure("macroscopic_friction", mu[0]);
+        summary.set_measure("macroscopic_friction_block_error", mu[1]);
       }
 
       /// The fields of a checkpoint, one list for save and load.
@@ -1052,7 +1214,8 @@ namespace micropolar::particles
                 self.mean_velocity,
                 self.spin_sum,
                 self.spin_count,
-                self.stress_series);
+                self.stress_series,
+                self.layer_series);
       }
 
       static constexpr const char     *axes = "xyz";
@@ -1065,6 +1228,11 @@ namespace micropolar::particles
       const unsigned int               bins;
       std::vector<double>              mean_velocity, spin_sum, spin_count;
       std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(10);
+      /// with permeable planes: their pressure, the gap, the layer's and the
+      /// core's solid fraction, the core's shear rate
+      std::vector<std::vector<double>> layer_series = std::vector<std::vector<double>>(5);
+      /// the core of the layer: this fraction of the gap about its middle
+      static constexpr double core_fraction = 0.5;
     };
 
     /// The instantaneous velocity profile across y at a given time (profile_NNNN.csv).

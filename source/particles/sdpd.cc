@@ -238,11 +238,16 @@ namespace micropolar::particles
     contact_histories.assign(bodies.size() * bodies.size(), ContactHistory{});
     body_contact_force.assign(bodies.size(), Vector3{});
     body_contact_torque.assign(bodies.size(), Vector3{});
-    candidates_ok = false;
+    body_plane_force.assign(bodies.size(), 0.);
+    plane_gap_now = settings.permeable_planes.enabled ? settings.permeable_planes.initial_gap : 0.;
+    gap_rate      = 0.;
+    averaged_plane_pressure = settings.permeable_planes.pressure; // the barostat starts at rest
+    candidates_ok           = false;
     compute_density();
     compute_matrix_viscosity();
     compute_forces();
     compute_body_contacts();
+    compute_plane_forces();
     compute_body_magnetic();
   }
 
@@ -831,10 +836,26 @@ namespace micropolar::particles
     for (unsigned int i = 0; i < n_fluid; ++i)
       if (body_of[i] < 0)
         wrap(i);
+    if (const auto &planes = settings.permeable_planes; planes.enabled)
+      {
+        // the gap follows the planes' pressure averaged exponentially over
+        // a tenth of the barostat's time (a few bodies touch the planes at
+        // a time: the pressure of one step comes in spikes), at most 1e-3
+        // of itself per step
+        averaged_plane_pressure += std::min(1., 10. * dt * planes.barostat_rate) *
+                                   (plane_pressure_now - averaged_plane_pressure);
+        const double change = std::clamp(
+          dt * planes.barostat_rate * (averaged_plane_pressure - planes.pressure) / planes.pressure,
+          -1e-3,
+          1e-3);
+        gap_rate = change * plane_gap_now / dt;
+        plane_gap_now *= 1. + change;
+      }
     compute_density();
     compute_matrix_viscosity();
     compute_forces(keep_virial);
     compute_body_contacts();
+    compute_plane_forces();
     compute_body_magnetic();
     add_magnetic_particle_forces();
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
@@ -912,6 +933,97 @@ namespace micropolar::particles
           if (overlap > current_overlap)
             current_overlap = overlap, overlap_pair = {{a, b}};
         }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::compute_plane_forces()
+  {
+    plane_pressure_now = plane_overlap = 0.;
+    if (!settings.permeable_planes.enabled)
+      return;
+    // the normal part of the contact law against a wall moving along y at
+    // the planes' speed; no friction, no rolling resistance
+    ContactLaw law           = settings.contact_law;
+    law.friction             = 0.;
+    law.tangential_stiffness = 0.;
+    law.tangential_damping   = 0.;
+    law.rolling_friction     = 0.;
+    const double middle      = 0.5 * settings.box_lengths[1];
+    double       pushed      = 0.; // the bodies' force on the planes, both planes
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        const auto &body    = bodies[b];
+        body_plane_force[b] = 0.;
+        for (const double side : {-1., 1.}) // the lower plane, the upper one
+          {
+            const double plane = middle + side * 0.5 * plane_gap_now;
+            // the centre's distance from the plane on the layer's side (a
+            // centre through the plane keeps the normal: instability()
+            // stops such a run)
+            const double distance = side * (plane - body.centre[1]);
+            if (distance >= body.radius)
+              continue;
+            ContactHistory history; // no friction: nothing to carry
+            const Vector3  separation{{0., -side * std::max(distance, 1e-9 * body.radius), 0.}},
+              velocity_body{{0., body.velocity[1], 0.}},
+              velocity_plane{{0., side * 0.5 * gap_rate, 0.}}, no_spin{};
+            const ContactForce f = contact_force(law,
+                                                 separation,
+                                                 body.radius,
+                                                 std::numeric_limits<double>::infinity(),
+                                                 velocity_body,
+                                                 velocity_plane,
+                                                 body.angular_velocity,
+                                                 no_spin,
+                                                 body.mass,
+                                                 settings.time_step,
+                                                 history);
+            body_plane_force[b] += f.force[1];
+            pushed -= side * f.force[1];
+            const double overlap = (body.radius - distance) / (2. * body.radius);
+            if (overlap > plane_overlap)
+              plane_overlap = overlap, plane_overlap_body = b;
+          }
+      }
+    const double area =
+      dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
+    plane_pressure_now = pushed / (2. * area);
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::layer_solid_fraction() const
+  {
+    if (!settings.permeable_planes.enabled)
+      return solid_fraction();
+    double box = 1.;
+    for (unsigned int d = 0; d < dim; ++d)
+      box *= settings.box_lengths[d];
+    std::size_t members = 0;
+    for (const auto &b : bodies)
+      members += b.members.size();
+    return members * (box / n_fluid) / (box / settings.box_lengths[1] * plane_gap_now);
+  }
+
+  template <int dim>
+  std::array<double, 2> SdpdSystem<dim>::layer_core(const double fraction) const
+  {
+    const double middle = 0.5 * settings.box_lengths[1],
+                 half =
+                   0.5 * fraction *
+                   (settings.permeable_planes.enabled ? plane_gap_now : settings.box_lengths[1]);
+    double count = 0., members = 0., sy = 0., su = 0., syy = 0., syu = 0.;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        const double y = position[dim * i + 1] - middle;
+        if (std::abs(y) >= half)
+          continue;
+        const double u = velocity[dim * i];
+        count += 1.;
+        members += body_of[i] >= 0;
+        sy += y, su += u, syy += y * y, syu += y * u;
+      }
+    const double spread = count * syy - sy * sy;
+    return {{count > 0 ? members / count : 0., spread > 0 ? (count * syu - sy * su) / spread : 0.}};
   }
 
   template <int dim>
@@ -1144,6 +1256,8 @@ namespace micropolar::particles
             for (unsigned int d = 0; d < 3; ++d)
               total[d] += body_magnetic_force[b][d];
           }
+        if (settings.permeable_planes.enabled)
+          total[1] += body_plane_force[&body - bodies.data()];
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
         for (unsigned int d = 0; d < 3; ++d)
@@ -1333,6 +1447,29 @@ namespace micropolar::particles
           << " allowed): the contact force blew up; stiffen contact/normal stiffness";
         return m.str();
       }
+    if (plane_overlap > maximum_overlap)
+      {
+        std::ostringstream m;
+        m << "rigid body " << plane_overlap_body << " at (";
+        for (unsigned int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << bodies[plane_overlap_body].centre[d];
+        m << ") crosses a permeable plane by " << plane_overlap << " of its diameter (at most "
+          << maximum_overlap
+          << " allowed): the plane force blew up; stiffen contact/normal stiffness or lower "
+             "particle pressure/pressure";
+        return m.str();
+      }
+    if (settings.permeable_planes.enabled &&
+        plane_gap_now > settings.box_lengths[1] - kernel.cutoff())
+      {
+        std::ostringstream m;
+        m << "the permeable planes are " << plane_gap_now
+          << " apart, within a kernel cut-off of the box height " << settings.box_lengths[1]
+          << ": the layer of bodies fills the box, the imposed particle pressure "
+          << settings.permeable_planes.pressure
+          << " does not hold it together; raise particle pressure/pressure or the box height";
+        return m.str();
+      }
     if (magnetic_overlap > maximum_overlap)
       {
         std::ostringstream m;
@@ -1411,7 +1548,14 @@ namespace micropolar::particles
             self.magnetic_radius,
             self.magnetic_histories,
             self.magnetic_overlap,
-            self.magnetic_overlap_pair);
+            self.magnetic_overlap_pair,
+            self.plane_gap_now,
+            self.gap_rate,
+            self.plane_pressure_now,
+            self.averaged_plane_pressure,
+            self.body_plane_force,
+            self.plane_overlap,
+            self.plane_overlap_body);
     for (auto &b : self.bodies)
       archive(b.centre, b.velocity, b.angular_momentum, b.angular_velocity, b.rotation);
   }

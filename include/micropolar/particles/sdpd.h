@@ -144,6 +144,27 @@ namespace micropolar::particles
   };
 
   /**
+   * Shear at an imposed particle pressure, the way Boyer et al. (2011)
+   * impose it with a porous plate: two planes normal to y at y = L_y/2 -+
+   * gap/2 that the fluid passes through and the bodies do not. A body
+   * whose solid radius crosses a plane feels the contact law's normal
+   * force (spring and dashpot, no friction: the fluid does not drag the
+   * plane along x). The gap follows the bodies' mean force on the two
+   * planes per unit area, Pi_planes, averaged exponentially over a tenth
+   * of 1/rate, by d gap/dt = gap rate (Pi_planes - Pi) / Pi, at most 1e-3
+   * of itself per step; outside the planes the box
+   * is pure fluid, so the layer dilates or compacts at constant volume of
+   * the box.
+   */
+  struct PermeablePlanes
+  {
+    bool   enabled       = false;
+    double pressure      = 1.;  ///< Pi, the imposed particle pressure (> 0)
+    double barostat_rate = 0.1; ///< 1/tau of the gap
+    double initial_gap   = 0.;  ///< the gap at the start (the bodies are placed inside)
+  };
+
+  /**
    * Everything an SDPD state needs: box, fluid, kernel, integration. The
    * same for 2D and 3D (a 2D state uses the first two box lengths).
    */
@@ -159,6 +180,8 @@ namespace micropolar::particles
     /// frictional contacts between the bodies (their contact radius is the
     /// solid radius): off unless @p body_contacts
     bool body_contacts = false;
+    /// the planes of an imposed particle pressure (needs body_contacts)
+    PermeablePlanes permeable_planes;
     /// paramagnetic bodies: the dipole pair forces in the applied field
     MagneticSettings magnetic;
     ContactLaw       contact_law;
@@ -286,6 +309,25 @@ namespace micropolar::particles
     const std::vector<BodyPairForce> &contact_pair_forces() const { return contact_pairs; }
 
     unsigned int n_bodies() const { return bodies.size(); }
+
+    /// The gap between the permeable planes now (0 without them).
+    double plane_gap() const { return plane_gap_now; }
+
+    /// The bodies' force on the permeable planes per unit area, the mean of
+    /// the two planes, at the positions of the last step.
+    double plane_pressure() const { return plane_pressure_now; }
+
+    /// The bodies' volume (their lattice particles') over the layer's
+    /// between the permeable planes.
+    double layer_solid_fraction() const;
+
+    /**
+     * The core of the layer between the permeable planes: the slab of
+     * @p fraction of the gap about y = L_y/2. Returns its solid fraction
+     * (body particles over all particles there) and its shear rate, the
+     * least-squares slope du_x/dy of every particle's velocity there.
+     */
+    std::array<double, 2> layer_core(double fraction) const;
 
     /**
      * Makes the fluid particles @p indices paramagnetic (settings.magnetic,
@@ -486,6 +528,16 @@ namespace micropolar::particles
     /// The dipole pair forces on the bodies at the current positions and
     /// time (a function of them: recomputed, not checkpointed).
     void compute_body_magnetic();
+    /// The permeable planes' normal forces on the bodies at the current
+    /// positions and gap, and the planes' pressure.
+    void                compute_plane_forces();
+    double              plane_gap_now           = 0.; // between the permeable planes
+    double              gap_rate                = 0.; // d gap/dt of the last step
+    double              plane_pressure_now      = 0.;
+    double              averaged_plane_pressure = 0.; // what the barostat follows
+    std::vector<double> body_plane_force;             // y force of the planes on each body
+    double              plane_overlap      = 0.; // largest overlap with a plane over a diameter
+    unsigned int        plane_overlap_body = 0;
     /// x_A - x_B and v_A - v_B of two bodies' centres (minimum image, Lees-Edwards).
     void                 body_separation(const RigidBody<dim> &A,
                                          const RigidBody<dim> &B,
