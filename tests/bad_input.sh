@@ -179,6 +179,14 @@ scene_of sdpd_suspension_frictional.prm suspension_list_and_fraction $'subsectio
 expect_failure suspension_list_and_fraction 2 "particles/rigid bodies.*empty with particles/rigid body fraction"
 scene_of sdpd_suspension_frictional.prm suspension_crowded $'subsection particles\n  set rigid body fraction = 0.6\nend'
 expect_failure suspension_crowded 2 "particles/rigid body fraction.*\\[0, 0.55\\]"
+scene_of sdpd_suspension_pressure.prm pressure_layer_too_tall $'subsection particle pressure\n  set layer height = 23\nend'
+expect_failure pressure_layer_too_tall 2 "particle pressure/layer height.*less two kernel cut-offs (21)"
+scene_of sdpd_suspension_pressure.prm pressure_without_contacts $'subsection contact\n  set enabled = false\nend'
+expect_failure pressure_without_contacts 2 "particle pressure/enabled.*contact/enabled = true"
+scene_of sdpd_suspension_pressure.prm pressure_negative $'subsection particle pressure\n  set pressure = -1\nend'
+expect_failure pressure_negative 2 "particle pressure/pressure"
+scene_of sdpd_suspension_pressure.prm pressure_body_outside $'subsection particles\n  set rigid body fraction = 0\n  set rigid bodies = 9, 4, 9, 3\nend'
+expect_failure pressure_body_outside 2 "particles/rigid bodies.*inside the layer"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene stability_slow_regime $'subsection scene\n  set job = plane shear stability\nend'

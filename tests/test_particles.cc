@@ -1065,3 +1065,108 @@ TEST(SuspensionContacts, ParticlePressureGivesTheViscousNumberAndTheFriction)
                     runs[1].measure("particle_pressure_block_error")));
   EXPECT_LT(runs[1].measure("viscous_number"), runs[0].measure("viscous_number"));
 }
+
+// Shear at imposed particle pressure (doc/sdpd.md, "Imposed particle
+// pressure"): one disk between the permeable planes, in a fluid at rest
+// without noise, is squeezed until each plane pushes it with Pi L_x. The
+// contact law's spring then overlaps each plane by delta = Pi L_x / k_n, so
+// the gap comes to 2 (a - delta) (the fluid passes the planes and, at rest
+// and symmetric about the disk, adds no force). Measured: the gap to 1e-9
+// of delta, the pressure to 1e-9 relative. The planes' pressure taken over
+// one plane's area instead of two (tried once) halves delta (gap 5.99
+// against 5.98) and fails it.
+TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
+{
+  SdpdSettings s;
+  s.box_lengths                    = {{20., 20., 0.}};
+  s.temperature                    = 0.;
+  s.viscosity                      = 1.;
+  s.time_step                      = 0.01;
+  s.central_viscous_force          = true;
+  s.bodies                         = {{{10., 10., 0., 3.}}};
+  s.body_contacts                  = true;
+  s.contact_law.normal_stiffness   = 1e3;
+  s.contact_law.normal_damping     = 5.;
+  PermeablePlanes &planes          = s.permeable_planes;
+  planes.enabled                   = true;
+  planes.pressure                  = 0.5;
+  planes.barostat_rate             = 0.02; // rate t_a gap / (2 delta) = 0.3: stable
+  planes.averaging_time            = 0.05;
+  planes.initial_gap               = 8.;
+  SdpdSystem<2> system(s);
+  system.initialize_lattice();
+  for (unsigned int step = 1; step <= 3000; ++step)
+    {
+      system.step();
+      ASSERT_TRUE(system.instability().empty()) << "step " << step << ": " << system.instability();
+    }
+  const double delta = planes.pressure * s.box_lengths[0] / s.contact_law.normal_stiffness;
+  EXPECT_NEAR(system.plane_pressure(), planes.pressure, 1e-9 * planes.pressure);
+  EXPECT_NEAR(system.plane_gap(), 2. * (3. - delta), 1e-9 * delta);
+  EXPECT_NEAR(system.body(0).centre[1], 10., 1e-9);
+}
+
+// The dense suspension of prm/sdpd_suspension_pressure.prm (3D spheres,
+// lubrication and friction) sheared at two imposed particle pressures a
+// factor 4 apart (short runs). The barostat holds each (within 5 % and 3
+// block errors); the layer shears more slowly than the box (it is more
+// viscous than the fluid outside it); the larger pressure packs the core
+// denser and gives the smaller viscous number J and the smaller friction
+// mu (the order of Boyer et al.'s phi(J) and mu(J)). Measured (1200 steps,
+// samples from 400): Pi = 0.6: J = 0.54, mu = 2.6, core fraction 0.46;
+// Pi = 2.4: J = 0.10, mu = 1.5, core fraction 0.53 (see doc/sdpd.md for
+// the full runs). A barostat moving the wrong way (tried once) opens the
+// layer until it fills the box and the run stops.
+TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
+{
+  std::array<Summary, 2> runs;
+  const double           pressures[2] = {0.6, 2.4};
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      int code = -1;
+      runs[k]  = run_particles("prm/sdpd_suspension_pressure.prm",
+                              "suspension_pressure_" + std::to_string(k),
+                              {{"particle pressure/pressure", k == 0 ? "0.6" : "2.4"},
+                                {"particles/box", "18, 28, 18"}, // room for the dilute layer
+                                {"particles/threads", "1"},
+                                {"time stepping/steps", "1200"},
+                                {"sampling/start", "400"}},
+                              &code);
+      ASSERT_EQ(code, 0);
+      const Summary &r = runs[k];
+      const double   pressure = r.measure("plane_pressure"),
+                   error    = r.measure("plane_pressure_block_error");
+      EXPECT_GT(error, 0.);
+      EXPECT_NEAR(pressure, pressures[k], std::max(3. * error, 0.05 * pressures[k]));
+      EXPECT_LT(std::abs(pressure - pressures[k]), 0.05 * pressures[k]);
+      const double rate = r.measure("core_shear_rate");
+      EXPECT_GT(rate, 0.);
+      EXPECT_LT(rate, 0.3); // the box's
+      EXPECT_GT(r.measure("layer_viscosity_ratio"), 1.);
+      EXPECT_NEAR(r.measure("viscous_number"), 5. * rate / pressure, 1e-10 * 5. * rate / pressure);
+      EXPECT_GT(r.measure("layer_solid_fraction"), 0.);
+      EXPECT_LT(r.measure("layer_solid_fraction"), r.measure("core_solid_fraction"));
+    }
+  auto apart = [&](const std::string &name) {
+    return runs[1].measure(name) - runs[0].measure(name) >
+           2. * (runs[0].measure(name + "_block_error") + runs[1].measure(name + "_block_error"));
+  };
+  EXPECT_TRUE(apart("core_solid_fraction"));
+  EXPECT_LT(runs[1].measure("viscous_number"), runs[0].measure("viscous_number"));
+  EXPECT_LT(runs[1].measure("macroscopic_friction"), runs[0].measure("macroscopic_friction"));
+  // a pressure far too low to hold the layer together: it dilates until
+  // the planes come within a kernel cut-off of the box height, and the run
+  // stops there with exit 3 and says so
+  int           code = -1;
+  const Summary failed =
+    run_particles("prm/sdpd_suspension_pressure.prm",
+                  "suspension_pressure_too_low",
+                  {{"particle pressure/pressure", "0.01"},
+                   {"particles/threads", "1"},
+                   {"time stepping/steps", "1200"},
+                   {"sampling/start", "400"}},
+                  &code);
+  EXPECT_EQ(code, 3);
+  EXPECT_NE(failed.text("message").find("the layer could not be held"), std::string::npos)
+    << failed.text("message");
+}

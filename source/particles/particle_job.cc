@@ -209,6 +209,14 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "1/tau (> 0) of d gap/dt = gap (Pi_planes - Pi) / (Pi tau), at most 1e-3 "
                       "of the gap per step.");
+    prm.declare_entry("averaging time",
+                      "0.5",
+                      Patterns::Anything(),
+                      "t_a (> 0): the barostat follows the planes' pressure averaged "
+                      "exponentially over this time (a few contacts at a time make it come in "
+                      "spikes); about two contact times. The barostat is stable while rate t_a "
+                      "times the layer's stiffness d ln Pi / d ln gap is below about one: lower "
+                      "the rate if the gap oscillates.");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -377,6 +385,7 @@ namespace micropolar::particles
       planes.pressure      = get_positive(prm, "particle pressure/", "pressure");
       planes.barostat_rate = get_positive(prm, "particle pressure/", "barostat rate");
       planes.initial_gap   = get_number(prm, "particle pressure/", "layer height");
+      planes.averaging_time = get_positive(prm, "particle pressure/", "averaging time");
     }
     prm.leave_subsection();
     prm.enter_subsection("particles");
@@ -1345,6 +1354,14 @@ namespace micropolar::particles
               std::ostringstream m;
               m << "the state went unstable at step " << step << " (t = " << system.time()
                 << "): " << where << "; lower time stepping/time step = " << s.time_step;
+              sampler.write_samples(dir);
+              return run_support::fail(summary, m.str());
+            }
+          if (const std::string what = system.layer_failure(); !what.empty())
+            {
+              std::ostringstream m;
+              m << "the layer could not be held at step " << step << " (t = " << system.time()
+                << "): " << what;
               sampler.write_samples(dir);
               return run_support::fail(summary, m.str());
             }

@@ -839,10 +839,10 @@ namespace micropolar::particles
     if (const auto &planes = settings.permeable_planes; planes.enabled)
       {
         // the gap follows the planes' pressure averaged exponentially over
-        // a tenth of the barostat's time (a few bodies touch the planes at
-        // a time: the pressure of one step comes in spikes), at most 1e-3
-        // of itself per step
-        averaged_plane_pressure += std::min(1., 10. * dt * planes.barostat_rate) *
+        // the averaging time (a few bodies touch the planes at a time: the
+        // pressure of one step comes in spikes), at most 1e-3 of itself per
+        // step
+        averaged_plane_pressure += std::min(1., dt / planes.averaging_time) *
                                    (plane_pressure_now - averaged_plane_pressure);
         const double change = std::clamp(
           dt * planes.barostat_rate * (averaged_plane_pressure - planes.pressure) / planes.pressure,
@@ -1459,17 +1459,6 @@ namespace micropolar::particles
              "particle pressure/pressure";
         return m.str();
       }
-    if (settings.permeable_planes.enabled &&
-        plane_gap_now > settings.box_lengths[1] - kernel.cutoff())
-      {
-        std::ostringstream m;
-        m << "the permeable planes are " << plane_gap_now
-          << " apart, within a kernel cut-off of the box height " << settings.box_lengths[1]
-          << ": the layer of bodies fills the box, the imposed particle pressure "
-          << settings.permeable_planes.pressure
-          << " does not hold it together; raise particle pressure/pressure or the box height";
-        return m.str();
-      }
     if (magnetic_overlap > maximum_overlap)
       {
         std::ostringstream m;
@@ -1489,6 +1478,22 @@ namespace micropolar::particles
       m << (d ? ", " : "") << position[dim * where + d];
     m << ") moves " << moved << " kernel cut-offs per step (peculiar speed " << fastest
       << "; at most 1 allowed)";
+    return m.str();
+  }
+
+  template <int dim>
+  std::string SdpdSystem<dim>::layer_failure() const
+  {
+    if (!settings.permeable_planes.enabled ||
+        plane_gap_now <= settings.box_lengths[1] - kernel.cutoff())
+      return "";
+    std::ostringstream m;
+    m << "the permeable planes are " << plane_gap_now
+      << " apart, within a kernel cut-off of the box height " << settings.box_lengths[1]
+      << ": the layer of bodies fills the box, the imposed particle pressure "
+      << settings.permeable_planes.pressure
+      << " does not hold it together; raise particle pressure/pressure or the box height "
+         "(particles/box)";
     return m.str();
   }
 

@@ -150,9 +150,10 @@ namespace micropolar::particles
    * whose solid radius crosses a plane feels the contact law's normal
    * force (spring and dashpot, no friction: the fluid does not drag the
    * plane along x). The gap follows the bodies' mean force on the two
-   * planes per unit area, Pi_planes, averaged exponentially over a tenth
-   * of 1/rate, by d gap/dt = gap rate (Pi_planes - Pi) / Pi, at most 1e-3
-   * of itself per step; outside the planes the box
+   * planes per unit area, Pi_planes, averaged exponentially over a time
+   * t_a, by d gap/dt = gap rate (Pi_planes - Pi) / Pi, at most 1e-3 of
+   * itself per step (stable while rate t_a times the layer's stiffness
+   * d ln Pi / d ln gap stays below about one); outside the planes the box
    * is pure fluid, so the layer dilates or compacts at constant volume of
    * the box.
    */
@@ -161,6 +162,7 @@ namespace micropolar::particles
     bool   enabled       = false;
     double pressure      = 1.;  ///< Pi, the imposed particle pressure (> 0)
     double barostat_rate = 0.1; ///< 1/tau of the gap
+    double averaging_time = 0.5; ///< t_a of the pressure the barostat follows
     double initial_gap   = 0.;  ///< the gap at the start (the bodies are placed inside)
   };
 
@@ -399,6 +401,11 @@ namespace micropolar::particles
     /// carries it more than a kernel cut-off in one step, or two bodies in
     /// contact that overlap by more than a tenth of the smaller diameter.
     std::string instability() const;
+
+    /// Empty unless the permeable planes have come within a kernel cut-off
+    /// of filling the box height (the imposed particle pressure does not
+    /// hold the layer together); then what happened and what to change.
+    std::string layer_failure() const;
 
     /// The force limit of the current state: 0.25 sqrt(h m / max |f|).
     double force_time_step() const;

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The 3D suspension of prm/sdpd_suspension_pressure.prm sheared at imposed
+# particle pressure (permeable planes and a barostat) against the same
+# spheres at imposed solid fraction (benchmarks/suspension_calibration/
+# friction.csv): the scene at Pi = 0.6, 1.2, 2.4 and 4.8 (one placement
+# each, seed 1), and at Pi = 1.2 with a layer twice as tall (36 in a box
+# 42 high, the box sheared at 0.18 so that the core shears about as fast)
+# to see what the planes do to the core's solid fraction. Writes
+# pressure.csv beside this script and pressure.png (plot.py), also copied
+# to doc/figures/suspension_pressure.png. THREADS (default 2) per run.
+source "$(dirname "$0")/../common.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+out=$here/results
+threads=${THREADS:-2}
+[ -z "${ONLY_CSV:-}" ] && rm -rf "$out"
+mkdir -p "$out"
+run() { # name pressure [extra prm lines]
+  cat > "$out/$1.prm" <<PRM
+include $top/prm/sdpd_suspension_pressure.prm
+subsection particles
+  set threads = $threads
+end
+subsection particle pressure
+  set pressure = $2
+end
+subsection output
+  set directory = $out/$1
+  set progress = false
+end
+${3:-}
+PRM
+  "$exe" "$out/$1.prm" > "$out/$1.log" 2>&1 || echo "$1 failed (see $out/$1.log)"
+}
+# ONLY_CSV=1 rebuilds the CSV and the figure from the results in place
+if [ -z "${ONLY_CSV:-}" ]; then
+  for pressure in 0.6 1.2 2.4 4.8; do run "layer18_pressure$pressure" "$pressure"; done
+  run layer36_pressure1.2 1.2 $'subsection particles\n  set box = 18, 42, 18\n  set shear rate = 0.18\nend\nsubsection particle pressure\n  set layer height = 36\nend'
+fi
+"$python" - "$out" "$here" <<'PY'
+import csv, glob, json, os, sys
+results, here = sys.argv[1], sys.argv[2]
+names = ["plane_pressure", "layer_gap", "layer_solid_fraction", "core_solid_fraction",
+         "core_shear_rate", "viscous_number", "macroscopic_friction", "layer_viscosity_ratio"]
+rows = []
+for path in sorted(glob.glob(os.path.join(results, "*", "summary.json"))):
+    case = os.path.basename(os.path.dirname(path))
+    s = json.load(open(path))
+    if s.get("status") != "success":
+        print(case, "did not succeed:", s.get("status"), s.get("error", ""))
+        continue
+    m = s["measures"]
+    row = [case.split("_")[0].replace("layer", ""), m["imposed_particle_pressure"]]
+    for n in names:
+        row += [m[n], m[n + "_block_error"]]
+    rows.append(row + [m["largest_overlap_over_run"], m["steps"], s["wall_time_s"]])
+rows.sort(key=lambda r: (float(r[0]), r[1]))
+with open(os.path.join(here, "pressure.csv"), "w", newline="") as f:
+    w = csv.writer(f)
+    header = ["layer_height", "imposed_particle_pressure"]
+    for n in names:
+        header += [n, n + "_error"]
+    w.writerow(header + ["largest_overlap", "steps", "wall_time_s"])
+    w.writerows(rows)
+PY
+"$python" "$here/plot.py"
