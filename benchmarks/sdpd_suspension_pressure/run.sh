@@ -2,10 +2,10 @@
 # The 3D suspension of prm/sdpd_suspension_pressure.prm sheared at imposed
 # particle pressure (permeable planes and a barostat) against the same
 # spheres at imposed solid fraction (benchmarks/suspension_calibration/
-# friction.csv): the scene at Pi = 0.6, 1.2, 2.4 and 4.8 (one placement
-# each, seed 1), and at Pi = 1.2 with a layer twice as tall (36 in a box
-# 42 high, the box sheared at 0.18 so that the core shears about as fast)
-# to see what the planes do to the core's solid fraction. Writes
+# friction.csv): the scene at Pi = 0.6 (in a box 34 high: the layer
+# dilates), 1.2, 2.4 and 4.8 (one placement each, seed 1), and at Pi = 1.2
+# with a layer twice as tall (36 in a box 48 high) to see what the planes
+# do to the core. Writes
 # pressure.csv beside this script and pressure.png (plot.py), also copied
 # to doc/figures/suspension_pressure.png. THREADS (default 2) per run.
 source "$(dirname "$0")/../common.sh"
@@ -33,14 +33,16 @@ PRM
 }
 # ONLY_CSV=1 rebuilds the CSV and the figure from the results in place
 if [ -z "${ONLY_CSV:-}" ]; then
-  for pressure in 0.6 1.2 2.4 4.8; do run "layer18_pressure$pressure" "$pressure"; done
-  run layer36_pressure1.2 1.2 $'subsection particles\n  set box = 18, 42, 18\n  set shear rate = 0.18\nend\nsubsection particle pressure\n  set layer height = 36\nend'
+  run layer18_pressure0.6 0.6 $'subsection particles\n  set box = 18, 34, 18\nend'
+  for pressure in 1.2 2.4 4.8; do run "layer18_pressure$pressure" "$pressure"; done
+  run layer36_pressure1.2 1.2 $'subsection particles\n  set box = 18, 48, 18\nend\nsubsection particle pressure\n  set layer height = 36\nend'
 fi
 "$python" - "$out" "$here" <<'PY'
 import csv, glob, json, os, sys
 results, here = sys.argv[1], sys.argv[2]
 names = ["plane_pressure", "layer_gap", "layer_solid_fraction", "core_solid_fraction",
-         "core_shear_rate", "viscous_number", "macroscopic_friction", "layer_viscosity_ratio"]
+         "core_shear_rate", "plane_shear_stress", "outside_shear_rate", "layer_shear_stress",
+         "viscous_number", "macroscopic_friction", "layer_viscosity_ratio"]
 rows = []
 for path in sorted(glob.glob(os.path.join(results, "*", "summary.json"))):
     case = os.path.basename(os.path.dirname(path))

@@ -209,6 +209,12 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "1/tau (> 0) of d gap/dt = gap (Pi_planes - Pi) / (Pi tau), at most 1e-3 "
                       "of the gap per step.");
+    prm.declare_entry("fluid relaxation time",
+                      "0.2",
+                      Patterns::Anything(),
+                      "t_r (> 0): in a slab of one spacing about each plane the fluid's "
+                      "velocity along the plane relaxes to the plane's over this time (the "
+                      "fluid passes the planes along y only, like a porous plate, no-slip).");
     prm.declare_entry("averaging time",
                       "0.5",
                       Patterns::Anything(),
@@ -380,12 +386,14 @@ namespace micropolar::particles
     prm.leave_subsection();
     prm.enter_subsection("particle pressure");
     {
-      auto &planes         = s.permeable_planes;
-      planes.enabled       = prm.get_bool("enabled");
-      planes.pressure      = get_positive(prm, "particle pressure/", "pressure");
-      planes.barostat_rate = get_positive(prm, "particle pressure/", "barostat rate");
-      planes.initial_gap   = get_number(prm, "particle pressure/", "layer height");
+      auto &planes          = s.permeable_planes;
+      planes.enabled        = prm.get_bool("enabled");
+      planes.pressure       = get_positive(prm, "particle pressure/", "pressure");
+      planes.barostat_rate  = get_positive(prm, "particle pressure/", "barostat rate");
+      planes.initial_gap    = get_number(prm, "particle pressure/", "layer height");
       planes.averaging_time = get_positive(prm, "particle pressure/", "averaging time");
+      planes.fluid_relaxation_time =
+        get_positive(prm, "particle pressure/", "fluid relaxation time");
     }
     prm.leave_subsection();
     prm.enter_subsection("particles");
@@ -586,6 +594,15 @@ namespace micropolar::particles
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
     steps       = get_count(prm, "time stepping/", "steps", 1, 1000000000);
+    if (const auto &planes = s.permeable_planes; planes.enabled)
+      for (const auto &[name, value] :
+           {std::pair<std::string, double>{"fluid relaxation time", planes.fluid_relaxation_time},
+            {"averaging time", planes.averaging_time}})
+        require(value >= s.time_step,
+                "particle pressure/" + name,
+                text_of(value),
+                "a time >= time stepping/time step = " + text_of(s.time_step) +
+                  " (relaxed explicitly, once a step)");
     require(magnetic_points.empty() || s.bodies.empty(),
             "magnetic/particles",
             "(" + std::to_string(magnetic_points.size()) + " points)",
@@ -814,7 +831,7 @@ namespace micropolar::particles
         for (unsigned int d = 0; d < dim; ++d)
           csv << ",momentum_" << axes[d];
         if (settings.permeable_planes.enabled)
-          csv << ",plane_pressure,plane_gap,core_solid_fraction,core_shear_rate";
+          csv << ",plane_pressure,plane_gap,core_solid_fraction,core_shear_rate,layer_shear_stress";
         csv << '\n';
         csv.precision(10);
       }
@@ -881,8 +898,15 @@ namespace micropolar::particles
             layer_series[2].push_back(system.layer_solid_fraction());
             layer_series[3].push_back(core[0]);
             layer_series[4].push_back(core[1]);
+            // the layer's shear stress: the planes' drag plus what the
+            // fluid outside carries across them (a cut-off clear of them)
+            const double outside =
+              system.outside_shear_rate(settings.cutoff_ratio * settings.spacing);
+            layer_series[5].push_back(system.plane_shear_stress());
+            layer_series[6].push_back(outside);
+            layer_series[7].push_back(system.plane_shear_stress() + settings.viscosity * outside);
             csv << ',' << system.plane_pressure() << ',' << system.plane_gap() << ',' << core[0]
-                << ',' << core[1];
+                << ',' << core[1] << ',' << layer_series[7].back();
           }
         csv << '\n';
         last_temperature_ratio = T[0];
@@ -1173,8 +1197,10 @@ namespace micropolar::particles
        * them the layer's relative viscosity tau / (eta_f gamma_core), the
        * viscous number J = eta_f gamma_core / Pi and the macroscopic
        * friction mu = tau / Pi, with the standard errors of 8 block means.
-       * tau is the box's shear stress: in a steady state the x momentum
-       * flux is the same across every plane normal to y, fluid or layer.
+       * tau is the layer's shear stress: in a steady state the x momentum
+       * that enters it across a plane is the planes' drag on the bodies plus
+       * the flux the fluid outside carries through the plane, eta_f times
+       * its shear rate (the planes do not act on the fluid).
        */
       void report_layer(Summary &summary)
       {
@@ -1186,19 +1212,21 @@ namespace micropolar::particles
                                "layer_gap",
                                "layer_solid_fraction",
                                "core_solid_fraction",
-                               "core_shear_rate"};
-        for (unsigned int k = 0; k < 5; ++k)
+                               "core_shear_rate",
+                               "plane_shear_stress",
+                               "outside_shear_rate",
+                               "layer_shear_stress"};
+        for (unsigned int k = 0; k < 8; ++k)
           {
             const auto [mean, error] = run_support::block_average(layer_series[k], blocks);
             summary.set_measure(names[k], mean);
             summary.set_measure(std::string(names[k]) + "_block_error", error);
           }
         summary.set_measure("imposed_particle_pressure", s.permeable_planes.pressure);
-        if (s.shear_rate == 0. || stress_series[0].size() != layer_series[0].size())
+        if (s.shear_rate == 0.)
           return;
-        std::vector<double> tau(stress_series[0]), rate(layer_series[4]);
-        for (double &x : tau)
-          x *= s.shear_rate;
+        const std::vector<double> &tau = layer_series[7];
+        std::vector<double>        rate(layer_series[4]);
         for (double &x : rate)
           x *= s.viscosity;
         const auto eta_r = ratio_of_means(tau, rate), J = ratio_of_means(rate, layer_series[0]),
@@ -1238,8 +1266,9 @@ namespace micropolar::particles
       std::vector<double>              mean_velocity, spin_sum, spin_count;
       std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(10);
       /// with permeable planes: their pressure, the gap, the layer's and the
-      /// core's solid fraction, the core's shear rate
-      std::vector<std::vector<double>> layer_series = std::vector<std::vector<double>>(5);
+      /// core's solid fraction, the core's shear rate, the planes' shear
+      /// stress, the outside fluid's shear rate, the layer's shear stress
+      std::vector<std::vector<double>> layer_series = std::vector<std::vector<double>>(8);
       /// the core of the layer: this fraction of the gap about its middle
       static constexpr double core_fraction = 0.5;
     };

@@ -238,7 +238,9 @@ namespace micropolar::particles
     contact_histories.assign(bodies.size() * bodies.size(), ContactHistory{});
     body_contact_force.assign(bodies.size(), Vector3{});
     body_contact_torque.assign(bodies.size(), Vector3{});
-    body_plane_force.assign(bodies.size(), 0.);
+    body_plane_force.assign(bodies.size(), Vector3{});
+    body_plane_torque.assign(bodies.size(), Vector3{});
+    plane_histories.assign(2 * bodies.size(), ContactHistory{});
     plane_gap_now = settings.permeable_planes.enabled ? settings.permeable_planes.initial_gap : 0.;
     gap_rate      = 0.;
     averaged_plane_pressure = settings.permeable_planes.pressure; // the barostat starts at rest
@@ -842,8 +844,8 @@ namespace micropolar::particles
         // the averaging time (a few bodies touch the planes at a time: the
         // pressure of one step comes in spikes), at most 1e-3 of itself per
         // step
-        averaged_plane_pressure += std::min(1., dt / planes.averaging_time) *
-                                   (plane_pressure_now - averaged_plane_pressure);
+        averaged_plane_pressure +=
+          std::min(1., dt / planes.averaging_time) * (plane_pressure_now - averaged_plane_pressure);
         const double change = std::clamp(
           dt * planes.barostat_rate * (averaged_plane_pressure - planes.pressure) / planes.pressure,
           -1e-3,
@@ -938,36 +940,38 @@ namespace micropolar::particles
   template <int dim>
   void SdpdSystem<dim>::compute_plane_forces()
   {
-    plane_pressure_now = plane_overlap = 0.;
+    plane_pressure_now = plane_shear_now = plane_overlap = 0.;
     if (!settings.permeable_planes.enabled)
       return;
-    // the normal part of the contact law against a wall moving along y at
-    // the planes' speed; no friction, no rolling resistance
-    ContactLaw law           = settings.contact_law;
-    law.friction             = 0.;
-    law.tangential_stiffness = 0.;
-    law.tangential_damping   = 0.;
-    law.rolling_friction     = 0.;
-    const double middle      = 0.5 * settings.box_lengths[1];
-    double       pushed      = 0.; // the bodies' force on the planes, both planes
+    // the contact law against a wall of infinite mass moving with the
+    // imposed shear flow along x and at the barostat's speed along y
+    const double middle = 0.5 * settings.box_lengths[1];
+    double       pushed = 0., dragged = 0.; // the planes' forces, both planes
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
-        const auto &body    = bodies[b];
-        body_plane_force[b] = 0.;
+        const auto &body     = bodies[b];
+        body_plane_force[b]  = Vector3{};
+        body_plane_torque[b] = Vector3{};
         for (const double side : {-1., 1.}) // the lower plane, the upper one
           {
-            const double plane = middle + side * 0.5 * plane_gap_now;
+            const double    plane   = middle + side * 0.5 * plane_gap_now;
+            ContactHistory &history = plane_histories[2 * b + (side > 0.)];
             // the centre's distance from the plane on the layer's side (a
             // centre through the plane keeps the normal: instability()
             // stops such a run)
             const double distance = side * (plane - body.centre[1]);
             if (distance >= body.radius)
-              continue;
-            ContactHistory history; // no friction: nothing to carry
-            const Vector3  separation{{0., -side * std::max(distance, 1e-9 * body.radius), 0.}},
-              velocity_body{{0., body.velocity[1], 0.}},
-              velocity_plane{{0., side * 0.5 * gap_rate, 0.}}, no_spin{};
-            const ContactForce f = contact_force(law,
+              {
+                history = ContactHistory{}; // no contact: the spring goes
+                continue;
+              }
+            Vector3 velocity_body{};
+            for (unsigned int d = 0; d < dim; ++d)
+              velocity_body[d] = body.velocity[d];
+            const Vector3 separation{{0., -side * std::max(distance, 1e-9 * body.radius), 0.}},
+              velocity_plane{{settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}},
+              no_spin{};
+            const ContactForce f = contact_force(settings.contact_law,
                                                  separation,
                                                  body.radius,
                                                  std::numeric_limits<double>::infinity(),
@@ -978,8 +982,10 @@ namespace micropolar::particles
                                                  body.mass,
                                                  settings.time_step,
                                                  history);
-            body_plane_force[b] += f.force[1];
+            for (unsigned int d = 0; d < 3; ++d)
+              body_plane_force[b][d] += f.force[d], body_plane_torque[b][d] += f.torque_i[d];
             pushed -= side * f.force[1];
+            dragged += side * f.force[0];
             const double overlap = (body.radius - distance) / (2. * body.radius);
             if (overlap > plane_overlap)
               plane_overlap = overlap, plane_overlap_body = b;
@@ -987,7 +993,50 @@ namespace micropolar::particles
       }
     const double area =
       dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
+    // the fluid passes the planes along y but not along them: in a slab of
+    // one spacing about each plane its velocity along x and z relaxes to
+    // the plane's over the relaxation time
+    const double relaxation = mass / settings.permeable_planes.fluid_relaxation_time;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      if (body_of[i] < 0)
+        for (const double side : {-1., 1.})
+          {
+            const double plane = middle + side * 0.5 * plane_gap_now;
+            if (std::abs(position[dim * i + 1] - plane) >= 0.5 * settings.spacing)
+              continue;
+            const double drag_x =
+              -relaxation * (velocity[dim * i] - settings.shear_rate * (plane - middle));
+            force[dim * i] += drag_x;
+            if (dim == 3)
+              force[dim * i + 2] -= relaxation * velocity[dim * i + 2];
+            dragged += side * drag_x;
+          }
     plane_pressure_now = pushed / (2. * area);
+    plane_shear_now    = dragged / (2. * area);
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::outside_shear_rate(const double margin) const
+  {
+    // the fluid below the lower plane and, shifted down by L_y with the
+    // Lees-Edwards velocity jump, the fluid above the upper one: one
+    // continuous Couette flow across y = 0
+    const double ly = settings.box_lengths[1], middle = 0.5 * ly,
+                 half = 0.5 * plane_gap_now + margin;
+    double count = 0., sy = 0., su = 0., syy = 0., syu = 0.;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      {
+        double y = position[dim * i + 1];
+        double u = velocity[dim * i];
+        if (std::abs(y - middle) <= half)
+          continue;
+        if (y > middle)
+          y -= ly, u -= settings.shear_rate * ly;
+        count += 1.;
+        sy += y, su += u, syy += y * y, syu += y * u;
+      }
+    const double spread = count * syy - sy * sy;
+    return spread > 0 ? (count * syu - sy * su) / spread : 0.;
   }
 
   template <int dim>
@@ -1257,7 +1306,11 @@ namespace micropolar::particles
               total[d] += body_magnetic_force[b][d];
           }
         if (settings.permeable_planes.enabled)
-          total[1] += body_plane_force[&body - bodies.data()];
+          {
+            const std::size_t b = &body - bodies.data();
+            for (unsigned int d = 0; d < 3; ++d)
+              total[d] += body_plane_force[b][d], torque[d] += body_plane_torque[b][d];
+          }
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
         for (unsigned int d = 0; d < 3; ++d)
@@ -1558,7 +1611,10 @@ namespace micropolar::particles
             self.gap_rate,
             self.plane_pressure_now,
             self.averaged_plane_pressure,
+            self.plane_shear_now,
             self.body_plane_force,
+            self.body_plane_torque,
+            self.plane_histories,
             self.plane_overlap,
             self.plane_overlap_body);
     for (auto &b : self.bodies)

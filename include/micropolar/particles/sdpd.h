@@ -146,24 +146,34 @@ namespace micropolar::particles
   /**
    * Shear at an imposed particle pressure, the way Boyer et al. (2011)
    * impose it with a porous plate: two planes normal to y at y = L_y/2 -+
-   * gap/2 that the fluid passes through and the bodies do not. A body
-   * whose solid radius crosses a plane feels the contact law's normal
-   * force (spring and dashpot, no friction: the fluid does not drag the
-   * plane along x). The gap follows the bodies' mean force on the two
-   * planes per unit area, Pi_planes, averaged exponentially over a time
-   * t_a, by d gap/dt = gap rate (Pi_planes - Pi) / Pi, at most 1e-3 of
-   * itself per step (stable while rate t_a times the layer's stiffness
-   * d ln Pi / d ln gap stays below about one); outside the planes the box
-   * is pure fluid, so the layer dilates or compacts at constant volume of
-   * the box.
+   * gap/2 that the fluid passes through and the bodies do not. The planes
+   * move along x with the imposed shear flow at their height, rate (y -
+   * L_y/2), and a body whose solid radius crosses one feels the contact
+   * law against it, friction included: like the rough plate, they drive
+   * the layer. The fluid passes them along y but not along them (a
+   * porous plate is no-slip for the fluid): in a slab of one spacing about
+   * each plane its x and z velocity relaxes to the plane's over a time
+   * t_r. The layer's shear rate then stays near the imposed one whatever
+   * its height (frictionless planes that let the fluid slip leave the
+   * shear to the fluid outside and to slip layers at the planes: the
+   * layer's height then fed back on its shear rate, and it drifted). The
+   * planes' drag (on the bodies and on the slabs' fluid) plus the shear
+   * stress of the fluid outside is the layer's shear stress. The gap follows the bodies' mean force
+   * on the two planes per unit area, Pi_planes, averaged exponentially over a time t_a, by d gap/dt
+   * = gap rate (Pi_planes - Pi) / Pi, at most 1e-3 of itself per step (stable while rate t_a times
+   * the layer's stiffness d ln Pi / d ln gap stays below about one); outside the planes the box is
+   * pure fluid, so the layer dilates or compacts at constant volume of the box.
    */
   struct PermeablePlanes
   {
-    bool   enabled       = false;
-    double pressure      = 1.;  ///< Pi, the imposed particle pressure (> 0)
-    double barostat_rate = 0.1; ///< 1/tau of the gap
+    bool   enabled        = false;
+    double pressure       = 1.;  ///< Pi, the imposed particle pressure (> 0)
+    double barostat_rate  = 0.1; ///< 1/tau of the gap
     double averaging_time = 0.5; ///< t_a of the pressure the barostat follows
-    double initial_gap   = 0.;  ///< the gap at the start (the bodies are placed inside)
+    /// t_r: the fluid's velocity along the planes relaxes to theirs over
+    /// this time in a slab of one spacing about each
+    double fluid_relaxation_time = 0.2;
+    double initial_gap           = 0.; ///< the gap at the start (the bodies are placed inside)
   };
 
   /**
@@ -318,6 +328,20 @@ namespace micropolar::particles
     /// The bodies' force on the permeable planes per unit area, the mean of
     /// the two planes, at the positions of the last step.
     double plane_pressure() const { return plane_pressure_now; }
+
+    /// The planes' x force on the bodies and on the fluid of their slabs per
+    /// unit area, the mean of the upper plane's and minus the lower one's,
+    /// of the last step: the part of the layer's shear stress the planes
+    /// carry.
+    double plane_shear_stress() const { return plane_shear_now; }
+
+    /**
+     * The shear rate of the pure fluid outside the permeable planes (across
+     * the Lees-Edwards image at y = 0), the least-squares slope du_x/dy of
+     * its particles at least @p margin from the planes. The fluid carries
+     * eta times it across the planes, the rest of the layer's shear stress.
+     */
+    double outside_shear_rate(double margin) const;
 
     /// The bodies' volume (their lattice particles') over the layer's
     /// between the permeable planes.
@@ -537,14 +561,17 @@ namespace micropolar::particles
     void compute_body_magnetic();
     /// The permeable planes' normal forces on the bodies at the current
     /// positions and gap, and the planes' pressure.
-    void                compute_plane_forces();
-    double              plane_gap_now           = 0.; // between the permeable planes
-    double              gap_rate                = 0.; // d gap/dt of the last step
-    double              plane_pressure_now      = 0.;
-    double              averaged_plane_pressure = 0.; // what the barostat follows
-    std::vector<double> body_plane_force;             // y force of the planes on each body
-    double              plane_overlap      = 0.; // largest overlap with a plane over a diameter
-    unsigned int        plane_overlap_body = 0;
+    void                 compute_plane_forces();
+    double               plane_gap_now           = 0.; // between the permeable planes
+    double               gap_rate                = 0.; // d gap/dt of the last step
+    double               plane_pressure_now      = 0.;
+    double               plane_shear_now         = 0.;
+    double               averaged_plane_pressure = 0.;        // what the barostat follows
+    std::vector<Vector3> body_plane_force, body_plane_torque; // of the planes on each body
+    std::vector<ContactHistory>
+                 plane_histories;         // body b on the lower plane at 2 b, the upper at 2 b + 1
+    double       plane_overlap      = 0.; // largest overlap with a plane over a diameter
+    unsigned int plane_overlap_body = 0;
     /// x_A - x_B and v_A - v_B of two bodies' centres (minimum image, Lees-Edwards).
     void                 body_separation(const RigidBody<dim> &A,
                                          const RigidBody<dim> &B,
