@@ -1127,7 +1127,7 @@ TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
       runs[k]  = run_particles("prm/sdpd_suspension_pressure.prm",
                               "suspension_pressure_" + std::to_string(k),
                               {{"particle pressure/pressure", k == 0 ? "0.6" : "2.4"},
-                                {"particles/box", "18, 28, 18"}, // room for the dilute layer
+                                {"particles/box", "18, 32, 18"}, // room for the dilute layer
                                 {"particles/threads", "1"},
                                 {"time stepping/steps", "1200"},
                                 {"sampling/start", "400"}},

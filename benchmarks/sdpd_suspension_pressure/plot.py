@@ -5,8 +5,8 @@ Boyer, Guazzelli and Pouliquen's (2011) fits of their experiments (mu_1 =
 0.32, mu_2 = 0.7, J_0 = 0.005, phi_c = 0.585): pressure.png beside this
 script and doc/figures/suspension_pressure.png."""
 import csv
-import math
 import os
+import sys
 
 import matplotlib
 
@@ -20,8 +20,10 @@ fraction = list(csv.DictReader(open(os.path.join(top, "benchmarks", "suspension_
                                                  "friction.csv"))))
 get = lambda rows, name: [float(r[name]) for r in rows]
 grid = [10 ** (-2 + 2.5 * k / 200) for k in range(201)]
-boyer_mu = lambda j: 0.32 + 0.38 / (1 + 0.005 / j) + j + 2.5 * 0.585 * math.sqrt(j)
-boyer_phi = lambda j: 0.585 / (1 + math.sqrt(j))
+sys.path.insert(0, os.path.join(top, "benchmarks"))
+import boyer2011
+
+boyer_mu, boyer_phi = boyer2011.friction, boyer2011.solid_fraction
 fig, axes = plt.subplots(1, 2, figsize=(10, 4))
 for ax, what in zip(axes, ["mu", "phi"]):
     fJ, fdJ = get(fraction, "viscous_number"), get(fraction, "viscous_number_error")

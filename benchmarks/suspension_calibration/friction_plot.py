@@ -24,8 +24,10 @@ get = lambda name: [float(r[name]) for r in rows]
 J, dJ, mu, dmu, phi = get("viscous_number"), get("viscous_number_error"), get("friction"), get(
     "friction_error"), get("solid_fraction")
 grid = [10 ** (-3 + 4 * k / 200) for k in range(201)]
-boyer_mu = lambda j: 0.32 + 0.38 / (1 + 0.005 / j) + j + 2.5 * 0.585 * math.sqrt(j)
-boyer_phi = lambda j: 0.585 / (1 + math.sqrt(j))
+sys.path.insert(0, os.path.join(top, "benchmarks"))
+import boyer2011
+
+boyer_mu, boyer_phi = boyer2011.friction, boyer2011.solid_fraction
 fig, axes = plt.subplots(1, 2, figsize=(10, 4))
 ax = axes[0]
 ax.errorbar(J, mu, xerr=dJ, yerr=dmu, fmt="o", capsize=3, label="SDPD spheres (block errors)")
