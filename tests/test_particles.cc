@@ -1074,25 +1074,26 @@ TEST(SuspensionContacts, ParticlePressureGivesTheViscousNumberAndTheFriction)
 // and symmetric about the disk, adds no force). Measured: the gap to 1e-9
 // of delta, the pressure to 1e-9 relative. The planes' pressure taken over
 // one plane's area instead of two (tried once) halves delta (gap 5.99
-// against 5.98) and fails it.
+// against 5.98) and fails it; a barostat moving the wrong way (tried once)
+// opens the planes away from the disk (pressure 0) and fails it too.
 TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
 {
   SdpdSettings s;
-  s.box_lengths                    = {{20., 20., 0.}};
-  s.temperature                    = 0.;
-  s.viscosity                      = 1.;
-  s.time_step                      = 0.01;
-  s.central_viscous_force          = true;
-  s.bodies                         = {{{10., 10., 0., 3.}}};
-  s.body_contacts                  = true;
-  s.contact_law.normal_stiffness   = 1e3;
-  s.contact_law.normal_damping     = 5.;
-  PermeablePlanes &planes          = s.permeable_planes;
-  planes.enabled                   = true;
-  planes.pressure                  = 0.5;
-  planes.barostat_rate             = 0.02; // rate t_a gap / (2 delta) = 0.3: stable
-  planes.averaging_time            = 0.05;
-  planes.initial_gap               = 8.;
+  s.box_lengths                  = {{20., 20., 0.}};
+  s.temperature                  = 0.;
+  s.viscosity                    = 1.;
+  s.time_step                    = 0.01;
+  s.central_viscous_force        = true;
+  s.bodies                       = {{{10., 10., 0., 3.}}};
+  s.body_contacts                = true;
+  s.contact_law.normal_stiffness = 1e3;
+  s.contact_law.normal_damping   = 5.;
+  PermeablePlanes &planes        = s.permeable_planes;
+  planes.enabled                 = true;
+  planes.pressure                = 0.5;
+  planes.barostat_rate           = 0.02; // rate t_a gap / (2 delta) = 0.3: stable
+  planes.averaging_time          = 0.05;
+  planes.initial_gap             = 8.;
   SdpdSystem<2> system(s);
   system.initialize_lattice();
   for (unsigned int step = 1; step <= 3000; ++step)
@@ -1113,10 +1114,9 @@ TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
 // viscous than the fluid outside it); the larger pressure packs the core
 // denser and gives the smaller viscous number J and the smaller friction
 // mu (the order of Boyer et al.'s phi(J) and mu(J)). Measured (1200 steps,
-// samples from 400): Pi = 0.6: J = 0.54, mu = 2.6, core fraction 0.46;
-// Pi = 2.4: J = 0.10, mu = 1.5, core fraction 0.53 (see doc/sdpd.md for
-// the full runs). A barostat moving the wrong way (tried once) opens the
-// layer until it fills the box and the run stops.
+// samples from 400, box 32 high): Pi = 0.600 +- 0.006 and 2.394 +- 0.023;
+// J = 0.308 and 0.070, mu = 2.73 and 0.95, core fractions 0.496 +- 0.002
+// and 0.510 +- 0.002 (doc/sdpd.md has the full runs).
 TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
 {
   std::array<Summary, 2> runs;
@@ -1133,9 +1133,9 @@ TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
                                 {"sampling/start", "400"}},
                               &code);
       ASSERT_EQ(code, 0);
-      const Summary &r = runs[k];
+      const Summary &r        = runs[k];
       const double   pressure = r.measure("plane_pressure"),
-                   error    = r.measure("plane_pressure_block_error");
+                   error      = r.measure("plane_pressure_block_error");
       EXPECT_GT(error, 0.);
       EXPECT_NEAR(pressure, pressures[k], std::max(3. * error, 0.05 * pressures[k]));
       EXPECT_LT(std::abs(pressure - pressures[k]), 0.05 * pressures[k]);
@@ -1154,18 +1154,28 @@ TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
   EXPECT_TRUE(apart("core_solid_fraction"));
   EXPECT_LT(runs[1].measure("viscous_number"), runs[0].measure("viscous_number"));
   EXPECT_LT(runs[1].measure("macroscopic_friction"), runs[0].measure("macroscopic_friction"));
-  // a pressure far too low to hold the layer together: it dilates until
-  // the planes come within a kernel cut-off of the box height, and the run
-  // stops there with exit 3 and says so
-  int           code = -1;
-  const Summary failed =
-    run_particles("prm/sdpd_suspension_pressure.prm",
-                  "suspension_pressure_too_low",
-                  {{"particle pressure/pressure", "0.01"},
-                   {"particles/threads", "1"},
-                   {"time stepping/steps", "1200"},
-                   {"sampling/start", "400"}},
-                  &code);
+  // a pressure far too low to hold the layer together in its box (the
+  // scene in 2D, disks at 0.5 of a layer 24 high in a box 34 high): it
+  // dilates until the planes come within a kernel cut-off of the box
+  // height, and the run stops there with exit 3 and says so (measured: at
+  // step 1226, the planes 31.5 apart). The dilute layer of a larger box
+  // finds a gap where its rare collisions with the planes give that
+  // pressure: at Pi = 0.01 the 3D scene's layer was 20.5 high and still
+  // opening after 1200 steps.
+  int           code   = -1;
+  const Summary failed = run_particles("prm/sdpd_suspension_pressure.prm",
+                                       "suspension_pressure_too_low",
+                                       {{"dimension", "2"},
+                                        {"particles/box", "36, 34"},
+                                        {"particles/rigid body fraction", "0.5"},
+                                        {"particle pressure/layer height", "24"},
+                                        {"particle pressure/pressure", "1e-4"},
+                                        {"particle pressure/barostat rate", "0.05"},
+                                        {"contact/normal stiffness", "2e3"},
+                                        {"particles/threads", "1"},
+                                        {"time stepping/steps", "4000"},
+                                        {"sampling/start", "1000"}},
+                                       &code);
   EXPECT_EQ(code, 3);
   EXPECT_NE(failed.text("message").find("the layer could not be held"), std::string::npos)
     << failed.text("message");

@@ -29,11 +29,11 @@ for ax, what in zip(axes, ["mu", "phi"]):
     fJ, fdJ = get(fraction, "viscous_number"), get(fraction, "viscous_number_error")
     if what == "mu":
         ax.errorbar(fJ, get(fraction, "friction"), xerr=fdJ, yerr=get(fraction, "friction_error"),
-                    fmt="s", capsize=3, label="imposed solid fraction")
+                    fmt="s", capsize=3, color="C0", label="imposed solid fraction")
     else:
         ax.errorbar(fJ, get(fraction, "solid_fraction"), xerr=fdJ, fmt="s", capsize=3,
-                    label="imposed solid fraction")
-    for height, marker in [("18", "o"), ("36", "D")]:
+                    color="C0", label="imposed solid fraction")
+    for height, marker, colour in [("18", "o", "C1"), ("36", "D", "C2")]:
         rows = [r for r in pressure if r["layer_height"] == height]
         if not rows:
             continue
@@ -42,14 +42,14 @@ for ax, what in zip(axes, ["mu", "phi"]):
         if what == "mu":
             ax.errorbar(J, get(rows, "macroscopic_friction"), xerr=dJ,
                         yerr=get(rows, "macroscopic_friction_error"), fmt=marker, capsize=3,
-                        label=label)
+                        color=colour, label=label)
         else:
             ax.errorbar(J, get(rows, "core_solid_fraction"), xerr=dJ,
                         yerr=get(rows, "core_solid_fraction_error"), fmt=marker, capsize=3,
-                        label=label + ": core")
+                        color=colour, label=label + ": core")
             ax.errorbar(J, get(rows, "layer_solid_fraction"), xerr=dJ,
                         yerr=get(rows, "layer_solid_fraction_error"), fmt=marker,
-                        mfc="none", capsize=3, label=label + ": whole layer")
+                        mfc="none", color=colour, capsize=3, label=label + ": whole layer")
     if what == "mu":
         ax.plot(grid, [boyer_mu(j) for j in grid], "k--", label="Boyer et al. 2011")
         ax.set_yscale("log")
