@@ -179,8 +179,8 @@ scene_of sdpd_suspension_frictional.prm suspension_list_and_fraction $'subsectio
 expect_failure suspension_list_and_fraction 2 "particles/rigid bodies.*empty with particles/rigid body fraction"
 scene_of sdpd_suspension_frictional.prm suspension_crowded $'subsection particles\n  set rigid body fraction = 0.6\nend'
 expect_failure suspension_crowded 2 "particles/rigid body fraction.*\\[0, 0.55\\]"
-scene_of sdpd_suspension_pressure.prm pressure_layer_too_tall $'subsection particle pressure\n  set layer height = 23\nend'
-expect_failure pressure_layer_too_tall 2 "particle pressure/layer height.*less two kernel cut-offs (21)"
+scene_of sdpd_suspension_pressure.prm pressure_layer_too_tall $'subsection particle pressure\n  set layer height = 26\nend'
+expect_failure pressure_layer_too_tall 2 "particle pressure/layer height.*less two kernel cut-offs (25)"
 scene_of sdpd_suspension_pressure.prm pressure_without_contacts $'subsection contact\n  set enabled = false\nend'
 expect_failure pressure_without_contacts 2 "particle pressure/enabled.*contact/enabled = true"
 scene_of sdpd_suspension_pressure.prm pressure_negative $'subsection particle pressure\n  set pressure = -1\nend'
