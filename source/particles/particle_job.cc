@@ -190,8 +190,9 @@ namespace micropolar::particles
                       "true: two planes normal to y, permeable to the fluid and not to the "
                       "bodies, hold the bodies in a layer about y = L_y/2 whose height follows "
                       "the imposed particle pressure (shear at imposed particle pressure, "
-                      "Boyer et al. 2011); needs contact/enabled = true (the planes push with "
-                      "its normal force, without friction).");
+                      "Boyer et al. 2011). The planes move with the imposed shear flow, push "
+                      "the bodies with the contact law (needs contact/enabled = true) and hold "
+                      "the fluid's velocity along them (fluid relaxation time).");
     prm.declare_entry("pressure",
                       "1",
                       Patterns::Anything(),
@@ -589,7 +590,7 @@ namespace micropolar::particles
             "particle pressure/enabled",
             "true",
             "false unless contact/enabled = true and the scene has rigid bodies (the planes "
-            "push the bodies with the contact law's normal force)");
+            "push the bodies with the contact law)");
 
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
@@ -1198,9 +1199,9 @@ namespace micropolar::particles
        * viscous number J = eta_f gamma_core / Pi and the macroscopic
        * friction mu = tau / Pi, with the standard errors of 8 block means.
        * tau is the layer's shear stress: in a steady state the x momentum
-       * that enters it across a plane is the planes' drag on the bodies plus
-       * the flux the fluid outside carries through the plane, eta_f times
-       * its shear rate (the planes do not act on the fluid).
+       * that enters it across a plane is the planes' drag (on the bodies and
+       * on the fluid of their slabs) plus the flux the fluid outside carries
+       * through the plane, eta_f times its shear rate.
        */
       void report_layer(Summary &summary)
       {

@@ -149,20 +149,19 @@ namespace micropolar::particles
    * gap/2 that the fluid passes through and the bodies do not. The planes
    * move along x with the imposed shear flow at their height, rate (y -
    * L_y/2), and a body whose solid radius crosses one feels the contact
-   * law against it, friction included: like the rough plate, they drive
-   * the layer. The fluid passes them along y but not along them (a
-   * porous plate is no-slip for the fluid): in a slab of one spacing about
-   * each plane its x and z velocity relaxes to the plane's over a time
-   * t_r. The layer's shear rate then stays near the imposed one whatever
-   * its height (frictionless planes that let the fluid slip leave the
-   * shear to the fluid outside and to slip layers at the planes: the
-   * layer's height then fed back on its shear rate, and it drifted). The
-   * planes' drag (on the bodies and on the slabs' fluid) plus the shear
-   * stress of the fluid outside is the layer's shear stress. The gap follows the bodies' mean force
-   * on the two planes per unit area, Pi_planes, averaged exponentially over a time t_a, by d gap/dt
-   * = gap rate (Pi_planes - Pi) / Pi, at most 1e-3 of itself per step (stable while rate t_a times
-   * the layer's stiffness d ln Pi / d ln gap stays below about one); outside the planes the box is
-   * pure fluid, so the layer dilates or compacts at constant volume of the box.
+   * law against it, friction included. The fluid passes them along y but
+   * not along them (a porous plate is no-slip for the fluid): in a slab of
+   * one spacing about each plane its x and z velocity relaxes to the
+   * plane's over a time t_r. The planes' drag (on the bodies and on the
+   * slabs' fluid) plus the shear stress of the fluid outside is the
+   * layer's shear stress. The gap follows the bodies' mean force on the
+   * two planes per unit area, Pi_planes, averaged exponentially over a
+   * time t_a, by d gap/dt = gap rate (Pi_planes - Pi) / Pi, at most 1e-3 of
+   * itself per step (stable while rate t_a times the layer's stiffness
+   * d ln Pi / d ln gap stays below about one); outside the planes the box
+   * is pure fluid, so the layer dilates or compacts at constant volume of
+   * the box. doc/sdpd.md has what the flat planes do to the layer (the
+   * bodies slip within about a radius of them).
    */
   struct PermeablePlanes
   {
