@@ -260,29 +260,23 @@ namespace micropolar::particles
   {
     try
       {
-        const auto &planes = settings.permeable_planes;
-        if (!planes.enabled)
-          return random_body_placement(dimension,
-                                       settings.box_lengths,
-                                       body_radius,
-                                       body_fraction,
-                                       0.1 * settings.spacing,
-                                       settings.walls,
-                                       1.001 * settings.spacing, // a spacing from the walls
-                                       seed);
-        // in the layer between the permeable planes, clear of them
-        auto layer  = settings.box_lengths;
-        layer[1]    = planes.initial_gap;
+        // with the permeable planes: in their layer, clear of them
+        const auto &planes         = settings.permeable_planes;
+        auto        box            = settings.box_lengths;
+        bool        walls          = settings.walls;
+        double      wall_clearance = 1.001 * settings.spacing; // a spacing from the walls
+        if (planes.enabled)
+          box[1] = planes.initial_gap, walls = true, wall_clearance = 0.1 * settings.spacing;
         auto bodies = random_body_placement(dimension,
-                                            layer,
+                                            box,
                                             body_radius,
                                             body_fraction,
                                             0.1 * settings.spacing,
-                                            true,
-                                            0.1 * settings.spacing,
+                                            walls,
+                                            wall_clearance,
                                             seed);
         for (auto &b : bodies)
-          b[1] += 0.5 * (settings.box_lengths[1] - planes.initial_gap);
+          b[1] += 0.5 * (settings.box_lengths[1] - box[1]);
         return bodies;
       }
     catch (const std::runtime_error &e)
@@ -384,6 +378,9 @@ namespace micropolar::particles
               "espanol-revenga, central");
       s.central_viscous_force = viscous == "central";
     }
+    // the permeable planes first: the random placement fills their layer
+    body_radius                  = get_positive(prm, "particles/", "rigid body radius");
+    const std::string walls_text = prm.get("walls");
     prm.leave_subsection();
     prm.enter_subsection("particle pressure");
     {
@@ -395,6 +392,23 @@ namespace micropolar::particles
       planes.averaging_time = get_positive(prm, "particle pressure/", "averaging time");
       planes.fluid_relaxation_time =
         get_positive(prm, "particle pressure/", "fluid relaxation time");
+      if (planes.enabled)
+        {
+          const double cutoff = s.cutoff_ratio * s.spacing;
+          require(!s.walls,
+                  "particles/walls",
+                  walls_text,
+                  "false with particle pressure/enabled = true (the planes hold the bodies in "
+                  "a periodic box)");
+          require(planes.initial_gap >= 2. * body_radius + 2. * s.spacing &&
+                    planes.initial_gap <= s.box_lengths[1] - 2. * cutoff,
+                  "particle pressure/layer height",
+                  prm.get("layer height"),
+                  "a height from a body diameter plus two spacings (" +
+                    text_of(2. * body_radius + 2. * s.spacing) +
+                    ") to the box height less two kernel cut-offs (" +
+                    text_of(s.box_lengths[1] - 2. * cutoff) + ")");
+        }
     }
     prm.leave_subsection();
     prm.enter_subsection("particles");
@@ -408,28 +422,6 @@ namespace micropolar::particles
             "particles/rigid bodies",
             prm.get("rigid bodies"),
             "empty with particles/rigid body fraction > 0 (the bodies are placed at random)");
-    body_radius = get_positive(prm, "particles/", "rigid body radius");
-    if (const auto &planes = s.permeable_planes; planes.enabled)
-      {
-        const double cutoff = s.cutoff_ratio * s.spacing;
-        require(!s.walls,
-                "particles/walls",
-                prm.get("walls"),
-                "false with particle pressure/enabled = true (the planes hold the bodies in a "
-                "periodic box)");
-        prm.leave_subsection();
-        prm.enter_subsection("particle pressure");
-        require(planes.initial_gap >= 2. * body_radius + 2. * s.spacing &&
-                  planes.initial_gap <= s.box_lengths[1] - 2. * cutoff,
-                "particle pressure/layer height",
-                prm.get("layer height"),
-                "a height from a body diameter plus two spacings (" +
-                  text_of(2. * body_radius + 2. * s.spacing) +
-                  ") to the box height less two kernel cut-offs (" +
-                  text_of(s.box_lengths[1] - 2. * cutoff) + ")");
-        prm.leave_subsection();
-        prm.enter_subsection("particles");
-      }
     std::vector<std::string> body_items = split_list(prm.get("rigid bodies"), ';');
     if (body_fraction > 0.)
       {

@@ -75,6 +75,22 @@ namespace micropolar::particles
           chunk.clear();
         }
     }
+
+    /// The least-squares slope du/dy of the points (y, u) added to it.
+    struct SlopeFit
+    {
+      double count = 0., sy = 0., su = 0., syy = 0., syu = 0.;
+      void   add(const double y, const double u)
+      {
+        count += 1.;
+        sy += y, su += u, syy += y * y, syu += y * u;
+      }
+      double slope() const
+      {
+        const double spread = count * syy - sy * sy;
+        return spread > 0 ? (count * syu - sy * su) / spread : 0.;
+      }
+    };
   } // namespace
 
   template <int dim>
@@ -1023,7 +1039,7 @@ namespace micropolar::particles
     // continuous Couette flow across y = 0
     const double ly = settings.box_lengths[1], middle = 0.5 * ly,
                  half = 0.5 * plane_gap_now + margin;
-    double count = 0., sy = 0., su = 0., syy = 0., syu = 0.;
+    SlopeFit fit;
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         double y = position[dim * i + 1];
@@ -1032,11 +1048,9 @@ namespace micropolar::particles
           continue;
         if (y > middle)
           y -= ly, u -= settings.shear_rate * ly;
-        count += 1.;
-        sy += y, su += u, syy += y * y, syu += y * u;
+        fit.add(y, u);
       }
-    const double spread = count * syy - sy * sy;
-    return spread > 0 ? (count * syu - sy * su) / spread : 0.;
+    return fit.slope();
   }
 
   template <int dim>
@@ -1060,19 +1074,17 @@ namespace micropolar::particles
                  half =
                    0.5 * fraction *
                    (settings.permeable_planes.enabled ? plane_gap_now : settings.box_lengths[1]);
-    double count = 0., members = 0., sy = 0., su = 0., syy = 0., syu = 0.;
+    SlopeFit fit;
+    double   members = 0.;
     for (unsigned int i = 0; i < n_fluid; ++i)
       {
         const double y = position[dim * i + 1] - middle;
         if (std::abs(y) >= half)
           continue;
-        const double u = velocity[dim * i];
-        count += 1.;
         members += body_of[i] >= 0;
-        sy += y, su += u, syy += y * y, syu += y * u;
+        fit.add(y, velocity[dim * i]);
       }
-    const double spread = count * syy - sy * sy;
-    return {{count > 0 ? members / count : 0., spread > 0 ? (count * syu - sy * su) / spread : 0.}};
+    return {{fit.count > 0 ? members / fit.count : 0., fit.slope()}};
   }
 
   template <int dim>
