@@ -1114,9 +1114,9 @@ TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
 // viscous than the fluid outside it); the larger pressure packs the core
 // denser and gives the smaller viscous number J and the smaller friction
 // mu (the order of Boyer et al.'s phi(J) and mu(J)). Measured (1200 steps,
-// samples from 400, box 32 high): Pi = 0.600 +- 0.006 and 2.394 +- 0.023;
-// J = 0.308 and 0.070, mu = 2.73 and 0.95, core fractions 0.496 +- 0.002
-// and 0.510 +- 0.002 (doc/sdpd.md has the full runs).
+// samples from 400, box 32 high): Pi = 0.597 +- 0.005 and 2.394 +- 0.021;
+// J = 0.315 and 0.071, mu = 2.72 and 0.94, core fractions 0.497 +- 0.002
+// and 0.511 +- 0.001 (doc/sdpd.md has the full runs).
 TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
 {
   std::array<Summary, 2> runs;
