@@ -1116,7 +1116,9 @@ TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
 // mu (the order of Boyer et al.'s phi(J) and mu(J)). Measured (1200 steps,
 // samples from 400, box 32 high): Pi = 0.597 +- 0.005 and 2.394 +- 0.021;
 // J = 0.315 and 0.071, mu = 2.72 and 0.94, core fractions 0.497 +- 0.002
-// and 0.511 +- 0.001 (doc/sdpd.md has the full runs).
+// and 0.511 +- 0.001 (doc/sdpd.md has the full runs). A barostat moving the
+// wrong way (tried once) opens the layer until it fills its box: the first
+// run stops with exit 3 and this fails.
 TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
 {
   std::array<Summary, 2> runs;
