@@ -374,15 +374,16 @@ namespace micropolar::particles
       ++row_start[p.i + 1];
     std::partial_sum(row_start.begin(), row_start.end(), row_start.begin());
     foreign_start.assign(n + 1, 0);
+    const unsigned int block = settings.summation_block;
     for (const auto &p : pairs)
-      if (p.i / settings.summation_block != p.j / settings.summation_block)
+      if (p.i / block != p.j / block)
         ++foreign_start[p.j + 1];
     std::partial_sum(foreign_start.begin(), foreign_start.end(), foreign_start.begin());
     foreign_share.assign(foreign_start.back(), ForeignShare{});
     foreign_slot.assign(pairs.size(), 0);
     std::vector<unsigned int> fill(foreign_start.begin(), foreign_start.end() - 1);
     for (unsigned int k = 0; k < pairs.size(); ++k)
-      if (pairs[k].i / settings.summation_block != pairs[k].j / settings.summation_block)
+      if (pairs[k].i / block != pairs[k].j / block)
         foreign_slot[k] = fill[pairs[k].j]++;
   }
 
@@ -425,18 +426,34 @@ namespace micropolar::particles
   template <int dim>
   void GranularSystem<dim>::compute_forces(const bool second_kick)
   {
+    std::vector<BlockTotals> totals(n_blocks());
+    touching_of_block.resize(totals.size());
+    // (default(shared) is OpenMP's default; written out, it keeps clang-format
+    // 14 from taking the pragma for a declaration)
+#pragma omp parallel default(shared) num_threads(threads_now())
+    force_loops(second_kick, totals);
+    finish_forces(totals);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::force_loops(const bool second_kick, std::vector<BlockTotals> &totals)
+  {
+    pair_force_loop(totals);
+    completion_loop(second_kick, totals);
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::pair_force_loop(std::vector<BlockTotals> &totals)
+  {
     const double       dt       = settings.time_step;
     const unsigned int n        = n_grains();
-    const unsigned int n_blocks = (n + settings.summation_block - 1) / settings.summation_block;
+    const unsigned int block    = settings.summation_block;
+    const unsigned int n_blocks = totals.size();
     // pair forces, each once, block by block of grains (pairs sorted by i):
     // a pair adds its force to i and, if j is in the same block, to j at
     // once, in the list's order; a pair whose j lies in a later block is
     // added to j after every block is done (foreign). Each grain's sums
     // then have one order whatever the threads.
-    double                                     largest  = 0.;
-    unsigned int                               touching = 0, sliding = 0;
-    std::vector<std::array<double, dim * dim>> block_virial(n_blocks);
-    touching_of_block.resize(n_blocks);
     // the contact virial, for the stress: in the steps that keep the contact
     // forces, and in every step under the barostat
     const bool keep_virial          = record_contact_forces || settings.target_pressure > 0.;
@@ -456,12 +473,10 @@ namespace micropolar::particles
     const MinimumImage<dim> images(settings, offset);
     const ContactLaw        law        = settings.law;
     const double            wall_speed = settings.shear_rate * settings.box_lengths[1];
-#pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1) \
-  reduction(max : largest) reduction(+ : touching, sliding)
+#pragma omp for schedule(dynamic, 1)
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
-        const unsigned int lo = b * settings.summation_block,
-                           hi = std::min(n, lo + settings.summation_block);
+        const unsigned int lo = b * block, hi = std::min(n, lo + block);
         for (unsigned int i = lo; i < hi; ++i)
           {
             for (unsigned int d = 0; d < dim; ++d)
@@ -469,6 +484,8 @@ namespace micropolar::particles
             t_all[i] = {};
           }
         std::array<double, dim * dim> virial{};
+        double                        largest  = 0.;
+        unsigned int                  touching = 0, sliding = 0;
         // first the pairs that touch, in the list's order (a short loop over
         // positions and radii); then their forces
         std::vector<unsigned int> &touching_pairs = touching_of_block[b];
@@ -534,42 +551,49 @@ namespace micropolar::particles
             if (c.overlap > largest * diameter) // a division only for a new largest
               largest = c.overlap / diameter;
           }
-        block_virial[b] = virial;
+        totals[b].virial   = virial;
+        totals[b].largest  = largest;
+        totals[b].touching = touching;
+        totals[b].sliding  = sliding;
       }
-    // the virial in the blocks' order
-    std::array<double, dim * dim> virial{};
-    for (const auto &v : block_virial)
-      for (unsigned int e = 0; e < dim * dim; ++e)
-        virial[e] += v[e];
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::completion_loop(const bool                second_kick,
+                                            std::vector<BlockTotals> &totals)
+  {
+    const double       dt                = settings.time_step;
+    const unsigned int n                 = n_grains();
+    const unsigned int block             = settings.summation_block;
+    const unsigned int n_blocks          = totals.size();
+    double *const __restrict f_all       = force.data();
+    Vector3 *const __restrict t_all      = torque.data();
+    const double *const __restrict x_all = position.data();
+    const double *const __restrict m_all = mass.data();
+    const char *const __restrict still   = frozen.data();
     // grains add their foreign pairs, walls and gravity, block by block (the
     // walls' totals in the blocks' order)
-    const bool   wall_on[2]          = {settings.bottom_wall && !settings.periodic_y,
-                                        settings.top_wall && !settings.periodic_y};
-    const double Ly                  = settings.box_lengths[1];
-    double       wall_largest        = 0.;
-    unsigned int wall_touching_count = 0, wall_sliding = 0;
-    const double half = 0.5 * dt;
+    const bool   wall_on[2] = {settings.bottom_wall && !settings.periodic_y,
+                               settings.top_wall && !settings.periodic_y};
+    const double Ly         = settings.box_lengths[1];
+    const double half       = 0.5 * dt;
     // a grain that touched a wall in the last step is now within a radius of
     // it plus what it moved in one step, which is below a radius in any run
     // that does not stop (an overlap beyond half a diameter stops it)
-    const double                        near_wall = 2. * largest_radius * (1. + 2. * settings.skin);
-    std::vector<std::array<Vector3, 2>> block_walls(wall_on[0] || wall_on[1] ? n_blocks : 0);
-    std::vector<Vector3>                block_frozen(n_blocks); // the force on the frozen grains
-    double *const __restrict velocity_all              = velocity.data();
-    Vector3 *const __restrict spin_all                 = spin.data();
+    const double near_wall                = 2. * largest_radius * (1. + 2. * settings.skin);
+    double *const __restrict velocity_all = velocity.data();
+    Vector3 *const __restrict spin_all    = spin.data();
     const double *const __restrict inverse_inertia_all = inverse_inertia.data();
-    // 0 while every velocity and spin of the kick is finite (0 times a value
-    // that is not finite is NaN, which the sum keeps)
-    double probe = 0.;
-#pragma omp parallel for num_threads(threads_now()) schedule(dynamic, 1)             \
-  reduction(max : wall_largest) reduction(+ : wall_touching_count, wall_sliding) \
-  reduction(+ : probe)
+#pragma omp for schedule(dynamic, 1)
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
         // the loop's constants as locals of the block, which the stores
         // through the force and velocity pointers cannot change
         const Vector3 gravity = settings.gravity;
         const bool    bottom = wall_on[0], top = wall_on[1];
+        // the block's totals as locals (in registers: written through a
+        // reference, they would be stored at every grain), kept at its end
+        BlockTotals sums;
         // the contact of grain i with wall w at a distance gap
         auto wall_contact = [&](const unsigned int i, const unsigned int w, const double gap) {
           if (gap >= radius[i])
@@ -595,19 +619,18 @@ namespace micropolar::particles
                                                mass[i],
                                                dt,
                                                wall_history[w][i]);
-          ++wall_touching_count;
+          ++sums.wall_touching;
           if (c.sliding)
-            ++wall_sliding;
-          wall_largest = std::max(wall_largest, (radius[i] - gap) / (2. * radius[i]));
+            ++sums.wall_sliding;
+          sums.wall_largest = std::max(sums.wall_largest, (radius[i] - gap) / (2. * radius[i]));
           for (unsigned int d = 0; d < dim; ++d)
             f_all[dim * i + d] += c.force[d];
           for (unsigned int d = 0; d < 3; ++d)
             t_all[i][d] += c.torque_i[d];
           for (unsigned int d = 0; d < 3; ++d) // the force on the grain
-            block_walls[b][w][d] += c.force[d];
+            sums.walls[w][d] += c.force[d];
         };
-        const unsigned int lo = b * settings.summation_block,
-                           hi = std::min(n, lo + settings.summation_block);
+        const unsigned int lo = b * block, hi = std::min(n, lo + block);
         for (unsigned int i = lo; i < hi; ++i)
           {
             double *const __restrict f = f_all + std::size_t(dim) * i;
@@ -625,7 +648,7 @@ namespace micropolar::particles
             if (still[i])
               {
                 for (unsigned int d = 0; d < dim; ++d)
-                  block_frozen[b][d] += f[d];
+                  sums.frozen[d] += f[d];
                 continue;
               }
             const double m_i = m_all[i];
@@ -645,34 +668,133 @@ namespace micropolar::particles
                 for (unsigned int d = 0; d < dim; ++d)
                   {
                     v_i[d] += a * f[d];
-                    probe += 0. * v_i[d];
+                    sums.probe += 0. * v_i[d];
                   }
                 const double c = half * inverse_inertia_all[i];
                 for (unsigned int d = 0; d < 3; ++d)
                   {
                     spin_all[i][d] += c * t[d];
-                    probe += 0. * spin_all[i][d];
+                    sums.probe += 0. * spin_all[i][d];
                   }
               }
           }
+        // (the pair loop's fields of the block stay)
+        BlockTotals &kept  = totals[b];
+        kept.walls         = sums.walls;
+        kept.frozen        = sums.frozen;
+        kept.wall_largest  = sums.wall_largest;
+        kept.probe         = sums.probe;
+        kept.wall_touching = sums.wall_touching;
+        kept.wall_sliding  = sums.wall_sliding;
       }
-    velocities_finite = probe == 0.;
-    std::array<Vector3, 2> walls{};
-    for (const auto &block : block_walls)
-      for (unsigned int w = 0; w < 2; ++w)
-        for (unsigned int d = 0; d < 3; ++d)
-          walls[w][d] += block[w][d];
-    last_frozen_force = {};
-    for (const auto &block : block_frozen)
-      for (unsigned int d = 0; d < 3; ++d)
-        last_frozen_force[d] += block[d];
-    last_largest_overlap = std::max(largest, wall_largest);
-    last_contacts        = touching + wall_touching_count;
-    last_sliding         = sliding + wall_sliding;
-    last_wall_force      = walls;
-    contact_virial       = virial;
   }
 
+  template <int dim>
+  void GranularSystem<dim>::finish_forces(const std::vector<BlockTotals> &totals)
+  {
+    // the totals in the blocks' order
+    BlockTotals all;
+    for (const BlockTotals &b : totals)
+      {
+        for (unsigned int e = 0; e < dim * dim; ++e)
+          all.virial[e] += b.virial[e];
+        for (unsigned int w = 0; w < 2; ++w)
+          for (unsigned int d = 0; d < 3; ++d)
+            all.walls[w][d] += b.walls[w][d];
+        for (unsigned int d = 0; d < 3; ++d)
+          all.frozen[d] += b.frozen[d];
+        all.largest      = std::max(all.largest, b.largest);
+        all.wall_largest = std::max(all.wall_largest, b.wall_largest);
+        all.probe += b.probe;
+        all.touching += b.touching;
+        all.sliding += b.sliding;
+        all.wall_touching += b.wall_touching;
+        all.wall_sliding += b.wall_sliding;
+      }
+    velocities_finite    = all.probe == 0.;
+    last_frozen_force    = all.frozen;
+    last_largest_overlap = std::max(all.largest, all.wall_largest);
+    last_contacts        = all.touching + all.wall_touching;
+    last_sliding         = all.sliding + all.wall_sliding;
+    last_wall_force      = all.walls;
+    contact_virial       = all.virial;
+  }
+
+
+  template <int dim>
+  void GranularSystem<dim>::drift_loop(std::vector<double> &block_largest)
+  {
+    const double       dt    = settings.time_step;
+    const unsigned int n     = n_grains();
+    const unsigned int block = settings.summation_block;
+    // the first half kick and the drift; without the barostat the grains
+    // are wrapped into the box and their largest displacement found in the
+    // same pass
+    const bool barostat                    = settings.target_pressure > 0.;
+    double *const __restrict x             = position.data();
+    double *const __restrict moved         = displacement.data();
+    double *const __restrict v             = velocity.data();
+    Vector3 *const __restrict w            = spin.data();
+    const double *const __restrict f       = force.data();
+    const Vector3 *const __restrict t      = torque.data();
+    const double *const __restrict m       = mass.data();
+    const double *const __restrict j       = inverse_inertia.data();
+    const char *const __restrict still     = frozen.data();
+    const double                half       = 0.5 * dt;
+    const std::array<double, 3> box        = settings.box_lengths;
+    const bool                  periodic_y = settings.periodic_y;
+#pragma omp for schedule(static)
+    for (unsigned int b = 0; b < block_largest.size(); ++b)
+      {
+        double largest = 0.;
+        for (unsigned int i = b * block; i < std::min(n, (b + 1) * block); ++i)
+          {
+            // (the grain's values through pointers of its own, the box as
+            // locals: a grain inside it needs no wrap)
+            double *const __restrict x_i     = x + std::size_t(dim) * i;
+            double *const __restrict v_i     = v + std::size_t(dim) * i;
+            double *const __restrict moved_i = moved + std::size_t(dim) * i;
+            if (!still[i]) // the first half kick
+              {
+                const double  a   = half / m[i];
+                const double *f_i = f + std::size_t(dim) * i;
+                for (unsigned int d = 0; d < dim; ++d)
+                  v_i[d] += a * f_i[d];
+                const double c = half * j[i];
+                for (unsigned int d = 0; d < 3; ++d)
+                  w[i][d] += c * t[i][d];
+              }
+            double s      = 0.;
+            bool   inside = true;
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double step_d = dt * v_i[d];
+                x_i[d] += step_d;
+                moved_i[d] += step_d;
+                s += moved_i[d] * moved_i[d];
+                inside = inside && ((d == 1 && !periodic_y) || (x_i[d] >= 0. && x_i[d] < box[d]));
+              }
+            largest = std::max(largest, s);
+            if (!barostat && !inside)
+              wrap(i);
+          }
+        block_largest[b] = largest;
+      }
+  }
+
+  template <int dim>
+  void GranularSystem<dim>::drift_then_forces(const bool                forces_allowed,
+                                              std::vector<double>      &block_largest,
+                                              std::vector<BlockTotals> &totals)
+  {
+    drift_loop(block_largest);
+    // (after the drift loop's barrier every thread finds the same largest
+    // displacement, so all of them take the same branch)
+    const double largest =
+      block_largest.empty() ? 0. : *std::max_element(block_largest.begin(), block_largest.end());
+    if (forces_allowed && !list_is_stale(largest))
+      force_loops(true, totals);
+  }
 
   template <int dim>
   void GranularSystem<dim>::step(const bool record)
@@ -687,53 +809,22 @@ namespace micropolar::particles
         offset += settings.shear_rate * settings.box_lengths[1] * dt;
         offset -= L * std::floor(offset / L);
       }
-    // the drift; without the barostat the grains are wrapped into the box and
-    // their largest displacement found in the same pass
-    const bool barostat                    = settings.target_pressure > 0.;
-    double *const __restrict x             = position.data();
-    double *const __restrict moved         = displacement.data();
-    double *const __restrict v             = velocity.data();
-    Vector3 *const __restrict w            = spin.data();
-    const double *const __restrict f       = force.data();
-    const Vector3 *const __restrict t      = torque.data();
-    const double *const __restrict m       = mass.data();
-    const double *const __restrict j       = inverse_inertia.data();
-    const char *const __restrict still     = frozen.data();
-    const double                half       = 0.5 * dt;
-    double                      largest    = 0.;
-    const std::array<double, 3> box        = settings.box_lengths;
-    const bool                  periodic_y = settings.periodic_y;
-#pragma omp parallel for num_threads(threads_now()) schedule(static) reduction(max : largest)
-    for (unsigned int i = 0; i < n; ++i)
+    const bool barostat = settings.target_pressure > 0.;
+    const bool sort     = settings.sort_interval > 0 && step_count % settings.sort_interval == 0;
+    // one parallel region a step: the drift, and, unless the box changes or
+    // the list must be rebuilt, the forces and the closing half kick (every
+    // thread finds the same largest displacement, so all take one branch)
+    std::vector<double>      block_largest(n_blocks());
+    std::vector<BlockTotals> totals(n_blocks());
+    touching_of_block.resize(totals.size());
+#pragma omp parallel default(shared) num_threads(threads_now())
+    drift_then_forces(!barostat && !sort, block_largest, totals);
+    double largest =
+      block_largest.empty() ? 0. : *std::max_element(block_largest.begin(), block_largest.end());
+    if (!barostat && !sort && !list_is_stale(largest))
       {
-        // (the grain's values through pointers of its own, the box as
-        // locals: a grain inside it needs no wrap)
-        double *const __restrict x_i     = x + std::size_t(dim) * i;
-        double *const __restrict v_i     = v + std::size_t(dim) * i;
-        double *const __restrict moved_i = moved + std::size_t(dim) * i;
-        if (!still[i]) // the first half kick
-          {
-            const double  a   = half / m[i];
-            const double *f_i = f + std::size_t(dim) * i;
-            for (unsigned int d = 0; d < dim; ++d)
-              v_i[d] += a * f_i[d];
-            const double b = half * j[i];
-            for (unsigned int d = 0; d < 3; ++d)
-              w[i][d] += b * t[i][d];
-          }
-        double s      = 0.;
-        bool   inside = true;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            const double step_d = dt * v_i[d];
-            x_i[d] += step_d;
-            moved_i[d] += step_d;
-            s += moved_i[d] * moved_i[d];
-            inside = inside && ((d == 1 && !periodic_y) || (x_i[d] >= 0. && x_i[d] < box[d]));
-          }
-        largest = std::max(largest, s);
-        if (!barostat && !inside)
-          wrap(i);
+        finish_forces(totals);
+        return;
       }
     if (barostat)
       {
@@ -757,7 +848,6 @@ namespace micropolar::particles
           wrap(i);
         largest = largest_displacement_squared();
       }
-    const bool sort = settings.sort_interval > 0 && step_count % settings.sort_interval == 0;
     if (sort || list_is_stale(largest))
       build_neighbour_list(sort);
     compute_forces(true);

@@ -38,9 +38,10 @@ namespace micropolar::particles
     double       skin            = 0.2; ///< neighbour-list skin over the largest diameter
     double       time_step       = 1e-4;
     unsigned int threads         = 1;
-    /// below this many grains the loops run on one thread (the barriers of
-    /// four parallel loops a step cost more than the work: 2 threads were
-    /// 2.8 times slower than one on 2064 grains, benchmarks/grains_vs_lammps)
+    /// below this many grains the loops run on one thread (a step's
+    /// parallel region and its barriers cost more than the work: 2 threads
+    /// were 2.8 times slower than one on 2064 grains with three regions a
+    /// step, and no faster with one, benchmarks/grains_vs_lammps)
     unsigned int parallel_threshold = 8192;
     /// the pair forces are summed in blocks of this many grains (by index):
     /// the blocks, not the threads, set the order of each grain's sums, and
@@ -203,6 +204,46 @@ namespace micropolar::particles
     {
       return n_grains() >= settings.parallel_threshold ? settings.threads : 1;
     }
+    /// The blocks of grains whose sums the loops make, in order.
+    unsigned int n_blocks() const
+    {
+      return (n_grains() + settings.summation_block - 1) / settings.summation_block;
+    }
+    /// What one block of grains adds to a force computation's totals; the
+    /// totals are summed over the blocks in their order after the loops.
+    struct BlockTotals
+    {
+      std::array<double, dim * dim> virial{};
+      std::array<Vector3, 2>        walls{};  ///< the force of each wall on the block's grains
+      Vector3                       frozen{}; ///< the force on the block's frozen grains
+      double                        largest = 0., wall_largest = 0.; ///< overlap / d
+      /// 0 while every velocity and spin of the kick is finite (0 times a
+      /// value that is not finite is NaN, which the sum keeps)
+      double       probe    = 0.;
+      unsigned int touching = 0, sliding = 0, wall_touching = 0, wall_sliding = 0;
+    };
+    /// pair_force_loop, then completion_loop: the body of a force
+    /// computation's parallel region.
+    void force_loops(bool second_kick, std::vector<BlockTotals> &totals);
+    /// drift_loop, then, if @p forces_allowed and the list need not be
+    /// rebuilt, force_loops with the closing half kick: the body of a step's
+    /// parallel region.
+    void drift_then_forces(bool                      forces_allowed,
+                           std::vector<double>      &block_largest,
+                           std::vector<BlockTotals> &totals);
+    /// The pair forces block by block (a worksharing loop: called by every
+    /// thread of a parallel region, or by one thread alone).
+    void pair_force_loop(std::vector<BlockTotals> &totals);
+    /// The foreign pairs' shares, walls and gravity added block by block,
+    /// and with @p second_kick the half kick that ends a step (a worksharing
+    /// loop, after pair_force_loop).
+    void completion_loop(bool second_kick, std::vector<BlockTotals> &totals);
+    /// The totals of the last force computation from its blocks'.
+    void finish_forces(const std::vector<BlockTotals> &totals);
+    /// The first half kick and the drift, block by block (a worksharing
+    /// loop); each block's largest squared displacement since the last build
+    /// in @p largest.
+    void drift_loop(std::vector<double> &largest);
     /// The grains binned in cells of at least a width along each axis.
     struct CellBins
     {
