@@ -4,9 +4,11 @@ import json
 import math
 import os
 import re
-import resource
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from child_memory import peak_rss_mb  # noqa: E402
 
 exe, top, out, here = sys.argv[1:5]
 steps = 5000
@@ -16,19 +18,6 @@ angle = 24.0
 repeats = int(os.environ.get("REPEATS", "3"))
 rows = []
 every_run = []
-
-
-def peak_rss_mb(command, log):
-    """Runs command in a child (its own python) and returns its peak RSS in MB."""
-    probe = (
-        "import resource, subprocess, sys\n"
-        "with open(sys.argv[1], 'w') as log:\n"
-        "    code = subprocess.call(sys.argv[2:], stdout=log, stderr=subprocess.STDOUT)\n"
-        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.)\n"
-        "sys.exit(code)\n")
-    result = subprocess.run([sys.executable, "-c", probe, log] + command,
-                            capture_output=True, text=True, check=True)
-    return float(result.stdout.strip())
 
 
 def micropolar_prm(count, threads, directory, initial_state):

@@ -12,25 +12,14 @@ is kept in lammps_work.csv (every run in lammps_work_runs.csv).
 import json
 import os
 import re
-import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from child_memory import peak_rss_mb  # noqa: E402
 
 exe, lmp, top, out, here = sys.argv[1:6]
 repeats = int(os.environ.get("REPEATS", "3"))
 sides = [int(s) for s in os.environ.get("SIDES", "22 46 100").split()]
-
-
-def peak_rss_mb(command, log):
-    """Runs command in a child (its own python) and returns its peak RSS in MB."""
-    probe = (
-        "import resource, subprocess, sys\n"
-        "with open(sys.argv[1], 'w') as log:\n"
-        "    code = subprocess.call(sys.argv[2:], stdout=log, stderr=subprocess.STDOUT)\n"
-        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.)\n"
-        "sys.exit(code)\n")
-    result = subprocess.run([sys.executable, "-c", probe, log] + command,
-                            capture_output=True, text=True, check=True)
-    return float(result.stdout.strip())
 
 
 def steps_of(h, n):

@@ -788,12 +788,17 @@ namespace micropolar::particles
                                               std::vector<BlockTotals> &totals)
   {
     drift_loop(block_largest);
-    // (after the drift loop's barrier every thread finds the same largest
-    // displacement, so all of them take the same branch)
-    const double largest =
-      block_largest.empty() ? 0. : *std::max_element(block_largest.begin(), block_largest.end());
-    if (forces_allowed && !list_is_stale(largest))
+    // (after the drift loop's barrier every thread finds the same answer,
+    // so all of them take the same branch)
+    if (forces_allowed && !list_is_stale(largest_of_blocks(block_largest)))
       force_loops(true, totals);
+  }
+
+  template <int dim>
+  double GranularSystem<dim>::largest_of_blocks(const std::vector<double> &block_largest)
+  {
+    return block_largest.empty() ? 0.
+                                 : *std::max_element(block_largest.begin(), block_largest.end());
   }
 
   template <int dim>
@@ -819,8 +824,7 @@ namespace micropolar::particles
     touching_of_block.resize(totals.size());
 #pragma omp parallel default(shared) num_threads(threads_now())
     drift_then_forces(!barostat && !sort, block_largest, totals);
-    double largest =
-      block_largest.empty() ? 0. : *std::max_element(block_largest.begin(), block_largest.end());
+    double largest = largest_of_blocks(block_largest);
     if (!barostat && !sort && !list_is_stale(largest))
       {
         finish_forces(totals);

@@ -244,6 +244,8 @@ namespace micropolar::particles
     /// loop); each block's largest squared displacement since the last build
     /// in @p largest.
     void drift_loop(std::vector<double> &largest);
+    /// The largest of the blocks' largest squared displacements (0 for no block).
+    static double largest_of_blocks(const std::vector<double> &block_largest);
     /// The grains binned in cells of at least a width along each axis.
     struct CellBins
     {
