@@ -185,6 +185,12 @@ scene_of sdpd_suspension_pressure.prm pressure_without_contacts $'subsection con
 expect_failure pressure_without_contacts 2 "particle pressure/enabled.*contact/enabled = true"
 scene_of sdpd_suspension_pressure.prm pressure_negative $'subsection particle pressure\n  set pressure = -1\nend'
 expect_failure pressure_negative 2 "particle pressure/pressure"
+scene_of sdpd_suspension_pressure.prm rough_holes_too_wide $'subsection particle pressure\n  set roughness radius = 5\nend'
+expect_failure rough_holes_too_wide 2 "particle pressure/roughness radius.*no hole a body of radius 3 passes through"
+scene_of sdpd_suspension_pressure.prm rough_negative $'subsection particle pressure\n  set roughness radius = -1\nend'
+expect_failure rough_negative 2 "particle pressure/roughness radius.*0 (flat planes)"
+scene_of sdpd_suspension_pressure.prm rough_layer_too_thin $'subsection particle pressure\n  set layer height = 12\n  set roughness radius = 3\nend'
+expect_failure rough_layer_too_thin 2 "particle pressure/layer height.*plus two roughness radii (14)"
 scene_of sdpd_suspension_pressure.prm pressure_body_outside $'subsection particles\n  set rigid body fraction = 0\n  set rigid bodies = 9, 4, 9, 3\nend'
 expect_failure pressure_body_outside 2 "particles/rigid bodies.*inside the layer"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'

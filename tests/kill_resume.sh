@@ -112,6 +112,13 @@ killed_and_resumed frictional sdpd_suspension_dense \
   'subsection particles\n  set rigid bodies =\n  set rigid body fraction = 0.5\n  set rigid body radius = 4\n  set threads = 1\nend\nsubsection lubrication\n  set enabled = false\nend\nsubsection contact\n  set enabled = true\n  set normal stiffness = 2e4\n  set normal damping = 20\n  set steps per contact = 10\nend\nsubsection time stepping\n  set steps = 3000\nend\nsubsection sampling\n  set start = 500\nend\nsubsection checkpoint\n  set interval steps = 1000\nend\n' \
   samples.csv profile.csv
 
+# --- particles: the suspension between rough planes (their frozen spheres'
+# positions and contact histories, the barostat) in 2D, 3000 steps, a
+# checkpoint every 1000
+killed_and_resumed rough_planes sdpd_suspension_pressure_rough \
+  'set dimension = 2\nsubsection particles\n  set box = 36, 46\n  set threads = 1\nend\nsubsection time stepping\n  set time step = 0.01\n  set steps = 3000\nend\nsubsection sampling\n  set start = 500\nend\nsubsection checkpoint\n  set interval steps = 1000\nend\n' \
+  samples.csv profile.csv
+
 # --- grains: the 2D shear of 200 disks, 200000 steps, a checkpoint every 20000
 killed_and_resumed grains grains_shear \
   'subsection output\n  set snapshot interval = 50000\nend\nsubsection grains\n  set count = 200\n  set threads = 1\nend\nsubsection checkpoint\n  set interval steps = 20000\nend\n' \

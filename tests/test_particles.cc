@@ -1066,6 +1066,43 @@ TEST(SuspensionContacts, ParticlePressureGivesTheViscousNumberAndTheFriction)
   EXPECT_LT(runs[1].measure("viscous_number"), runs[0].measure("viscous_number"));
 }
 
+namespace
+{
+  // one disk of radius 3 at the middle of a 2D box 20 x 20 of fluid at rest
+  // (no noise) between permeable planes at Pi = 0.5 that start @p gap apart
+  SdpdSettings one_disk_between_planes(const double gap)
+  {
+    SdpdSettings s;
+    s.box_lengths                  = {{20., 20., 0.}};
+    s.temperature                  = 0.;
+    s.viscosity                    = 1.;
+    s.time_step                    = 0.01;
+    s.central_viscous_force        = true;
+    s.bodies                       = {{{10., 10., 0., 3.}}};
+    s.body_contacts                = true;
+    s.contact_law.normal_stiffness = 1e3;
+    s.contact_law.normal_damping   = 5.;
+    PermeablePlanes &planes        = s.permeable_planes;
+    planes.enabled                 = true;
+    planes.pressure                = 0.5;
+    planes.barostat_rate           = 0.02; // rate t_a gap / (2 delta) = 0.3: stable
+    planes.averaging_time          = 0.05;
+    planes.initial_gap             = gap;
+    return s;
+  }
+
+  // @p steps steps of @p system, none of which may be unstable
+  void run_stable(SdpdSystem<2> &system, const unsigned int steps)
+  {
+    for (unsigned int step = 1; step <= steps; ++step)
+      {
+        system.step();
+        ASSERT_TRUE(system.instability().empty())
+          << "step " << step << ": " << system.instability();
+      }
+  }
+} // namespace
+
 // Shear at imposed particle pressure (doc/sdpd.md, "Imposed particle
 // pressure"): one disk between the permeable planes, in a fluid at rest
 // without noise, is squeezed until each plane pushes it with Pi L_x. The
@@ -1078,33 +1115,52 @@ TEST(SuspensionContacts, ParticlePressureGivesTheViscousNumberAndTheFriction)
 // opens the planes away from the disk (pressure 0) and fails it too.
 TEST(ParticlePressure, PlanesSqueezeOneDiskToTheBalanceOfTheContactLaw)
 {
-  SdpdSettings s;
-  s.box_lengths                  = {{20., 20., 0.}};
-  s.temperature                  = 0.;
-  s.viscosity                    = 1.;
-  s.time_step                    = 0.01;
-  s.central_viscous_force        = true;
-  s.bodies                       = {{{10., 10., 0., 3.}}};
-  s.body_contacts                = true;
-  s.contact_law.normal_stiffness = 1e3;
-  s.contact_law.normal_damping   = 5.;
-  PermeablePlanes &planes        = s.permeable_planes;
-  planes.enabled                 = true;
-  planes.pressure                = 0.5;
-  planes.barostat_rate           = 0.02; // rate t_a gap / (2 delta) = 0.3: stable
-  planes.averaging_time          = 0.05;
-  planes.initial_gap             = 8.;
-  SdpdSystem<2> system(s);
+  const SdpdSettings     s      = one_disk_between_planes(8.);
+  const PermeablePlanes &planes = s.permeable_planes;
+  SdpdSystem<2>          system(s);
   system.initialize_lattice();
-  for (unsigned int step = 1; step <= 3000; ++step)
-    {
-      system.step();
-      ASSERT_TRUE(system.instability().empty()) << "step " << step << ": " << system.instability();
-    }
+  run_stable(system, 3000);
   const double delta = planes.pressure * s.box_lengths[0] / s.contact_law.normal_stiffness;
   EXPECT_NEAR(system.plane_pressure(), planes.pressure, 1e-9 * planes.pressure);
   EXPECT_NEAR(system.plane_gap(), 2. * (3. - delta), 1e-9 * delta);
   EXPECT_NEAR(system.body(0).centre[1], 10., 1e-9);
+}
+
+// Rough planes: one disk (radius 3) between two rows of frozen disks
+// (radius 2.5, four in a box 20 wide: spacing 5), at rest, at the centre of
+// a hole of both rows, without friction. Each row touches it at two disks
+// 2.5 to either side, along lines at cos(alpha) = h / D from the vertical
+// (D = a + r - delta the centres' distance, h its vertical part), so the
+// barostat comes to rest where 2 k_n delta h / D = Pi L_x and gap = 2 h:
+// solved here by Newton (delta = 5.61e-3, 2 h = 9.785). Flat planes in its
+// place (roughness radius 0, tried once) give their 2 (a - Pi L_x/k_n) =
+// 5.98 and fail it.
+TEST(ParticlePressure, RoughPlanesHoldOneDiskInTheirHoles)
+{
+  SdpdSettings s                      = one_disk_between_planes(12.);
+  s.contact_law.friction              = 0.;
+  s.permeable_planes.roughness_radius = 2.5;
+  const PermeablePlanes &planes       = s.permeable_planes;
+  SdpdSystem<2>          system(s);
+  system.initialize_lattice();
+  run_stable(system, 4000);
+  // 2 k_n delta sqrt(D^2 - 2.5^2) / D = Pi L_x with D = 5.5 - delta
+  const double load = planes.pressure * s.box_lengths[0], k_n = s.contact_law.normal_stiffness;
+  double       delta = load / (2. * k_n);
+  for (unsigned int it = 0; it < 50; ++it)
+    {
+      const double D = 5.5 - delta, h = std::sqrt(D * D - 6.25);
+      const double residual = 2. * k_n * delta * h / D - load;
+      // d/d delta of delta h / D, with dD/d delta = -1
+      const double slope = 2. * k_n * (h / D - delta * (D / h - h / D) / D);
+      delta -= residual / slope;
+    }
+  const double D = 5.5 - delta, h = std::sqrt(D * D - 6.25);
+  EXPECT_NEAR(system.plane_pressure(), planes.pressure, 1e-9 * planes.pressure);
+  EXPECT_NEAR(system.plane_gap(), 2. * h, 1e-8 * delta);
+  EXPECT_NEAR(system.body(0).centre[1], 10., 1e-9);
+  EXPECT_NEAR(system.body(0).centre[0], 10., 1e-9);
+  EXPECT_EQ(system.rough_plane_shift(0), 0.); // no shear: the spheres stay
 }
 
 // The dense suspension of prm/sdpd_suspension_pressure.prm (3D spheres,
@@ -1181,4 +1237,32 @@ TEST(ParticlePressure, SuspensionAtImposedParticlePressure)
   EXPECT_EQ(code, 3);
   EXPECT_NE(failed.text("message").find("the layer could not be held"), std::string::npos)
     << failed.text("message");
+}
+
+// The rough planes of prm/sdpd_suspension_pressure_rough.prm (frozen
+// spheres of the bodies' radius that push, lubricate and hold the fluid)
+// drive the layer's core near the imposed shear rate 0.1, where the flat
+// planes let it slip to a third of it (0.032 to 0.036 in the flat scene's
+// full runs at every Pi). A short run (1200 steps, samples from 400;
+// measured: Pi 1.244 +- 0.041, core 0.0678 +- 0.0036, 0.0748 in the full
+// run): Pi held within 5 %, and the core shearing faster than 0.05 by two
+// block errors. Without the lubrication on the frozen spheres (tried once)
+// the core shears at 0.0464 +- 0.0026 and this fails.
+TEST(ParticlePressure, RoughPlanesDriveTheCoreNearTheImposedRate)
+{
+  int           code = -1;
+  const Summary r    = run_particles(
+    "prm/sdpd_suspension_pressure_rough.prm",
+    "suspension_pressure_rough",
+    {{"particles/threads", "1"}, {"time stepping/steps", "1200"}, {"sampling/start", "400"}},
+    &code);
+  ASSERT_EQ(code, 0);
+  const double pressure = r.measure("plane_pressure");
+  EXPECT_LT(std::abs(pressure - 1.2), 0.05 * 1.2);
+  const double rate  = r.measure("core_shear_rate"),
+               error = r.measure("core_shear_rate_block_error");
+  EXPECT_GT(error, 0.);
+  EXPECT_GT(rate - 2. * error, 0.05) << rate << " +- " << error;
+  EXPECT_LT(rate, 0.1 + 2. * error); // not faster than the planes' own
+  EXPECT_LT(r.measure("largest_overlap_over_run"), 0.1);
 }

@@ -1,5 +1,6 @@
 """mu(J) and phi(J) of the 3D frictional suspension sheared at imposed
-particle pressure (pressure.csv, written by run.sh) beside the same spheres
+particle pressure between flat planes (pressure.csv, written by run.sh) and
+rough ones (rough.csv, PLANES=rough bash run.sh) beside the same spheres
 at imposed solid fraction (../suspension_calibration/friction.csv) and
 Boyer, Guazzelli and Pouliquen's (2011) fits of their experiments (mu_1 =
 0.32, mu_2 = 0.7, J_0 = 0.005, phi_c = 0.585): pressure.png beside this
@@ -16,6 +17,10 @@ import matplotlib.pyplot as plt
 here = os.path.dirname(os.path.abspath(__file__))
 top = os.path.abspath(os.path.join(here, "..", ".."))
 pressure = list(csv.DictReader(open(os.path.join(here, "pressure.csv"))))
+# the rough planes (PLANES=rough bash run.sh), when run: layer 24
+rough_path = os.path.join(here, "rough.csv")
+if os.path.exists(rough_path):
+    pressure += list(csv.DictReader(open(rough_path)))
 fraction = list(csv.DictReader(open(os.path.join(top, "benchmarks", "suspension_calibration",
                                                  "friction.csv"))))
 get = lambda rows, name: [float(r[name]) for r in rows]
@@ -33,12 +38,13 @@ for ax, what in zip(axes, ["mu", "phi"]):
     else:
         ax.errorbar(fJ, get(fraction, "solid_fraction"), xerr=fdJ, fmt="s", capsize=3,
                     color="C0", label="imposed solid fraction")
-    for height, marker, colour in [("18", "o", "C1"), ("36", "D", "C2")]:
+    for height, marker, colour in [("18", "o", "C1"), ("36", "D", "C2"), ("24", "^", "C3")]:
         rows = [r for r in pressure if r["layer_height"] == height]
         if not rows:
             continue
         J, dJ = get(rows, "viscous_number"), get(rows, "viscous_number_error")
-        label = "imposed pressure, layer %s" % height
+        label = ("imposed pressure, rough planes, layer 24" if height == "24" else
+                 "imposed pressure, flat planes, layer %s" % height)
         if what == "mu":
             ax.errorbar(J, get(rows, "macroscopic_friction"), xerr=dJ,
                         yerr=get(rows, "macroscopic_friction_error"), fmt=marker, capsize=3,

@@ -224,6 +224,15 @@ namespace micropolar::particles
                       "spikes); about two contact times. The barostat is stable while rate t_a "
                       "times the layer's stiffness d ln Pi / d ln gap is below about one: lower "
                       "the rate if the gap oscillates.");
+    prm.declare_entry("roughness radius",
+                      "0",
+                      Patterns::Anything(),
+                      "0: flat planes (the bodies slide along them). r > 0: rough planes, "
+                      "each a square lattice (a row in 2D) of frozen spheres of radius r "
+                      "centred on the plane, floor(L/(2 r)) along x and z at spacing L/floor(L/(2 "
+                      "r)), moving with the plane and pushing the bodies with the contact law; "
+                      "a body may not fit through their holes, and the bodies are placed "
+                      "between the spheres' tops (layer height less 2 r).");
     prm.leave_subsection();
 
     prm.enter_subsection("time stepping");
@@ -265,8 +274,9 @@ namespace micropolar::particles
         auto        box            = settings.box_lengths;
         bool        walls          = settings.walls;
         double      wall_clearance = 1.001 * settings.spacing; // a spacing from the walls
-        if (planes.enabled)
-          box[1] = planes.initial_gap, walls = true, wall_clearance = 0.1 * settings.spacing;
+        if (planes.enabled) // between the tops of a rough plane's spheres
+          box[1] = planes.initial_gap - 2. * planes.roughness_radius, walls = true,
+          wall_clearance = 0.1 * settings.spacing;
         auto bodies = random_body_placement(dimension,
                                             box,
                                             body_radius,
@@ -392,6 +402,13 @@ namespace micropolar::particles
       planes.averaging_time = get_positive(prm, "particle pressure/", "averaging time");
       planes.fluid_relaxation_time =
         get_positive(prm, "particle pressure/", "fluid relaxation time");
+      planes.roughness_radius = get_number(prm, "particle pressure/", "roughness radius");
+      require(planes.roughness_radius >= 0. && (planes.roughness_radius == 0. ||
+                                                planes.roughness_radius <= 0.5 * s.box_lengths[0]),
+              "particle pressure/roughness radius",
+              prm.get("roughness radius"),
+              "0 (flat planes) or a radius up to half the box length along x (" +
+                text_of(0.5 * s.box_lengths[0]) + ")");
       if (planes.enabled)
         {
           const double cutoff = s.cutoff_ratio * s.spacing;
@@ -400,12 +417,14 @@ namespace micropolar::particles
                   walls_text,
                   "false with particle pressure/enabled = true (the planes hold the bodies in "
                   "a periodic box)");
-          require(planes.initial_gap >= 2. * body_radius + 2. * s.spacing &&
+          const double rough = 2. * planes.roughness_radius; // the spheres' share
+          require(planes.initial_gap >= 2. * body_radius + 2. * s.spacing + rough &&
                     planes.initial_gap <= s.box_lengths[1] - 2. * cutoff,
                   "particle pressure/layer height",
                   prm.get("layer height"),
-                  "a height from a body diameter plus two spacings (" +
-                    text_of(2. * body_radius + 2. * s.spacing) +
+                  "a height from a body diameter plus two spacings" +
+                    std::string(rough > 0. ? " plus two roughness radii" : "") + " (" +
+                    text_of(2. * body_radius + 2. * s.spacing + rough) +
                     ") to the box height less two kernel cut-offs (" +
                     text_of(s.box_lengths[1] - 2. * cutoff) + ")");
         }
@@ -471,12 +490,15 @@ namespace micropolar::particles
                   " (by one spacing) with particles/walls = true");
         require(!s.permeable_planes.enabled ||
                   std::abs(body[1] - 0.5 * s.box_lengths[1]) + body[3] <=
-                    0.5 * s.permeable_planes.initial_gap,
+                    0.5 * s.permeable_planes.initial_gap - s.permeable_planes.roughness_radius,
                 "particles/rigid bodies",
                 item,
                 "a body inside the layer of particle pressure/layer height = " +
                   text_of(s.permeable_planes.initial_gap) +
-                  " about y = " + text_of(0.5 * s.box_lengths[1]));
+                  " about y = " + text_of(0.5 * s.box_lengths[1]) +
+                  (s.permeable_planes.roughness_radius > 0.
+                     ? " less the roughness radius on each side"
+                     : ""));
         for (const auto &other : s.bodies) // no two bodies overlap (minimum image)
           {
             double r2 = 0.;
@@ -583,6 +605,28 @@ namespace micropolar::particles
             "true",
             "false unless contact/enabled = true and the scene has rigid bodies (the planes "
             "push the bodies with the contact law)");
+
+    if (const auto &planes = s.permeable_planes; planes.enabled && planes.roughness_radius > 0.)
+      {
+        // a body at the centre of a hole of the spheres' lattice touches
+        // its corners (a row's neighbours in 2D) only if it is too large
+        // to pass through
+        const auto counts = planes.rough_counts(s.box_lengths, dimension);
+        double     hole   = 0.;
+        for (unsigned int k = 0; k < (dimension == 3 ? 2 : 1); ++k)
+          hole += std::pow(0.5 * s.box_lengths[2 * k] / counts[k], 2);
+        double smallest = s.bodies.front()[3];
+        for (const auto &b : s.bodies)
+          smallest = std::min(smallest, b[3]);
+        require(
+          std::sqrt(hole) < smallest + planes.roughness_radius,
+          "particle pressure/roughness radius",
+          text_of(planes.roughness_radius),
+          "a radius whose frozen spheres leave no hole a body of radius " + text_of(smallest) +
+            " passes through (their spacing " + text_of(s.box_lengths[0] / counts[0]) + " along x" +
+            (dimension == 3 ? ", " + text_of(s.box_lengths[2] / counts[1]) + " along z" : "") +
+            ")");
+      }
 
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");
@@ -892,9 +936,12 @@ namespace micropolar::particles
             layer_series[3].push_back(core[0]);
             layer_series[4].push_back(core[1]);
             // the layer's shear stress: the planes' drag plus what the
-            // fluid outside carries across them (a cut-off clear of them)
+            // fluid outside carries across them (a cut-off clear of them
+            // and of a rough plane's frozen spheres, which drag the fluid
+            // on both sides)
             const double outside =
-              system.outside_shear_rate(settings.cutoff_ratio * settings.spacing);
+              system.outside_shear_rate(settings.cutoff_ratio * settings.spacing +
+                                        settings.permeable_planes.roughness_radius);
             layer_series[5].push_back(system.plane_shear_stress());
             layer_series[6].push_back(outside);
             layer_series[7].push_back(system.plane_shear_stress() + settings.viscosity * outside);

@@ -260,7 +260,6 @@ namespace micropolar::particles
               arm_a[d] = (a.radius + 0.5 * gap) * n[d];
               arm_b[d] = -(b.radius + 0.5 * gap) * n[d];
             }
-          Vector3 total{}; // the impulse on a
           Vector3 image{}; // the Lees-Edwards velocity jump between the images
           for (unsigned int d = 0; d < dim; ++d)
             image[d] = v[d] - (a.velocity[d] - b.velocity[d]);
@@ -283,42 +282,9 @@ namespace micropolar::particles
               eta                   = matrix->viscosity(
                 viscosity, std::sqrt(dot(surface, surface)) / std::max(gap, settings.minimum_gap));
             }
-          const auto c = lubrication_coefficients<dim>(settings, eta, a.radius, b.radius, gap);
-          // normal: U = (v_a - v_b).n decays implicitly
-          {
-            const double U = dot(relative, n), k = 1. / a.mass + 1. / b.mass;
-            const double change = U * (1. - 1. / (1. + c[0] * k * dt)); // U - U'
-            Vector3      J{};
-            for (unsigned int d = 0; d < 3; ++d)
-              J[d] = -change / k * n[d], total[d] += J[d];
-            a.apply_impulse(J, arm_a);
-            for (auto &x : J)
-              x = -x;
-            b.apply_impulse(J, arm_b);
-          }
-          // tangential: the surfaces' relative velocity after the normal impulse
-          {
-            const Vector3 surface = surface_velocity();
-            const double  normal  = dot(surface, n);
-            Vector3       t{};
-            for (unsigned int d = 0; d < 3; ++d)
-              t[d] = surface[d] - normal * n[d];
-            const double V = std::sqrt(dot(t, t));
-            if (V > 0. && c[1] > 0.)
-              {
-                for (auto &x : t)
-                  x /= V;
-                const double k = a.inverse_mass_along(t, arm_a) + b.inverse_mass_along(t, arm_b);
-                const double change = V * (1. - 1. / (1. + c[1] * k * dt));
-                Vector3      J{};
-                for (unsigned int d = 0; d < 3; ++d)
-                  J[d] = -change / k * t[d], total[d] += J[d];
-                a.apply_impulse(J, arm_a);
-                for (auto &x : J)
-                  x = -x;
-                b.apply_impulse(J, arm_b);
-              }
-          }
+          const auto    c = lubrication_coefficients<dim>(settings, eta, a.radius, b.radius, gap);
+          const Vector3 total = apply_lubrication_impulses<dim>(
+            a, &b, relative, surface_velocity, n, arm_a, arm_b, c, dt);
           // the pair virial r_ab (x) F_a, F_a = J_a / dt
           for (unsigned int p = 0; p < dim; ++p)
             for (unsigned int q = 0; q < dim; ++q)

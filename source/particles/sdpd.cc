@@ -257,6 +257,15 @@ namespace micropolar::particles
     body_plane_force.assign(bodies.size(), Vector3{});
     body_plane_torque.assign(bodies.size(), Vector3{});
     plane_histories.assign(2 * bodies.size(), ContactHistory{});
+    rough_shift = {};
+    if (settings.permeable_planes.enabled && settings.permeable_planes.roughness_radius > 0.)
+      {
+        rough_count = settings.permeable_planes.rough_counts(settings.box_lengths, dim);
+        for (unsigned int k = 0; k < 2; ++k)
+          rough_spacing[k] = settings.box_lengths[2 * k] / rough_count[k];
+        rough_histories.assign(bodies.size() * 2 * rough_count[0] * rough_count[1],
+                               ContactHistory{});
+      }
     plane_gap_now = settings.permeable_planes.enabled ? settings.permeable_planes.initial_gap : 0.;
     gap_rate      = 0.;
     averaged_plane_pressure = settings.permeable_planes.pressure; // the barostat starts at rest
@@ -789,6 +798,8 @@ namespace micropolar::particles
                                       &settings.matrix));
     if (!settings.lubrication.enabled)
       return; // only the smallest gap was measured: no impulse, nothing to update
+    if (planes_are_rough())
+      lubricate_on_rough_planes(dt);
     // two half steps: the mean force over the step is half the sum of J / (dt/2)
     for (unsigned int k = 0; k < dim * dim; ++k)
       lubrication_virial[k] += 0.5 * w[k];
@@ -813,7 +824,8 @@ namespace micropolar::particles
     // follow their body.
     lubrication_virial = {};
     lubrication_pairs.clear();
-    last_smallest_gap = std::numeric_limits<double>::infinity();
+    last_smallest_gap         = std::numeric_limits<double>::infinity();
+    rough_lubrication_impulse = {};
     lubricate(0.5 * dt);
     for (unsigned int k = 0; k < dim * n_fluid; ++k)
       velocity[k] += half * force[k]; // v(t + dt/2), the predictor of lambda = 1/2
@@ -868,6 +880,14 @@ namespace micropolar::particles
           1e-3);
         gap_rate = change * plane_gap_now / dt;
         plane_gap_now *= 1. + change;
+        // the frozen spheres of rough planes travel with their plane, at
+        // the imposed flow's -+ rate gap / 2
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            const double lx = settings.box_lengths[0];
+            rough_shift[k] += dt * settings.shear_rate * (k ? 0.5 : -0.5) * plane_gap_now;
+            rough_shift[k] -= lx * std::floor(rough_shift[k] / lx);
+          }
       }
     compute_density();
     compute_matrix_viscosity();
@@ -880,6 +900,79 @@ namespace micropolar::particles
       velocity[k] += half * force[k];
     kick_bodies(0.5 * dt);
     lubricate(0.5 * dt);
+    if (planes_are_rough())
+      {
+        // the lubrication of the bodies on the frozen spheres over the
+        // step is part of the planes' push and drag
+        const double area =
+          dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
+        plane_pressure_now += rough_lubrication_impulse[0] / (dt * 2. * area);
+        plane_shear_now += rough_lubrication_impulse[1] / (dt * 2. * area);
+      }
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::lubricate_on_rough_planes(const double dt)
+  {
+    // the pair correction of apply_lubrication between a body and a frozen
+    // sphere, whose mass is infinite: the body's relative velocity along
+    // the line of centres and across it decays implicitly
+    using contact_detail::cross;
+    using contact_detail::dot;
+    const LubricationSettings &lubrication = settings.lubrication;
+    const double               middle      = 0.5 * settings.box_lengths[1],
+                 radius                    = settings.permeable_planes.roughness_radius;
+    for (auto &body : bodies)
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          const double side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
+          if (std::abs(plane - body.centre[1]) >= body.radius + radius + lubrication.cutoff_gap)
+            continue;
+          const Vector3 velocity_sphere{
+            {settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}};
+          for (unsigned int ix = 0; ix < rough_count[0]; ++ix)
+            for (unsigned int iz = 0; iz < rough_count[1]; ++iz)
+              {
+                Vector3 n{}; // from the body to the sphere
+                double  distance = rough_separation(body, k, ix, iz, plane, n);
+                for (auto &x : n)
+                  x = -x;
+                distance         = std::sqrt(distance);
+                const double gap = distance - body.radius - radius;
+                if (gap >= lubrication.cutoff_gap)
+                  continue;
+                for (auto &x : n)
+                  x /= distance;
+                Vector3 arm{};
+                for (unsigned int d = 0; d < 3; ++d)
+                  arm[d] = (body.radius + 0.5 * gap) * n[d];
+                auto surface_velocity = [&]() {
+                  const Vector3 spin = cross(body.angular_velocity, arm);
+                  Vector3       surface{};
+                  for (unsigned int d = 0; d < 3; ++d)
+                    surface[d] = (d < dim ? body.velocity[d] : 0.) + spin[d] - velocity_sphere[d];
+                  return surface;
+                };
+                double eta = settings.viscosity;
+                if (!settings.matrix.newtonian()) // the matrix at the gap's shear rate
+                  {
+                    const Vector3 surface = surface_velocity();
+                    eta                   = settings.matrix.viscosity(settings.viscosity,
+                                                    std::sqrt(dot(surface, surface)) /
+                                                      std::max(gap, lubrication.minimum_gap));
+                  }
+                const auto c =
+                  lubrication_coefficients<dim>(lubrication, eta, body.radius, radius, gap);
+                Vector3 relative{};
+                for (unsigned int d = 0; d < dim; ++d)
+                  relative[d] = body.velocity[d] - velocity_sphere[d];
+                const Vector3 total = apply_lubrication_impulses<dim>(
+                  body, nullptr, relative, surface_velocity, n, arm, Vector3{}, c, dt);
+                // as the contact forces: push and drag of the planes
+                rough_lubrication_impulse[0] -= side * total[1];
+                rough_lubrication_impulse[1] += side * total[0];
+              }
+        }
   }
 
   template <int dim>
@@ -959,10 +1052,54 @@ namespace micropolar::particles
     plane_pressure_now = plane_shear_now = plane_overlap = 0.;
     if (!settings.permeable_planes.enabled)
       return;
+    const double middle = 0.5 * settings.box_lengths[1];
+    double       pushed = 0., dragged = 0.; // the planes' forces, both planes
+    if (planes_are_rough())
+      rough_plane_forces(pushed, dragged);
+    else
+      flat_plane_forces(pushed, dragged);
+    const double area =
+      dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
+    // the fluid passes the planes along y but not along them: in a slab of
+    // one spacing about each plane its velocity along x and z relaxes to
+    // the plane's over the relaxation time
+    // the plane's; the fluid inside a rough plane's frozen spheres relaxes
+    // along y too, to the sphere's velocity: they are solid in the fluid,
+    // which would otherwise shear freely between the plane and the bodies
+    // the spheres hold away from it
+    const double relaxation = mass / settings.permeable_planes.fluid_relaxation_time;
+    const bool   rough      = planes_are_rough();
+    const double radius     = settings.permeable_planes.roughness_radius;
+    for (unsigned int i = 0; i < n_fluid; ++i)
+      if (body_of[i] < 0)
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            const double side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
+            const double height    = position[dim * i + 1] - plane;
+            const bool   in_sphere = rough && std::abs(height) < radius &&
+                                   inside_rough_sphere(&position[dim * i], k, height);
+            if (!in_sphere && std::abs(height) >= 0.5 * settings.spacing)
+              continue;
+            const double drag_x =
+              -relaxation * (velocity[dim * i] - settings.shear_rate * (plane - middle));
+            force[dim * i] += drag_x;
+            if (in_sphere)
+              force[dim * i + 1] -= relaxation * (velocity[dim * i + 1] - side * 0.5 * gap_rate);
+            if (dim == 3)
+              force[dim * i + 2] -= relaxation * velocity[dim * i + 2];
+            dragged += side * drag_x;
+            break; // a particle is near one plane at most
+          }
+    plane_pressure_now = pushed / (2. * area);
+    plane_shear_now    = dragged / (2. * area);
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::flat_plane_forces(double &pushed, double &dragged)
+  {
     // the contact law against a wall of infinite mass moving with the
     // imposed shear flow along x and at the barostat's speed along y
     const double middle = 0.5 * settings.box_lengths[1];
-    double       pushed = 0., dragged = 0.; // the planes' forces, both planes
     for (unsigned int b = 0; b < bodies.size(); ++b)
       {
         const auto &body     = bodies[b];
@@ -1007,28 +1144,132 @@ namespace micropolar::particles
               plane_overlap = overlap, plane_overlap_body = b;
           }
       }
-    const double area =
-      dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
-    // the fluid passes the planes along y but not along them: in a slab of
-    // one spacing about each plane its velocity along x and z relaxes to
-    // the plane's over the relaxation time
-    const double relaxation = mass / settings.permeable_planes.fluid_relaxation_time;
-    for (unsigned int i = 0; i < n_fluid; ++i)
-      if (body_of[i] < 0)
-        for (const double side : {-1., 1.})
+  }
+
+  std::array<unsigned int, 2>
+  PermeablePlanes::rough_counts(const std::array<double, 3> &box_lengths,
+                                const unsigned int           dim) const
+  {
+    std::array<unsigned int, 2> counts{{1, 1}};
+    for (unsigned int k = 0; k < (dim == 3 ? 2 : 1); ++k)
+      counts[k] = std::max(
+        1u, static_cast<unsigned int>(std::floor(box_lengths[2 * k] / (2. * roughness_radius))));
+    return counts;
+  }
+
+  template <int dim>
+  double SdpdSystem<dim>::rough_separation(const RigidBody<dim> &body,
+                                           const unsigned int    side,
+                                           const unsigned int    ix,
+                                           const unsigned int    iz,
+                                           const double          plane,
+                                           Vector3              &separation) const
+  {
+    const double centre[3] = {
+      rough_shift[side] + (ix + 0.5) * rough_spacing[0], plane, (iz + 0.5) * rough_spacing[1]};
+    double r2 = 0.;
+    for (unsigned int d = 0; d < dim; ++d)
+      {
+        double r = body.centre[d] - centre[d];
+        if (d != 1) // periodic along x and z
+          r -= settings.box_lengths[d] * std::round(r / settings.box_lengths[d]);
+        separation[d] = r;
+        r2 += r * r;
+      }
+    return r2;
+  }
+
+  template <int dim>
+  void SdpdSystem<dim>::rough_plane_forces(double &pushed, double &dragged)
+  {
+    // the contact law against frozen spheres of infinite mass centred on
+    // the planes, moving with them (the imposed shear flow along x, the
+    // barostat's speed along y) and not spinning
+    const double middle          = 0.5 * settings.box_lengths[1],
+                 radius          = settings.permeable_planes.roughness_radius;
+    const unsigned int per_plane = rough_count[0] * rough_count[1];
+    for (unsigned int b = 0; b < bodies.size(); ++b)
+      {
+        const auto &body     = bodies[b];
+        body_plane_force[b]  = Vector3{};
+        body_plane_torque[b] = Vector3{};
+        const double reach   = body.radius + radius;
+        for (unsigned int k = 0; k < 2; ++k) // the lower plane, the upper one
           {
-            const double plane = middle + side * 0.5 * plane_gap_now;
-            if (std::abs(position[dim * i + 1] - plane) >= 0.5 * settings.spacing)
-              continue;
-            const double drag_x =
-              -relaxation * (velocity[dim * i] - settings.shear_rate * (plane - middle));
-            force[dim * i] += drag_x;
-            if (dim == 3)
-              force[dim * i + 2] -= relaxation * velocity[dim * i + 2];
-            dragged += side * drag_x;
+            const double side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
+            // a centre on the far side of its plane has passed the spheres:
+            // reported as an overlap larger than any allowed
+            const double distance = side * (plane - body.centre[1]);
+            if (distance < 0.)
+              {
+                const double through = 0.5 + std::min(-distance, body.radius) / (2. * body.radius);
+                if (through > plane_overlap)
+                  plane_overlap = through, plane_overlap_body = b;
+              }
+            ContactHistory *history = &rough_histories[(b * 2 + k) * per_plane];
+            if (std::abs(distance) >= reach)
+              {
+                for (unsigned int q = 0; q < per_plane; ++q)
+                  history[q] = ContactHistory{}; // no contact: the springs go
+                continue;
+              }
+            const Vector3 velocity_sphere{
+              {settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}},
+              no_spin{};
+            Vector3 velocity_body{};
+            for (unsigned int d = 0; d < dim; ++d)
+              velocity_body[d] = body.velocity[d];
+            for (unsigned int ix = 0; ix < rough_count[0]; ++ix)
+              for (unsigned int iz = 0; iz < rough_count[1]; ++iz)
+                {
+                  ContactHistory &h = history[ix * rough_count[1] + iz];
+                  Vector3         separation{};
+                  const double    d2 = rough_separation(body, k, ix, iz, plane, separation);
+                  if (d2 >= reach * reach)
+                    {
+                      h = ContactHistory{};
+                      continue;
+                    }
+                  const ContactForce f = contact_force(settings.contact_law,
+                                                       separation,
+                                                       body.radius,
+                                                       radius,
+                                                       velocity_body,
+                                                       velocity_sphere,
+                                                       body.angular_velocity,
+                                                       no_spin,
+                                                       body.mass,
+                                                       settings.time_step,
+                                                       h);
+                  for (unsigned int d = 0; d < 3; ++d)
+                    body_plane_force[b][d] += f.force[d], body_plane_torque[b][d] += f.torque_i[d];
+                  pushed -= side * f.force[1];
+                  dragged += side * f.force[0];
+                  const double overlap = f.overlap / (2. * std::min(body.radius, radius));
+                  if (overlap > plane_overlap)
+                    plane_overlap = overlap, plane_overlap_body = b;
+                }
           }
-    plane_pressure_now = pushed / (2. * area);
-    plane_shear_now    = dragged / (2. * area);
+      }
+  }
+
+  template <int dim>
+  bool SdpdSystem<dim>::inside_rough_sphere(const double      *point,
+                                            const unsigned int side,
+                                            const double       height) const
+  {
+    // the spheres' spacing is at least their diameter: only the nearest
+    // one along x (and z) can hold the point
+    double r2 = height * height;
+    for (unsigned int d = 0; d < dim; d += 2)
+      {
+        const unsigned int k      = d / 2;
+        const double       offset = point[d] - (d == 0 ? rough_shift[side] : 0.);
+        double r = offset - (std::floor(offset / rough_spacing[k]) + 0.5) * rough_spacing[k];
+        r2 += r * r;
+      }
+    return r2 <
+           settings.permeable_planes.roughness_radius * settings.permeable_planes.roughness_radius;
   }
 
   template <int dim>
@@ -1518,8 +1759,10 @@ namespace micropolar::particles
         m << "rigid body " << plane_overlap_body << " at (";
         for (unsigned int d = 0; d < dim; ++d)
           m << (d ? ", " : "") << bodies[plane_overlap_body].centre[d];
-        m << ") crosses a permeable plane by " << plane_overlap << " of its diameter (at most "
-          << maximum_overlap
+        m << (planes_are_rough() ? ") overlaps a frozen sphere of a rough permeable plane, or "
+                                   "crosses the plane, by "
+                                 : ") crosses a permeable plane by ")
+          << plane_overlap << " of its diameter (at most " << maximum_overlap
           << " allowed): the plane force blew up; stiffen contact/normal stiffness or lower "
              "particle pressure/pressure";
         return m.str();
@@ -1628,7 +1871,9 @@ namespace micropolar::particles
             self.body_plane_torque,
             self.plane_histories,
             self.plane_overlap,
-            self.plane_overlap_body);
+            self.plane_overlap_body,
+            self.rough_shift,
+            self.rough_histories);
     for (auto &b : self.bodies)
       archive(b.centre, b.velocity, b.angular_momentum, b.angular_velocity, b.rotation);
   }

@@ -3,6 +3,7 @@
 #include <micropolar/particles/matrix_viscosity.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -89,6 +90,65 @@ namespace micropolar::particles
                                                  double                     radius_i,
                                                  double                     radius_j,
                                                  double                     gap);
+
+  /**
+   * The implicit lubrication impulses of one pair over @p dt with the
+   * resistances @p c (normal, tangential): the normal relative velocity
+   * @p relative . @p n decays by 1/(1 + c_n k dt), then the tangential part
+   * of the surfaces' relative velocity (@p surface_velocity(), evaluated
+   * after the normal impulse) by 1/(1 + c_t k dt), k the pair's inverse
+   * mass along each. @p b is the other body, or nullptr for an obstacle of
+   * infinite mass (a frozen sphere); @p n is the unit vector from a to b and
+   * the arms reach the middle of the gap. Applies the impulses and returns
+   * the one on @p a.
+   */
+  template <int dim, typename SurfaceVelocity>
+  Vector3 apply_lubrication_impulses(RigidBody<dim>              &a,
+                                     RigidBody<dim>              *b,
+                                     const Vector3               &relative,
+                                     const SurfaceVelocity       &surface_velocity,
+                                     const Vector3               &n,
+                                     const Vector3               &arm_a,
+                                     const Vector3               &arm_b,
+                                     const std::array<double, 2> &c,
+                                     const double                 dt)
+  {
+    auto dot_of = [](const Vector3 &x, const Vector3 &y) {
+      return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    Vector3 total{};
+    auto    push = [&](const double change, const double k, const Vector3 &along) {
+      Vector3 J{};
+      for (unsigned int d = 0; d < 3; ++d)
+        J[d] = -change / k * along[d], total[d] += J[d];
+      a.apply_impulse(J, arm_a);
+      if (b)
+        {
+          for (auto &x : J)
+            x = -x;
+          b->apply_impulse(J, arm_b);
+        }
+    };
+    {
+      const double U = dot_of(relative, n), k = 1. / a.mass + (b ? 1. / b->mass : 0.);
+      push(U * (1. - 1. / (1. + c[0] * k * dt)), k, n); // U - U'
+    }
+    const Vector3 surface = surface_velocity();
+    const double  normal  = dot_of(surface, n);
+    Vector3       t{};
+    for (unsigned int d = 0; d < 3; ++d)
+      t[d] = surface[d] - normal * n[d];
+    const double V = std::sqrt(dot_of(t, t));
+    if (V > 0. && c[1] > 0.)
+      {
+        for (auto &x : t)
+          x /= V;
+        const double k =
+          a.inverse_mass_along(t, arm_a) + (b ? b->inverse_mass_along(t, arm_b) : 0.);
+        push(V * (1. - 1. / (1. + c[1] * k * dt)), k, t);
+      }
+    return total;
+  }
 
   /**
    * The mean force of one pair of bodies over the last step (lubrication

@@ -173,6 +173,18 @@ namespace micropolar::particles
     /// this time in a slab of one spacing about each
     double fluid_relaxation_time = 0.2;
     double initial_gap           = 0.; ///< the gap at the start (the bodies are placed inside)
+    /// 0: flat planes. Otherwise rough planes: each plane carries frozen
+    /// spheres (disks in 2D) of this radius centred on it, a square lattice
+    /// of n_x x n_z with n = floor(L / (2 r)) and spacing L / n (a row in
+    /// 2D), that move with the plane and push the bodies with the contact
+    /// law in place of the flat plane (the frozen base of chute DEM: the
+    /// bodies cannot slide along it as they do along a flat plane)
+    double roughness_radius = 0.;
+
+    /// the frozen spheres per plane along x and z (1 along z in 2D) and
+    /// their spacing for a box of @p box_lengths
+    std::array<unsigned int, 2> rough_counts(const std::array<double, 3> &box_lengths,
+                                             unsigned int                 dim) const;
   };
 
   /**
@@ -323,6 +335,9 @@ namespace micropolar::particles
 
     /// The gap between the permeable planes now (0 without them).
     double plane_gap() const { return plane_gap_now; }
+    /// the x displacement of the frozen spheres of the lower (0) and upper
+    /// (1) rough plane since the start (wrapped into [0, L_x))
+    double rough_plane_shift(const unsigned int side) const { return rough_shift[side]; }
 
     /// The bodies' force on the permeable planes per unit area, the mean of
     /// the two planes, at the positions of the last step.
@@ -571,6 +586,40 @@ namespace micropolar::particles
                  plane_histories;         // body b on the lower plane at 2 b, the upper at 2 b + 1
     double       plane_overlap      = 0.; // largest overlap with a plane over a diameter
     unsigned int plane_overlap_body = 0;
+    /// rough planes: the frozen spheres' count per plane along x and z,
+    /// their spacing, the x displacement of each plane's spheres (lower,
+    /// upper; the planes move with the imposed shear flow) and the contact
+    /// histories of body b with sphere k (both planes) at b n_rough + k
+    std::array<unsigned int, 2> rough_count{};
+    std::array<double, 2>       rough_spacing{}, rough_shift{};
+    std::vector<ContactHistory> rough_histories;
+    /// @p body's centre less that of frozen sphere (@p ix, @p iz) of rough
+    /// plane @p side at height @p plane, minimum image along x and z, in
+    /// @p separation; returns its square
+    double rough_separation(const RigidBody<dim> &body,
+                            unsigned int          side,
+                            unsigned int          ix,
+                            unsigned int          iz,
+                            double                plane,
+                            Vector3              &separation) const;
+    /// the forces of flat planes on the bodies (part of
+    /// compute_plane_forces), adding to the planes' push and drag
+    void flat_plane_forces(double &pushed, double &dragged);
+    /// the forces of the frozen spheres of the rough planes on the bodies
+    /// (part of compute_plane_forces), adding to the planes' push and drag
+    void rough_plane_forces(double &pushed, double &dragged);
+    /// the lubrication of the bodies on the rough planes' frozen spheres
+    /// over @p dt (part of lubricate), summed into rough_lubrication_impulse
+    void lubricate_on_rough_planes(double dt);
+    /// the push and drag impulses of that lubrication over the step
+    std::array<double, 2> rough_lubrication_impulse{};
+    /// whether @p point, @p height above plane @p side (0 lower, 1 upper),
+    /// is inside one of that rough plane's frozen spheres
+    bool inside_rough_sphere(const double *point, unsigned int side, double height) const;
+    bool planes_are_rough() const
+    {
+      return settings.permeable_planes.enabled && settings.permeable_planes.roughness_radius > 0.;
+    }
     /// x_A - x_B and v_A - v_B of two bodies' centres (minimum image, Lees-Edwards).
     void                 body_separation(const RigidBody<dim> &A,
                                          const RigidBody<dim> &B,
