@@ -12,16 +12,6 @@ namespace micropolar::particles
 {
   namespace
   {
-    Vector3 cross(const Vector3 &a, const Vector3 &b)
-    {
-      return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-    }
-
-    double dot(const Vector3 &a, const Vector3 &b)
-    {
-      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    }
-
     Vector3 times(const Matrix3 &A, const Vector3 &x)
     {
       Vector3 y{};
@@ -275,16 +265,19 @@ namespace micropolar::particles
               surface[d] += spin_a[d] - spin_b[d];
             return surface;
           };
-          double eta = viscosity;
-          if (matrix && !matrix->newtonian()) // the matrix at the gap's shear rate
-            {
-              const Vector3 surface = surface_velocity();
-              eta                   = matrix->viscosity(
-                viscosity, std::sqrt(dot(surface, surface)) / std::max(gap, settings.minimum_gap));
-            }
-          const auto    c = lubrication_coefficients<dim>(settings, eta, a.radius, b.radius, gap);
-          const Vector3 total = apply_lubrication_impulses<dim>(
-            a, &b, relative, surface_velocity, n, arm_a, arm_b, c, dt);
+          const Vector3 total = lubricate_pair<dim>(a,
+                                                    &b,
+                                                    b.radius,
+                                                    gap,
+                                                    settings,
+                                                    viscosity,
+                                                    matrix,
+                                                    relative,
+                                                    surface_velocity,
+                                                    n,
+                                                    arm_a,
+                                                    arm_b,
+                                                    dt);
           // the pair virial r_ab (x) F_a, F_a = J_a / dt
           for (unsigned int p = 0; p < dim; ++p)
             for (unsigned int q = 0; q < dim; ++q)

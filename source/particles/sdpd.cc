@@ -258,7 +258,7 @@ namespace micropolar::particles
     body_plane_torque.assign(bodies.size(), Vector3{});
     plane_histories.assign(2 * bodies.size(), ContactHistory{});
     rough_shift = {};
-    if (settings.permeable_planes.enabled && settings.permeable_planes.roughness_radius > 0.)
+    if (planes_are_rough())
       {
         rough_count = settings.permeable_planes.rough_counts(settings.box_lengths, dim);
         for (unsigned int k = 0; k < 2; ++k)
@@ -904,10 +904,8 @@ namespace micropolar::particles
       {
         // the lubrication of the bodies on the frozen spheres over the
         // step is part of the planes' push and drag
-        const double area =
-          dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
-        plane_pressure_now += rough_lubrication_impulse[0] / (dt * 2. * area);
-        plane_shear_now += rough_lubrication_impulse[1] / (dt * 2. * area);
+        plane_pressure_now += rough_lubrication_impulse[0] / (dt * 2. * plane_area());
+        plane_shear_now += rough_lubrication_impulse[1] / (dt * 2. * plane_area());
       }
   }
 
@@ -917,8 +915,6 @@ namespace micropolar::particles
     // the pair correction of apply_lubrication between a body and a frozen
     // sphere, whose mass is infinite: the body's relative velocity along
     // the line of centres and across it decays implicitly
-    using contact_detail::cross;
-    using contact_detail::dot;
     const LubricationSettings &lubrication = settings.lubrication;
     const double               middle      = 0.5 * settings.box_lengths[1],
                  radius                    = settings.permeable_planes.roughness_radius;
@@ -928,21 +924,17 @@ namespace micropolar::particles
           const double side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
           if (std::abs(plane - body.centre[1]) >= body.radius + radius + lubrication.cutoff_gap)
             continue;
-          const Vector3 velocity_sphere{
-            {settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}};
+          const Vector3 velocity_sphere = plane_velocity(side);
           for (unsigned int ix = 0; ix < rough_count[0]; ++ix)
             for (unsigned int iz = 0; iz < rough_count[1]; ++iz)
               {
-                Vector3 n{}; // from the body to the sphere
-                double  distance = rough_separation(body, k, ix, iz, plane, n);
-                for (auto &x : n)
-                  x = -x;
-                distance         = std::sqrt(distance);
-                const double gap = distance - body.radius - radius;
+                Vector3      n{}; // from the body to the sphere, once divided
+                const double distance = std::sqrt(rough_separation(body, k, ix, iz, plane, n));
+                const double gap      = distance - body.radius - radius;
                 if (gap >= lubrication.cutoff_gap)
                   continue;
                 for (auto &x : n)
-                  x /= distance;
+                  x /= -distance;
                 Vector3 arm{};
                 for (unsigned int d = 0; d < 3; ++d)
                   arm[d] = (body.radius + 0.5 * gap) * n[d];
@@ -953,21 +945,22 @@ namespace micropolar::particles
                     surface[d] = (d < dim ? body.velocity[d] : 0.) + spin[d] - velocity_sphere[d];
                   return surface;
                 };
-                double eta = settings.viscosity;
-                if (!settings.matrix.newtonian()) // the matrix at the gap's shear rate
-                  {
-                    const Vector3 surface = surface_velocity();
-                    eta                   = settings.matrix.viscosity(settings.viscosity,
-                                                    std::sqrt(dot(surface, surface)) /
-                                                      std::max(gap, lubrication.minimum_gap));
-                  }
-                const auto c =
-                  lubrication_coefficients<dim>(lubrication, eta, body.radius, radius, gap);
                 Vector3 relative{};
                 for (unsigned int d = 0; d < dim; ++d)
                   relative[d] = body.velocity[d] - velocity_sphere[d];
-                const Vector3 total = apply_lubrication_impulses<dim>(
-                  body, nullptr, relative, surface_velocity, n, arm, Vector3{}, c, dt);
+                const Vector3 total = lubricate_pair<dim>(body,
+                                                          nullptr,
+                                                          radius,
+                                                          gap,
+                                                          lubrication,
+                                                          settings.viscosity,
+                                                          &settings.matrix,
+                                                          relative,
+                                                          surface_velocity,
+                                                          n,
+                                                          arm,
+                                                          Vector3{},
+                                                          dt);
                 // as the contact forces: push and drag of the planes
                 rough_lubrication_impulse[0] -= side * total[1];
                 rough_lubrication_impulse[1] += side * total[0];
@@ -1058,15 +1051,12 @@ namespace micropolar::particles
       rough_plane_forces(pushed, dragged);
     else
       flat_plane_forces(pushed, dragged);
-    const double area =
-      dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
     // the fluid passes the planes along y but not along them: in a slab of
     // one spacing about each plane its velocity along x and z relaxes to
-    // the plane's over the relaxation time
-    // the plane's; the fluid inside a rough plane's frozen spheres relaxes
-    // along y too, to the sphere's velocity: they are solid in the fluid,
-    // which would otherwise shear freely between the plane and the bodies
-    // the spheres hold away from it
+    // the plane's over the relaxation time; the fluid inside a rough
+    // plane's frozen spheres relaxes along y too, to the sphere's velocity:
+    // they are solid in the fluid, which would otherwise shear freely
+    // between the plane and the bodies the spheres hold away from it
     const double relaxation = mass / settings.permeable_planes.fluid_relaxation_time;
     const bool   rough      = planes_are_rough();
     const double radius     = settings.permeable_planes.roughness_radius;
@@ -1074,24 +1064,24 @@ namespace micropolar::particles
       if (body_of[i] < 0)
         for (unsigned int k = 0; k < 2; ++k)
           {
-            const double side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
-            const double height    = position[dim * i + 1] - plane;
-            const bool   in_sphere = rough && std::abs(height) < radius &&
+            const double  side = k ? 1. : -1., plane = middle + side * 0.5 * plane_gap_now;
+            const Vector3 along     = plane_velocity(side);
+            const double  height    = position[dim * i + 1] - plane;
+            const bool    in_sphere = rough && std::abs(height) < radius &&
                                    inside_rough_sphere(&position[dim * i], k, height);
             if (!in_sphere && std::abs(height) >= 0.5 * settings.spacing)
               continue;
-            const double drag_x =
-              -relaxation * (velocity[dim * i] - settings.shear_rate * (plane - middle));
+            const double drag_x = -relaxation * (velocity[dim * i] - along[0]);
             force[dim * i] += drag_x;
             if (in_sphere)
-              force[dim * i + 1] -= relaxation * (velocity[dim * i + 1] - side * 0.5 * gap_rate);
+              force[dim * i + 1] -= relaxation * (velocity[dim * i + 1] - along[1]);
             if (dim == 3)
               force[dim * i + 2] -= relaxation * velocity[dim * i + 2];
             dragged += side * drag_x;
             break; // a particle is near one plane at most
           }
-    plane_pressure_now = pushed / (2. * area);
-    plane_shear_now    = dragged / (2. * area);
+    plane_pressure_now = pushed / (2. * plane_area());
+    plane_shear_now    = dragged / (2. * plane_area());
   }
 
   template <int dim>
@@ -1122,8 +1112,7 @@ namespace micropolar::particles
             for (unsigned int d = 0; d < dim; ++d)
               velocity_body[d] = body.velocity[d];
             const Vector3 separation{{0., -side * std::max(distance, 1e-9 * body.radius), 0.}},
-              velocity_plane{{settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}},
-              no_spin{};
+              velocity_plane     = plane_velocity(side), no_spin{};
             const ContactForce f = contact_force(settings.contact_law,
                                                  separation,
                                                  body.radius,
@@ -1213,10 +1202,8 @@ namespace micropolar::particles
                   history[q] = ContactHistory{}; // no contact: the springs go
                 continue;
               }
-            const Vector3 velocity_sphere{
-              {settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}},
-              no_spin{};
-            Vector3 velocity_body{};
+            const Vector3 velocity_sphere = plane_velocity(side), no_spin{};
+            Vector3       velocity_body{};
             for (unsigned int d = 0; d < dim; ++d)
               velocity_body[d] = body.velocity[d];
             for (unsigned int ix = 0; ix < rough_count[0]; ++ix)

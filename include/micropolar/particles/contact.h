@@ -82,19 +82,6 @@ namespace micropolar::particles
     bool    sliding      = false;
   };
 
-  namespace contact_detail
-  {
-    inline double dot(const Vector3 &a, const Vector3 &b)
-    {
-      return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    }
-
-    inline Vector3 cross(const Vector3 &a, const Vector3 &b)
-    {
-      return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-    }
-  } // namespace contact_detail
-
   /**
    * The contact force between particle i (radius @p radius_i, velocity
    * @p velocity_i, angular velocity @p spin_i) and j, with @p separation =
@@ -116,7 +103,7 @@ namespace micropolar::particles
                                                            ContactHistory   &history)
   {
     ContactForce  result;
-    const double  distance = std::sqrt(contact_detail::dot(separation, separation));
+    const double  distance = std::sqrt(dot(separation, separation));
     const bool    wall     = std::isinf(radius_j);
     const double  overlap  = wall ? radius_i - distance : radius_i + radius_j - distance;
     const double  inverse  = 1. / distance;
@@ -131,12 +118,12 @@ namespace micropolar::particles
     Vector3      relative{{velocity_i[0] - velocity_j[0],
                            velocity_i[1] - velocity_j[1],
                            velocity_i[2] - velocity_j[2]}};
-    const double normal_velocity = contact_detail::dot(relative, normal);
+    const double normal_velocity = dot(relative, normal);
     Vector3      arms{{radius_i * spin_i[0], radius_i * spin_i[1], radius_i * spin_i[2]}};
     if (!wall)
       for (unsigned int d = 0; d < 3; ++d)
         arms[d] += radius_j * spin_j[d];
-    const Vector3 rolling = contact_detail::cross(arms, normal);
+    const Vector3 rolling = cross(arms, normal);
     Vector3       tangential_velocity;
     for (unsigned int d = 0; d < 3; ++d)
       tangential_velocity[d] = relative[d] - normal_velocity * normal[d] - rolling[d];
@@ -153,11 +140,11 @@ namespace micropolar::particles
     // with its length (the contact frame turns with the pair)
     Vector3 &xi = history.displacement;
     {
-      const double length2 = contact_detail::dot(xi, xi);
-      const double along   = contact_detail::dot(xi, normal);
+      const double length2 = dot(xi, xi);
+      const double along   = dot(xi, normal);
       for (unsigned int d = 0; d < 3; ++d)
         xi[d] -= along * normal[d];
-      const double projected2 = contact_detail::dot(xi, xi);
+      const double projected2 = dot(xi, xi);
       if (projected2 > 0.)
         {
           const double scale = std::sqrt(length2 / projected2);
@@ -176,7 +163,7 @@ namespace micropolar::particles
     Vector3      tangential;
     for (unsigned int d = 0; d < 3; ++d)
       tangential[d] = -k_t * xi[d] - c_t * tangential_velocity[d];
-    const double magnitude = std::sqrt(contact_detail::dot(tangential, tangential));
+    const double magnitude = std::sqrt(dot(tangential, tangential));
     const double cap       = law.friction * result.normal_force;
     if (magnitude > cap)
       {
@@ -194,7 +181,7 @@ namespace micropolar::particles
 
     // torques of the tangential force at the contact point: i's contact
     // point is at -R_i n from its centre, j's at +R_j n
-    const Vector3 moment = contact_detail::cross(normal, tangential); // n x f_t
+    const Vector3 moment = cross(normal, tangential); // n x f_t
     for (unsigned int d = 0; d < 3; ++d)
       {
         result.torque_i[d] = -radius_i * moment[d];
@@ -208,7 +195,7 @@ namespace micropolar::particles
         if (!wall)
           for (unsigned int d = 0; d < 3; ++d)
             roll[d] -= spin_j[d];
-        const double rate  = std::sqrt(contact_detail::dot(roll, roll));
+        const double rate  = std::sqrt(dot(roll, roll));
         const double limit = law.rolling_friction * effective_radius * result.normal_force;
         const double scale = limit / std::max(rate, law.rolling_rate);
         for (unsigned int d = 0; d < 3; ++d)

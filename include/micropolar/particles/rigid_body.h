@@ -2,6 +2,7 @@
 
 #include <micropolar/particles/matrix_viscosity.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -12,6 +13,16 @@ namespace micropolar::particles
   /// 3-vectors and 3 x 3 matrices (row-major) of the rigid-body algebra.
   using Vector3 = std::array<double, 3>;
   using Matrix3 = std::array<double, 9>;
+
+  inline double dot(const Vector3 &a, const Vector3 &b)
+  {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  }
+
+  inline Vector3 cross(const Vector3 &a, const Vector3 &b)
+  {
+    return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+  }
 
   /**
    * A suspended rigid particle (a disk in 2D, a sphere in 3D): the lattice
@@ -92,32 +103,43 @@ namespace micropolar::particles
                                                  double                     gap);
 
   /**
-   * The implicit lubrication impulses of one pair over @p dt with the
-   * resistances @p c (normal, tangential): the normal relative velocity
-   * @p relative . @p n decays by 1/(1 + c_n k dt), then the tangential part
-   * of the surfaces' relative velocity (@p surface_velocity(), evaluated
-   * after the normal impulse) by 1/(1 + c_t k dt), k the pair's inverse
-   * mass along each. @p b is the other body, or nullptr for an obstacle of
-   * infinite mass (a frozen sphere); @p n is the unit vector from a to b and
-   * the arms reach the middle of the gap. Applies the impulses and returns
-   * the one on @p a.
+   * The lubrication correction of one pair at gap @p gap over @p dt: the
+   * resistances of lubrication_coefficients (with the matrix viscosity at
+   * the gap's shear rate |surface velocity| / max(h, h_min) when @p matrix
+   * is not Newtonian), then the normal relative velocity @p relative . @p n
+   * decays by 1/(1 + c_n k dt) and the tangential part of the surfaces'
+   * relative velocity (@p surface_velocity(), evaluated after the normal
+   * impulse) by 1/(1 + c_t k dt), k the pair's inverse mass along each.
+   * @p b is the other body, of radius @p radius_b, or nullptr for an
+   * obstacle of infinite mass (a frozen sphere); @p n is the unit vector
+   * from a to b and the arms reach the middle of the gap. Applies the
+   * impulses and returns the one on @p a.
    */
   template <int dim, typename SurfaceVelocity>
-  Vector3 apply_lubrication_impulses(RigidBody<dim>              &a,
-                                     RigidBody<dim>              *b,
-                                     const Vector3               &relative,
-                                     const SurfaceVelocity       &surface_velocity,
-                                     const Vector3               &n,
-                                     const Vector3               &arm_a,
-                                     const Vector3               &arm_b,
-                                     const std::array<double, 2> &c,
-                                     const double                 dt)
+  Vector3 lubricate_pair(RigidBody<dim>            &a,
+                         RigidBody<dim>            *b,
+                         const double               radius_b,
+                         const double               gap,
+                         const LubricationSettings &settings,
+                         const double               viscosity,
+                         const MatrixViscosity     *matrix,
+                         const Vector3             &relative,
+                         const SurfaceVelocity     &surface_velocity,
+                         const Vector3             &n,
+                         const Vector3             &arm_a,
+                         const Vector3             &arm_b,
+                         const double               dt)
   {
-    auto dot_of = [](const Vector3 &x, const Vector3 &y) {
-      return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-    };
-    Vector3 total{};
-    auto    push = [&](const double change, const double k, const Vector3 &along) {
+    double eta = viscosity;
+    if (matrix && !matrix->newtonian()) // the matrix at the gap's shear rate
+      {
+        const Vector3 surface = surface_velocity();
+        eta                   = matrix->viscosity(
+          viscosity, std::sqrt(dot(surface, surface)) / std::max(gap, settings.minimum_gap));
+      }
+    const auto c = lubrication_coefficients<dim>(settings, eta, a.radius, radius_b, gap);
+    Vector3    total{};
+    auto       push = [&](const double change, const double k, const Vector3 &along) {
       Vector3 J{};
       for (unsigned int d = 0; d < 3; ++d)
         J[d] = -change / k * along[d], total[d] += J[d];
@@ -130,15 +152,15 @@ namespace micropolar::particles
         }
     };
     {
-      const double U = dot_of(relative, n), k = 1. / a.mass + (b ? 1. / b->mass : 0.);
+      const double U = dot(relative, n), k = 1. / a.mass + (b ? 1. / b->mass : 0.);
       push(U * (1. - 1. / (1. + c[0] * k * dt)), k, n); // U - U'
     }
     const Vector3 surface = surface_velocity();
-    const double  normal  = dot_of(surface, n);
+    const double  normal  = dot(surface, n);
     Vector3       t{};
     for (unsigned int d = 0; d < 3; ++d)
       t[d] = surface[d] - normal * n[d];
-    const double V = std::sqrt(dot_of(t, t));
+    const double V = std::sqrt(dot(t, t));
     if (V > 0. && c[1] > 0.)
       {
         for (auto &x : t)

@@ -616,6 +616,19 @@ namespace micropolar::particles
     /// whether @p point, @p height above plane @p side (0 lower, 1 upper),
     /// is inside one of that rough plane's frozen spheres
     bool inside_rough_sphere(const double *point, unsigned int side, double height) const;
+    /// the velocity of the lower (@p side -1) or upper (+1) permeable plane:
+    /// the imposed shear flow at its height along x, the barostat's along y
+    Vector3 plane_velocity(const double side) const
+    {
+      const double middle = 0.5 * settings.box_lengths[1],
+                   plane  = middle + side * 0.5 * plane_gap_now;
+      return {{settings.shear_rate * (plane - middle), side * 0.5 * gap_rate, 0.}};
+    }
+    /// the area of one permeable plane (its length in 2D)
+    double plane_area() const
+    {
+      return dim == 2 ? settings.box_lengths[0] : settings.box_lengths[0] * settings.box_lengths[2];
+    }
     bool planes_are_rough() const
     {
       return settings.permeable_planes.enabled && settings.permeable_planes.roughness_radius > 0.;
