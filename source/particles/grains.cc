@@ -76,8 +76,6 @@ namespace micropolar::particles
   GranularSystem<dim>::GranularSystem(const GrainSettings &settings)
       : settings(settings)
   {
-    if (settings.summation_block == 0)
-      throw std::invalid_argument("grains: the summation block must hold at least one grain");
     if (settings.shear_rate != 0. && !settings.periodic_y)
       throw std::invalid_argument("grains: Lees-Edwards shear needs a periodic y");
   }
@@ -374,7 +372,7 @@ namespace micropolar::particles
       ++row_start[p.i + 1];
     std::partial_sum(row_start.begin(), row_start.end(), row_start.begin());
     foreign_start.assign(n + 1, 0);
-    const unsigned int block = settings.summation_block;
+    const unsigned int block = block_size();
     for (const auto &p : pairs)
       if (p.i / block != p.j / block)
         ++foreign_start[p.j + 1];
@@ -447,7 +445,7 @@ namespace micropolar::particles
   {
     const double       dt       = settings.time_step;
     const unsigned int n        = n_grains();
-    const unsigned int block    = settings.summation_block;
+    const unsigned int block    = block_size();
     const unsigned int n_blocks = totals.size();
     // pair forces, each once, block by block of grains (pairs sorted by i):
     // a pair adds its force to i and, if j is in the same block, to j at
@@ -473,7 +471,12 @@ namespace micropolar::particles
     const MinimumImage<dim> images(settings, offset);
     const ContactLaw        law        = settings.law;
     const double            wall_speed = settings.shear_rate * settings.box_lengths[1];
-#pragma omp for schedule(dynamic, 1)
+    // static, as the drift and completion loops: each thread keeps one
+    // contiguous run of blocks in all three, so a grain's state stays in
+    // the cache of one core (scheduled dynamically, the blocks moved between
+    // the cores every step: 2 threads were 1.2 times one on 2e4 grains,
+    // benchmarks/grains_vs_lammps)
+#pragma omp for schedule(static)
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
         const unsigned int lo = b * block, hi = std::min(n, lo + block);
@@ -564,7 +567,7 @@ namespace micropolar::particles
   {
     const double       dt                = settings.time_step;
     const unsigned int n                 = n_grains();
-    const unsigned int block             = settings.summation_block;
+    const unsigned int block             = block_size();
     const unsigned int n_blocks          = totals.size();
     double *const __restrict f_all       = force.data();
     Vector3 *const __restrict t_all      = torque.data();
@@ -584,7 +587,7 @@ namespace micropolar::particles
     double *const __restrict velocity_all = velocity.data();
     Vector3 *const __restrict spin_all    = spin.data();
     const double *const __restrict inverse_inertia_all = inverse_inertia.data();
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
         // the loop's constants as locals of the block, which the stores
@@ -594,6 +597,11 @@ namespace micropolar::particles
         // the block's totals as locals (in registers: written through a
         // reference, they would be stored at every grain), kept at its end
         BlockTotals sums;
+        // the finite-value probe (0 times every new velocity and spin: NaN
+        // if one is not finite) apart from sums, which the wall lambda
+        // takes by reference: in sums it was stored to the stack at every
+        // addition, a chain through memory that was most of this loop
+        double probe = 0.;
         // the contact of grain i with wall w at a distance gap
         auto wall_contact = [&](const unsigned int i, const unsigned int w, const double gap) {
           if (gap >= radius[i])
@@ -665,17 +673,21 @@ namespace micropolar::particles
               {
                 const double a               = half / m_i;
                 double *const __restrict v_i = velocity_all + std::size_t(dim) * i;
+                // the grain's own probe, added to the block's once: one
+                // dependent addition a grain, not one a component
+                double grain_probe = 0.;
                 for (unsigned int d = 0; d < dim; ++d)
                   {
                     v_i[d] += a * f[d];
-                    sums.probe += 0. * v_i[d];
+                    grain_probe += 0. * v_i[d];
                   }
                 const double c = half * inverse_inertia_all[i];
                 for (unsigned int d = 0; d < 3; ++d)
                   {
                     spin_all[i][d] += c * t[d];
-                    sums.probe += 0. * spin_all[i][d];
+                    grain_probe += 0. * spin_all[i][d];
                   }
+                probe += grain_probe;
               }
           }
         // (the pair loop's fields of the block stay)
@@ -683,7 +695,7 @@ namespace micropolar::particles
         kept.walls         = sums.walls;
         kept.frozen        = sums.frozen;
         kept.wall_largest  = sums.wall_largest;
-        kept.probe         = sums.probe;
+        kept.probe         = probe;
         kept.wall_touching = sums.wall_touching;
         kept.wall_sliding  = sums.wall_sliding;
       }
@@ -726,7 +738,7 @@ namespace micropolar::particles
   {
     const double       dt    = settings.time_step;
     const unsigned int n     = n_grains();
-    const unsigned int block = settings.summation_block;
+    const unsigned int block = block_size();
     // the first half kick and the drift; without the barostat the grains
     // are wrapped into the box and their largest displacement found in the
     // same pass

@@ -2,6 +2,7 @@
 
 #include <micropolar/particles/contact.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <istream>
@@ -45,8 +46,14 @@ namespace micropolar::particles
     unsigned int parallel_threshold = 8192;
     /// the pair forces are summed in blocks of this many grains (by index):
     /// the blocks, not the threads, set the order of each grain's sums, and
-    /// a thread takes whole blocks
-    unsigned int summation_block = 1024;
+    /// a thread takes a contiguous run of whole blocks. 0: set from the
+    /// number of grains alone (never from the threads, so that a run's
+    /// results do not depend on them): one block below the parallel
+    /// threshold (no pair crosses a block), else at least 64 blocks of at
+    /// least 256 grains (benchmarks/grains_vs_lammps: two threads were 1.69
+    /// times one on 2e4 grains with the 21 blocks of 1024, the threads' runs
+    /// of blocks 11 and 10 long, and 1.86 with 83 blocks of 256)
+    unsigned int summation_block = 0;
     /// every this many steps the grains are renumbered in the order of cells
     /// of one largest diameter (and the list rebuilt), so that grains close
     /// in space are close in memory; 0: never. The steps, not the list builds,
@@ -205,9 +212,16 @@ namespace micropolar::particles
       return n_grains() >= settings.parallel_threshold ? settings.threads : 1;
     }
     /// The blocks of grains whose sums the loops make, in order.
-    unsigned int n_blocks() const
+    unsigned int n_blocks() const { return (n_grains() + block_size() - 1) / block_size(); }
+    /// The grains of one summation block (GrainSettings::summation_block).
+    unsigned int block_size() const
     {
-      return (n_grains() + settings.summation_block - 1) / settings.summation_block;
+      const unsigned int n = n_grains();
+      if (settings.summation_block > 0)
+        return settings.summation_block;
+      if (n < settings.parallel_threshold)
+        return std::max(1u, n);
+      return std::max(256u, (n + 63) / 64);
     }
     /// What one block of grains adds to a force computation's totals; the
     /// totals are summed over the blocks in their order after the loops.
