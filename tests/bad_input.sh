@@ -103,6 +103,16 @@ suspension_calibration suspension_channel_scene $'subsection calibration\n  set 
 expect_failure suspension_channel_scene 2 "calibration/particle scene.*Lees-Edwards shear"
 suspension_calibration suspension_grain_cell $'subsection calibration\n  set continuum scene = '"$src"$'/prm/chute_inertial.prm\nend'
 expect_failure suspension_grain_cell 2 "calibration/continuum scene"
+# mu(J) at imposed particle pressure: the state variable, and a scene of the other kind
+pressure_calibration() {
+  calibration_of calibrate_suspension_pressure.prm sdpd_suspension_pressure_rough.prm viscous_couette.prm "$@"
+}
+pressure_calibration pressure_state_variable $'subsection calibration\n  set state variable = solid fractions\nend'
+expect_failure pressure_state_variable 2 "calibration/state variable.*solid fraction, particle pressure"
+pressure_calibration pressure_one_state $'subsection calibration\n  set particle pressures = 1.2\nend'
+expect_failure pressure_one_state 2 "calibration/particle pressures.*2 to 100 numbers"
+pressure_calibration pressure_fraction_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/sdpd_suspension_frictional.prm\nend'
+expect_failure pressure_fraction_scene 2 "calibration/particle scene.*particle pressure/enabled = true"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

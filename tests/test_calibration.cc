@@ -362,14 +362,18 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
 namespace
 {
   /// The short mu(J) calibration writing into test_output/@p name.
-  std::string short_friction_calibration(const std::string &name)
+  /// The short mu(J) job of tests/calibration/calibrate_suspension_KIND_short.prm
+  /// (KIND friction: imposed fractions; pressure: imposed pressures).
+  std::string short_friction_calibration(const std::string &name,
+                                         const std::string &kind = "friction")
   {
     std::filesystem::create_directories("test_output");
     const std::string file = "test_output/" + name + ".prm";
     std::ofstream(file) << "include "
-                        << source_path("tests/calibration/calibrate_suspension_friction_short.prm")
+                        << source_path("tests/calibration/calibrate_suspension_" + kind +
+                                       "_short.prm")
                         << "\nsubsection calibration\n  set particle scene = "
-                        << source_path("tests/calibration/suspension_friction_short.prm")
+                        << source_path("tests/calibration/suspension_" + kind + "_short.prm")
                         << "\n  set continuum scene = " << source_path("prm/viscous_couette.prm")
                         << "\nend\nsubsection output\n  set directory = test_output/" << name
                         << "\n  set progress = false\nend\n";
@@ -449,6 +453,105 @@ TEST(Calibration, SuspensionFrictionShortJobFitsMuOfJ)
   dealii::ParameterHandler again_handler;
   const auto               again_prm =
     coupling::read_calibration_parameters(again_handler, short_friction_calibration(name), true);
+  Summary again;
+  ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
+  EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);
+  EXPECT_EQ(again.measure("contact_friction"), mu_c);
+}
+
+// The mu(J) job at imposed particle pressure on its short version: the 3D
+// frictional spheres between rough planes at Pi = 0.6 and 2.4 (1600 steps).
+// Each state's phi, J and mu are the layer core's, with block errors; the
+// barostat holds Pi within 5 %; the larger Pi packs the core denser (by
+// more than the two errors) and gives the smaller J. phi(J) is fitted with
+// phi's error and J's carried through the law: phi_c is the weighted mean
+// the test recomputes from the states' table (to 1e-9; with the errors of
+// J left out of the weights, tried once, it misses by 8.7e-4). The
+// continuum cell at the state's core shear rate and particle pressure has
+// the particles' J, so its stress ratio is the fitted mu(J) (1e-5, the
+// cell's Newton tolerance) and its phi(J) the fitted curve (1e-6); --resume
+// gives the same constants bit for bit.
+TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
+{
+  const std::string name = "calibration_suspension_pressure_short";
+  std::filesystem::remove_all("test_output/" + name);
+  dealii::ParameterHandler handler;
+  const auto               prm = coupling::read_calibration_parameters(
+    handler, short_friction_calibration(name, "pressure"), false);
+  ASSERT_TRUE(prm.imposed_pressure());
+  Summary   s;
+  const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
+  ASSERT_EQ(code, exit_success);
+  EXPECT_EQ(s.text("status"), "success");
+  const double phi_c = s.measure("critical_solid_fraction"), mu_c = s.measure("contact_friction");
+  const auto   mu_of  = [&](const double J) { return mu_c + J + 2.5 * phi_c * std::sqrt(J); };
+  const auto   states = s.table("states");
+  ASSERT_EQ(states.size(), 2u);
+  const double imposed[2] = {0.6, 2.4};
+  // phi_c of the weighted fit phi = phi_c g(J), g = 1 / (1 + J^(1/2)), each
+  // state's variance sigma_phi^2 + (phi_c g'(J) sigma_J)^2 at the phi_c of
+  // the pass before (the job's two passes from the unweighted mean)
+  const auto weighted_phi_c = [&](const double slope_phi_c) {
+    double numerator = 0., denominator = 0.;
+    for (const auto &row : states)
+      {
+        const double root     = std::sqrt(row.at("viscous_number"));
+        const double g        = 1. / (1. + root);
+        const double slope    = slope_phi_c * g * g / (2. * root);
+        const double variance = std::pow(row.at("solid_fraction_standard_error"), 2) +
+                                std::pow(slope * row.at("viscous_number_standard_error"), 2);
+        numerator += g * row.at("solid_fraction") / variance;
+        denominator += g * g / variance;
+      }
+    return numerator / denominator;
+  };
+  double start = 0.;
+  for (const auto &row : states)
+    start += row.at("solid_fraction") * (1. + std::sqrt(row.at("viscous_number"))) / 2.;
+  EXPECT_NEAR(phi_c, weighted_phi_c(weighted_phi_c(start)), 1e-9);
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      const auto  &row = states[k];
+      const double J   = row.at("viscous_number");
+      EXPECT_EQ(row.at("imposed_particle_pressure"), imposed[k]);
+      EXPECT_LT(std::abs(row.at("particle_pressure") - imposed[k]), 0.05 * imposed[k])
+        << row.at("particle_pressure") << " +- " << row.at("particle_pressure_standard_error");
+      EXPECT_GT(row.at("solid_fraction_standard_error"), 0.);
+      EXPECT_GT(row.at("viscous_number_standard_error"), 0.);
+      EXPECT_GT(row.at("friction_standard_error"), 0.);
+      EXPECT_GT(row.at("shear_rate"), 0.);
+      EXPECT_LT(row.at("shear_rate"), 0.1 * 1.5); // the core's, about the box's 0.1
+      EXPECT_NEAR(J, 5. * row.at("shear_rate") / row.at("particle_pressure"), 1e-10 * J);
+      EXPECT_NEAR(row.at("fitted_friction"), mu_of(J), 1e-12 * mu_of(J));
+      EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J));
+      EXPECT_NEAR(row.at("continuum_solid_fraction"), phi_c / (1. + std::sqrt(J)), 1e-6);
+      std::cout << "Pi = " << row.at("particle_pressure") << ": phi " << row.at("solid_fraction")
+                << " +- " << row.at("solid_fraction_standard_error") << ", J " << J << " +- "
+                << row.at("viscous_number_standard_error") << ", mu " << row.at("friction")
+                << " +- " << row.at("friction_standard_error") << ", continuum phi(J) "
+                << row.at("continuum_solid_fraction") << std::endl;
+    }
+  EXPECT_GT(states[1].at("solid_fraction") - states[0].at("solid_fraction"),
+            states[0].at("solid_fraction_standard_error") +
+              states[1].at("solid_fraction_standard_error"));
+  EXPECT_LT(states[1].at("viscous_number"), states[0].at("viscous_number"));
+  EXPECT_GT(phi_c, states[1].at("solid_fraction"));
+  EXPECT_LT(phi_c, 1.);
+  EXPECT_GT(mu_c, 0.);
+  EXPECT_GT(s.measure("critical_solid_fraction_standard_error"), 0.);
+  EXPECT_GT(s.measure("contact_friction_standard_error"), 0.);
+  EXPECT_TRUE(s.has_measure("states_solid_fraction_within_standard_error"));
+
+  const std::string calibrated = "test_output/" + name + "/calibrated.prm";
+  ASSERT_TRUE(std::filesystem::exists(calibrated));
+  const std::string text = read_text(calibrated);
+  EXPECT_NE(text.find("# Provenance:"), std::string::npos);
+  EXPECT_NE(text.find("imposed Pi = 0.6"), std::string::npos);
+  expect_figure("test_output/" + name, s);
+
+  dealii::ParameterHandler again_handler;
+  const auto               again_prm = coupling::read_calibration_parameters(
+    again_handler, short_friction_calibration(name, "pressure"), true);
   Summary again;
   ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
   EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);

@@ -417,7 +417,7 @@ namespace micropolar::coupling
                       "mu_c + J + 5/2 phi_c J^(1/2) and the solid fraction phi_c / (1 + J^(1/2)) "
                       "of model.md 3b against the viscous number J = eta_f gamma_dot / Pi, Pi the "
                       "particle pressure, the continuum law 'viscous'; states: solid "
-                      "fractions).");
+                      "fractions or particle pressures, as state variable says).");
     prm.declare_entry("inertial numbers",
                       "0.02, 0.05, 0.1, 0.2, 0.4",
                       Anything(),
@@ -434,6 +434,21 @@ namespace micropolar::coupling
                       "The states of eta_r(phi) and mu(J): solid fractions of the particle "
                       "scene's randomly placed bodies (particles/rigid body fraction), at least 3 "
                       "(eta_r(phi)) or 2 (mu(J)), each in (0, 0.55], distinct.");
+    prm.declare_entry("state variable",
+                      "solid fraction",
+                      Anything(),
+                      "mu(J): what a state imposes. solid fraction (the states of solid "
+                      "fractions; the particle scene in Lees-Edwards shear) or particle pressure "
+                      "(the states of particle pressures; the particle scene sheared between the "
+                      "permeable planes of its particle pressure section, as "
+                      "prm/sdpd_suspension_pressure_rough.prm: phi and J are measured in the "
+                      "layer's core).");
+    prm.declare_entry("particle pressures",
+                      "0.6, 1.2, 2.4, 4.8",
+                      Anything(),
+                      "mu(J) with state variable = particle pressure: the imposed particle "
+                      "pressures (particle pressure/pressure of the scene), at least 2, each in "
+                      "(0, 1e6], distinct.");
     prm.declare_entry("seeds per state",
                       "1",
                       Anything(),
@@ -508,6 +523,8 @@ namespace micropolar::coupling
     };
     inertial_numbers.clear();
     solid_fractions.clear();
+    particle_pressures.clear();
+    state_variable = "solid fraction";
     if (closure == "mu(I)")
       inertial_numbers =
         states("inertial numbers", 1., 4, "3 constants of mu(I) and a degree of freedom");
@@ -515,8 +532,19 @@ namespace micropolar::coupling
       solid_fractions =
         states("solid fractions", 0.55, 3, "2 constants of eta_r(phi) and a degree of freedom");
     else
-      solid_fractions =
-        states("solid fractions", 0.55, 2, "phi_c and mu_c, each with a degree of freedom");
+      {
+        state_variable = trim(prm.get("state variable"));
+        require(state_variable == "solid fraction" || state_variable == "particle pressure",
+                "calibration/state variable",
+                state_variable,
+                "solid fraction, particle pressure");
+        if (imposed_pressure())
+          particle_pressures =
+            states("particle pressures", 1e6, 2, "phi_c and mu_c, each with a degree of freedom");
+        else
+          solid_fractions =
+            states("solid fractions", 0.55, 2, "phi_c and mu_c, each with a degree of freedom");
+      }
     seeds_per_state = get_count(prm, "calibration/", "seeds per state", 1, 100);
     dilatancy_form  = trim(prm.get("dilatancy form"));
     require(dilatancy_form == "linear" || dilatancy_form == "power",
@@ -606,7 +634,9 @@ namespace micropolar::coupling
 
   unsigned int n_states(const CalibrationParameters &prm)
   {
-    return prm.closure == "mu(I)" ? prm.inertial_numbers.size() : prm.solid_fractions.size();
+    if (prm.closure == "mu(I)")
+      return prm.inertial_numbers.size();
+    return prm.imposed_pressure() ? prm.particle_pressures.size() : prm.solid_fractions.size();
   }
 
   namespace internal

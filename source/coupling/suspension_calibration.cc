@@ -30,6 +30,18 @@ namespace micropolar::coupling
     using internal::rounded;
     using internal::state_name;
 
+    /// What state @p k imposes, for messages: "phi = 0.3" or "Pi = 1.2".
+    std::string state_label(const CalibrationParameters &prm, const unsigned int k)
+    {
+      return (prm.imposed_pressure() ? "Pi = " : "phi = ") + rounded(prm.state_value(k));
+    }
+
+    /// The name of the imposed value in the state files and the tables.
+    std::string nominal_name(const CalibrationParameters &prm)
+    {
+      return prm.imposed_pressure() ? "imposed_particle_pressure" : "nominal_solid_fraction";
+    }
+
     /**
      * The suspension scene of state @p k with its run doubled @p extension
      * times: the particle file with the state's body fraction, seed,
@@ -44,7 +56,10 @@ namespace micropolar::coupling
       read_parameter_file(handler, prm.particle_scene);
       internal::scale_count(handler, "time stepping/steps", double(1ul << extension));
       internal::scale_count(handler, "sampling/start", double(1ul << extension));
-      set_entry(handler, "particles/rigid body fraction", number(prm.solid_fractions[k]));
+      if (prm.imposed_pressure())
+        set_entry(handler, "particle pressure/pressure", number(prm.particle_pressures[k]));
+      else
+        set_entry(handler, "particles/rigid body fraction", number(prm.solid_fractions[k]));
       set_entry(handler, "particles/seed", std::to_string(prm.seed));
       set_entry(handler, "particles/states", std::to_string(prm.seeds_per_state));
       internal::quiet_output_into(handler, prm.output_directory + "/" + state_name(k));
@@ -57,7 +72,9 @@ namespace micropolar::coupling
     /// What one state gives: the particle measures and how they were reached.
     struct SuspensionState
     {
-      double solid_fraction     = 0.;
+      double solid_fraction = 0.;
+      /// at imposed particle pressure, phi is measured (in the layer's core)
+      double solid_fraction_error = 0.;
       double relative_viscosity = 0., relative_viscosity_error = 0.;
       double drift      = 0.; ///< second half minus first, in combined standard errors
       double fluid_part = 0., lubrication_part = 0., contact_part = 0.;
@@ -73,8 +90,9 @@ namespace micropolar::coupling
     };
 
     /// The state's numbers by their names in state_NN.json.
-    const internal::MeasureTable<SuspensionState, 25> state_measures = {
+    const internal::MeasureTable<SuspensionState, 26> state_measures = {
       {{"solid_fraction", &SuspensionState::solid_fraction},
+       {"solid_fraction_standard_error", &SuspensionState::solid_fraction_error},
        {"relative_viscosity", &SuspensionState::relative_viscosity},
        {"relative_viscosity_standard_error", &SuspensionState::relative_viscosity_error},
        {"relative_viscosity_drift_in_standard_errors", &SuspensionState::drift},
@@ -138,6 +156,34 @@ namespace micropolar::coupling
     }
 
     /**
+     * The measures of a run at imposed particle pressure (one run, block
+     * errors): the core's solid fraction and shear rate, the planes'
+     * pressure, the layer's J, mu and eta_r; steady when the layer's shear
+     * stress and the core's fraction both drift by at most the criterion.
+     */
+    void read_layer_measures(const Summary &s, const double criterion, SuspensionState &r)
+    {
+      r.solid_fraction           = s.measure("core_solid_fraction");
+      r.solid_fraction_error     = s.measure("core_solid_fraction_block_error");
+      r.relative_viscosity       = s.measure("layer_viscosity_ratio");
+      r.relative_viscosity_error = s.measure("layer_viscosity_ratio_block_error");
+      const double drifts[2]     = {s.measure("layer_shear_stress_drift_in_standard_errors"),
+                                    s.measure("core_solid_fraction_drift_in_standard_errors")};
+      r.drift = std::abs(drifts[0]) >= std::abs(drifts[1]) ? drifts[0] : drifts[1];
+      r.contacts_per_body =
+        s.has_measure("contacts_per_body") ? s.measure("contacts_per_body") : 0.;
+      r.largest_overlap         = s.measure("largest_overlap_over_run");
+      r.particle_pressure       = s.measure("plane_pressure");
+      r.particle_pressure_error = s.measure("plane_pressure_block_error");
+      r.viscous_number          = s.measure("viscous_number");
+      r.viscous_number_error    = s.measure("viscous_number_block_error");
+      r.friction                = s.measure("macroscopic_friction");
+      r.friction_error          = s.measure("macroscopic_friction_block_error");
+      r.shear_rate              = s.measure("core_shear_rate");
+      r.steady                  = std::abs(r.drift) <= criterion;
+    }
+
+    /**
      * Runs state @p k to a steady state (its run doubled up to
      * max_extensions times while the halves of the sampled window differ
      * by more than the criterion). Returns the particle job's exit code.
@@ -151,19 +197,25 @@ namespace micropolar::coupling
         const int code = particles::run_particle_job(p, handler, MPI_COMM_SELF, &s);
         if (code != exit_success)
           return code;
-        read_run_measures(s, prm.seeds_per_state, result);
-        result.shear_rate      = p.settings.shear_rate;
+        if (prm.imposed_pressure())
+          read_layer_measures(s, prm.steady_criterion, result);
+        else
+          {
+            read_run_measures(s, prm.seeds_per_state, result);
+            result.shear_rate = p.settings.shear_rate;
+            result.steady     = std::abs(result.drift) <= prm.steady_criterion;
+          }
         result.fluid_viscosity = p.settings.viscosity;
         result.fluid_density   = p.settings.equation_of_state.reference_density;
         result.extensions      = extension;
         result.dimension       = p.dimension;
         result.seeds           = prm.seeds_per_state;
         result.steps           = p.steps;
-        result.steady          = std::abs(result.drift) <= prm.steady_criterion;
         steady                 = result.steady;
         if (prm.progress)
-          std::cout << "calibration: " << state_name(k) << " phi = " << prm.solid_fractions[k]
-                    << ": eta_r = " << rounded(result.relative_viscosity) << " +- "
+          std::cout << "calibration: " << state_name(k) << " " << state_label(prm, k)
+                    << ": phi = " << rounded(result.solid_fraction)
+                    << ", eta_r = " << rounded(result.relative_viscosity) << " +- "
                     << rounded(result.relative_viscosity_error, 2) << " (lubrication "
                     << rounded(result.lubrication_part, 3) << ", contacts "
                     << rounded(result.contact_part, 3) << ")"
@@ -322,7 +374,24 @@ namespace micropolar::coupling
       return root * root;
     }
 
-    FrictionClosure fit_friction_closure(const std::vector<SuspensionState> &states)
+    /// phi(J) = phi_c / (1 + J^(1/2)) of c = {phi_c}.
+    double
+    solid_fraction_of(const std::vector<double> &c, const double J, std::vector<double> &gradient)
+    {
+      const double divisor = 1. + std::sqrt(J);
+      gradient             = {1. / divisor};
+      return c[0] / divisor;
+    }
+
+    /**
+     * The fits of FrictionClosure. At imposed solid fractions phi is exact
+     * and J(phi) is fitted; at imposed particle pressures both are
+     * measured, so phi(J) is fitted with each state's effective variance
+     * sigma_phi^2 + (dphi/dJ sigma_J)^2 (the slope at the first pass's
+     * phi_c, then once again at the second's).
+     */
+    FrictionClosure fit_friction_closure(const std::vector<SuspensionState> &states,
+                                         const bool                          measured_fraction)
     {
       std::vector<double> phi, J, J_error, mu_error;
       for (const auto &s : states)
@@ -334,8 +403,29 @@ namespace micropolar::coupling
         }
       const double    densest = *std::max_element(phi.begin(), phi.end());
       FrictionClosure c;
-      c.dilatancy = fit_nonlinear_least_squares(
-        viscous_number_of, {std::min(0.99, 1.4 * densest)}, phi, J, J_error);
+      if (measured_fraction)
+        {
+          // phi_c of an unweighted first pass, then the effective variances
+          double phi_c = 0.;
+          for (unsigned int k = 0; k < states.size(); ++k)
+            phi_c += phi[k] * (1. + std::sqrt(J[k])) / states.size();
+          for (unsigned int pass = 0; pass < 2; ++pass)
+            {
+              std::vector<double> error;
+              for (const auto &s : states)
+                {
+                  const double root  = std::sqrt(s.viscous_number);
+                  const double slope = phi_c / (2. * root * (1. + root) * (1. + root));
+                  error.push_back(
+                    std::hypot(s.solid_fraction_error, slope * s.viscous_number_error));
+                }
+              c.dilatancy = fit_nonlinear_least_squares(solid_fraction_of, {phi_c}, J, phi, error);
+              phi_c       = c.phi_c();
+            }
+        }
+      else
+        c.dilatancy = fit_nonlinear_least_squares(
+          viscous_number_of, {std::min(0.99, 1.4 * densest)}, phi, J, J_error);
       std::vector<std::vector<double>> design;
       std::vector<double>              contact;
       for (const auto &s : states)
@@ -367,24 +457,38 @@ namespace micropolar::coupling
                                         const std::vector<SuspensionState> &states)
     {
       std::ostringstream out;
+      const bool         pressure = prm.imposed_pressure();
       out << "# The mu(J) law of a suspension calibrated from its simple shear in SDPD at\n"
-          << "# imposed solid fractions (micropolar, set module = calibration; model.md 3b).\n"
+          << (pressure ? "# imposed particle pressures (the layer between the scene's permeable "
+                         "planes;\n# phi, J and mu measured in its core)"
+                       : "# imposed solid fractions")
+          << " (micropolar, set module = calibration; model.md 3b).\n"
           << "# Include it in a continuum scene: include calibrated.prm\n"
           << "# Provenance:\n"
           << "#   calibration file: " << prm.parameter_file << "\n"
           << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
           << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
-          << " per state, shear rate " << rounded(states[0].shear_rate) << ")\n"
-          << "#   states (phi measured, particle pressure Pi, J = eta_f gamma_dot / Pi,\n"
-          << "#   mu = tau / Pi, steps, doublings, drift of eta_r in standard errors):\n";
-      for (const auto &s : states)
-        out << "#     phi = " << rounded(s.solid_fraction)
-            << "  Pi = " << rounded(s.particle_pressure) << " +- "
-            << rounded(s.particle_pressure_error, 2) << "  J = " << rounded(s.viscous_number)
-            << " +- " << rounded(s.viscous_number_error, 2) << "  mu = " << rounded(s.friction)
-            << " +- " << rounded(s.friction_error, 2) << "  steps " << s.steps << "  doublings "
-            << s.extensions << "  drift " << rounded(s.drift, 2) << "\n";
+          << " per state, shear rate " << rounded(states[0].shear_rate)
+          << (pressure ? " in the core" : "") << ")\n"
+          << "#   states (" << (pressure ? "imposed Pi, " : "")
+          << "phi measured, particle pressure Pi, J = eta_f gamma_dot / Pi,\n"
+          << "#   mu = tau / Pi, steps, doublings, drift of " << (pressure ? "tau or phi" : "eta_r")
+          << " in standard errors):\n";
+      for (unsigned int k = 0; k < states.size(); ++k)
+        {
+          const SuspensionState &s = states[k];
+          out << "#     " << (pressure ? "imposed Pi = " + rounded(prm.state_value(k)) + "  " : "")
+              << "phi = " << rounded(s.solid_fraction)
+              << (pressure ? " +- " + rounded(s.solid_fraction_error, 2) : "")
+              << "  Pi = " << rounded(s.particle_pressure) << " +- "
+              << rounded(s.particle_pressure_error, 2) << "  J = " << rounded(s.viscous_number)
+              << " +- " << rounded(s.viscous_number_error, 2) << "  mu = " << rounded(s.friction)
+              << " +- " << rounded(s.friction_error, 2) << "  steps " << s.steps << "  doublings "
+              << s.extensions << "  drift " << rounded(s.drift, 2) << "\n";
+        }
       out << "# Fits (weighted by the standard errors; uncertainties from the covariance):\n"
+          << (pressure ? "#   (phi(J): the errors of phi with those of J carried through the law)\n"
+                       : "")
           << "#   phi(J) = phi_c / (1 + J^(1/2)):  phi_c = " << rounded(c.phi_c()) << " +- "
           << rounded(c.dilatancy.standard_error(0), 2) << "  (chi^2 per degree of freedom "
           << rounded(internal::chi_squared_per_degree_of_freedom(c.dilatancy), 3) << ")\n"
@@ -429,11 +533,11 @@ namespace micropolar::coupling
         if (!(states[k].particle_pressure > 0.) || !(states[k].viscous_number_error > 0.) ||
             !(states[k].friction_error > 0.))
           throw std::runtime_error(
-            state_name(k) + " (phi = " + rounded(prm.solid_fractions[k]) +
+            state_name(k) + " (" + state_label(prm, k) +
             ") has no compressive particle pressure with an error (Pi = " +
             rounded(states[k].particle_pressure) +
             "): mu(J) needs states dense enough for the forces between bodies to push them apart");
-      const FrictionClosure c       = fit_friction_closure(states);
+      const FrictionClosure c       = fit_friction_closure(states, prm.imposed_pressure());
       double                densest = 0.;
       for (const auto &s : states)
         densest = std::max(densest, s.solid_fraction);
@@ -452,7 +556,8 @@ namespace micropolar::coupling
                           internal::chi_squared_per_degree_of_freedom(c.friction));
 
       std::ostringstream csv;
-      csv << "state,nominal_solid_fraction,solid_fraction,particle_pressure,"
+      csv << "state," << nominal_name(prm)
+          << ",solid_fraction,particle_pressure,"
              "particle_pressure_error,viscous_number,viscous_number_error,friction,friction_error,"
              "fitted_friction,continuum_friction,relative_difference,fitted_solid_fraction,"
              "continuum_solid_fraction,solid_fraction_error,relative_viscosity,steps,doublings,"
@@ -460,7 +565,7 @@ namespace micropolar::coupling
              "particle_wall_time_s,continuum_wall_time_s\n";
       csv << std::setprecision(10);
       double       continuum_time = 0.;
-      unsigned int within = 0, within_J = 0;
+      unsigned int within = 0, within_J = 0, within_phi = 0;
       for (unsigned int k = 0; k < states.size(); ++k)
         {
           const SuspensionState &s   = states[k];
@@ -491,11 +596,18 @@ namespace micropolar::coupling
             viscous_number_of(c.dilatancy.coefficients, s.solid_fraction, gradient);
           const bool ok_J = std::abs(J_law - s.viscous_number) <= s.viscous_number_error;
           within_J += ok_J ? 1 : 0;
+          // at imposed pressure phi is measured: the law's phi at the
+          // continuum cell's J against it
+          const bool ok_phi = std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
+          within_phi += ok_phi ? 1 : 0;
           summary.add_table_row(
             "states",
-            {{"nominal_solid_fraction", prm.solid_fractions[k]},
+            {{nominal_name(prm), prm.state_value(k)},
              {"solid_fraction", s.solid_fraction},
+             {"solid_fraction_standard_error", s.solid_fraction_error},
              {"particle_pressure", s.particle_pressure},
+             {"particle_pressure_standard_error", s.particle_pressure_error},
+             {"shear_rate", s.shear_rate},
              {"viscous_number", s.viscous_number},
              {"viscous_number_standard_error", s.viscous_number_error},
              {"friction", s.friction},
@@ -507,15 +619,16 @@ namespace micropolar::coupling
              {"continuum_solid_fraction", phi_c},
              {"solid_fraction_relative_difference", (phi_c - s.solid_fraction) / s.solid_fraction},
              {"viscous_number_within_standard_error", ok_J ? 1. : 0.},
+             {"solid_fraction_within_standard_error", ok_phi ? 1. : 0.},
              {"particle_wall_time_s", s.wall_time},
              {"continuum_wall_time_s", run_time}});
-          csv << k << ',' << prm.solid_fractions[k] << ',' << s.solid_fraction << ','
+          csv << k << ',' << prm.state_value(k) << ',' << s.solid_fraction << ','
               << s.particle_pressure << ',' << s.particle_pressure_error << ',' << s.viscous_number
               << ',' << s.viscous_number_error << ',' << s.friction << ',' << s.friction_error
               << ',' << c.stress_ratio(s.viscous_number) << ',' << mu_c << ',' << d << ','
-              << c.solid_fraction(s.viscous_number) << ',' << phi_c << ",0," << s.relative_viscosity
-              << ',' << s.steps << ',' << s.extensions << ',' << s.seeds << ',' << s.wall_time
-              << ',' << run_time << '\n';
+              << c.solid_fraction(s.viscous_number) << ',' << phi_c << ',' << s.solid_fraction_error
+              << ',' << s.relative_viscosity << ',' << s.steps << ',' << s.extensions << ','
+              << s.seeds << ',' << s.wall_time << ',' << run_time << '\n';
           if (prm.progress)
             std::cout << "calibration: continuum at " << state_name(k) << ": mu = " << rounded(mu_c)
                       << " (particles " << rounded(s.friction) << " +- "
@@ -560,6 +673,8 @@ namespace micropolar::coupling
       summary.set_measure("continuum_run_time_s", continuum_time);
       summary.set_measure("states_within_standard_error", within);
       summary.set_measure("states_viscous_number_within_standard_error", within_J);
+      if (prm.imposed_pressure())
+        summary.set_measure("states_solid_fraction_within_standard_error", within_phi);
       summary.set_measure("states", states.size());
     }
   } // namespace
@@ -588,6 +703,15 @@ namespace micropolar::coupling
               "calibration/particle scene",
               p.particle_scene,
               "a scene in Lees-Edwards shear (particles/shear rate != 0, no walls)");
+      require(s.settings.permeable_planes.enabled == p.imposed_pressure(),
+              "calibration/particle scene",
+              p.particle_scene,
+              p.imposed_pressure()
+                ? "a scene sheared at imposed particle pressure (particle pressure/enabled = true, "
+                  "as prm/sdpd_suspension_pressure_rough.prm), for calibration/state variable = "
+                  "particle pressure"
+                : "a scene at imposed solid fraction (particle pressure/enabled = false), for "
+                  "calibration/state variable = solid fraction");
       const unsigned long samples =
         s.steps >= s.sample_start ? (s.steps - s.sample_start) / s.sample_interval + 1 : 0;
       require(samples >= 16,
@@ -635,12 +759,13 @@ namespace micropolar::coupling
                                  MPI_Comm                     comm,
                                  Summary                     *summary_out)
   {
-    const unsigned int    n   = prm.solid_fractions.size();
+    const unsigned int    n   = n_states(prm);
     const std::string    &dir = prm.output_directory;
     internal::StateRunner runner;
-    runner.label = [&](const unsigned int k) { return "phi = " + rounded(prm.solid_fractions[k]); };
+    runner.label    = [&](const unsigned int k) { return state_label(prm, k); };
     runner.reusable = [&](const Summary &done, const unsigned int k) {
-      return done.measure("nominal_solid_fraction") == prm.solid_fractions[k] &&
+      return done.has_measure(nominal_name(prm)) &&
+             done.measure(nominal_name(prm)) == prm.state_value(k) &&
              done.measure("seed") == double(prm.seed) &&
              done.measure("seeds") == double(prm.seeds_per_state) && done.measure("steady") > 0.5;
     };
@@ -648,7 +773,7 @@ namespace micropolar::coupling
       SuspensionState result;
       const int       code = run_state(prm, k, result);
       state_file           = internal::state_file(
-        state_measures, result, "nominal_solid_fraction", prm.solid_fractions[k], prm.seed);
+        state_measures, result, nominal_name(prm), prm.state_value(k), prm.seed);
       return code;
     };
     runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
@@ -658,13 +783,14 @@ namespace micropolar::coupling
       for (unsigned int k = 0; k < n; ++k)
         if (!states[k].steady)
           throw std::runtime_error(
-            state_name(k) + " (phi = " + rounded(prm.solid_fractions[k]) +
-            ") is not steady after " + std::to_string(prm.max_extensions) +
+            state_name(k) + " (" + state_label(prm, k) + ") is not steady after " +
+            std::to_string(prm.max_extensions) +
             " doublings of its run: the halves of its window differ by " +
             rounded(states[k].drift, 2) +
-            " standard errors in relative viscosity, beyond calibration/steady "
-            "criterion = " +
-            rounded(prm.steady_criterion));
+            (prm.imposed_pressure() ? " standard errors in the layer's shear stress or the core's "
+                                      "solid fraction"
+                                    : " standard errors in relative viscosity") +
+            ", beyond calibration/steady criterion = " + rounded(prm.steady_criterion));
       if (prm.closure == "mu(J)")
         {
           conclude_friction(prm, states, summary);

@@ -1277,6 +1277,14 @@ namespace micropolar::particles
         summary.set_measure("viscous_number_block_error", J[1]);
         summary.set_measure("macroscopic_friction", mu[0]);
         summary.set_measure("macroscopic_friction_block_error", mu[1]);
+        // steadiness (the calibration job's criterion at imposed pressure):
+        // the halves of the blocks of the layer's shear stress (its pressure
+        // is the barostat's) and of the core's fraction, in their combined
+        // standard errors
+        summary.set_measure("layer_shear_stress_drift_in_standard_errors",
+                            run_support::drift_between_halves(tau, blocks));
+        summary.set_measure("core_solid_fraction_drift_in_standard_errors",
+                            run_support::drift_between_halves(layer_series[3], blocks));
       }
 
       /// The fields of a checkpoint, one list for save and load.

@@ -15,7 +15,9 @@ namespace micropolar::coupling
    * one of two closures: mu(I) and a linear phi(I) (model.md 3b) from a
    * grain scene of simple shear at imposed pressure run at a list of
    * inertial numbers; or eta_r(phi) from an SDPD suspension of rigid bodies
-   * in Lees-Edwards shear run at a list of solid fractions. Every state runs
+   * in Lees-Edwards shear run at a list of solid fractions; or mu(J) and
+   * phi(J) from the same suspension at imposed solid fractions or at
+   * imposed particle pressures. Every state runs
    * to a detected steady state; the fit of the closure with its
    * uncertainties; calibrated.prm, the law ready to be included by a
    * continuum scene; and the continuum Couette cell run with that law on
@@ -24,15 +26,28 @@ namespace micropolar::coupling
    */
   struct CalibrationParameters
   {
-    std::string         parameter_file;      ///< this file
-    std::string         particle_scene;      ///< the grain shear scene (path as resolved)
-    std::string         continuum_scene;     ///< the Couette cell of the inertial law
-    std::string         closure = "mu(I)";   ///< mu(I) (grains), eta_r(phi) or mu(J) (suspensions)
-    std::vector<double> inertial_numbers;    ///< the states of mu(I)
-    std::vector<double> solid_fractions;     ///< the states of eta_r(phi) and mu(J)
-    unsigned int        seeds_per_state = 1; ///< eta_r(phi): placements per state (an ensemble)
-    std::string         dilatancy_form  = "linear"; ///< mu(I): the phi(I) fitted, linear or power
-    std::uint64_t       seed            = 1;
+    std::string         parameter_file;    ///< this file
+    std::string         particle_scene;    ///< the grain shear scene (path as resolved)
+    std::string         continuum_scene;   ///< the Couette cell of the inertial law
+    std::string         closure = "mu(I)"; ///< mu(I) (grains), eta_r(phi) or mu(J) (suspensions)
+    std::vector<double> inertial_numbers;  ///< the states of mu(I)
+    std::vector<double> solid_fractions;   ///< the states of eta_r(phi) and mu(J)
+    /// mu(J): the states are imposed solid fractions ("solid fraction", the
+    /// scene in Lees-Edwards shear) or imposed particle pressures ("particle
+    /// pressure", the scene sheared between the permeable planes of its
+    /// particle pressure section)
+    std::string         state_variable = "solid fraction";
+    std::vector<double> particle_pressures; ///< mu(J) at imposed particle pressure: the states
+    /// The states at imposed particle pressure.
+    bool imposed_pressure() const { return state_variable == "particle pressure"; }
+    /// The imposed value of state @p k: its solid fraction or its particle pressure.
+    double state_value(const unsigned int k) const
+    {
+      return imposed_pressure() ? particle_pressures[k] : solid_fractions[k];
+    }
+    unsigned int  seeds_per_state = 1;        ///< eta_r(phi): placements per state (an ensemble)
+    std::string   dilatancy_form  = "linear"; ///< mu(I): the phi(I) fitted, linear or power
+    std::uint64_t seed            = 1;
     /// a state is steady when the means of stress ratio and solid fraction
     /// over the two halves of its sampled window differ by at most this
     /// many combined standard errors
