@@ -216,9 +216,11 @@ namespace micropolar::coupling
           std::cout << "calibration: " << state_name(k) << " " << state_label(prm, k)
                     << ": phi = " << rounded(result.solid_fraction)
                     << ", eta_r = " << rounded(result.relative_viscosity) << " +- "
-                    << rounded(result.relative_viscosity_error, 2) << " (lubrication "
-                    << rounded(result.lubrication_part, 3) << ", contacts "
-                    << rounded(result.contact_part, 3) << ")"
+                    << rounded(result.relative_viscosity_error, 2)
+                    << (prm.imposed_pressure() // the layer's parts are not separated
+                          ? std::string(" (the layer's)")
+                          : " (lubrication " + rounded(result.lubrication_part, 3) + ", contacts " +
+                              rounded(result.contact_part, 3) + ")")
                     << (prm.closure == "mu(J)"
                           ? ", J = " + rounded(result.viscous_number) + " +- " +
                               rounded(result.viscous_number_error, 2) + ", mu = " +
