@@ -56,10 +56,10 @@ namespace micropolar::coupling
       read_parameter_file(handler, prm.particle_scene);
       internal::scale_count(handler, "time stepping/steps", double(1ul << extension));
       internal::scale_count(handler, "sampling/start", double(1ul << extension));
-      if (prm.imposed_pressure())
-        set_entry(handler, "particle pressure/pressure", number(prm.particle_pressures[k]));
-      else
-        set_entry(handler, "particles/rigid body fraction", number(prm.solid_fractions[k]));
+      set_entry(handler,
+                prm.imposed_pressure() ? "particle pressure/pressure"
+                                       : "particles/rigid body fraction",
+                number(prm.state_value(k)));
       set_entry(handler, "particles/seed", std::to_string(prm.seed));
       set_entry(handler, "particles/states", std::to_string(prm.seeds_per_state));
       internal::quiet_output_into(handler, prm.output_directory + "/" + state_name(k));
@@ -403,7 +403,6 @@ namespace micropolar::coupling
           J_error.push_back(s.viscous_number_error);
           mu_error.push_back(s.friction_error);
         }
-      const double    densest = *std::max_element(phi.begin(), phi.end());
       FrictionClosure c;
       if (measured_fraction)
         {
@@ -426,8 +425,11 @@ namespace micropolar::coupling
             }
         }
       else
-        c.dilatancy = fit_nonlinear_least_squares(
-          viscous_number_of, {std::min(0.99, 1.4 * densest)}, phi, J, J_error);
+        {
+          const double densest = *std::max_element(phi.begin(), phi.end());
+          c.dilatancy          = fit_nonlinear_least_squares(
+            viscous_number_of, {std::min(0.99, 1.4 * densest)}, phi, J, J_error);
+        }
       std::vector<std::vector<double>> design;
       std::vector<double>              contact;
       for (const auto &s : states)

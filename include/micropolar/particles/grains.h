@@ -50,9 +50,9 @@ namespace micropolar::particles
     /// number of grains alone (never from the threads, so that a run's
     /// results do not depend on them): one block below the parallel
     /// threshold (no pair crosses a block), else at least 64 blocks of at
-    /// least 256 grains (benchmarks/grains_vs_lammps: two threads were 1.69
-    /// times one on 2e4 grains with the 21 blocks of 1024, the threads' runs
-    /// of blocks 11 and 10 long, and 1.86 with 83 blocks of 256)
+    /// least 256 grains (benchmarks/grains_vs_lammps: with the 21 blocks of
+    /// 1024 of 2e4 grains the threads' runs were 11 and 10 blocks long; with
+    /// 42, 64 or 83 blocks two threads took the same time, doc/grains.md)
     unsigned int summation_block = 0;
     /// every this many steps the grains are renumbered in the order of cells
     /// of one largest diameter (and the list rebuilt), so that grains close
