@@ -100,6 +100,7 @@ add_library(micropolar_coupling
   source/coupling/particle_snapshots.cc
   source/coupling/mesh_points.cc
   source/coupling/field_average.cc
+  source/coupling/shear_state_coarse_graining.cc
   source/coupling/calibration_job.cc
   source/coupling/suspension_calibration.cc)
 target_include_directories(micropolar_coupling PUBLIC ${CMAKE_SOURCE_DIR}/include)

@@ -87,7 +87,10 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
   const std::string name = "calibration_short";
   std::filesystem::remove_all("test_output/" + name);
   int           code = -1;
-  const Summary s    = run(short_calibration(name), false, code);
+  const Summary s    = run(
+    short_calibration(name, "subsection calibration\n  set coarse-graining interval = 1\nend\n"),
+    false,
+    code);
   ASSERT_EQ(code, exit_success);
   EXPECT_EQ(s.text("status"), "success");
   const auto states = s.table("states");
@@ -102,6 +105,23 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
       EXPECT_NEAR(row.at("continuum_solid_fraction"), phi, 1e-6) << I;
       EXPECT_NEAR(row.at("inertial_number"), row.at("nominal_inertial_number"), 0.01 * I);
       EXPECT_GT(row.at("stress_ratio_standard_error"), 0.);
+      // the homogenization interface on the same samples: the lattice mean
+      // of the coarse-grained fields over the box (spacing w/2, w = 2 d)
+      // differs from the box measures only by the lattice's quadrature of
+      // the kernel and by the kinetic stress's reference velocity (the
+      // local mean there, the imposed profile here): a fifth of the state's
+      // standard error is its budget (the noise of the state is the
+      // calibration's error, and this leaves it unchanged)
+      EXPECT_NEAR(row.at("coarse_grained_solid_fraction"),
+                  row.at("solid_fraction"),
+                  0.2 * row.at("solid_fraction_standard_error"));
+      EXPECT_NEAR(row.at("coarse_grained_stress_ratio"),
+                  row.at("stress_ratio"),
+                  0.2 * row.at("stress_ratio_standard_error"));
+      std::cout << "I = " << I << ": coarse-grained phi " << row.at("coarse_grained_solid_fraction")
+                << " +- " << row.at("coarse_grained_solid_fraction_standard_error") << ", mu "
+                << row.at("coarse_grained_stress_ratio") << " +- "
+                << row.at("coarse_grained_stress_ratio_standard_error") << std::endl;
       std::cout << "I = " << I << ": particles mu " << row.at("stress_ratio") << " +- "
                 << row.at("stress_ratio_standard_error") << ", continuum "
                 << row.at("continuum_stress_ratio") << "; phi " << row.at("solid_fraction")
@@ -365,7 +385,8 @@ namespace
   /// The short mu(J) job of tests/calibration/calibrate_suspension_KIND_short.prm
   /// (KIND friction: imposed fractions; pressure: imposed pressures).
   std::string short_friction_calibration(const std::string &name,
-                                         const std::string &kind = "friction")
+                                         const std::string &kind  = "friction",
+                                         const std::string &extra = "")
   {
     std::filesystem::create_directories("test_output");
     const std::string file = "test_output/" + name + ".prm";
@@ -376,7 +397,8 @@ namespace
                         << source_path("tests/calibration/suspension_" + kind + "_short.prm")
                         << "\n  set continuum scene = " << source_path("prm/viscous_couette.prm")
                         << "\nend\nsubsection output\n  set directory = test_output/" << name
-                        << "\n  set progress = false\nend\n";
+                        << "\n  set progress = false\nend\n"
+                        << extra;
     return file;
   }
 } // namespace
@@ -476,8 +498,10 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
   const std::string name = "calibration_suspension_pressure_short";
   std::filesystem::remove_all("test_output/" + name);
   dealii::ParameterHandler handler;
-  const auto               prm = coupling::read_calibration_parameters(
-    handler, short_friction_calibration(name, "pressure"), false);
+  const std::string every_second_sample =
+    "subsection calibration\n  set coarse-graining interval = 2\nend\n";
+  const auto prm = coupling::read_calibration_parameters(
+    handler, short_friction_calibration(name, "pressure", every_second_sample), false);
   ASSERT_TRUE(prm.imposed_pressure());
   Summary   s;
   const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
@@ -525,6 +549,27 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
       EXPECT_NEAR(row.at("fitted_friction"), mu_of(J), 1e-12 * mu_of(J));
       EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J));
       EXPECT_NEAR(row.at("continuum_solid_fraction"), phi_c / (1. + std::sqrt(J)), 1e-6);
+      // the homogenization interface in the layer's core (w = 2 body
+      // diameters, every second sample): its particle pressure, solid
+      // fraction, J and mu are local measures of the same steady layer, so
+      // they agree with the planes' pressure and the module's core within
+      // 3 combined standard errors
+      const auto agree = [&](const std::string &coarse, const std::string &module) {
+        const double e = std::hypot(row.at("coarse_grained_" + coarse + "_standard_error"),
+                                    row.at(module + "_standard_error"));
+        EXPECT_GT(e, 0.) << coarse;
+        EXPECT_LT(std::abs(row.at("coarse_grained_" + coarse) - row.at(module)), 3. * e)
+          << coarse << ": " << row.at("coarse_grained_" + coarse) << " against " << module
+          << " = " << row.at(module) << " (combined error " << e << ")";
+        std::cout << "Pi = " << imposed[k] << ": coarse-grained " << coarse << " "
+                  << row.at("coarse_grained_" + coarse) << " +- "
+                  << row.at("coarse_grained_" + coarse + "_standard_error") << ", module "
+                  << row.at(module) << " +- " << row.at(module + "_standard_error") << std::endl;
+      };
+      agree("particle_pressure", "particle_pressure");
+      agree("solid_fraction", "solid_fraction");
+      agree("viscous_number", "viscous_number");
+      agree("macroscopic_friction", "friction");
       std::cout << "Pi = " << row.at("particle_pressure") << ": phi " << row.at("solid_fraction")
                 << " +- " << row.at("solid_fraction_standard_error") << ", J " << J << " +- "
                 << row.at("viscous_number_standard_error") << ", mu " << row.at("friction")
@@ -551,7 +596,7 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
 
   dealii::ParameterHandler again_handler;
   const auto               again_prm = coupling::read_calibration_parameters(
-    again_handler, short_friction_calibration(name, "pressure"), true);
+    again_handler, short_friction_calibration(name, "pressure", every_second_sample), true);
   Summary again;
   ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
   EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);

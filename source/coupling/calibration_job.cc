@@ -7,6 +7,7 @@
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/run_control.h>
 #include <micropolar/coupling/calibration_job.h>
+#include <micropolar/coupling/shear_state_coarse_graining.h>
 #include <micropolar/particles/grain_job.h>
 
 #include "calibration_support.h"
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace micropolar::coupling
@@ -90,6 +92,8 @@ namespace micropolar::coupling
       unsigned int  extensions = 0, dimension = 2;
       unsigned long steps  = 0;
       bool          steady = false;
+      /// the homogenization interface's measures of the state (empty: not coarse-grained)
+      CoarseGrainedMeasures coarse_grained;
     };
 
     /// The state's numbers by their measure names: the first ten are the
@@ -120,15 +124,17 @@ namespace micropolar::coupling
       s.set_measure("extensions", r.extensions);
       s.set_measure("dimension", r.dimension);
       s.set_measure("steps", r.steps);
+      write_measures(r.coarse_grained, s);
       return s;
     }
 
     StateResult from_summary(const Summary &s)
     {
-      StateResult r = internal::read_state_file(s, state_measures);
-      r.extensions  = s.measure("extensions");
-      r.dimension   = s.measure("dimension");
-      r.steps       = s.measure("steps");
+      StateResult r    = internal::read_state_file(s, state_measures);
+      r.extensions     = s.measure("extensions");
+      r.dimension      = s.measure("dimension");
+      r.steps          = s.measure("steps");
+      r.coarse_grained = coarse_grained_measures(s, "_standard_error");
       return r;
     }
 
@@ -183,27 +189,37 @@ namespace micropolar::coupling
     {
       const auto attempt = [&](const unsigned int extension, bool &steady) {
         // the state's placements (seeds seed, seed + 1, ...), one after the other
-        const unsigned int         n_seeds = prm.seeds_per_state;
-        std::vector<StateResult>   runs(n_seeds);
-        particles::GrainParameters grain;
+        const unsigned int                 n_seeds = prm.seeds_per_state;
+        std::vector<StateResult>           runs(n_seeds);
+        std::vector<CoarseGrainedMeasures> coarse_grained(n_seeds);
+        particles::GrainParameters         grain;
         for (unsigned int member = 0; member < n_seeds; ++member)
           {
             ParameterHandler handler;
             grain = grain_state(prm, k, extension, handler, member);
-            Summary   s;
-            const int code = particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s);
+            Summary                                   s;
+            std::unique_ptr<ShearStateCoarseGraining> observer;
+            if (prm.coarse_graining_interval > 0)
+              observer = std::make_unique<ShearStateCoarseGraining>(prm.coarse_graining_width,
+                                                                    grain.diameter,
+                                                                    prm.coarse_graining_interval,
+                                                                    grain.blocks);
+            const int code =
+              particles::run_grain_job(grain, handler, MPI_COMM_SELF, &s, observer.get());
             if (code != exit_success)
               return code;
             // the grain shear summary's measures, the first of the table
             internal::read_measures(s, state_measures, runs[member], measures_of_a_grain_run);
+            coarse_grained[member] = coarse_grained_measures(s, "_block_error");
           }
         combine_ensemble(runs, result);
-        result.diameter      = grain.diameter;
-        result.grain_density = grain.settings.grain_density;
-        result.extensions    = extension;
-        result.dimension     = grain.dimension;
-        result.steps         = grain.steps;
-        result.steady        = std::abs(result.stress_ratio_drift) <= prm.steady_criterion &&
+        result.coarse_grained = combine_runs(coarse_grained);
+        result.diameter       = grain.diameter;
+        result.grain_density  = grain.settings.grain_density;
+        result.extensions     = extension;
+        result.dimension      = grain.dimension;
+        result.steps          = grain.steps;
+        result.steady         = std::abs(result.stress_ratio_drift) <= prm.steady_criterion &&
                         std::abs(result.solid_fraction_drift) <= prm.steady_criterion;
         steady = result.steady;
         if (prm.progress)
@@ -468,6 +484,19 @@ namespace micropolar::coupling
                       "How many times a state that is not steady is run again with its steps "
                       "and sampling start doubled (0..5); a state still not steady stops the "
                       "job with exit code 3.");
+    prm.declare_entry("coarse-graining interval",
+                      "10",
+                      Anything(),
+                      "Every this many sampled steps, a state is coarse-grained through the "
+                      "homogenization interface at a lattice of points of its sheared region "
+                      "(coarse_grained_* in its state file and calibration.csv, beside the "
+                      "particle module's measures of the same state); 0: not coarse-grained "
+                      "(0..1000000).");
+    prm.declare_entry("coarse-graining width",
+                      "0.75",
+                      Anything(),
+                      "The support of the coarse-graining kernel in particle diameters (grains: "
+                      "the grain diameter; suspensions: the bodies' diameter) (> 0).");
     prm.leave_subsection();
     prm.enter_subsection("output");
     prm.declare_entry("directory", "output/calibration", Anything(), "Folder for all output.");
@@ -554,6 +583,9 @@ namespace micropolar::coupling
     seed             = get_count(prm, "calibration/", "seed", 0, 9223372036854775807ul);
     steady_criterion = get_positive(prm, "calibration/", "steady criterion");
     max_extensions   = get_count(prm, "calibration/", "max extensions", 0, 5);
+    coarse_graining_interval =
+      get_count(prm, "calibration/", "coarse-graining interval", 0, 1000000);
+    coarse_graining_width = get_positive(prm, "calibration/", "coarse-graining width");
     prm.leave_subsection();
     prm.enter_subsection("output");
     output_directory        = trim(prm.get("directory"));
@@ -641,6 +673,28 @@ namespace micropolar::coupling
 
   namespace internal
   {
+    std::map<std::string, double> with_coarse_grained(const CoarseGrainedMeasures  &measures,
+                                                      std::map<std::string, double> row)
+    {
+      for (const auto &[name, value] : measures)
+        {
+          row["coarse_grained_" + name]                     = value[0];
+          row["coarse_grained_" + name + "_standard_error"] = value[1];
+        }
+      return row;
+    }
+
+    void write_coarse_grained(const CoarseGrainedMeasures    &measures,
+                              const std::vector<std::string> &names,
+                              std::ostream                   &csv)
+    {
+      for (const auto &name : names)
+        if (const auto it = measures.find(name); it != measures.end())
+          csv << ',' << it->second[0] << ',' << it->second[1];
+        else
+          csv << ",,";
+    }
+
     void set_function_constants(ParameterHandler                                  &handler,
                                 const std::vector<std::pair<std::string, double>> &values)
     {
@@ -910,7 +964,9 @@ namespace micropolar::coupling
              "stress_ratio,stress_ratio_error,solid_fraction,solid_fraction_error,"
              "fitted_stress_ratio,fitted_solid_fraction,continuum_stress_ratio,"
              "continuum_solid_fraction,stress_ratio_difference,solid_fraction_difference,"
-             "steps,doublings,particle_wall_time_s,continuum_wall_time_s\n";
+             "steps,doublings,particle_wall_time_s,continuum_wall_time_s,"
+             "coarse_grained_solid_fraction,coarse_grained_solid_fraction_error,"
+             "coarse_grained_stress_ratio,coarse_grained_stress_ratio_error\n";
       csv << std::setprecision(10);
       double       continuum_time = 0.;
       unsigned int within         = 0;
@@ -933,27 +989,31 @@ namespace micropolar::coupling
                           std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
           within += ok ? 1 : 0;
           summary.add_table_row("states",
-                                {{"nominal_inertial_number", prm.inertial_numbers[k]},
-                                 {"inertial_number", s.inertial_number},
-                                 {"inertial_number_standard_error", s.inertial_number_error},
-                                 {"stress_ratio", s.stress_ratio},
-                                 {"stress_ratio_standard_error", s.stress_ratio_error},
-                                 {"solid_fraction", s.solid_fraction},
-                                 {"solid_fraction_standard_error", s.solid_fraction_error},
-                                 {"continuum_stress_ratio", mu_c},
-                                 {"continuum_solid_fraction", phi_c},
-                                 {"stress_ratio_relative_difference", d_mu},
-                                 {"solid_fraction_relative_difference", d_phi},
-                                 {"within_standard_error", ok ? 1. : 0.},
-                                 {"doublings", double(s.extensions)},
-                                 {"particle_wall_time_s", s.wall_time},
-                                 {"continuum_wall_time_s", run_time}});
+                                internal::with_coarse_grained(
+                                  s.coarse_grained,
+                                  {{"nominal_inertial_number", prm.inertial_numbers[k]},
+                                   {"inertial_number", s.inertial_number},
+                                   {"inertial_number_standard_error", s.inertial_number_error},
+                                   {"stress_ratio", s.stress_ratio},
+                                   {"stress_ratio_standard_error", s.stress_ratio_error},
+                                   {"solid_fraction", s.solid_fraction},
+                                   {"solid_fraction_standard_error", s.solid_fraction_error},
+                                   {"continuum_stress_ratio", mu_c},
+                                   {"continuum_solid_fraction", phi_c},
+                                   {"stress_ratio_relative_difference", d_mu},
+                                   {"solid_fraction_relative_difference", d_phi},
+                                   {"within_standard_error", ok ? 1. : 0.},
+                                   {"doublings", double(s.extensions)},
+                                   {"particle_wall_time_s", s.wall_time},
+                                   {"continuum_wall_time_s", run_time}}));
           csv << k << ',' << prm.inertial_numbers[k] << ',' << s.inertial_number << ','
               << s.inertial_number_error << ',' << s.stress_ratio << ',' << s.stress_ratio_error
               << ',' << s.solid_fraction << ',' << s.solid_fraction_error << ','
               << c.mu(s.inertial_number) << ',' << c.phi(s.inertial_number) << ',' << mu_c << ','
               << phi_c << ',' << d_mu << ',' << d_phi << ',' << s.steps << ',' << s.extensions
-              << ',' << s.wall_time << ',' << run_time << '\n';
+              << ',' << s.wall_time << ',' << run_time;
+          internal::write_coarse_grained(s.coarse_grained, {"solid_fraction", "stress_ratio"}, csv);
+          csv << '\n';
           if (prm.progress)
             std::cout << "calibration: continuum at " << state_name(k) << ": mu = " << rounded(mu_c)
                       << " (particles " << rounded(s.stress_ratio) << " +- "

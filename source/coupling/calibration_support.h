@@ -7,6 +7,7 @@
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/core/summary.h>
 #include <micropolar/coupling/calibration_job.h>
+#include <micropolar/coupling/shear_state_coarse_graining.h>
 
 #include <array>
 #include <cmath>
@@ -96,6 +97,17 @@ namespace micropolar::coupling::internal
                              const std::vector<std::pair<std::string, std::string>> &entries,
                              const std::vector<std::pair<std::string, double>>      &constants,
                              int                                                    &code);
+
+  /// @p row with the coarse-grained @p measures added (coarse_grained_NAME
+  /// and coarse_grained_NAME_standard_error).
+  std::map<std::string, double> with_coarse_grained(const CoarseGrainedMeasures  &measures,
+                                                    std::map<std::string, double> row);
+
+  /// The coarse-grained @p names of @p measures as CSV columns (value,
+  /// error; empty where a state was not coarse-grained), each after a comma.
+  void write_coarse_grained(const CoarseGrainedMeasures    &measures,
+                            const std::vector<std::string> &names,
+                            std::ostream                   &csv);
 
   /// Whether @p dir holds files a calibration writes.
   inline bool holds_a_calibration(const std::string &dir)

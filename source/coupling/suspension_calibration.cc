@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 // The eta_r(phi) calibration job: an SDPD suspension of rigid bodies in
@@ -87,6 +88,8 @@ namespace micropolar::coupling
       double viscous_number = 0., viscous_number_error = 0.;
       double friction = 0., friction_error = 0.;
       bool   steady = false;
+      /// the homogenization interface's measures of the state (empty: not coarse-grained)
+      CoarseGrainedMeasures coarse_grained;
     };
 
     /// The state's numbers by their names in state_NN.json.
@@ -191,12 +194,18 @@ namespace micropolar::coupling
     int run_state(const CalibrationParameters &prm, const unsigned int k, SuspensionState &result)
     {
       const auto attempt = [&](const unsigned int extension, bool &steady) {
-        ParameterHandler                    handler;
-        const particles::ParticleParameters p = suspension_state(prm, k, extension, handler);
-        Summary                             s;
-        const int code = particles::run_particle_job(p, handler, MPI_COMM_SELF, &s);
+        ParameterHandler                          handler;
+        const particles::ParticleParameters       p = suspension_state(prm, k, extension, handler);
+        Summary                                   s;
+        std::unique_ptr<ShearStateCoarseGraining> observer;
+        if (prm.coarse_graining_interval > 0) // the module's 8 blocks
+          observer = std::make_unique<ShearStateCoarseGraining>(
+            prm.coarse_graining_width, 2. * p.body_radius, prm.coarse_graining_interval, 8);
+        const int code = particles::run_particle_job(p, handler, MPI_COMM_SELF, &s, observer.get());
         if (code != exit_success)
           return code;
+        result.coarse_grained =
+          coarse_grained_measures(s, prm.seeds_per_state > 1 ? "_standard_error" : "_block_error");
         if (prm.imposed_pressure())
           read_layer_measures(s, prm.steady_criterion, result);
         else
@@ -565,8 +574,10 @@ namespace micropolar::coupling
              "particle_pressure_error,viscous_number,viscous_number_error,friction,friction_error,"
              "fitted_friction,continuum_friction,relative_difference,fitted_solid_fraction,"
              "continuum_solid_fraction,solid_fraction_error,relative_viscosity,steps,doublings,"
-             "seeds,"
-             "particle_wall_time_s,continuum_wall_time_s\n";
+             "seeds,particle_wall_time_s,continuum_wall_time_s,coarse_grained_solid_fraction,"
+             "coarse_grained_solid_fraction_error,coarse_grained_friction,"
+             "coarse_grained_friction_error,coarse_grained_viscous_number,"
+             "coarse_grained_viscous_number_error\n";
       csv << std::setprecision(10);
       double       continuum_time = 0.;
       unsigned int within = 0, within_J = 0, within_phi = 0;
@@ -604,35 +615,40 @@ namespace micropolar::coupling
           // continuum cell's J against it
           const bool ok_phi = std::abs(phi_c - s.solid_fraction) <= s.solid_fraction_error;
           within_phi += ok_phi ? 1 : 0;
-          summary.add_table_row(
-            "states",
-            {{nominal_name(prm), prm.state_value(k)},
-             {"solid_fraction", s.solid_fraction},
-             {"solid_fraction_standard_error", s.solid_fraction_error},
-             {"particle_pressure", s.particle_pressure},
-             {"particle_pressure_standard_error", s.particle_pressure_error},
-             {"shear_rate", s.shear_rate},
-             {"viscous_number", s.viscous_number},
-             {"viscous_number_standard_error", s.viscous_number_error},
-             {"friction", s.friction},
-             {"friction_standard_error", s.friction_error},
-             {"fitted_friction", c.stress_ratio(s.viscous_number)},
-             {"continuum_friction", mu_c},
-             {"relative_difference", d},
-             {"within_standard_error", ok ? 1. : 0.},
-             {"continuum_solid_fraction", phi_c},
-             {"solid_fraction_relative_difference", (phi_c - s.solid_fraction) / s.solid_fraction},
-             {"viscous_number_within_standard_error", ok_J ? 1. : 0.},
-             {"solid_fraction_within_standard_error", ok_phi ? 1. : 0.},
-             {"particle_wall_time_s", s.wall_time},
-             {"continuum_wall_time_s", run_time}});
+          summary.add_table_row("states",
+                                internal::with_coarse_grained(
+                                  s.coarse_grained,
+                                  {{nominal_name(prm), prm.state_value(k)},
+                                   {"solid_fraction", s.solid_fraction},
+                                   {"solid_fraction_standard_error", s.solid_fraction_error},
+                                   {"particle_pressure", s.particle_pressure},
+                                   {"particle_pressure_standard_error", s.particle_pressure_error},
+                                   {"shear_rate", s.shear_rate},
+                                   {"viscous_number", s.viscous_number},
+                                   {"viscous_number_standard_error", s.viscous_number_error},
+                                   {"friction", s.friction},
+                                   {"friction_standard_error", s.friction_error},
+                                   {"fitted_friction", c.stress_ratio(s.viscous_number)},
+                                   {"continuum_friction", mu_c},
+                                   {"relative_difference", d},
+                                   {"within_standard_error", ok ? 1. : 0.},
+                                   {"continuum_solid_fraction", phi_c},
+                                   {"solid_fraction_relative_difference",
+                                    (phi_c - s.solid_fraction) / s.solid_fraction},
+                                   {"viscous_number_within_standard_error", ok_J ? 1. : 0.},
+                                   {"solid_fraction_within_standard_error", ok_phi ? 1. : 0.},
+                                   {"particle_wall_time_s", s.wall_time},
+                                   {"continuum_wall_time_s", run_time}}));
           csv << k << ',' << prm.state_value(k) << ',' << s.solid_fraction << ','
               << s.particle_pressure << ',' << s.particle_pressure_error << ',' << s.viscous_number
               << ',' << s.viscous_number_error << ',' << s.friction << ',' << s.friction_error
               << ',' << c.stress_ratio(s.viscous_number) << ',' << mu_c << ',' << d << ','
               << c.solid_fraction(s.viscous_number) << ',' << phi_c << ',' << s.solid_fraction_error
               << ',' << s.relative_viscosity << ',' << s.steps << ',' << s.extensions << ','
-              << s.seeds << ',' << s.wall_time << ',' << run_time << '\n';
+              << s.seeds << ',' << s.wall_time << ',' << run_time;
+          internal::write_coarse_grained(
+            s.coarse_grained, {"solid_fraction", "macroscopic_friction", "viscous_number"}, csv);
+          csv << '\n';
           if (prm.progress)
             std::cout << "calibration: continuum at " << state_name(k) << ": mu = " << rounded(mu_c)
                       << " (particles " << rounded(s.friction) << " +- "
@@ -723,6 +739,30 @@ namespace micropolar::coupling
               p.particle_scene,
               "a scene with at least 16 samples (8 blocks of 2; it has " + std::to_string(samples) +
                 ")");
+      if (p.coarse_graining_interval > 0)
+        {
+          // twice the kernel's support and a pair force's branch (at most
+          // 1.5 body diameters: lubrication's reach) in every periodic length
+          const double diameter = 2. * s.body_radius;
+          double       shortest = s.settings.box_lengths[0];
+          for (unsigned int d = 1; d < s.dimension; ++d)
+            shortest = std::min(shortest, s.settings.box_lengths[d]);
+          const double largest = (shortest - 1.5 * diameter) / (2. * diameter);
+          require(p.coarse_graining_width <= largest,
+                  "calibration/coarse-graining width",
+                  rounded(p.coarse_graining_width, 3),
+                  "at most " + rounded(largest, 3) +
+                    " body diameters for this scene (twice the kernel's support and 1.5 "
+                    "diameters, the reach of a pair force between bodies, within its shortest "
+                    "periodic length " +
+                    rounded(shortest, 3) + ")");
+          require(samples / p.coarse_graining_interval >= 16,
+                  "calibration/coarse-graining interval",
+                  std::to_string(p.coarse_graining_interval),
+                  "at most " + std::to_string(samples / 16) +
+                    " for this scene (16 coarse-grained samples of its " + std::to_string(samples) +
+                    " samples, 8 blocks of 2), or 0");
+        }
     }
     // the continuum scene with a placeholder law of the same form
     {
@@ -778,12 +818,16 @@ namespace micropolar::coupling
       const int       code = run_state(prm, k, result);
       state_file           = internal::state_file(
         state_measures, result, nominal_name(prm), prm.state_value(k), prm.seed);
+      write_measures(result.coarse_grained, state_file);
       return code;
     };
     runner.conclude = [&](const std::vector<Summary> &files, Summary &summary) {
       std::vector<SuspensionState> states;
       for (const auto &f : files)
-        states.push_back(internal::read_state_file(f, state_measures));
+        {
+          states.push_back(internal::read_state_file(f, state_measures));
+          states.back().coarse_grained = coarse_grained_measures(f, "_standard_error");
+        }
       for (unsigned int k = 0; k < n; ++k)
         if (!states[k].steady)
           throw std::runtime_error(
@@ -826,7 +870,9 @@ namespace micropolar::coupling
              "continuum_relative_viscosity,relative_difference,fluid_part,"
              "lubrication_part,contact_part,contacts_per_body,largest_overlap,"
              "first_normal_stress_difference,first_normal_stress_difference_error,steps,"
-             "doublings,seeds,particle_wall_time_s,continuum_wall_time_s\n";
+             "doublings,seeds,particle_wall_time_s,continuum_wall_time_s,"
+             "coarse_grained_solid_fraction,coarse_grained_solid_fraction_error,"
+             "coarse_grained_relative_viscosity,coarse_grained_relative_viscosity_error\n";
       csv << std::setprecision(10);
       double       continuum_time = 0.;
       unsigned int within         = 0;
@@ -848,27 +894,33 @@ namespace micropolar::coupling
           continuum_time += run_time;
           const bool ok = std::abs(eta_c - s.relative_viscosity) <= s.relative_viscosity_error;
           within += ok ? 1 : 0;
-          summary.add_table_row("states",
-                                {{"nominal_solid_fraction", prm.solid_fractions[k]},
-                                 {"solid_fraction", s.solid_fraction},
-                                 {"relative_viscosity", s.relative_viscosity},
-                                 {"relative_viscosity_standard_error", s.relative_viscosity_error},
-                                 {"fitted_relative_viscosity", fitted},
-                                 {"continuum_relative_viscosity", eta_c},
-                                 {"relative_difference", d},
-                                 {"within_standard_error", ok ? 1. : 0.},
-                                 {"lubrication_part", s.lubrication_part},
-                                 {"contact_part", s.contact_part},
-                                 {"doublings", s.extensions},
-                                 {"particle_wall_time_s", s.wall_time},
-                                 {"continuum_wall_time_s", run_time}});
+          summary.add_table_row(
+            "states",
+            internal::with_coarse_grained(
+              s.coarse_grained,
+              {{"nominal_solid_fraction", prm.solid_fractions[k]},
+               {"solid_fraction", s.solid_fraction},
+               {"relative_viscosity", s.relative_viscosity},
+               {"relative_viscosity_standard_error", s.relative_viscosity_error},
+               {"fitted_relative_viscosity", fitted},
+               {"continuum_relative_viscosity", eta_c},
+               {"relative_difference", d},
+               {"within_standard_error", ok ? 1. : 0.},
+               {"lubrication_part", s.lubrication_part},
+               {"contact_part", s.contact_part},
+               {"doublings", s.extensions},
+               {"particle_wall_time_s", s.wall_time},
+               {"continuum_wall_time_s", run_time}}));
           csv << k << ',' << prm.solid_fractions[k] << ',' << s.solid_fraction << ','
               << s.relative_viscosity << ',' << s.relative_viscosity_error << ',' << fitted << ','
               << eta_c << ',' << d << ',' << s.fluid_part << ',' << s.lubrication_part << ','
               << s.contact_part << ',' << s.contacts_per_body << ',' << s.largest_overlap << ','
               << s.first_normal_stress_difference << ',' << s.first_normal_stress_difference_error
               << ',' << s.steps << ',' << s.extensions << ',' << s.seeds << ',' << s.wall_time
-              << ',' << run_time << '\n';
+              << ',' << run_time;
+          internal::write_coarse_grained(
+            s.coarse_grained, {"solid_fraction", "relative_viscosity"}, csv);
+          csv << '\n';
           if (prm.progress)
             std::cout << "calibration: continuum at " << state_name(k)
                       << ": eta_r = " << rounded(eta_c) << " (particles "

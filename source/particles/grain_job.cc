@@ -1376,10 +1376,14 @@ namespace micropolar::particles
      * One grain run from the placement (or its checkpoint) to the end,
      * written into @p dir: the steps with the blow-up check after each,
      * the snapshots, the samples; checkpoints when due and on SIGTERM or
-     * SIGINT; then the files and the measures of summary.json.
+     * SIGINT; then the files and the measures of summary.json. An
+     * @p observer, if given, reads every sampled state.
      */
     template <int dim, template <int> class Sampler>
-    int run_dim(const GrainParameters &prm, const std::string &dir, Summary &summary)
+    int run_dim(const GrainParameters &prm,
+                const std::string     &dir,
+                Summary               &summary,
+                SampleObserver        *observer)
     {
       const GrainSettings &s = prm.settings;
       GranularSystem<dim>  system(s);
@@ -1432,6 +1436,8 @@ namespace micropolar::particles
         });
       auto         last_checkpoint = std::chrono::steady_clock::now();
       unsigned int samples         = 0;
+      if (observer)
+        observer->start();
       for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
           // the contact forces are kept for the steps that sample them
@@ -1452,6 +1458,8 @@ namespace micropolar::particles
           if (step >= prm.sample_start && (step - prm.sample_start) % prm.sample_interval == 0)
             {
               sampler.record(system);
+              if (observer)
+                observer->sample(system);
               if (prm.progress && ++samples % 100 == 0)
                 std::cout << "step " << step << "  t = " << system.time() << "  "
                           << sampler.progress() << std::endl;
@@ -1464,6 +1472,8 @@ namespace micropolar::particles
       const double wall = elapsed();
       snapshots.finish(summary);
       sampler.finish(dir, summary);
+      if (observer)
+        observer->report(summary);
       summary.set_measure("largest_overlap_over_run", largest_overlap);
       summary.set_measure("blocks", prm.blocks);
       summary.set_measure("steps", prm.steps);
@@ -1476,10 +1486,14 @@ namespace micropolar::particles
     }
 
     template <int dim>
-    int run_job(const GrainParameters &prm, const std::string &dir, Summary &summary)
+    int run_job(const GrainParameters &prm,
+                const std::string     &dir,
+                Summary               &summary,
+                SampleObserver        *observer)
     {
-      return prm.job == GrainParameters::Job::chute ? run_dim<dim, ChuteSampler>(prm, dir, summary)
-                                                    : run_dim<dim, ShearSampler>(prm, dir, summary);
+      return prm.job == GrainParameters::Job::chute
+               ? run_dim<dim, ChuteSampler>(prm, dir, summary, observer)
+               : run_dim<dim, ShearSampler>(prm, dir, summary, observer);
     }
 
     /// The entries a resumed run may change: they do not change its result.
@@ -1492,7 +1506,8 @@ namespace micropolar::particles
   int run_grain_job(const GrainParameters  &prm,
                     const ParameterHandler &handler,
                     MPI_Comm                comm,
-                    Summary                *summary_out)
+                    Summary                *summary_out,
+                    SampleObserver         *observer)
   {
     return run_support::run_scene(
       prm,
@@ -1507,7 +1522,7 @@ namespace micropolar::particles
                     "velocity Verlet, damping at the half-step velocity (LAMMPS fix nve/sphere)");
       },
       [&](const auto dim, const std::string &dir, Summary &summary) {
-        return run_job<decltype(dim)::value>(prm, dir, summary);
+        return run_job<decltype(dim)::value>(prm, dir, summary, observer);
       });
   }
 } // namespace micropolar::particles

@@ -1197,37 +1197,7 @@ namespace micropolar::particles
         for (double &x : tau)
           x *= s.shear_rate;
         summary.set_measure("macroscopic_friction_block_error",
-                            ratio_of_means(tau, stress_series[9])[1]);
-      }
-
-      /**
-       * The ratio of the means of two series sampled together and its
-       * standard error from 8 block means, to first order in the errors of
-       * both and their covariance (a ratio of each block's means is
-       * heavy-tailed where a block's denominator comes near zero).
-       */
-      static std::array<double, 2> ratio_of_means(const std::vector<double> &a,
-                                                  const std::vector<double> &b)
-      {
-        constexpr unsigned int blocks = 8;
-        const unsigned int     per    = a.size() / blocks;
-        std::vector<double>    x(blocks, 0.), y(blocks, 0.);
-        double                 x_mean = 0., y_mean = 0.;
-        for (unsigned int k = 0; k < blocks * per; ++k)
-          x[k / per] += a[k] / per, y[k / per] += b[k] / per;
-        for (unsigned int k = 0; k < blocks; ++k)
-          x_mean += x[k] / blocks, y_mean += y[k] / blocks;
-        double var_x = 0., var_y = 0., covariance = 0.;
-        for (unsigned int k = 0; k < blocks; ++k)
-          {
-            var_x += (x[k] - x_mean) * (x[k] - x_mean) / (blocks * (blocks - 1.));
-            var_y += (y[k] - y_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
-            covariance += (x[k] - x_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
-          }
-        const double ratio    = x_mean / y_mean;
-        const double relative = var_x / (x_mean * x_mean) + var_y / (y_mean * y_mean) -
-                                2. * covariance / (x_mean * y_mean);
-        return {{ratio, per >= 2 ? std::abs(ratio) * std::sqrt(std::max(relative, 0.)) : 0.}};
+                            run_support::ratio_of_means(tau, stress_series[9], 8)[1]);
       }
 
       /**
@@ -1269,8 +1239,9 @@ namespace micropolar::particles
         std::vector<double>        rate(layer_series[4]);
         for (double &x : rate)
           x *= s.viscosity;
-        const auto eta_r = ratio_of_means(tau, rate), J = ratio_of_means(rate, layer_series[0]),
-                   mu = ratio_of_means(tau, layer_series[0]);
+        const auto eta_r = run_support::ratio_of_means(tau, rate, blocks),
+                   J     = run_support::ratio_of_means(rate, layer_series[0], blocks),
+                   mu    = run_support::ratio_of_means(tau, layer_series[0], blocks);
         summary.set_measure("layer_viscosity_ratio", eta_r[0]);
         summary.set_measure("layer_viscosity_ratio_block_error", eta_r[1]);
         summary.set_measure("viscous_number", J[0]);
@@ -1338,20 +1309,18 @@ namespace micropolar::particles
     }
 
     /**
-     * One particle state from the lattice to the end: the time-step checks
-     * of the initial state, the steps with the instability check after
-     * each, the snapshots, the gap monitor of the bodies, the profiles at
-     * given times and the samples; then the files and summary.json.
-     */
-    /**
      * One particle state from the lattice (or from its checkpoint) to the
      * end, written into @p dir: the steps with the instability check after
      * each, the snapshots, the gap monitor of the bodies, the profiles at
      * given times and the samples; checkpoints when due and on SIGTERM or
-     * SIGINT; then the files and the measures of summary.json.
+     * SIGINT; then the files and the measures of summary.json. An
+     * @p observer, if given, reads every sampled state.
      */
     template <int dim>
-    int run_dim(const ParticleParameters &prm, const std::string &dir, Summary &summary)
+    int run_dim(const ParticleParameters &prm,
+                const std::string        &dir,
+                Summary                  &summary,
+                SampleObserver           *observer)
     {
       const SdpdSettings &s = prm.settings;
       SdpdSystem<dim>     system(s);
@@ -1420,7 +1389,8 @@ namespace micropolar::particles
           return system.steps();
         });
       auto last_checkpoint = std::chrono::steady_clock::now();
-
+      if (observer)
+        observer->start();
       for (unsigned int step = first_step; step <= prm.steps; ++step)
         {
           const bool sample =
@@ -1484,6 +1454,8 @@ namespace micropolar::particles
                 << "): lower time stepping/time step";
               return run_support::fail(summary, m.str());
             }
+          if (sample && observer)
+            observer->sample(system);
           if (sample && prm.progress && sampler.samples() % 100 == 0)
             std::cout << "step " << step << "  t = " << system.time()
                       << "  T/T0 = " << sampler.temperature_ratio_x() << std::endl;
@@ -1497,6 +1469,8 @@ namespace micropolar::particles
       snapshots.finish(summary);
       sampler.write_profile(dir, prm.sample_start);
       sampler.report(system, summary);
+      if (observer)
+        observer->report(summary);
       if (chains)
         {
           chains->write(dir);
@@ -1557,7 +1531,8 @@ namespace micropolar::particles
     int run_state(const ParticleParameters &prm,
                   const ParameterHandler   &handler,
                   const std::string        &dir,
-                  Summary                  &summary)
+                  Summary                  &summary,
+                  SampleObserver           *observer)
     {
       const auto start = std::chrono::steady_clock::now();
       summary.set("scene", prm.scene_name);
@@ -1586,7 +1561,8 @@ namespace micropolar::particles
       int code = exit_internal_error;
       try
         {
-          code = prm.dimension == 2 ? run_dim<2>(prm, dir, summary) : run_dim<3>(prm, dir, summary);
+          code = prm.dimension == 2 ? run_dim<2>(prm, dir, summary, observer)
+                                    : run_dim<3>(prm, dir, summary, observer);
         }
       catch (const InputError &)
         {
@@ -1609,7 +1585,8 @@ namespace micropolar::particles
   int run_particle_job(const ParticleParameters &prm,
                        const ParameterHandler   &handler,
                        MPI_Comm                  comm,
-                       Summary                  *summary_out)
+                       Summary                  *summary_out,
+                       SampleObserver           *observer)
   {
     const unsigned int rank   = Utilities::MPI::this_mpi_process(comm);
     const unsigned int ranks  = Utilities::MPI::n_mpi_processes(comm);
@@ -1624,7 +1601,7 @@ namespace micropolar::particles
         // one state needs no MPI: rank 0 runs it, the others wait for its code
         int code = 0;
         on_rank_zero(comm, [&]() {
-          code = run_state(prm, handler, stage, summary);
+          code = run_state(prm, handler, stage, summary, observer);
           OutputDirectory::finish(target, code);
         });
         code = Utilities::MPI::broadcast(comm, code, 0);
@@ -1654,7 +1631,7 @@ namespace micropolar::particles
                 continue;
               }
           }
-        code = std::max(code, run_state(state, handler, dir, s));
+        code = std::max(code, run_state(state, handler, dir, s, observer));
         mine.push_back(s.all_measures());
       }
     code                = Utilities::MPI::max(code, comm);

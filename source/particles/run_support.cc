@@ -50,6 +50,30 @@ namespace micropolar::particles::run_support
     return error > 0. ? (b.first - a.first) / error : 0.;
   }
 
+  std::array<double, 2> ratio_of_means(const std::vector<double> &a,
+                                       const std::vector<double> &b,
+                                       const unsigned int         blocks)
+  {
+    const std::size_t   per = a.size() / blocks;
+    std::vector<double> x(blocks, 0.), y(blocks, 0.);
+    double              x_mean = 0., y_mean = 0.;
+    for (std::size_t k = 0; k < blocks * per; ++k)
+      x[k / per] += a[k] / per, y[k / per] += b[k] / per;
+    for (unsigned int k = 0; k < blocks; ++k)
+      x_mean += x[k] / blocks, y_mean += y[k] / blocks;
+    double var_x = 0., var_y = 0., covariance = 0.;
+    for (unsigned int k = 0; k < blocks; ++k)
+      {
+        var_x += (x[k] - x_mean) * (x[k] - x_mean) / (blocks * (blocks - 1.));
+        var_y += (y[k] - y_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
+        covariance += (x[k] - x_mean) * (y[k] - y_mean) / (blocks * (blocks - 1.));
+      }
+    const double ratio = x_mean / y_mean;
+    const double relative =
+      var_x / (x_mean * x_mean) + var_y / (y_mean * y_mean) - 2. * covariance / (x_mean * y_mean);
+    return {{ratio, per >= 2 ? std::abs(ratio) * std::sqrt(std::max(relative, 0.)) : 0.}};
+  }
+
   double peak_memory_mb()
   {
     std::ifstream status("/proc/self/status");

@@ -53,6 +53,10 @@ namespace micropolar::coupling
     /// many combined standard errors
     double       steady_criterion = 3.;
     unsigned int max_extensions = 2; ///< doublings of a state's run before it is declared unsteady
+    /// every this many sampled steps a state is coarse-grained (0: never),
+    /// with a kernel support of this many particle diameters
+    unsigned int coarse_graining_interval = 10;
+    double       coarse_graining_width    = 0.75;
     std::string  output_directory;
     bool         replace_existing_output = true;
     bool         progress                = true;

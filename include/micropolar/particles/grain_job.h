@@ -7,6 +7,7 @@
 #include <micropolar/core/summary.h>
 #include <micropolar/particles/contact_parameters.h>
 #include <micropolar/particles/grains.h>
+#include <micropolar/particles/sample_observer.h>
 
 #include <string>
 
@@ -77,10 +78,13 @@ namespace micropolar::particles
    * (particles_NNNN.vtu, particles.pvd), parameters_used.prm and
    * summary.json (block-averaged means with standard errors). Returns 0,
    * or 3 if the state blew up (the message names step, grain and position),
-   * or 4 if interrupted (checkpoint written: --resume continues).
+   * or 4 if interrupted (checkpoint written: --resume continues). An
+   * @p observer, if given, reads every sampled state and adds its measures
+   * to summary.json.
    */
   int run_grain_job(const GrainParameters          &parameters,
                     const dealii::ParameterHandler &handler,
                     MPI_Comm                        communicator = MPI_COMM_SELF,
-                    Summary                        *summary      = nullptr);
+                    Summary                        *summary      = nullptr,
+                    SampleObserver                 *observer     = nullptr);
 } // namespace micropolar::particles

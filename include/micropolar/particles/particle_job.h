@@ -6,6 +6,7 @@
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 #include <micropolar/particles/contact_parameters.h>
+#include <micropolar/particles/sample_observer.h>
 #include <micropolar/particles/sdpd.h>
 
 #include <string>
@@ -78,10 +79,13 @@ namespace micropolar::particles
    * particles/states = n > 1 the n independent states (seeds seed ..
    * seed + n - 1) are spread round-robin over the ranks of
    * @p communicator, each writes into state_K/, and summary.json holds the
-   * mean of every measure over the states and its standard error.
+   * mean of every measure over the states and its standard error. An
+   * @p observer, if given, reads every sampled state of every state this
+   * rank runs and adds its measures to that state's summary.
    */
   int run_particle_job(const ParticleParameters       &parameters,
                        const dealii::ParameterHandler &handler,
                        MPI_Comm                        communicator = MPI_COMM_SELF,
-                       Summary                        *summary      = nullptr);
+                       Summary                        *summary      = nullptr,
+                       SampleObserver                 *observer     = nullptr);
 } // namespace micropolar::particles

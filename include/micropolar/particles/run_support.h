@@ -8,6 +8,7 @@
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -42,6 +43,16 @@ namespace micropolar::particles
      * steadiness criterion of the calibration jobs.
      */
     double drift_between_halves(const std::vector<double> &values, unsigned int blocks);
+
+    /**
+     * The ratio of the means of two series @p a and @p b sampled together,
+     * and its standard error from @p blocks block means, to first order in
+     * the errors of both and their covariance (a ratio of each block's
+     * means is heavy-tailed where a block's denominator comes near zero);
+     * the error is 0 with fewer than 2 samples per block.
+     */
+    std::array<double, 2>
+    ratio_of_means(const std::vector<double> &a, const std::vector<double> &b, unsigned int blocks);
 
     /// The peak resident memory of this process in MB (VmHWM), 0 if unknown.
     double peak_memory_mb();
