@@ -113,6 +113,12 @@ pressure_calibration pressure_one_state $'subsection calibration\n  set particle
 expect_failure pressure_one_state 2 "calibration/particle pressures.*2 to 100 numbers"
 pressure_calibration pressure_fraction_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/sdpd_suspension_frictional.prm\nend'
 expect_failure pressure_fraction_scene 2 "calibration/particle scene.*particle pressure/enabled = true"
+pressure_calibration pressure_wide_kernel $'subsection calibration\n  set coarse-graining width = 1\nend'
+expect_failure pressure_wide_kernel 2 "calibration/coarse-graining width.*at most 0.75 body diameters"
+pressure_calibration pressure_sparse_kernel $'subsection calibration\n  set coarse-graining interval = 100\nend'
+expect_failure pressure_sparse_kernel 2 "calibration/coarse-graining interval.*at most 68"
+calibration calibration_negative_width $'subsection calibration\n  set coarse-graining width = -1\nend'
+expect_failure calibration_negative_width 2 "calibration/coarse-graining width"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

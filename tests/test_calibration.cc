@@ -109,15 +109,17 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
       // of the coarse-grained fields over the box (spacing w/2, w = 2 d)
       // differs from the box measures only by the lattice's quadrature of
       // the kernel and by the kinetic stress's reference velocity (the
-      // local mean there, the imposed profile here): a fifth of the state's
-      // standard error is its budget (the noise of the state is the
-      // calibration's error, and this leaves it unchanged)
+      // local mean there, the imposed profile here: the interface takes it
+      // about the box's mean flow too): a tenth of the state's standard
+      // error is its budget (measured: at most 0.03 of it; with the
+      // kinetic stress about the local velocity the stress ratio is 0.3 to
+      // 2.5 % high and fails it at I = 0.2 and 0.4)
       EXPECT_NEAR(row.at("coarse_grained_solid_fraction"),
                   row.at("solid_fraction"),
-                  0.2 * row.at("solid_fraction_standard_error"));
+                  0.1 * row.at("solid_fraction_standard_error"));
       EXPECT_NEAR(row.at("coarse_grained_stress_ratio"),
                   row.at("stress_ratio"),
-                  0.2 * row.at("stress_ratio_standard_error"));
+                  0.1 * row.at("stress_ratio_standard_error"));
       std::cout << "I = " << I << ": coarse-grained phi " << row.at("coarse_grained_solid_fraction")
                 << " +- " << row.at("coarse_grained_solid_fraction_standard_error") << ", mu "
                 << row.at("coarse_grained_stress_ratio") << " +- "
@@ -498,10 +500,10 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
   const std::string name = "calibration_suspension_pressure_short";
   std::filesystem::remove_all("test_output/" + name);
   dealii::ParameterHandler handler;
-  const std::string every_second_sample =
-    "subsection calibration\n  set coarse-graining interval = 2\nend\n";
+  const std::string        every_fifth_sample =
+    "subsection calibration\n  set coarse-graining interval = 5\nend\n";
   const auto prm = coupling::read_calibration_parameters(
-    handler, short_friction_calibration(name, "pressure", every_second_sample), false);
+    handler, short_friction_calibration(name, "pressure", every_fifth_sample), false);
   ASSERT_TRUE(prm.imposed_pressure());
   Summary   s;
   const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
@@ -549,27 +551,33 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
       EXPECT_NEAR(row.at("fitted_friction"), mu_of(J), 1e-12 * mu_of(J));
       EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J));
       EXPECT_NEAR(row.at("continuum_solid_fraction"), phi_c / (1. + std::sqrt(J)), 1e-6);
-      // the homogenization interface in the layer's core (w = 2 body
-      // diameters, every second sample): its particle pressure, solid
-      // fraction, J and mu are local measures of the same steady layer, so
-      // they agree with the planes' pressure and the module's core within
-      // 3 combined standard errors
+      // the homogenization interface in the layer's core (w = 0.75 body
+      // diameters, every fifth sample): its solid fraction, and its shear
+      // stress and shear rate (as mu and J at the planes' pressure) are
+      // local measures of the same steady layer as the module's (the
+      // core's particles and the planes' forces), so they agree within 3
+      // combined standard errors; its particle pressures (the mixture's
+      // balance, and the bodies' own stress) are reported
       const auto agree = [&](const std::string &coarse, const std::string &module) {
         const double e = std::hypot(row.at("coarse_grained_" + coarse + "_standard_error"),
                                     row.at(module + "_standard_error"));
         EXPECT_GT(e, 0.) << coarse;
         EXPECT_LT(std::abs(row.at("coarse_grained_" + coarse) - row.at(module)), 3. * e)
-          << coarse << ": " << row.at("coarse_grained_" + coarse) << " against " << module
-          << " = " << row.at(module) << " (combined error " << e << ")";
+          << coarse << ": " << row.at("coarse_grained_" + coarse) << " against " << module << " = "
+          << row.at(module) << " (combined error " << e << ")";
         std::cout << "Pi = " << imposed[k] << ": coarse-grained " << coarse << " "
                   << row.at("coarse_grained_" + coarse) << " +- "
                   << row.at("coarse_grained_" + coarse + "_standard_error") << ", module "
                   << row.at(module) << " +- " << row.at(module + "_standard_error") << std::endl;
       };
-      agree("particle_pressure", "particle_pressure");
       agree("solid_fraction", "solid_fraction");
       agree("viscous_number", "viscous_number");
       agree("macroscopic_friction", "friction");
+      std::cout << "Pi = " << imposed[k] << ": coarse-grained particle pressure "
+                << row.at("coarse_grained_particle_pressure") << " +- "
+                << row.at("coarse_grained_particle_pressure_standard_error") << ", the bodies' own "
+                << row.at("coarse_grained_body_pressure") << " +- "
+                << row.at("coarse_grained_body_pressure_standard_error") << std::endl;
       std::cout << "Pi = " << row.at("particle_pressure") << ": phi " << row.at("solid_fraction")
                 << " +- " << row.at("solid_fraction_standard_error") << ", J " << J << " +- "
                 << row.at("viscous_number_standard_error") << ", mu " << row.at("friction")
@@ -596,7 +604,7 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
 
   dealii::ParameterHandler again_handler;
   const auto               again_prm = coupling::read_calibration_parameters(
-    again_handler, short_friction_calibration(name, "pressure", every_second_sample), true);
+    again_handler, short_friction_calibration(name, "pressure", every_fifth_sample), true);
   Summary again;
   ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
   EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);

@@ -33,6 +33,26 @@ namespace micropolar::coupling
       return points;
     }
 
+    /**
+     * The stress of @p f at @p point with its kinetic part taken about the
+     * mean flow of a Lees-Edwards box, u = (rate (y - middle), 0, 0),
+     * instead of about the local velocity V: -sum m (v - u) (x) (v - u) phi =
+     * kinetic stress - rho (V - u) (x) (V - u). The time average of this is
+     * the kinetic stress of the averaged state; about V, a kernel holding a
+     * grain or two leaves out the kernel-scale velocity fluctuations
+     * (measured: the stress ratio 0.3 to 2.5 % high from I = 0.05 to 0.4).
+     */
+    template <int dim>
+    dealii::Tensor<2, dim> stress_about_mean_flow(const CoarseGrainedFields<dim> &f,
+                                                  const dealii::Point<dim>       &point,
+                                                  const double                    rate,
+                                                  const double                    middle)
+    {
+      dealii::Tensor<1, dim> slip = f.velocity;
+      slip[0] -= rate * (point[1] - middle);
+      return f.stress() - f.density * dealii::outer_product(slip, slip);
+    }
+
     /// The snapshot of the bodies of @p all (the last of its particles)
     /// with the pair forces between them of @p pairs (lubrication,
     /// contacts), renumbered.
@@ -85,7 +105,6 @@ namespace micropolar::coupling
     normal_stress.clear();
     shear_rate.clear();
     body_pressure.clear();
-    plane_pressure.clear();
   }
 
   std::vector<double>
@@ -132,12 +151,14 @@ namespace micropolar::coupling
     std::array<std::vector<double>, dim> axes;
     for (unsigned int d = 0; d < dim; ++d)
       axes[d] = lattice(0., snapshot.box[d], points_over(snapshot.box[d], 2.));
-    const auto at     = product<dim>(axes);
-    const auto fields = CoarseGraining<dim>(width).evaluate(snapshot, at);
-    double     rho = 0., xy = 0., yy = 0.;
-    for (const auto &f : fields)
+    const auto   at     = product<dim>(axes);
+    const auto   fields = CoarseGraining<dim>(width).evaluate(snapshot, at);
+    const double rate = system.get_settings().shear_rate, middle = 0.5 * snapshot.box[1];
+    double       rho = 0., xy = 0., yy = 0.;
+    for (unsigned int k = 0; k < at.size(); ++k)
       {
-        const auto sigma = f.stress();
+        const auto &f     = fields[k];
+        const auto  sigma = stress_about_mean_flow(f, at[k], rate, middle);
         rho += f.density;
         xy += sigma[0][1];
         yy -= sigma[1][1];
@@ -196,7 +217,13 @@ namespace micropolar::coupling
     for (unsigned int k = 0; k < at.size(); ++k)
       {
         fraction += phi[k].density / n;
-        xy += fields[k].stress()[0][1] / n;
+        // the box's kinetic stress about its mean flow; the layer's about
+        // the local velocity (its mean flow is not known before the end;
+        // the fluid's thermal velocities carry no shear stress either way)
+        const auto sigma = layer
+                             ? fields[k].stress()
+                             : stress_about_mean_flow(fields[k], at[k], s.shear_rate, 0.5 * height);
+        xy += sigma[0][1] / n;
         yy += fields[k].stress()[1][1] / n;
         bodies_yy -= parts[k].stress()[1][1] / n;
         for (unsigned int d = 0; d < dim; ++d)
@@ -220,7 +247,6 @@ namespace micropolar::coupling
           outside += f.stress()[1][1] / outer.size();
         normal_stress.push_back(outside - yy);
         body_pressure.push_back(bodies_yy);
-        plane_pressure.push_back(system.plane_pressure());
         const double spread = y_square - y_mean * y_mean;
         shear_rate.push_back(spread > 0. ? (yu - y_mean * u_mean) / spread : 0.);
       }
@@ -283,13 +309,23 @@ namespace micropolar::coupling
       x *= viscosity;
     if (layer)
       {
-        // J and mu at the planes' pressure, the one the barostat imposes
-        // (the mixture's balance gives it too, but through the difference
-        // of two fluid pressures: far noisier)
+        // J and mu at the planes' pressure as the module measures it over
+        // every sample (the mixture's balance gives Pi too, but through the
+        // difference of two fluid pressures: far noisier); the errors of
+        // the two means combined as if independent
         series("shear_rate", shear_rate);
         series("body_pressure", body_pressure);
-        ratio("macroscopic_friction", shear_stress, plane_pressure);
-        ratio("viscous_number", viscous_stress, plane_pressure);
+        if (!summary.has_measure("plane_pressure"))
+          return;
+        const double pressure = summary.measure("plane_pressure"),
+                     relative = summary.measure("plane_pressure_block_error") / pressure;
+        const auto at_planes  = [&](const std::string &name, const std::vector<double> &values) {
+          const auto [mean, error] = run::block_average(values, blocks);
+          set(
+            name, mean / pressure, std::abs(mean / pressure) * std::hypot(error / mean, relative));
+        };
+        at_planes("macroscopic_friction", shear_stress);
+        at_planes("viscous_number", viscous_stress);
         return;
       }
     const auto [mean, error] = run::block_average(shear_stress, blocks);

@@ -39,8 +39,13 @@ namespace micropolar::coupling
    *   particle pressure is the fluid's traction on the bodies), the shear
    *   rate (the slope of V_x over the lattice's rows), and the friction
    *   tau / Pi and the viscous number eta_f gamma / Pi at the planes'
-   *   pressure Pi (the mixture's balance gives Pi too, but through the
-   *   difference of two fluid pressures, and so far more noisily).
+   *   pressure Pi as the module measures it over all its samples
+   *   (plane_pressure of the summary; the mixture's balance gives Pi too,
+   *   but through the difference of two fluid pressures, and so far more
+   *   noisily).
+   * In the Lees-Edwards boxes the kinetic stress is taken about the box's
+   * mean flow (the module's reference), not about the kernel's local
+   * velocity, which a kernel of a grain or two makes the grain's own.
    * The grains' lattice has a spacing of at most half the kernel's
    * support, so that its point average integrates the fields over the box;
    * the suspensions' (whose fluid pairs make a point far dearer) has that
@@ -96,8 +101,7 @@ namespace micropolar::coupling
     double       viscosity = 0., imposed_shear_rate = 0., points = 0.;
     /// per coarse-grained snapshot, the averages over the lattice
     std::vector<double> solid_fraction, shear_stress, normal_stress, shear_rate;
-    std::vector<double> body_pressure;  ///< the layer's: -sigma_yy of the bodies alone
-    std::vector<double> plane_pressure; ///< the layer's: the planes' pressure
+    std::vector<double> body_pressure; ///< the layer's: -sigma_yy of the bodies alone
   };
 
   /// A state's coarse-grained measures: the name after coarse_grained_ ->
