@@ -77,9 +77,6 @@ namespace micropolar::coupling
     /// The coarse-grained measures, if at least 2 samples per block were taken.
     void report(Summary &summary) const override;
 
-    /// The snapshots coarse-grained since start().
-    unsigned int n_samples() const { return solid_fraction.size(); }
-
   private:
     template <int dim>
     void sample_grains(const particles::GranularSystem<dim> &system);
