@@ -119,6 +119,16 @@ pressure_calibration pressure_sparse_kernel $'subsection calibration\n  set coar
 expect_failure pressure_sparse_kernel 2 "calibration/coarse-graining interval.*at most 68"
 calibration calibration_negative_width $'subsection calibration\n  set coarse-graining width = -1\nend'
 expect_failure calibration_negative_width 2 "calibration/coarse-graining width"
+calibration calibration_friction_form $'subsection calibration\n  set closure = mu(J)\n  set friction form = rising\nend'
+expect_failure calibration_friction_form 2 "calibration/friction form.*constant, full"
+calibration calibration_full_two_states $'subsection calibration\n  set closure = mu(J)\n  set solid fractions = 0.3, 0.4\n  set friction form = full\nend'
+expect_failure calibration_full_two_states 2 "calibration/solid fractions.*4 to 100 numbers.*friction form = full"
+calibration calibration_sparse_grains $'subsection calibration\n  set coarse-graining interval = 100000\nend'
+expect_failure calibration_sparse_grains 2 "calibration/coarse-graining interval.*2 coarse-grained samples in each"
+calibration calibration_fitted_what $'subsection calibration\n  set fitted measures = coarse\nend'
+expect_failure calibration_fitted_what 2 "calibration/fitted measures.*particle module, homogenization interface"
+calibration calibration_fitted_not_coarse_grained $'subsection calibration\n  set fitted measures = homogenization interface\n  set coarse-graining interval = 0\nend'
+expect_failure calibration_fitted_not_coarse_grained 2 "calibration/fitted measures.*set an interval > 0"
 # the fluctuation-energy scenes (scene/equations = fluctuation energy)
 energy_scene() { scene_of fluctuation_energy_layer.prm "$@"; }
 energy_scene energy_frictional $'subsection material\n  set law = frictional\nend'

@@ -6,6 +6,7 @@
 // done, and of one that lost a state (a kill before that state ended).
 #include <deal.II/base/parameter_handler.h>
 
+#include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
 #include <micropolar/coupling/calibration_job.h>
 
@@ -72,6 +73,62 @@ namespace
       EXPECT_FALSE(s.warnings().empty());
   }
 
+  /// The calibration/fitted measures entry that fits the coarse-grained measures.
+  const std::string fit_the_interface =
+    "subsection calibration\n  set fitted measures = homogenization interface\nend\n";
+
+  /**
+   * The job of @p file (written with fit_the_interface appended) resumed
+   * after @p module, its run on the module's measures: no state runs again
+   * (the same particle wall times), each state's measures @p fitted (a
+   * table column and the coarse-grained measure) are the coarse-grained
+   * ones, calibrated.prm says so, and each of the @p constants lies within
+   * @p budget combined standard errors (the two fits') of the module fit's
+   * (a budget of 0: printed, not asserted). Returns the refit's summary.
+   */
+  Summary
+  expect_refit_on_the_interface(const std::string                                      &file,
+                                const Summary                                          &module,
+                                const std::vector<std::pair<std::string, std::string>> &fitted,
+                                const std::vector<std::string>                         &constants,
+                                const double                                            budget)
+  {
+    dealii::ParameterHandler handler;
+    const auto               prm = coupling::read_calibration_parameters(handler, file, true);
+    EXPECT_TRUE(prm.fits_coarse_grained());
+    Summary refit;
+    EXPECT_EQ(coupling::run_calibration_job(prm, MPI_COMM_WORLD, &refit), exit_success);
+    EXPECT_EQ(refit.text("fitted_measures"), "homogenization interface");
+    EXPECT_EQ(module.text("fitted_measures"), "particle module");
+    const auto rows = refit.table("states"), before = module.table("states");
+    EXPECT_EQ(rows.size(), before.size());
+    for (unsigned int k = 0; k < std::min(rows.size(), before.size()); ++k)
+      {
+        EXPECT_EQ(rows[k].at("particle_wall_time_s"), before[k].at("particle_wall_time_s"));
+        for (const auto &[column, measure] : fitted)
+          {
+            EXPECT_EQ(rows[k].at(column), rows[k].at("coarse_grained_" + measure)) << column;
+            EXPECT_EQ(rows[k].at(column + "_standard_error"),
+                      rows[k].at("coarse_grained_" + measure + "_standard_error"))
+              << column;
+          }
+      }
+    for (const auto &c : constants)
+      {
+        const double e =
+          std::hypot(module.measure(c + "_standard_error"), refit.measure(c + "_standard_error"));
+        if (budget > 0.)
+          EXPECT_LT(std::abs(refit.measure(c) - module.measure(c)), budget * e)
+            << c << ": interface " << refit.measure(c) << ", module " << module.measure(c)
+            << " (combined error " << e << ")";
+        std::cout << c << ": fitted to the interface " << refit.measure(c) << " +- "
+                  << refit.measure(c + "_standard_error") << ", to the module " << module.measure(c)
+                  << " +- " << module.measure(c + "_standard_error") << std::endl;
+      }
+    const std::string text = read_text(prm.output_directory + "/calibrated.prm");
+    EXPECT_NE(text.find("fitted: the homogenization interface's measures"), std::string::npos);
+    return refit;
+  }
 } // namespace
 
 // The job ends with a fit and the continuum reproduces the fitted law at
@@ -154,6 +211,25 @@ TEST(Calibration, ShortJobFitsAndTheContinuumReproducesTheFit)
   EXPECT_NEAR(continuum.measure("mean_shear_stress") / continuum.measure("mean_pressure"),
               mu_of_i(s, 0.2),
               1e-6);
+
+  // the fits on the interface's measures of the same states (--resume):
+  // they agree with the module's to 0.03 of a standard error, so the
+  // constants agree within a tenth of their combined standard error; the
+  // continuum reproduces the refitted law at the interface's I
+  const Summary refit = expect_refit_on_the_interface(
+    short_calibration(name,
+                      "subsection calibration\n  set coarse-graining interval = 1\nend\n" +
+                        fit_the_interface),
+    s,
+    {{"stress_ratio", "stress_ratio"}, {"solid_fraction", "solid_fraction"}},
+    {"mu_s", "mu_2", "I_0", "phi_max", "phi_min"},
+    0.1);
+  for (const auto &row : refit.table("states"))
+    {
+      const double I     = row.at("inertial_number");
+      const double bound = 3. * 1e-8 / (0.3 * I * I) + 1e-9;
+      EXPECT_NEAR(row.at("continuum_stress_ratio"), mu_of_i(refit, I), bound * mu_of_i(refit, I));
+    }
 }
 
 // Ensembles of placements for grains (calibration/seeds per state = 2):
@@ -246,7 +322,7 @@ TEST(Calibration, ResumeRunsOnlyTheStatesNotDone)
 namespace
 {
   /// The short eta_r(phi) calibration writing into test_output/@p name.
-  std::string short_suspension_calibration(const std::string &name)
+  std::string short_suspension_calibration(const std::string &name, const std::string &extra = "")
   {
     std::filesystem::create_directories("test_output");
     const std::string file = "test_output/" + name + ".prm";
@@ -256,7 +332,8 @@ namespace
                         << source_path("tests/calibration/suspension_shear_short.prm")
                         << "\n  set continuum scene = " << source_path("prm/suspension_couette.prm")
                         << "\nend\nsubsection output\n  set directory = test_output/" << name
-                        << "\n  set progress = false\nend\n";
+                        << "\n  set progress = false\nend\n"
+                        << extra;
     return file;
   }
 
@@ -321,8 +398,10 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
   const std::string name = "calibration_suspension_short";
   std::filesystem::remove_all("test_output/" + name);
   dealii::ParameterHandler handler;
-  const auto               prm =
-    coupling::read_calibration_parameters(handler, short_suspension_calibration(name), false);
+  const std::string        every_sample =
+    "subsection calibration\n  set coarse-graining interval = 1\nend\n";
+  const auto prm = coupling::read_calibration_parameters(
+    handler, short_suspension_calibration(name, every_sample), false);
   Summary   s;
   const int code = coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s);
   ASSERT_EQ(code, exit_success);
@@ -342,6 +421,19 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
       EXPECT_GT(row.at("relative_viscosity_standard_error"), 0.);
       previous             = row.at("relative_viscosity");
       previous_lubrication = row.at("lubrication_part");
+      // the homogenization interface on every sample: the lattice mean of
+      // the coarse-grained shear stress (spacing w and w/2, w = 0.75 body
+      // diameters; the kinetic part about the box's mean flow) over eta_f
+      // gamma_dot differs from the module's virial only by the lattice's
+      // quadrature of the kernel: a fifth of the standard error is its
+      // budget (measured: at most 0.1 of it)
+      EXPECT_NEAR(row.at("coarse_grained_relative_viscosity"),
+                  row.at("relative_viscosity"),
+                  0.2 * row.at("relative_viscosity_standard_error"));
+      std::cout << "phi = " << phi << ": coarse-grained eta_r "
+                << row.at("coarse_grained_relative_viscosity") << " +- "
+                << row.at("coarse_grained_relative_viscosity_standard_error") << ", phi "
+                << row.at("coarse_grained_solid_fraction") << std::endl;
       std::cout << "phi = " << phi << ": particles eta_r " << row.at("relative_viscosity") << " +- "
                 << row.at("relative_viscosity_standard_error") << ", continuum "
                 << row.at("continuum_relative_viscosity") << std::endl;
@@ -370,8 +462,8 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
 
   // --resume with every state done runs none again: the same constants, bit for bit
   dealii::ParameterHandler again_handler;
-  const auto               again_prm =
-    coupling::read_calibration_parameters(again_handler, short_suspension_calibration(name), true);
+  const auto               again_prm = coupling::read_calibration_parameters(
+    again_handler, short_suspension_calibration(name, every_sample), true);
   Summary again;
   ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
   EXPECT_EQ(again.measure("maximum_solid_fraction"), s.measure("maximum_solid_fraction"));
@@ -379,6 +471,19 @@ TEST(Calibration, SuspensionShortJobFitsAndTheContinuumReproducesTheFit)
   for (unsigned int k = 0; k < 3; ++k)
     EXPECT_EQ(again.table("states")[k].at("particle_wall_time_s"),
               states[k].at("particle_wall_time_s"));
+
+  // eta_r(phi) fitted to the interface's eta_r of the same samples: within
+  // a fifth of the combined standard error of the module fit's constants
+  const Summary refit = expect_refit_on_the_interface(
+    short_suspension_calibration(name, every_sample + fit_the_interface),
+    s,
+    {{"relative_viscosity", "relative_viscosity"}},
+    {"maximum_solid_fraction", "viscosity_exponent"},
+    0.2);
+  for (const auto &row : refit.table("states"))
+    EXPECT_NEAR(row.at("continuum_relative_viscosity"),
+                eta_r_of(refit, row.at("solid_fraction")),
+                1e-9 * eta_r_of(refit, row.at("solid_fraction")));
 }
 
 namespace
@@ -517,9 +622,10 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
   // phi_c of the weighted fit phi = phi_c g(J), g = 1 / (1 + J^(1/2)), each
   // state's variance sigma_phi^2 + (phi_c g'(J) sigma_J)^2 at the phi_c of
   // the pass before (the job's two passes from the unweighted mean)
-  const auto weighted_phi_c = [&](const double slope_phi_c) {
+  const auto weighted_phi_c_of = [](const std::vector<std::map<std::string, double>> &rows,
+                                    const double                                      slope_phi_c) {
     double numerator = 0., denominator = 0.;
-    for (const auto &row : states)
+    for (const auto &row : rows)
       {
         const double root     = std::sqrt(row.at("viscous_number"));
         const double g        = 1. / (1. + root);
@@ -531,10 +637,14 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
       }
     return numerator / denominator;
   };
-  double start = 0.;
-  for (const auto &row : states)
-    start += row.at("solid_fraction") * (1. + std::sqrt(row.at("viscous_number"))) / 2.;
-  EXPECT_NEAR(phi_c, weighted_phi_c(weighted_phi_c(start)), 1e-9);
+  // the job's two passes from the unweighted mean
+  const auto fitted_phi_c = [&](const std::vector<std::map<std::string, double>> &rows) {
+    double start = 0.;
+    for (const auto &row : rows)
+      start += row.at("solid_fraction") * (1. + std::sqrt(row.at("viscous_number"))) / rows.size();
+    return weighted_phi_c_of(rows, weighted_phi_c_of(rows, start));
+  };
+  EXPECT_NEAR(phi_c, fitted_phi_c(states), 1e-9);
   for (unsigned int k = 0; k < 2; ++k)
     {
       const auto  &row = states[k];
@@ -609,6 +719,144 @@ TEST(Calibration, SuspensionPressureShortJobFitsMuAndPhiOfJ)
   ASSERT_EQ(coupling::run_calibration_job(again_prm, MPI_COMM_WORLD, &again), exit_success);
   EXPECT_EQ(again.measure("critical_solid_fraction"), phi_c);
   EXPECT_EQ(again.measure("contact_friction"), mu_c);
+
+  // phi_c and mu_c fitted to the interface's phi, J and mu of the core:
+  // phi_c is the weighted fit of the interface's table (1e-9), and the
+  // continuum cell at the interface's core shear rate has the interface's
+  // J, so it gives the refitted mu(J) there. How far the constants move is
+  // printed: on every fifth of 41 samples the interface's phi and J differ
+  // from the module's by up to 1.5 combined errors, and phi_c moved by 2.9
+  // combined errors (0.745 +- 0.017 against 0.691 +- 0.008)
+  const Summary refit = expect_refit_on_the_interface(
+    short_friction_calibration(name, "pressure", every_fifth_sample + fit_the_interface),
+    s,
+    {{"solid_fraction", "solid_fraction"},
+     {"viscous_number", "viscous_number"},
+     {"friction", "macroscopic_friction"}},
+    {"critical_solid_fraction", "contact_friction"},
+    0.);
+  EXPECT_NEAR(refit.measure("critical_solid_fraction"), fitted_phi_c(refit.table("states")), 1e-9);
+  for (const auto &row : refit.table("states"))
+    {
+      const double J        = row.at("viscous_number"),
+                   refit_mu = refit.measure("contact_friction") + J +
+                              2.5 * refit.measure("critical_solid_fraction") * std::sqrt(J);
+      EXPECT_NEAR(row.at("continuum_friction"), refit_mu, 1e-5 * refit_mu);
+    }
+}
+
+// calibration/friction form = full fits all three constants of the
+// contact part, mu_1 + (mu_2 - mu_1)/(1 + J_0/J). Five states made from
+// Boyer et al.'s law with known constants (mu_1 = 0.32, mu_2 = 0.7, J_0 =
+// 0.02, phi_c = 0.585 at J = 0.005 to 0.3, exact phi at imposed fractions,
+// errors of 1 % in mu and 5 % in J) are written as finished state files, so
+// --resume runs none of them and the job fits them: the constants come back
+// to 1e-8 (Levenberg-Marquardt on exact data, from the lowest and highest
+// contact parts), the continuum cell of each state gives the law's mu(J)
+// (1e-5, the cell's Newton tolerance), and calibrated.prm sets J_0. The
+// constant form on the same states leaves a chi^2 per degree of freedom
+// above 100 (the contact part rises from 0.33 to 0.63). Two states are too
+// few for the full form (a message naming calibration/friction form).
+TEST(Calibration, FullFrictionFormRecoversKnownConstants)
+{
+  const std::string name = "calibration_full_friction";
+  const std::string dir  = "test_output/" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const double mu_1 = 0.32, mu_2 = 0.7, J_0 = 0.02, phi_c = 0.585, eta_f = 5., rate = 0.1;
+  const auto   mu_of = [&](const double J) {
+    return mu_1 + (mu_2 - mu_1) * J / (J + J_0) + J + 2.5 * phi_c * std::sqrt(J);
+  };
+  const std::vector<double> viscous_numbers = {0.005, 0.01, 0.03, 0.1, 0.3};
+  std::ostringstream        fractions;
+  fractions << std::setprecision(17);
+  for (unsigned int k = 0; k < viscous_numbers.size(); ++k)
+    {
+      const double J = viscous_numbers[k], phi = phi_c / (1. + std::sqrt(J)), Pi = eta_f * rate / J;
+      fractions << (k > 0 ? ", " : "") << phi;
+      Summary state;
+      state.set("status", "success");
+      for (const char *zero : {"relative_viscosity_drift_in_standard_errors",
+                               "fluid_viscosity_ratio",
+                               "lubrication_viscosity_ratio",
+                               "contact_viscosity_ratio",
+                               "contacts_per_body",
+                               "largest_overlap_over_diameter",
+                               "first_normal_stress_difference",
+                               "first_normal_stress_difference_standard_error",
+                               "solid_fraction_standard_error",
+                               "wall_time_s",
+                               "extensions"})
+        state.set_measure(zero, 0.);
+      state.set_measure("nominal_solid_fraction", phi);
+      state.set_measure("seed", 1.);
+      state.set_measure("seeds", 1.);
+      state.set_measure("steady", 1.);
+      state.set_measure("steps", 1000.);
+      state.set_measure("dimension", 3.);
+      state.set_measure("solid_fraction", phi);
+      state.set_measure("relative_viscosity", mu_of(J) / J);
+      state.set_measure("relative_viscosity_standard_error", 0.01 * mu_of(J) / J);
+      state.set_measure("shear_rate", rate);
+      state.set_measure("fluid_viscosity", eta_f);
+      state.set_measure("fluid_density", 1.);
+      state.set_measure("particle_pressure", Pi);
+      state.set_measure("particle_pressure_standard_error", 0.05 * Pi);
+      state.set_measure("viscous_number", J);
+      state.set_measure("viscous_number_standard_error", 0.05 * J);
+      state.set_measure("macroscopic_friction", mu_of(J));
+      state.set_measure("macroscopic_friction_standard_error", 0.01 * mu_of(J));
+      state.write(dir + "/state_0" + std::to_string(k) + ".json");
+    }
+  const auto job = [&](const std::string &form, const std::string &list) {
+    return short_friction_calibration(name,
+                                      "friction",
+                                      "subsection calibration\n  set solid fractions = " + list +
+                                        "\n  set friction form = " + form + "\nend\n");
+  };
+  dealii::ParameterHandler handler;
+  const auto               prm =
+    coupling::read_calibration_parameters(handler, job("full", fractions.str()), true);
+  Summary s;
+  ASSERT_EQ(coupling::run_calibration_job(prm, MPI_COMM_WORLD, &s), exit_success);
+  EXPECT_EQ(s.text("friction_form"), "full");
+  EXPECT_NEAR(s.measure("static_contact_friction"), mu_1, 1e-8);
+  EXPECT_NEAR(s.measure("limiting_contact_friction"), mu_2, 1e-8);
+  EXPECT_NEAR(s.measure("reference_viscous_number"), J_0, 1e-8);
+  EXPECT_NEAR(s.measure("critical_solid_fraction"), phi_c, 1e-10);
+  EXPECT_FALSE(s.has_measure("contact_friction"));
+  for (const auto &row : s.table("states"))
+    {
+      const double J = row.at("viscous_number");
+      EXPECT_EQ(row.at("particle_wall_time_s"), 0.); // read back, not run
+      EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J)) << J;
+    }
+  const std::string text = read_text(dir + "/calibrated.prm");
+  const std::string entry = "set reference viscous number = ";
+  const auto        at    = text.find(entry);
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NEAR(std::stod(text.substr(at + entry.size())), J_0, 1e-8);
+  EXPECT_NE(text.find("mu_1 + (mu_2 - mu_1)/(1 + J_0/J)"), std::string::npos);
+
+  // the constant form cannot follow the rising contact part
+  dealii::ParameterHandler constant_handler;
+  const auto               constant_prm =
+    coupling::read_calibration_parameters(constant_handler, job("constant", fractions.str()), true);
+  Summary constant;
+  ASSERT_EQ(coupling::run_calibration_job(constant_prm, MPI_COMM_WORLD, &constant), exit_success);
+  EXPECT_GT(constant.measure("friction_chi_squared_per_degree_of_freedom"), 100.);
+
+  dealii::ParameterHandler few;
+  try
+    {
+      coupling::read_calibration_parameters(few, job("full", "0.35, 0.45"), true);
+      ADD_FAILURE() << "two states accepted for the full form";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("calibration/friction form = full"), std::string::npos)
+        << e.what();
+    }
 }
 
 // The power form of phi(I) (calibration/dilatancy form = power): the same

@@ -125,10 +125,11 @@ TEST(CoarseGraining, KernelAndLineKernel)
           Tensor<1, 3> a, r;
           for (unsigned int d = 0; d < 3; ++d)
             a[d] = 1.5 * w * unit(random), r[d] = 2. * w * unit(random);
-          double reference = 0.;
-          for (unsigned int k = 0; k < n; ++k)
-            reference += k3.kernel((a - (k + 0.5) / n * r).norm()) / n;
-          EXPECT_NEAR(k3.line_kernel(a, r), reference, 1e-8 * k3.kernel(0.) + 1e-8 * reference);
+          const unsigned int m         = 1000000;
+          double             reference = 0.;
+          for (unsigned int k = 0; k < m; ++k)
+            reference += k3.kernel((a - (k + 0.5) / m * r).norm()) / m;
+          EXPECT_NEAR(k3.line_kernel(a, r), reference, 1e-12 * k3.kernel(0.) + 1e-12 * reference);
         }
       Tensor<1, 2> a;
       a[0] = 0.3 * w;

@@ -18,7 +18,7 @@ here = os.path.dirname(os.path.abspath(__file__))
 top = os.path.abspath(os.path.join(here, "..", ".."))
 rows = list(csv.DictReader(open(os.path.join(here, "friction.csv"))))
 calibrated = open(os.path.join(top, "prm", "calibrated", "suspension_friction_3d.prm")).read()
-phi_c = float(re.search(r"critical solid fraction = ([0-9.eE+-]+)", calibrated).group(1))
+phi_c = float(re.search(r"critical solid fraction\s+= ([0-9.eE+-]+)", calibrated).group(1))
 mu_c = float(re.search(r"static friction\s+= ([0-9.eE+-]+)", calibrated).group(1))
 get = lambda name: [float(r[name]) for r in rows]
 J, dJ, mu, dmu, phi = get("viscous_number"), get("viscous_number_error"), get("friction"), get(

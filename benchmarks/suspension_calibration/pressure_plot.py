@@ -25,7 +25,7 @@ def calibration(csv_name, prm_name):
     """The states of a calibration and its constants phi_c, mu_c."""
     rows = list(csv.DictReader(open(os.path.join(here, csv_name))))
     text = open(os.path.join(top, "prm", "calibrated", prm_name)).read()
-    phi_c = float(re.search(r"critical solid fraction = ([0-9.eE+-]+)", text).group(1))
+    phi_c = float(re.search(r"critical solid fraction\s+= ([0-9.eE+-]+)", text).group(1))
     mu_c = float(re.search(r"static friction\s+= ([0-9.eE+-]+)", text).group(1))
     get = lambda name: [float(r[name]) for r in rows]
     return get, phi_c, mu_c

@@ -236,6 +236,28 @@ namespace micropolar::coupling
       return internal::run_until_steady(prm.max_extensions, attempt, result.wall_time);
     }
 
+    /**
+     * The homogenization interface's measures of @p state in place of the
+     * module's, for calibration/fitted measures = homogenization interface:
+     * the coarse-grained stress ratio, solid fraction and normal stress, and
+     * I = gamma_dot d / sqrt(p / rho_s) at that normal stress (its error
+     * from p's, dI/I = dp/(2p); the shear rate is the box's imposed one).
+     */
+    void use_coarse_grained(StateResult &state, const std::string &name)
+    {
+      const auto mu      = internal::coarse_grained(state.coarse_grained, "stress_ratio", name);
+      const auto phi     = internal::coarse_grained(state.coarse_grained, "solid_fraction", name);
+      const auto p       = internal::coarse_grained(state.coarse_grained, "normal_stress", name);
+      state.stress_ratio = mu[0];
+      state.stress_ratio_error   = mu[1];
+      state.solid_fraction       = phi[0];
+      state.solid_fraction_error = phi[1];
+      state.pressure             = p[0];
+      state.inertial_number =
+        state.shear_rate * state.diameter / std::sqrt(p[0] / state.grain_density);
+      state.inertial_number_error = 0.5 * state.inertial_number * p[1] / p[0];
+    }
+
     /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) =
     /// phi_max - (phi_max - phi_min) I^alpha (the line: alpha = 1).
     struct Closure
@@ -274,13 +296,6 @@ namespace micropolar::coupling
       return c[0] - (c[0] - c[1]) * f;
     }
 
-    double mu_of_i(const std::vector<double> &c, const double I, std::vector<double> &gradient)
-    {
-      const double f = I / (I + c[2]);
-      gradient       = {1. - f, f, -(c[1] - c[0]) * I / ((I + c[2]) * (I + c[2]))};
-      return c[0] + (c[1] - c[0]) * f;
-    }
-
     Closure fit_closure(const std::vector<StateResult> &states, const bool power)
     {
       std::vector<double> I, mu, mu_error, phi, phi_error;
@@ -298,8 +313,11 @@ namespace micropolar::coupling
       for (const double i : I)
         log_mean += std::log(i) / I.size();
       Closure c;
-      c.friction = fit_nonlinear_least_squares(
-        mu_of_i, {low - 0.02, high + 0.1, std::exp(log_mean)}, I, mu, mu_error);
+      c.friction  = fit_nonlinear_least_squares(internal::saturating_friction,
+                                               {low - 0.02, high + 0.1, std::exp(log_mean)},
+                                               I,
+                                               mu,
+                                               mu_error);
       c.dilatancy = fit_line(I, phi, phi_error);
       if (power) // from the line
         {
@@ -340,6 +358,7 @@ namespace micropolar::coupling
           << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
           << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
           << " per state)\n"
+          << internal::fitted_measures_comment(prm)
           << "#   states (I measured, mu_eff, phi, steps, doublings, drifts in standard errors):\n";
       for (unsigned int k = 0; k < states.size(); ++k)
         {
@@ -450,6 +469,13 @@ namespace micropolar::coupling
                       "The states of eta_r(phi) and mu(J): solid fractions of the particle "
                       "scene's randomly placed bodies (particles/rigid body fraction), at least 3 "
                       "(eta_r(phi)) or 2 (mu(J)), each in (0, 0.55], distinct.");
+    prm.declare_entry("friction form",
+                      "constant",
+                      Anything(),
+                      "mu(J): the contact part of the macroscopic friction fitted. constant "
+                      "(mu_1 = mu_2 = mu_c: what states far above J_0 resolve) or full (mu_1 + "
+                      "(mu_2 - mu_1)/(1 + J_0/J), the three constants of model.md 3b; at least "
+                      "4 states, spread about J_0).");
     prm.declare_entry("state variable",
                       "solid fraction",
                       Anything(),
@@ -497,6 +523,16 @@ namespace micropolar::coupling
                       Anything(),
                       "The support of the coarse-graining kernel in particle diameters (grains: "
                       "the grain diameter; suspensions: the bodies' diameter) (> 0).");
+    prm.declare_entry("fitted measures",
+                      "particle module",
+                      Anything(),
+                      "What the closure is fitted to and the continuum compared with: particle "
+                      "module (each state's own measures: the box's stress tensor and fraction, "
+                      "or the layer core's) or homogenization interface (the coarse-grained "
+                      "measures of the same samples, coarse_grained_*; needs a coarse-graining "
+                      "interval > 0). grains: mu, phi and the pressure of I; suspensions: eta_r, "
+                      "or J, mu, the particle pressure (imposed fractions) and phi, J, mu, the "
+                      "core's shear rate (imposed pressures).");
     prm.leave_subsection();
     prm.enter_subsection("output");
     prm.declare_entry("directory", "output/calibration", Anything(), "Folder for all output.");
@@ -567,12 +603,20 @@ namespace micropolar::coupling
                 "calibration/state variable",
                 state_variable,
                 "solid fraction, particle pressure");
+        friction_form = trim(prm.get("friction form"));
+        require(friction_form == "constant" || friction_form == "full",
+                "calibration/friction form",
+                friction_form,
+                "constant, full");
+        const bool         full   = friction_form == "full";
+        const unsigned int fewest = full ? 4 : 2;
+        const std::string  why    = full ? "mu_1, mu_2 and J_0 with a degree of freedom "
+                                           "(calibration/friction form = full)"
+                                         : "phi_c and mu_c, each with a degree of freedom";
         if (imposed_pressure())
-          particle_pressures =
-            states("particle pressures", 1e6, 2, "phi_c and mu_c, each with a degree of freedom");
+          particle_pressures = states("particle pressures", 1e6, fewest, why);
         else
-          solid_fractions =
-            states("solid fractions", 0.55, 2, "phi_c and mu_c, each with a degree of freedom");
+          solid_fractions = states("solid fractions", 0.55, fewest, why);
       }
     seeds_per_state = get_count(prm, "calibration/", "seeds per state", 1, 100);
     dilatancy_form  = trim(prm.get("dilatancy form"));
@@ -586,6 +630,16 @@ namespace micropolar::coupling
     coarse_graining_interval =
       get_count(prm, "calibration/", "coarse-graining interval", 0, 1000000);
     coarse_graining_width = get_positive(prm, "calibration/", "coarse-graining width");
+    fitted_measures       = trim(prm.get("fitted measures"));
+    require(fitted_measures == "particle module" || fitted_measures == "homogenization interface",
+            "calibration/fitted measures",
+            fitted_measures,
+            "particle module, homogenization interface");
+    require(!fits_coarse_grained() || coarse_graining_interval > 0,
+            "calibration/fitted measures",
+            fitted_measures,
+            "particle module while calibration/coarse-graining interval = 0 (the homogenization "
+            "interface's measures need the states coarse-grained: set an interval > 0)");
     prm.leave_subsection();
     prm.enter_subsection("output");
     output_directory        = trim(prm.get("directory"));
@@ -639,6 +693,22 @@ namespace micropolar::coupling
               p.particle_scene,
               "a scene with sampling/blocks >= 4 (the halves of the window need two blocks "
               "each)");
+      // the coarse-grained samples: every interval-th of the state's
+      // samples, two per block at least (the states' windows are scaled
+      // alike, so the first state's count is every state's)
+      if (p.coarse_graining_interval > 0)
+        {
+          const unsigned long samples =
+            g.steps >= g.sample_start ? (g.steps - g.sample_start) / g.sample_interval + 1 : 0;
+          const unsigned long stride = p.coarse_graining_interval;
+          require((samples + stride - 1) / stride >= 2ul * g.blocks,
+                  "calibration/coarse-graining interval",
+                  std::to_string(stride),
+                  "at most " + std::to_string(std::max(1ul, samples / (2ul * g.blocks))) +
+                    " for this scene (2 coarse-grained samples in each of its " +
+                    std::to_string(g.blocks) + " blocks, of its " + std::to_string(samples) +
+                    " samples), or 0");
+        }
     }
     // the continuum scene with a placeholder law of the same form
     {
@@ -682,6 +752,29 @@ namespace micropolar::coupling
           row["coarse_grained_" + name + "_standard_error"] = value[1];
         }
       return row;
+    }
+
+    std::array<double, 2> coarse_grained(const CoarseGrainedMeasures &measures,
+                                         const std::string           &name,
+                                         const std::string           &state)
+    {
+      const auto it = measures.find(name);
+      if (it == measures.end() || !std::isfinite(it->second[0]) || !(it->second[1] > 0.))
+        throw std::runtime_error(
+          state + " has no coarse-grained " + name +
+          " with a standard error, which calibration/fitted measures = homogenization interface "
+          "fits (its state file was written with calibration/coarse-graining interval = 0 or "
+          "with too few coarse-grained samples: run it again without --resume)");
+      return it->second;
+    }
+
+    std::string fitted_measures_comment(const CalibrationParameters &prm)
+    {
+      return prm.fits_coarse_grained()
+               ? "#   fitted: the homogenization interface's measures (coarse-grained every " +
+                   std::to_string(prm.coarse_graining_interval) + " samples, kernel width " +
+                   rounded(prm.coarse_graining_width, 3) + " diameters)\n"
+               : "#   fitted: the particle module's measures of each state\n";
     }
 
     void write_coarse_grained(const CoarseGrainedMeasures    &measures,
@@ -859,6 +952,7 @@ namespace micropolar::coupling
       summary.set("particle_scene", prm.particle_scene);
       summary.set("continuum_scene", prm.continuum_scene);
       summary.set("closure", prm.closure);
+      summary.set("fitted_measures", prm.fitted_measures);
       summary.set("mpi_ranks", ranks);
       if (rank == 0)
         {
@@ -930,6 +1024,9 @@ namespace micropolar::coupling
                                    " (solid fraction) standard "
                                    "errors, beyond calibration/steady criterion = " +
                                    rounded(prm.steady_criterion));
+      if (prm.fits_coarse_grained())
+        for (unsigned int k = 0; k < n; ++k)
+          use_coarse_grained(states[k], state_name(k));
       const Closure c = fit_closure(states, prm.dilatancy_form == "power");
       if (!(c.I_0() > 0.) || !(c.mu_2() > c.mu_s()) || !(c.mu_s() > 0.) || !(c.phi_min() > 0.) ||
           !(c.phi_max() < 1.) || !(c.phi_min() < c.phi_max()) || !(c.alpha() >= 0.5) ||

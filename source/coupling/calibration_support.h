@@ -109,6 +109,32 @@ namespace micropolar::coupling::internal
                             const std::vector<std::string> &names,
                             std::ostream                   &csv);
 
+  /**
+   * The coarse-grained measure @p name of @p measures (value, standard
+   * error) for the fits of calibration/fitted measures = homogenization
+   * interface; a std::runtime_error naming @p state if it is missing (a
+   * state run without coarse-graining, or resumed from one).
+   */
+  std::array<double, 2> coarse_grained(const CoarseGrainedMeasures &measures,
+                                       const std::string           &name,
+                                       const std::string           &state);
+
+  /// The provenance comment of calibrated.prm saying which measures were fitted.
+  std::string fitted_measures_comment(const CalibrationParameters &parameters);
+
+  /**
+   * The saturating friction c0 + (c1 - c0) x / (x + c2) of c = {c0, c1, c2}
+   * and its gradient: mu(I) of the grains (mu_s, mu_2, I_0) and the contact
+   * part of mu(J) (mu_1, mu_2, J_0).
+   */
+  inline double
+  saturating_friction(const std::vector<double> &c, const double x, std::vector<double> &gradient)
+  {
+    const double f = x / (x + c[2]);
+    gradient       = {1. - f, f, -(c[1] - c[0]) * x / ((x + c[2]) * (x + c[2]))};
+    return c[0] + (c[1] - c[0]) * f;
+  }
+
   /// Whether @p dir holds files a calibration writes.
   inline bool holds_a_calibration(const std::string &dir)
   {

@@ -162,19 +162,6 @@ namespace micropolar::coupling
       return d;
     }
 
-    // Gauss-Legendre, 6 points on [0, 1]
-    constexpr double gauss_nodes[6]   = {0.0337652428984240,
-                                         0.1693953067668677,
-                                         0.3806904069584015,
-                                         0.6193095930415985,
-                                         0.8306046932331323,
-                                         0.9662347571015760};
-    constexpr double gauss_weights[6] = {0.0856622461895852,
-                                         0.1803807865240693,
-                                         0.2339569672863455,
-                                         0.2339569672863455,
-                                         0.1803807865240693,
-                                         0.0856622461895852};
   } // namespace
 
   template <int dim>
@@ -203,40 +190,37 @@ namespace micropolar::coupling
   template <int dim>
   double CoarseGraining<dim>::line_kernel(const Tensor<1, dim> &a, const Tensor<1, dim> &r) const
   {
-    // |a - s r|^2 = |a|^2 - 2 s a.r + s^2 |r|^2; breaks where it enters and
-    // leaves the support and at the closest approach
+    // int_0^1 phi(|a - s r|) ds in closed form. With u = s - s*, s* = a.r/|r|^2
+    // the closest approach, Q = |a - s r|^2 = |r|^2 u^2 + D (D its squared
+    // distance), and phi = N (1 - 6 Q/w^2 + 8 Q^(3/2)/w^3 - 3 Q^2/w^4)
+    // inside the support: polynomials in u but for int (u^2 + k^2)^(3/2) du
+    // = u (2u^2 + 5k^2) (u^2 + k^2)^(1/2) / 8 + 3k^4/8 asinh(u/k), k^2 = D/|r|^2.
+    // Inside the support |r| |u| <= w and D <= w^2, so every term is at most
+    // w^4 |u|: the round-off is 1e-16 w/|r| relative, and a segment shorter
+    // than 1e-8 w is its midpoint's kernel (error (|r|/w)^2 / 24).
     const double rr = r * r, ar = a * r, aa = a * a, w2 = support * support;
-    if (rr == 0.)
-      return kernel(std::sqrt(aa));
-    std::vector<double> breaks{0., 1.};
-    const double        closest = ar / rr;
-    if (closest > 0. && closest < 1.)
-      breaks.push_back(closest);
-    const double discriminant = ar * ar - rr * (aa - w2);
-    if (discriminant <= 0.)
+    if (rr <= 1e-16 * w2)
+      return rr == 0. ? kernel(std::sqrt(aa)) : kernel((a - 0.5 * r).norm());
+    const double closest = ar / rr;
+    const double D       = std::max(0., aa - ar * closest);
+    if (D >= w2)
       return 0.; // the line misses the support
-    for (const double root :
-         {(ar - std::sqrt(discriminant)) / rr, (ar + std::sqrt(discriminant)) / rr})
-      if (root > 0. && root < 1.)
-        breaks.push_back(root);
-    std::sort(breaks.begin(), breaks.end());
-    // each piece in three: the integrand phi(sqrt(quadratic)) has a
-    // branch point near the real axis when the segment passes close to x
-    double sum = 0.;
-    for (std::size_t k = 0; k + 1 < breaks.size(); ++k)
-      for (unsigned int part = 0; part < 3; ++part)
-        {
-          const double length = (breaks[k + 1] - breaks[k]) / 3., s0 = breaks[k] + part * length;
-          if (length <= 0.)
-            continue;
-          for (unsigned int g = 0; g < 6; ++g)
-            {
-              const double t = s0 + gauss_nodes[g] * length;
-              sum += gauss_weights[g] * length *
-                     kernel(std::sqrt(std::max(0., aa - 2. * t * ar + t * t * rr)));
-            }
-        }
-    return sum;
+    const double half = std::sqrt((w2 - D) / rr);
+    const double low  = std::max(0., closest - half) - closest,
+                 high = std::min(1., closest + half) - closest;
+    if (!(high > low))
+      return 0.; // the segment ends before the support or starts after it
+    const double k2 = D / rr, k = std::sqrt(k2), r3 = rr * std::sqrt(rr);
+    const double w3 = w2 * support, w4 = w2 * w2;
+    const auto   antiderivative = [&](const double u) {
+      const double u2      = u * u;
+      const double first   = rr * u2 * u / 3. + D * u;
+      const double second  = rr * rr * u2 * u2 * u / 5. + 2. / 3. * rr * D * u2 * u + D * D * u;
+      const double logpart = k > 1e-100 * support ? 3. / 8. * k2 * k2 * std::asinh(u / k) : 0.;
+      const double odd     = r3 * (u * (2. * u2 + 5. * k2) * std::sqrt(u2 + k2) / 8. + logpart);
+      return u - 6. * first / w2 + 8. * odd / w3 - 3. * second / w4;
+    };
+    return normalization * (antiderivative(high) - antiderivative(low));
   }
 
   template <int dim>

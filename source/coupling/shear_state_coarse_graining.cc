@@ -100,6 +100,7 @@ namespace micropolar::coupling
   void ShearStateCoarseGraining::start()
   {
     sampled_steps = 0;
+    points        = 0.;
     solid_fraction.clear();
     shear_stress.clear();
     normal_stress.clear();
@@ -164,7 +165,7 @@ namespace micropolar::coupling
         yy -= sigma[1][1];
       }
     const double n = fields.size();
-    points         = n;
+    points += n;
     solid_fraction.push_back(rho / n / system.get_settings().grain_density);
     shear_stress.push_back(xy / n);
     normal_stress.push_back(yy / n);
@@ -210,7 +211,7 @@ namespace micropolar::coupling
     const auto                parts  = coarse.evaluate(bodies, at);
     const auto                phi    = coarse.evaluate(volumes, at);
     const double              n      = at.size();
-    points                           = n;
+    points += n;
     double fraction = 0., xy = 0., yy = 0., pairs = 0., bodies_yy = 0.;
     // the slope of V_x over y: least squares over the points
     double y_mean = 0., u_mean = 0., y_square = 0., yu = 0.;
@@ -289,7 +290,7 @@ namespace micropolar::coupling
     };
     summary.set_measure("coarse_graining_width", width);
     summary.set_measure("coarse_grained_samples", solid_fraction.size());
-    summary.set_measure("coarse_graining_points", points);
+    summary.set_measure("coarse_graining_points", points / solid_fraction.size());
     series("solid_fraction", solid_fraction);
     series("shear_stress", shear_stress);
     const auto ratio =

@@ -303,6 +303,7 @@ namespace micropolar::coupling
           << "#   particle scene:   " << prm.particle_scene << " (dimension " << states[0].dimension
           << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
           << " per state, shear rate " << rounded(states[0].shear_rate) << ")\n"
+          << internal::fitted_measures_comment(prm)
           << "#   states (phi measured, eta_r, its parts fluid/lubrication/contact, steps, "
              "doublings, drift in standard errors):\n";
       for (const auto &s : states)
@@ -356,17 +357,27 @@ namespace micropolar::coupling
      * friction mu_1 + (mu_2 - mu_1)/(1 + J_0/J) + J + 5/2 phi_c J^(1/2) has a
      * contact part that changes from mu_1 to mu_2 around J_0; with states
      * far above J_0 (Boyer et al.: J_0 = 0.005) only its limit is seen, so
-     * the fit is the rate-independent contact friction mu_c = mu_1 = mu_2
-     * (weighted by the errors of mu, phi_c from the first fit).
+     * the constant form fits the rate-independent contact friction mu_c =
+     * mu_1 = mu_2; the full form fits all three (calibration/friction form;
+     * both weighted by the errors of mu, phi_c from the first fit).
      */
     struct FrictionClosure
     {
       LeastSquaresFit dilatancy, friction;
+      bool            full = false; ///< friction: {mu_1, mu_2, J_0}; else {mu_c}
       double          phi_c() const { return dilatancy.coefficients[0]; }
       double          mu_c() const { return friction.coefficients[0]; }
-      double          stress_ratio(const double J) const
+      double          mu_1() const { return friction.coefficients[0]; }
+      double          mu_2() const { return friction.coefficients[full ? 1 : 0]; }
+      double          J_0() const { return full ? friction.coefficients[2] : 0.; }
+      /// The contact part of the friction at @p J.
+      double contact_friction(const double J) const
       {
-        return mu_c() + J + 2.5 * phi_c() * std::sqrt(J);
+        return full ? mu_1() + (mu_2() - mu_1()) * J / (J + J_0()) : mu_c();
+      }
+      double stress_ratio(const double J) const
+      {
+        return contact_friction(J) + J + 2.5 * phi_c() * std::sqrt(J);
       }
       double solid_fraction(const double J) const { return phi_c() / (1. + std::sqrt(J)); }
     };
@@ -402,7 +413,8 @@ namespace micropolar::coupling
      * phi_c, then once again at the second's).
      */
     FrictionClosure fit_friction_closure(const std::vector<SuspensionState> &states,
-                                         const bool                          measured_fraction)
+                                         const bool                          measured_fraction,
+                                         const bool                          full)
     {
       std::vector<double> phi, J, J_error, mu_error;
       for (const auto &s : states)
@@ -448,6 +460,23 @@ namespace micropolar::coupling
                             2.5 * c.phi_c() * std::sqrt(s.viscous_number));
         }
       c.friction = fit_least_squares(design, contact, mu_error);
+      if (full)
+        {
+          // from mu_1 and mu_2 about the lowest and highest contact parts,
+          // J_0 at the geometric mean of the states' J
+          const double low      = *std::min_element(contact.begin(), contact.end());
+          const double high     = *std::max_element(contact.begin(), contact.end());
+          double       log_mean = 0.;
+          for (const double j : J)
+            log_mean += std::log(j) / J.size();
+          c.friction = fit_nonlinear_least_squares(
+            internal::saturating_friction,
+            {std::max(0.5 * low, low - 0.02), high + 0.1, std::exp(log_mean)},
+            J,
+            contact,
+            mu_error);
+          c.full = true;
+        }
       return c;
     }
 
@@ -458,11 +487,39 @@ namespace micropolar::coupling
       return {{"material/law", "viscous"},
               {"material/density", number(any.fluid_density)},
               {"material/viscous/fluid viscosity", number(any.fluid_viscosity)},
-              {"material/viscous/static friction", number(c.mu_c())},
-              {"material/viscous/limiting friction", number(c.mu_c())},
+              {"material/viscous/static friction", number(c.mu_1())},
+              {"material/viscous/limiting friction", number(c.mu_2())},
+              {"material/viscous/reference viscous number", c.full ? number(c.J_0()) : "0.005"},
               {"material/viscous/critical solid fraction", number(c.phi_c())},
               {"material/viscous/fluid density", number(any.fluid_density)},
               {"material/viscous/particle density", ""}};
+    }
+
+    /// The comment of calibrated.prm on the friction fit.
+    std::string friction_fit_comment(const FrictionClosure              &c,
+                                     const std::vector<SuspensionState> &states)
+    {
+      const auto        &f    = c.friction;
+      const std::string  chi2 = rounded(internal::chi_squared_per_degree_of_freedom(f), 3);
+      std::ostringstream out;
+      if (c.full)
+        {
+          out << "#   mu(J) = mu_1 + (mu_2 - mu_1)/(1 + J_0/J) + J + 5/2 phi_c J^(1/2):\n"
+              << "#     mu_1 = " << rounded(c.mu_1()) << " +- " << rounded(f.standard_error(0), 2)
+              << "  mu_2 = " << rounded(c.mu_2()) << " +- " << rounded(f.standard_error(1), 2)
+              << "  J_0 = " << rounded(c.J_0()) << " +- " << rounded(f.standard_error(2), 2)
+              << "  (chi^2 per degree of freedom " << chi2 << ")\n";
+          return out.str();
+        }
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const auto &s : states)
+        lowest = std::min(lowest, s.viscous_number);
+      out << "#   mu(J) = mu_c + J + 5/2 phi_c J^(1/2):  mu_c = " << rounded(c.mu_c()) << " +- "
+          << rounded(f.standard_error(0), 2) << "  (chi^2 per degree of freedom " << chi2 << ")\n"
+          << "# The states lie above J = " << rounded(lowest)
+          << ": the contact friction's change from mu_1 to mu_2 around J_0 is not\n"
+          << "# resolved, so mu_1 = mu_2 = mu_c (J_0 then plays no part).\n";
+      return out.str();
     }
 
     std::string friction_calibrated_prm(const CalibrationParameters        &prm,
@@ -483,7 +540,8 @@ namespace micropolar::coupling
           << ", seeds " << prm.seed << " to " << prm.seed + prm.seeds_per_state - 1
           << " per state, shear rate " << rounded(states[0].shear_rate)
           << (pressure ? " in the core" : "") << ")\n"
-          << "#   states (" << (pressure ? "imposed Pi, " : "")
+          << internal::fitted_measures_comment(prm) << "#   states ("
+          << (pressure ? "imposed Pi, " : "")
           << "phi measured, particle pressure Pi, J = eta_f gamma_dot / Pi,\n"
           << "#   mu = tau / Pi, steps, doublings, drift of " << (pressure ? "tau or phi" : "eta_r")
           << " in standard errors):\n";
@@ -505,27 +563,16 @@ namespace micropolar::coupling
           << "#   phi(J) = phi_c / (1 + J^(1/2)):  phi_c = " << rounded(c.phi_c()) << " +- "
           << rounded(c.dilatancy.standard_error(0), 2) << "  (chi^2 per degree of freedom "
           << rounded(internal::chi_squared_per_degree_of_freedom(c.dilatancy), 3) << ")\n"
-          << "#   mu(J) = mu_c + J + 5/2 phi_c J^(1/2):  mu_c = " << rounded(c.mu_c()) << " +- "
-          << rounded(c.friction.standard_error(0), 2) << "  (chi^2 per degree of freedom "
-          << rounded(internal::chi_squared_per_degree_of_freedom(c.friction), 3) << ")\n"
-          << "# The states lie above J = "
-          << rounded(std::min_element(states.begin(),
-                                      states.end(),
-                                      [](const auto &a, const auto &b) {
-                                        return a.viscous_number < b.viscous_number;
-                                      })
-                       ->viscous_number)
-          << ": the contact friction's change from mu_1 to mu_2 around J_0 is not\n"
-          << "# resolved, so mu_1 = mu_2 = mu_c (J_0 then plays no part).\n"
-          << "subsection material\n"
+          << friction_fit_comment(c, states) << "subsection material\n"
           << "  set density = " << number(states[0].fluid_density) << "\n"
           << "  set law     = viscous\n"
           << "  subsection viscous\n"
-          << "    set fluid viscosity         = " << number(states[0].fluid_viscosity) << "\n"
-          << "    set static friction         = " << number(c.mu_c()) << "\n"
-          << "    set limiting friction       = " << number(c.mu_c()) << "\n"
-          << "    set critical solid fraction = " << number(c.phi_c()) << "\n"
-          << "    set fluid density           = " << number(states[0].fluid_density) << "\n"
+          << "    set fluid viscosity          = " << number(states[0].fluid_viscosity) << "\n"
+          << "    set static friction          = " << number(c.mu_1()) << "\n"
+          << "    set limiting friction        = " << number(c.mu_2()) << "\n"
+          << (c.full ? "    set reference viscous number = " + number(c.J_0()) + "\n" : "")
+          << "    set critical solid fraction  = " << number(c.phi_c()) << "\n"
+          << "    set fluid density            = " << number(states[0].fluid_density) << "\n"
           << "  end\n"
           << "end\n";
       return out.str();
@@ -550,19 +597,38 @@ namespace micropolar::coupling
             ") has no compressive particle pressure with an error (Pi = " +
             rounded(states[k].particle_pressure) +
             "): mu(J) needs states dense enough for the forces between bodies to push them apart");
-      const FrictionClosure c       = fit_friction_closure(states, prm.imposed_pressure());
-      double                densest = 0.;
+      const FrictionClosure c =
+        fit_friction_closure(states, prm.imposed_pressure(), prm.friction_form == "full");
+      double densest = 0.;
       for (const auto &s : states)
         densest = std::max(densest, s.solid_fraction);
-      if (!(c.phi_c() > densest) || !(c.phi_c() < 1.) || !(c.mu_c() > 0.))
+      if (!(c.phi_c() > densest) || !(c.phi_c() < 1.) || !(c.mu_1() > 0.) ||
+          !(c.mu_2() >= c.mu_1()) || (c.full && !(c.J_0() > 0.)))
         throw std::runtime_error(
           "the fit gives constants outside the law's range (phi_c = " + rounded(c.phi_c()) +
-          ", mu_c = " + rounded(c.mu_c()) + "): mu(J) does not describe these states");
+          (c.full ? ", mu_1 = " + rounded(c.mu_1()) + ", mu_2 = " + rounded(c.mu_2()) +
+                      ", J_0 = " + rounded(c.J_0())
+                  : ", mu_c = " + rounded(c.mu_c())) +
+          "): mu(J) does not describe these states");
       write_file_atomically(dir + "/calibrated.prm", friction_calibrated_prm(prm, c, states));
       summary.set_measure("critical_solid_fraction", c.phi_c());
       summary.set_measure("critical_solid_fraction_standard_error", c.dilatancy.standard_error(0));
-      summary.set_measure("contact_friction", c.mu_c());
-      summary.set_measure("contact_friction_standard_error", c.friction.standard_error(0));
+      summary.set("friction_form", prm.friction_form);
+      if (c.full)
+        {
+          const std::vector<std::string> names = {
+            "static_contact_friction", "limiting_contact_friction", "reference_viscous_number"};
+          for (unsigned int j = 0; j < 3; ++j)
+            {
+              summary.set_measure(names[j], c.friction.coefficients[j]);
+              summary.set_measure(names[j] + "_standard_error", c.friction.standard_error(j));
+            }
+        }
+      else
+        {
+          summary.set_measure("contact_friction", c.mu_c());
+          summary.set_measure("contact_friction_standard_error", c.friction.standard_error(0));
+        }
       summary.set_measure("dilatancy_chi_squared_per_degree_of_freedom",
                           internal::chi_squared_per_degree_of_freedom(c.dilatancy));
       summary.set_measure("friction_chi_squared_per_degree_of_freedom",
@@ -696,6 +762,40 @@ namespace micropolar::coupling
       if (prm.imposed_pressure())
         summary.set_measure("states_solid_fraction_within_standard_error", within_phi);
       summary.set_measure("states", states.size());
+    }
+
+    /**
+     * The homogenization interface's measures of @p state in place of the
+     * module's, for calibration/fitted measures = homogenization interface.
+     * eta_r(phi): the coarse-grained eta_r (phi is the box's, imposed).
+     * mu(J) at imposed fractions: the coarse-grained particle pressure, J
+     * and mu. At imposed pressures: the core's coarse-grained phi, shear
+     * rate, and J and mu at the planes' pressure (which stays the module's).
+     */
+    void use_coarse_grained(const CalibrationParameters &prm,
+                            SuspensionState             &state,
+                            const std::string           &name)
+    {
+      const auto take = [&](const std::string &measure, double &value, double &error) {
+        const auto m = internal::coarse_grained(state.coarse_grained, measure, name);
+        value        = m[0];
+        error        = m[1];
+      };
+      if (prm.closure != "mu(J)")
+        {
+          take("relative_viscosity", state.relative_viscosity, state.relative_viscosity_error);
+          return;
+        }
+      take("viscous_number", state.viscous_number, state.viscous_number_error);
+      take("macroscopic_friction", state.friction, state.friction_error);
+      if (prm.imposed_pressure())
+        {
+          double shear_rate_error = 0.;
+          take("solid_fraction", state.solid_fraction, state.solid_fraction_error);
+          take("shear_rate", state.shear_rate, shear_rate_error);
+        }
+      else
+        take("particle_pressure", state.particle_pressure, state.particle_pressure_error);
     }
   } // namespace
 
@@ -839,6 +939,9 @@ namespace micropolar::coupling
                                       "solid fraction"
                                     : " standard errors in relative viscosity") +
             ", beyond calibration/steady criterion = " + rounded(prm.steady_criterion));
+      if (prm.fits_coarse_grained())
+        for (unsigned int k = 0; k < n; ++k)
+          use_coarse_grained(prm, states[k], state_name(k));
       if (prm.closure == "mu(J)")
         {
           conclude_friction(prm, states, summary);

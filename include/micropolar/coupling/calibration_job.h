@@ -38,6 +38,8 @@ namespace micropolar::coupling
     /// particle pressure section)
     std::string         state_variable = "solid fraction";
     std::vector<double> particle_pressures; ///< mu(J) at imposed particle pressure: the states
+    /// mu(J): the contact part fitted, "constant" (mu_c) or "full" (mu_1, mu_2, J_0)
+    std::string friction_form = "constant";
     /// The states at imposed particle pressure.
     bool imposed_pressure() const { return state_variable == "particle pressure"; }
     /// The imposed value of state @p k: its solid fraction or its particle pressure.
@@ -57,10 +59,16 @@ namespace micropolar::coupling
     /// with a kernel support of this many particle diameters
     unsigned int coarse_graining_interval = 10;
     double       coarse_graining_width    = 0.75;
-    std::string  output_directory;
-    bool         replace_existing_output = true;
-    bool         progress                = true;
-    bool         resume                  = false;
+    /// what the closure is fitted to (and the continuum compared with):
+    /// "particle module" (the module's own measures of a state) or
+    /// "homogenization interface" (its coarse-grained measures)
+    std::string fitted_measures = "particle module";
+    /// The fits stand on the coarse-grained measures.
+    bool fits_coarse_grained() const { return fitted_measures == "homogenization interface"; }
+    std::string output_directory;
+    bool        replace_existing_output = true;
+    bool        progress                = true;
+    bool        resume                  = false;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

@@ -95,7 +95,8 @@ namespace micropolar::coupling
     unsigned int stride, blocks;
     unsigned int sampled_steps = 0; ///< sampled steps seen since start()
     bool         suspension = false, layer = false;
-    double       viscosity = 0., imposed_shear_rate = 0., points = 0.;
+    double       viscosity = 0., imposed_shear_rate = 0.;
+    double       points = 0.; ///< lattice points summed over the coarse-grained samples
     /// per coarse-grained snapshot, the averages over the lattice
     std::vector<double> solid_fraction, shear_stress, normal_stress, shear_rate;
     std::vector<double> body_pressure; ///< the layer's: -sigma_yy of the bodies alone
