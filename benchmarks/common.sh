@@ -33,7 +33,8 @@ scene() {
 # calibration_job NAME FILE CONTINUUM OUTPUT_DIR [extra prm lines]: runs the
 # calibration prm/FILE on 2 ranks into OUTPUT_DIR/NAME, its particle scene
 # (the file's own) and the continuum scene prm/CONTINUUM given by absolute
-# path; the log in OUTPUT_DIR/NAME.log.
+# path; the log in OUTPUT_DIR/NAME.log. With CALIBRATION_RESUME=1 in the
+# environment the job continues from the states in OUTPUT_DIR/NAME.
 calibration_job() {
   local name=$1 file=$2 continuum=$3 out=$4
   cat > "$out/$name.prm" <<PRM
@@ -47,7 +48,8 @@ subsection output
 end
 ${5:-}
 PRM
-  mpirun -np 2 "$exe" "$out/$name.prm" > "$out/$name.log"
+  # CALIBRATION_RESUME=1: continue the job in OUTPUT_DIR/NAME (its states done are read back)
+  mpirun -np 2 "$exe" ${CALIBRATION_RESUME:+--resume} "$out/$name.prm" > "$out/$name.log"
 }
 
 # tutorial_source STEP: the path of deal.II's tutorial STEP.cc of the

@@ -107,10 +107,12 @@ namespace
         EXPECT_EQ(rows[k].at("particle_wall_time_s"), before[k].at("particle_wall_time_s"));
         for (const auto &[column, measure] : fitted)
           {
-            EXPECT_EQ(rows[k].at(column), rows[k].at("coarse_grained_" + measure)) << column;
-            EXPECT_EQ(rows[k].at(column + "_standard_error"),
-                      rows[k].at("coarse_grained_" + measure + "_standard_error"))
-              << column;
+            // the same numbers (at imposed pressure recomputed from the
+            // core's stress and shear rate: to round-off)
+            const double value = rows[k].at("coarse_grained_" + measure),
+                         error = rows[k].at("coarse_grained_" + measure + "_standard_error");
+            EXPECT_NEAR(rows[k].at(column), value, 1e-12 * std::abs(value)) << column;
+            EXPECT_NEAR(rows[k].at(column + "_standard_error"), error, 1e-12 * error) << column;
           }
       }
     for (const auto &c : constants)
@@ -831,7 +833,7 @@ TEST(Calibration, FullFrictionFormRecoversKnownConstants)
       EXPECT_EQ(row.at("particle_wall_time_s"), 0.); // read back, not run
       EXPECT_NEAR(row.at("continuum_friction"), mu_of(J), 1e-5 * mu_of(J)) << J;
     }
-  const std::string text = read_text(dir + "/calibrated.prm");
+  const std::string text  = read_text(dir + "/calibrated.prm");
   const std::string entry = "set reference viscous number = ";
   const auto        at    = text.find(entry);
   ASSERT_NE(at, std::string::npos) << text;

@@ -2,8 +2,10 @@
 # The mu(J) calibration of a dense suspension at imposed particle pressure
 # (issue 13, doc/coupling.md): prm/calibrate_suspension_pressure.prm (the 3D
 # frictional spheres of prm/sdpd_suspension_pressure_rough.prm sheared
-# between rough permeable planes at Pi = 0.6, 1.2, 2.4 and 4.8, one
-# placement each) on 2 ranks with one thread per state. Its calibrated.prm
+# between rough permeable planes at Pi = 0.6 to 19.2, one placement each,
+# the full mu_1, mu_2, J_0 contact friction fitted) on 2 ranks with one
+# thread per state (about 6300 s from scratch; CALIBRATION_RESUME=1 reuses
+# the states of results/pressure). Its calibrated.prm
 # becomes prm/calibrated/suspension_pressure_3d.prm, its calibration.csv
 # pressure.csv beside this script, its calibration.png
 # doc/figures/suspension_pressure_calibration.png, and pressure_plot.py
@@ -15,7 +17,9 @@ source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
 mkdir -p "$out"
-rm -rf "$out/pressure"
+# CALIBRATION_RESUME=1 keeps the states of an earlier run (the ones whose
+# imposed Pi and seed match are read back, the others run)
+[ -n "${CALIBRATION_RESUME:-}" ] || rm -rf "$out/pressure"
 # one thread per state: the two ranks run two states side by side
 cat > "$out/pressure_particles.prm" <<PRM
 include $top/prm/sdpd_suspension_pressure_rough.prm

@@ -22,13 +22,21 @@ import boyer2011  # noqa: E402
 
 
 def calibration(csv_name, prm_name):
-    """The states of a calibration and its constants phi_c, mu_c."""
+    """The states of a calibration, its phi_c, its contact friction
+    mu_1 + (mu_2 - mu_1)/(1 + J_0/J) as a function of J, and a label of it
+    (the constant form, mu_1 = mu_2 = mu_c, has no reference viscous number)."""
     rows = list(csv.DictReader(open(os.path.join(here, csv_name))))
     text = open(os.path.join(top, "prm", "calibrated", prm_name)).read()
-    phi_c = float(re.search(r"critical solid fraction\s+= ([0-9.eE+-]+)", text).group(1))
-    mu_c = float(re.search(r"static friction\s+= ([0-9.eE+-]+)", text).group(1))
+    entry = lambda name: re.search(name + r"\s+= ([0-9.eE+-]+)", text)
+    phi_c = float(entry("critical solid fraction").group(1))
+    mu_1 = float(entry("static friction").group(1))
+    mu_2 = float(entry("limiting friction").group(1))
+    J_0 = float(entry("reference viscous number").group(1)) if entry("reference viscous number") else 1.
+    contact = lambda j: mu_1 + (mu_2 - mu_1) * j / (j + J_0)
+    name = ("mu_c = %.2f" % mu_1 if mu_2 == mu_1
+            else "mu_1 = %.2f, mu_2 = %.2f, J_0 = %.2f" % (mu_1, mu_2, J_0))
     get = lambda name: [float(r[name]) for r in rows]
-    return get, phi_c, mu_c
+    return get, phi_c, contact, name
 
 
 grid = [10 ** (-3 + 4 * k / 200) for k in range(201)]
@@ -36,12 +44,12 @@ fig, axes = plt.subplots(1, 2, figsize=(10, 4))
 for (csv_name, prm_name, label, marker, line) in (
         ("pressure.csv", "suspension_pressure_3d.prm", "imposed Pi (rough planes)", "s", "-"),
         ("friction.csv", "suspension_friction_3d.prm", "imposed phi", "o", ":")):
-    get, phi_c, mu_c = calibration(csv_name, prm_name)
+    get, phi_c, contact, constants = calibration(csv_name, prm_name)
     J, dJ = get("viscous_number"), get("viscous_number_error")
     axes[0].errorbar(J, get("friction"), xerr=dJ, yerr=get("friction_error"), fmt=marker,
                      capsize=3, label="SDPD spheres, " + label)
-    axes[0].plot(grid, [mu_c + j + 2.5 * phi_c * math.sqrt(j) for j in grid], "k" + line,
-                 label="calibrated (%s): mu_c = %.2f" % (label, mu_c))
+    axes[0].plot(grid, [contact(j) + j + 2.5 * phi_c * math.sqrt(j) for j in grid], "k" + line,
+                 label="calibrated (%s): %s" % (label, constants))
     axes[1].errorbar(J, get("solid_fraction"), xerr=dJ, yerr=get("solid_fraction_error"),
                      fmt=marker, capsize=3, label="SDPD spheres, " + label)
     axes[1].plot(grid, [phi_c / (1 + math.sqrt(j)) for j in grid], "k" + line,

@@ -769,8 +769,9 @@ namespace micropolar::coupling
      * module's, for calibration/fitted measures = homogenization interface.
      * eta_r(phi): the coarse-grained eta_r (phi is the box's, imposed).
      * mu(J) at imposed fractions: the coarse-grained particle pressure, J
-     * and mu. At imposed pressures: the core's coarse-grained phi, shear
-     * rate, and J and mu at the planes' pressure (which stays the module's).
+     * and mu. At imposed pressures: the core's coarse-grained phi and shear
+     * rate, and J and mu of its shear rate and shear stress at the planes'
+     * pressure (which stays the module's).
      */
     void use_coarse_grained(const CalibrationParameters &prm,
                             SuspensionState             &state,
@@ -786,16 +787,29 @@ namespace micropolar::coupling
           take("relative_viscosity", state.relative_viscosity, state.relative_viscosity_error);
           return;
         }
-      take("viscous_number", state.viscous_number, state.viscous_number_error);
-      take("macroscopic_friction", state.friction, state.friction_error);
-      if (prm.imposed_pressure())
+      if (!prm.imposed_pressure())
         {
-          double shear_rate_error = 0.;
-          take("solid_fraction", state.solid_fraction, state.solid_fraction_error);
-          take("shear_rate", state.shear_rate, shear_rate_error);
+          take("viscous_number", state.viscous_number, state.viscous_number_error);
+          take("macroscopic_friction", state.friction, state.friction_error);
+          take("particle_pressure", state.particle_pressure, state.particle_pressure_error);
+          return;
         }
-      else
-        take("particle_pressure", state.particle_pressure, state.particle_pressure_error);
+      // the core's shear stress and shear rate at the planes' pressure, the
+      // errors of the two means combined as if independent (as the
+      // interface's own coarse_grained_macroscopic_friction and
+      // viscous_number; recomputed here, so that state files of the first
+      // version, which divided by each sample's plane pressure, fit alike)
+      const auto   tau      = internal::coarse_grained(state.coarse_grained, "shear_stress", name);
+      const auto   rate     = internal::coarse_grained(state.coarse_grained, "shear_rate", name);
+      const double pressure = state.particle_pressure;
+      const double relative = state.particle_pressure_error / pressure;
+      take("solid_fraction", state.solid_fraction, state.solid_fraction_error);
+      state.shear_rate     = rate[0];
+      state.friction       = tau[0] / pressure;
+      state.friction_error = std::abs(tau[0] / pressure) * std::hypot(tau[1] / tau[0], relative);
+      state.viscous_number = state.fluid_viscosity * rate[0] / pressure;
+      state.viscous_number_error =
+        std::abs(state.viscous_number) * std::hypot(rate[1] / rate[0], relative);
     }
   } // namespace
 
