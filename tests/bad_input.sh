@@ -110,7 +110,7 @@ pressure_calibration() {
 pressure_calibration pressure_state_variable $'subsection calibration\n  set state variable = solid fractions\nend'
 expect_failure pressure_state_variable 2 "calibration/state variable.*solid fraction, particle pressure"
 pressure_calibration pressure_one_state $'subsection calibration\n  set particle pressures = 1.2\nend'
-expect_failure pressure_one_state 2 "calibration/particle pressures.*2 to 100 numbers"
+expect_failure pressure_one_state 2 "calibration/particle pressures.*4 to 100 numbers.*friction form = full"
 pressure_calibration pressure_fraction_scene $'subsection calibration\n  set particle scene = '"$src"$'/prm/sdpd_suspension_frictional.prm\nend'
 expect_failure pressure_fraction_scene 2 "calibration/particle scene.*particle pressure/enabled = true"
 pressure_calibration pressure_wide_kernel $'subsection calibration\n  set coarse-graining width = 1\nend'
@@ -197,6 +197,10 @@ expect_failure grains_thick_base 2 "chute/base thickness.*\\[1, 5\\]"
 scene_of grains_chute.prm grains_steep $'subsection chute\n  set angle = 75\nend'
 expect_failure grains_steep 2 "chute/angle"
 # the suspension with frictional contacts (set module = particles)
+scene_of sdpd_suspension_frictional.prm suspension_weightless_bodies $'subsection particles\n  set rigid body density = 0\nend'
+expect_failure suspension_weightless_bodies 2 "particles/rigid body density"
+scene_of sdpd_equilibrium.prm sdpd_gravity_not_a_number $'subsection particles\n  set body force y = down\nend'
+expect_failure sdpd_gravity_not_a_number 2 "particles/body force y"
 scene_of sdpd_suspension_frictional.prm suspension_big_step $'subsection contact\n  set steps per contact = 20\nend'
 expect_failure suspension_big_step 2 "time stepping/time step.*two of the smallest rigid bodies.*contact/steps per contact"
 scene_of sdpd_suspension_frictional.prm suspension_unplaceable $'subsection particles\n  set box = 13, 13, 13\n  set rigid body fraction = 0.55\nend'

@@ -915,6 +915,78 @@ namespace
   }
 } // namespace
 
+// Bodies denser than the fluid (particles/rigid body density) under a body
+// force along x and y: in a periodic box the total momentum, the fluid's
+// plus each body's mass times its velocity, grows at exactly the total
+// weight, the fluid's mass plus 2.5 times the bodies' members', times the
+// body force (to round-off over 400 steps, with noise, lubrication and
+// contacts, which all conserve momentum). With the bodies' extra weight
+// left out (the break tried once) this test and the next fail.
+TEST(DenseBodies, TotalMomentumGrowsAtTheTotalWeight)
+{
+  auto settings               = sheared_disks(true, 2e4, true);
+  settings.shear_rate         = 0.;
+  settings.temperature        = 0.5;
+  settings.body_force         = 0.01;
+  settings.body_force_y       = -0.02;
+  settings.body_density_ratio = 2.5;
+  SdpdSystem<2> system(settings);
+  system.initialize_lattice();
+  double weight = system.particle_mass() * system.n_particles();
+  for (unsigned int b = 0; b < system.n_bodies(); ++b)
+    {
+      const double members = system.particle_mass() * system.body(b).members.size();
+      EXPECT_DOUBLE_EQ(system.body(b).mass, 2.5 * members);
+      weight += system.body(b).mass - members;
+    }
+  const auto         start = system.total_momentum();
+  const unsigned int steps = 400;
+  for (unsigned int k = 0; k < steps; ++k)
+    system.step(false);
+  const auto   end = system.total_momentum();
+  const double t   = steps * settings.time_step;
+  EXPECT_NEAR(end[0] - start[0], weight * 0.01 * t, 1e-9 * weight * 0.01 * t);
+  EXPECT_NEAR(end[1] - start[1], -weight * 0.02 * t, 1e-9 * weight * 0.02 * t);
+}
+
+// Buoyancy: a disk between walls under a body force along -y (g = 0.05,
+// no noise) settles through the fluid's hydrostatic pressure, which its
+// members feel as the fluid does. Its mean velocity over t = 20 to 30
+// (after the column's acoustic transient) is the Stokes settling velocity
+// of its buoyant weight (rho_p/rho_f - 1) m g: zero for a neutrally buoyant
+// disk (below 2 % of the densest one's; measured 1.1 %), and linear in
+// rho_p/rho_f - 1 (the Reynolds number is 0.05): the disk of density 2
+// settles twice as fast as the one of 1.5, within 5 % (measured 1.96: the
+// nearer base slows the faster one a little). A weight that ignored the
+// buoyancy, rho_p m g, would give the ratio 4/3.
+TEST(DenseBodies, SettlingVelocityIsLinearInTheBuoyantWeight)
+{
+  const auto settling = [](const double ratio) {
+    auto settings               = sheared_disks(false);
+    settings.shear_rate         = 0.;
+    settings.walls              = true;
+    settings.bodies             = {{{15., 18., 0., 4.}}};
+    settings.body_force_y       = -0.05;
+    settings.body_density_ratio = ratio;
+    SdpdSystem<2> system(settings);
+    system.initialize_lattice();
+    double mean = 0.;
+    for (unsigned int k = 1; k <= 6000; ++k)
+      {
+        system.step(false);
+        if (k > 4000)
+          mean += system.body(0).velocity[1] / 2000.;
+      }
+    std::cout << "rho_p / rho_f = " << ratio << ": settling velocity " << mean
+              << " at y = " << system.body(0).centre[1] << std::endl;
+    return mean;
+  };
+  const double neutral = settling(1.), lighter = settling(1.5), denser = settling(2.);
+  EXPECT_LT(denser, 0.);
+  EXPECT_LT(std::abs(neutral), 0.02 * std::abs(denser));
+  EXPECT_NEAR(denser / lighter, 2., 0.1);
+}
+
 // Frictional contacts between suspended bodies (model.md 7): two sheared
 // disks that meet. Without contacts (and without lubrication) the fluid
 // alone does not keep them apart (measured: a gap of -0.375, 5 % of a

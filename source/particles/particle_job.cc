@@ -72,6 +72,17 @@ namespace micropolar::particles
                       Patterns::Anything(),
                       "Lees-Edwards shear rate: v_x = rate (y - L_y/2) (0: periodic box).");
     prm.declare_entry("body force", "0", Patterns::Anything(), "Per unit mass along x.");
+    prm.declare_entry("body force y",
+                      "0",
+                      Patterns::Anything(),
+                      "Per unit mass along y (with 'body force': gravity on an incline, the "
+                      "slope along x; with walls the fluid builds its hydrostatic pressure and "
+                      "the bodies feel their buoyancy through it).");
+    prm.declare_entry("rigid body density",
+                      "1",
+                      Patterns::Anything(),
+                      "The rigid bodies' density over the fluid's (> 0; 1: neutrally buoyant): "
+                      "a body's mass, inertia and body force are this times its members'.");
     prm.declare_entry("walls",
                       "false",
                       Patterns::Bool(),
@@ -378,6 +389,8 @@ namespace micropolar::particles
     s.equation_of_state.background_pressure = get_number(prm, "particles/", "background pressure");
     s.shear_rate                            = get_number(prm, "particles/", "shear rate");
     s.body_force                            = get_number(prm, "particles/", "body force");
+    s.body_force_y                          = get_number(prm, "particles/", "body force y");
+    s.body_density_ratio                    = get_positive(prm, "particles/", "rigid body density");
     s.walls                                 = prm.get_bool("walls");
     s.wall_velocity                         = get_number(prm, "particles/", "wall velocity");
     {

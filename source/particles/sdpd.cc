@@ -244,6 +244,13 @@ namespace micropolar::particles
           throw std::invalid_argument("a rigid body has fewer than two lattice particles inside");
         RigidBody<dim> body;
         body.set_members(inside, unwrapped, mass);
+        if (settings.body_density_ratio != 1.)
+          {
+            // a denser (or lighter) solid in the members' place
+            body.mass *= settings.body_density_ratio;
+            for (double &x : body.inverse_inertia)
+              x /= settings.body_density_ratio;
+          }
         body.radius      = radius;
         body.velocity[0] = settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
         wrap_body(body);
@@ -711,6 +718,7 @@ namespace micropolar::particles
       {
         double f[dim]              = {};
         f[0]                       = mass * settings.body_force;
+        f[1]                       = mass * settings.body_force_y;
         double        w[dim * dim] = {};
         const int     own          = body_of[i];
         const double *ci           = &centre_offset[dim * i];
@@ -1551,6 +1559,14 @@ namespace micropolar::particles
             for (unsigned int d = 0; d < 3; ++d)
               total[d] += body_plane_force[b][d], torque[d] += body_plane_torque[b][d];
           }
+        if (settings.body_density_ratio != 1.)
+          {
+            // the members carry the body force of their own mass; the
+            // rest of the body's (at its centre: no torque)
+            const double extra = body.mass - mass * body.members.size();
+            total[0] += extra * settings.body_force;
+            total[1] += extra * settings.body_force_y;
+          }
         for (unsigned int d = 0; d < dim; ++d)
           body.velocity[d] += dt * total[d] / body.mass;
         for (unsigned int d = 0; d < 3; ++d)
@@ -1590,6 +1606,14 @@ namespace micropolar::particles
           (velocity[dim * i + d] -
            (d == 0 ? settings.shear_rate * (position[dim * i + 1] - 0.5 * settings.box_lengths[1])
                    : 0.));
+    // a body's members move with it: their momentum is its velocity times
+    // their mass; a denser body carries the rest
+    for (const auto &body : bodies)
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] +=
+          (body.mass - mass * body.members.size()) *
+          (body.velocity[d] -
+           (d == 0 ? settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]) : 0.));
     return p;
   }
 

@@ -228,11 +228,15 @@ namespace micropolar::particles
     /// a shear-thinning matrix: each particle's viscosity from its SPH shear
     /// rate, a pair's the mean of its two (viscous force and noise alike)
     MatrixViscosity matrix;
-    double          temperature = 1.; ///< k_B T
-    double          body_force  = 0.; ///< per unit mass along x
-    double          time_step   = 1e-3;
-    std::uint64_t   seed        = 1;
-    unsigned int    threads     = 1;
+    double          temperature  = 1.; ///< k_B T
+    double          body_force   = 0.; ///< per unit mass along x
+    double          body_force_y = 0.; ///< per unit mass along y (gravity normal to a slope)
+    /// the rigid bodies' density over the fluid's: a body's mass and inertia
+    /// are this times its members', and so is its share of the body force
+    double        body_density_ratio = 1.;
+    double        time_step          = 1e-3;
+    std::uint64_t seed               = 1;
+    unsigned int  threads            = 1;
   };
 
   /// Time averages of the samplers over a window.
