@@ -120,9 +120,11 @@ namespace
         const double e =
           std::hypot(module.measure(c + "_standard_error"), refit.measure(c + "_standard_error"));
         if (budget > 0.)
-          EXPECT_LT(std::abs(refit.measure(c) - module.measure(c)), budget * e)
-            << c << ": interface " << refit.measure(c) << ", module " << module.measure(c)
-            << " (combined error " << e << ")";
+          {
+            EXPECT_LT(std::abs(refit.measure(c) - module.measure(c)), budget * e)
+              << c << ": interface " << refit.measure(c) << ", module " << module.measure(c)
+              << " (combined error " << e << ")";
+          }
         std::cout << c << ": fitted to the interface " << refit.measure(c) << " +- "
                   << refit.measure(c + "_standard_error") << ", to the module " << module.measure(c)
                   << " +- " << module.measure(c + "_standard_error") << std::endl;
