@@ -223,6 +223,12 @@ scene_of sdpd_suspension_pressure.prm rough_layer_too_thin $'subsection particle
 expect_failure rough_layer_too_thin 2 "particle pressure/layer height.*plus two roughness radii (14)"
 scene_of sdpd_suspension_pressure.prm pressure_body_outside $'subsection particles\n  set rigid body fraction = 0\n  set rigid bodies = 9, 4, 9, 3\nend'
 expect_failure pressure_body_outside 2 "particles/rigid bodies.*inside the layer"
+scene_of calibrated_suspension_film.prm film_hydrostatic_without_force $'subsection loads\n  set hydrostatic density = 1\nend'
+expect_failure film_hydrostatic_without_force 2 "loads/hydrostatic body force.*dim expressions when loads/hydrostatic density > 0"
+scene_of calibrated_suspension_film.prm film_hydrostatic_negative $'subsection loads\n  set hydrostatic density = -1\n  set hydrostatic body force = 0; -1\nend'
+expect_failure film_hydrostatic_negative 2 "loads/hydrostatic density.*>= 0"
+scene_of chute_fast.prm fast_hydrostatic $'subsection loads\n  set hydrostatic density = 1\n  set hydrostatic body force = 0; -1\nend'
+expect_failure fast_hydrostatic 2 "loads/hydrostatic body force.*scene/equations = fast"
 scene_of chute_fast.prm chute_too_steep $'subsection loads\n  set function constants = g=1, theta_deg=40, mu=0.5, Te=1, a=0.05, rho0=0.64, rhos=1, pi=3.141592653589793\nend'
 expect_failure chute_too_steep 2 "no steady fast state exists"
 scene stability_slow_regime $'subsection scene\n  set job = plane shear stability\nend'

@@ -388,6 +388,42 @@ TEST(SuspensionLaw, CouetteCellGivesTheRelativeViscosity)
     }
 }
 
+// loads/hydrostatic body force: the film of prm/calibrated_suspension_film.prm
+// at density 2, once as it is and once submerged in a fluid of density 1
+// whose hydrostatic pressure balances gravity's component normal to the
+// slope (b_h = (0, -g cos theta)). The film's pressure is linear in the
+// depth, so its mean is exactly rho' g cos theta h / 2 with rho' = 2 and
+// the excess 2 - 1 = 1 (1e-8); the law's stress does not depend on the
+// pressure, so the velocity is the same (1e-10). Without the hydrostatic
+// load the submerged film would carry the dry one's pressure, twice the
+// expected.
+TEST(HydrostaticLoad, SubmergedFilmCarriesTheExcessPressureOnly)
+{
+  const auto film = [](const std::string &name, const std::string &extra) {
+    std::filesystem::create_directories("test_output");
+    const std::string scene = "test_output/" + name + ".prm";
+    std::ofstream(scene) << "include " << source_path("prm/calibrated_suspension_film.prm")
+                         << "\nsubsection material\n  set density = 2\nend\n"
+                         << extra << "subsection output\n  set directory = test_output/" << name
+                         << "\n  set progress = false\n  set vtu = false\nend\n";
+    dealii::ParameterHandler handler;
+    const Parameters         prm = read_and_check(handler, scene);
+    Summary                  s;
+    EXPECT_EQ(run_continuum_job(prm, handler, MPI_COMM_WORLD, &s), exit_success);
+    return s;
+  };
+  const Summary dry       = film("film_dry", "");
+  const Summary submerged = film("film_submerged",
+                                 "subsection loads\n  set hydrostatic density = 1\n  set "
+                                 "hydrostatic body force = 0; -sqrt(g*g - slope*slope)\nend\n");
+  const double  g_n = std::sqrt(1. - 0.04 * 0.04), h = 24.;
+  EXPECT_NEAR(dry.measure("mean_pressure"), 2. * g_n * h / 2., 1e-8 * g_n * h);
+  EXPECT_NEAR(submerged.measure("mean_pressure"), g_n * h / 2., 1e-8 * g_n * h);
+  const double u = dry.measure("slab_mean_velocity");
+  EXPECT_GT(u, 0.);
+  EXPECT_NEAR(submerged.measure("slab_mean_velocity"), u, 1e-10 * u);
+}
+
 // The eta_r(phi) job on its short version: three solid fractions of the
 // frictional disks, each to a detected steady state, the fit, calibrated.prm
 // and the continuum cell on every state. The continuum reproduces the

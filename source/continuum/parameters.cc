@@ -700,6 +700,19 @@ namespace micropolar
                         Patterns::Anything(),
                         "Constants for all expressions: 'name=value' "
                         "separated by commas.");
+      prm.declare_entry("hydrostatic body force",
+                        "",
+                        Patterns::Anything(),
+                        "b_h per unit mass (dim expressions; empty: none): the part of the "
+                        "body force that the hydrostatic pressure of an interstitial fluid of "
+                        "density 'hydrostatic density' balances, e.g. gravity's component "
+                        "normal to a slope. The load is rho b - rho_f b_h, and the pressure "
+                        "unknown is the excess over the fluid's (the particle pressure of a "
+                        "submerged layer).");
+      prm.declare_entry("hydrostatic density",
+                        "0",
+                        Patterns::Anything(),
+                        "rho_f of 'hydrostatic body force' (>= 0; > 0 needs it).");
     }
     prm.leave_subsection();
   }
@@ -707,8 +720,18 @@ namespace micropolar
   void LoadParameters::parse(ParameterHandler &prm)
   {
     prm.enter_subsection("loads");
-    body_force  = prm.get("body force");
-    body_couple = prm.get("body couple");
+    body_force             = prm.get("body force");
+    body_couple            = prm.get("body couple");
+    hydrostatic_body_force = trim(prm.get("hydrostatic body force"));
+    hydrostatic_density    = get_number(prm, "loads/", "hydrostatic density");
+    require(hydrostatic_density >= 0.,
+            "loads/hydrostatic density",
+            prm.get("hydrostatic density"),
+            "a density >= 0");
+    require(hydrostatic_density == 0. || !hydrostatic_body_force.empty(),
+            "loads/hydrostatic body force",
+            "(empty)",
+            "dim expressions when loads/hydrostatic density > 0");
     function_constants.clear();
     for (const auto &c : split_list(prm.get("function constants"), ','))
       {
@@ -1599,6 +1622,15 @@ namespace micropolar
     };
     check("boundary conditions/prescribed velocity", prescribed_velocity, dimension);
     check("loads/body force", body_force, dimension);
+    if (!hydrostatic_body_force.empty())
+      {
+        check("loads/hydrostatic body force", hydrostatic_body_force, dimension);
+        require(equations != Equations::fast_flow && exact_solution == ExactSolutionKind::none,
+                "loads/hydrostatic body force",
+                hydrostatic_body_force,
+                "empty with scene/equations = fast or an exact solution (the hydrostatic "
+                "load is built for the slow regime's momentum balance)");
+      }
     check("initial state/velocity", initial_velocity, dimension);
     check("initial state/pressure", initial_pressure, 1);
     if (exact_solution == ExactSolutionKind::expressions)

@@ -394,10 +394,13 @@ namespace micropolar
     if (exact_solution)
       exact_solution->set_time(time);
     body_force->set_time(time);
+    if (hydrostatic_force)
+      hydrostatic_force->set_time(time);
 
     // current iterate and history at the quadrature points
     internal::QuadratureFields<dim> fields(n_q);
     std::vector<Vector<double>>     load_values(n_q, Vector<double>(fe->n_components()));
+    std::vector<Vector<double>>     hydrostatic_values(n_q, Vector<double>(fe->n_components()));
 
     // the role of every shape function and its row in the 3D form of its
     // field (the 2D spin is the z row)
@@ -428,6 +431,9 @@ namespace micropolar
         fields.reinit(fe_values, iterate, old_solution, older_solution, layout, k.transient);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
+        if (hydrostatic_force)
+          hydrostatic_force->vector_value_list(fe_values.get_quadrature_points(),
+                                               hydrostatic_values);
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
@@ -436,7 +442,21 @@ namespace micropolar
             Tensor<1, 3>   l;
             internal::loads_at(
               exact_solution.get(), fe_values.quadrature_point(q), load_values[q], layout, b, l);
-            const PointState<dim> s = point_state(k, *prm.law, fields, q, bdf, b, l, k.newton);
+            PointState<dim> s = point_state(k, *prm.law, fields, q, bdf, b, l, k.newton);
+            if (hydrostatic_force)
+              {
+                // the load rho b - rho_f b_h: the fluid's hydrostatic part
+                // out of the residual (it does not depend on the unknowns)
+                Tensor<1, dim> b_h;
+                Tensor<1, 3>   unused;
+                internal::loads_at<dim, ExactSolution<dim>>(nullptr,
+                                                            fe_values.quadrature_point(q),
+                                                            hydrostatic_values[q],
+                                                            layout,
+                                                            b_h,
+                                                            unused);
+                s.momentum += prm.hydrostatic_density * b_h;
+              }
             shape_data(k, fe_values, q, role, row, fields.v[q], s.features, shapes);
             add_residual(s, shapes, role, row, fields.p[q], fields.div_v[q], JxW, cell_rhs);
             if (with_matrix)

@@ -33,10 +33,13 @@ namespace micropolar
     if (exact_solution)
       exact_solution->set_time(time);
     body_force->set_time(time);
+    if (hydrostatic_force)
+      hydrostatic_force->set_time(time);
 
     internal::QuadratureFields<dim> fields(n_q);
     const auto &[v, v_old, v_older, grad_v, p, eps, div_v, w, w_old, w_older, grad_w] = fields;
     std::vector<Vector<double>> load_values(n_q, Vector<double>(fe->n_components()));
+    std::vector<Vector<double>> hydrostatic_values(n_q, Vector<double>(fe->n_components()));
 
     // [slab velocity integral, slab volume, external, inertial, dissipation, plastic, pressure]
     // [..., mass]
@@ -60,6 +63,9 @@ namespace micropolar
         fields.reinit(fe_values, solution, old_solution, older_solution, layout, transient);
         if (!exact_solution)
           body_force->vector_value_list(fe_values.get_quadrature_points(), load_values);
+        if (hydrostatic_force)
+          hydrostatic_force->vector_value_list(fe_values.get_quadrature_points(),
+                                               hydrostatic_values);
 
         for (unsigned int q = 0; q < n_q; ++q)
           {
@@ -69,6 +75,13 @@ namespace micropolar
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
             internal::loads_at(exact_solution.get(), x, load_values[q], layout, b, l);
+            Tensor<1, dim> b_h; // the hydrostatic load per unit fluid mass
+            if (hydrostatic_force)
+              {
+                Tensor<1, 3> unused;
+                internal::loads_at<dim, ExactSolution<dim>>(
+                  nullptr, x, hydrostatic_values[q], layout, b_h, unused);
+              }
 
             RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
             if (!micropolar)
@@ -109,7 +122,7 @@ namespace micropolar
 
             max_normal = std::max(max_normal, std::abs(v[q][1]));
             max_speed  = std::max(max_speed, v[q].norm());
-            sums[2] += rho * (b * v[q] + l * w[q]) * JxW;
+            sums[2] += (rho * (b * v[q] + l * w[q]) - prm.hydrostatic_density * b_h * v[q]) * JxW;
             if (transient)
               {
                 const Tensor<1, dim> dv =

@@ -87,6 +87,9 @@ namespace micropolar
     exact_solution = create_exact_solution<dim>(prm, layout);
     body_force     = std::make_unique<FieldExpressions<dim>>(
       layout, prm.body_force, prm.body_couple, prm.function_constants);
+    if (!prm.hydrostatic_body_force.empty())
+      hydrostatic_force = std::make_unique<FieldExpressions<dim>>(
+        layout, prm.hydrostatic_body_force, "", prm.function_constants);
     initial_values = std::make_unique<FieldExpressions<dim>>(
       layout, prm.initial_velocity, prm.initial_spin, prm.function_constants, prm.initial_pressure);
     prescribed_values = std::make_unique<FieldExpressions<dim>>(

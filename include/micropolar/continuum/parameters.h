@@ -180,6 +180,12 @@ namespace micropolar
     std::string                   body_force;
     std::string                   body_couple;
     std::map<std::string, double> function_constants; // name -> value, for all expressions
+    /// the part of the body force that an interstitial fluid's hydrostatic
+    /// pressure balances (empty: none) and that fluid's density: the load
+    /// is rho b - rho_f b_h, and the pressure unknown the excess over the
+    /// fluid's (a submerged layer's particle pressure)
+    std::string hydrostatic_body_force;
+    double      hydrostatic_density = 0.;
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

@@ -283,6 +283,8 @@ namespace micropolar
 
     std::unique_ptr<ExactSolution<dim>> exact_solution;
     std::unique_ptr<Function<dim>>      body_force, body_couple, initial_values, prescribed_values;
+    /// b_h of loads/hydrostatic body force (null: none)
+    std::unique_ptr<Function<dim>> hydrostatic_force;
 
     TimerOutput timer;
     double      residual_norm = 0.;
