@@ -444,19 +444,10 @@ namespace micropolar
               exact_solution.get(), fe_values.quadrature_point(q), load_values[q], layout, b, l);
             PointState<dim> s = point_state(k, *prm.law, fields, q, bdf, b, l, k.newton);
             if (hydrostatic_force)
-              {
-                // the load rho b - rho_f b_h: the fluid's hydrostatic part
-                // out of the residual (it does not depend on the unknowns)
-                Tensor<1, dim> b_h;
-                Tensor<1, 3>   unused;
-                internal::loads_at<dim, ExactSolution<dim>>(nullptr,
-                                                            fe_values.quadrature_point(q),
-                                                            hydrostatic_values[q],
-                                                            layout,
-                                                            b_h,
-                                                            unused);
-                s.momentum += prm.hydrostatic_density * b_h;
-              }
+              // the load rho b - rho_f b_h: the fluid's hydrostatic part out
+              // of the residual (it does not depend on the unknowns)
+              s.momentum +=
+                prm.hydrostatic_density * internal::force_of(hydrostatic_values[q], layout);
             shape_data(k, fe_values, q, role, row, fields.v[q], s.features, shapes);
             add_residual(s, shapes, role, row, fields.p[q], fields.div_v[q], JxW, cell_rhs);
             if (with_matrix)

@@ -75,13 +75,10 @@ namespace micropolar
             Tensor<1, dim> b;
             Tensor<1, 3>   l;
             internal::loads_at(exact_solution.get(), x, load_values[q], layout, b, l);
-            Tensor<1, dim> b_h; // the hydrostatic load per unit fluid mass
-            if (hydrostatic_force)
-              {
-                Tensor<1, 3> unused;
-                internal::loads_at<dim, ExactSolution<dim>>(
-                  nullptr, x, hydrostatic_values[q], layout, b_h, unused);
-              }
+            // the hydrostatic load per unit fluid mass
+            const Tensor<1, dim> b_h = hydrostatic_force
+                                         ? internal::force_of(hydrostatic_values[q], layout)
+                                         : Tensor<1, dim>();
 
             RateMeasures state = rate_measures(embed_velocity_gradient(grad_v[q]), w[q], grad_w[q]);
             if (!micropolar)

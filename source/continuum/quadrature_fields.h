@@ -93,6 +93,18 @@ namespace micropolar
       return e;
     }
 
+    /// The force components of the values of a load expression at a point.
+    template <int dim>
+    inline Tensor<1, dim> force_of(const Vector<double>   &load_values,
+                                   const FieldLayout<dim> &layout)
+    {
+      Tensor<1, dim>     b;
+      const unsigned int v = layout.first_component(FieldKind::velocity);
+      for (unsigned int d = 0; d < dim; ++d)
+        b[d] = load_values[v + d];
+      return b;
+    }
+
     /**
      * The body force b and body couple l (3D form) at a quadrature point:
      * from the exact solution if there is one, else from the values of the
@@ -114,9 +126,7 @@ namespace micropolar
           l = exact->body_couple(x);
           return;
         }
-      const unsigned int v = layout.first_component(FieldKind::velocity);
-      for (unsigned int d = 0; d < dim; ++d)
-        b[d] = load_values[v + d];
+      b = force_of(load_values, layout);
       if (layout.has(FieldKind::spin))
         {
           const unsigned int w = layout.first_component(FieldKind::spin);

@@ -307,17 +307,9 @@ namespace micropolar::coupling
           phi.push_back(s.solid_fraction);
           phi_error.push_back(s.solid_fraction_error);
         }
-      const double low      = *std::min_element(mu.begin(), mu.end());
-      const double high     = *std::max_element(mu.begin(), mu.end());
-      double       log_mean = 0.;
-      for (const double i : I)
-        log_mean += std::log(i) / I.size();
-      Closure c;
-      c.friction  = fit_nonlinear_least_squares(internal::saturating_friction,
-                                               {low - 0.02, high + 0.1, std::exp(log_mean)},
-                                               I,
-                                               mu,
-                                               mu_error);
+      const double low = *std::min_element(mu.begin(), mu.end());
+      Closure      c;
+      c.friction  = internal::fit_saturating_friction(I, mu, mu_error, low - 0.02);
       c.dilatancy = fit_line(I, phi, phi_error);
       if (power) // from the line
         {

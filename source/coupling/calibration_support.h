@@ -9,6 +9,7 @@
 #include <micropolar/coupling/calibration_job.h>
 #include <micropolar/coupling/shear_state_coarse_graining.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -133,6 +134,24 @@ namespace micropolar::coupling::internal
     const double f = x / (x + c[2]);
     gradient       = {1. - f, f, -(c[1] - c[0]) * x / ((x + c[2]) * (x + c[2]))};
     return c[0] + (c[1] - c[0]) * f;
+  }
+
+  /**
+   * The weighted fit of saturating_friction to (@p x, @p y) with standard
+   * errors @p error by Levenberg-Marquardt, from c0 = @p start, c1 0.1 above
+   * the largest y and c2 at the geometric mean of x.
+   */
+  inline LeastSquaresFit fit_saturating_friction(const std::vector<double> &x,
+                                                 const std::vector<double> &y,
+                                                 const std::vector<double> &error,
+                                                 const double               start)
+  {
+    double log_mean = 0.;
+    for (const double v : x)
+      log_mean += std::log(v) / x.size();
+    const double high = *std::max_element(y.begin(), y.end());
+    return fit_nonlinear_least_squares(
+      saturating_friction, {start, high + 0.1, std::exp(log_mean)}, x, y, error);
   }
 
   /// Whether @p dir holds files a calibration writes.

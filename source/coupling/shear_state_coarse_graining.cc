@@ -318,12 +318,12 @@ namespace micropolar::coupling
         series("body_pressure", body_pressure);
         if (!summary.has_measure("plane_pressure"))
           return;
-        const double pressure = summary.measure("plane_pressure"),
-                     relative = summary.measure("plane_pressure_block_error") / pressure;
-        const auto at_planes  = [&](const std::string &name, const std::vector<double> &values) {
+        const double pressure       = summary.measure("plane_pressure"),
+                     pressure_error = summary.measure("plane_pressure_block_error");
+        const auto at_planes = [&](const std::string &name, const std::vector<double> &values) {
           const auto [mean, error] = run::block_average(values, blocks);
-          set(
-            name, mean / pressure, std::abs(mean / pressure) * std::hypot(error / mean, relative));
+          const auto r             = at_plane_pressure({{mean, error}}, pressure, pressure_error);
+          set(name, r[0], r[1]);
         };
         at_planes("macroscopic_friction", shear_stress);
         at_planes("viscous_number", viscous_stress);
@@ -338,6 +338,14 @@ namespace micropolar::coupling
         ratio("macroscopic_friction", shear_stress, normal_stress);
         ratio("viscous_number", viscous_stress, normal_stress);
       }
+  }
+
+  std::array<double, 2> at_plane_pressure(const std::array<double, 2> &mean,
+                                          const double                 pressure,
+                                          const double                 pressure_error)
+  {
+    const double ratio = mean[0] / pressure;
+    return {{ratio, std::abs(ratio) * std::hypot(mean[1] / mean[0], pressure_error / pressure)}};
   }
 
   CoarseGrainedMeasures coarse_grained_measures(const Summary &summary, const std::string &suffix)

@@ -462,19 +462,10 @@ namespace micropolar::coupling
       c.friction = fit_least_squares(design, contact, mu_error);
       if (full)
         {
-          // from mu_1 and mu_2 about the lowest and highest contact parts,
-          // J_0 at the geometric mean of the states' J
-          const double low      = *std::min_element(contact.begin(), contact.end());
-          const double high     = *std::max_element(contact.begin(), contact.end());
-          double       log_mean = 0.;
-          for (const double j : J)
-            log_mean += std::log(j) / J.size();
-          c.friction = fit_nonlinear_least_squares(
-            internal::saturating_friction,
-            {std::max(0.5 * low, low - 0.02), high + 0.1, std::exp(log_mean)},
-            J,
-            contact,
-            mu_error);
+          // from mu_1 about the lowest contact part (kept positive)
+          const double low = *std::min_element(contact.begin(), contact.end());
+          c.friction       = internal::fit_saturating_friction(
+            J, contact, mu_error, std::max(0.5 * low, low - 0.02));
           c.full = true;
         }
       return c;
@@ -794,22 +785,24 @@ namespace micropolar::coupling
           take("particle_pressure", state.particle_pressure, state.particle_pressure_error);
           return;
         }
-      // the core's shear stress and shear rate at the planes' pressure, the
-      // errors of the two means combined as if independent (as the
-      // interface's own coarse_grained_macroscopic_friction and
-      // viscous_number; recomputed here, so that state files of the first
+      // the core's shear stress and shear rate at the planes' pressure, as
+      // the interface's own coarse_grained_macroscopic_friction and
+      // viscous_number (recomputed here, so that state files of the first
       // version, which divided by each sample's plane pressure, fit alike)
-      const auto   tau      = internal::coarse_grained(state.coarse_grained, "shear_stress", name);
-      const auto   rate     = internal::coarse_grained(state.coarse_grained, "shear_rate", name);
-      const double pressure = state.particle_pressure;
-      const double relative = state.particle_pressure_error / pressure;
+      const auto tau       = internal::coarse_grained(state.coarse_grained, "shear_stress", name);
+      const auto rate      = internal::coarse_grained(state.coarse_grained, "shear_rate", name);
+      const auto at_planes = [&](const std::array<double, 2> &mean, double &value, double &error) {
+        const auto r =
+          at_plane_pressure(mean, state.particle_pressure, state.particle_pressure_error);
+        value = r[0];
+        error = r[1];
+      };
       take("solid_fraction", state.solid_fraction, state.solid_fraction_error);
-      state.shear_rate     = rate[0];
-      state.friction       = tau[0] / pressure;
-      state.friction_error = std::abs(tau[0] / pressure) * std::hypot(tau[1] / tau[0], relative);
-      state.viscous_number = state.fluid_viscosity * rate[0] / pressure;
-      state.viscous_number_error =
-        std::abs(state.viscous_number) * std::hypot(rate[1] / rate[0], relative);
+      state.shear_rate = rate[0];
+      at_planes(tau, state.friction, state.friction_error);
+      at_planes({{state.fluid_viscosity * rate[0], state.fluid_viscosity * rate[1]}},
+                state.viscous_number,
+                state.viscous_number_error);
     }
   } // namespace
 

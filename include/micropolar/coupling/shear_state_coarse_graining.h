@@ -118,6 +118,15 @@ namespace micropolar::coupling
   /// ensemble (one run: its own measures).
   CoarseGrainedMeasures combine_runs(const std::vector<CoarseGrainedMeasures> &runs);
 
+  /**
+   * A mean {value, standard error} of the layer's core divided by the
+   * planes' particle pressure @p pressure (standard error
+   * @p pressure_error), the two errors combined as if independent: the
+   * interface's mu and J at imposed pressure.
+   */
+  std::array<double, 2>
+  at_plane_pressure(const std::array<double, 2> &mean, double pressure, double pressure_error);
+
   /// Writes @p measures into @p state_file as coarse_grained_NAME and
   /// coarse_grained_NAME_standard_error.
   void write_measures(const CoarseGrainedMeasures &measures, Summary &state_file);
