@@ -4,7 +4,8 @@
 # frictional spheres of prm/sdpd_suspension_pressure_rough.prm sheared
 # between rough permeable planes at Pi = 0.6 to 19.2, one placement each,
 # the full mu_1, mu_2, J_0 contact friction fitted) on 2 ranks with one
-# thread per state (about 6300 s from scratch; CALIBRATION_RESUME=1 reuses
+# thread per state (the four states of Pi = 0.6 to 4.8 took 5242 s, those of
+# 9.6 and 19.2 627 and 425 s on one rank; CALIBRATION_RESUME=1 reuses
 # the states of results/pressure). Its calibrated.prm
 # becomes prm/calibrated/suspension_pressure_3d.prm, its calibration.csv
 # pressure.csv beside this script, its calibration.png
