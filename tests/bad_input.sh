@@ -199,6 +199,14 @@ expect_failure grains_steep 2 "chute/angle"
 # the suspension with frictional contacts (set module = particles)
 scene_of sdpd_suspension_frictional.prm suspension_weightless_bodies $'subsection particles\n  set rigid body density = 0\nend'
 expect_failure suspension_weightless_bodies 2 "particles/rigid body density"
+scene_of sdpd_suspension_incline.prm incline_base_without_walls $'subsection particles\n  set walls = false\nend'
+expect_failure incline_base_without_walls 2 "particles/rough base radius"
+scene_of sdpd_suspension_incline.prm incline_base_too_large $'subsection particles\n  set rough base radius = 10\nend'
+expect_failure incline_base_too_large 2 "particles/rough base radius"
+scene_of sdpd_suspension_incline.prm incline_base_without_contacts $'subsection contact\n  set enabled = false\nend'
+expect_failure incline_base_without_contacts 2 "particles/rough base radius"
+scene_of sdpd_suspension_incline.prm incline_layer_too_high $'subsection particles\n  set rigid body layer = 44\nend'
+expect_failure incline_layer_too_high 2 "particles/rigid body layer"
 scene_of sdpd_equilibrium.prm sdpd_gravity_not_a_number $'subsection particles\n  set body force y = down\nend'
 expect_failure sdpd_gravity_not_a_number 2 "particles/body force y"
 scene_of sdpd_suspension_frictional.prm suspension_big_step $'subsection contact\n  set steps per contact = 20\nend'

@@ -987,6 +987,94 @@ TEST(DenseBodies, SettlingVelocityIsLinearInTheBuoyantWeight)
   EXPECT_NEAR(denser / lighter, 2., 0.1);
 }
 
+// A rough base (particles/rough base radius): a row of five frozen disks of
+// radius 3 on the lower wall, touching each other (spacing 6, centres at
+// y = 3), and two disks of radius 4 twice as dense as the fluid released
+// above two of its dips under a body force along -y (no noise, with
+// contacts, eta_f = 0.5 so that they land within the test's time). The
+// frozen disks and their members never move (exactly: they are obstacles of
+// infinite mass), and each falling disk comes to rest in its dip, touching
+// its two neighbours of the base: its centre at 3 + sqrt(7^2 - 3^2) = 9.3246
+// less the overlap of its buoyant weight, 1e-4 at k_n = 2e4 (measured
+// 9.3244; the budget of 0.01 is a hundredth of a lattice spacing). Without
+// the frozen bodies' contacts (the break tried once) the disks sink to
+// 9.146 and sway. With lubrication (3000 steps: its h^-3/2 drains the last
+// gap slowly) the base stays at rest too and no disk reaches into it. The
+// solid-fraction profile counts the moving disks' members only: its sum over
+// the rows of the initial lattice is their number of members.
+TEST(RoughBase, FrozenDisksHoldADenseDiskInTheirDip)
+{
+  const double resting = 3. + std::sqrt(49. - 9.);
+  const auto   run     = [&](const bool lubrication, const unsigned int steps) {
+    auto settings                  = sheared_disks(true, 2e4, lubrication);
+    settings.viscosity             = 0.5;
+    settings.shear_rate            = 0.;
+    settings.walls                 = true;
+    settings.base_roughness_radius = 3.;
+    settings.bodies                = {{{6., 11., 0., 4.}}, {{18., 11., 0., 4.}}};
+    settings.body_force_y          = -0.2;
+    settings.body_density_ratio    = 2.;
+    SdpdSystem<2> system(settings);
+    system.initialize_lattice();
+    EXPECT_EQ(system.n_bodies(), 7u);
+    {
+      const auto   fraction = system.solid_fraction_profile(30);
+      double       members  = 0.;
+      unsigned int moving   = 0;
+      for (const double f : fraction)
+        members += 30. * f;
+      for (unsigned int b = 0; b < 2; ++b)
+        moving += system.body(b).members.size();
+      EXPECT_NEAR(members, moving, 1e-9);
+    }
+    std::vector<double> base_members;
+    for (unsigned int b = 2; b < 7; ++b)
+      {
+        EXPECT_TRUE(system.body(b).frozen);
+        EXPECT_DOUBLE_EQ(system.body(b).centre[0], 3. + 6. * (b - 2));
+        EXPECT_DOUBLE_EQ(system.body(b).centre[1], 3.);
+        for (const unsigned int i : system.body(b).members)
+          for (unsigned int d = 0; d < 2; ++d)
+            base_members.push_back(system.position[2 * i + d]);
+      }
+    double lowest = std::numeric_limits<double>::infinity();
+    for (unsigned int k = 0; k < steps; ++k)
+      {
+        system.step(false);
+        lowest = std::min({lowest, system.body(0).centre[1], system.body(1).centre[1]});
+      }
+    std::size_t m = 0;
+    for (unsigned int b = 2; b < 7; ++b)
+      {
+        EXPECT_EQ(system.body(b).velocity[0], 0.);
+        EXPECT_EQ(system.body(b).velocity[1], 0.);
+        EXPECT_EQ(system.body(b).angular_velocity[2], 0.);
+        for (const unsigned int i : system.body(b).members)
+          for (unsigned int d = 0; d < 2; ++d)
+            EXPECT_EQ(system.position[2 * i + d], base_members[m++]);
+      }
+    // never into the base
+    EXPECT_GT(lowest, resting - 0.01) << "lubrication " << lubrication;
+    for (unsigned int b = 0; b < 2; ++b)
+      {
+        const auto &body = system.body(b);
+        std::cout << "lubrication " << lubrication << ", disk " << b << ": centre "
+                  << body.centre[0] << ", " << body.centre[1] << ", velocity " << body.velocity[0]
+                  << ", " << body.velocity[1] << std::endl;
+        if (!lubrication) // at rest in the dip
+          {
+            EXPECT_NEAR(body.centre[1], resting, 0.01);
+            EXPECT_NEAR(body.centre[0], 6. + 12. * b, 0.01);
+            EXPECT_LT(std::hypot(body.velocity[0], body.velocity[1]), 1e-3);
+          }
+      }
+  };
+  run(false, 12000);
+  // the lubrication with the frozen disks (obstacles of infinite mass) on
+  // the way down: the base stays at rest
+  run(true, 3000);
+}
+
 // Frictional contacts between suspended bodies (model.md 7): two sheared
 // disks that meet. Without contacts (and without lubrication) the fluid
 // alone does not keep them apart (measured: a gap of -0.375, 5 % of a

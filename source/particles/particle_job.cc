@@ -90,6 +90,22 @@ namespace micropolar::particles
                       "above y = L_y with the no-slip treatment of Morris et al. (1997); y is "
                       "then not periodic.");
     prm.declare_entry("wall velocity", "0", Patterns::Anything(), "x velocity of the upper wall.");
+    prm.declare_entry("rough base radius",
+                      "0",
+                      Patterns::Anything(),
+                      "0: a flat lower wall. r > 0 (walls only, with contact/enabled): a rough "
+                      "base of frozen bodies of radius r resting on the lower wall and touching "
+                      "each other, floor(L/(2 r)) along x (and z) at spacing L/floor(L/(2 r)) "
+                      "(a row of disks in 2D, a square lattice of spheres in 3D); they hold the "
+                      "fluid inside them at rest and are obstacles of infinite mass to the "
+                      "bodies' contacts and lubrication.");
+    prm.declare_entry("rigid body layer",
+                      "0",
+                      Patterns::Anything(),
+                      "0: the random bodies fill the box. h > 0 (walls only): they fill a layer "
+                      "of height h on the lower wall (on the rough base's tops, 2 r), "
+                      "particles/rigid body fraction being the fraction of that layer: the "
+                      "start of a sediment.");
     prm.declare_entry("viscous force",
                       "espanol-revenga",
                       Patterns::Anything(),
@@ -285,9 +301,21 @@ namespace micropolar::particles
         auto        box            = settings.box_lengths;
         bool        walls          = settings.walls;
         double      wall_clearance = 1.001 * settings.spacing; // a spacing from the walls
+        double      shift          = 0.;
         if (planes.enabled) // between the tops of a rough plane's spheres
-          box[1] = planes.initial_gap - 2. * planes.roughness_radius, walls = true,
-          wall_clearance = 0.1 * settings.spacing;
+          {
+            box[1] = planes.initial_gap - 2. * planes.roughness_radius, walls = true,
+            wall_clearance = 0.1 * settings.spacing;
+            shift          = 0.5 * (settings.box_lengths[1] - box[1]);
+          }
+        else if (body_layer_height > 0.) // a layer on the base
+          {
+            const double base = 2. * settings.base_roughness_radius;
+            box[1]            = body_layer_height;
+            shift             = base;
+            if (base > 0.)
+              wall_clearance = 0.1 * settings.spacing; // on the frozen bodies' tops
+          }
         auto bodies = random_body_placement(dimension,
                                             box,
                                             body_radius,
@@ -297,7 +325,7 @@ namespace micropolar::particles
                                             wall_clearance,
                                             seed);
         for (auto &b : bodies)
-          b[1] += 0.5 * (settings.box_lengths[1] - box[1]);
+          b[1] += shift;
         return bodies;
       }
     catch (const std::runtime_error &e)
@@ -393,6 +421,24 @@ namespace micropolar::particles
     s.body_density_ratio                    = get_positive(prm, "particles/", "rigid body density");
     s.walls                                 = prm.get_bool("walls");
     s.wall_velocity                         = get_number(prm, "particles/", "wall velocity");
+    s.base_roughness_radius                 = get_number(prm, "particles/", "rough base radius");
+    {
+      double smallest_length = s.box_lengths[0];
+      if (dimension == 3)
+        smallest_length = std::min(smallest_length, s.box_lengths[2]);
+      require(s.base_roughness_radius == 0. ||
+                (s.walls && s.base_roughness_radius > s.spacing &&
+                 s.base_roughness_radius <= 0.5 * smallest_length &&
+                 4. * s.base_roughness_radius + 2. * s.spacing <= s.box_lengths[1]),
+              "particles/rough base radius",
+              prm.get("rough base radius"),
+              "0 (a flat lower wall) or, with particles/walls = true, a radius above the lattice "
+              "spacing " +
+                text_of(s.spacing) + ", up to half the box along x" +
+                std::string(dimension == 3 ? " and z" : "") + " (" +
+                text_of(0.5 * smallest_length) + ") and below a quarter of the box height");
+    }
+    body_layer_height = get_number(prm, "particles/", "rigid body layer");
     {
       const std::string viscous = trim(prm.get("viscous force"));
       require(viscous == "espanol-revenga" || viscous == "central",
@@ -454,6 +500,19 @@ namespace micropolar::particles
             "particles/rigid bodies",
             prm.get("rigid bodies"),
             "empty with particles/rigid body fraction > 0 (the bodies are placed at random)");
+    {
+      const double base = 2. * s.base_roughness_radius;
+      require(body_layer_height == 0. || (s.walls && body_fraction > 0. &&
+                                          body_layer_height >= 2. * body_radius + s.spacing &&
+                                          body_layer_height <= s.box_lengths[1] - base - s.spacing),
+              "particles/rigid body layer",
+              prm.get("rigid body layer"),
+              "0 (the whole box) or, with particles/walls = true and particles/rigid body "
+              "fraction > 0, a height from a body diameter plus a spacing (" +
+                text_of(2. * body_radius + s.spacing) + ") to the box height less the base" +
+                std::string(base > 0. ? " (2 r = " + text_of(base) + ")" : "") +
+                " less a spacing (" + text_of(s.box_lengths[1] - base - s.spacing) + ")");
+    }
     std::vector<std::string> body_items = split_list(prm.get("rigid bodies"), ';');
     if (body_fraction > 0.)
       {
@@ -501,6 +560,11 @@ namespace micropolar::particles
                 item,
                 "a body clear of the walls at y = 0 and y = " + text_of(s.box_lengths[1]) +
                   " (by one spacing) with particles/walls = true");
+        require(s.base_roughness_radius == 0. || body[1] - body[3] >= 2. * s.base_roughness_radius,
+                "particles/rigid bodies",
+                item,
+                "a body above the rough base's tops at y = " +
+                  text_of(2. * s.base_roughness_radius));
         require(!s.permeable_planes.enabled ||
                   std::abs(body[1] - 0.5 * s.box_lengths[1]) + body[3] <=
                     0.5 * s.permeable_planes.initial_gap - s.permeable_planes.roughness_radius,
@@ -613,6 +677,12 @@ namespace micropolar::particles
     s.body_contacts = contact.enabled;
     s.contact_law   = contact.law;
     prm.leave_subsection();
+    require(s.base_roughness_radius == 0. ||
+              (s.body_contacts && !s.permeable_planes.enabled && !s.magnetic.enabled),
+            "particles/rough base radius",
+            text_of(s.base_roughness_radius),
+            "0 unless contact/enabled = true (the base pushes the bodies with the contact law), "
+            "without particle pressure/enabled and magnetic/enabled");
     require(!s.permeable_planes.enabled || (s.body_contacts && !s.bodies.empty()),
             "particle pressure/enabled",
             "true",
@@ -871,6 +941,7 @@ namespace micropolar::particles
           , mean_velocity(bins, 0.)
           , spin_sum(bins, 0.)
           , spin_count(bins, 0.)
+          , mean_solid(bins, 0.)
       {
         csv << "step,time";
         for (unsigned int d = 0; d < dim; ++d)
@@ -916,9 +987,12 @@ namespace micropolar::particles
               }
           }
         {
-          const auto u = system.velocity_profile(bins);
+          const auto u    = system.velocity_profile(bins);
+          const auto f    = system.solid_fraction_profile(bins);
+          double     flow = 0.;
           for (unsigned int k = 0; k < bins; ++k)
-            mean_velocity[k] += u[k];
+            mean_velocity[k] += u[k], mean_solid[k] += f[k], flow += u[k] / bins;
+          flow_series.push_back(flow);
         }
         csv << step << ',' << system.time();
         for (unsigned int d = 0; d < dim; ++d)
@@ -1025,7 +1099,8 @@ namespace micropolar::particles
       {
         std::ostringstream profile;
         profile << "# window-averaged over " << average.samples << " samples from step "
-                << sample_start << "\ny,velocity_x,half_vorticity_z,body_spin_z,body_samples\n";
+                << sample_start
+                << "\ny,velocity_x,half_vorticity_z,body_spin_z,body_samples,solid_fraction\n";
         profile.precision(10);
         const double dy = settings.box_lengths[1] / bins;
         for (unsigned int k = 0; k < bins; ++k)
@@ -1037,7 +1112,8 @@ namespace micropolar::particles
               -0.5 * (mean_velocity[hi] - mean_velocity[lo]) / ((hi - lo) * dy);
             profile << (k + 0.5) * dy << ',' << mean_velocity[k] << ',' << half_vorticity << ','
                     << (spin_count[k] > 0 ? spin_sum[k] / spin_count[k] : 0.) << ','
-                    << spin_count[k] << '\n';
+                    << spin_count[k] << ',' << mean_solid[k] / std::max(1u, average.samples)
+                    << '\n';
           }
         write_file_atomically(dir + "/profile.csv", profile.str());
       }
@@ -1138,6 +1214,16 @@ namespace micropolar::particles
                 for (const double u : mean_velocity)
                   mean += u / mean_velocity.size();
                 summary.set_measure("mean_flow_velocity", mean);
+                // its standard error from 8 block means of the samples and
+                // the steadiness (the halves in their combined errors)
+                constexpr unsigned int blocks = 8;
+                if (flow_series.size() >= 2 * blocks)
+                  {
+                    summary.set_measure("mean_flow_velocity_block_error",
+                                        run_support::block_average(flow_series, blocks).second);
+                    summary.set_measure("mean_flow_velocity_drift_in_standard_errors",
+                                        run_support::drift_between_halves(flow_series, blocks));
+                  }
               }
             // momentum scale: N m sqrt(kT/m); without noise (kT = 0) there
             // is no thermal scale and only the absolute value is reported
@@ -1283,19 +1369,24 @@ namespace micropolar::particles
                 self.mean_velocity,
                 self.spin_sum,
                 self.spin_count,
+                self.mean_solid,
+                self.flow_series,
                 self.stress_series,
                 self.layer_series);
       }
 
-      static constexpr const char     *axes = "xyz";
-      const SdpdSettings              &settings;
-      std::ostringstream               csv;
-      SdpdAverages<dim>                average;
-      double                           largest_momentum       = 0.;
-      double                           last_temperature_ratio = 0.;
-      std::vector<Vector3>             body_spin;
-      const unsigned int               bins;
-      std::vector<double>              mean_velocity, spin_sum, spin_count;
+      static constexpr const char *axes = "xyz";
+      const SdpdSettings          &settings;
+      std::ostringstream           csv;
+      SdpdAverages<dim>            average;
+      double                       largest_momentum       = 0.;
+      double                       last_temperature_ratio = 0.;
+      std::vector<Vector3>         body_spin;
+      const unsigned int           bins;
+      std::vector<double>          mean_velocity, spin_sum, spin_count;
+      /// the solid fraction across y (moving bodies) and the series of the
+      /// mean velocity across the gap, one entry per sample
+      std::vector<double>              mean_solid, flow_series;
       std::vector<std::vector<double>> stress_series = std::vector<std::vector<double>>(10);
       /// with permeable planes: their pressure, the gap, the layer's and the
       /// core's solid fraction, the core's shear rate, the planes' shear

@@ -237,7 +237,11 @@ namespace micropolar::particles
             distance += r[d] * r[d];
           distance         = std::sqrt(distance);
           const double gap = distance - a.radius - b.radius;
-          smallest         = std::min(smallest, gap);
+          if (a.frozen && b.frozen)
+            continue; // the base's own bodies
+          if (a.frozen)
+            throw std::logic_error("apply_lubrication: a frozen body before a moving one");
+          smallest = std::min(smallest, gap);
           if (!settings.enabled || gap >= settings.cutoff_gap)
             continue;
           // n from a to b; the arms reach the middle of the gap
@@ -265,8 +269,9 @@ namespace micropolar::particles
               surface[d] += spin_a[d] - spin_b[d];
             return surface;
           };
+          // a frozen body is an obstacle of infinite mass
           const Vector3 total = lubricate_pair<dim>(a,
-                                                    &b,
+                                                    b.frozen ? nullptr : &b,
                                                     b.radius,
                                                     gap,
                                                     settings,

@@ -217,7 +217,24 @@ namespace micropolar::particles
     centre_offset.assign(dim * n, 0.);
     member_jump.assign(n, 0.);
     bodies.clear();
-    for (const auto &spec : settings.bodies)
+    // the moving bodies, then the frozen ones of a rough base: touching the
+    // lower wall and each other along x (and z)
+    std::vector<std::array<double, 4>> specs  = settings.bodies;
+    const std::size_t                  moving = specs.size();
+    if (const double r = settings.base_roughness_radius; r > 0.)
+      {
+        const unsigned int along_x = std::max(1., std::floor(settings.box_lengths[0] / (2. * r))),
+                           along_z =
+                             dim == 3 ? std::max(1., std::floor(settings.box_lengths[2] / (2. * r)))
+                                      : 1;
+        for (unsigned int ix = 0; ix < along_x; ++ix)
+          for (unsigned int iz = 0; iz < along_z; ++iz)
+            specs.push_back({{(ix + 0.5) * settings.box_lengths[0] / along_x,
+                              r,
+                              dim == 3 ? (iz + 0.5) * settings.box_lengths[2] / along_z : 0.,
+                              r}});
+      }
+    for (const auto &spec : specs)
       {
         std::vector<unsigned int> inside;
         std::vector<double>       unwrapped;
@@ -244,6 +261,7 @@ namespace micropolar::particles
           throw std::invalid_argument("a rigid body has fewer than two lattice particles inside");
         RigidBody<dim> body;
         body.set_members(inside, unwrapped, mass);
+        body.frozen = bodies.size() >= moving;
         if (settings.body_density_ratio != 1.)
           {
             // a denser (or lighter) solid in the members' place
@@ -251,8 +269,16 @@ namespace micropolar::particles
             for (double &x : body.inverse_inertia)
               x /= settings.body_density_ratio;
           }
-        body.radius      = radius;
-        body.velocity[0] = settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
+        body.radius = radius;
+        if (body.frozen) // where it was put (its members' centroid may be off by the lattice)
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              for (std::size_t k = 0; k < body.members.size(); ++k)
+                body.offsets[dim * k + d] += body.centre[d] - spec[d];
+              body.centre[d] = spec[d];
+            }
+        else
+          body.velocity[0] = settings.shear_rate * (body.centre[1] - 0.5 * settings.box_lengths[1]);
         wrap_body(body);
         place_body_members(body);
         bodies.push_back(body);
@@ -999,6 +1025,8 @@ namespace micropolar::particles
           double d2 = 0.;
           for (unsigned int d = 0; d < dim; ++d)
             d2 += r[d] * r[d];
+          if (A.frozen && B.frozen)
+            continue; // the base's own bodies
           const double    reach   = A.radius + B.radius;
           ContactHistory &history = contact_histories[a * n_b + b];
           if (d2 >= reach * reach)
@@ -1010,7 +1038,8 @@ namespace micropolar::particles
           Vector3 separation{}, velocity_a{}, velocity_b{};
           for (unsigned int d = 0; d < dim; ++d)
             separation[d] = r[d], velocity_a[d] = v[d];
-          const double       reduced = A.mass * B.mass / (A.mass + B.mass);
+          // a frozen body (after the moving ones, so B) is of infinite mass
+          const double       reduced = B.frozen ? A.mass : A.mass * B.mass / (A.mass + B.mass);
           const ContactForce f       = contact_force(settings.contact_law,
                                                separation,
                                                A.radius,
@@ -1528,6 +1557,11 @@ namespace micropolar::particles
     // velocities from the body's (the velocity-Verlet half kick)
     for (auto &body : bodies)
       {
+        if (body.frozen)
+          {
+            set_member_velocities(body); // at rest, whatever pushes it
+            continue;
+          }
         Vector3 total{}, torque{};
         for (std::size_t k = 0; k < body.members.size(); ++k)
           {
@@ -1817,7 +1851,9 @@ namespace micropolar::particles
   }
 
   template <int dim>
-  std::vector<double> SdpdSystem<dim>::velocity_profile(const unsigned int bins) const
+  std::vector<double>
+  SdpdSystem<dim>::slab_means(const unsigned int                         bins,
+                              const std::function<double(unsigned int)> &value) const
   {
     std::vector<double> sum(bins, 0.), count(bins, 0.);
     const double        ly = settings.box_lengths[1];
@@ -1827,12 +1863,26 @@ namespace micropolar::particles
         if (y < 0 || y >= ly)
           continue;
         const unsigned int b = std::min(bins - 1, static_cast<unsigned int>(y / ly * bins));
-        sum[b] += velocity[dim * i];
+        sum[b] += value(i);
         count[b] += 1.;
       }
     for (unsigned int b = 0; b < bins; ++b)
       sum[b] = count[b] > 0 ? sum[b] / count[b] : 0.;
     return sum;
+  }
+
+  template <int dim>
+  std::vector<double> SdpdSystem<dim>::velocity_profile(const unsigned int bins) const
+  {
+    return slab_means(bins, [this](const unsigned int i) { return velocity[dim * i]; });
+  }
+
+  template <int dim>
+  std::vector<double> SdpdSystem<dim>::solid_fraction_profile(const unsigned int bins) const
+  {
+    return slab_means(bins, [this](const unsigned int i) {
+      return body_of[i] >= 0 && !bodies[body_of[i]].frozen ? 1. : 0.;
+    });
   }
 
   template <int dim>

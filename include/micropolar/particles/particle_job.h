@@ -42,8 +42,11 @@ namespace micropolar::particles
     CheckpointSettings  checkpoint;
     double              body_fraction = 0.; ///< > 0: bodies placed at random
     double              body_radius   = 3.;
-    ContactParameters   contact; ///< the contact subsection (its law is also settings.contact_law)
-    double bond_gap = 0.5;       ///< magnetic/bond gap: surfaces closer than this are one chain
+    /// > 0: the random bodies fill a layer of this height on the lower wall
+    /// (on the rough base's tops) instead of the whole box
+    double            body_layer_height = 0.;
+    ContactParameters contact; ///< the contact subsection (its law is also settings.contact_law)
+    double bond_gap = 0.5;     ///< magnetic/bond gap: surfaces closer than this are one chain
     /// magnetic/particles: the fluid particles nearest these points carry
     /// dipoles (3 coordinates, the third 0 in 2D); magnetic/particle radius
     std::vector<std::array<double, 3>> magnetic_points;

@@ -42,6 +42,9 @@ namespace micropolar::particles
     Matrix3                   rotation{{1., 0., 0., 0., 1., 0., 0., 0., 1.}};
     Matrix3                   inverse_inertia{}; ///< body frame
     double                    mass = 0., radius = 0.;
+    /// held at rest (an obstacle of a rough base): it neither moves nor
+    /// turns, and its contacts and lubrication treat it as of infinite mass
+    bool frozen = false;
 
     /// Sets mass, centre, offsets and inertia from the members' positions
     /// (all of mass @p particle_mass, minimum image already taken).

@@ -211,12 +211,18 @@ namespace micropolar::particles
     /// viscous pair force: Espanol-Revenga (a v_ij + b e (e.v_ij), zero bulk
     /// viscosity) or central (b' e (e.v_ij) only, b' = 2 (D+2) eta: conserves
     /// angular momentum, bulk viscosity eta (D+2)/D; for suspended bodies)
-    bool       central_viscous_force = false;
-    bool       walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
-    double     wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
-    double     spacing       = 1.;    ///< initial lattice spacing
-    KernelType kernel        = KernelType::lucy;
-    double     cutoff_ratio  = 3.; ///< kernel cut-off / spacing
+    bool   central_viscous_force = false;
+    bool   walls         = false; ///< walls of frozen particles below y = 0 and above y = L_y
+    double wall_velocity = 0.;    ///< x velocity of the upper wall (the lower one is at rest)
+    /// a rough base (walls only): > 0 puts a row (2D) or a square lattice
+    /// (3D) of frozen bodies of this radius on the lower wall, touching it
+    /// and each other, floor(L/(2 r)) along x (and z) at spacing
+    /// L/floor(L/(2 r)); they come after the moving bodies and are
+    /// obstacles of infinite mass to their contacts and lubrication
+    double     base_roughness_radius = 0.;
+    double     spacing               = 1.; ///< initial lattice spacing
+    KernelType kernel                = KernelType::lucy;
+    double     cutoff_ratio          = 3.; ///< kernel cut-off / spacing
     /// the neighbour list holds the particles within cut-off + skin
     /// (skin over the spacing) and is rebuilt when two particles may have
     /// come closer than that by the skin: 0 rebuilds it every step. The
@@ -418,6 +424,10 @@ namespace micropolar::particles
 
     /// Mean x velocity of the fluid in @p bins slabs across 0 < y < L_y.
     std::vector<double> velocity_profile(unsigned int bins) const;
+    /// The fraction of the particles in each of @p bins slabs across 0 < y
+    /// < L_y that belong to moving bodies (not to a rough base's frozen
+    /// ones): the solid fraction across y.
+    std::vector<double> solid_fraction_profile(unsigned int bins) const;
     double              particle_mass() const { return mass; }
     double              mean_neighbours() const;
 
@@ -465,8 +475,12 @@ namespace micropolar::particles
     std::vector<double> position, velocity, force, density;
 
   private:
-    void build_cells();
-    void compute_density();
+    /// The mean of @p value(i) over the fluid particles i in each of
+    /// @p bins slabs across 0 < y < L_y (0 in an empty slab).
+    std::vector<double> slab_means(unsigned int                               bins,
+                                   const std::function<double(unsigned int)> &value) const;
+    void                build_cells();
+    void                compute_density();
     /// The pair forces; the per-particle virial too if @p keep_virial.
     void compute_forces(bool keep_virial = true);
     /// Each fluid particle's SPH velocity gradient sum_j F_ij v_ij (x) r_ij /
