@@ -424,6 +424,89 @@ TEST(HydrostaticLoad, SubmergedFilmCarriesTheExcessPressureOnly)
   EXPECT_NEAR(submerged.measure("slab_mean_velocity"), u, 1e-10 * u);
 }
 
+// The sediment of prm/calibrated_suspension_incline.prm (the continuum side
+// of the suspension on an incline, benchmarks/suspension_incline): spheres
+// three times as dense as the fluid under gravity g = 0.05 at 30 degrees,
+// the calibrated mu(J) and phi(J), the particle pressure pinned at the base
+// to the spheres' buoyant weight per unit area. The steady state must
+// balance, on the scene's 84 cells:
+// - along y, the base's pressure less the top's is the solids' buoyant
+//   weight (rho_p - rho_f) g cos(theta) int phi dy, int phi dy from the
+//   mesh's mass (rho_f + 2 phi over the 0.5 wide strip), to 1e-4 of the
+//   base pressure; the clear fluid's pressure, zero in the exact state, is
+//   the discrete one's error, within 2e-4 of it (measured 1.03e-4);
+// - along x, the shear stress falls at the mixture's weight along the
+//   slope, d tau/dy = -(rho_f + 2 phi) g sin(theta), within 2 % where the
+//   sediment is (central differences of the profile at spacing 0.25, whose
+//   error is the budget; measured within 0.3 %) and at the clear fluid's
+//   rho_f g sin(theta) above it (2 clear of the sediment), where phi = 0,
+//   the particle pressure vanishes and the law is the fluid's own
+//   viscosity, within 1 % (the differences across the elements' kinks of
+//   the stress: measured 0.3 % next to the wall, 0.1 % inside);
+// - the sediment's top, from the inventory alone, is where phi drops, and
+//   it is mesh-converged: the mean velocity on 84 and 168 cells agrees to
+//   1e-3 (measured 4e-5).
+// With the hydrostatic load left out (the break tried once) the pressure
+// carries the fluid's weight too and the first check fails by 1.8.
+TEST(SedimentOnAnIncline, BaseCarriesTheBuoyantWeightAndTheClearFluidIsNewtonian)
+{
+  const double g = 0.05, theta = M_PI / 6., base_pressure = 0.9382;
+  const auto   sediment = [&](const std::string &name, const unsigned int cells) {
+    return micropolar::testing::run_scene(
+      "prm/calibrated_suspension_incline.prm",
+      name,
+      {{"geometry/generator arguments", "1," + std::to_string(cells) + " : 0,6 : 0.5,48 : true"},
+       {"boundary conditions/pressure level", micropolar::testing::str(base_pressure)},
+       {"loads/function constants",
+        "g=0.05, theta=0.5235987755982988, base_pressure=" +
+          micropolar::testing::str(base_pressure)},
+       {"output/vtu", "false"}});
+  };
+  const Summary fine = sediment("sediment_168", 168), scene = sediment("sediment_84", 84);
+  ASSERT_EQ(scene.text("status"), "success");
+  ASSERT_EQ(fine.text("status"), "success");
+  const auto profile =
+    micropolar::testing::read_profile(micropolar::testing::last_profile("test_output/sediment_84"));
+  using micropolar::testing::column;
+  const auto y = column(profile, "y"), tau = column(profile, "shear_stress"),
+             p = column(profile, "pressure"), rho = column(profile, "density");
+  const double solid = (scene.measure("mass") / 0.5 - 42.) / 2.; // int phi dy
+  EXPECT_NEAR(p.front(), base_pressure, 1e-12);
+  EXPECT_NEAR(p.front() - p.back(), 2. * g * std::cos(theta) * solid, 1e-4 * base_pressure);
+  EXPECT_LT(std::abs(p.back()), 2e-4 * base_pressure);
+  unsigned int in_sediment = 0, in_fluid = 0;
+  double       top = 0.;
+  for (std::size_t k = 1; k + 1 < y.size(); ++k)
+    if (rho[k] > 1.)
+      top = y[k];
+  for (std::size_t k = 1; k + 1 < y.size(); ++k)
+    {
+      const double slope = (tau[k + 1] - tau[k - 1]) / (y[k + 1] - y[k - 1]);
+      if (rho[k] > 1.4) // the sediment (phi > 0.2)
+        {
+          EXPECT_NEAR(slope, -rho[k] * g * std::sin(theta), 0.02 * rho[k] * g * std::sin(theta))
+            << "y = " << y[k];
+          ++in_sediment;
+        }
+      else if (y[k] > top + 2.) // clear fluid
+        {
+          EXPECT_EQ(rho[k], 1.);
+          EXPECT_NEAR(slope, -g * std::sin(theta), 0.01 * g * std::sin(theta)) << "y = " << y[k];
+          EXPECT_LT(std::abs(p[k]), 2e-4 * base_pressure);
+          ++in_fluid;
+        }
+    }
+  std::cout << "sediment up to y = " << top << ", " << in_sediment << " profile points in it, "
+            << in_fluid << " in the clear fluid; mean velocity "
+            << scene.measure("slab_mean_velocity") << " (84 cells), "
+            << fine.measure("slab_mean_velocity") << " (168)" << std::endl;
+  EXPECT_GT(in_sediment, 60u);
+  EXPECT_GT(in_fluid, 40u);
+  EXPECT_NEAR(scene.measure("slab_mean_velocity"),
+              fine.measure("slab_mean_velocity"),
+              1e-3 * fine.measure("slab_mean_velocity"));
+}
+
 // The eta_r(phi) job on its short version: three solid fractions of the
 // frictional disks, each to a detected steady state, the fit, calibrated.prm
 // and the continuum cell on every state. The continuum reproduces the
