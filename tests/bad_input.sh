@@ -205,6 +205,8 @@ scene_of sdpd_suspension_incline.prm incline_base_too_large $'subsection particl
 expect_failure incline_base_too_large 2 "particles/rough base radius"
 scene_of sdpd_suspension_incline.prm incline_base_without_contacts $'subsection contact\n  set enabled = false\nend'
 expect_failure incline_base_without_contacts 2 "particles/rough base radius"
+scene_of sdpd_suspension_incline.prm incline_base_with_holes $'subsection particles\n  set rough base radius = 2.5\n  set rigid body radius = 1.5\nend'
+expect_failure incline_base_with_holes 2 "particles/rough base radius"
 scene_of sdpd_suspension_incline.prm incline_layer_too_high $'subsection particles\n  set rigid body layer = 44\nend'
 expect_failure incline_layer_too_high 2 "particles/rigid body layer"
 scene_of sdpd_equilibrium.prm sdpd_gravity_not_a_number $'subsection particles\n  set body force y = down\nend'

@@ -94,9 +94,10 @@ namespace micropolar::particles
                       "0",
                       Patterns::Anything(),
                       "0: a flat lower wall. r > 0 (walls only, with contact/enabled): a rough "
-                      "base of frozen bodies of radius r resting on the lower wall and touching "
-                      "each other, floor(L/(2 r)) along x (and z) at spacing L/floor(L/(2 r)) "
-                      "(a row of disks in 2D, a square lattice of spheres in 3D); they hold the "
+                      "base of frozen bodies of radius r resting on the lower wall, floor(L/(2 "
+                      "r)) along x (and z) at spacing L/floor(L/(2 r)), touching where L is a "
+                      "multiple of 2 r (a row of disks in 2D, a square lattice of spheres in "
+                      "3D; no body may fit through their holes); they hold the "
                       "fluid inside them at rest and are obstacles of infinite mass to the "
                       "bodies' contacts and lubrication.");
     prm.declare_entry("rigid body layer",
@@ -683,6 +684,26 @@ namespace micropolar::particles
             text_of(s.base_roughness_radius),
             "0 unless contact/enabled = true (the base pushes the bodies with the contact law), "
             "without particle pressure/enabled and magnetic/enabled");
+    if (s.base_roughness_radius > 0. && !s.bodies.empty())
+      {
+        // a body above the middle of a hole of the base's lattice (between
+        // two neighbours in 2D) rests on its frozen bodies only if it is
+        // too large to pass through
+        const double r    = s.base_roughness_radius;
+        double       hole = 0.;
+        for (const unsigned int d :
+             dimension == 3 ? std::vector<unsigned int>{0, 2} : std::vector<unsigned int>{0})
+          hole += std::pow(0.5 * s.box_lengths[d] / std::floor(s.box_lengths[d] / (2. * r)), 2);
+        double smallest = s.bodies.front()[3];
+        for (const auto &b : s.bodies)
+          smallest = std::min(smallest, b[3]);
+        require(std::sqrt(hole) < smallest + r,
+                "particles/rough base radius",
+                text_of(r),
+                "a radius whose frozen bodies leave no hole a body of radius " + text_of(smallest) +
+                  " passes through (their spacing along x is " +
+                  text_of(s.box_lengths[0] / std::floor(s.box_lengths[0] / (2. * r))) + ")");
+      }
     require(!s.permeable_planes.enabled || (s.body_contacts && !s.bodies.empty()),
             "particle pressure/enabled",
             "true",
