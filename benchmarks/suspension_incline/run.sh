@@ -46,18 +46,23 @@ fi
 
 if has 2; then
   rm -rf "$out/continuum"
-  # the buoyant weight per unit area: (rho_p - rho_f) g cos(theta) times the
-  # spheres' volume per unit area, the sum of the solid-fraction profile
-  # over its bins (one lattice spacing each)
+  # the buoyant weight per unit area: (rho_p/rho_f - 1) rho_f |g_y| times
+  # the spheres' volume per unit area, the sum of the solid-fraction profile
+  # over its bins (one lattice spacing each); the density ratio and g_y are
+  # read from each run's parameters_used.prm
   base_pressure=$("$python" - "$out" $seeds <<'PY'
-import csv, math, sys
+import csv, re, sys
 out, seeds = sys.argv[1], sys.argv[2:]
+def entry(text, name):
+    return float(re.search(r"set " + name + r"\s*=\s*([^#\s]+)", text).group(1))
 total = 0.
 for seed in seeds:
+    used = open(f"{out}/seed_{seed}/parameters_used.prm").read()
+    weight = (entry(used, "rigid body density") - 1.) * entry(used, "density") * abs(entry(used, "body force y"))
     rows = [r for r in csv.reader(open(f"{out}/seed_{seed}/profile.csv")) if not r[0].startswith('#')]
     column = rows[0].index('solid_fraction')
-    total += sum(float(r[column]) for r in rows[1:]) / len(seeds)
-print(repr(2. * 0.05 * math.cos(math.pi / 6.) * total))
+    total += weight * sum(float(r[column]) for r in rows[1:]) / len(seeds)
+print(repr(total))
 PY
 )
   echo "base pressure from the particles' inventory: $base_pressure"

@@ -40,6 +40,33 @@ namespace micropolar::particles
       s << x;
       return s.str();
     }
+
+    /// Refuses (naming @p entry) a lattice of frozen spheres of @p radius
+    /// (frozen_sphere_counts: a rough plane's or a rough base's) with a
+    /// hole that the smallest of the settings' bodies passes through: a
+    /// body at the centre of a hole touches its corners (a row's two
+    /// neighbours in 2D) only if it is too large to pass.
+    void require_no_hole(const SdpdSettings &s,
+                         const unsigned int  dimension,
+                         const double        radius,
+                         const std::string  &entry,
+                         const std::string  &frozen)
+    {
+      const auto counts = frozen_sphere_counts(s.box_lengths, dimension, radius);
+      double     hole   = 0.;
+      for (unsigned int k = 0; k < (dimension == 3 ? 2 : 1); ++k)
+        hole += std::pow(0.5 * s.box_lengths[2 * k] / counts[k], 2);
+      double smallest = s.bodies.front()[3];
+      for (const auto &b : s.bodies)
+        smallest = std::min(smallest, b[3]);
+      require(
+        std::sqrt(hole) < smallest + radius,
+        entry,
+        text_of(radius),
+        "a radius whose frozen " + frozen + " leave no hole a body of radius " + text_of(smallest) +
+          " passes through (their spacing " + text_of(s.box_lengths[0] / counts[0]) + " along x" +
+          (dimension == 3 ? ", " + text_of(s.box_lengths[2] / counts[1]) + " along z" : "") + ")");
+    }
   } // namespace
 
   void ParticleParameters::declare(ParameterHandler &prm)
@@ -685,25 +712,8 @@ namespace micropolar::particles
             "0 unless contact/enabled = true (the base pushes the bodies with the contact law), "
             "without particle pressure/enabled and magnetic/enabled");
     if (s.base_roughness_radius > 0. && !s.bodies.empty())
-      {
-        // a body above the middle of a hole of the base's lattice (between
-        // two neighbours in 2D) rests on its frozen bodies only if it is
-        // too large to pass through
-        const double r    = s.base_roughness_radius;
-        double       hole = 0.;
-        for (const unsigned int d :
-             dimension == 3 ? std::vector<unsigned int>{0, 2} : std::vector<unsigned int>{0})
-          hole += std::pow(0.5 * s.box_lengths[d] / std::floor(s.box_lengths[d] / (2. * r)), 2);
-        double smallest = s.bodies.front()[3];
-        for (const auto &b : s.bodies)
-          smallest = std::min(smallest, b[3]);
-        require(std::sqrt(hole) < smallest + r,
-                "particles/rough base radius",
-                text_of(r),
-                "a radius whose frozen bodies leave no hole a body of radius " + text_of(smallest) +
-                  " passes through (their spacing along x is " +
-                  text_of(s.box_lengths[0] / std::floor(s.box_lengths[0] / (2. * r))) + ")");
-      }
+      require_no_hole(
+        s, dimension, s.base_roughness_radius, "particles/rough base radius", "bodies");
     require(!s.permeable_planes.enabled || (s.body_contacts && !s.bodies.empty()),
             "particle pressure/enabled",
             "true",
@@ -711,26 +721,8 @@ namespace micropolar::particles
             "push the bodies with the contact law)");
 
     if (const auto &planes = s.permeable_planes; planes.enabled && planes.roughness_radius > 0.)
-      {
-        // a body at the centre of a hole of the spheres' lattice touches
-        // its corners (a row's neighbours in 2D) only if it is too large
-        // to pass through
-        const auto counts = planes.rough_counts(s.box_lengths, dimension);
-        double     hole   = 0.;
-        for (unsigned int k = 0; k < (dimension == 3 ? 2 : 1); ++k)
-          hole += std::pow(0.5 * s.box_lengths[2 * k] / counts[k], 2);
-        double smallest = s.bodies.front()[3];
-        for (const auto &b : s.bodies)
-          smallest = std::min(smallest, b[3]);
-        require(
-          std::sqrt(hole) < smallest + planes.roughness_radius,
-          "particle pressure/roughness radius",
-          text_of(planes.roughness_radius),
-          "a radius whose frozen spheres leave no hole a body of radius " + text_of(smallest) +
-            " passes through (their spacing " + text_of(s.box_lengths[0] / counts[0]) + " along x" +
-            (dimension == 3 ? ", " + text_of(s.box_lengths[2] / counts[1]) + " along z" : "") +
-            ")");
-      }
+      require_no_hole(
+        s, dimension, planes.roughness_radius, "particle pressure/roughness radius", "spheres");
 
     prm.enter_subsection("time stepping");
     s.time_step = get_positive(prm, "time stepping/", "time step");

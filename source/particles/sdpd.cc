@@ -223,15 +223,12 @@ namespace micropolar::particles
     const std::size_t                  moving = specs.size();
     if (const double r = settings.base_roughness_radius; r > 0.)
       {
-        const unsigned int along_x = std::max(1., std::floor(settings.box_lengths[0] / (2. * r))),
-                           along_z =
-                             dim == 3 ? std::max(1., std::floor(settings.box_lengths[2] / (2. * r)))
-                                      : 1;
-        for (unsigned int ix = 0; ix < along_x; ++ix)
-          for (unsigned int iz = 0; iz < along_z; ++iz)
-            specs.push_back({{(ix + 0.5) * settings.box_lengths[0] / along_x,
+        const auto count = frozen_sphere_counts(settings.box_lengths, dim, r);
+        for (unsigned int ix = 0; ix < count[0]; ++ix)
+          for (unsigned int iz = 0; iz < count[1]; ++iz)
+            specs.push_back({{(ix + 0.5) * settings.box_lengths[0] / count[0],
                               r,
-                              dim == 3 ? (iz + 0.5) * settings.box_lengths[2] / along_z : 0.,
+                              dim == 3 ? (iz + 0.5) * settings.box_lengths[2] / count[1] : 0.,
                               r}});
       }
     for (const auto &spec : specs)
@@ -1176,10 +1173,17 @@ namespace micropolar::particles
   PermeablePlanes::rough_counts(const std::array<double, 3> &box_lengths,
                                 const unsigned int           dim) const
   {
+    return frozen_sphere_counts(box_lengths, dim, roughness_radius);
+  }
+
+  std::array<unsigned int, 2> frozen_sphere_counts(const std::array<double, 3> &box_lengths,
+                                                   const unsigned int           dim,
+                                                   const double                 radius)
+  {
     std::array<unsigned int, 2> counts{{1, 1}};
     for (unsigned int k = 0; k < (dim == 3 ? 2 : 1); ++k)
-      counts[k] = std::max(
-        1u, static_cast<unsigned int>(std::floor(box_lengths[2 * k] / (2. * roughness_radius))));
+      counts[k] =
+        std::max(1u, static_cast<unsigned int>(std::floor(box_lengths[2 * k] / (2. * radius))));
     return counts;
   }
 

@@ -181,11 +181,18 @@ namespace micropolar::particles
     /// bodies cannot slide along it as they do along a flat plane)
     double roughness_radius = 0.;
 
-    /// the frozen spheres per plane along x and z (1 along z in 2D) and
-    /// their spacing for a box of @p box_lengths
+    /// the frozen spheres per plane along x and z (1 along z in 2D) for a
+    /// box of @p box_lengths (frozen_sphere_counts of roughness_radius)
     std::array<unsigned int, 2> rough_counts(const std::array<double, 3> &box_lengths,
                                              unsigned int                 dim) const;
   };
+
+  /// A square lattice (a row in 2D) of touching frozen spheres of @p radius
+  /// across a box of @p box_lengths: floor(L / (2 r)), at least 1, along x
+  /// and z (1 along z in 2D), at spacing L / count. A rough plane's spheres
+  /// and a rough base's bodies.
+  std::array<unsigned int, 2>
+  frozen_sphere_counts(const std::array<double, 3> &box_lengths, unsigned int dim, double radius);
 
   /**
    * Everything an SDPD state needs: box, fluid, kernel, integration. The
