@@ -433,16 +433,18 @@ TEST(HydrostaticLoad, SubmergedFilmCarriesTheExcessPressureOnly)
 // - along y, the base's pressure less the top's is the solids' buoyant
 //   weight (rho_p - rho_f) g cos(theta) int phi dy, int phi dy from the
 //   mesh's mass (rho_f + 2 phi over the 0.5 wide strip), to 1e-4 of the
-//   base pressure; the clear fluid's pressure, zero in the exact state, is
-//   the discrete one's error, within 2e-4 of it (measured 1.03e-4);
+//   base pressure (measured 3.4e-6 of it); the clear fluid's pressure, zero
+//   in the exact state, is the discrete one's error, within 2e-4 of it
+//   (measured 1.03e-4);
 // - along x, the shear stress falls at the mixture's weight along the
 //   slope, d tau/dy = -(rho_f + 2 phi) g sin(theta), within 2 % where the
 //   sediment is (central differences of the profile at spacing 0.25, whose
-//   error is the budget; measured within 0.3 %) and at the clear fluid's
+//   error is the budget: phi and the stress vary fastest near the
+//   sediment's top; measured at most 1.5 %) and at the clear fluid's
 //   rho_f g sin(theta) above it (2 clear of the sediment), where phi = 0,
 //   the particle pressure vanishes and the law is the fluid's own
 //   viscosity, within 1 % (the differences across the elements' kinks of
-//   the stress: measured 0.3 % next to the wall, 0.1 % inside);
+//   the stress: measured 0.3 % next to the wall, 0.2 % inside);
 // - the sediment's top, from the inventory alone, is where phi drops, and
 //   it is mesh-converged: the mean velocity on 84 and 168 cells agrees to
 //   1e-3 (measured 4e-5).
