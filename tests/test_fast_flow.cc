@@ -723,3 +723,75 @@ TEST(FastFlow, KeptPreconditionerIsBuiltAgainWhenASolveFails)
               free.measure("mean_pressure"),
               1e-8 * free.measure("mean_pressure"));
 }
+
+// What limits the 3D iterative solver is the Courant number, not the
+// chute's unstable state: on the 3D fast chute of
+// prm/chute_fast_fluctuation_3d.prm at a Courant number of 1 (dt = h /
+// |v|max, h the smallest vertex distance over the velocity degree, |v|max
+// = 2/3 B of model.md 4.6 at the lid) FGMRES takes the same iterations per
+// Newton iteration on 2 x 16 x 2 and 3 x 24 x 3 hexahedra (5,256 and
+// 15,206 unknowns: 12.5 and 13.8 measured, asserted below 25 and within a
+// factor 1.5) and ends where MUMPS does (mean pressure to 1e-8; equal to 12
+// digits measured); at a Courant number of 8 the same step takes 90.8
+// (asserted more than 3 times as many) (benchmarks/fast_flow/courant_3d.sh
+// measures the whole curve, doc/verification_fast.md, "Solvers").
+TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
+{
+  const double pi = 3.141592653589793, theta = 18 * pi / 180, mu = 0.5, a = 0.05, rho0 = 0.64;
+  const double rho   = std::pow(10 * std::tan(theta) / (3 * std::sqrt(10.) * mu), 3);
+  const double speed = 2. / 3 * std::sqrt(50 * std::cos(theta) * (rho0 - rho) / (3 * a * a * rho0));
+  const auto   run   = [&](const unsigned int n,
+                       const double       courant,
+                       const unsigned int steps,
+                       const std::string &solver) {
+    const double      h      = 1. / (8 * n) / 2; // Q2 velocity
+    const double      dt     = courant * h / speed;
+    int               code   = -1;
+    const std::string n_text = std::to_string(n);
+    const Summary     s      = run_scene(
+      "prm/chute_fast_fluctuation_3d.prm",
+      "chute_fast_3d_courant_" + n_text + "_" + str(courant) + "_" + solver,
+      {{"geometry/generator arguments",
+                 n_text + "," + std::to_string(8 * n) + "," + n_text + " : 0,0,0 : 0.125,1,0.125 : true"},
+                {"time stepping/time step", str(dt)},
+                {"time stepping/end time", str(steps * dt)},
+                {"linear solver/type", solver},
+                {"linear solver/max iterations", "5000"},
+                {"output/vtu", "false"},
+                {"output/profile", ""}},
+      MPI_COMM_WORLD,
+      &code);
+    EXPECT_EQ(code, micropolar::exit_success);
+    EXPECT_EQ(s.measure("step_cuts"), 0);
+    // the measured Courant limit is h over the largest speed at a quadrature
+    // point, just below the lid's: within 1 % of h / |v|max
+    const double limit = s.measure("advective_time_step_limit");
+    EXPECT_GE(limit, h / speed);
+    EXPECT_LT(limit, 1.01 * h / speed);
+    return s;
+  };
+  const auto per_newton = [](const Summary &s) {
+    return s.measure("linear_iterations") / s.measure("nonlinear_iterations");
+  };
+  const Summary coarse = run(2, 1., 2, "fgmres"), fine = run(3, 1., 2, "fgmres");
+  const Summary direct = run(2, 1., 2, "direct"), long_step = run(2, 8., 1, "fgmres");
+  std::cout << "3D chute, Courant number 1: " << per_newton(coarse) << " and " << per_newton(fine)
+            << " FGMRES iterations per Newton iteration; Courant number 8: "
+            << per_newton(long_step) << std::endl;
+  EXPECT_LT(per_newton(coarse), 25.);
+  EXPECT_LT(per_newton(fine), 25.);
+  EXPECT_LT(std::max(per_newton(coarse), per_newton(fine)) /
+              std::min(per_newton(coarse), per_newton(fine)),
+            1.5);
+  EXPECT_EQ(coarse.measure("nonlinear_iterations"), direct.measure("nonlinear_iterations"));
+  EXPECT_NEAR(coarse.measure("mean_pressure"),
+              direct.measure("mean_pressure"),
+              1e-8 * direct.measure("mean_pressure"));
+  EXPECT_GT(per_newton(long_step), 3 * per_newton(coarse));
+  // the long step says so in the summary; the others do not
+  EXPECT_NEAR(long_step.measure("max_courant_number"), 8., 0.1);
+  EXPECT_NEAR(coarse.measure("max_courant_number"), 1., 0.01);
+  EXPECT_TRUE(coarse.warnings().empty());
+  ASSERT_EQ(long_step.warnings().size(), 1u);
+  EXPECT_NE(long_step.warnings()[0].find("Courant number"), std::string::npos);
+}

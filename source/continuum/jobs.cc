@@ -76,6 +76,8 @@ namespace micropolar
       summary.set_measure("plastic_dissipation", m.plastic_dissipation);
       summary.set_measure("pressure_power", m.pressure_power);
       summary.set_measure("explicit_time_step_limit", m.explicit_time_step);
+      summary.set_measure("advective_time_step_limit", m.advective_time_step);
+      summary.set_measure("max_courant_number", s.max_courant_number);
       summary.set_measure("mass", m.mass);
       summary.set_measure("initial_mass", s.initial_mass);
       summary.set_measure("max_mass_relative_change", s.max_mass_relative_change);

@@ -51,7 +51,8 @@ namespace micropolar
       exact_energy = make_expression_field<dim>(prm.exact_energy, 1, prm.function_constants);
     if (exact_energy)
       exact_energy->set_time(time);
-    double       explicit_step = std::numeric_limits<double>::max();
+    double       explicit_step  = std::numeric_limits<double>::max();
+    double       advective_step = std::numeric_limits<double>::max();
     double       max_normal = 0., max_speed = 0.;
     const double velocity_degree = fe->base_element(0).degree;
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -119,6 +120,8 @@ namespace micropolar
 
             max_normal = std::max(max_normal, std::abs(v[q][1]));
             max_speed  = std::max(max_speed, v[q].norm());
+            if (v[q].norm() > 0.)
+              advective_step = std::min(advective_step, h / v[q].norm());
             sums[2] += (rho * (b * v[q] + l * w[q]) - prm.hydrostatic_density * b_h * v[q]) * JxW;
             if (transient)
               {
@@ -151,6 +154,7 @@ namespace micropolar
     m.plastic_dissipation = sums[5];
     m.pressure_power      = sums[6];
     m.explicit_time_step  = Utilities::MPI::min(explicit_step, mpi_communicator);
+    m.advective_time_step = Utilities::MPI::min(advective_step, mpi_communicator);
     m.max_normal_velocity = Utilities::MPI::max(max_normal, mpi_communicator);
     m.max_velocity        = Utilities::MPI::max(max_speed, mpi_communicator);
     m.mass                = sums[7];

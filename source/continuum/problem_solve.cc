@@ -625,6 +625,9 @@ namespace micropolar
               stats.slab_acceleration =
                 (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / outcome.dt;
               stats.measures = m;
+              if (m.advective_time_step > 0.)
+                stats.max_courant_number =
+                  std::max(stats.max_courant_number, outcome.dt / m.advective_time_step);
               stats.max_mass_relative_change =
                 std::max(stats.max_mass_relative_change,
                          std::abs(m.mass - stats.initial_mass) / stats.initial_mass);
@@ -709,6 +712,15 @@ namespace micropolar
         stats.steps     = stepper.steps();
         stats.step_cuts = stepper.total_cuts();
         stats.warnings  = stepper.warnings();
+        if (dim == 3 && prm.equations == Equations::fast_flow &&
+            prm.linear_solver == LinearSolverType::fgmres_block_amg &&
+            stats.max_courant_number > 2.)
+          stats.warnings.push_back(
+            "the largest Courant number dt |v|max / h of the steps was " +
+            to_text(stats.max_courant_number) +
+            ": in 3D the FGMRES iterations of the fast regime grow in proportion to it above "
+            "about 1; take a time step near advective_time_step_limit of summary.json, or "
+            "linear solver/type = direct (doc/verification_fast.md, \"Solvers\")");
         for (const auto &warning : stats.warnings)
           pcout << "warning: " << warning << std::endl;
       }

@@ -49,7 +49,10 @@ namespace micropolar
     double pressure_power      = 0.; ///< int p div v
     /// forward Euler limit: min over cells of rho h^2 / (2 chi) and 2/5 a^2 rho / chi
     /// (h: smallest vertex distance over the velocity degree)
-    double explicit_time_step  = 0.;
+    double explicit_time_step = 0.;
+    /// Courant limit: min over the quadrature points of h / |v| (the same h);
+    /// time step / this is the largest Courant number
+    double advective_time_step = 0.;
     double max_normal_velocity = 0.; ///< max |v_y| at the quadrature points
     double max_velocity        = 0.; ///< max |v| at the quadrature points
     double mass                = 0.; ///< int rho
@@ -109,6 +112,8 @@ namespace micropolar
     double       initial_mass       = 0.; ///< int rho of the initial state (or of the resumed one)
     double max_mass_relative_change = 0.; ///< the largest |mass - initial| / initial over the steps
     double slab_acceleration        = 0.; ///< d/dt slab_mean_velocity over the last step
+    /// the largest dt / advective_time_step of the accepted steps (0: none)
+    double max_courant_number = 0.;
     /// what the user should know of a successful run (TimeStepper::warnings())
     std::vector<std::string> warnings;
     bool                     interrupted = false; ///< stopped by SIGTERM/SIGINT, checkpoint written
