@@ -308,6 +308,8 @@ out=$("$exe" --print-parameters 2>&1); code=$?
 if [ $code -eq 0 ] && grep -q "grain radius" <<<"$out" && grep -q "set grain radius *= 0.1" <<<"$out"; then passed=$((passed + 1)); else failures=$((failures + 1)); echo "FAIL --print-parameters"; fi
 scene_of fast_couette_fluctuation_3d.prm reuse_preconditioner_not_a_bool $'subsection linear solver\n  set reuse preconditioner = sometimes\nend'
 expect_failure reuse_preconditioner_not_a_bool 2 "reuse preconditioner does not match the given pattern: \[Bool\]"
+scene_of chute_fast_fluctuation_3d.prm negative_courant_cap $'subsection time stepping\n  set max courant number = -1\nend'
+expect_failure negative_courant_cap 2 "time stepping/max courant number.*a number >= 0"
 
 out=$("$exe" --bogus 2>&1); code=$?
 if [ $code -eq 2 ]; then passed=$((passed + 1)); else failures=$((failures + 1)); echo "FAIL --bogus: $code"; fi

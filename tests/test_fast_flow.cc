@@ -795,3 +795,36 @@ TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
   ASSERT_EQ(long_step.warnings().size(), 1u);
   EXPECT_NE(long_step.warnings()[0].find("Courant number"), std::string::npos);
 }
+
+// time stepping/max courant number keeps every step of the 3D chute at
+// its Courant limit: asked for dt = 0.05 (C = 60 on 2 x 16 x 2 hexahedra,
+// where one step takes 6272 FGMRES iterations) and capped at C = 1, the
+// run takes steps of about h / |v|max = 8.4e-4 to t = 0.01, every one at
+// C <= 1 within the change of |v|max over a step (1 % asserted), with the
+// iterations of the C = 1 runs above and without the Courant warning.
+TEST(FastFlow, CourantCapKeepsThe3DChuteStepsAtTheLimit)
+{
+  int           code = -1;
+  const Summary s =
+    run_scene("prm/chute_fast_fluctuation_3d.prm",
+              "chute_fast_3d_courant_cap",
+              {{"geometry/generator arguments", "2,16,2 : 0,0,0 : 0.125,1,0.125 : true"},
+               {"time stepping/time step", "0.05"},
+               {"time stepping/end time", "0.01"},
+               {"time stepping/max courant number", "1"},
+               {"linear solver/type", "fgmres"},
+               {"linear solver/max iterations", "5000"},
+               {"output/vtu", "false"},
+               {"output/profile", ""}},
+              MPI_COMM_WORLD,
+              &code);
+  ASSERT_EQ(code, micropolar::exit_success);
+  EXPECT_EQ(s.measure("step_cuts"), 0);
+  EXPECT_NEAR(s.measure("final_time"), 0.01, 1e-12);
+  EXPECT_LE(s.measure("max_courant_number"), 1.01);
+  EXPECT_GT(s.measure("max_courant_number"), 0.9);
+  // steps of at most h / |v|max: at least 0.01 / 8.43e-4 of them
+  EXPECT_GE(s.measure("steps"), 12);
+  EXPECT_LT(s.measure("linear_iterations") / s.measure("nonlinear_iterations"), 25.);
+  EXPECT_TRUE(s.warnings().empty());
+}

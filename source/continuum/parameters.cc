@@ -805,6 +805,13 @@ namespace micropolar
                         "step before the run stops (0..20).");
       prm.declare_entry(
         "step cut factor", "0.5", Patterns::Anything(), "Factor of a step cut, in (0, 1).");
+      prm.declare_entry("max courant number",
+                        "0",
+                        Patterns::Anything(),
+                        "Largest Courant number dt |v|max / h of a step (h: the smallest vertex "
+                        "distance over the velocity degree; >= 0): each step is at most this "
+                        "times h / |v|max of the state it starts from, and at most the time "
+                        "step; 0: off (every step is the time step, but for cuts).");
       prm.declare_entry("max steps",
                         "1000000",
                         Patterns::Anything(),
@@ -821,11 +828,16 @@ namespace micropolar
       "time stepping/scheme",
       prm.get("scheme"),
       {{"steady", TimeScheme::steady}, {"bdf1", TimeScheme::bdf1}, {"bdf2", TimeScheme::bdf2}});
-    time_step       = get_positive(prm, "time stepping/", "time step");
-    end_time        = get_positive(prm, "time stepping/", "end time");
-    max_step_cuts   = get_count(prm, "time stepping/", "max step cuts", 0, 20);
-    step_cut_factor = get_fraction(prm, "time stepping/", "step cut factor");
-    max_steps       = get_count(prm, "time stepping/", "max steps", 1, 1000000000);
+    time_step          = get_positive(prm, "time stepping/", "time step");
+    end_time           = get_positive(prm, "time stepping/", "end time");
+    max_step_cuts      = get_count(prm, "time stepping/", "max step cuts", 0, 20);
+    step_cut_factor    = get_fraction(prm, "time stepping/", "step cut factor");
+    max_steps          = get_count(prm, "time stepping/", "max steps", 1, 1000000000);
+    max_courant_number = get_number(prm, "time stepping/", "max courant number");
+    require(max_courant_number >= 0,
+            "time stepping/max courant number",
+            trim(prm.get("max courant number")),
+            "a number >= 0 (0: off)");
     prm.leave_subsection();
   }
 

@@ -565,6 +565,7 @@ namespace micropolar
                     stats.max_linear_iterations,
                     stats.measures,
                     stats.slab_acceleration,
+                    stats.max_courant_number,
                     index,
                     vtu_records,
                     rows,
@@ -596,8 +597,15 @@ namespace micropolar
         write_csv(); // the header, or the rows up to the checkpoint
         auto last_checkpoint = std::chrono::steady_clock::now();
 
+        // h / |v|max of the state the next step starts from, for
+        // time stepping/max courant number
+        double advective_step = 0.;
+        if (prm.max_courant_number > 0.)
+          advective_step = compute_flow_measures(time, 0., {{0., 0., 0.}}).advective_time_step;
         while (!stepper.finished())
           {
+            if (prm.max_courant_number > 0.)
+              stepper.limit_next_step(prm.max_courant_number * advective_step);
             StepResult r;
             const auto outcome = stepper.advance(
               [&](const double t, const double dt, const std::array<double, 3> &bdf) {
@@ -625,6 +633,7 @@ namespace micropolar
               stats.slab_acceleration =
                 (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / outcome.dt;
               stats.measures = m;
+              advective_step = m.advective_time_step;
               if (m.advective_time_step > 0.)
                 stats.max_courant_number =
                   std::max(stats.max_courant_number, outcome.dt / m.advective_time_step);
@@ -719,8 +728,9 @@ namespace micropolar
             "the largest Courant number dt |v|max / h of the steps was " +
             to_text(stats.max_courant_number) +
             ": in 3D the FGMRES iterations of the fast regime grow in proportion to it above "
-            "about 1; take a time step near advective_time_step_limit of summary.json, or "
-            "linear solver/type = direct (doc/verification_fast.md, \"Solvers\")");
+            "about 1; take a time step near advective_time_step_limit of summary.json, set "
+            "time stepping/max courant number = 1, or linear solver/type = direct "
+            "(doc/verification_fast.md, \"Solvers\")");
         for (const auto &warning : stats.warnings)
           pcout << "warning: " << warning << std::endl;
       }

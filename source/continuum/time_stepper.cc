@@ -64,6 +64,12 @@ namespace micropolar
     return outcome;
   }
 
+  void TimeStepper::limit_next_step(const double largest)
+  {
+    if (largest > 0.)
+      next_dt = std::min(next_dt, largest);
+  }
+
   void TimeStepper::accept(const Outcome &outcome)
   {
     current_time += outcome.dt;

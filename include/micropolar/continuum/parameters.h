@@ -215,7 +215,9 @@ namespace micropolar
     double       end_time        = 1.;
     unsigned int max_step_cuts   = 5;
     double       step_cut_factor = 0.5;
-    unsigned int max_steps       = 1000000; ///< a longer run is refused at parse time
+    /// cap of dt |v|max / h on every step (0: off)
+    double       max_courant_number = 0.;
+    unsigned int max_steps          = 1000000; ///< a longer run is refused at parse time
 
     /// Declares the entries of the subsection with defaults and documentation.
     static void declare(ParameterHandler &prm);

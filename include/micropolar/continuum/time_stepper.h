@@ -75,6 +75,10 @@ namespace micropolar
     /// grows back towards the asked step by 1/cut_factor.
     void accept(const Outcome &outcome);
 
+    /// The next step is at most @p largest (a stability or Courant limit of
+    /// the state the step starts from; the asked step still caps it).
+    void limit_next_step(double largest);
+
     /// What an on_cut report prints: "step N at t = T (dt = DT) failed:
     /// REASON; retrying with dt = DT * cut factor".
     std::string cut_message(double time, double dt, const std::string &reason) const;
