@@ -828,3 +828,29 @@ TEST(FastFlow, CourantCapKeepsThe3DChuteStepsAtTheLimit)
   EXPECT_LT(s.measure("linear_iterations") / s.measure("nonlinear_iterations"), 25.);
   EXPECT_TRUE(s.warnings().empty());
 }
+
+// The parse-time bound on the number of steps (end time / time step) does
+// not see the Courant cap, so the run itself stops at time stepping/max
+// steps: exit 3, a message naming both entries, the last state kept.
+TEST(FastFlow, CourantCapStopsAtTheMaximumNumberOfSteps)
+{
+  int           code = -1;
+  const Summary s =
+    run_scene("prm/chute_fast_fluctuation_3d.prm",
+              "chute_fast_3d_courant_cap_steps",
+              {{"geometry/generator arguments", "2,16,2 : 0,0,0 : 0.125,1,0.125 : true"},
+               {"time stepping/time step", "0.05"},
+               {"time stepping/end time", "0.05"},
+               {"time stepping/max courant number", "1"},
+               {"time stepping/max steps", "3"},
+               {"linear solver/type", "fgmres"},
+               {"output/vtu", "false"},
+               {"output/profile", ""}},
+              MPI_COMM_WORLD,
+              &code);
+  EXPECT_EQ(code, micropolar::exit_numerical_failure);
+  EXPECT_EQ(s.measure("steps"), 3);
+  EXPECT_NE(s.text("message").find("time stepping/max steps = 3"), std::string::npos)
+    << s.text("message");
+  EXPECT_NE(s.text("message").find("max courant number"), std::string::npos);
+}

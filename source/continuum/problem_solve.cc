@@ -605,7 +605,20 @@ namespace micropolar
         while (!stepper.finished())
           {
             if (prm.max_courant_number > 0.)
-              stepper.limit_next_step(prm.max_courant_number * advective_step);
+              {
+                // the parse-time bound on the steps does not see the cap
+                if (stepper.steps() >= prm.max_steps)
+                  {
+                    stats.success = false;
+                    stats.message = "time stepping/max steps = " + std::to_string(prm.max_steps) +
+                                    " reached at t = " + to_text(time) +
+                                    " under time stepping/max courant number = " +
+                                    to_text(prm.max_courant_number) + " (the last step was " +
+                                    to_text(stepper.state().previous_dt) + ")";
+                    break;
+                  }
+                stepper.limit_next_step(prm.max_courant_number * advective_step);
+              }
             StepResult r;
             const auto outcome = stepper.advance(
               [&](const double t, const double dt, const std::array<double, 3> &bdf) {
