@@ -724,6 +724,29 @@ TEST(FastFlow, KeptPreconditionerIsBuiltAgainWhenASolveFails)
               1e-8 * free.measure("mean_pressure"));
 }
 
+namespace
+{
+  /// The entries that put prm/chute_fast_fluctuation_3d.prm on n x 8n x n
+  /// hexahedra (0.125 wide, 1 deep), with steps of @p dt to @p end_time,
+  /// @p solver (at most 5000 FGMRES iterations) and no VTU or profile.
+  std::map<std::string, std::string> chute_3d_entries(const unsigned int n,
+                                                      const double       dt,
+                                                      const double       end_time,
+                                                      const std::string &solver)
+  {
+    const std::string n_text = std::to_string(n);
+    return {
+      {"geometry/generator arguments",
+       n_text + "," + std::to_string(8 * n) + "," + n_text + " : 0,0,0 : 0.125,1,0.125 : true"},
+      {"time stepping/time step", str(dt)},
+      {"time stepping/end time", str(end_time)},
+      {"linear solver/type", solver},
+      {"linear solver/max iterations", "5000"},
+      {"output/vtu", "false"},
+      {"output/profile", ""}};
+  }
+} // namespace
+
 // What limits the 3D iterative solver is the Courant number, not the
 // chute's unstable state: on the 3D fast chute of
 // prm/chute_fast_fluctuation_3d.prm at a Courant number of 1 (dt = h /
@@ -731,8 +754,8 @@ TEST(FastFlow, KeptPreconditionerIsBuiltAgainWhenASolveFails)
 // = 2/3 B of model.md 4.6 at the lid) FGMRES takes the same iterations per
 // Newton iteration on 2 x 16 x 2 and 3 x 24 x 3 hexahedra (5,256 and
 // 15,206 unknowns: 12.5 and 13.8 measured, asserted below 25 and within a
-// factor 1.5) and ends where MUMPS does (mean pressure to 1e-8; equal to 12
-// digits measured); at a Courant number of 8 the same step takes 90.8
+// factor 1.5) and ends where MUMPS does (mean pressure to 1e-8; 4e-16
+// measured); at a Courant number of 8 the same step takes 90.8
 // (asserted more than 3 times as many) (benchmarks/fast_flow/courant_3d.sh
 // measures the whole curve, doc/verification_fast.md, "Solvers").
 TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
@@ -744,23 +767,15 @@ TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
                        const double       courant,
                        const unsigned int steps,
                        const std::string &solver) {
-    const double      h      = 1. / (8 * n) / 2; // Q2 velocity
-    const double      dt     = courant * h / speed;
-    int               code   = -1;
-    const std::string n_text = std::to_string(n);
-    const Summary     s      = run_scene(
-      "prm/chute_fast_fluctuation_3d.prm",
-      "chute_fast_3d_courant_" + n_text + "_" + str(courant) + "_" + solver,
-      {{"geometry/generator arguments",
-                 n_text + "," + std::to_string(8 * n) + "," + n_text + " : 0,0,0 : 0.125,1,0.125 : true"},
-                {"time stepping/time step", str(dt)},
-                {"time stepping/end time", str(steps * dt)},
-                {"linear solver/type", solver},
-                {"linear solver/max iterations", "5000"},
-                {"output/vtu", "false"},
-                {"output/profile", ""}},
-      MPI_COMM_WORLD,
-      &code);
+    const double  h    = 1. / (8 * n) / 2; // Q2 velocity
+    const double  dt   = courant * h / speed;
+    int           code = -1;
+    const Summary s =
+      run_scene("prm/chute_fast_fluctuation_3d.prm",
+                "chute_fast_3d_courant_" + std::to_string(n) + "_" + str(courant) + "_" + solver,
+                chute_3d_entries(n, dt, steps * dt, solver),
+                MPI_COMM_WORLD,
+                &code);
     EXPECT_EQ(code, micropolar::exit_success);
     EXPECT_EQ(s.measure("step_cuts"), 0);
     // the measured Courant limit is h over the largest speed at a quadrature
@@ -804,20 +819,14 @@ TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
 // iterations of the C = 1 runs above and without the Courant warning.
 TEST(FastFlow, CourantCapKeepsThe3DChuteStepsAtTheLimit)
 {
-  int           code = -1;
-  const Summary s =
-    run_scene("prm/chute_fast_fluctuation_3d.prm",
-              "chute_fast_3d_courant_cap",
-              {{"geometry/generator arguments", "2,16,2 : 0,0,0 : 0.125,1,0.125 : true"},
-               {"time stepping/time step", "0.05"},
-               {"time stepping/end time", "0.01"},
-               {"time stepping/max courant number", "1"},
-               {"linear solver/type", "fgmres"},
-               {"linear solver/max iterations", "5000"},
-               {"output/vtu", "false"},
-               {"output/profile", ""}},
-              MPI_COMM_WORLD,
-              &code);
+  auto entries                                = chute_3d_entries(2, 0.05, 0.01, "fgmres");
+  entries["time stepping/max courant number"] = "1";
+  int           code                          = -1;
+  const Summary s                             = run_scene("prm/chute_fast_fluctuation_3d.prm",
+                              "chute_fast_3d_courant_cap",
+                              entries,
+                              MPI_COMM_WORLD,
+                              &code);
   ASSERT_EQ(code, micropolar::exit_success);
   EXPECT_EQ(s.measure("step_cuts"), 0);
   EXPECT_NEAR(s.measure("final_time"), 0.01, 1e-12);
@@ -831,23 +840,18 @@ TEST(FastFlow, CourantCapKeepsThe3DChuteStepsAtTheLimit)
 
 // The parse-time bound on the number of steps (end time / time step) does
 // not see the Courant cap, so the run itself stops at time stepping/max
-// steps: exit 3, a message naming both entries, the last state kept.
+// steps: exit 3 and a message naming both entries.
 TEST(FastFlow, CourantCapStopsAtTheMaximumNumberOfSteps)
 {
-  int           code = -1;
-  const Summary s =
-    run_scene("prm/chute_fast_fluctuation_3d.prm",
-              "chute_fast_3d_courant_cap_steps",
-              {{"geometry/generator arguments", "2,16,2 : 0,0,0 : 0.125,1,0.125 : true"},
-               {"time stepping/time step", "0.05"},
-               {"time stepping/end time", "0.05"},
-               {"time stepping/max courant number", "1"},
-               {"time stepping/max steps", "3"},
-               {"linear solver/type", "fgmres"},
-               {"output/vtu", "false"},
-               {"output/profile", ""}},
-              MPI_COMM_WORLD,
-              &code);
+  auto entries                                = chute_3d_entries(2, 0.05, 0.05, "fgmres");
+  entries["time stepping/max courant number"] = "1";
+  entries["time stepping/max steps"]          = "3";
+  int           code                          = -1;
+  const Summary s                             = run_scene("prm/chute_fast_fluctuation_3d.prm",
+                              "chute_fast_3d_courant_cap_steps",
+                              entries,
+                              MPI_COMM_WORLD,
+                              &code);
   EXPECT_EQ(code, micropolar::exit_numerical_failure);
   EXPECT_EQ(s.measure("steps"), 3);
   EXPECT_NE(s.text("message").find("time stepping/max steps = 3"), std::string::npos)

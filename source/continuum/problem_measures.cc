@@ -118,10 +118,11 @@ namespace micropolar
                 std::min(rho * h * h / (2. * chi),
                          micropolar ? spin_inertia / chi : std::numeric_limits<double>::max()));
 
-            max_normal = std::max(max_normal, std::abs(v[q][1]));
-            max_speed  = std::max(max_speed, v[q].norm());
-            if (v[q].norm() > 0.)
-              advective_step = std::min(advective_step, h / v[q].norm());
+            const double speed = v[q].norm();
+            max_normal         = std::max(max_normal, std::abs(v[q][1]));
+            max_speed          = std::max(max_speed, speed);
+            if (speed > 0.)
+              advective_step = std::min(advective_step, h / speed);
             sums[2] += (rho * (b * v[q] + l * w[q]) - prm.hydrostatic_density * b_h * v[q]) * JxW;
             if (transient)
               {

@@ -647,9 +647,8 @@ namespace micropolar
                 (m.slab_mean_velocity - stats.measures.slab_mean_velocity) / outcome.dt;
               stats.measures = m;
               advective_step = m.advective_time_step;
-              if (m.advective_time_step > 0.)
-                stats.max_courant_number =
-                  std::max(stats.max_courant_number, outcome.dt / m.advective_time_step);
+              stats.max_courant_number =
+                std::max(stats.max_courant_number, outcome.dt / m.advective_time_step);
               stats.max_mass_relative_change =
                 std::max(stats.max_mass_relative_change,
                          std::abs(m.mass - stats.initial_mass) / stats.initial_mass);
