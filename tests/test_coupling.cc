@@ -649,23 +649,201 @@ TEST(FieldAverage, MeansBlocksAndStandardErrorsOfKnownSamples)
   EXPECT_THROW(average.add(std::vector<CoarseGrainedFields<2>>(2)), std::invalid_argument);
 }
 
+namespace
+{
+  /**
+   * The coarse-grained momentum balance of component a of a 2D grain layer
+   * across the planes y = const, rows averaged along x, from snapshots of a
+   * running system: with V = j / rho, d<j_a>/dt = d<sigma_ay - rho V_a
+   * V_y>/dy + <rho> g_a (the momentum flux of the coarse-grained velocity is
+   * not in the kinetic stress, whose fluctuations are about V), so in each
+   * block of snapshots
+   *   R_b(y) = sigma_ay - rho V_a V_y - int_y^top (rho g_a - (J_a(end) -
+   *   J_a(start)) / T_b) dy' = 0,
+   * the block's means from FieldAverage and J_a the momentum rows at the
+   * block's ends. Kept per block and row: R, R with the kinetic stress left
+   * out and R with half the contact stress (what a broken stress would
+   * give), and the rows' sigma_ay over the whole window.
+   */
+  struct MomentumBalanceRows
+  {
+    std::vector<std::vector<double>> residual, without_kinetic, half_contact; // [block][row]
+    std::vector<double>              stress, kinetic_stress;                  // [row]
+  };
+
+  /// The settings of momentum_balance_rows: the rows y_j = (j + 1/2) dy,
+  /// each of nx points across the box, the snapshots @p interval apart.
+  struct BalanceSampling
+  {
+    unsigned int component = 0;  ///< a
+    double       width     = 1.; ///< w of the kernel
+    unsigned int nx = 160, ny = 64;
+    double       dy     = 0.25;
+    unsigned int blocks = 10, per_block = 50;
+    double       interval = 0.1;
+  };
+
+  MomentumBalanceRows momentum_balance_rows(particles::GranularSystem<2> &system,
+                                            const BalanceSampling        &sampling)
+  {
+    const unsigned int    a = sampling.component, nx = sampling.nx, ny = sampling.ny;
+    const unsigned int    blocks = sampling.blocks, per_block = sampling.per_block;
+    const double          length = system.box()[0], g_a = system.get_settings().gravity[a];
+    const double          start = system.time();
+    std::vector<Point<2>> points;
+    for (unsigned int j = 0; j < ny; ++j)
+      for (unsigned int i = 0; i < nx; ++i)
+        points.emplace_back((i + 0.5) * length / nx, (j + 0.5) * sampling.dy);
+    const CoarseGraining<2>          graining(sampling.width);
+    FieldAverage<2>                  average(points.size());
+    std::vector<std::vector<double>> momentum_rows; // J_a(y) at the block ends
+    // the x-averaged rows of rho V_a V_y = j_a j_y / rho, summed over the
+    // samples of each block
+    std::vector<std::vector<double>> flux_rows(blocks, std::vector<double>(ny, 0.));
+    for (unsigned int s = 0; s <= blocks * per_block; ++s)
+      {
+        const auto fields = graining.evaluate(snapshot_of(system), points);
+        if (s % per_block == 0)
+          {
+            std::vector<double> J(ny, 0.);
+            for (unsigned int j = 0; j < ny; ++j)
+              for (unsigned int i = 0; i < nx; ++i)
+                J[j] += fields[j * nx + i].momentum[a] / nx;
+            momentum_rows.push_back(J);
+          }
+        if (s < blocks * per_block)
+          {
+            average.add(fields);
+            for (unsigned int j = 0; j < ny; ++j)
+              for (unsigned int i = 0; i < nx; ++i)
+                {
+                  const auto &f = fields[j * nx + i];
+                  if (f.density > 0.)
+                    flux_rows[s / per_block][j] +=
+                      f.momentum[a] * f.momentum[1] / f.density / (nx * per_block);
+                }
+          }
+        while (system.time() <
+               start + (s + 1) * sampling.interval - 0.5 * system.get_settings().time_step)
+          {
+            system.step();
+            if (!system.instability().empty())
+              {
+                ADD_FAILURE() << system.instability();
+                return {};
+              }
+          }
+      }
+
+    MomentumBalanceRows balance;
+    balance.stress.assign(ny, 0.);
+    balance.kinetic_stress.assign(ny, 0.);
+    for (unsigned int b = 0; b < blocks; ++b)
+      {
+        std::vector<double> sigma(ny, 0.), kinetic(ny, 0.), contact(ny, 0.), rho(ny, 0.);
+        for (unsigned int j = 0; j < ny; ++j)
+          for (unsigned int i = 0; i < nx; ++i)
+            {
+              const auto f = average.block_mean(j * nx + i, b, blocks);
+              sigma[j] += f.stress()[a][1] / nx;
+              kinetic[j] += f.kinetic_stress[a][1] / nx;
+              contact[j] += f.contact_stress[a][1] / nx;
+              rho[j] += f.density / nx;
+            }
+        const double T    = per_block * sampling.interval;
+        const auto   load = [&](const unsigned int j) {
+          return rho[j] * g_a - (momentum_rows[b + 1][j] - momentum_rows[b][j]) / T;
+        };
+        std::vector<double> residual(ny), without_kinetic(ny), half_contact(ny);
+        double              integral = 0.; // from the top row down (trapezoidal)
+        for (int j = ny - 1; j >= 0; --j)
+          {
+            if (j < int(ny) - 1)
+              integral += 0.5 * (load(j) + load(j + 1)) * sampling.dy;
+            residual[j]        = sigma[j] - flux_rows[b][j] - integral;
+            without_kinetic[j] = residual[j] - kinetic[j];
+            half_contact[j]    = residual[j] - 0.5 * contact[j];
+            balance.stress[j] += sigma[j] / blocks;
+            balance.kinetic_stress[j] += kinetic[j] / blocks;
+          }
+        balance.residual.push_back(residual);
+        balance.without_kinetic.push_back(without_kinetic);
+        balance.half_contact.push_back(half_contact);
+      }
+    return balance;
+  }
+
+  /// The mean over the blocks of row @p j of @p rows and its standard error.
+  std::pair<double, double> block_statistics(const std::vector<std::vector<double>> &rows,
+                                             const unsigned int                      j)
+  {
+    const double n    = rows.size();
+    double       mean = 0., spread = 0.;
+    for (const auto &block : rows)
+      mean += block[j] / n;
+    for (const auto &block : rows)
+      spread += (block[j] - mean) * (block[j] - mean);
+    return {mean, std::sqrt(spread / (n - 1.) / n)};
+  }
+
+  /// Expects the balance at every row from @p lowest up: |mean of R| below
+  /// 4 standard errors plus 2e-3 of @p scale (the quadrature of the rows).
+  /// Returns the rows tested and the largest |mean| / scale.
+  std::pair<std::vector<unsigned int>, double> expect_balance(const MomentumBalanceRows &balance,
+                                                              const BalanceSampling     &sampling,
+                                                              const double               lowest,
+                                                              const double               scale)
+  {
+    std::vector<unsigned int> tested;
+    double                    worst = 0.;
+    for (unsigned int j = 0; j < sampling.ny; ++j)
+      {
+        const double y = (j + 0.5) * sampling.dy;
+        if (y < lowest)
+          continue;
+        tested.push_back(j);
+        const auto [mean, error] = block_statistics(balance.residual, j);
+        EXPECT_LT(std::abs(mean), 4. * error + 2e-3 * scale) << "y = " << y;
+        worst = std::max(worst, std::abs(mean) / scale);
+      }
+    return {tested, worst};
+  }
+
+  /// Rows where @p broken differs from the balance by more than @p relevance, and how many of
+  /// them fail the test (|mean| below 4 standard errors plus @p floor).
+  std::pair<unsigned int, unsigned int> detections(const MomentumBalanceRows              &balance,
+                                                   const std::vector<std::vector<double>> &broken,
+                                                   const std::vector<unsigned int>        &rows,
+                                                   const double relevance,
+                                                   const double floor)
+  {
+    unsigned int relevant = 0, detected = 0;
+    for (const unsigned int j : rows)
+      {
+        const auto [mean, error]               = block_statistics(balance.residual, j);
+        const auto [broken_mean, broken_error] = block_statistics(broken, j);
+        if (std::abs(broken_mean - mean) > relevance)
+          {
+            ++relevant;
+            detected += std::abs(broken_mean) > 4. * broken_error + floor ? 1 : 0;
+          }
+      }
+    return {relevant, detected};
+  }
+} // namespace
+
 // A flowing 2D chute (428 disks, 28 of them a frozen base, at 22 deg)
-// obeys the coarse-grained momentum balance along the slope, averaged over
-// the window t = 50 to 100: with rows averaged along x, d<j_x>/dt =
-// d<sigma_xy - rho V_x V_y>/dy + <rho> g sin theta (the momentum flux of the
-// coarse-grained velocity V = j / rho is not in the kinetic stress, whose
-// fluctuations are about V), i.e. in each block of the window
-//   R_b(y) = sigma_xy - rho V_x V_y - int_y^top (rho g sin theta - (J_x(end) - J_x(start)) / T_b)
-//   dy' = 0,
-// the block's means from FieldAverage and J_x the momentum rows at the
-// block's ends (500 snapshots, 0.1 apart, in 10 blocks). R must vanish
-// within 4 standard errors of its block mean (about 50 rows are tested:
-// 4 keeps the chance of a false alarm among them below 1 %; the noise is
-// the contact forces' intermittency between snapshots) plus 2e-3 of the
-// base's shear stress (the quadrature of the rows), at every row more than
-// w + 1.5 d above the base. The test has the power to see an error: with
-// half the contact stress it fails at most rows of the layer. (The
-// kinetic stress, 0.1 % of the total here, is below what it resolves.)
+// obeys the coarse-grained momentum balance along the slope
+// (momentum_balance_rows, component x), averaged over the window t = 50 to
+// 100 (500 snapshots, 0.1 apart, in 10 blocks). R must vanish within 4
+// standard errors of its block mean (about 50 rows are tested: 4 keeps the
+// chance of a false alarm among them below 1 %; the noise is the contact
+// forces' intermittency between snapshots) plus 2e-3 of the base's shear
+// stress (the quadrature of the rows), at every row more than w + 1.5 d
+// above the base. The test has the power to see an error: with half the
+// contact stress it fails at most rows of the layer. (The kinetic stress,
+// 0.1 % of the total here, is below what it resolves: the elastic gas
+// column below tests it.)
 TEST(FieldAverage, FlowingChuteObeysTheAveragedMomentumBalance)
 {
   const double             theta = 22. * M_PI / 180.;
@@ -684,120 +862,111 @@ TEST(FieldAverage, FlowingChuteObeysTheAveragedMomentumBalance)
     system.add_grain({{(k % 33 + 0.5) * 40. / 33., 1.7 + (k / 33) * 1.2}},
                      0.5 * (0.9 + 0.2 * unit(random)));
   system.initialize();
-  const auto advance = [&](const double until) {
-    while (system.time() < until - 0.5 * settings.time_step)
-      {
-        system.step();
-        ASSERT_TRUE(system.instability().empty()) << system.instability();
-      }
-  };
-  advance(50.);
-
-  const double          w = 1., dy = 0.25, g_x = std::sin(theta);
-  const unsigned int    nx = 160, ny = 64; // rows from y = 0.125 to 15.875, w / 4 apart
-  std::vector<Point<2>> points;
-  for (unsigned int j = 0; j < ny; ++j)
-    for (unsigned int i = 0; i < nx; ++i)
-      points.emplace_back((i + 0.5) * 40. / nx, (j + 0.5) * dy);
-  const CoarseGraining<2>          graining(w);
-  FieldAverage<2>                  average(points.size());
-  const unsigned int               blocks = 10, per_block = 50;
-  const double                     interval = 0.1;
-  std::vector<std::vector<double>> momentum_rows; // J_x(y) at the block ends
-  // the x-averaged rows of the momentum flux of the coarse-grained velocity,
-  // rho V_x V_y = j_x j_y / rho, summed over the samples of each block
-  std::vector<std::vector<double>> flux_rows(blocks, std::vector<double>(ny, 0.));
-  const auto                       rows_of = [&](const std::vector<CoarseGrainedFields<2>> &f) {
-    std::vector<double> J(ny, 0.);
-    for (unsigned int j = 0; j < ny; ++j)
-      for (unsigned int i = 0; i < nx; ++i)
-        J[j] += f[j * nx + i].momentum[0] / nx;
-    return J;
-  };
-  for (unsigned int s = 0; s <= blocks * per_block; ++s)
+  while (system.time() < 50. - 0.5 * settings.time_step)
     {
-      const auto fields = graining.evaluate(snapshot_of(system), points);
-      if (s % per_block == 0)
-        momentum_rows.push_back(rows_of(fields));
-      if (s < blocks * per_block)
-        {
-          average.add(fields);
-          for (unsigned int j = 0; j < ny; ++j)
-            for (unsigned int i = 0; i < nx; ++i)
-              {
-                const auto &f = fields[j * nx + i];
-                if (f.density > 0.)
-                  flux_rows[s / per_block][j] +=
-                    f.momentum[0] * f.momentum[1] / f.density / (nx * per_block);
-              }
-        }
-      advance(50. + (s + 1) * interval);
+      system.step();
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
     }
 
-  // per block: the x-averaged rows of sigma_xy, of sigma_xy without the
-  // kinetic part, and of rho; the residual from the top down
-  std::vector<std::vector<double>> residual(blocks, std::vector<double>(ny)),
-    half_contact(blocks, std::vector<double>(ny));
-  double base_shear = 0.;
-  for (unsigned int b = 0; b < blocks; ++b)
-    {
-      std::vector<double> sigma(ny, 0.), contact(ny, 0.), rho(ny, 0.);
-      for (unsigned int j = 0; j < ny; ++j)
-        for (unsigned int i = 0; i < nx; ++i)
-          {
-            const auto f = average.block_mean(j * nx + i, b, blocks);
-            sigma[j] += f.stress()[0][1] / nx;
-            contact[j] += f.contact_stress[0][1] / nx;
-            rho[j] += f.density / nx;
-          }
-      const double T        = per_block * interval;
-      double       integral = 0.;
-      for (int j = ny - 1; j >= 0; --j)
-        {
-          const double load = rho[j] * g_x - (momentum_rows[b + 1][j] - momentum_rows[b][j]) / T;
-          if (j < int(ny) - 1)
-            {
-              const double load_above =
-                rho[j + 1] * g_x - (momentum_rows[b + 1][j + 1] - momentum_rows[b][j + 1]) / T;
-              integral += 0.5 * (load + load_above) * dy;
-            }
-          residual[b][j] = sigma[j] - flux_rows[b][j] - integral;
-
-          half_contact[b][j] = sigma[j] - 0.5 * contact[j] - flux_rows[b][j] - integral;
-        }
-      base_shear += sigma[std::lround(2.5 / dy)] / blocks;
-    }
-  double       worst = 0.;
-  unsigned int rows = 0, detected = 0;
-  for (unsigned int j = 0; j < ny; ++j)
-    {
-      const double y = (j + 0.5) * dy;
-      if (y < 1. + w + 1.5)
-        continue;
-      double mean = 0., mean_half = 0., spread = 0., spread_half = 0.;
-      for (unsigned int b = 0; b < blocks; ++b)
-        mean += residual[b][j] / blocks, mean_half += half_contact[b][j] / blocks;
-      for (unsigned int b = 0; b < blocks; ++b)
-        {
-          spread += (residual[b][j] - mean) * (residual[b][j] - mean);
-          spread_half += (half_contact[b][j] - mean_half) * (half_contact[b][j] - mean_half);
-        }
-      const double error      = std::sqrt(spread / (blocks - 1.) / blocks);
-      const double error_half = std::sqrt(spread_half / (blocks - 1.) / blocks);
-      EXPECT_LT(std::abs(mean), 4. * error + 2e-3 * base_shear) << "y = " << y;
-      worst = std::max(worst, std::abs(mean) / base_shear);
-      // the same test with half the contact stress: where the layer is
-      // (the weight above more than a tenth of the base's), it must fail
-      if (std::abs(mean_half - mean) > 0.1 * base_shear)
-        {
-          ++rows;
-          detected += std::abs(mean_half) > 4. * error_half + 2e-3 * base_shear ? 1 : 0;
-        }
-    }
+  BalanceSampling sampling; // component x, rows from y = 0.125 to 15.875, w / 4 apart
+  const auto      balance = momentum_balance_rows(system, sampling);
+  ASSERT_EQ(balance.residual.size(), sampling.blocks);
+  const double base_shear = balance.stress[std::lround(2.5 / sampling.dy)];
+  const auto [tested, worst] =
+    expect_balance(balance, sampling, 1. + sampling.width + 1.5, base_shear);
+  // the same test with half the contact stress: where the layer is (the
+  // weight above more than a tenth of the base's), it must fail
+  const auto [rows, detected] =
+    detections(balance, balance.half_contact, tested, 0.1 * base_shear, 2e-3 * base_shear);
   std::cout << "base shear stress " << base_shear << "; the balance's residual at most " << worst
             << " of it; half the contact stress detected at " << detected << " of " << rows
             << " rows" << std::endl;
   EXPECT_GT(rows, 10u);
   EXPECT_GT(detected, rows / 2);
   EXPECT_GT(base_shear, 1.);
+}
+
+// An elastic gas column: 160 frictionless disks (restitution 1) in a box
+// 40 d wide (periodic along x) on a flat elastic wall under gravity g = 1
+// along -y, started with about 27 m g d of kinetic energy per disk, so that
+// no energy is lost and the column stays a gas (13 m g d of kinetic energy
+// per disk at t = 100, a scale height T / (m g) of about 13 d): dense near
+// the wall, where the contacts carry half the weight, dilute above, where
+// the kinetic stress carries it. It must obey the coarse-grained momentum
+// balance across the planes y = const (momentum_balance_rows, component y:
+// R = sigma_yy - rho V_y V_y - int_y^top (-rho g - dJ_y/dt) dy'), averaged
+// over t = 50 to 100 (2000 snapshots, 0.025 apart, a few contact times
+// t_c = 0.005, in 10 blocks), w = 2 d so that the local V averages several
+// disks, within 4 standard errors of the block mean plus 2e-3 of the
+// weight (the quadrature of the rows), at every row from w + 1.5 d above
+// the disks on the wall to y = 120 (the weight above it is e^-9 of the
+// total). Its power: with the kinetic stress left out, and with half the
+// contact stress, it must fail at most rows where the part left out is
+// more than 5 % of the weight. (Measured: at most 3.2 % of the weight;
+// 25 of 28 and 16 of 16 rows detected; the kinetic stress taken about zero
+// instead of the local V, tried once, fails at 141 rows.)
+TEST(FieldAverage, ElasticGasColumnCarriesItsWeightWithTheKineticStress)
+{
+  particles::GrainSettings settings;
+  settings.box_lengths            = {{40., 200., 1.}};
+  settings.periodic_y             = false;
+  settings.bottom_wall            = true;
+  settings.top_wall               = true; // out of reach: the lid of the box
+  settings.gravity                = {{0., -1., 0.}};
+  settings.grain_density          = 4. / M_PI; // m = 1 at d = 1
+  settings.law.normal_damping     = 0.;
+  settings.law.tangential_damping = 0.;
+  settings.law.friction           = 0.;
+  particles::GranularSystem<2>     system(settings);
+  std::mt19937_64                  random(7);
+  std::uniform_real_distribution<> unit(0., 1.);
+  for (unsigned int k = 0; k < 160; ++k)
+    system.add_grain({{(k % 32 + 0.5) * 40. / 32., 0.7 + (k / 32) * 1.3}},
+                     0.5 * (0.9 + 0.2 * unit(random)),
+                     {{9. * (2. * unit(random) - 1.), 9. * (2. * unit(random) - 1.)}});
+  system.initialize();
+  const double energy =
+    system.kinetic_energy() + system.gravitational_energy() + system.elastic_energy();
+  while (system.time() < 50. - 0.5 * settings.time_step)
+    {
+      system.step();
+      ASSERT_TRUE(system.instability().empty()) << system.instability();
+    }
+
+  BalanceSampling sampling;
+  sampling.component = 1;
+  sampling.width     = 2.;
+  sampling.nx        = 40;  // w / 2 apart along x
+  sampling.dy        = 0.5; // w / 4
+  sampling.ny        = 240; // rows from y = 0.25 to 119.75
+  sampling.per_block = 200;
+  sampling.interval  = 0.025;
+  const auto balance = momentum_balance_rows(system, sampling);
+  ASSERT_EQ(balance.residual.size(), sampling.blocks);
+  const double drift =
+    (system.kinetic_energy() + system.gravitational_energy() + system.elastic_energy()) / energy -
+    1.;
+  // the weight per unit width, 160 disks of mass pi d^2 / 4 rho_s
+  double weight = 0.;
+  for (unsigned int i = 0; i < system.n_grains(); ++i)
+    weight += system.mass[i] / 40.;
+  // from w + 1.5 d above the top of the largest disks on the wall
+  const auto [tested, worst] =
+    expect_balance(balance, sampling, 0.55 + sampling.width + 1.5, weight);
+  const double kinetic_share_at_base =
+    balance.kinetic_stress[tested.front()] / balance.stress[tested.front()];
+  const auto [kinetic_rows, kinetic_detected] =
+    detections(balance, balance.without_kinetic, tested, 0.05 * weight, 2e-3 * weight);
+  const auto [contact_rows, contact_detected] =
+    detections(balance, balance.half_contact, tested, 0.05 * weight, 2e-3 * weight);
+  std::cout << "weight " << weight << "; the balance's residual at most " << worst
+            << " of it; kinetic share of sigma_yy at the first tested row " << kinetic_share_at_base
+            << "; without the kinetic stress detected at " << kinetic_detected << " of "
+            << kinetic_rows << " rows, with half the contact stress at " << contact_detected
+            << " of " << contact_rows << "; energy drift " << drift << std::endl;
+  EXPECT_LT(std::abs(drift), 1e-3);
+  EXPECT_GT(kinetic_rows, 20u);
+  EXPECT_GT(kinetic_detected, kinetic_rows / 2);
+  EXPECT_GT(contact_rows, 8u);
+  EXPECT_GT(contact_detected, contact_rows / 2);
 }
