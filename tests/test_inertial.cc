@@ -16,6 +16,7 @@
 #include "test_support.h"
 
 #include <cmath>
+#include <optional>
 
 using namespace micropolar;
 using micropolar::testing::column;
@@ -411,13 +412,18 @@ TEST(InertialChute, ApproachesBagnoldAsTheGrainsShrink)
 
 namespace
 {
-  /// The number after "set KEY =" in @p text (fails the test if there is none).
-  double entry_of(const std::string &text, const std::string &key)
+  /// The number after "set KEY =" in @p text (fails the test if there is
+  /// none and @p fallback is not given; else returns it).
+  double entry_of(const std::string          &text,
+                  const std::string          &key,
+                  const std::optional<double> fallback = std::nullopt)
   {
     const auto at = text.find("set " + key);
-    EXPECT_NE(at, std::string::npos) << key;
     if (at == std::string::npos)
-      return 0.;
+      {
+        EXPECT_TRUE(fallback.has_value()) << key;
+        return fallback.value_or(0.);
+      }
     const auto equals = text.find('=', at);
     return std::stod(text.substr(equals + 1));
   }
@@ -430,9 +436,12 @@ namespace
 // phi(I_theta) within 0.5 %: the spin departs from half the vorticity in
 // layers of a few a = 0.5 at the no-spin base and the free surface, which
 // shift the density by up to 0.9 % at 0.2 h and 0.8 % at 0.88 h), and
-// its mean velocity is converged in the mesh (24 and 48 cells: 0.757865
-// and 0.758283 measured, bound 2e-3 relative; 96 and 192 cells agree to
-// 2e-6 in benchmarks/calibration).
+// its mean velocity is converged in the mesh (24 and 48 cells: 0.664653
+// and 0.664996 measured with the calibration of 2026-12-25, bound 2e-3
+// relative; 96 and 192 cells agree to 4e-5 in benchmarks/calibration). The
+// depth is the particle chute's mass at the calibrated density, and phi(I)
+// takes the calibration's exponent (a wrong one, 2, fails the density
+// check at every row).
 TEST(CalibratedChute, SteadyOnTheCalibratedLawAndConvergedInTheMesh)
 {
   const std::string law = micropolar::testing::read_text(
@@ -441,20 +450,28 @@ TEST(CalibratedChute, SteadyOnTheCalibratedLawAndConvergedInTheMesh)
   const double I_0     = entry_of(law, "reference inertial number");
   const double phi_max = entry_of(law, "solid fraction at rest");
   const double phi_min = entry_of(law, "solid fraction at unit inertial number");
+  // the linear form has no exponent entry
+  const double alpha = entry_of(law, "dilatancy exponent", 1.);
   const double t = std::tan(24. * M_PI / 180.), I = I_0 * (t - mu_s) / (mu_2 - t);
-  const double rho = 6. / M_PI * (phi_max - (phi_max - phi_min) * I);
+  const double rho = 6. / M_PI * (phi_max - (phi_max - phi_min) * std::pow(I, alpha));
+  // the particle chute's mass per base area, 1000 spheres of <d^3> = 1.01
+  // on 10 x 10 d (benchmarks/calibration/run.sh), at the calibrated density
+  const double                   depth = 10.1 / rho;
   std::map<unsigned int, double> velocity;
   for (const unsigned int cells : {24u, 48u})
     {
-      const std::string name = "calibrated_chute_" + std::to_string(cells);
-      int               code = -1;
-      const Summary     s    = run_scene(
+      const std::string name  = "calibrated_chute_" + std::to_string(cells);
+      const double      width = depth / cells;
+      int               code  = -1;
+      const Summary     s     = run_scene(
         "prm/calibrated_chute.prm",
         name,
         {{"geometry/generator arguments",
-                 "1," + std::to_string(cells) + " : 0,0 : " + str(9.299 / cells) + ",9.299 : true"},
-                {"output/vtu", "false"},
-                {"output/profile", str(4.6495 / cells) + ",0 : " + str(4.6495 / cells) + ",9.299 : 97"}},
+                  "1," + std::to_string(cells) + " : 0,0 : " + str(width) + "," + str(depth) + " : true"},
+                 {"loads/function constants", "g=1, theta_deg=24, pi=3.141592653589793, h=" + str(depth)},
+                 {"output/vtu", "false"},
+                 {"output/profile",
+                  str(width / 2) + ",0 : " + str(width / 2) + "," + str(depth) + " : 97"}},
         MPI_COMM_WORLD,
         &code);
       ASSERT_EQ(code, micropolar::exit_success);
@@ -465,7 +482,7 @@ TEST(CalibratedChute, SteadyOnTheCalibratedLawAndConvergedInTheMesh)
       const auto ratio   = column(profile, "stress_ratio");
       const auto density = column(profile, "density");
       for (unsigned int k = 0; k < y.size(); ++k)
-        if (y[k] > 0.3 * 9.299 && y[k] < 0.8 * 9.299)
+        if (y[k] > 0.3 * depth && y[k] < 0.8 * depth)
           {
             EXPECT_NEAR(ratio[k], t, 2e-3) << "y = " << y[k];
             EXPECT_NEAR(density[k], rho, 5e-3 * rho) << "y = " << y[k];

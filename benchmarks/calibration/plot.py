@@ -36,7 +36,8 @@ for name, label, colour in systems:
     grid = [10 ** (math.log10(0.01) + k * (math.log10(0.6) - math.log10(0.01)) / 100)
             for k in range(101)]
     mu = lambda i: m["mu_s"] + (m["mu_2"] - m["mu_s"]) * i / (i + m["I_0"])
-    phi = lambda i: m["phi_max"] - (m["phi_max"] - m["phi_min"]) * i
+    alpha = m.get("dilatancy_exponent", 1.)  # 1: the linear form
+    phi = lambda i: m["phi_max"] - (m["phi_max"] - m["phi_min"]) * i ** alpha
     for ax, key, curve in ((axes[0], "stress_ratio", mu), (axes[1], "solid_fraction", phi)):
         ax.errorbar(I, [float(r[key]) for r in rows],
                     yerr=[float(r[key + "_error"]) for r in rows], fmt="o", color=colour,
@@ -87,8 +88,21 @@ for angle in ("21", "24", "27"):
     du = (float(cprof[k + 1]["velocity_x"]) - float(cprof[k - 1]["velocity_x"])) / (
         float(cprof[k + 1]["y"]) - float(cprof[k - 1]["y"]))
     spin_ratio = float(cprof[k]["spin"]) / (-0.5 * du) if du != 0 else float("nan")
+    # the prediction's standard error from the calibration (stage 7): the
+    # chute with the law displaced by one standard deviation along each
+    # principal axis of the friction constants' covariance
+    spread, axes_found = 0., 0
+    for axis in range(3):
+        runs = [os.path.join(results, "uncertainty", "law_%d_%s_chute_%s_48" % (axis, sign, angle),
+                             "summary.json") for sign in ("plus", "minus")]
+        if all(os.path.exists(r) for r in runs):
+            u = [json.load(open(r))["measures"]["slab_mean_velocity"] for r in runs]
+            spread += ((u[0] - u[1]) / 2) ** 2
+            axes_found += 1
+    prediction_error = math.sqrt(spread) if axes_found == 3 else float("nan")
     pred.append([angle, ps.get("state", ""), pm["mean_velocity"],
                  pm.get("mean_velocity_standard_error", float("nan")), cm["slab_mean_velocity"],
+                 prediction_error,
                  pm.get("bulk_solid_fraction", float("nan")), cm["mean_density"] / rho_s,
                  pm.get("bulk_spin_over_half_vorticity", float("nan")), spin_ratio,
                  ps["wall_time_s"], cs["wall_time_s"]])
@@ -114,6 +128,7 @@ with open(os.path.join(here, "prediction.csv"), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["angle_deg", "particle_state", "particle_mean_velocity",
                 "particle_mean_velocity_standard_error", "continuum_mean_velocity",
+                "continuum_mean_velocity_standard_error_from_the_calibration",
                 "particle_bulk_solid_fraction", "continuum_mean_solid_fraction",
                 "particle_bulk_spin_over_half_vorticity", "continuum_spin_over_half_vorticity",
                 "particle_wall_time_s", "continuum_wall_time_s"])

@@ -12,12 +12,15 @@
 #    calibration.png, prediction.png (plot.py, copied to doc/figures);
 # 5. (before 4) the disturbed strip of perturbed_chute.prm;
 # 6. prm/calibrate_grains.prm with the power form of phi(I)
-#    (calibration/dilatancy form = power), calibration_2d_power.
-# STAGES (default "1 2 3 5 4") runs a part, keeping the others' results.
+#    (calibration/dilatancy form = power), calibration_2d_power;
+# 7. (before 4) the prediction's standard error from the calibration: the
+#    continuum chutes of stage 3 with the law displaced along the principal
+#    axes of the friction constants' covariance (displaced_laws.py).
+# STAGES (default "1 2 3 5 7 4") runs a part, keeping the others' results.
 source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 out=$here/results
-stages=${STAGES:-1 2 3 5 4}
+stages=${STAGES:-1 2 3 5 7 4}
 mkdir -p "$out"
 has() { [[ " $stages " == *" $1 "* ]]; }
 
@@ -26,7 +29,8 @@ if has 1; then
   rm -rf "$out/calibration_2d" "$out/calibration_chute_grains"
   calibrate calibration_2d calibrate_grains.prm
   calibrate calibration_chute_grains calibrate_chute_grains.prm
-  sed 's|^#   calibration file: .*|#   calibration file: prm/calibrate_chute_grains.prm (benchmarks/calibration/run.sh, '"$(date +%F)"')|' \
+  sed -e 's|^#   calibration file: .*|#   calibration file: prm/calibrate_chute_grains.prm (benchmarks/calibration/run.sh, '"$(date +%F)"')|' \
+    -e "s|$top/||g" \
     "$out/calibration_chute_grains/calibrated.prm" > "$top/prm/calibrated/chute_grains.prm"
 fi
 
@@ -51,23 +55,25 @@ if has 2; then
   wait
 fi
 
-continuum_chute() { # angle cells
-  local depth width
-  depth=$("$python" - "$top/prm/calibrated/chute_grains.prm" "$1" <<'PY'
+continuum_chute() { # angle cells [law file] [folder] [name prefix]
+  local depth width law=${3:-$top/prm/calibrated/chute_grains.prm}
+  depth=$("$python" - "$law" "$1" <<'PY'
 import math, re, sys
 text = open(sys.argv[1]).read()
 get = lambda key: float(re.search("set " + key + r"\s*=\s*(\S+)", text).group(1))
+alpha = float((re.search(r"set dilatancy exponent\s*=\s*(\S+)", text) or [0, 1])[1])
 mu_s, mu_2, I_0 = get("static friction"), get("limiting friction"), get("reference inertial number")
 phi_max, phi_min = get("solid fraction at rest"), get("solid fraction at unit inertial number")
 t = math.tan(float(sys.argv[2]) * math.pi / 180)
 I = I_0 * (t - mu_s) / (mu_2 - t) if t > mu_s else 0.
-phi = phi_max - (phi_max - phi_min) * min(I, 1.)
+phi = phi_max - (phi_max - phi_min) * min(I, 1.) ** alpha
 # 1000 spheres of m = d^3, d uniform in 0.9..1.1 (<d^3> = 1.01), on 10 x 10
 print("%.6f" % (1000 * 1.01 / 100 / (6 / math.pi * phi)))
 PY
 )
   width=$("$python" -c "print('%.8f' % ($depth / $2))")
-  scene "chute_$1_$2" "$top/prm/calibrated_chute.prm" "$out/continuum" \
+  scene "${5:-}chute_$1_$2" "$top/prm/calibrated_chute.prm" "${4:-$out/continuum}" \
+    "include $law" \
     "subsection geometry" "  set generator arguments = 1,$2 : 0,0 : $width,$depth : true" "end" \
     "subsection loads" "  set function constants = g=1, theta_deg=$1, pi=3.141592653589793, h=$depth" "end" \
     "subsection output" "  set profile = $("$python" -c "print($width / 2)"),0 : $("$python" -c "print($width / 2)"),$depth : 97" "end" \
@@ -87,11 +93,12 @@ perturbed() { # angle coupling nx ny
 import math, re, sys
 text = open(sys.argv[1]).read()
 get = lambda key: float(re.search("set " + key + r"\s*=\s*(\S+)", text).group(1))
+alpha = float((re.search(r"set dilatancy exponent\s*=\s*(\S+)", text) or [0, 1])[1])
 mu_s, mu_2, I_0 = get("static friction"), get("limiting friction"), get("reference inertial number")
 phi_max, phi_min = get("solid fraction at rest"), get("solid fraction at unit inertial number")
 theta = float(sys.argv[2]) * math.pi / 180
 I = I_0 * (math.tan(theta) - mu_s) / (mu_2 - math.tan(theta))
-phi = phi_max - (phi_max - phi_min) * I
+phi = phi_max - (phi_max - phi_min) * I ** alpha
 h = 1000 * 1.01 / 100 / (6 / math.pi * phi)
 print("%.6f %.6f %.6f" % (h, 2 * h, 2. / 3. * I * math.sqrt(phi * math.cos(theta))))
 PY
@@ -118,6 +125,23 @@ if has 6; then
   calibrate calibration_2d_power calibrate_grains.prm \
     $'subsection calibration\n  set dilatancy form = power\nend' 
   cp "$out/calibration_2d_power/calibration.csv" "$here/calibration_2d_power.csv"
+fi
+
+# 7. the prediction's uncertainty from the calibration: the continuum chute
+#    at each angle with the law displaced by one standard deviation along
+#    each principal axis of the covariance of mu_s, mu_2, I_0
+#    (displaced_laws.py; plot.py combines them by the delta method)
+if has 7; then
+  rm -rf "$out/uncertainty"
+  "$python" "$here/displaced_laws.py" "$out/calibration_chute_grains/summary.json" \
+    "$top/prm/calibrated/chute_grains.prm" "$out/uncertainty/laws"
+  for angle in 21 24 27; do
+    for law in "$out"/uncertainty/laws/law_*_plus.prm; do
+      continuum_chute $angle 48 "$law" "$out/uncertainty" "$(basename "$law" .prm)_" &
+      continuum_chute $angle 48 "${law/plus/minus}" "$out/uncertainty" "$(basename "${law/plus/minus}" .prm)_"
+      wait
+    done
+  done
 fi
 
 if has 4; then

@@ -258,6 +258,12 @@ namespace micropolar::coupling
       state.inertial_number_error = 0.5 * state.inertial_number * p[1] / p[0];
     }
 
+    /// The correlation of coefficients @p j and @p k of @p fit.
+    double correlation(const LeastSquaresFit &fit, const unsigned int j, const unsigned int k)
+    {
+      return fit.covariance[j][k] / (fit.standard_error(j) * fit.standard_error(k));
+    }
+
     /// The fitted closure: mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I), phi(I) =
     /// phi_max - (phi_max - phi_min) I^alpha (the line: alpha = 1).
     struct Closure
@@ -371,6 +377,9 @@ namespace micropolar::coupling
           << "#   I_0     = " << rounded(c.I_0()) << " +- "
           << rounded(c.friction.standard_error(2), 2) << "   (chi^2 per degree of freedom "
           << rounded(chi2(c.friction), 3) << ")\n"
+          << "#   correlations: mu_s with mu_2 " << rounded(correlation(c.friction, 0, 1), 3)
+          << ", mu_s with I_0 " << rounded(correlation(c.friction, 0, 2), 3) << ", mu_2 with I_0 "
+          << rounded(correlation(c.friction, 1, 2), 3) << "\n"
           << "#   phi_max = " << rounded(c.phi_max()) << " +- "
           << rounded(c.dilatancy.standard_error(0), 2) << "\n"
           << "#   phi_min = " << rounded(c.phi_min()) << " +- " << rounded(c.phi_min_error(), 2)
@@ -1035,6 +1044,13 @@ namespace micropolar::coupling
           summary.set_measure(names[j], c.friction.coefficients[j]);
           summary.set_measure(names[j] + "_standard_error", c.friction.standard_error(j));
         }
+      // the covariance of the friction constants, whose errors are strongly
+      // correlated (mu_2 and I_0 above all): what a prediction's uncertainty
+      // needs beyond the standard errors
+      for (unsigned int j = 0; j < 3; ++j)
+        for (unsigned int k = j + 1; k < 3; ++k)
+          summary.set_measure("covariance_" + names[j] + "_" + names[k],
+                              c.friction.covariance[j][k]);
       summary.set_measure("phi_max", c.phi_max());
       summary.set_measure("phi_max_standard_error", c.dilatancy.standard_error(0));
       summary.set_measure("phi_min", c.phi_min());
