@@ -67,6 +67,7 @@ namespace micropolar
       summary.set_measure("setup_time_s", s.setup_time);
       summary.set_measure("assembly_time_s", s.assembly_time);
       summary.set_measure("solve_time_s", s.solve_time);
+      summary.set_measure("preconditioner_time_s", s.preconditioner_time);
       summary.set_measure("output_time_s", s.output_time);
       summary.set_measure("jacobian_relative_difference", s.jacobian_difference);
       const FlowMeasures &m = s.measures;

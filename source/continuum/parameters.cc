@@ -857,8 +857,11 @@ namespace micropolar
         "max iterations", "30", Patterns::Anything(), "Iterations per step (1..1000).");
       prm.declare_entry(
         "line search", "true", Patterns::Bool(), "Backtracking line search on the residual norm.");
-      prm.declare_entry(
-        "verbose", "false", Patterns::Bool(), "Print the residual of every iteration.");
+      prm.declare_entry("verbose",
+                        "false",
+                        Patterns::Bool(),
+                        "Print the residual of every iteration, and the linear iterations of every "
+                        "solve (and whether the fast regime built its preconditioner for it).");
       prm.declare_entry("check jacobian",
                         "false",
                         Patterns::Bool(),

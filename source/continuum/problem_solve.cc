@@ -14,6 +14,7 @@
 #include <micropolar/core/run_control.h>
 #include <micropolar/core/summary.h>
 
+#include <Teuchos_ParameterList.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -208,6 +209,7 @@ namespace micropolar
         if (prm.equations == Equations::fast_flow)
           {
             const auto build = [&]() {
+              TimerOutput::Scope build_scope(timer, "preconditioner");
               // the Schur approximation and the ln eps block carry the
               // advection too (of the density and of eps): one AMG W-cycle
               // with the ILU smoother each, as good as exact solves of them
@@ -221,7 +223,27 @@ namespace micropolar
               scalar_data.w_cycle         = true;
               fast_preconditioners        = std::make_unique<FastPreconditioners>();
               auto &amg                   = *fast_preconditioners;
-              amg.velocity.initialize(block_matrix.block(0, 0), velocity_amg_data());
+              {
+                Teuchos::ParameterList parameters;
+                velocity_amg_data().set_parameters(
+                  parameters, amg.velocity_constant_modes, block_matrix.block(0, 0));
+                // in 3D, plain (unsmoothed) aggregation and Chebyshev on the
+                // coarse levels: the smoothed prolongator made the first coarse level
+                // denser than the fine one (2567 entries a row against 322 on
+                // the 3D chute of 103,160 unknowns), and its ILU took 33 of the
+                // 45 s of a build, serial in effect on 2 ranks. With these the
+                // build takes 6 s and the iterations do not grow (82 against
+                // 88 in two steps; doc/verification_fast.md, "Solvers")
+                // (2D keeps the smoothed aggregation its scaling was measured with)
+                if (dim == 3)
+                  {
+                    parameters.set("aggregation: damping factor", 0.);
+                    for (unsigned int level = 1; level < 10; ++level)
+                      parameters.set("smoother: type (level " + std::to_string(level) + ")",
+                                     std::string("Chebyshev"));
+                  }
+                amg.velocity.initialize(block_matrix.block(0, 0), parameters);
+              }
               amg.schur.initialize(preconditioner_matrix.block(1, 1), scalar_data);
               amg.with_energy = layout.has(FieldKind::fluctuation_energy);
               if (amg.with_energy)
@@ -374,8 +396,13 @@ namespace micropolar
 
         try
           {
-            const unsigned int n = solve_linear_system();
+            const unsigned int builds = preconditioner_builds;
+            const unsigned int n      = solve_linear_system();
             result.linear_iterations += n;
+            if (prm.nonlinear_verbose)
+              pcout << "      linear iterations " << n
+                    << (preconditioner_builds > builds ? " (preconditioner built)" : "")
+                    << std::endl;
           }
         catch (const std::exception &e)
           {
@@ -771,7 +798,9 @@ namespace micropolar
     stats.setup_time    = get("setup");
     stats.assembly_time = get("assembly");
     stats.solve_time    = get("solve");
-    stats.output_time   = get("output");
+    // a section inside "solve"
+    stats.preconditioner_time = get("preconditioner");
+    stats.output_time         = get("output");
     return stats;
   }
 

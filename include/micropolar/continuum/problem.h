@@ -16,6 +16,7 @@
 #include <micropolar/continuum/fields.h>
 #include <micropolar/continuum/parameters.h>
 
+#include <Epetra_MultiVector.h>
 #include <functional>
 #include <memory>
 #include <string>
@@ -105,6 +106,7 @@ namespace micropolar
     double       setup_time            = 0.;
     double       assembly_time         = 0.;
     double       solve_time            = 0.;
+    double       preconditioner_time   = 0.; ///< of solve_time: the fast regime's AMG builds
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
     unsigned int preconditioner_builds = 0; ///< AMG set-ups of the fast regime's fgmres
@@ -274,8 +276,11 @@ namespace micropolar
      */
     struct FastPreconditioners
     {
-      TrilinosWrappers::PreconditionAMG velocity, schur, energy;
-      bool                              with_energy = false;
+      /// the velocity-spin block's constant modes, which ML reads while the
+      /// hierarchy lives (declared first, so destroyed after it)
+      std::unique_ptr<Epetra_MultiVector> velocity_constant_modes;
+      TrilinosWrappers::PreconditionAMG   velocity, schur, energy;
+      bool                                with_energy = false;
       /// FGMRES iterations of the first solve after the build (0: none yet)
       unsigned int first_iterations = 0;
       bool         stale            = false; ///< build again before the next solve
