@@ -5,6 +5,7 @@
 // calibrated law on every state; then the resume of a job whose states are
 // done, and of one that lost a state (a kill before that state ended).
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/full_matrix.h>
 
 #include <micropolar/core/input_error.h>
 #include <micropolar/core/parameter_file.h>
@@ -991,7 +992,8 @@ TEST(Calibration, FullFrictionFormRecoversKnownConstants)
 // power in calibrated.prm, and the continuum cells' solid fraction equal
 // to the fitted curve at every state (1e-6: the cell's Newton tolerance).
 // The power form has one constant more, so its chi^2 (not per degree of
-// freedom) is at most the line's, which it starts from.
+// freedom) is at most the line's, which it starts from. The friction
+// constants' covariance in summary.json is (J^T W J)^-1 computed again here.
 TEST(Calibration, PowerDilatancyFitsAndTheContinuumReproducesIt)
 {
   const std::string name = "calibration_power";
@@ -1028,6 +1030,42 @@ TEST(Calibration, PowerDilatancyFitsAndTheContinuumReproducesIt)
   const double states     = s.table("states").size();
   EXPECT_LE(chi2_power * (states - 3.), chi2_line * (states - 2.) * (1. + 1e-9));
   EXPECT_EQ(line.measure("dilatancy_exponent"), 1.);
+
+  // the covariance of the friction constants (the standard errors and
+  // covariance_* of summary.json, what a prediction's uncertainty needs) is
+  // (J^T W J)^-1 of mu(I) linearized at the fitted constants, W = 1 /
+  // sigma^2 of the states' stress ratios: computed here again from the
+  // states (1e-4: the Levenberg-Marquardt iterate's distance from the minimum)
+  {
+    const double               mu_s = line.measure("mu_s"), mu_2 = line.measure("mu_2");
+    const double               I_0 = line.measure("I_0");
+    dealii::FullMatrix<double> normal(3, 3), covariance(3, 3);
+    for (const auto &row : line.table("states"))
+      {
+        const double                I = row.at("inertial_number"), f = I / (I + I_0);
+        const double                w = 1. / std::pow(row.at("stress_ratio_standard_error"), 2);
+        const std::array<double, 3> g = {{1. - f, f, -(mu_2 - mu_s) * I / ((I + I_0) * (I + I_0))}};
+        for (unsigned int j = 0; j < 3; ++j)
+          for (unsigned int k = 0; k < 3; ++k)
+            normal(j, k) += w * g[j] * g[k];
+      }
+    covariance.invert(normal);
+    const std::array<std::string, 3> names = {{"mu_s", "mu_2", "I_0"}};
+    for (unsigned int j = 0; j < 3; ++j)
+      {
+        EXPECT_NEAR(line.measure(names[j] + "_standard_error"),
+                    std::sqrt(covariance(j, j)),
+                    1e-4 * std::sqrt(covariance(j, j)))
+          << names[j];
+        for (unsigned int k = j + 1; k < 3; ++k)
+          EXPECT_NEAR(line.measure("covariance_" + names[j] + "_" + names[k]),
+                      covariance(j, k),
+                      1e-4 * std::sqrt(covariance(j, j) * covariance(k, k)))
+            << names[j] << ", " << names[k];
+      }
+    std::cout << "correlation of mu_2 and I_0: "
+              << covariance(1, 2) / std::sqrt(covariance(1, 1) * covariance(2, 2)) << std::endl;
+  }
   std::cout << "chi^2 per degree of freedom of phi(I): line " << chi2_line << ", power "
             << chi2_power << " (alpha = " << alpha << " +- "
             << s.measure("dilatancy_exponent_standard_error") << ")" << std::endl;
