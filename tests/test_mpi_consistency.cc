@@ -5,6 +5,8 @@
 
 #include "test_support.h"
 
+#include <cmath>
+
 using namespace micropolar;
 using micropolar::testing::run_scene;
 
@@ -136,4 +138,53 @@ TEST(MpiConsistency, FastChuteIn3D)
      {"time stepping/end time", "5"},
      {"output/vtu", "false"}},
     {"mass", "mean_pressure", "fast_state_pressure_error", "kinetic_energy"});
+}
+
+// A kept AMG hierarchy that stops converging is given up after the
+// iterations that mark it stale (2 n_first + 10, n_first the first solve's
+// after its build), not after the whole iteration limit, and the solve is
+// repeated with new hierarchies. The 3D fast chute of
+// prm/chute_fast_fluctuation_3d.prm on 6 x 48 x 6 hexahedra (103,160
+// unknowns) on 2 ranks, two steps at a Courant number of 1: the solves take
+// 9, 8, 8, then 28 (the limit, given up) and 7 with new hierarchies, 7
+// (measured); before the limit the fourth solve ran to 40 with the kept
+// ones, and on 1,186,200 unknowns such a solve ran for more than 15 min
+// towards the 20,000 of max iterations. The state is the one of
+// hierarchies built for every solve (mean pressure to 1e-8, the Newton
+// tolerance's budget as in test_fast_flow.cc).
+TEST(MpiConsistency, KeptPreconditionerIsGivenUpWithinItsIterations)
+{
+  const double pi = 3.141592653589793, theta = 18 * pi / 180, mu = 0.5, a = 0.05, rho0 = 0.64;
+  const double rho   = std::pow(10 * std::tan(theta) / (3 * std::sqrt(10.) * mu), 3);
+  const double speed = 2. / 3 * std::sqrt(50 * std::cos(theta) * (rho0 - rho) / (3 * a * a * rho0));
+  const double dt    = 1. / 48 / 2 / speed; // C = 1 for the Q2 velocity on 48 cells deep
+  const auto   run   = [&](const bool reuse) {
+    int           code = -1;
+    const Summary s =
+      run_scene("prm/chute_fast_fluctuation_3d.prm",
+                std::string("mpi_chute_3d_kept_") + (reuse ? "reused" : "rebuilt"),
+                {{"geometry/generator arguments", "6,48,6 : 0,0,0 : 0.125,1,0.125 : true"},
+                 {"time stepping/time step", micropolar::testing::str(dt)},
+                 {"time stepping/end time", micropolar::testing::str(2 * dt)},
+                 {"linear solver/type", "fgmres"},
+                 {"linear solver/max iterations", "20000"},
+                 {"linear solver/reuse preconditioner", reuse ? "true" : "false"},
+                 {"output/vtu", "false"},
+                 {"output/profile", ""}},
+                MPI_COMM_WORLD,
+                &code);
+    EXPECT_EQ(code, micropolar::exit_success);
+    EXPECT_EQ(s.measure("steps"), 2);
+    EXPECT_EQ(s.measure("step_cuts"), 0);
+    return s;
+  };
+  const Summary kept = run(true), rebuilt = run(false);
+  EXPECT_GE(kept.measure("kept_preconditioners_given_up"), 1);
+  EXPECT_EQ(kept.measure("preconditioner_builds"),
+            1 + kept.measure("kept_preconditioners_given_up"));
+  EXPECT_EQ(rebuilt.measure("kept_preconditioners_given_up"), 0);
+  EXPECT_EQ(rebuilt.measure("preconditioner_builds"), rebuilt.measure("nonlinear_iterations"));
+  EXPECT_NEAR(kept.measure("mean_pressure"),
+              rebuilt.measure("mean_pressure"),
+              1e-8 * rebuilt.measure("mean_pressure"));
 }

@@ -13,6 +13,10 @@
 #    rank (n <= 4).
 # Writes courant_3d.csv beside this script and courant_3d.png
 # (plot_courant_3d.py), also copied to doc/figures.
+# With LARGEST=1 in the environment it runs only the largest chutes, n = 10
+# and 14 (445,608 and 1,186,200 unknowns) on 1 and 2 ranks, with the peak
+# memory of the largest rank (/usr/bin/time), into courant_3d_largest.csv,
+# which the plot adds (about 35 min here).
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 work_dir
@@ -41,8 +45,18 @@ run() { # name scene n steps dt ranks solver [extra prm lines]
     printf 'subsection output\n  set directory = %s\n  set vtu = false\n  set progress = false\n  set profile =\nend\n' \
       "$work/$name"
   } > "$work/$name.prm"
-  mpirun -np "$ranks" "$exe" "$work/$name.prm" > "$work/$name.log"
+  /usr/bin/time -f "%M" -o "$work/$name.memory" \
+    mpirun -np "$ranks" "$exe" "$work/$name.prm" > "$work/$name.log"
 }
+csv_name=courant_3d.csv
+if [ "${LARGEST:-0}" = 1 ]; then
+  csv_name=courant_3d_largest.csv
+  for n in 10 14; do
+    dt=$("$python" -c "print(1 / (8 * $n) / 2 / $chute_speed)")
+    run "mesh_chute_1_${n}_1" chute_fast_fluctuation_3d "$n" 2 "$dt" 1 fgmres
+    run "mesh_chute_2_${n}_1" chute_fast_fluctuation_3d "$n" 2 "$dt" 2 fgmres
+  done
+else
 for courant in 0.5 1 2 4 8 16; do
   dt=$("$python" -c "print($courant * 0.125 / 10)") # h = 1/4 / 2, |v|max = U = 10
   run "sweep_couette_1_4_$courant" fast_couette_fluctuation_3d 4 1 "$dt" 1 fgmres
@@ -61,9 +75,11 @@ for n in 2 3 4 5 6 8; do
     run "mesh_chute-direct_1_${n}_1" chute_fast_fluctuation_3d "$n" 2 "$dt" 1 direct
   fi
 done
-"$python" - "$work" "$here" <<'PY'
+fi
+"$python" - "$work" "$here" "$csv_name" <<'PY'
 import csv, glob, json, os, re, sys
-work, here = sys.argv[1], sys.argv[2]
+work, here, csv_name = sys.argv[1], sys.argv[2], sys.argv[3]
+largest = csv_name != "courant_3d.csv"
 rows = []
 for path in sorted(glob.glob(os.path.join(work, "*", "summary.json"))):
     name = os.path.basename(os.path.dirname(path))
@@ -78,14 +94,17 @@ for path in sorted(glob.glob(os.path.join(work, "*", "summary.json"))):
                  m["steps"], m["step_cuts"], newton / m["steps"],
                  1 if direct else m["linear_iterations"] / newton, m["preconditioner_builds"],
                  s["wall_time_s"], m["solve_time_s"], m["mean_pressure"],
-                 m["max_mass_relative_change"]])
+                 m["max_mass_relative_change"]]
+                + ([float(open(os.path.join(work, name + ".memory")).read().split()[-1]) / 1024.,
+                    m["assembly_time_s"]] if largest else []))
 rows.sort(key=lambda r: (r[0], r[1], r[2], r[4], r[5]))
-with open(os.path.join(here, "courant_3d.csv"), "w", newline="") as f:
+with open(os.path.join(here, csv_name), "w", newline="") as f:
     w = csv.writer(f)
     w.writerow(["study", "case", "ranks", "n", "unknowns", "asked_courant", "time_step",
                 "courant_number", "steps", "step_cuts", "newton_iterations_per_step",
                 "linear_iterations_per_newton_iteration", "preconditioner_builds",
-                "wall_time_s", "solve_time_s", "mean_pressure", "max_mass_relative_change"])
+                "wall_time_s", "solve_time_s", "mean_pressure", "max_mass_relative_change"]
+               + (["peak_memory_mb", "assembly_time_s"] if largest else []))
     w.writerows(rows)
 PY
 "$python" "$here/plot_courant_3d.py" "$here"

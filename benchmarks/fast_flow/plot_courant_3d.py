@@ -3,7 +3,8 @@ iteration against the Courant number of one step (left: the 3D Couette
 flow with and without convective inertia, the 3D fast chute), and against
 the unknowns of the 3D chute at a Courant number of 1 on 1 and 2 ranks
 (middle), with the solve time per Newton iteration of FGMRES and MUMPS
-(right)."""
+(right). The largest chutes (LARGEST=1 bash courant_3d.sh) are added from
+courant_3d_largest.csv if it exists."""
 import csv
 import os
 import sys
@@ -15,6 +16,9 @@ import matplotlib.pyplot as plt
 
 here = sys.argv[1]
 rows = list(csv.DictReader(open(os.path.join(here, "courant_3d.csv"))))
+largest = os.path.join(here, "courant_3d_largest.csv")
+if os.path.exists(largest):
+    rows += list(csv.DictReader(open(largest)))
 fig, (left, middle, right) = plt.subplots(1, 3, figsize=(15, 4.2))
 
 

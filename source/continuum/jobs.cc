@@ -64,6 +64,7 @@ namespace micropolar
       summary.set_measure("linear_iterations", s.linear_iterations);
       summary.set_measure("max_linear_iterations_per_step", s.max_linear_iterations);
       summary.set_measure("preconditioner_builds", s.preconditioner_builds);
+      summary.set_measure("kept_preconditioners_given_up", s.kept_preconditioners_given_up);
       summary.set_measure("setup_time_s", s.setup_time);
       summary.set_measure("assembly_time_s", s.assembly_time);
       summary.set_measure("solve_time_s", s.solve_time);

@@ -908,10 +908,12 @@ namespace micropolar
                         "true",
                         Patterns::Bool(),
                         "The fast regime with fgmres: keep the AMG hierarchies of "
-                        "the block preconditioner over Newton iterations and time steps, and "
-                        "build them again only when a solve fails or takes more than twice "
-                        "the iterations (plus 10) of the first solve after the last build, or "
-                        "when the mesh changes. false: build them for every solve.");
+                        "the block preconditioner over Newton iterations and time steps; a "
+                        "solve with kept ones gets twice the iterations (plus 10) of the first "
+                        "solve after their build, and one that does not converge within them "
+                        "is repeated with new ones (counted in kept_preconditioners_given_up "
+                        "of summary.json). They are also built again when the mesh changes. "
+                        "false: build them for every solve.");
     }
     prm.leave_subsection();
   }

@@ -250,40 +250,58 @@ namespace micropolar
                 amg.energy.initialize(block_matrix.block(2, 2), scalar_data);
               ++preconditioner_builds;
             };
-            const auto solve_fast_system = [&]() {
-              auto      &amg      = *fast_preconditioners;
-              BlockSolve velocity = [&](auto &x, const auto &b) { amg.velocity.vmult(x, b); };
-              BlockSolve schur    = [&](auto &x, const auto &b) { amg.schur.vmult(x, b); };
-              BlockSolve energy;
-              if (amg.with_energy)
-                energy = [&](auto &x, const auto &b) { amg.energy.vmult(x, b); };
-              const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
-              solver.solve(block_matrix, newton_update, system_rhs, preconditioner);
-            };
-            const bool reused =
-              fast_preconditioners && !fast_preconditioners->stale && prm.reuse_preconditioner;
+            const auto solve_fast_system =
+              [&](SolverFGMRES<TrilinosWrappers::MPI::BlockVector> &fgmres) {
+                auto      &amg      = *fast_preconditioners;
+                BlockSolve velocity = [&](auto &x, const auto &b) { amg.velocity.vmult(x, b); };
+                BlockSolve schur    = [&](auto &x, const auto &b) { amg.schur.vmult(x, b); };
+                BlockSolve energy;
+                if (amg.with_energy)
+                  energy = [&](auto &x, const auto &b) { amg.energy.vmult(x, b); };
+                const FastBlockPreconditioner preconditioner(block_matrix, velocity, schur, energy);
+                fgmres.solve(block_matrix, newton_update, system_rhs, preconditioner);
+              };
+            const bool reused = fast_preconditioners && prm.reuse_preconditioner &&
+                                fast_preconditioners->first_iterations > 0;
             if (!reused)
-              build();
-            try
               {
-                solve_fast_system();
-              }
-            catch (const SolverControl::NoConvergence &)
-              {
-                if (!reused)
-                  throw;
-                // the kept hierarchies no longer fit the matrix: once more
-                // with new ones
                 build();
-                newton_update = 0.;
-                solve_fast_system();
+                solve_fast_system(solver);
+                iterations = control.last_step();
               }
-            iterations = control.last_step();
-            auto &amg  = *fast_preconditioners;
-            if (amg.first_iterations == 0)
-              amg.first_iterations = std::max(1u, iterations);
-            else if (iterations > 2 * amg.first_iterations + 10)
-              amg.stale = true;
+            else
+              {
+                // kept hierarchies get 2 n_first + 10 iterations (n_first:
+                // the first solve's after their build), not the whole limit: on 2 ranks and
+                // 1,186,200 unknowns of the 3D chute a kept hierarchy stopped converging in the
+                // second step, and FGMRES ran on towards max iterations for more than 15 min where
+                // the whole 1-rank run took 12.5 (doc/verification_fast.md, "Solvers")
+                const unsigned int kept_limit = std::min(
+                  prm.max_linear_iterations, 2 * fast_preconditioners->first_iterations + 10);
+                SolverControl kept_control(kept_limit, control.tolerance(), false, false);
+                SolverFGMRES<TrilinosWrappers::MPI::BlockVector> kept_solver(
+                  kept_control,
+                  SolverFGMRES<TrilinosWrappers::MPI::BlockVector>::AdditionalData(
+                    prm.krylov_restart));
+                try
+                  {
+                    solve_fast_system(kept_solver);
+                    iterations = kept_control.last_step();
+                  }
+                catch (const SolverControl::NoConvergence &)
+                  {
+                    // the kept hierarchies no longer fit the matrix: once
+                    // more with new ones and the whole limit (the
+                    // iterations of both attempts are counted)
+                    ++kept_preconditioners_given_up;
+                    build();
+                    newton_update = 0.;
+                    solve_fast_system(solver);
+                    iterations = kept_control.last_step() + control.last_step();
+                  }
+              }
+            if (fast_preconditioners->first_iterations == 0)
+              fast_preconditioners->first_iterations = std::max(1u, control.last_step());
           }
         else
           {
@@ -773,12 +791,13 @@ namespace micropolar
         for (const auto &warning : stats.warnings)
           pcout << "warning: " << warning << std::endl;
       }
-    stats.jacobian_difference   = jacobian_difference;
-    stats.preconditioner_builds = preconditioner_builds;
-    stats.final_time            = time;
-    current_time                = time;
-    stats.kinetic_energy        = kinetic_energy();
-    stats.spin_l2_norm          = spin_norm();
+    stats.jacobian_difference           = jacobian_difference;
+    stats.preconditioner_builds         = preconditioner_builds;
+    stats.kept_preconditioners_given_up = kept_preconditioners_given_up;
+    stats.final_time                    = time;
+    current_time                        = time;
+    stats.kinetic_energy                = kinetic_energy();
+    stats.spin_l2_norm                  = spin_norm();
     for (const auto &[id, force] : wall_forces)
       for (unsigned int d = 0; d < dim; ++d)
         stats.wall_forces[id][d] = force[d];

@@ -110,7 +110,10 @@ namespace micropolar
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
     unsigned int preconditioner_builds = 0; ///< AMG set-ups of the fast regime's fgmres
-    FlowMeasures measures;                  ///< after the last step
+    /// kept AMG hierarchies whose solve did not converge within the iterations
+    /// that would mark them stale, solved again with new ones
+    unsigned int kept_preconditioners_given_up = 0;
+    FlowMeasures measures;                ///< after the last step
     double       initial_mass       = 0.; ///< int rho of the initial state (or of the resumed one)
     double max_mass_relative_change = 0.; ///< the largest |mass - initial| / initial over the steps
     double slab_acceleration        = 0.; ///< d/dt slab_mean_velocity over the last step
@@ -281,12 +284,13 @@ namespace micropolar
       std::unique_ptr<Epetra_MultiVector> velocity_constant_modes;
       TrilinosWrappers::PreconditionAMG   velocity, schur, energy;
       bool                                with_energy = false;
-      /// FGMRES iterations of the first solve after the build (0: none yet)
+      /// FGMRES iterations of the first solve after the build (0: none yet;
+      /// a kept hierarchy that needs more than twice these plus 10 is built again)
       unsigned int first_iterations = 0;
-      bool         stale            = false; ///< build again before the next solve
     };
     std::unique_ptr<FastPreconditioners> fast_preconditioners;
-    unsigned int                         preconditioner_builds = 0;
+    unsigned int                         preconditioner_builds         = 0;
+    unsigned int                         kept_preconditioners_given_up = 0;
 
     TrilinosWrappers::MPI::BlockVector solution, old_solution, older_solution;
     TrilinosWrappers::MPI::BlockVector system_rhs, newton_update;
