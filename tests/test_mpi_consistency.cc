@@ -148,7 +148,7 @@ TEST(MpiConsistency, FastChuteIn3D)
 // unknowns) on 2 ranks, two steps at a Courant number of 1: the solves take
 // 9, 8, 8, then 28 (the limit, given up) and 7 with new hierarchies, 7
 // (measured); before the limit the fourth solve ran to 40 with the kept
-// ones, and on 1,186,200 unknowns such a solve ran for more than 15 min
+// ones, and on 1,186,200 unknowns such a solve ran for 30 min (killed)
 // towards the 20,000 of max iterations. The state is the one of
 // hierarchies built for every solve (mean pressure to 1e-8, the Newton
 // tolerance's budget as in test_fast_flow.cc).

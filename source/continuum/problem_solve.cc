@@ -272,10 +272,12 @@ namespace micropolar
             else
               {
                 // kept hierarchies get 2 n_first + 10 iterations (n_first:
-                // the first solve's after their build), not the whole limit: on 2 ranks and
-                // 1,186,200 unknowns of the 3D chute a kept hierarchy stopped converging in the
-                // second step, and FGMRES ran on towards max iterations for more than 15 min where
-                // the whole 1-rank run took 12.5 (doc/verification_fast.md, "Solvers")
+                // the first solve's after their build), not the whole
+                // limit: on 2 ranks and 1,186,200 unknowns of the 3D chute
+                // a kept hierarchy stopped converging in the second step,
+                // and FGMRES ran on towards max iterations for 30 min where
+                // the whole 1-rank run took 12.5 (doc/verification_fast.md,
+                // "Solvers")
                 const unsigned int kept_limit = std::min(
                   prm.max_linear_iterations, 2 * fast_preconditioners->first_iterations + 10);
                 SolverControl kept_control(kept_limit, control.tolerance(), false, false);

@@ -110,8 +110,9 @@ namespace micropolar
     double       output_time           = 0.;
     double       jacobian_difference   = 0.;
     unsigned int preconditioner_builds = 0; ///< AMG set-ups of the fast regime's fgmres
-    /// kept AMG hierarchies whose solve did not converge within the iterations
-    /// that would mark them stale, solved again with new ones
+    /// solves with kept AMG hierarchies that did not converge within 2 n_first
+    /// + 10 iterations (n_first: the first solve's after their build), repeated
+    /// with new ones
     unsigned int kept_preconditioners_given_up = 0;
     FlowMeasures measures;                ///< after the last step
     double       initial_mass       = 0.; ///< int rho of the initial state (or of the resumed one)
