@@ -760,9 +760,7 @@ namespace
 // measures the whole curve, doc/verification_fast.md, "Solvers").
 TEST(FastFlow, IterativeSolverOnThe3DChuteAtACourantNumberOfOne)
 {
-  const double pi = 3.141592653589793, theta = 18 * pi / 180, mu = 0.5, a = 0.05, rho0 = 0.64;
-  const double rho   = std::pow(10 * std::tan(theta) / (3 * std::sqrt(10.) * mu), 3);
-  const double speed = 2. / 3 * std::sqrt(50 * std::cos(theta) * (rho0 - rho) / (3 * a * a * rho0));
+  const double speed = micropolar::testing::fast_chute_lid_speed();
   const auto   run   = [&](const unsigned int n,
                        const double       courant,
                        const unsigned int steps,

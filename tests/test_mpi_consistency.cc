@@ -5,8 +5,6 @@
 
 #include "test_support.h"
 
-#include <cmath>
-
 using namespace micropolar;
 using micropolar::testing::run_scene;
 
@@ -140,9 +138,9 @@ TEST(MpiConsistency, FastChuteIn3D)
     {"mass", "mean_pressure", "fast_state_pressure_error", "kinetic_energy"});
 }
 
-// A kept AMG hierarchy that stops converging is given up after the
-// iterations that mark it stale (2 n_first + 10, n_first the first solve's
-// after its build), not after the whole iteration limit, and the solve is
+// A kept AMG hierarchy that stops converging is given up after 2 n_first +
+// 10 iterations (n_first: the first solve's after its build), not after the
+// whole iteration limit, and the solve is
 // repeated with new hierarchies. The 3D fast chute of
 // prm/chute_fast_fluctuation_3d.prm on 6 x 48 x 6 hexahedra (103,160
 // unknowns) on 2 ranks, two steps at a Courant number of 1: the solves take
@@ -154,11 +152,9 @@ TEST(MpiConsistency, FastChuteIn3D)
 // tolerance's budget as in test_fast_flow.cc).
 TEST(MpiConsistency, KeptPreconditionerIsGivenUpWithinItsIterations)
 {
-  const double pi = 3.141592653589793, theta = 18 * pi / 180, mu = 0.5, a = 0.05, rho0 = 0.64;
-  const double rho   = std::pow(10 * std::tan(theta) / (3 * std::sqrt(10.) * mu), 3);
-  const double speed = 2. / 3 * std::sqrt(50 * std::cos(theta) * (rho0 - rho) / (3 * a * a * rho0));
-  const double dt    = 1. / 48 / 2 / speed; // C = 1 for the Q2 velocity on 48 cells deep
-  const auto   run   = [&](const bool reuse) {
+  // C = 1 for the Q2 velocity on 48 cells deep
+  const double dt  = 1. / 48 / 2 / micropolar::testing::fast_chute_lid_speed();
+  const auto   run = [&](const bool reuse) {
     int           code = -1;
     const Summary s =
       run_scene("prm/chute_fast_fluctuation_3d.prm",

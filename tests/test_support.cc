@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,13 @@ namespace micropolar::testing
   std::string source_path(const std::string &relative)
   {
     return std::string(MICROPOLAR_SOURCE_DIR) + "/" + relative;
+  }
+
+  double fast_chute_lid_speed()
+  {
+    const double pi = 3.141592653589793, theta = 18 * pi / 180, mu = 0.5, a = 0.05, rho0 = 0.64;
+    const double rho = std::pow(10 * std::tan(theta) / (3 * std::sqrt(10.) * mu), 3);
+    return 2. / 3 * std::sqrt(50 * std::cos(theta) * (rho0 - rho) / (3 * a * a * rho0));
   }
 
   std::string str(const double x)

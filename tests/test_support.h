@@ -30,6 +30,12 @@ namespace micropolar::testing
   /// @p x with 17 significant digits (a parameter-file value that reads back exactly).
   std::string str(double x);
 
+  /// The largest speed of the exact fast chute of
+  /// prm/chute_fast_fluctuation.prm and its 3D variant (model.md 4.6): 2/3 B
+  /// at the lid, with their theta 18 deg, mu 0.5, a 0.05, rho0 0.64 and g =
+  /// T_e = rho_s = 1.
+  double fast_chute_lid_speed();
+
   /// The whole text of a file (empty if it cannot be read).
   std::string read_text(const std::string &file_name);
 

@@ -16,7 +16,7 @@
 # With LARGEST=1 in the environment it runs only the largest chutes, n = 10
 # and 14 (445,608 and 1,186,200 unknowns) on 1 and 2 ranks, with the peak
 # memory of the largest rank (/usr/bin/time), into courant_3d_largest.csv,
-# which the plot adds (about 35 min here).
+# which the plot adds (27 min here).
 MICROPOLAR=${1:-${MICROPOLAR:-}} source "$(dirname "$0")/../common.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 work_dir
